@@ -1,0 +1,144 @@
+"""The one place that initialises Taichi.
+
+boat_gym never initialises Taichi at import time. Every simulator object calls
+:func:`init` lazily; the first call fixes the architecture and the float
+precision for the whole process (Taichi has one runtime per process).
+
+Choosing the architecture, in order of precedence:
+
+1. the ``arch`` argument of the first :func:`init` call (``"cpu"``, ``"gpu"``,
+   ``"cuda"``, ``"vulkan"``, ``"metal"``);
+2. the environment variable ``BOAT_GYM_ARCH``;
+3. ``"cpu"``.
+
+Precision: ``"f32"`` (default; every simulator array and every float computed
+in a kernel is 32-bit) or ``"f64"`` (argument ``precision`` or the environment
+variable ``BOAT_GYM_PRECISION``). f32 gives about 7 significant digits: enough
+for the physics tests in ``tests/`` (relative tolerances of 1e-4 and looser)
+and the speed a GPU wants; f64 is there for analysis runs on the CPU.
+
+A second call with the same (or no) arguments is a no-op that returns the
+active arch; a second call that asks for a different arch or precision raises
+:class:`RuntimeError` instead of silently re-initialising (which would free
+every array that exists).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+__all__ = ["init", "is_initialized", "active", "real", "BackendInfo"]
+
+_ARCHES = ("cpu", "gpu", "cuda", "vulkan", "metal", "opengl")
+_PRECISIONS = ("f32", "f64")
+
+
+@dataclass(frozen=True)
+class BackendInfo:
+    """What :func:`init` set up.
+
+    arch: the architecture asked for (``"cpu"``, ``"gpu"``, ...).
+    resolved: the architecture Taichi actually runs on (``"x64"``, ``"cuda"``...).
+    precision: ``"f32"`` or ``"f64"``.
+    """
+
+    arch: str
+    resolved: str
+    precision: str
+
+
+_active: BackendInfo | None = None
+
+
+def _normalise(value: str | None, allowed: tuple[str, ...], name: str) -> str | None:
+    if value is None:
+        return None
+    value = str(value).strip().lower()
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
+
+
+def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> BackendInfo:
+    """Initialise Taichi once for this process and return what is active.
+
+    Args:
+        arch: ``"cpu"`` (default), ``"gpu"`` (best available GPU), ``"cuda"``,
+            ``"vulkan"``, ``"metal"`` or ``"opengl"``; ``None`` reads
+            ``BOAT_GYM_ARCH``.
+        precision: ``"f32"`` (default) or ``"f64"``; ``None`` reads
+            ``BOAT_GYM_PRECISION``.
+        **ti_kwargs: passed to ``ti.init`` on the first call only (for
+            example ``debug=True``, ``cpu_max_num_threads=2``).
+
+    Raises:
+        ValueError: unknown arch or precision.
+        RuntimeError: Taichi is already initialised with another arch or
+            precision.
+    """
+    global _active
+    arch = _normalise(arch, _ARCHES, "arch")
+    precision = _normalise(precision, _PRECISIONS, "precision")
+    if _active is not None:
+        if (arch is not None and arch != _active.arch) or (
+            precision is not None and precision != _active.precision
+        ):
+            raise RuntimeError(
+                f"boat_gym's Taichi backend is already initialised with arch={_active.arch!r}, "
+                f"precision={_active.precision!r}; it cannot be re-initialised with "
+                f"arch={arch or _active.arch!r}, precision={precision or _active.precision!r} "
+                "in the same process"
+            )
+        return _active
+
+    arch = arch or _normalise(os.environ.get("BOAT_GYM_ARCH") or "cpu", _ARCHES, "BOAT_GYM_ARCH")
+    precision = precision or _normalise(
+        os.environ.get("BOAT_GYM_PRECISION") or "f32", _PRECISIONS, "BOAT_GYM_PRECISION"
+    )
+
+    import taichi as ti
+
+    ti_arch = {
+        "cpu": ti.cpu,
+        "gpu": ti.gpu,
+        "cuda": ti.cuda,
+        "vulkan": ti.vulkan,
+        "metal": ti.metal,
+        "opengl": ti.opengl,
+    }[arch]
+    fp = ti.f32 if precision == "f32" else ti.f64
+    kwargs = {"log_level": ti.WARN, "offline_cache": True}
+    kwargs.update(ti_kwargs)
+    ti.init(arch=ti_arch, default_fp=fp, default_ip=ti.i32, **kwargs)
+    resolved = str(ti.lang.impl.current_cfg().arch).split(".")[-1]
+    if arch != "cpu" and resolved in ("x64", "arm64"):
+        # ti.init silently falls back to the CPU when the GPU is missing.
+        ti.reset()
+        raise RuntimeError(f"arch={arch!r} was asked for but no such device is available")
+    _active = BackendInfo(arch=arch, resolved=resolved, precision=precision)
+    return _active
+
+
+def is_initialized() -> bool:
+    """True once :func:`init` has run in this process."""
+    return _active is not None
+
+
+def active() -> BackendInfo:
+    """The active backend, initialising the default one if needed."""
+    return _active if _active is not None else init()
+
+
+def real():
+    """The Taichi float type of simulator arrays (``ti.f32`` or ``ti.f64``)."""
+    import taichi as ti
+
+    return ti.f32 if active().precision == "f32" else ti.f64
+
+
+def real_np():
+    """The numpy float type matching :func:`real`."""
+    import numpy as np
+
+    return np.float32 if active().precision == "f32" else np.float64

@@ -1,0 +1,180 @@
+"""The water interface: what the hull (and the renderer) know of the sea.
+
+Every water model hands the simulator the same two kinds of map, and the hull
+reads the surface only through :func:`surface_sample` (a ``ti.func``). The
+ocean and the wake fill the maps; hull code never changes when they do.
+
+**Ambient maps** (one per *ambient world*, periodic over the patch):
+``ti.ndarray`` of shape ``(Wa, N, N, 4)``, float, channels
+
+    0: h      surface height z at the grid point, m
+    1: dh/dt  vertical surface velocity, m/s
+    2: Dx     horizontal (choppy) displacement along world x, m
+    3: Dy     horizontal (choppy) displacement along world y, m
+
+Grid point ``(i, j)`` is the *undisplaced* point ``x = i L / N``,
+``y = j L / N`` (L = patch size, m); the surface point it stands for is
+``(x + Dx, y + Dy, h)``. A height query at world ``p`` inverts the
+displacement with fixed-point iterations ``q <- p - D(q)`` and samples ``h(q)``
+bilinearly with periodic wrap. Maps hold the sea at a reference time ``t0``;
+within a control step the hull extrapolates linearly,
+``h(t0 + tau) = h + tau dh/dt`` (tau in s).
+
+**Wake maps** (one per boat, centred near the boat, not periodic):
+``ti.ndarray`` of shape ``(B, M, M, 4)``, float, channels
+``[dz, dx, dy, 0]`` in m, with ``meta`` of shape ``(B, 4)``:
+``[origin_x, origin_y, cell, active]``; texel ``(i, j)`` has its centre at
+``(origin_x + (i + 0.5) cell, origin_y + (j + 0.5) cell)``; outside the map
+the wake is zero; ``active <= 0`` switches the map off. The hull uses ``dz``;
+the renderer uses all three.
+
+Boats map to ambient worlds through ``ambient_index`` (``(B,)`` int32): one
+ambient world per boat (independent seas), or all boats on world 0 (a shared
+sea).
+
+Axes: world x east, y north, z up (ROS REP-103). SI units throughout.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import taichi as ti
+
+__all__ = [
+    "surface_sample",
+    "ambient_sample",
+    "wake_height",
+    "sample_surface_kernel",
+    "NUM_INVERSION_ITERS",
+]
+
+#: fixed-point iterations of the choppy-displacement inversion
+NUM_INVERSION_ITERS = 4
+
+
+@ti.func
+def _ambient_bilerp(amb: ti.template(), w: ti.i32, u: float, v: float) -> ti.math.vec4:
+    """Bilinear, periodic sample of the 4 ambient channels at grid coords (u, v)."""
+    n = amb.shape[1]
+    fu = ti.floor(u)
+    fv = ti.floor(v)
+    au = u - fu
+    av = v - fv
+    i0 = ti.cast(fu, ti.i32) % n
+    j0 = ti.cast(fv, ti.i32) % n
+    i0 = (i0 + n) % n
+    j0 = (j0 + n) % n
+    i1 = (i0 + 1) % n
+    j1 = (j0 + 1) % n
+    r = ti.math.vec4(0.0)
+    for c in ti.static(range(4)):
+        s00 = amb[w, i0, j0, c]
+        s10 = amb[w, i1, j0, c]
+        s01 = amb[w, i0, j1, c]
+        s11 = amb[w, i1, j1, c]
+        r[c] = (s00 * (1.0 - au) + s10 * au) * (1.0 - av) + (s01 * (1.0 - au) + s11 * au) * av
+    return r
+
+
+@ti.func
+def ambient_sample(
+    amb: ti.template(), patch: float, w: ti.i32, x: float, y: float
+) -> ti.math.vec4:
+    """Ambient channels [h, dh/dt, Dx, Dy] at the world point whose *displaced*
+    position is (x, y). ``patch`` <= 0 means calm water (all zero)."""
+    r = ti.math.vec4(0.0)
+    if patch > 0.0:
+        n = amb.shape[1]
+        scale = n / patch
+        qx = x
+        qy = y
+        for _ in ti.static(range(NUM_INVERSION_ITERS)):
+            s = _ambient_bilerp(amb, w, qx * scale, qy * scale)
+            qx = x - s[2]
+            qy = y - s[3]
+        r = _ambient_bilerp(amb, w, qx * scale, qy * scale)
+    return r
+
+
+@ti.func
+def wake_height(wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y: float) -> float:
+    """Vertical wake displacement dz (m) of boat b's wake map at world (x, y)."""
+    dz = 0.0
+    if wmeta[b, 3] > 0.0:
+        m = wake.shape[1]
+        cell = wmeta[b, 2]
+        u = (x - wmeta[b, 0]) / cell - 0.5
+        v = (y - wmeta[b, 1]) / cell - 0.5
+        if u >= 0.0 and v >= 0.0 and u < m - 1 and v < m - 1:
+            i0 = ti.cast(ti.floor(u), ti.i32)
+            j0 = ti.cast(ti.floor(v), ti.i32)
+            au = u - i0
+            av = v - j0
+            dz = (wake[b, i0, j0, 0] * (1.0 - au) + wake[b, i0 + 1, j0, 0] * au) * (1.0 - av) + (
+                wake[b, i0, j0 + 1, 0] * (1.0 - au) + wake[b, i0 + 1, j0 + 1, 0] * au
+            ) * av
+    return dz
+
+
+@ti.func
+def surface_sample(
+    amb: ti.template(),
+    patch: float,
+    w: ti.i32,
+    wake: ti.template(),
+    wmeta: ti.template(),
+    b: ti.i32,
+    x: float,
+    y: float,
+    tau: float,
+) -> ti.math.vec2:
+    """Total surface (ambient + wake) seen by boat b at world (x, y), tau s
+    after the maps' reference time: returns (height z in m, vertical velocity
+    in m/s). The wake contributes height only."""
+    s = ambient_sample(amb, patch, w, x, y)
+    h = s[0] + tau * s[1] + wake_height(wake, wmeta, b, x, y)
+    return ti.math.vec2(h, s[1])
+
+
+@ti.kernel
+def sample_surface_kernel(
+    amb: ti.types.ndarray(ndim=4),
+    patch: float,
+    amb_index: ti.types.ndarray(ndim=1),
+    wake: ti.types.ndarray(ndim=4),
+    wmeta: ti.types.ndarray(ndim=2),
+    points: ti.types.ndarray(ndim=3),
+    tau: float,
+    out: ti.types.ndarray(ndim=3),
+):
+    """out[b, k] = (height, dh/dt) at points[b, k] = (x, y) for every boat b."""
+    for b, k in ti.ndrange(points.shape[0], points.shape[1]):
+        r = surface_sample(
+            amb, patch, amb_index[b], wake, wmeta, b, points[b, k, 0], points[b, k, 1], tau
+        )
+        out[b, k, 0] = r[0]
+        out[b, k, 1] = r[1]
+
+
+def zeros(shape, dtype=None):
+    """A zero-filled float ndarray of the simulator precision."""
+    from boat_gym import backend
+
+    arr = ti.ndarray(dtype or backend.real(), shape)
+    arr.fill(0)
+    return arr
+
+
+def as_points(points, num_boats: int) -> np.ndarray:
+    """Validate world (x, y) query points: (K, 2) for every boat or (B, K, 2)."""
+    p = np.asarray(points, dtype=np.float64)
+    if p.ndim == 2 and p.shape[1] == 2:
+        p = np.broadcast_to(p, (num_boats,) + p.shape)
+    if p.ndim != 3 or p.shape[0] != num_boats or p.shape[2] != 2:
+        raise ValueError(
+            f"points must have shape (K, 2) or ({num_boats}, K, 2) world (x, y) in m, "
+            f"got {np.shape(points)}"
+        )
+    if not np.all(np.isfinite(p)):
+        raise ValueError("points must be finite")
+    return p
