@@ -35,7 +35,6 @@ sea).
 Axes: world x east, y north, z up (ROS REP-103). SI units throughout.
 """
 
-from __future__ import annotations
 
 import numpy as np
 import taichi as ti

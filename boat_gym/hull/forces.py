@@ -1,0 +1,379 @@
+"""Hull-water forces (spec section 3) and the fused per-boat physics substep.
+
+One call of :func:`boat_substep` advances one boat by one physics step:
+
+1. sample the water surface (ambient + wake, through
+   :func:`boat_gym.water.surface.surface_sample`) under every hull vertex;
+2. clip every hull triangle against it (:mod:`boat_gym.hull.immersion`),
+   storing the submerged triangles, each triangle's submerged area and
+   centre velocity (double-buffered), and the slamming force;
+3. buoyancy, viscous (ITTC-1957) and pressure drag on every submerged
+   triangle, engine thrust at the stern, gravity at the centre of mass;
+4. semi-implicit Euler integration (:mod:`boat_gym.dynamics`) with a
+   blow-up guard.
+
+Array layouts (all float unless noted; B boats, V vertices, T triangles):
+
+- ``state (B, 13)``: see :mod:`boat_gym.world`.
+- ``bp (B, NBP)``: per-boat parameters, indices ``BP_*`` below.
+- ``cfg (NCFG,)``: physics constants, indices ``C_*`` below.
+- ``out (B, NOUT)``: forces averaged over the control step (``O_*`` world
+  (3,) vectors in N, torque in N m about the centre of mass) and diagnostics.
+- ``sub (B, 2T, 12)``, ``tribuf (B, 2, T, 4)``, ``scratch (B, V, 4)``.
+"""
+
+
+import taichi as ti
+
+from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
+from boat_gym.hull.immersion import clip_triangle, triangle_h_moment
+from boat_gym.water.surface import surface_sample
+
+# cfg indices
+(
+    C_DT,
+    C_RHO,
+    C_G,
+    C_NU,
+    C_CPD1,
+    C_CPD2,
+    C_FP,
+    C_CSD1,
+    C_CSD2,
+    C_FS,
+    C_GMAX,
+    C_PSLAM,
+    C_RNMIN,
+    C_VMAX,
+    C_BUOY,
+    C_FULL,
+    C_VISC,
+    C_PRESS,
+    C_SLAM,
+    C_SB,
+) = range(20)
+NCFG = 20
+
+# per-boat parameter indices
+BP_MASS = 0
+BP_I = 1  # 9 entries, row-major, body axes, kg m^2
+BP_IINV = 10  # 9 entries
+BP_TP = 19  # thrust point, body frame, m (3)
+BP_TMAX = 22  # N
+BP_REV = 23  # reverse fraction
+BP_RUD = 24  # rad
+BP_CUR = 25  # current (vx, vy), m/s (2)
+BP_DCOM = 27  # centre-of-mass shift from the mesh's nominal one, body axes, m (3)
+NBP = 32
+
+# output indices: 8 vectors of 3, then scalars
+O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_FORCE, O_TORQUE = (3 * i for i in range(8))
+D_VOLUME = 24  # submerged volume, m^3
+D_WETTED = 25  # wetted area, m^2
+D_LWL = 26  # waterline length, m
+D_STATUS = 27  # 0 ok, 1 blow-up (non-finite or too fast)
+D_HPOT = 28  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
+D_PROP = 29  # 1 when the thrust point was under water
+D_CF = 30  # ITTC-1957 C_f used
+D_NSUB = 31  # number of submerged triangles (last substep)
+NOUT = 32
+
+SUB_W = 12  # floats per submerged-triangle row
+
+
+@ti.func
+def _vec3(a: ti.template(), b: ti.i32, i: ti.i32) -> ti.math.vec3:
+    return ti.math.vec3(a[b, i], a[b, i + 1], a[b, i + 2])
+
+
+@ti.func
+def _mat3(a: ti.template(), b: ti.i32, i: ti.i32) -> ti.math.mat3:
+    m = ti.math.mat3(0.0)
+    for r, c in ti.static(ti.ndrange(3, 3)):
+        m[r, c] = a[b, i + 3 * r + c]
+    return m
+
+
+@ti.func
+def ittc1957(rn: float, rn_min: float) -> float:
+    """ITTC-1957 friction line C_f = 0.075 / (log10 Rn - 2)^2, at max(Rn, rn_min)."""
+    r = ti.max(rn, rn_min)
+    d = ti.log(r) / ti.log(10.0) - 2.0
+    return 0.075 / (d * d)
+
+
+@ti.func
+def boat_substep(
+    b: ti.i32,
+    state: ti.template(),
+    bp: ti.template(),
+    controls: ti.template(),
+    cfg: ti.template(),
+    verts: ti.template(),
+    faces: ti.template(),
+    amb: ti.template(),
+    patch: float,
+    amb_index: ti.template(),
+    wake: ti.template(),
+    wmeta: ti.template(),
+    scratch: ti.template(),
+    tribuf: ti.template(),
+    sub: ti.template(),
+    out: ti.template(),
+    parity: ti.i32,
+    tau: float,
+    weight: float,
+    integrate_on: ti.i32,
+):
+    dt = cfg[C_DT]
+    rho = cfg[C_RHO]
+    g = cfg[C_G]
+    mass = bp[b, BP_MASS]
+    p = _vec3(state, b, 0)
+    q = ti.math.vec4(state[b, 3], state[b, 4], state[b, 5], state[b, 6])
+    v = _vec3(state, b, 7)
+    w = _vec3(state, b, 10)
+    R = quat_to_mat(q)
+    fwd = ti.math.vec3(R[0, 0], R[1, 0], R[2, 0])
+    dcom = _vec3(bp, b, BP_DCOM)
+    cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
+    wi = amb_index[b]
+
+    # 1. vertex heights above the surface
+    for i in range(verts.shape[0]):
+        vb = ti.math.vec3(verts[i, 0], verts[i, 1], verts[i, 2]) - dcom
+        pw = R @ vb + p
+        s = surface_sample(amb, patch, wi, wake, wmeta, b, pw[0], pw[1], tau)
+        scratch[b, i, 0] = pw[0]
+        scratch[b, i, 1] = pw[1]
+        scratch[b, i, 2] = pw[2]
+        scratch[b, i, 3] = pw[2] - s[0]
+
+    # 2. clipping, per-triangle buffers, slamming
+    f_slam = ti.math.vec3(0.0)
+    t_slam = ti.math.vec3(0.0)
+    lmin = 1e30
+    lmax = -1e30
+    volume = 0.0
+    wetted = 0.0
+    hpot = 0.0
+    ns = 0
+    for j in range(faces.shape[0]):
+        i0 = faces[j, 0]
+        i1 = faces[j, 1]
+        i2 = faces[j, 2]
+        p0 = ti.math.vec3(scratch[b, i0, 0], scratch[b, i0, 1], scratch[b, i0, 2])
+        p1 = ti.math.vec3(scratch[b, i1, 0], scratch[b, i1, 1], scratch[b, i1, 2])
+        p2 = ti.math.vec3(scratch[b, i2, 0], scratch[b, i2, 1], scratch[b, i2, 2])
+        cr = (p1 - p0).cross(p2 - p0)
+        s_full = 0.5 * cr.norm()
+        n = cr / ti.max(cr.norm(), 1e-20)
+        m = clip_triangle(p0, p1, p2, scratch[b, i0, 3], scratch[b, i1, 3], scratch[b, i2, 3])
+        cnt = ti.cast(m[6, 0], ti.i32)
+        a_sub = 0.0
+        for k in range(cnt):
+            a = ti.math.vec3(m[3 * k, 0], m[3 * k, 1], m[3 * k, 2])
+            bb = ti.math.vec3(m[3 * k + 1, 0], m[3 * k + 1, 1], m[3 * k + 1, 2])
+            c3 = ti.math.vec3(m[3 * k + 2, 0], m[3 * k + 2, 1], m[3 * k + 2, 2])
+            ha = m[3 * k, 3]
+            hb = m[3 * k + 1, 3]
+            hc = m[3 * k + 2, 3]
+            area = 0.5 * (bb - a).cross(c3 - a).norm()
+            if area > 0.0:
+                c = (a + bb + c3) / 3.0
+                depth = ti.max(-(ha + hb + hc) / 3.0, 0.0)
+                vel = v + w.cross(c - p)
+                row = ti.Vector([c[0], c[1], c[2], n[0], n[1], n[2], area, vel[0], vel[1], vel[2], depth, ti.cast(j, float)])
+                for e in ti.static(range(SUB_W)):
+                    sub[b, ns, e] = row[e]
+                ns += 1
+                a_sub += area
+                wetted += area
+                volume += depth * area * (-n[2])
+                hpot += n[2] * 0.5 * area * triangle_h_moment(ha, hb, hc)
+                for e in ti.static(range(3)):
+                    x_along = (ti.math.vec3(m[3 * k + e, 0], m[3 * k + e, 1], m[3 * k + e, 2]) - p).dot(fwd)
+                    lmin = ti.min(lmin, x_along)
+                    lmax = ti.max(lmax, x_along)
+        # double buffer: this step's (A_j, v_j) at [parity], the previous at [1 - parity]
+        cj = (p0 + p1 + p2) / 3.0
+        vj = v + w.cross(cj - p) - cur
+        tribuf[b, parity, j, 0] = a_sub
+        tribuf[b, parity, j, 1] = vj[0]
+        tribuf[b, parity, j, 2] = vj[1]
+        tribuf[b, parity, j, 3] = vj[2]
+        if cfg[C_SLAM] > 0.0 and a_sub > 0.0 and s_full > 0.0:
+            speed_j = vj.norm()
+            if speed_j > 1e-6:
+                cos_t = vj.dot(n) / speed_j
+                if cos_t >= 0.0:
+                    a_prev = tribuf[b, 1 - parity, j, 0]
+                    v_prev = ti.math.vec3(
+                        tribuf[b, 1 - parity, j, 1], tribuf[b, 1 - parity, j, 2], tribuf[b, 1 - parity, j, 3]
+                    )
+                    gamma = (a_sub * speed_j - a_prev * v_prev.norm()) / (s_full * dt)
+                    f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / dt
+                    ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
+                    fs = ti.pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
+                    f_slam += fs
+                    t_slam += (cj - p).cross(fs)
+    # guard: the slamming impulse of one step never more than stops the boat
+    v_rel = v - cur
+    imp = f_slam.norm() * dt
+    cap = mass * v_rel.norm()
+    if imp > cap:
+        sc = cap / imp
+        f_slam *= sc
+        t_slam *= sc
+
+    # 3. pressure forces on the submerged triangles
+    l_wl = ti.max(lmax - lmin, 0.0)
+    speed = v_rel.norm()
+    cf = ittc1957(speed * l_wl / cfg[C_NU], cfg[C_RNMIN])
+    f_b = ti.math.vec3(0.0)
+    f_v = ti.math.vec3(0.0)
+    f_p = ti.math.vec3(0.0)
+    torque = t_slam
+    for k in range(ns):
+        c = ti.math.vec3(sub[b, k, 0], sub[b, k, 1], sub[b, k, 2])
+        n = ti.math.vec3(sub[b, k, 3], sub[b, k, 4], sub[b, k, 5])
+        area = sub[b, k, 6]
+        vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
+        depth = sub[b, k, 10]
+        r = c - p
+        if cfg[C_BUOY] > 0.0:
+            fb = -rho * g * depth * area * n
+            if cfg[C_FULL] <= 0.0:
+                fb = ti.math.vec3(0.0, 0.0, fb[2])
+            f_b += fb
+            torque += r.cross(fb)
+        vmag = vr.norm()
+        if vmag > 1e-9:
+            if cfg[C_VISC] > 0.0:
+                vt = vr - n * n.dot(vr)
+                vtn = vt.norm()
+                if vtn > 1e-9 * vmag:
+                    fv = 0.5 * rho * cf * area * vmag * vmag * (-vt / vtn)
+                    f_v += fv
+                    torque += r.cross(fv)
+            if cfg[C_PRESS] > 0.0:
+                cos_t = vr.dot(n) / vmag
+                fp = ti.math.vec3(0.0)
+                if cos_t >= 0.0:
+                    fp = -(cfg[C_CPD1] * vmag + cfg[C_CPD2] * vmag * vmag) * area * ti.pow(cos_t, cfg[C_FP]) * n
+                else:
+                    fp = (cfg[C_CSD1] * vmag + cfg[C_CSD2] * vmag * vmag) * area * ti.pow(-cos_t, cfg[C_FS]) * n
+                f_p += fp
+                torque += r.cross(fp)
+
+    # engine thrust at the stern, only while the thrust point is under water
+    tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p
+    s_tp = surface_sample(amb, patch, wi, wake, wmeta, b, tp[0], tp[1], tau)
+    f_t = ti.math.vec3(0.0)
+    prop = 0.0
+    if tp[2] <= s_tp[0]:
+        prop = 1.0
+        thr = controls[b, 0]
+        mag = thr * bp[b, BP_TMAX]
+        if thr < 0.0:
+            mag *= bp[b, BP_REV]
+        delta = controls[b, 1] * bp[b, BP_RUD]
+        # positive rudder pushes the stern to starboard: the bow turns to port (+yaw)
+        f_t = R @ ti.math.vec3(ti.cos(delta), -ti.sin(delta), 0.0) * mag
+        torque += (tp - p).cross(f_t)
+    f_g = ti.math.vec3(0.0, 0.0, -mass * g)
+    f_tot = f_b + f_v + f_p + f_slam + f_t + f_g
+
+    # 4. integrate
+    if integrate_on != 0:
+        inertia = _mat3(bp, b, BP_I)
+        inertia_inv = _mat3(bp, b, BP_IINV)
+        pn, qn, vn, wn = integrate(p, q, v, w, f_tot, torque, mass, inertia, inertia_inv, dt)
+        if is_finite_state(pn, qn, vn, wn, cfg[C_VMAX]):
+            for e in ti.static(range(3)):
+                state[b, e] = pn[e]
+                state[b, 7 + e] = vn[e]
+                state[b, 10 + e] = wn[e]
+            for e in ti.static(range(4)):
+                state[b, 3 + e] = qn[e]
+        else:
+            out[b, D_STATUS] = 1.0
+
+    vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_tot, torque])
+    for r, e in ti.static(ti.ndrange(8, 3)):
+        out[b, 3 * r + e] += weight * vecs[r, e]
+    out[b, D_VOLUME] = volume
+    out[b, D_WETTED] = wetted
+    out[b, D_LWL] = l_wl
+    out[b, D_HPOT] = hpot
+    out[b, D_PROP] = prop
+    out[b, D_CF] = cf
+    out[b, D_NSUB] = ti.cast(ns, float)
+
+
+@ti.kernel
+def physics_step(
+    state: ti.types.ndarray(ndim=2),
+    bp: ti.types.ndarray(ndim=2),
+    controls: ti.types.ndarray(ndim=2),
+    cfg: ti.types.ndarray(ndim=1),
+    verts: ti.types.ndarray(ndim=2),
+    faces: ti.types.ndarray(ndim=2),
+    amb: ti.types.ndarray(ndim=4),
+    patch: float,
+    amb_index: ti.types.ndarray(ndim=1),
+    wake: ti.types.ndarray(ndim=4),
+    wmeta: ti.types.ndarray(ndim=2),
+    scratch: ti.types.ndarray(ndim=3),
+    tribuf: ti.types.ndarray(ndim=4),
+    sub: ti.types.ndarray(ndim=3),
+    out: ti.types.ndarray(ndim=2),
+    nsub: ti.types.ndarray(ndim=1),
+    host: ti.types.ndarray(ndim=2),
+    substeps: ti.i32,
+    parity0: ti.i32,
+    tau0: float,
+    integrate_on: ti.i32,
+):
+    """Advance every boat by ``substeps`` physics steps (one control step).
+
+    Boats run in parallel; each boat's substeps run in order inside one
+    thread, so one launch does the whole control step. A boat whose status
+    is non-zero (blown up) is left untouched until it is reset. ``controls``
+    and ``host`` may be numpy arrays: ``host (B, 13 + NOUT)`` receives the
+    state and the output rows (the one host copy per step)."""
+    for b in range(state.shape[0]):
+        if out[b, D_STATUS] == 0.0:
+            for e in range(24):
+                out[b, e] = 0.0
+            weight = 1.0 / substeps
+            for s in range(substeps):
+                if out[b, D_STATUS] == 0.0:
+                    boat_substep(
+                        b, state, bp, controls, cfg, verts, faces, amb, patch, amb_index,
+                        wake, wmeta, scratch, tribuf, sub, out,
+                        (parity0 + s) % 2, tau0 + s * cfg[C_DT], weight, integrate_on,
+                    )
+        nsub[b] = ti.cast(out[b, D_NSUB], ti.i32)
+        for e in range(13):
+            host[b, e] = state[b, e]
+        for e in range(NOUT):
+            host[b, 13 + e] = out[b, e]
+
+
+@ti.kernel
+def reset_rows(
+    mask: ti.types.ndarray(ndim=1),
+    new_state: ti.types.ndarray(ndim=2),
+    state: ti.types.ndarray(ndim=2),
+    tribuf: ti.types.ndarray(ndim=4),
+    out: ti.types.ndarray(ndim=2),
+):
+    for b in range(state.shape[0]):
+        if mask[b] != 0:
+            for e in range(state.shape[1]):
+                state[b, e] = new_state[b, e]
+            for e in range(out.shape[1]):
+                out[b, e] = 0.0
+            for k, j, e in ti.ndrange(2, tribuf.shape[2], 4):
+                tribuf[b, k, j, e] = 0.0

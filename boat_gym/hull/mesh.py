@@ -1,0 +1,392 @@
+"""Hull meshes and their mass properties.
+
+A hull is a closed, consistently oriented triangle mesh with outward normals,
+in the *mesh frame*: x forward (bow), y to port, z up, metres. Built-in hulls:
+
+- :func:`box` - a rectangular barge (length, beam, depth), origin at its centre;
+- :func:`wigley` - the Wigley towing-tank hull (length, beam, draft), origin on
+  the design waterline amidships;
+- :func:`motorboat` - a ~5 m planing motorboat: V bottom with deadrise, pointed
+  bow with a rising keel, flat transom; origin on the keel amidships;
+- :func:`load_mesh` - an OBJ / STL / PLY file read by trimesh, rejected when it
+  is not watertight or not consistently oriented.
+
+Mass properties (:class:`Hull`) come from the mesh as a solid of uniform
+density scaled to the given mass: volume, centroid, inertia tensor about the
+centre of mass. The centre of mass is the volume centroid plus an optional
+``com_offset`` (mesh frame, m). The simulator's *body frame* has its origin at
+the centre of mass and the mesh frame's axes.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+import trimesh
+
+__all__ = ["Hull", "box", "wigley", "motorboat", "load_mesh", "make_hull", "HULL_NAMES"]
+
+HULL_NAMES = ("box", "wigley", "motorboat")
+
+
+def _finish(vertices: np.ndarray, faces: np.ndarray, name: str) -> trimesh.Trimesh:
+    """Merge coincident vertices, drop degenerate faces, orient outward."""
+    mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=True, validate=False)
+    mesh.merge_vertices(digits_vertex=9)
+    mesh.update_faces(mesh.nondegenerate_faces(height=1e-9))
+    # a face that appears twice (once per side of the centre plane) is a
+    # zero-thickness fin where both sides meet: drop both copies
+    _, inverse, counts = np.unique(
+        np.sort(mesh.faces, axis=1), axis=0, return_inverse=True, return_counts=True
+    )
+    mesh.update_faces(counts[inverse.ravel()] == 1)
+    mesh.remove_unreferenced_vertices()
+    trimesh.repair.fix_normals(mesh, multibody=False)
+    if not mesh.is_watertight or not mesh.is_winding_consistent:
+        raise RuntimeError(f"internal error: the {name} hull mesh is not closed")
+    if mesh.volume < 0:
+        mesh.invert()
+    return mesh
+
+
+def _grid_faces(rows: int, cols: int, offset: int = 0) -> list[tuple[int, int, int]]:
+    """Two triangles per cell of a rows x cols vertex grid (row-major)."""
+    out = []
+    for r in range(rows - 1):
+        for c in range(cols - 1):
+            a = offset + r * cols + c
+            b, d = a + 1, a + cols
+            out += [(a, d, b), (b, d, d + 1)]
+    return out
+
+
+def _positive(name: str, value: float, lo: float = 1e-3, hi: float = 1e3) -> float:
+    v = float(value)
+    if not math.isfinite(v) or not lo <= v <= hi:
+        raise ValueError(f"{name} must be in [{lo}, {hi}] m, got {value!r}")
+    return v
+
+
+def _divisions(name: str, value: int, lo: int = 1, hi: int = 256) -> int:
+    if int(value) != value or not lo <= int(value) <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
+    return int(value)
+
+
+def box(length: float = 4.0, beam: float = 2.0, depth: float = 1.0, divisions: int = 4):
+    """A rectangular box hull centred on the origin.
+
+    Args:
+        length: along x, m. beam: along y, m. depth: along z, m.
+        divisions: subdivisions per face edge (each face is a grid); more
+            gives a better buoyancy torque (the force stays exact).
+    """
+    length = _positive("length", length)
+    beam = _positive("beam", beam)
+    depth = _positive("depth", depth)
+    n = _divisions("divisions", divisions)
+    mesh = trimesh.creation.box(extents=(length, beam, depth))
+    for _ in range(max(0, int(round(math.log2(n))))):
+        mesh = mesh.subdivide()
+    return _finish(mesh.vertices, mesh.faces, "box")
+
+
+def wigley(
+    length: float = 4.0,
+    beam: float = 0.4,
+    draft: float = 0.25,
+    freeboard: float | None = None,
+    nx: int = 32,
+    nz: int = 8,
+):
+    """The Wigley parabolic hull: half-beam y = B/2 (1 - (2x/L)^2)(1 - (z/T)^2)
+    for -T <= z <= 0, walls continued vertically up to the freeboard and a
+    flat deck. Origin on the design waterline amidships.
+
+    Args:
+        length: L, m. beam: B, m. draft: T, m.
+        freeboard: height of the deck above the waterline, m (default T).
+        nx: stations along the length; nz: rows from keel to waterline.
+    """
+    L = _positive("length", length)
+    B = _positive("beam", beam)
+    T = _positive("draft", draft)
+    F = _positive("freeboard", T if freeboard is None else freeboard)
+    nx = _divisions("nx", nx, 4)
+    nz = _divisions("nz", nz, 2)
+    xs = np.linspace(-L / 2, L / 2, nx + 1)
+    zs = np.concatenate([np.linspace(-T, 0.0, nz + 1), [F]])
+    rows = []
+    for z in zs:
+        zeta = min(z / T, 0.0)
+        rows.append([(x, B / 2 * (1 - (2 * x / L) ** 2) * (1 - zeta**2), z) for x in xs])
+    port = np.array(rows).reshape(-1, 3)
+    stbd = port * np.array([1.0, -1.0, 1.0])
+    cols = nx + 1
+    nrows = len(zs)
+    faces = _grid_faces(nrows, cols) + [
+        (a, c, b) for a, b, c in _grid_faces(nrows, cols, offset=len(port))
+    ]
+    # deck: strip between the port and starboard top rows
+    top = (nrows - 1) * cols
+    for c in range(cols - 1):
+        p0, p1 = top + c, top + c + 1
+        s0, s1 = p0 + len(port), p1 + len(port)
+        faces += [(p0, p1, s0), (p1, s1, s0)]
+    return _finish(np.vstack([port, stbd]), np.array(faces), "wigley")
+
+
+def motorboat(
+    length: float = 5.0,
+    beam: float = 2.0,
+    depth: float = 0.9,
+    deadrise_deg: float = 15.0,
+    bow_rise: float = 0.35,
+    parallel_fraction: float = 0.45,
+    stations: int = 20,
+    bottom_rows: int = 4,
+    side_rows: int = 3,
+):
+    """A planing motorboat: V bottom with deadrise, hard chines, flared topsides,
+    a pointed bow whose keel rises ``bow_rise`` m, and a flat transom.
+    Origin on the keel amidships (the keel at the transom is at z = 0).
+
+    Args:
+        length: overall length, m. beam: at the chine, m. depth: keel to sheer, m.
+        deadrise_deg: bottom deadrise angle, degrees (0..35).
+        bow_rise: height the keel rises towards the stem, m.
+        parallel_fraction: aft fraction of the length with full beam.
+        stations, bottom_rows, side_rows: resolution (stations along the
+            length, rows from keel to chine and from chine to sheer).
+    """
+    L = _positive("length", length)
+    B = _positive("beam", beam)
+    D = _positive("depth", depth)
+    if not 0.0 <= deadrise_deg <= 35.0:
+        raise ValueError(f"deadrise_deg must be in [0, 35] degrees, got {deadrise_deg!r}")
+    if not 0.0 <= bow_rise < D:
+        raise ValueError(f"bow_rise must be in [0, depth) m, got {bow_rise!r}")
+    if not 0.0 <= parallel_fraction < 1.0:
+        raise ValueError(f"parallel_fraction must be in [0, 1), got {parallel_fraction!r}")
+    ns = _divisions("stations", stations, 4)
+    nb = _divisions("bottom_rows", bottom_rows, 1, 64)
+    nside = _divisions("side_rows", side_rows, 1, 64)
+    tanb = math.tan(math.radians(deadrise_deg))
+    x_aft = -L / 2
+    x_par = x_aft + parallel_fraction * L
+    xs = np.linspace(x_aft, L / 2, ns + 1)
+    half = []  # per station: points from keel (y=0) up to sheer on the port side
+    for x in xs:
+        s = 0.0 if x <= x_par else (x - x_par) / (L / 2 - x_par)
+        b = B / 2 * math.sqrt(max(0.0, 1.0 - s**2))
+        zk = bow_rise * s**2
+        zc = min(zk + b * tanb, D * 0.8)
+        flare = 1.0 + 0.08 * (1.0 - s)
+        pts = [(x, b * i / nb, zk + (zc - zk) * i / nb) for i in range(nb + 1)]
+        pts += [
+            (x, b + (b * flare - b) * i / nside, zc + (D - zc) * i / nside)
+            for i in range(1, nside + 1)
+        ]
+        half.append(pts)
+    cols = nb + nside + 1
+    port = np.array(half).reshape(-1, 3)  # rows = stations, cols = keel..sheer
+    stbd = port * np.array([1.0, -1.0, 1.0])
+    n = len(port)
+    faces = _grid_faces(ns + 1, cols) + [(a, c, b) for a, b, c in _grid_faces(ns + 1, cols, n)]
+    # deck between the sheer lines
+    for r in range(ns):
+        p0, p1 = r * cols + cols - 1, (r + 1) * cols + cols - 1
+        faces += [(p0, p1, p0 + n), (p1, p1 + n, p0 + n)]
+    # transom (station 0): fan from its centre
+    centre = len(port) * 2
+    ring = [i for i in range(cols)] + [n + i for i in range(cols - 1, 0, -1)]
+    verts = np.vstack([port, stbd, [[x_aft, 0.0, D / 2]]])
+    # close the ring over the deck centre line
+    for i in range(len(ring)):
+        faces.append((centre, ring[i], ring[(i + 1) % len(ring)]))
+    return _finish(verts, np.array(faces), "motorboat")
+
+
+def load_mesh(path: str, scale: float = 1.0) -> trimesh.Trimesh:
+    """Load a hull from an OBJ, STL or PLY file (mesh frame: x forward, y port, z up, m).
+
+    Raises:
+        ValueError: missing file, unsupported format, or a mesh that is not
+            watertight or not consistently oriented.
+    """
+    ext = os.path.splitext(str(path))[1].lower()
+    if ext not in (".obj", ".stl", ".ply"):
+        raise ValueError(f"hull mesh file must be .obj, .stl or .ply, got {path!r}")
+    if not os.path.isfile(path):
+        raise ValueError(f"hull mesh file {path!r} does not exist")
+    mesh = trimesh.load(path, force="mesh", process=True)
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError(f"hull mesh file {path!r} holds no triangle mesh")
+    mesh.merge_vertices()
+    if not mesh.is_watertight:
+        raise ValueError(f"hull mesh {path!r} is not watertight (closed); a hull must be closed")
+    if not mesh.is_winding_consistent:
+        raise ValueError(f"hull mesh {path!r} is not consistently oriented")
+    if mesh.volume < 0:
+        mesh.invert()
+    if scale != 1.0:
+        mesh.apply_scale(float(scale))
+    return mesh
+
+
+@dataclass(frozen=True)
+class Hull:
+    """A hull mesh with mass properties.
+
+    Attributes:
+        name: hull name or file path.
+        vertices: ``(V, 3)`` float64, *body frame* (origin at the centre of mass), m.
+        faces: ``(T, 3)`` int32, counter-clockwise seen from outside.
+        mass: kg.
+        volume: enclosed volume of the mesh, m^3.
+        centroid: volume centroid, mesh frame, m.
+        com: centre of mass, mesh frame, m (centroid + com_offset).
+        inertia: ``(3, 3)`` inertia tensor about the centre of mass, body axes, kg m^2.
+        thrust_point: engine thrust point, body frame, m.
+        area: total hull surface area S_b, m^2.
+    """
+
+    name: str
+    vertices: np.ndarray
+    faces: np.ndarray
+    mass: float
+    volume: float
+    centroid: np.ndarray
+    com: np.ndarray
+    inertia: np.ndarray
+    thrust_point: np.ndarray
+    area: float
+    extents: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def num_triangles(self) -> int:
+        return int(len(self.faces))
+
+    @property
+    def length(self) -> float:
+        """Overall length along body x, m."""
+        return float(self.extents[0])
+
+    @property
+    def beam(self) -> float:
+        """Overall beam along body y, m."""
+        return float(self.extents[1])
+
+    @classmethod
+    def from_mesh(
+        cls,
+        mesh: trimesh.Trimesh,
+        mass: float,
+        com_offset=(0.0, 0.0, 0.0),
+        thrust_point=None,
+        name: str = "mesh",
+    ) -> Hull:
+        """Mass properties of ``mesh`` as a uniform solid scaled to ``mass`` (kg).
+
+        Args:
+            com_offset: shift of the centre of mass from the volume centroid,
+                mesh frame, m.
+            thrust_point: mesh-frame engine thrust point, m (default: the
+                stern, on the centre line, 10% of the depth above the lowest
+                point of the hull).
+        """
+        mass = float(mass)
+        if not math.isfinite(mass) or not 1.0 <= mass <= 1e7:
+            raise ValueError(f"mass must be in [1, 1e7] kg, got {mass!r}")
+        off = np.asarray(com_offset, dtype=np.float64)
+        if off.shape != (3,) or not np.all(np.isfinite(off)):
+            raise ValueError(f"com_offset must be 3 finite numbers (m), got {com_offset!r}")
+        v = np.asarray(mesh.vertices, dtype=np.float64)
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        if np.any(np.abs(off) > (hi - lo)):
+            raise ValueError(
+                f"com_offset must lie within the hull's extents {np.round(hi - lo, 3).tolist()} m, "
+                f"got {off.tolist()}"
+            )
+        volume = float(mesh.volume)
+        centroid = np.asarray(mesh.center_mass, dtype=np.float64)
+        com = centroid + off
+        # inertia about the centroid for unit density, scaled to the mass, then
+        # moved to the centre of mass (parallel-axis theorem)
+        inertia_c = np.asarray(mesh.moment_inertia, dtype=np.float64) * (mass / volume)
+        d = off
+        inertia = inertia_c + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+        if thrust_point is None:
+            thrust_point = (lo[0], 0.0, lo[2] + 0.1 * (hi[2] - lo[2]))
+        tp = np.asarray(thrust_point, dtype=np.float64)
+        if tp.shape != (3,) or not np.all(np.isfinite(tp)):
+            raise ValueError(f"thrust_point must be 3 finite numbers (m), got {thrust_point!r}")
+        return cls(
+            name=name,
+            vertices=v - com,
+            faces=np.asarray(mesh.faces, dtype=np.int32),
+            mass=mass,
+            volume=volume,
+            centroid=centroid,
+            com=com,
+            inertia=0.5 * (inertia + inertia.T),
+            thrust_point=tp - com,
+            area=float(mesh.area),
+            extents=hi - lo,
+        )
+
+
+_DEFAULT_MASS = {"box": None, "wigley": None, "motorboat": 900.0}
+
+
+def make_hull(
+    hull: str = "motorboat",
+    hull_params: dict | None = None,
+    mass: float | None = None,
+    com_offset=(0.0, 0.0, 0.0),
+    thrust_point=None,
+) -> Hull:
+    """Build a :class:`Hull` from a name in :data:`HULL_NAMES` or a mesh path.
+
+    Args:
+        hull: ``"box"``, ``"wigley"``, ``"motorboat"`` or a path to an
+            .obj/.stl/.ply file.
+        hull_params: keyword arguments of the hull builder (:func:`box`:
+            ``length``, ``beam``, ``depth``, ``divisions``; :func:`wigley`:
+            ``length``, ``beam``, ``draft``, ``freeboard``, ``nx``, ``nz``;
+            :func:`motorboat`: see its signature; a file: ``scale``).
+        mass: kg (default: 900 kg for the motorboat, half the displaced mass of
+            the closed volume for box and wigley files: it floats at about half
+            its depth).
+        com_offset: mesh frame, m. thrust_point: mesh frame, m.
+    """
+    params = dict(hull_params or {})
+    builders = {"box": box, "wigley": wigley, "motorboat": motorboat}
+    if hull in builders:
+        import inspect
+
+        allowed = set(inspect.signature(builders[hull]).parameters)
+        unknown = set(params) - allowed
+        if unknown:
+            raise ValueError(
+                f"unknown hull_params {sorted(unknown)} for hull {hull!r}; allowed: {sorted(allowed)}"
+            )
+        mesh = builders[hull](**params)
+        name = hull
+    elif isinstance(hull, str) and os.path.splitext(hull)[1].lower() in (".obj", ".stl", ".ply"):
+        unknown = set(params) - {"scale"}
+        if unknown:
+            raise ValueError(f"unknown hull_params {sorted(unknown)} for a mesh file; allowed: ['scale']")
+        mesh = load_mesh(hull, **params)
+        name = hull
+    else:
+        raise ValueError(f"hull must be one of {HULL_NAMES} or a .obj/.stl/.ply path, got {hull!r}")
+    if mass is None:
+        mass = _DEFAULT_MASS.get(name) or 0.5 * 1000.0 * float(mesh.volume)
+    if thrust_point is None and name == "motorboat":
+        lo = mesh.vertices.min(axis=0)
+        thrust_point = (lo[0] - 0.1, 0.0, lo[2] - 0.25)  # outboard's propeller below the keel
+    return Hull.from_mesh(mesh, mass, com_offset, thrust_point, name=name)

@@ -1,0 +1,445 @@
+"""A batch of B boats and their water: one control step is a fixed set of kernels.
+
+:class:`World` knows nothing of Gymnasium. It owns the simulator arrays
+(``ti.ndarray``, leading boat dimension B), the hull, the physics constants
+and the water (:class:`boat_gym.water.water.Water`), and gives named
+accessors for what the environments read.
+
+State layout ``state (B, 13)``: ``[px, py, pz, qw, qx, qy, qz, vx, vy, vz,
+wx, wy, wz]`` - centre-of-mass position (world, m), unit quaternion body ->
+world, linear velocity (world, m/s), angular velocity (world, rad/s).
+Axes (ROS REP-103): world x east, y north, z up; body x forward, y port,
+z up, origin at the centre of mass.
+
+One :meth:`World.step` (a control step of ``dt * substeps`` seconds):
+
+1. the ambient sea advances to the middle of the step (one update of its maps);
+2. one fused kernel launch runs every substep of every boat (surface sampling,
+   clipping, forces, integration; see :mod:`boat_gym.hull.forces`);
+3. the wake (if any) emits from the last substep's submerged triangles and
+   rebuilds its maps;
+4. one copy of the state and of the force/diagnostic rows to the host.
+
+The number of kernel launches per step does not depend on B.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import taichi as ti
+
+from boat_gym import backend
+from boat_gym.config import BoatConfig, PhysicsConfig
+from boat_gym.hull import forces as F
+from boat_gym.hull.mesh import Hull, make_hull
+from boat_gym.water.water import Water
+
+__all__ = ["World", "FORCE_NAMES", "STATE_SIZE"]
+
+STATE_SIZE = 13
+FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity")
+
+
+def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
+    """(w, x, y, z) of R = Rz(yaw) Ry(pitch) Rx(roll); angles in rad, arrays broadcast."""
+    cr, sr = np.cos(np.asarray(roll) / 2), np.sin(np.asarray(roll) / 2)
+    cp, sp = np.cos(np.asarray(pitch) / 2), np.sin(np.asarray(pitch) / 2)
+    cy, sy = np.cos(np.asarray(yaw) / 2), np.sin(np.asarray(yaw) / 2)
+    return np.stack(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ],
+        axis=-1,
+    )
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) (w, x, y, z)."""
+    w, x, y, z = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+
+
+class World:
+    """B boats (one hull shape) on one water surface.
+
+    Args:
+        num_boats: B.
+        boat: :class:`BoatConfig` (hull, mass, engine) or a ready :class:`Hull`.
+        physics: :class:`PhysicsConfig`.
+        water: a :class:`Water` for B boats (default: calm water).
+        world_of_boat: ``(B,)`` int, the world (clock, wake particles) each
+            boat belongs to; default: one world per boat.
+    """
+
+    def __init__(
+        self,
+        num_boats: int = 1,
+        boat: BoatConfig | Hull | None = None,
+        physics: PhysicsConfig | None = None,
+        water: Water | None = None,
+        world_of_boat=None,
+    ) -> None:
+        backend.init()
+        self.num_boats = B = int(num_boats)
+        if B < 1:
+            raise ValueError(f"num_boats must be >= 1, got {num_boats}")
+        self.physics = physics or PhysicsConfig()
+        if isinstance(boat, Hull):
+            self.boat = BoatConfig(hull=boat.name, mass=boat.mass)
+            self.hull = boat
+        else:
+            self.boat = boat or BoatConfig()
+            self.hull = make_hull(
+                self.boat.hull, self.boat.hull_params, self.boat.mass, self.boat.com_offset
+            )
+        self.water = water if water is not None else Water(B)
+        if self.water.num_boats != B:
+            raise ValueError(f"water is for {self.water.num_boats} boats, the world has {B}")
+        wob = np.arange(B) if world_of_boat is None else np.asarray(world_of_boat, dtype=np.int64)
+        if wob.shape != (B,) or wob.min() < 0:
+            raise ValueError(f"world_of_boat must have shape ({B},) with values >= 0")
+        self.world_of_boat = wob
+        self.num_worlds = int(wob.max()) + 1
+        self.time = np.zeros(self.num_worlds)  # s, per world
+        self.shared_clock = 0.0  # s, the clock of a shared ambient sea
+
+        real = backend.real()
+        h = self.hull
+        T, V = h.num_triangles, len(h.vertices)
+        self.verts = ti.ndarray(real, (V, 3))
+        self.verts.from_numpy(h.vertices.astype(backend.real_np()))
+        self.faces = ti.ndarray(ti.i32, (T, 3))
+        self.faces.from_numpy(h.faces.astype(np.int32))
+        self.state = ti.ndarray(real, (B, STATE_SIZE))
+        self.bp = ti.ndarray(real, (B, F.NBP))
+        self.cfg = ti.ndarray(real, (F.NCFG,))
+        self.scratch = ti.ndarray(real, (B, V, 4))
+        self.tribuf = ti.ndarray(real, (B, 2, T, 4))
+        self.sub = ti.ndarray(real, (B, 2 * T, F.SUB_W))
+        self.nsub = ti.ndarray(ti.i32, (B,))
+        self.out = ti.ndarray(real, (B, F.NOUT))
+        npr = backend.real_np()
+        self._host = np.zeros((B, STATE_SIZE + F.NOUT), dtype=npr)  # filled by the kernel
+        self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
+        for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out):
+            arr.fill(0)
+        self._parity = 0
+        self._controls_np = np.zeros((B, 2))
+        self._write_cfg()
+        self.bp_np = np.zeros((B, F.NBP))
+        self.set_boat_params()
+        q0 = np.array([1.0, 0, 0, 0])
+        s0 = np.zeros((B, STATE_SIZE))
+        s0[:, 3:7] = q0
+        self.state.from_numpy(s0.astype(backend.real_np()))
+        self._state_np = s0
+        self._out_np = np.zeros((B, F.NOUT))
+        self._draft_cache: dict[float, tuple[float, float]] = {}
+
+    # ------------------------------------------------------------------ set-up
+    def _write_cfg(self) -> None:
+        p = self.physics
+        c = np.zeros(F.NCFG)
+        c[F.C_DT] = p.dt
+        c[F.C_RHO] = p.rho
+        c[F.C_G] = p.gravity
+        c[F.C_NU] = p.nu
+        c[F.C_CPD1], c[F.C_CPD2], c[F.C_FP] = p.c_pd1, p.c_pd2, p.f_p
+        c[F.C_CSD1], c[F.C_CSD2], c[F.C_FS] = p.c_sd1, p.c_sd2, p.f_s
+        c[F.C_GMAX], c[F.C_PSLAM] = p.slam_gamma_max, p.slam_power
+        c[F.C_RNMIN] = p.reynolds_min
+        c[F.C_VMAX] = p.max_speed
+        c[F.C_BUOY] = float(p.buoyancy)
+        c[F.C_FULL] = float(p.buoyancy_full_vector)
+        c[F.C_VISC] = float(p.viscous)
+        c[F.C_PRESS] = float(p.pressure_drag)
+        c[F.C_SLAM] = float(p.slamming)
+        c[F.C_SB] = self.hull.area
+        self.cfg.from_numpy(c.astype(backend.real_np()))
+
+    def set_physics(self, physics: PhysicsConfig) -> None:
+        """Replace the physics constants (dt, coefficients, switches)."""
+        self.physics = physics
+        self._write_cfg()
+
+    def set_boat_params(
+        self,
+        boats=None,
+        mass_scale=1.0,
+        com_shift=(0.0, 0.0, 0.0),
+        thrust_scale=1.0,
+        current=(0.0, 0.0),
+    ) -> None:
+        """Per-boat parameters, for domain randomisation.
+
+        Args:
+            boats: indices (default all).
+            mass_scale: factor on the hull's mass and inertia (scalar or per boat).
+            com_shift: shift of the centre of mass, body axes, m ((3,) or (n, 3)).
+            thrust_scale: factor on the engine's thrust_max.
+            current: water current (vx, vy), world, m/s ((2,) or (n, 2)).
+        """
+        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        n = len(idx)
+        h, bc = self.hull, self.boat
+        ms = np.broadcast_to(np.asarray(mass_scale, dtype=np.float64), (n,))
+        dc = np.broadcast_to(np.asarray(com_shift, dtype=np.float64), (n, 3))
+        ts = np.broadcast_to(np.asarray(thrust_scale, dtype=np.float64), (n,))
+        cu = np.broadcast_to(np.asarray(current, dtype=np.float64), (n, 2))
+        if np.any(ms <= 0) or np.any(ts < 0):
+            raise ValueError("mass_scale must be > 0 and thrust_scale >= 0")
+        rows = np.zeros((n, F.NBP))
+        rows[:, F.BP_MASS] = h.mass * ms
+        for k in range(n):
+            m = h.mass * ms[k]
+            d = dc[k]
+            inertia = h.inertia * ms[k] + m * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+            rows[k, F.BP_I : F.BP_I + 9] = inertia.ravel()
+            rows[k, F.BP_IINV : F.BP_IINV + 9] = np.linalg.inv(inertia).ravel()
+        rows[:, F.BP_TP : F.BP_TP + 3] = h.thrust_point
+        rows[:, F.BP_TMAX] = bc.thrust_max * ts
+        rows[:, F.BP_REV] = bc.reverse_fraction
+        rows[:, F.BP_RUD] = bc.rudder_max
+        rows[:, F.BP_CUR : F.BP_CUR + 2] = cu
+        rows[:, F.BP_DCOM : F.BP_DCOM + 3] = dc
+        self.bp_np[idx] = rows
+        self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
+
+    # ------------------------------------------------------------------ state
+    def set_state(self, boats, position, orientation=None, velocity=None, angular_velocity=None):
+        """Place boats (indices ``boats``) and clear their force history.
+
+        Args:
+            position: ``(n, 3)`` centre of mass, world, m.
+            orientation: ``(n, 4)`` unit quaternions (w, x, y, z) (default level, heading +x).
+            velocity: ``(n, 3)`` world, m/s. angular_velocity: ``(n, 3)`` world, rad/s.
+        """
+        idx = np.atleast_1d(np.asarray(boats, dtype=np.int64))
+        n = len(idx)
+        s = np.zeros((n, STATE_SIZE))
+        s[:, 0:3] = np.broadcast_to(np.asarray(position, dtype=np.float64), (n, 3))
+        q = np.array([1.0, 0, 0, 0]) if orientation is None else orientation
+        q = np.broadcast_to(np.asarray(q, dtype=np.float64), (n, 4))
+        norm = np.linalg.norm(q, axis=1, keepdims=True)
+        if np.any(norm < 1e-9):
+            raise ValueError("orientation quaternions must be non-zero")
+        s[:, 3:7] = q / norm
+        if velocity is not None:
+            s[:, 7:10] = np.broadcast_to(np.asarray(velocity, dtype=np.float64), (n, 3))
+        if angular_velocity is not None:
+            s[:, 10:13] = np.broadcast_to(np.asarray(angular_velocity, dtype=np.float64), (n, 3))
+        if not np.all(np.isfinite(s)):
+            raise ValueError("boat state must be finite")
+        full = np.zeros((self.num_boats, STATE_SIZE))
+        full[idx] = s
+        mask = np.zeros(self.num_boats, dtype=np.int32)
+        mask[idx] = 1
+        F.reset_rows(mask, full.astype(backend.real_np()), self.state, self.tribuf, self.out)
+        self._controls_np[idx] = 0.0
+        self._controls[:] = self._controls_np
+        self._evaluate()
+
+    def reset_worlds(self, worlds) -> None:
+        """Restart the clocks (and wakes) of some worlds."""
+        worlds = np.atleast_1d(np.asarray(worlds, dtype=np.int64))
+        self.time[worlds] = 0.0
+        if hasattr(self.water.wake, "reset"):
+            self.water.wake.reset(worlds)
+
+    def _ambient_times(self, offset: float) -> np.ndarray:
+        amb = self.water.ambient
+        if amb.num_worlds == 1 and self.num_worlds > 1:
+            return np.array([self.shared_clock + offset])
+        t = np.zeros(amb.num_worlds)
+        # ambient world of each boat follows that boat's world clock
+        t[self.water.ambient_index_np] = self.time[self.world_of_boat] + offset
+        return t
+
+    def _run(self, substeps: int, integrate_on: int, tau0: float) -> None:
+        w = self.water
+        F.physics_step(
+            self.state, self.bp, self._controls, self.cfg, self.verts, self.faces,
+            w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
+            self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,
+            substeps, self._parity, tau0, integrate_on,
+        )  # fmt: skip
+        self._parity = (self._parity + substeps) % 2
+        host = self._host.astype(np.float64)
+        self._state_np = host[:, :STATE_SIZE]
+        self._out_np = host[:, STATE_SIZE:]
+
+    def _evaluate(self) -> None:
+        """Forces at the current state, without moving (fills the buffers)."""
+        self.water.ambient.advance(self._ambient_times(0.0))
+        self._run(1, 0, 0.0)
+
+    # ------------------------------------------------------------------ step
+    def set_controls(self, throttle, rudder) -> None:
+        """Engine commands in [-1, 1] per boat (throttle: forward +, reverse -;
+        rudder: + turns the bow to port). Slew-rate limits of the boat config apply."""
+        cmd = np.stack(
+            [
+                np.broadcast_to(np.asarray(throttle, dtype=np.float64), (self.num_boats,)),
+                np.broadcast_to(np.asarray(rudder, dtype=np.float64), (self.num_boats,)),
+            ],
+            axis=1,
+        )
+        if not np.all(np.isfinite(cmd)):
+            raise ValueError("throttle and rudder must be finite")
+        cmd = np.clip(cmd, -1.0, 1.0)
+        dt = self.physics.control_dt
+        for k, rate in enumerate((self.boat.throttle_rate, self.boat.rudder_rate)):
+            if rate > 0:
+                step = np.clip(cmd[:, k] - self._controls_np[:, k], -rate * dt, rate * dt)
+                cmd[:, k] = self._controls_np[:, k] + step
+        self._controls_np = cmd
+        self._controls[:] = cmd
+
+    def step(self) -> None:
+        """Advance every boat by one control step (``physics.control_dt`` s)."""
+        p = self.physics
+        T = p.control_dt
+        self.water.ambient.advance(self._ambient_times(T / 2))
+        self._run(p.substeps, 1, -T / 2)
+        self.time += T
+        self.shared_clock += T
+        if hasattr(self.water.wake, "step"):
+            self.water.wake.step(self.time.copy(), T, self.state, self.sub, self.nsub)
+
+    # ------------------------------------------------------------------ hydrostatics
+    def equilibrium_height(self, mass_scale: float = 1.0) -> tuple[float, float]:
+        """Height of the centre of mass above calm water at which the level boat
+        floats, and the waterplane area there: ``(z_eq in m, A_wp in m^2)``.
+        Found by bisection on the buoyancy of boat 0 (restores nothing: call
+        before placing the boats)."""
+        key = round(float(mass_scale), 6)
+        if key in self._draft_cache:
+            return self._draft_cache[key]
+        saved_phys = self.physics
+        self.set_physics(saved_phys.replace(viscous=False, pressure_drag=False, slamming=False))
+        saved_bp = self.bp_np.copy()
+        self.set_boat_params(mass_scale=mass_scale)
+        weight = self.hull.mass * mass_scale * self.physics.gravity
+        zmin = float(self.hull.vertices[:, 2].min())
+        zmax = float(self.hull.vertices[:, 2].max())
+        lo, hi = -zmax, -zmin  # CoM heights: fully submerged .. just touching
+        all_boats = np.arange(self.num_boats)
+
+        def lift(z: float) -> float:
+            self.set_state(all_boats, (0.0, 0.0, z))
+            return float(self._out_np[0, F.O_BUOY + 2])
+
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            if lift(mid) > weight:
+                lo = mid
+            else:
+                hi = mid
+        z_eq = 0.5 * (lo + hi)
+        dz = 1e-3 * (zmax - zmin)
+        a_wp = (lift(z_eq - dz) - lift(z_eq + dz)) / (2 * dz * self.physics.rho * self.physics.gravity)
+        self.set_physics(saved_phys)
+        self.bp_np = saved_bp
+        self.bp.from_numpy(saved_bp.astype(backend.real_np()))
+        self._draft_cache[key] = (z_eq, a_wp)
+        return z_eq, a_wp
+
+    # ------------------------------------------------------------------ accessors
+    @property
+    def state_np(self) -> np.ndarray:
+        """``(B, 13)`` host copy of the state after the last step."""
+        return self._state_np
+
+    def position(self) -> np.ndarray:
+        """``(B, 3)`` centre of mass, world, m."""
+        return self._state_np[:, 0:3]
+
+    def orientation(self) -> np.ndarray:
+        """``(B, 4)`` unit quaternion (w, x, y, z), body -> world."""
+        return self._state_np[:, 3:7]
+
+    def velocity(self) -> np.ndarray:
+        """``(B, 3)`` linear velocity of the centre of mass, world, m/s."""
+        return self._state_np[:, 7:10]
+
+    def angular_velocity(self) -> np.ndarray:
+        """``(B, 3)`` angular velocity, world frame, rad/s."""
+        return self._state_np[:, 10:13]
+
+    def rotation(self) -> np.ndarray:
+        """``(B, 3, 3)`` body -> world rotation matrices."""
+        return quat_to_matrix(self.orientation())
+
+    def forces(self) -> dict[str, np.ndarray]:
+        """World-frame forces on each boat averaged over the last control step,
+        N, ``(B, 3)`` each: buoyancy, viscous, pressure, slamming, thrust, gravity,
+        plus ``total`` and ``torque`` (N m, about the centre of mass)."""
+        o = self._out_np
+        d = {name: o[:, 3 * i : 3 * i + 3] for i, name in enumerate(FORCE_NAMES)}
+        d["total"] = o[:, F.O_FORCE : F.O_FORCE + 3]
+        d["torque"] = o[:, F.O_TORQUE : F.O_TORQUE + 3]
+        return d
+
+    def submerged_volume(self) -> np.ndarray:
+        """``(B,)`` submerged volume at the last substep, m^3."""
+        return self._out_np[:, F.D_VOLUME]
+
+    def wetted_area(self) -> np.ndarray:
+        """``(B,)`` wetted hull area, m^2."""
+        return self._out_np[:, F.D_WETTED]
+
+    def waterline_length(self) -> np.ndarray:
+        """``(B,)`` length of the submerged part along the hull's x axis, m."""
+        return self._out_np[:, F.D_LWL]
+
+    def friction_coefficient(self) -> np.ndarray:
+        """``(B,)`` ITTC-1957 C_f used in the last substep."""
+        return self._out_np[:, F.D_CF]
+
+    def propeller_submerged(self) -> np.ndarray:
+        """``(B,)`` bool: the thrust point was under water in the last substep."""
+        return self._out_np[:, F.D_PROP] > 0.5
+
+    def blown_up(self) -> np.ndarray:
+        """``(B,)`` bool: the physics produced a non-finite or runaway state;
+        the boat is frozen until it is reset."""
+        return self._out_np[:, F.D_STATUS] > 0.5
+
+    def controls_applied(self) -> np.ndarray:
+        """``(B, 2)`` throttle and rudder after the slew-rate limits."""
+        return self._controls_np.copy()
+
+    def mechanical_energy(self) -> np.ndarray:
+        """``(B,)`` kinetic + gravitational + hydrostatic energy, J, in calm
+        water at z = 0: ``1/2 m v^2 + 1/2 w.Iw + m g z - rho g int_sub z dV``."""
+        s = self._state_np
+        m = self.bp_np[:, F.BP_MASS]
+        R = self.rotation()
+        inertia = self.bp_np[:, F.BP_I : F.BP_I + 9].reshape(-1, 3, 3)
+        w_body = np.einsum("bji,bj->bi", R, s[:, 10:13])
+        ke = 0.5 * m * np.sum(s[:, 7:10] ** 2, axis=1) + 0.5 * np.einsum(
+            "bi,bij,bj->b", w_body, inertia, w_body
+        )
+        g = self.physics.gravity
+        return ke + m * g * s[:, 2] - self.physics.rho * g * self._out_np[:, F.D_HPOT]
+
+    def submerged_triangles(self, boat: int = 0) -> np.ndarray:
+        """``(n, 12)`` submerged triangles of one boat at the last substep (see
+        :mod:`boat_gym.hull.forces`)."""
+        n = int(self._out_np[boat, F.D_NSUB])
+        return self.sub.to_numpy()[boat, :n].astype(np.float64)
+
+    def surface_height(self, points) -> np.ndarray:
+        """Total surface height z (m) at world (x, y) points, ``(B, K)``."""
+        self.water.ambient.advance(self._ambient_times(0.0))
+        return self.water.height(points)
