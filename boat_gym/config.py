@@ -23,6 +23,7 @@ __all__ = [
     "describe",
     "PhysicsConfig",
     "BoatConfig",
+    "SeaConfig",
 ]
 
 
@@ -100,14 +101,14 @@ def validate(obj) -> None:
                 raise ValueError(f"{name} must be a string, got {value!r}")
             if meta.get("choices") is not None and value not in meta["choices"]:
                 raise ValueError(f"{name} must be {_range_text(meta)}, got {value!r}")
-        elif hint_s.startswith("tuple"):
+        elif hint is tuple or hint_s.startswith("tuple"):
             if not isinstance(value, (tuple, list)):
                 raise ValueError(f"{name} must be a list of numbers, got {value!r}")
             n = meta.get("length")
             if n is not None and len(value) != n:
                 raise ValueError(f"{name} must have {n} elements, got {len(value)}")
             value = tuple(_check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value))
-        elif hint_s.startswith("dict"):
+        elif hint is dict or hint_s.startswith("dict"):
             if not isinstance(value, dict):
                 raise ValueError(f"{name} must be a mapping, got {value!r}")
         object.__setattr__(obj, name, value)
@@ -229,3 +230,31 @@ class BoatConfig(_Validated):
     rudder_rate: float = param(
         4.0, "1/s", "rudder slew-rate limit (fraction of full range per s; 0 = none)", 0.0, 1e3
     )
+
+
+@dataclass(frozen=True)
+class SeaConfig(_Validated):
+    """The sea: ambient waves (FFT ocean) and the wake.
+
+    ``sea_state`` (WMO code 0-6) sets the wind speed whose fully developed
+    Pierson-Moskowitz sea has the middle significant wave height of that
+    code's band, unless ``wind_speed`` is given. ``sea_state = 0`` is calm
+    water exactly.
+    """
+
+    sea_state: int = param(3, "", "WMO sea-state code (0 calm .. 6 very rough)", 0, 6)
+    wind_speed: float | None = param(
+        None, "m/s", "wind speed at 10 m (overrides sea_state's)", 0.0, 40.0
+    )
+    wind_direction: float = param(
+        0.0, "rad", "direction the wind blows towards, from +x (east) towards +y (north)", -7.0, 7.0
+    )
+    ocean_resolution: int = param(64, "", "FFT grid N (power of two)", 16, 1024)
+    ocean_patch: float | None = param(
+        None, "m", "ocean patch size L (None: chosen from the wind speed)", 1.0, 10000.0
+    )
+    choppiness: float = param(1.0, "", "horizontal displacement factor lambda", 0.0, 2.0)
+    wake: bool = param(True, "", "wave-particle wake on")
+    wake_resolution: int = param(64, "", "wake displacement map texels per side", 8, 1024)
+    wake_size: float = param(40.0, "m", "wake displacement map width", 4.0, 1000.0)
+    wake_capacity: int = param(20000, "", "wave particles per world", 100, 2_000_000)

@@ -2,8 +2,24 @@
 
 from __future__ import annotations
 
-ENV_IDS: tuple[str, ...] = ()
+import gymnasium as gym
+
+#: (id, entry point, vector entry point, max_episode_steps)
+_ENVS = (
+    ("boat_gym/Waypoint-v0", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv", 600),
+)
+
+ENV_IDS: tuple[str, ...] = tuple(e[0] for e in _ENVS)
 
 
 def register_envs() -> None:
     """Register every boat_gym id (idempotent)."""
+    for env_id, entry, vec_entry, steps in _ENVS:
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point=entry,
+            vector_entry_point=vec_entry,
+            max_episode_steps=steps,
+        )

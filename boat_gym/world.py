@@ -34,7 +34,17 @@ from boat_gym.hull import forces as F
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.water.water import Water
 
-__all__ = ["World", "FORCE_NAMES", "STATE_SIZE"]
+__all__ = ["World", "FORCE_NAMES", "STATE_SIZE", "friction_coefficient"]
+
+
+def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
+    """ITTC-1957 C_f = 0.075 / (log10 Rn - 2)^2 at max(Rn, reynolds_min), from
+    the kernel function the physics uses."""
+    backend.init()
+    rn = np.ascontiguousarray(np.atleast_1d(reynolds), dtype=backend.real_np())
+    out = np.zeros_like(rn)
+    F.friction_coefficient_kernel(rn, float(reynolds_min), out)
+    return out.astype(np.float64)
 
 STATE_SIZE = 13
 FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity")
@@ -278,6 +288,11 @@ class World:
         self._state_np = host[:, :STATE_SIZE]
         self._out_np = host[:, STATE_SIZE:]
 
+    def evaluate(self) -> None:
+        """Recompute forces and diagnostics at the current state without moving
+        the boats (the slamming history then holds the current state)."""
+        self._evaluate()
+
     def _evaluate(self) -> None:
         """Forces at the current state, without moving (fills the buffers)."""
         self.water.ambient.advance(self._ambient_times(0.0))
@@ -432,6 +447,15 @@ class World:
         )
         g = self.physics.gravity
         return ke + m * g * s[:, 2] - self.physics.rho * g * self._out_np[:, F.D_HPOT]
+
+    def triangle_forces(self) -> np.ndarray:
+        """``(B, 2T, 6)`` viscous and pressure-drag force (N, world) on each
+        submerged triangle of the last substep (rows past the count are zero)."""
+        out = ti.ndarray(backend.real(), (self.num_boats, self.sub.shape[1], 6))
+        out.fill(0)
+        cf = np.ascontiguousarray(self._out_np[:, F.D_CF], dtype=backend.real_np())
+        F.triangle_forces_kernel(self.sub, self.nsub, self.state, self.bp, self.cfg, cf, out)
+        return out.to_numpy().astype(np.float64)
 
     def submerged_triangles(self, boat: int = 0) -> np.ndarray:
         """``(n, 12)`` submerged triangles of one boat at the last substep (see

@@ -103,6 +103,37 @@ def ittc1957(rn: float, rn_min: float) -> float:
 
 
 @ti.func
+def viscous_force(n: ti.math.vec3, vr: ti.math.vec3, area: float, cf: float, rho: float) -> ti.math.vec3:
+    """Skin friction on one submerged triangle (spec 3.2): 1/2 rho C_f S |v|^2
+    along minus the tangential flow direction; zero when the flow is normal
+    to the triangle or the triangle is at rest relative to the water."""
+    f = ti.math.vec3(0.0)
+    vmag = vr.norm()
+    vt = vr - n * n.dot(vr)
+    vtn = vt.norm()
+    if vmag > 1e-9 and vtn > 1e-9 * vmag:
+        f = 0.5 * rho * cf * area * vmag * vmag * (-vt / vtn)
+    return f
+
+
+@ti.func
+def pressure_drag(
+    n: ti.math.vec3, vr: ti.math.vec3, area: float,
+    cpd1: float, cpd2: float, fp: float, csd1: float, csd2: float, fs: float,
+) -> ti.math.vec3:  # fmt: skip
+    """Kerner's pressure (facing the flow) and suction (facing away) drag (spec 3.3)."""
+    f = ti.math.vec3(0.0)
+    vmag = vr.norm()
+    if vmag > 1e-9:
+        cos_t = vr.dot(n) / vmag
+        if cos_t >= 0.0:
+            f = -(cpd1 * vmag + cpd2 * vmag * vmag) * area * ti.pow(cos_t, fp) * n
+        else:
+            f = (csd1 * vmag + csd2 * vmag * vmag) * area * ti.pow(-cos_t, fs) * n
+    return f
+
+
+@ti.func
 def boat_substep(
     b: ti.i32,
     state: ti.template(),
@@ -247,24 +278,14 @@ def boat_substep(
                 fb = ti.math.vec3(0.0, 0.0, fb[2])
             f_b += fb
             torque += r.cross(fb)
-        vmag = vr.norm()
-        if vmag > 1e-9:
-            if cfg[C_VISC] > 0.0:
-                vt = vr - n * n.dot(vr)
-                vtn = vt.norm()
-                if vtn > 1e-9 * vmag:
-                    fv = 0.5 * rho * cf * area * vmag * vmag * (-vt / vtn)
-                    f_v += fv
-                    torque += r.cross(fv)
-            if cfg[C_PRESS] > 0.0:
-                cos_t = vr.dot(n) / vmag
-                fp = ti.math.vec3(0.0)
-                if cos_t >= 0.0:
-                    fp = -(cfg[C_CPD1] * vmag + cfg[C_CPD2] * vmag * vmag) * area * ti.pow(cos_t, cfg[C_FP]) * n
-                else:
-                    fp = (cfg[C_CSD1] * vmag + cfg[C_CSD2] * vmag * vmag) * area * ti.pow(-cos_t, cfg[C_FS]) * n
-                f_p += fp
-                torque += r.cross(fp)
+        if cfg[C_VISC] > 0.0:
+            fv = viscous_force(n, vr, area, cf, rho)
+            f_v += fv
+            torque += r.cross(fv)
+        if cfg[C_PRESS] > 0.0:
+            fp = pressure_drag(n, vr, area, cfg[C_CPD1], cfg[C_CPD2], cfg[C_FP], cfg[C_CSD1], cfg[C_CSD2], cfg[C_FS])
+            f_p += fp
+            torque += r.cross(fp)
 
     # engine thrust at the stern, only while the thrust point is under water
     tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p
@@ -377,3 +398,34 @@ def reset_rows(
                 out[b, e] = 0.0
             for k, j, e in ti.ndrange(2, tribuf.shape[2], 4):
                 tribuf[b, k, j, e] = 0.0
+
+
+@ti.kernel
+def friction_coefficient_kernel(rn: ti.types.ndarray(ndim=1), rn_min: float, out: ti.types.ndarray(ndim=1)):
+    for i in range(rn.shape[0]):
+        out[i] = ittc1957(rn[i], rn_min)
+
+
+@ti.kernel
+def triangle_forces_kernel(
+    sub: ti.types.ndarray(ndim=3),
+    nsub: ti.types.ndarray(ndim=1),
+    state: ti.types.ndarray(ndim=2),
+    bp: ti.types.ndarray(ndim=2),
+    cfg: ti.types.ndarray(ndim=1),
+    cf: ti.types.ndarray(ndim=1),
+    out: ti.types.ndarray(ndim=3),
+):
+    """Per-submerged-triangle viscous (out[b, k, 0:3]) and pressure-drag
+    (out[b, k, 3:6]) forces from the stored submerged triangles, with the
+    same functions the physics step uses (for inspection and tests)."""
+    for b, k in ti.ndrange(sub.shape[0], sub.shape[1]):
+        if k < nsub[b]:
+            n = ti.math.vec3(sub[b, k, 3], sub[b, k, 4], sub[b, k, 5])
+            cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
+            vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
+            fv = viscous_force(n, vr, sub[b, k, 6], cf[b], cfg[C_RHO])
+            fp = pressure_drag(n, vr, sub[b, k, 6], cfg[C_CPD1], cfg[C_CPD2], cfg[C_FP], cfg[C_CSD1], cfg[C_CSD2], cfg[C_FS])
+            for e in ti.static(range(3)):
+                out[b, k, e] = fv[e]
+                out[b, k, 3 + e] = fp[e]

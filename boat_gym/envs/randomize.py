@@ -1,0 +1,83 @@
+"""Domain randomisation at reset: boat parameters, current and the sea."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from boat_gym.envs.sim import redraw_sea
+
+__all__ = ["apply_randomization", "RESET_OPTIONS"]
+
+#: keys accepted in ``reset(options=...)``
+RESET_OPTIONS = (
+    "mass_scale",
+    "com_shift",
+    "thrust_scale",
+    "current",
+    "sea_state",
+    "wind_speed",
+    "wind_direction",
+)
+
+
+def _draw(rng, bounds) -> float:
+    lo, hi = bounds
+    return float(lo) if lo == hi else float(rng.uniform(lo, hi))
+
+
+def _check_options(options: dict) -> dict:
+    unknown = sorted(set(options) - set(RESET_OPTIONS))
+    if unknown:
+        raise ValueError(f"unknown reset option(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
+    out = dict(options)
+    checks = {
+        "mass_scale": (0.2, 5.0),
+        "thrust_scale": (0.0, 5.0),
+        "sea_state": (0, 6),
+        "wind_speed": (0.0, 40.0),
+        "wind_direction": (-7.0, 7.0),
+    }
+    for key, (lo, hi) in checks.items():
+        if key in out and out[key] is not None:
+            v = out[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.number)) or not lo <= v <= hi:
+                raise ValueError(f"reset option {key} must be in [{lo}, {hi}], got {v!r}")
+    for key, n, bound in (("com_shift", 3, 5.0), ("current", 2, 5.0)):
+        if key in out and out[key] is not None:
+            v = np.asarray(out[key], dtype=np.float64)
+            if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(np.abs(v) > bound):
+                raise ValueError(f"reset option {key} must be {n} numbers in [-{bound}, {bound}], got {out[key]!r}")
+    return out
+
+
+def apply_randomization(world, idx, rngs, spec, options: dict | None = None) -> None:
+    """Draw (or take from ``options``) each boat's parameters and redraw its sea.
+
+    ``options`` keys (all optional): ``mass_scale``, ``com_shift`` ((3,) m, body
+    axes), ``thrust_scale``, ``current`` ((2,) m/s, world), ``sea_state``,
+    ``wind_speed`` (m/s), ``wind_direction`` (rad).
+    """
+    options = _check_options(options or {})
+    r = spec.randomization
+    idx = np.atleast_1d(idx)
+    for b, rng in zip(idx, rngs):
+        ms = options.get("mass_scale", _draw(rng, r.mass_scale))
+        com = options.get("com_shift")
+        if com is None:
+            com = (_draw(rng, r.com_shift_x), _draw(rng, r.com_shift_y), _draw(rng, r.com_shift_z))
+        ts = options.get("thrust_scale", _draw(rng, r.thrust_scale))
+        cur = options.get("current")
+        if cur is None:
+            speed = _draw(rng, r.current_speed)
+            ang = float(rng.uniform(-np.pi, np.pi)) if speed > 0 else 0.0
+            cur = (speed * np.cos(ang), speed * np.sin(ang))
+        world.set_boat_params([int(b)], mass_scale=ms, com_shift=com, thrust_scale=ts, current=cur)
+        sea_opts = {k: options[k] for k in ("sea_state", "wind_speed", "wind_direction") if k in options}
+        if "sea_state" not in sea_opts and r.sea_state is not None:
+            sea_opts["sea_state"] = int(rng.integers(int(r.sea_state[0]), int(r.sea_state[1]) + 1))
+        if "wind_speed" not in sea_opts and r.wind_speed is not None:
+            sea_opts["wind_speed"] = _draw(rng, r.wind_speed)
+        if "wind_direction" not in sea_opts and r.wind_direction is not None:
+            sea_opts["wind_direction"] = _draw(rng, r.wind_direction)
+        w = int(world.water.ambient_index_np[b]) if not world.water.calm else int(b)
+        redraw_sea(world, [w], [rng], spec.sea, sea_opts)

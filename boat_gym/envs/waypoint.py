@@ -1,0 +1,224 @@
+"""boat_gym/Waypoint-v0: drive through a sequence of waypoints."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from boat_gym.config import _Validated, param
+from boat_gym.envs.base import BoatEnv, Task, body_frame
+
+__all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv"]
+
+
+@dataclass(frozen=True)
+class WaypointConfig(_Validated):
+    """Waypoint task parameters."""
+
+    num_waypoints: int = param(3, "", "waypoints per episode", 1, 50)
+    leg_min: float = param(20.0, "m", "shortest distance between consecutive waypoints", 1.0, 1000.0)
+    leg_max: float = param(35.0, "m", "longest distance between consecutive waypoints", 1.0, 1000.0)
+    max_turn: float = param(1.0, "rad", "largest change of bearing from one leg to the next", 0.0, 3.1416)
+    arrival_radius: float = param(4.0, "m", "a waypoint is reached within this distance", 0.1, 100.0)
+    area_radius: float = param(200.0, "m", "the episode ends beyond this distance from the start", 10.0, 1e5)
+    capsize_angle: float = param(70.0, "deg", "tilt of the deck that counts as capsizing", 10.0, 180.0)
+    progress_weight: float = param(1.0, "1/m", "reward per metre of progress towards the waypoint", 0.0, 100.0)
+    arrival_bonus: float = param(10.0, "", "reward for reaching a waypoint", 0.0, 1e4)
+    action_cost: float = param(0.01, "", "cost per unit squared action per step", 0.0, 10.0)
+    time_cost: float = param(0.01, "", "cost per step", 0.0, 10.0)
+    failure_penalty: float = param(10.0, "", "penalty for capsizing or leaving the area", 0.0, 1e4)
+    initial_speed: tuple = param((0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2)
+
+
+class WaypointTask(Task):
+    config_cls = WaypointConfig
+    obs_names = (
+        "u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)",
+        "sin roll", "cos roll", "sin pitch", "cos pitch", "sin yaw", "cos yaw",
+        "target x body (m)", "target y body (m)", "target distance (m)",
+        "next target x body (m)", "next target y body (m)",
+        "throttle", "rudder",
+    )  # fmt: skip
+    reward_terms = ("progress", "arrival", "action", "time", "failure")
+
+    def __init__(self, config: WaypointConfig, num_boats: int, physics) -> None:
+        super().__init__(config, num_boats, physics)
+        if config.leg_min > config.leg_max:
+            raise ValueError(f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)")
+        K = config.num_waypoints
+        self.waypoints = np.zeros((num_boats, K, 2))
+        self.index = np.zeros(num_boats, dtype=np.int64)
+        self.start = np.zeros((num_boats, 2))
+        self.prev_dist = np.zeros(num_boats)
+
+    def reset(self, idx, rngs, world) -> None:
+        c = self.config
+        for b, rng in zip(idx, rngs):
+            yaw = float(rng.uniform(-np.pi, np.pi))
+            pos = np.zeros(2)
+            bearing = yaw + float(rng.uniform(-c.max_turn, c.max_turn))
+            for k in range(c.num_waypoints):
+                leg = float(rng.uniform(c.leg_min, c.leg_max))
+                pos = pos + leg * np.array([np.cos(bearing), np.sin(bearing)])
+                self.waypoints[b, k] = pos
+                bearing += float(rng.uniform(-c.max_turn, c.max_turn))
+            speed = float(rng.uniform(*c.initial_speed))
+            self.place_level(world, np.array([b]), np.zeros((1, 2)), np.array([yaw]), np.array([speed]))
+            self.start[b] = 0.0
+            self.index[b] = 0
+        self.prev_dist[idx] = self._distance(world)[idx]
+
+    def _targets(self):
+        K = self.config.num_waypoints
+        cur = self.waypoints[np.arange(self.num_boats), np.minimum(self.index, K - 1)]
+        nxt = self.waypoints[np.arange(self.num_boats), np.minimum(self.index + 1, K - 1)]
+        return cur, nxt
+
+    def _distance(self, world) -> np.ndarray:
+        cur, _ = self._targets()
+        return np.linalg.norm(cur - world.position()[:, :2], axis=1)
+
+    def observe(self, world) -> np.ndarray:
+        base, R = self.base_observation(world)
+        cur, nxt = self._targets()
+        p = world.position()
+        rel = np.zeros((self.num_boats, 2, 3))
+        rel[:, 0, :2] = cur - p[:, :2]
+        rel[:, 1, :2] = nxt - p[:, :2]
+        last = self.index >= self.config.num_waypoints - 1
+        rb = body_frame(R, rel)
+        nxt_b = np.where(last[:, None], 0.0, rb[:, 1, :2])
+        dist = np.linalg.norm(rel[:, 0, :2], axis=1)
+        return np.concatenate(
+            [base, rb[:, 0, :2], dist[:, None], nxt_b, world.controls_applied()], axis=1
+        ).astype(np.float32)
+
+    def evaluate(self, world, actions):
+        c = self.config
+        self.update_motion(world)
+        dist = self._distance(world)
+        progress = c.progress_weight * (self.prev_dist - dist)
+        arrived = dist <= c.arrival_radius
+        arrival = np.where(arrived, c.arrival_bonus, 0.0)
+        finished = arrived & (self.index >= c.num_waypoints - 1)
+        # advance the waypoint of boats that arrived (and are not done)
+        adv = arrived & ~finished
+        self.index[adv] += 1
+        new_dist = self._distance(world)
+        self.prev_dist = np.where(adv, new_dist, dist)
+        capsized = self.capsized(world, c.capsize_angle)
+        out = np.linalg.norm(world.position()[:, :2] - self.start, axis=1) > c.area_radius
+        blown = world.blown_up()
+        failure = np.where(capsized | out | blown, -c.failure_penalty, 0.0)
+        action = -c.action_cost * np.sum(np.asarray(actions) ** 2, axis=1)
+        time = np.full(self.num_boats, -c.time_cost)
+        terms = {"progress": progress, "arrival": arrival, "action": action, "time": time, "failure": failure}
+        reward = progress + arrival + action + time + failure
+        reason = np.zeros(self.num_boats, dtype=np.int64)
+        reason[finished] = 1
+        reason[out] = 3
+        reason[capsized] = 2
+        reason[blown] = 4
+        done = reason > 0
+        return reward, terms, finished & ~blown, done, reason
+
+    def markers(self, b: int) -> dict:
+        wp = np.zeros((self.config.num_waypoints, 3))
+        wp[:, :2] = self.waypoints[b]
+        return {"waypoints": wp, "active_waypoint": int(self.index[b])}
+
+    def task_info(self, b: int) -> dict:
+        cur, _ = self._targets()
+        return {
+            "waypoint_index": int(self.index[b]),
+            "target": cur[b].copy(),
+            "distance": float(self.prev_dist[b]),
+        }
+
+
+class WaypointEnv(BoatEnv):
+    """
+    ## Description
+
+    Drive a motorboat through a sequence of waypoints on a simulated sea. The
+    boat is a 6-DOF rigid body floating on an FFT ocean (Phillips spectrum)
+    with a wave-particle wake; buoyancy, skin friction (ITTC-1957), pressure
+    drag and slamming act on the immersed part of the hull mesh, and the
+    engine pushes at the stern in the direction set by the rudder. Each
+    waypoint lies 20-35 m beyond the previous one, within 1 rad of the
+    previous leg's bearing.
+
+    ## Action Space
+
+    ``Box(-1, 1, (2,), float32)``: ``[throttle, rudder]``. Throttle +1 is full
+    ahead, -1 full astern (``reverse_fraction`` of the thrust); rudder +1
+    turns the bow to port (positive yaw, counter-clockwise seen from above).
+    Both pass through slew-rate limits (``throttle_rate``, ``rudder_rate``).
+    With ``action_type="discrete"``: ``Discrete(15)``, index
+    ``3 * i + j`` = throttle ``(-1, -0.5, 0, 0.5, 1)[i]``, rudder ``(-1, 0, 1)[j]``.
+
+    ## Observation Space
+
+    ``Box(-inf, inf, (19,), float32)`` (``obs_type="state"``):
+
+    | idx | observation | unit |
+    |-----|-------------|------|
+    | 0-2 | body-frame velocity u (forward), v (port), w (up) | m/s |
+    | 3-5 | body-frame angular rates p (roll), q (pitch), r (yaw) | rad/s |
+    | 6-7 | sin, cos of roll | - |
+    | 8-9 | sin, cos of pitch | - |
+    | 10-11 | sin, cos of heading (yaw from world +x, east) | - |
+    | 12-13 | current waypoint in the body frame (x forward, y port) | m |
+    | 14 | distance to the current waypoint | m |
+    | 15-16 | the waypoint after it, body frame (0 at the last) | m |
+    | 17-18 | applied throttle and rudder | - |
+
+    ``obs_type="pixels"`` gives ``uint8 (96, 96, 3)`` frames from the
+    renderer; ``"dict"`` gives both (``{"state", "pixels"}``).
+
+    ## Rewards
+
+    Per step: ``progress`` = metres gained towards the current waypoint
+    (x ``progress_weight``); ``arrival`` = ``arrival_bonus`` on reaching a
+    waypoint; ``action`` = ``-action_cost |a|^2``; ``time`` = ``-time_cost``;
+    ``failure`` = ``-failure_penalty`` on capsizing, leaving the area or a
+    physics blow-up. Each term is in ``info["reward_<term>"]``.
+
+    ## Starting State
+
+    The boat floats level at its equilibrium height over the local surface at
+    the origin, heading uniformly random, at rest (``initial_speed`` range).
+
+    ## Episode End
+
+    Terminated on reaching the last waypoint (``info["is_success"] = True``),
+    capsizing (deck tilted beyond ``capsize_angle``), leaving the circle of
+    ``area_radius`` around the start, or a physics blow-up;
+    ``info["termination_reason"]`` is ``"success"``, ``"capsized"``,
+    ``"out_of_area"`` or ``"physics_error"``. Truncated after
+    ``max_episode_steps`` = 600 steps (60 s at the default 0.1 s control step).
+
+    ## Arguments
+
+    | keyword | default | unit | meaning |
+    |---------|---------|------|---------|
+    | render_mode | None | - | ``"rgb_array"`` |
+    | config | None | - | YAML file under ``configs/env/`` with any keys below |
+    | hull | ``"motorboat"`` | - | ``box``, ``wigley``, ``motorboat`` or a mesh path |
+    | hull_params | {} | m | e.g. for ``box``: ``length``, ``beam``, ``depth`` |
+    | mass | hull default (900 kg for the motorboat) | kg | boat mass |
+    | sea_state | 3 | - | WMO code 0-6 (0 = calm water exactly) |
+    | wind_speed / wind_direction | from sea_state / 0 | m/s, rad | the wind |
+    | wake | True | - | wave-particle wake on |
+    | num_waypoints, leg_min, leg_max, arrival_radius, ... | see ``WaypointConfig`` | | task |
+    | physics | {} | | ``PhysicsConfig`` keys (``dt``, ``substeps``, coefficients) |
+    | randomization | {} | | ``RandomizationConfig`` ranges |
+    | obs_type / action_type | ``"state"`` / ``"continuous"`` | | modes |
+
+    ## Version History
+
+    * v0: initial release.
+    """
+
+    task_cls = WaypointTask
