@@ -1,0 +1,21 @@
+"""Headless software renderer (Taichi kernels): water, wake foam, hulls, sky,
+task markers; chase and top-down cameras; mp4 output."""
+
+from boat_gym.render.camera import Camera, CameraFrame, camera_frame, heading, project_points
+from boat_gym.render.mesh import default_boat_mesh
+from boat_gym.render.renderer import RenderConfig, Renderer, draw_hud
+from boat_gym.render.video import video_frame_count, write_video
+
+__all__ = [
+    "Camera",
+    "CameraFrame",
+    "RenderConfig",
+    "Renderer",
+    "camera_frame",
+    "default_boat_mesh",
+    "draw_hud",
+    "heading",
+    "project_points",
+    "video_frame_count",
+    "write_video",
+]

@@ -1,0 +1,99 @@
+"""Render speed of boat_gym.render.Renderer; prints JSON.
+
+    python benchmarks/bench_render.py                      # 640x480 and 96x96, CPU
+    python benchmarks/bench_render.py --preset thesis --width 2560 --height 1440 --arch cuda
+
+The scene is synthetic (boat_gym.render.synthetic: a sinusoid sea with choppy
+displacement and a V-shaped wake map), with waypoint, path and station markers
+and the default hull, seen by the default chase camera. Preset ``default``:
+ambient map 256^2 over 100 m, wake map 256^2 over 50 m; ``thesis``: 512^2 and
+512^2 over 100 m (the thesis's sizes; its 115 frames/s were on an RTX 2080
+Super at 2560 x 1440). Figures are medians over ``--reps`` frames after a
+warm-up frame (the first one compiles the kernel).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import time
+
+import numpy as np
+
+PRESETS = {"default": (256, 100.0, 256, 50.0), "thesis": (512, 100.0, 512, 100.0)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
+    ap.add_argument("--width", type=int, default=None, help="one size instead of 640x480 + 96x96")
+    ap.add_argument("--height", type=int, default=None)
+    ap.add_argument("--reps", type=int, default=30)
+    args = ap.parse_args()
+
+    from boat_gym import backend
+
+    info = backend.init(arch=args.arch)
+    from boat_gym.render import Camera, Renderer
+    from boat_gym.render.synthetic import SinusoidSea, VWake
+    from boat_gym.water.water import Water
+
+    n, patch, m, wsize = PRESETS[args.preset]
+    sea = SinusoidSea(n=n, patch_size=patch)
+    state = np.zeros((1, 13))
+    state[0, 3], state[0, 6] = math.cos(0.15), math.sin(0.15)
+    wake = VWake(1, m=m, size=wsize, amplitude=0.3)
+    wake.stamp(state)
+    water = Water(1, ambient=sea, wake=wake)
+    state[0, 2] = water.height([[0.0, 0.0]])[0, 0]
+    markers = {
+        "waypoints": np.array([[15.0, 8.0, 0.0], [30.0, -5.0, 0.0], [45.0, 10.0, 0.0]]),
+        "active_waypoint": 0,
+        "path": np.array([[0.0, 0.0], [15.0, 8.0], [30.0, -5.0], [45.0, 10.0]]),
+        "station": (8.0, -8.0, 4.0),
+    }
+    sizes = [(args.width, args.height)] if args.width else [(640, 480), (96, 96)]
+    results = []
+    for w, h in sizes:
+        r = Renderer(w or 640, h or 480)
+        cams = Camera()
+        r.render(water, state, cams, markers=markers)
+        ts = []
+        for k in range(args.reps):
+            t0 = time.perf_counter()
+            r.render(water, state, Camera(yaw=0.01 * k), markers=markers)
+            ts.append(time.perf_counter() - t0)
+        ts = np.array(ts)
+        results.append(
+            {
+                "width": r.width,
+                "height": r.height,
+                "fps_median": round(1.0 / float(np.median(ts)), 1),
+                "ms_median": round(1000 * float(np.median(ts)), 2),
+                "ms_p10": round(1000 * float(np.percentile(ts, 10)), 2),
+                "ms_p90": round(1000 * float(np.percentile(ts, 90)), 2),
+            }
+        )
+    print(
+        json.dumps(
+            {
+                "benchmark": "render",
+                "arch": info.resolved,
+                "precision": info.precision,
+                "preset": args.preset,
+                "ambient_map": n,
+                "wake_map": m,
+                "reps": args.reps,
+                "machine": platform.processor() or platform.machine(),
+                "results": results,
+            },
+            indent=1,
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()

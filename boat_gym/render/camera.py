@@ -1,0 +1,150 @@
+"""Cameras for the software renderer: a chase camera orbiting a boat and a
+top-down camera, plus the pinhole projection the renderer's kernels use.
+
+Frames and units: world x east, y north, z up (m); angles in radians except
+the field of view (degrees, vertical). The camera frame is right-handed in the
+sense ``right = forward x up_world`` (screen x grows along ``right``, screen y
+grows *down*, i.e. along ``-up``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Camera", "CameraFrame", "camera_frame", "heading", "project_points"]
+
+_MODES = ("chase", "top")
+
+
+@dataclass
+class Camera:
+    """Where the renderer looks from (a plain, mutable dataclass so that an
+    interactive viewer can orbit it; :func:`camera_frame` validates it).
+
+    Attributes:
+        mode: ``"chase"`` (orbit the boat at ``distance``, ``yaw``, ``pitch``)
+            or ``"top"`` (look straight down from ``distance`` above the boat).
+        yaw: rad. Chase: azimuth of the eye around the boat; 0 puts the eye
+            behind the boat (``relative=True``) or west of it, looking east
+            (``relative=False``); positive turns the eye counter-clockwise
+            seen from above. Top: rotation of the image about the vertical
+            (0 = boat heading, or world north when ``relative=False``, points
+            up in the image).
+        pitch: rad, elevation of the eye above the horizontal plane through
+            the target (chase only); positive = looking down on the boat.
+        distance: m, eye to target (chase) or height above the target (top).
+        fov: deg, vertical field of view (the horizontal one follows from the
+            image aspect ratio).
+        relative: True: ``yaw`` is measured from the boat's heading (the
+            camera turns with the boat); False: world-fixed.
+        target_height: m, the look-at point is this far above the boat's
+            centre of mass.
+        near: m, near clipping distance (hull triangles nearer are dropped).
+    """
+
+    mode: str = "chase"
+    yaw: float = 0.0
+    pitch: float = 0.3
+    distance: float = 12.0
+    fov: float = 60.0
+    relative: bool = True
+    target_height: float = 0.5
+    near: float = 0.05
+
+    def validate(self) -> None:
+        """Raise ValueError on an unknown mode or out-of-range values."""
+        if self.mode not in _MODES:
+            raise ValueError(f"Camera.mode must be one of {_MODES}, got {self.mode!r}")
+        if not (0.0 < float(self.fov) < 179.0):
+            raise ValueError(f"Camera.fov must be in (0, 179) deg, got {self.fov}")
+        if not (float(self.distance) > 0.0):
+            raise ValueError(f"Camera.distance must be > 0 m, got {self.distance}")
+        if not (float(self.near) > 0.0):
+            raise ValueError(f"Camera.near must be > 0 m, got {self.near}")
+        for name in ("yaw", "pitch", "target_height"):
+            if not math.isfinite(float(getattr(self, name))):
+                raise ValueError(f"Camera.{name} must be finite")
+
+
+@dataclass(frozen=True)
+class CameraFrame:
+    """A camera's pose in the world: ``eye`` (m) and the unit vectors
+    ``forward``, ``right``, ``up`` (world frame), with the vertical field of
+    view ``fov`` (deg) and ``near`` (m)."""
+
+    eye: np.ndarray
+    forward: np.ndarray
+    right: np.ndarray
+    up: np.ndarray
+    fov: float
+    near: float
+
+
+def heading(state_row) -> float:
+    """Heading of a boat (rad, counter-clockwise from world x / east) from its
+    state row ``[px, py, pz, qw, qx, qy, qz, ...]``: the azimuth of the body
+    x axis."""
+    _, _, _, w, x, y, z = (float(v) for v in np.asarray(state_row)[:7])
+    return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _basis(forward: np.ndarray, up_hint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    right = np.cross(forward, up_hint)
+    n = np.linalg.norm(right)
+    if n < 1e-9:  # looking straight along up_hint: pick any perpendicular
+        right = np.cross(forward, np.array([1.0, 0.0, 0.0]))
+        n = np.linalg.norm(right)
+    right = right / n
+    up = np.cross(right, forward)
+    return right, up / np.linalg.norm(up)
+
+
+def camera_frame(camera: Camera, state_row) -> CameraFrame:
+    """Eye position and orientation of ``camera`` for the boat whose state row
+    (``(13,)``, the layout of ``docs/CONTRACTS.md``) is ``state_row``."""
+    camera.validate()
+    s = np.asarray(state_row, dtype=np.float64)
+    target = s[:3] + np.array([0.0, 0.0, float(camera.target_height)])
+    psi = heading(s) if camera.relative else 0.0
+    if camera.mode == "chase":
+        az = float(camera.yaw) + psi
+        pitch = float(camera.pitch)
+        cp = math.cos(pitch)
+        offset = np.array([-math.cos(az) * cp, -math.sin(az) * cp, math.sin(pitch)])
+        eye = target + float(camera.distance) * offset
+        forward = -offset
+        right, up = _basis(forward, np.array([0.0, 0.0, 1.0]))
+    else:
+        eye = target + np.array([0.0, 0.0, float(camera.distance)])
+        forward = np.array([0.0, 0.0, -1.0])
+        # image-up direction: heading (relative) or north (world), turned by yaw
+        a = float(camera.yaw) + (psi if camera.relative else math.pi / 2.0)
+        up = np.array([math.cos(a), math.sin(a), 0.0])
+        right = np.cross(forward, up)
+    return CameraFrame(
+        eye=eye, forward=forward, right=right, up=up, fov=float(camera.fov), near=float(camera.near)
+    )
+
+
+def project_points(frame: CameraFrame, width: int, height: int, points) -> tuple:
+    """Project world points ``(K, 3)`` (m) to pixel coordinates.
+
+    Returns ``(uv, depth)``: ``uv`` ``(K, 2)`` float pixel coordinates
+    (column, row; pixel (i, j) covers ``[i, i+1) x [j, j+1)``, so its centre is
+    ``(i + 0.5, j + 0.5)``) and ``depth`` ``(K,)``, the distance along
+    ``forward`` (m; points with depth <= near are behind the camera and their
+    ``uv`` is meaningless). The same projection as the renderer's kernels.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3) - frame.eye
+    xc = p @ frame.right
+    yc = p @ frame.up
+    zc = p @ frame.forward
+    tany = math.tan(math.radians(frame.fov) / 2.0)
+    tanx = tany * width / height
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (xc / zc / tanx + 1.0) * 0.5 * width
+        v = (1.0 - yc / zc / tany) * 0.5 * height
+    return np.stack([u, v], axis=1), zc

@@ -1,0 +1,402 @@
+"""The renderer's Taichi kernel: one launch per frame, five passes.
+
+1. the finite-difference scale (the finest map cell);
+2. the water as a *projected grid* (Johanson 2004): a grid of screen-space
+   rays (every ``gstep`` px, with a margin around the screen) meets the plane
+   z = 0 at undisplaced points q; the surface (ambient + wake) is sampled at q
+   with no inversion needed, the displaced point ``(q + D(q), h(q))`` is
+   projected back, and normals come from the grid neighbours' displaced
+   points (so the normal filter follows the pixel footprint);
+3. rasterise the water grid and every visible boat's hull triangles into two
+   depth buffers (per-triangle bounding box over pixel centres,
+   ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
+   id); hull triangles are shaded once (Lambert + ambient);
+4. per pixel: analytic waypoint buoys / poles, then compose water (Schlick
+   Fresnel sky reflection, depth tint, sun specular, wake foam, path and
+   station overlays; a submerged hull shows through tinted), hull, markers,
+   sky and fog into the uint8 image, and reset the depth buffers. Pixels the
+   grid leaves uncovered below the horizon are shaded as the plane z = 0.
+
+Everything the frame needs besides the maps travels in one float ``scene``
+array (layout: the ``S_*`` offsets below, then per visible boat 8 floats
+``[px, py, pz, qw, qx, qy, qz, boat_index]``, then 8 per waypoint
+``[x, y, z, status, i0, i1, j0, j1]`` with status 0 pending / 1 active /
+2 reached and its screen bounding box in px, then 2 per path point).
+Conventions of the maps: ``boat_gym/water/surface.py``.
+"""
+
+import taichi as ti
+
+from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globals)
+    HEADER,
+    INF,
+    POSE_STRIDE,
+    S_ABSORB,
+    S_AMBIENT,
+    S_CREST,
+    S_DEEP,
+    S_EYE,
+    S_F0,
+    S_FAR,
+    S_FOAM0,
+    S_FOAM1,
+    S_FOAMCOL,
+    S_FOAMFREQ,
+    S_FOG,
+    S_FWD,
+    S_HORIZON,
+    S_LINEW,
+    S_NEAR,
+    S_PATHCOL,
+    S_PIXANG,
+    S_RIGHT,
+    S_SCATTER,
+    S_SPEC,
+    S_SPECPOW,
+    S_STATION,
+    S_STATIONCOL,
+    S_SUN,
+    S_SUNCOL,
+    S_TANX,
+    S_TANY,
+    S_UP,
+    S_UWTINT,
+    WP_STRIDE,
+    ZCLEAR,
+    _bary,
+    _markers,
+    _noise,
+    _raster,
+    _seg_dist,
+    _sky,
+    _surf,
+    _v3,
+    vec3,
+    vec4,
+)
+
+__all__ = ["render_kernel", "HEADER", "POSE_STRIDE", "WP_STRIDE", "ZCLEAR"]
+
+
+@ti.kernel
+def render_kernel(
+    amb: ti.types.ndarray(ndim=4),
+    wake: ti.types.ndarray(ndim=4),
+    wmeta: ti.types.ndarray(ndim=2),
+    scene: ti.types.ndarray(ndim=1),
+    tris: ti.types.ndarray(ndim=2),
+    zbuf: ti.types.ndarray(ndim=3),
+    vbuf: ti.types.ndarray(ndim=3),
+    scratch: ti.types.ndarray(ndim=1),
+    img: ti.types.ndarray(ndim=3),
+    w: ti.i32,
+    patch: float,
+    nb: ti.i32,
+    ntri: ti.i32,
+    nwp: ti.i32,
+    npath: ti.i32,
+    has_station: ti.i32,
+    gstep: float,
+    margin: float,
+):
+    """Render one frame into ``img`` (H, W, 3) uint8.
+
+    ``zbuf`` (2, H, W) int64 must hold ``ZCLEAR`` on entry (the pixel pass
+    leaves it so); ``vbuf`` (GH, GW, 8) is the projected water grid, vertex
+    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``.
+    """
+    hh = img.shape[0]
+    ww = img.shape[1]
+    gh = vbuf.shape[0]
+    gw = vbuf.shape[1]
+    n = amb.shape[1]
+    calm = 1
+    scale = 0.0
+    if patch > 0.0:
+        calm = 0
+        scale = n / patch
+    eye = _v3(scene, S_EYE)
+    fwd = _v3(scene, S_FWD)
+    right = _v3(scene, S_RIGHT)
+    up = _v3(scene, S_UP)
+    tanx = scene[S_TANX]
+    tany = scene[S_TANY]
+    near = scene[S_NEAR]
+    far = scene[S_FAR]
+    pixang = scene[S_PIXANG]
+    sun = _v3(scene, S_SUN)
+    amb_l = scene[S_AMBIENT]
+
+    # ---- pass 1: finite-difference step (the finest map cell)
+    scratch[0] = 1.0
+    if calm == 0:
+        scratch[0] = patch / n
+    for k in range(nb):
+        b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
+        if wmeta[b, 3] > 0.0:
+            ti.atomic_min(scratch[0], wmeta[b, 2])
+
+    # ---- pass 2: projected water grid (rays through grid points hit z = 0,
+    # the surface is sampled there and the displaced point is projected back)
+    for gj, gi in ti.ndrange(gh, gw):
+        sx = ((gi * gstep - margin) / ww * 2.0 - 1.0) * tanx
+        sy = (1.0 - (gj * gstep - margin) / hh * 2.0) * tany
+        d = (fwd + sx * right + sy * up).normalized()
+        ez = ti.max(eye.z, 1e-3)
+        t = far
+        if d.z < -1e-9:
+            t = ti.min(-ez / d.z, far)
+        hx = ti.sqrt(d.x * d.x + d.y * d.y) + 1e-12
+        qx = eye.x + d.x * t
+        qy = eye.y + d.y * t
+        if t >= far:
+            qx = eye.x + d.x / hx * far
+            qy = eye.y + d.y / hx * far
+        srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, nb, qx, qy)
+        pw = vec3(qx + srf[1], qy + srf[2], srf[0])
+        rel = pw - eye
+        zc = rel.dot(fwd)
+        vbuf[gj, gi, 2] = zc
+        if zc > near:
+            vbuf[gj, gi, 0] = (rel.dot(right) / zc / tanx + 1.0) * 0.5 * ww
+            vbuf[gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
+        vbuf[gj, gi, 6] = srf[3]
+        vbuf[gj, gi, 7] = srf[0] - srf[3]
+        for c in ti.static(range(3)):
+            vbuf[gj, gi, 8 + c] = pw[c]
+    # normals from the grid neighbours' displaced positions (the grid spacing
+    # is the pixel footprint, so this also filters distant waves)
+    for gj, gi in ti.ndrange(gh, gw):
+        il = ti.max(gi - 1, 0)
+        ir = ti.min(gi + 1, gw - 1)
+        jd = ti.max(gj - 1, 0)
+        ju = ti.min(gj + 1, gh - 1)
+        du = vec3(
+            vbuf[gj, ir, 8] - vbuf[gj, il, 8],
+            vbuf[gj, ir, 9] - vbuf[gj, il, 9],
+            vbuf[gj, ir, 10] - vbuf[gj, il, 10],
+        )
+        dv = vec3(
+            vbuf[ju, gi, 8] - vbuf[jd, gi, 8],
+            vbuf[ju, gi, 9] - vbuf[jd, gi, 9],
+            vbuf[ju, gi, 10] - vbuf[jd, gi, 10],
+        )
+        nrm = du.cross(dv)
+        ln = nrm.norm()
+        if ln > 1e-12 and calm + nb > 0:
+            nrm /= ln
+            if nrm.z < 0.0:
+                nrm = -nrm
+        else:
+            nrm = vec3(0.0, 0.0, 1.0)
+        if calm == 1 and nb == 0:
+            nrm = vec3(0.0, 0.0, 1.0)
+        vbuf[gj, gi, 3] = nrm.x
+        vbuf[gj, gi, 4] = nrm.y
+        vbuf[gj, gi, 5] = nrm.z
+
+    # ---- pass 3: rasterise the water grid and the hulls
+    for gj, gi in ti.ndrange(gh - 1, gw - 1):
+        z00 = vbuf[gj, gi, 2]
+        z10 = vbuf[gj, gi + 1, 2]
+        z01 = vbuf[gj + 1, gi, 2]
+        z11 = vbuf[gj + 1, gi + 1, 2]
+        x00 = vbuf[gj, gi, 0]
+        y00 = vbuf[gj, gi, 1]
+        x10 = vbuf[gj, gi + 1, 0]
+        y10 = vbuf[gj, gi + 1, 1]
+        x01 = vbuf[gj + 1, gi, 0]
+        y01 = vbuf[gj + 1, gi, 1]
+        x11 = vbuf[gj + 1, gi + 1, 0]
+        y11 = vbuf[gj + 1, gi + 1, 1]
+        cell = ((gj << 15) | gi) << 1
+        if z00 > near and z10 > near and z11 > near:
+            _raster(zbuf, 1, ww, hh, x00, y00, z00, x10, y10, z10, x11, y11, z11, cell)
+        if z00 > near and z11 > near and z01 > near:
+            _raster(zbuf, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1)
+    for k, t in ti.ndrange(nb, ntri):
+        o = HEADER + k * POSE_STRIDE
+        pos = vec3(scene[o], scene[o + 1], scene[o + 2])
+        qw = scene[o + 3]
+        qx = scene[o + 4]
+        qy = scene[o + 5]
+        qz = scene[o + 6]
+        rot = ti.Matrix(
+            [
+                [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
+                [2 * (qx * qy + qw * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx)],
+                [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy)],
+            ]
+        )
+        pw0 = rot @ vec3(tris[t, 0], tris[t, 1], tris[t, 2]) + pos
+        pw1 = rot @ vec3(tris[t, 3], tris[t, 4], tris[t, 5]) + pos
+        pw2 = rot @ vec3(tris[t, 6], tris[t, 7], tris[t, 8]) + pos
+        nrm = (pw1 - pw0).cross(pw2 - pw0).normalized()
+        if nrm.dot(eye - pw0) < 0.0:
+            nrm = -nrm
+        lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
+        tid = k * ntri + t
+        for c in ti.static(range(3)):
+            scratch[8 + 3 * tid + c] = tris[t, 9 + c] * lam
+        r0 = pw0 - eye
+        r1 = pw1 - eye
+        r2 = pw2 - eye
+        z0 = r0.dot(fwd)
+        z1 = r1.dot(fwd)
+        z2 = r2.dot(fwd)
+        if z0 > near and z1 > near and z2 > near:
+            _raster(
+                zbuf,
+                0,
+                ww,
+                hh,
+                (r0.dot(right) / z0 / tanx + 1.0) * 0.5 * ww,
+                (1.0 - r0.dot(up) / z0 / tany) * 0.5 * hh,
+                z0,
+                (r1.dot(right) / z1 / tanx + 1.0) * 0.5 * ww,
+                (1.0 - r1.dot(up) / z1 / tany) * 0.5 * hh,
+                z1,
+                (r2.dot(right) / z2 / tanx + 1.0) * 0.5 * ww,
+                (1.0 - r2.dot(up) / z2 / tany) * 0.5 * hh,
+                z2,
+                tid,
+            )
+
+    # ---- pass 4: per pixel shading and composition (resets the depth buffers)
+    wp0 = HEADER + nb * POSE_STRIDE
+    path0 = wp0 + WP_STRIDE * nwp
+    for j, i in ti.ndrange(hh, ww):
+        px = i + 0.5
+        py = j + 0.5
+        sx = (px / ww * 2.0 - 1.0) * tanx
+        sy = (1.0 - py / hh * 2.0) * tany
+        d = (fwd + sx * right + sy * up).normalized()
+        cosf = d.dot(fwd)
+        # nearest opaque object: hull or marker
+        t_obj = INF
+        obj = vec3(0.0)
+        key = zbuf[0, j, i]
+        zbuf[0, j, i] = ti.i64(ZCLEAR)
+        if key != ti.i64(ZCLEAR):
+            tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
+            t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+            obj = vec3(scratch[8 + 3 * tid], scratch[9 + 3 * tid], scratch[10 + 3 * tid])
+        if nwp > 0:
+            mk = _markers(scene, wp0, nwp, eye, d, pixang, px, py)
+            if mk[0] < t_obj:
+                t_obj = mk[0]
+                obj = vec3(mk[1], mk[2], mk[3])
+        # water: the nearest grid triangle, else the plane z = 0
+        t_w = INF
+        nrm = vec3(0.0, 0.0, 1.0)
+        wz = 0.0
+        ha = 0.0
+        key = zbuf[1, j, i]
+        zbuf[1, j, i] = ti.i64(ZCLEAR)
+        if key != ti.i64(ZCLEAR):
+            tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
+            t_w = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+            gi = (tid >> 1) & 0x7FFF
+            gj = tid >> 16
+            ja = gj
+            ia = gi + 1
+            jb = gj + 1
+            ib = gi + 1
+            if tid & 1 == 1:
+                ja = gj + 1
+                ia = gi + 1
+                jb = gj + 1
+                ib = gi
+            bc = _bary(
+                px,
+                py,
+                vbuf[gj, gi, 0],
+                vbuf[gj, gi, 1],
+                vbuf[ja, ia, 0],
+                vbuf[ja, ia, 1],
+                vbuf[jb, ib, 0],
+                vbuf[jb, ib, 1],
+            )
+            bc = vec3(bc[0] / vbuf[gj, gi, 2], bc[1] / vbuf[ja, ia, 2], bc[2] / vbuf[jb, ib, 2])
+            bc /= bc.sum()
+            v = vec4(0.0)
+            for c in ti.static(range(4)):
+                v[c] = (
+                    bc[0] * vbuf[gj, gi, 3 + c]
+                    + bc[1] * vbuf[ja, ia, 3 + c]
+                    + bc[2] * vbuf[jb, ib, 3 + c]
+                )
+            nrm = vec3(v[0], v[1], v[2]).normalized()
+            wz = v[3]
+            ha = bc[0] * vbuf[gj, gi, 7] + bc[1] * vbuf[ja, ia, 7] + bc[2] * vbuf[jb, ib, 7]
+        elif d.z < -1e-9 and eye.z > 0.0:
+            t_w = -eye.z / d.z
+            if t_w > far:
+                t_w = INF
+        col = vec3(0.0)
+        t_fog = t_obj
+        if t_w < t_obj:
+            t_fog = t_w
+            cosv = ti.max(-d.dot(nrm), 0.0)
+            f0s = scene[S_F0]
+            c1 = 1.0 - cosv
+            fres = f0s + (1.0 - f0s) * c1 * c1 * c1 * c1 * c1
+            r = d - 2.0 * d.dot(nrm) * nrm
+            r.z = ti.abs(r.z)
+            refl = _sky(scene, r)
+            # depth tint: lighter on crests, scattered light from the sun side
+            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST], 0.0), 1.0)
+            diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
+            body = _v3(scene, S_DEEP) + _v3(scene, S_SCATTER) * (0.25 + 0.75 * crest) * diff
+            if t_obj < INF:
+                # a submerged hull / pole seen through the water
+                a = ti.exp(-scene[S_ABSORB] * (t_obj - t_w))
+                body = body * (1.0 - a) + obj * _v3(scene, S_UWTINT) * a
+            col = body * (1.0 - fres) + refl * fres
+            rs = r.dot(sun)
+            if rs > 1.0 - 12.0 / scene[S_SPECPOW]:
+                col += _v3(scene, S_SUNCOL) * scene[S_SPEC] * ti.exp(scene[S_SPECPOW] * (rs - 1.0))
+            hx = eye.x + t_w * d.x
+            hy = eye.y + t_w * d.y
+            # foam grows with the wake height
+            fh = (wz - scene[S_FOAM0]) / (scene[S_FOAM1] - scene[S_FOAM0])
+            if fh > 0.0:
+                ff = scene[S_FOAMFREQ]
+                tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(hx * ff * 3.1, hy * ff * 3.1)
+                foam = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
+                # foam is lit by the sky as well as the sun
+                lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
+                col = col * (1.0 - foam) + _v3(scene, S_FOAMCOL) * lam * foam
+            # task overlays on the water
+            hw = ti.max(scene[S_LINEW], t_w * pixang)
+            if has_station == 1:
+                dc = ti.sqrt((hx - scene[S_STATION]) ** 2 + (hy - scene[S_STATION + 1]) ** 2)
+                if ti.abs(dc - scene[S_STATION + 2]) < hw:
+                    col = col * 0.3 + _v3(scene, S_STATIONCOL) * 0.7
+            for s in range(npath - 1):
+                ax = scene[path0 + 2 * s]
+                ay = scene[path0 + 2 * s + 1]
+                bx = scene[path0 + 2 * s + 2]
+                by = scene[path0 + 2 * s + 3]
+                if (
+                    hx > ti.min(ax, bx) - hw
+                    and hx < ti.max(ax, bx) + hw
+                    and hy > ti.min(ay, by) - hw
+                    and hy < ti.max(ay, by) + hw
+                ):
+                    if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
+                        col = col * 0.3 + _v3(scene, S_PATHCOL) * 0.7
+                        break
+        elif t_obj < INF:
+            col = obj
+        elif d.z < 0.0:
+            col = _v3(scene, S_HORIZON)
+            t_fog = 0.0
+        else:
+            col = _sky(scene, d)
+            t_fog = 0.0
+        if t_fog > 0.0:
+            fog = 1.0 - ti.exp(-scene[S_FOG] * t_fog)
+            col = col * (1.0 - fog) + _v3(scene, S_HORIZON) * fog
+        for c in ti.static(range(3)):
+            img[j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

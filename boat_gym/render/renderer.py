@@ -1,0 +1,417 @@
+"""The rgb_array renderer: Taichi kernels only (no OpenGL, Vulkan, EGL or
+display), so it runs headless in CI and on any Taichi arch.
+
+One :meth:`Renderer.render` call is one kernel launch (see
+:mod:`boat_gym.render.kernels`) plus one small host upload (camera, poses,
+markers) and one ``to_numpy`` of the image; the optional HUD text is drawn
+afterwards with OpenCV.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from boat_gym import backend
+from boat_gym.render import shading as K
+from boat_gym.render.camera import Camera, camera_frame, project_points
+from boat_gym.render.kernels import render_kernel
+from boat_gym.render.mesh import default_boat_mesh, triangle_soup
+
+__all__ = ["RenderConfig", "Renderer"]
+
+Colour = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class RenderConfig:
+    """Look and cost of the renderer. Colours are linear RGB in [0, 1].
+
+    Attributes:
+        sky_zenith: sky colour straight up.
+        sky_horizon: sky colour at the horizon; also the fog colour.
+        sun_color: sun light colour (scales the sun disc and the specular).
+        sun_azimuth: deg, direction towards the sun, counter-clockwise from east.
+        sun_elevation: deg above the horizon.
+        water_deep: colour of deep water seen straight down.
+        water_scatter: light scattered back by the water (added, more on crests).
+        fresnel_f0: Schlick reflectance of water at normal incidence (about 0.02).
+        fog_density: 1/m, distance fog ``1 - exp(-fog_density * distance)``.
+        spec_power: sun specular exponent (Phong on the reflected ray).
+        spec_strength: sun specular gain.
+        crest_gain: 1/m, how much wave height above the mean lightens the water.
+        foam_height_start: m, wake height at which foam starts.
+        foam_height_full: m, wake height of full foam coverage.
+        foam_color: albedo of foam.
+        foam_frequency: 1/m, spatial frequency of the foam texture.
+        absorption: 1/m, attenuation of a submerged hull seen through water.
+        underwater_tint: colour filter on submerged objects.
+        ambient_light: fraction of light that is ambient (hull, markers, foam).
+        grid_step: px, spacing of the projected water grid (the water is a
+            grid of screen-space rays through z = 0, displaced by the maps
+            and rasterised; smaller = finer waves, slower).
+        grid_margin: extra grid around the screen, as a fraction of the
+            larger image side (displaced water may enter from off-screen).
+        far: m, rays travel at most this far (then horizon colour).
+        line_width: m, half width of the path line and the station ring (they
+            never get thinner than about a pixel).
+        pole_radius: m, waypoint pole radius.
+        pole_height: m, waypoint pole height above the waypoint.
+        buoy_radius: m, waypoint buoy (sphere) radius.
+        path_color, station_color: overlay colours.
+        waypoint_active, waypoint_pending, waypoint_reached: marker colours.
+        waterline_z: body z (m) below which the hull is painted antifouling
+            red; None: 40 % up the mesh's height.
+        hud_scale: OpenCV font scale of the HUD per 480 px of image height.
+    """
+
+    sky_zenith: Colour = (0.18, 0.38, 0.72)
+    sky_horizon: Colour = (0.74, 0.83, 0.91)
+    sun_color: Colour = (1.0, 0.95, 0.85)
+    sun_azimuth: float = 35.0
+    sun_elevation: float = 30.0
+    water_deep: Colour = (0.01, 0.07, 0.12)
+    water_scatter: Colour = (0.0, 0.20, 0.22)
+    fresnel_f0: float = 0.02
+    fog_density: float = 0.003
+    spec_power: float = 1200.0
+    spec_strength: float = 3.0
+    crest_gain: float = 0.35
+    foam_height_start: float = 0.03
+    foam_height_full: float = 0.25
+    foam_color: Colour = (0.96, 0.98, 1.0)
+    foam_frequency: float = 1.6
+    absorption: float = 1.5
+    underwater_tint: Colour = (0.25, 0.55, 0.6)
+    ambient_light: float = 0.35
+    grid_step: float = 2.0
+    grid_margin: float = 0.12
+    far: float = 3000.0
+    line_width: float = 0.2
+    pole_radius: float = 0.06
+    pole_height: float = 2.0
+    buoy_radius: float = 0.35
+    path_color: Colour = (1.0, 0.85, 0.1)
+    station_color: Colour = (0.2, 1.0, 0.9)
+    waypoint_active: Colour = (0.1, 0.9, 0.2)
+    waypoint_pending: Colour = (1.0, 0.45, 0.05)
+    waypoint_reached: Colour = (0.55, 0.55, 0.55)
+    waterline_z: float | None = None
+    hud_scale: float = 0.55
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "waterline_z" and v is None:
+                continue
+            arr = np.asarray(v, dtype=np.float64)
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"RenderConfig.{f.name} must be finite, got {v!r}")
+            if isinstance(f.default, tuple) and arr.shape != (3,):
+                raise ValueError(f"RenderConfig.{f.name} must be an RGB triple, got {v!r}")
+        if not 0.0 <= self.fresnel_f0 <= 1.0:
+            raise ValueError("RenderConfig.fresnel_f0 must be in [0, 1]")
+        if self.foam_height_full <= self.foam_height_start:
+            raise ValueError("RenderConfig.foam_height_full must exceed foam_height_start")
+        for name in ("grid_step", "far"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"RenderConfig.{name} must be > 0")
+        if self.grid_margin < 0:
+            raise ValueError("RenderConfig.grid_margin must be >= 0")
+
+    @property
+    def sun_direction(self) -> np.ndarray:
+        """Unit vector towards the sun (world frame)."""
+        az, el = math.radians(self.sun_azimuth), math.radians(self.sun_elevation)
+        return np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+
+
+def _header(cfg: RenderConfig, frame, width: int, height: int, station) -> np.ndarray:
+    h = np.zeros(K.HEADER, dtype=np.float64)
+    tany = math.tan(math.radians(frame.fov) / 2.0)
+    h[K.S_EYE : K.S_EYE + 3] = frame.eye
+    h[K.S_FWD : K.S_FWD + 3] = frame.forward
+    h[K.S_RIGHT : K.S_RIGHT + 3] = frame.right
+    h[K.S_UP : K.S_UP + 3] = frame.up
+    h[K.S_TANX], h[K.S_TANY] = tany * width / height, tany
+    h[K.S_NEAR], h[K.S_FAR] = frame.near, cfg.far
+    h[K.S_SUN : K.S_SUN + 3] = cfg.sun_direction
+    h[K.S_PIXANG] = 2.0 * tany / height
+    for off, name in (
+        (K.S_ZENITH, "sky_zenith"),
+        (K.S_HORIZON, "sky_horizon"),
+        (K.S_SUNCOL, "sun_color"),
+        (K.S_DEEP, "water_deep"),
+        (K.S_SCATTER, "water_scatter"),
+        (K.S_FOAMCOL, "foam_color"),
+        (K.S_PATHCOL, "path_color"),
+        (K.S_STATIONCOL, "station_color"),
+        (K.S_WPACTIVE, "waypoint_active"),
+        (K.S_WPPENDING, "waypoint_pending"),
+        (K.S_WPDONE, "waypoint_reached"),
+        (K.S_UWTINT, "underwater_tint"),
+    ):
+        h[off : off + 3] = getattr(cfg, name)
+    h[K.S_F0], h[K.S_FOG] = cfg.fresnel_f0, cfg.fog_density
+    h[K.S_SPECPOW], h[K.S_SPEC] = cfg.spec_power, cfg.spec_strength
+    h[K.S_FOAM0], h[K.S_FOAM1] = cfg.foam_height_start, cfg.foam_height_full
+    h[K.S_ABSORB], h[K.S_AMBIENT] = cfg.absorption, cfg.ambient_light
+    h[K.S_CREST] = cfg.crest_gain
+    h[K.S_LINEW], h[K.S_POLER] = cfg.line_width, cfg.pole_radius
+    h[K.S_POLEH], h[K.S_BUOYR] = cfg.pole_height, cfg.buoy_radius
+    h[K.S_FOAMFREQ] = cfg.foam_frequency
+    if station is not None:
+        h[K.S_STATION : K.S_STATION + 3] = station
+    return h
+
+
+def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """-> (waypoints (K, 4) [x, y, z, status], path (P, 2), station (3,) or None)."""
+    wps = np.zeros((0, 4))
+    path = np.zeros((0, 2))
+    station = None
+    if not markers:
+        return wps, path, station
+    unknown = set(markers) - {"waypoints", "active_waypoint", "path", "station"}
+    if unknown:
+        raise ValueError(f"unknown marker keys {sorted(unknown)}")
+    if markers.get("waypoints") is not None:
+        w = np.asarray(markers["waypoints"], dtype=np.float64)
+        if w.ndim != 2 or w.shape[1] not in (2, 3):
+            raise ValueError(
+                f"markers['waypoints'] must have shape (K, 3) or (K, 2), got {w.shape}"
+            )
+        if w.shape[1] == 2:
+            w = np.concatenate([w, np.zeros((len(w), 1))], axis=1)
+        active = markers.get("active_waypoint")
+        status = np.zeros(len(w))
+        if active is not None and active >= 0:
+            status[: min(int(active), len(w))] = 2.0
+            if active < len(w):
+                status[int(active)] = 1.0
+        wps = np.concatenate([w, status[:, None]], axis=1)
+    if markers.get("path") is not None:
+        path = np.asarray(markers["path"], dtype=np.float64)
+        if path.ndim != 2 or path.shape[1] < 2:
+            raise ValueError(f"markers['path'] must have shape (K, 2), got {path.shape}")
+        path = path[:, :2]
+    if markers.get("station") is not None:
+        station = np.asarray(markers["station"], dtype=np.float64).reshape(-1)
+        if station.shape != (3,):
+            raise ValueError("markers['station'] must be (x, y, radius)")
+    for name, a in (("waypoints", wps), ("path", path), ("station", station)):
+        if a is not None and not np.all(np.isfinite(a)):
+            raise ValueError(f"markers['{name}'] must be finite")
+    return wps, path, station
+
+
+class Renderer:
+    """Headless rgb_array renderer of a boat_gym world.
+
+    Args:
+        width, height: image size in pixels (also use this for pixel
+            observations, e.g. 96 x 96: the image is rendered at that size).
+        mesh_vertices: ``(V, 3)`` hull vertices in the body frame (m, origin
+            at the centre of mass); default :func:`default_boat_mesh`.
+        mesh_faces: ``(T, 3)`` int vertex indices.
+        config: :class:`RenderConfig`.
+    """
+
+    def __init__(
+        self,
+        width: int = 640,
+        height: int = 480,
+        mesh_vertices=None,
+        mesh_faces=None,
+        config: RenderConfig | None = None,
+    ) -> None:
+        import taichi as ti
+
+        backend.init()
+        self.width, self.height = int(width), int(height)
+        if self.width < 1 or self.height < 1 or self.width * self.height > 2**26:
+            raise ValueError(f"bad image size {width} x {height}")
+        self.config = config if config is not None else RenderConfig()
+        if (mesh_vertices is None) != (mesh_faces is None):
+            raise ValueError("give both mesh_vertices and mesh_faces, or neither")
+        if mesh_vertices is None:
+            mesh_vertices, mesh_faces = default_boat_mesh()
+        tri, col = triangle_soup(mesh_vertices, mesh_faces, self.config.waterline_z)
+        self.num_triangles = len(tri)
+        real = backend.real()
+        self._real_np = backend.real_np()
+        self._tris = ti.ndarray(real, (self.num_triangles, 12))
+        self._tris.from_numpy(np.concatenate([tri, col], axis=1).astype(self._real_np))
+        self._zbuf = ti.ndarray(ti.i64, (2, self.height, self.width))
+        # the kernel leaves the depth buffers cleared after each frame
+        self._zbuf.from_numpy(np.full((2, self.height, self.width), K.ZCLEAR, dtype=np.int64))
+        cfg = self.config
+        self._margin = cfg.grid_margin * max(self.width, self.height)
+        gw = int(math.ceil((self.width + 2 * self._margin) / cfg.grid_step)) + 1
+        gh = int(math.ceil((self.height + 2 * self._margin) / cfg.grid_step)) + 1
+        if gw >= 2**15 or gh >= 2**15:
+            raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
+        self._vbuf = ti.ndarray(real, (gh, gw, 11))
+        self._scratch = None
+        self._scene = None
+
+    def _ensure(self, attr: str, size: int):
+        import taichi as ti
+
+        arr = getattr(self, attr)
+        if arr is None or arr.shape[0] < size:
+            arr = ti.ndarray(
+                backend.real(), (max(size, 2 * (arr.shape[0] if arr is not None else 0)),)
+            )
+            arr.fill(0)
+            setattr(self, attr, arr)
+        return arr
+
+    def _marker_boxes(self, frame, wps: np.ndarray) -> np.ndarray:
+        """Append each waypoint's screen bounding box [i0, i1, j0, j1] (px)."""
+        out = np.zeros((len(wps), K.WP_STRIDE))
+        out[:, :4] = wps
+        out[:, 4:] = [-1e9, 1e9, -1e9, 1e9]
+        cfg = self.config
+        pixang = 2.0 * math.tan(math.radians(frame.fov) / 2.0) / self.height
+        for k, (x, y, z, _) in enumerate(wps):
+            dist = float(np.linalg.norm(np.array([x, y, z]) - frame.eye))
+            r = max(cfg.buoy_radius, cfg.pole_radius, (dist + cfg.pole_height) * pixang) * 1.2
+            corners = np.array(
+                [
+                    [x + sx * r, y + sy * r, zz]
+                    for sx in (-1, 1)
+                    for sy in (-1, 1)
+                    for zz in (z - r, z + cfg.pole_height + r)
+                ]
+            )
+            uv, depth = project_points(frame, self.width, self.height, corners)
+            if np.all(depth > frame.near):
+                out[k, 4:] = [
+                    uv[:, 0].min() - 2,
+                    uv[:, 0].max() + 2,
+                    uv[:, 1].min() - 2,
+                    uv[:, 1].max() + 2,
+                ]
+        return out
+
+    def render(
+        self,
+        water,
+        state_np,
+        camera: Camera | None = None,
+        boat_index: int = 0,
+        markers: dict | None = None,
+        hud: dict | None = None,
+    ) -> np.ndarray:
+        """Render the world seen by ``camera`` around boat ``boat_index``.
+
+        Args:
+            water: a :class:`boat_gym.water.water.Water` (its ambient map of
+                the boat's world and the wake maps of the boats drawn).
+            state_np: ``(B, 13)`` boat states (``docs/CONTRACTS.md``).
+            camera: a :class:`Camera` (default: the default chase camera).
+            boat_index: the boat the camera follows. Every boat on the same
+                ambient world (and the same wake world, where the wake model
+                says) is drawn; boats of other worlds are not.
+            markers: optional task markers: ``"waypoints"`` (K, 3) world m
+                (buoys with poles; (K, 2) puts them at z = 0),
+                ``"active_waypoint"`` (int: earlier ones are drawn as
+                reached), ``"path"`` (K, 2) polyline on the water,
+                ``"station"`` (x, y, radius) ring on the water.
+            hud: optional ``{label: value}`` text lines drawn top-left
+                (floats are shown with 2 decimals).
+
+        Returns:
+            ``uint8 (height, width, 3)`` RGB image (a fresh array).
+        """
+        camera = camera if camera is not None else Camera()
+        state = np.asarray(state_np, dtype=np.float64)
+        if state.ndim != 2 or state.shape[1] != 13:
+            raise ValueError(f"state_np must have shape (B, 13), got {state.shape}")
+        nboats = state.shape[0]
+        if nboats != water.num_boats:
+            raise ValueError(f"state has {nboats} boats, the water {water.num_boats}")
+        if not 0 <= int(boat_index) < nboats:
+            raise ValueError(f"boat_index {boat_index} out of range [0, {nboats})")
+        boat_index = int(boat_index)
+        if not np.all(np.isfinite(state[:, :7])):
+            raise ValueError("state_np positions and quaternions must be finite")
+        amb_idx = water.ambient_index_np
+        same = amb_idx == amb_idx[boat_index]
+        wake_world = getattr(water.wake, "boat_world", None)
+        if wake_world is not None:
+            ww = np.asarray(wake_world).reshape(-1)
+            if ww.shape == (nboats,):
+                same &= ww == ww[boat_index]
+        others = [b for b in np.nonzero(same)[0] if b != boat_index]
+        visible = np.array([boat_index] + others, dtype=np.int64)
+
+        frame = camera_frame(camera, state[boat_index])
+        wps, path, station = _parse_markers(markers)
+        wps = self._marker_boxes(frame, wps)
+        poses = np.zeros((len(visible), K.POSE_STRIDE))
+        q = state[visible, 3:7]
+        poses[:, :3] = state[visible, :3]
+        poses[:, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
+        poses[:, 7] = visible
+        scene_np = np.concatenate(
+            [
+                _header(self.config, frame, self.width, self.height, station),
+                poses.ravel(),
+                wps.ravel(),
+                path.ravel(),
+            ]
+        )
+        scene = self._ensure("_scene", len(scene_np))
+        buf = np.zeros(scene.shape[0], dtype=self._real_np)
+        buf[: len(scene_np)] = scene_np
+        scene.from_numpy(buf)
+        scratch = self._ensure("_scratch", 8 + 3 * len(visible) * self.num_triangles)
+        cfg = self.config
+        img = np.empty((self.height, self.width, 3), dtype=np.uint8)
+        render_kernel(
+            water.ambient.maps,
+            water.wake.maps,
+            water.wake.meta,
+            scene,
+            self._tris,
+            self._zbuf,
+            self._vbuf,
+            scratch,
+            img,
+            int(amb_idx[boat_index]),
+            float(water.ambient.patch_size),
+            len(visible),
+            self.num_triangles,
+            len(wps),
+            len(path),
+            0 if station is None else 1,
+            float(cfg.grid_step),
+            float(self._margin),
+        )
+        if hud:
+            draw_hud(img, hud, cfg.hud_scale)
+        return img
+
+
+def draw_hud(img: np.ndarray, hud: dict, scale: float = 0.55) -> np.ndarray:
+    """Draw ``{label: value}`` lines top-left on ``img`` in place (OpenCV):
+    white text on a darkened box."""
+    import cv2
+
+    s = scale * img.shape[0] / 480.0
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    lines = [f"{k}: {v:.2f}" if isinstance(v, float) else f"{k}: {v}" for k, v in hud.items()]
+    sizes = [cv2.getTextSize(t, font, s, 1)[0] for t in lines]
+    step = int(max(h for _, h in sizes) * 1.7) + 1
+    pad = max(2, int(6 * s))
+    x1 = min(img.shape[1], pad * 2 + max(w for w, _ in sizes))
+    y1 = min(img.shape[0], pad * 2 + step * len(lines))
+    img[:y1, :x1] = (img[:y1, :x1] * 0.45).astype(np.uint8)
+    for k, text in enumerate(lines):
+        org = (pad, pad + step * k + sizes[k][1] + 2)
+        cv2.putText(img, text, org, font, s, (255, 255, 255), 1, cv2.LINE_AA)
+    return img

@@ -1,0 +1,228 @@
+"""Tests of the headless renderer (boat_gym.render).
+
+Golden image: ``tests/render/golden/chase_160x120.png``. Regenerate it (after
+an intended change of the look, and look at it) with
+
+    BOAT_GYM_REGEN_GOLDEN=1 python -m pytest tests/render -k golden
+
+The comparison allows a mean absolute difference of ``GOLDEN_MAD`` (0-255
+scale) so that small floating-point differences between archs pass.
+"""
+
+import math
+import os
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from boat_gym.render import (
+    Camera,
+    Renderer,
+    camera_frame,
+    default_boat_mesh,
+    project_points,
+    video_frame_count,
+    write_video,
+)
+from boat_gym.render.synthetic import SinusoidSea, VWake
+from boat_gym.water.water import Water
+
+GOLDEN = Path(__file__).parent / "golden" / "chase_160x120.png"
+GOLDEN_MAD = 3.0
+
+
+def boat_state(num=1, x=0.0, y=0.0, z=0.1, yaw=0.0):
+    s = np.zeros((num, 13))
+    s[:, 0], s[:, 1], s[:, 2] = x, y, z
+    s[:, 3], s[:, 6] = math.cos(yaw / 2), math.sin(yaw / 2)
+    return s
+
+
+@pytest.fixture(scope="module")
+def sea():
+    return SinusoidSea(n=64, patch_size=32.0)
+
+
+@pytest.fixture(scope="module")
+def small():
+    return Renderer(160, 120)
+
+
+def test_shape_and_dtype():
+    for w, h in ((64, 48), (96, 96)):
+        img = Renderer(w, h).render(Water(1), boat_state(), Camera())
+        assert img.shape == (h, w, 3) and img.dtype == np.uint8
+        assert img.flags.c_contiguous
+
+
+def test_identical_scene_identical_frames(small, sea):
+    water = Water(1, ambient=sea)
+    a = small.render(water, boat_state(), Camera(yaw=0.4))
+    b = small.render(water, boat_state(), Camera(yaw=0.4))
+    c = Renderer(160, 120).render(water, boat_state(), Camera(yaw=0.4))
+    assert np.array_equal(a, b) and np.array_equal(a, c)
+    assert not np.array_equal(a, small.render(water, boat_state(), Camera(yaw=0.5)))
+
+
+def test_sky_above_water_below(small):
+    img = small.render(Water(1), boat_state(), Camera(pitch=0.1)).astype(float)
+    top, bottom = img[:10].mean(axis=(0, 1)), img[-10:].mean(axis=(0, 1))
+    assert top.mean() > bottom.mean() + 40  # bright sky, dark sea
+    assert top[2] > top[0]  # blue sky
+
+
+def _silhouette_mask(camera, state, w, h, erode=2):
+    verts, _ = default_boat_mesh()
+    frame = camera_frame(camera, state[0])
+    uv, depth = project_points(frame, w, h, verts[verts[:, 2] > 0.05] + state[0, :3])
+    assert np.all(depth > 0)
+    mask = np.zeros((h, w), np.uint8)
+    cv2.fillConvexPoly(mask, cv2.convexHull(np.round(uv).astype(np.int32)), 1)
+    return cv2.erode(mask, np.ones((3, 3), np.uint8), iterations=erode).astype(bool)
+
+
+def test_hull_silhouette_differs_from_water(small):
+    cam = Camera(yaw=1.2, pitch=0.35, distance=8.0)
+    state = boat_state(z=0.1)
+    with_boat = small.render(Water(1), state, cam).astype(float)
+    # the same view without the hull: a renderer whose mesh is one tiny
+    # triangle deep under water
+    hidden = Renderer(
+        160, 120, np.array([[0, 0, -90.0], [0.01, 0, -90], [0, 0.01, -90]]), np.array([[0, 1, 2]])
+    )
+    without = hidden.render(Water(1), state, cam)
+    mask = _silhouette_mask(cam, state, 160, 120)
+    assert mask.sum() > 30
+    diff = np.abs(with_boat - without.astype(float)).sum(axis=2)
+    assert diff[mask].mean() > 60
+    assert np.median(diff[~mask]) < 2  # water elsewhere unchanged
+
+
+def test_foam_behind_moving_boat(small, sea):
+    state = boat_state(z=0.1)
+    cam = Camera(mode="top", distance=25.0)
+    wake = VWake(1, m=64, size=40.0, amplitude=0.3)
+    wake.stamp(state)
+    flat = VWake(1, m=64, size=40.0, amplitude=0.0)
+    flat.stamp(state)
+    foamy = small.render(Water(1, ambient=sea, wake=wake), state, cam).astype(float)
+    plain = small.render(Water(1, ambient=sea, wake=flat), state, cam).astype(float)
+    nowake = small.render(Water(1, ambient=sea), state, cam).astype(float)
+    assert np.array_equal(plain, nowake)  # an all-zero wake map changes nothing
+    # region behind the boat (heading up in the image -> lower half, away from the hull)
+    behind = (slice(80, 120), slice(40, 120))
+    brighter = foamy[behind].mean(axis=2) - plain[behind].mean(axis=2) > 30
+    assert brighter.sum() > 60  # foam pixels
+    assert (foamy[behind] - plain[behind]).min() > -5  # foam only brightens
+    ahead = (slice(0, 40), slice(40, 120))
+    assert np.abs(foamy[ahead] - plain[ahead]).mean() < 1.0
+
+
+def test_top_camera_heading_up(small):
+    for yaw in (0.0, 1.0):
+        state = boat_state(yaw=yaw)
+        frame = camera_frame(Camera(mode="top", distance=20.0), state[0])
+        c, s = math.cos(yaw), math.sin(yaw)
+        uv, _ = project_points(frame, 160, 120, [[2 * c, 2 * s, 0], [-2 * c, -2 * s, 0]])
+        assert uv[0, 1] < uv[1, 1] - 5 and abs(uv[0, 0] - uv[1, 0]) < 1e-6
+
+
+def test_camera_frames_orthonormal():
+    state = boat_state(x=3.0, y=-2.0, yaw=0.7)
+    for cam in (Camera(), Camera(yaw=2.0, relative=False), Camera(mode="top", yaw=0.3)):
+        f = camera_frame(cam, state[0])
+        m = np.stack([f.forward, f.right, f.up])
+        assert np.allclose(m @ m.T, np.eye(3), atol=1e-12)
+        if cam.mode == "chase":
+            target = state[0, :3] + [0, 0, cam.target_height]
+            assert np.isclose(np.linalg.norm(f.eye - target), cam.distance)
+    # relative chase at yaw 0: the eye is behind the boat
+    f = camera_frame(Camera(), state[0])
+    assert np.dot(f.eye[:2] - state[0, :2], [math.cos(0.7), math.sin(0.7)]) < 0
+    with pytest.raises(ValueError):
+        camera_frame(Camera(mode="side"), state[0])
+
+
+def test_markers_drawn(small):
+    cam = Camera(mode="top", distance=30.0)
+    state = boat_state()
+    wps = np.array([[6.0, 6.0, 0.0], [-6.0, 6.0, 0.0]])
+    markers = {"waypoints": wps, "active_waypoint": 1, "path": wps[:, :2], "station": (0, -8, 3)}
+    img = small.render(Water(1), state, cam, markers=markers).astype(int)
+    base = small.render(Water(1), state, cam).astype(int)
+    uv, _ = project_points(camera_frame(cam, state[0]), 160, 120, wps)
+    i, j = np.round(uv[1] - 0.5).astype(int)
+    assert img[j, i, 1] > img[j, i, 0] + 60  # the active buoy is green
+    i, j = np.round(uv[0] - 0.5).astype(int)
+    px = img[j, i]
+    assert abs(px[0] - px[2]) < 20 and px[0] > base[j, i, 0] + 20  # the reached one is grey
+    changed = (np.abs(img - base).sum(axis=2) > 30).mean()
+    assert 0.005 < changed < 0.3
+
+
+def test_several_boats_drawn(small):
+    cam = Camera(mode="top", distance=30.0)
+    one = boat_state(2, z=0.1)
+    one[1, 0] = 500.0  # far away
+    two = one.copy()
+    two[1, :2] = [6.0, 0.0]
+    water = Water(2, ambient_index=[0, 0])
+    a = small.render(water, one, cam).astype(int)
+    b = small.render(water, two, cam).astype(int)
+    uv, _ = project_points(camera_frame(cam, two[0]), 160, 120, [[6.0, 0.0, 0.3]])
+    i, j = np.round(uv[0] - 0.5).astype(int)
+    assert np.abs(a[j, i] - b[j, i]).sum() > 60
+    # a boat on another ambient world is not drawn
+    flat2 = SinusoidSea(n=8, waves=(), num_worlds=2)
+    c = small.render(Water(2, ambient=flat2, ambient_index=[0, 1]), two, cam)
+    assert np.array_equal(c, small.render(Water(2, ambient=flat2, ambient_index=[0, 1]), one, cam))
+    assert np.abs(c.astype(int) - a).max() <= 1  # a flat patch looks like calm water
+
+
+def test_hud_and_errors(small):
+    img = small.render(Water(1), boat_state(), Camera(), hud={"speed": 3.14159, "mode": "x"})
+    plain = small.render(Water(1), boat_state(), Camera())
+    assert not np.array_equal(img[:40, :80], plain[:40, :80])
+    with pytest.raises(ValueError):
+        small.render(Water(1), np.zeros((1, 12)), Camera())
+    with pytest.raises(ValueError):
+        small.render(Water(1), boat_state(), Camera(), boat_index=1)
+    with pytest.raises(ValueError):
+        small.render(Water(1), boat_state(), Camera(), markers={"buoys": []})
+
+
+def golden_scene():
+    sea = SinusoidSea(n=64, patch_size=32.0)
+    state = boat_state(z=0.0, yaw=0.3)
+    state[0, 2] = Water(1, ambient=sea).height([[0.0, 0.0]])[0, 0]
+    wake = VWake(1, m=64, size=32.0, amplitude=0.3)
+    wake.stamp(state)
+    markers = {
+        "waypoints": np.array([[12.0, 8.0, 0.0], [20.0, -4.0, 0.0]]),
+        "active_waypoint": 0,
+        "path": np.array([[0.0, 0.0], [12.0, 8.0], [20.0, -4.0]]),
+        "station": (6.0, -6.0, 3.0),
+    }
+    return Water(1, ambient=sea, wake=wake), state, Camera(yaw=0.5, pitch=0.3), markers
+
+
+def test_golden_image():
+    water, state, cam, markers = golden_scene()
+    img = Renderer(160, 120).render(water, state, cam, markers=markers)
+    if os.environ.get("BOAT_GYM_REGEN_GOLDEN"):
+        GOLDEN.parent.mkdir(exist_ok=True)
+        cv2.imwrite(str(GOLDEN), img[:, :, ::-1])
+    assert GOLDEN.exists(), "golden image missing: see this module's docstring"
+    ref = cv2.imread(str(GOLDEN))[:, :, ::-1]
+    mad = np.abs(img.astype(float) - ref.astype(float)).mean()
+    assert mad < GOLDEN_MAD, f"mean abs difference {mad:.2f} >= {GOLDEN_MAD}"
+
+
+def test_video_writer(tmp_path, small):
+    frames = [small.render(Water(1), boat_state(yaw=0.1 * k), Camera()) for k in range(12)]
+    path = write_video(iter(frames), tmp_path / "clip.mp4", fps=10)
+    assert Path(path).exists() and video_frame_count(path) == 12
+    with pytest.raises(ValueError):
+        write_video([], tmp_path / "empty.mp4")
