@@ -38,6 +38,7 @@ from boat_gym.world import World, quat_to_matrix
 
 __all__ = [
     "Task",
+    "BoatCore",
     "BoatEnv",
     "EnvOptions",
     "RandomizationConfig",
@@ -196,7 +197,8 @@ class Task:
     def markers(self, b: int) -> dict:
         return {}
 
-    def task_info(self, b: int) -> dict:
+    def task_info(self) -> dict:
+        """Batched task-specific info entries ((B, ...) arrays)."""
         return {}
 
     # shared helpers -------------------------------------------------------
@@ -278,6 +280,146 @@ def validate_actions(actions, action_type: str, num: int) -> np.ndarray:
     return np.clip(a, -1.0, 1.0)
 
 
+class BoatCore:
+    """Everything an env does, batched over B boats: the world, the task, the
+    per-boat resets, observations and infos. :class:`BoatEnv` wraps it with
+    B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
+
+    def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
+        from boat_gym.envs.sim import build_world
+
+        self.spec = spec
+        self.num_boats = int(num_boats)
+        self.shared_water = bool(shared_water)
+        self.world = build_world(self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water)
+        self.task = task_cls(spec.task, self.num_boats, spec.physics)
+        self._renderers: dict = {}
+        o = spec.options
+        self.action_space = (
+            gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+            if o.action_type == "continuous"
+            else gym.spaces.Discrete(15)
+        )
+        state_space = gym.spaces.Box(-np.inf, np.inf, (self.task.obs_dim,), np.float32)
+        pix_space = gym.spaces.Box(0, 255, (o.pixel_height, o.pixel_width, 3), np.uint8)
+        self.observation_space = {
+            "state": state_space,
+            "pixels": pix_space,
+            "dict": gym.spaces.Dict({"state": state_space, "pixels": pix_space}),
+        }[o.obs_type]
+
+    @property
+    def control_dt(self) -> float:
+        return self.spec.physics.control_dt
+
+    def reset_boats(self, idx, rngs, options: dict | None = None) -> None:
+        """Randomise, restart the clocks of and place boats ``idx``."""
+        from boat_gym.envs.randomize import apply_randomization
+
+        idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
+        apply_randomization(self.world, idx, rngs, self.spec, options, redraw=not self.shared_water)
+        worlds = np.unique(self.world.world_of_boat[idx])
+        if not self.shared_water:
+            self.world.reset_worlds(worlds)
+        self.task.reset(idx, rngs, self.world)
+
+    def step(self, actions: np.ndarray):
+        """One control step of every boat with ``(B, 2)`` [throttle, rudder]."""
+        self.world.set_controls(actions[:, 0], actions[:, 1])
+        self.world.step()
+        return self.task.evaluate(self.world, actions)
+
+    def observations(self, boats=None):
+        """Batched observations in the configured mode."""
+        t = self.spec.options.obs_type
+        state = None
+        if t in ("state", "dict"):
+            state = self.task.observe(self.world)
+            state = np.nan_to_num(state, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+            if t == "state":
+                return state
+        o = self.spec.options
+        pixels = np.stack([self.render_frame(b, o.pixel_width, o.pixel_height) for b in range(self.num_boats)])
+        return pixels if t == "pixels" else {"state": state, "pixels": pixels}
+
+    def infos(self, terms: dict, success: np.ndarray, reason: np.ndarray) -> dict:
+        """Batched info: every entry has a leading boat dimension."""
+        w = self.world
+        f = w.forces()
+        info = {
+            "position": w.position().copy(),
+            "velocity": w.velocity().copy(),
+            "orientation": w.orientation().copy(),
+            "angular_velocity": w.angular_velocity().copy(),
+            "submerged_volume": w.submerged_volume().copy(),
+            "forces": {k: f[k].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")},
+            "is_success": np.asarray(success, dtype=bool).copy(),
+            "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
+            "time": w.time[w.world_of_boat].copy(),
+            "num_wave_particles": self.wave_particles(),
+        }
+        info.update({f"reward_{k}": np.asarray(v, dtype=np.float64).copy() for k, v in terms.items()})
+        info.update(self.task.task_info())
+        return info
+
+    def zero_terms(self) -> dict:
+        return {k: np.zeros(self.num_boats) for k in self.task.reward_terms}
+
+    def wave_particles(self) -> np.ndarray:
+        """Live wave particles of each boat's world, ``(B,)`` int."""
+        wake = self.world.water.wake
+        n = np.asarray(getattr(wake, "num_particles", np.zeros(1)), dtype=np.int64).ravel()
+        if n.size == 1:
+            return np.full(self.num_boats, int(n[0]))
+        return n[self.world.world_of_boat]
+
+    def render_frame(self, b: int, width: int, height: int, camera=None, hud: bool = False) -> np.ndarray:
+        """One uint8 (height, width, 3) frame centred on boat ``b``."""
+        from boat_gym.render import Camera, Renderer
+
+        key = (width, height)
+        if key not in self._renderers:
+            h = self.world.hull
+            self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
+        o = self.spec.options
+        cam = camera or Camera(mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance)
+        hud_lines = self.hud(b) if hud else None
+        w = self.world
+        w.water.ambient.advance(w._ambient_times(0.0))
+        return self._renderers[key].render(
+            w.water, w.state_np, cam, boat_index=b, markers=self.task.markers(b), hud=hud_lines
+        )
+
+    def hud(self, b: int) -> dict:
+        s = self.world.state_np[b]
+        e = euler_from_quat(s[3:7])
+        thr, rud = self.world.controls_applied()[b]
+        return {
+            "speed": f"speed {np.linalg.norm(s[7:9]):5.2f} m/s",
+            "heading": f"heading {math.degrees(e[2]) % 360:5.1f} deg",
+            "throttle": f"throttle {thr:+.2f}  rudder {rud:+.2f}",
+        }
+
+    def close(self) -> None:
+        self._renderers.clear()
+
+
+def unbatch(info: dict, b: int = 0) -> dict:
+    """Entry ``b`` of a batched info dict, with Python scalars."""
+    out = {}
+    for k, v in info.items():
+        if isinstance(v, dict):
+            out[k] = unbatch(v, b)
+        else:
+            x = v[b]
+            if isinstance(x, np.generic):
+                x = x.item()
+            elif isinstance(x, np.ndarray):
+                x = x.copy()
+            out[k] = x
+    return out
+
+
 class BoatEnv(gym.Env):
     """Base Gymnasium env: one boat, one task (see the task envs' docstrings)."""
 
@@ -286,124 +428,51 @@ class BoatEnv(gym.Env):
 
     def __init__(self, render_mode: str | None = None, config=None, **kwargs) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
+            )
         self.render_mode = render_mode
-        self.spec_cfg = resolve_config(self.task_cls.config_cls, config, **kwargs)
-        from boat_gym.envs.sim import build_world
+        spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
+        self.core = BoatCore(self.task_cls, 1, spec)
+        self.spec_cfg = spec
+        self.world = self.core.world
+        self.task = self.core.task
+        self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
+        self.action_space = self.core.action_space
+        self.observation_space = self.core.observation_space
 
-        s = self.spec_cfg
-        self.world = build_world(1, s.sea, s.boat, s.physics)
-        self.task = self.task_cls(s.task, 1, s.physics)
-        self.metadata = dict(self.metadata, render_fps=round(1.0 / s.physics.control_dt))
-        self.action_space = (
-            gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-            if s.options.action_type == "continuous"
-            else gym.spaces.Discrete(15)
-        )
-        state_space = gym.spaces.Box(-np.inf, np.inf, (self.task.obs_dim,), np.float32)
-        o = s.options
-        pix_space = gym.spaces.Box(0, 255, (o.pixel_height, o.pixel_width, 3), np.uint8)
-        self.observation_space = {
-            "state": state_space,
-            "pixels": pix_space,
-            "dict": gym.spaces.Dict({"state": state_space, "pixels": pix_space}),
-        }[o.obs_type]
-        self._renderers: dict = {}
-        self._closed = False
-        self._last_info: dict = {}
-
-    # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        idx = np.array([0])
-        rngs = [self.np_random]
-        from boat_gym.envs.randomize import apply_randomization
-
-        apply_randomization(self.world, idx, rngs, self.spec_cfg, options)
-        self.world.reset_worlds(idx)
-        self.task.reset(idx, rngs, self.world)
-        obs = self._observation()
-        zero = {k: 0.0 for k in self.task.reward_terms}
-        info = self._info(zero, False, 0)
-        return obs, info
+        self.core.reset_boats([0], [self.np_random], options)
+        info = unbatch(self.core.infos(self.core.zero_terms(), np.zeros(1, bool), np.zeros(1, int)))
+        return self._obs(), info
 
     def step(self, action):
         a = validate_actions(action, self.spec_cfg.options.action_type, 1)
-        self.world.set_controls(a[:, 0], a[:, 1])
-        self.world.step()
-        reward, terms, success, done, reason = self.task.evaluate(self.world, a)
-        obs = self._observation()
-        info = self._info({k: float(v[0]) for k, v in terms.items()}, bool(success[0]), int(reason[0]))
-        return obs, float(reward[0]), bool(done[0]), False, info
+        reward, terms, success, done, reason = self.core.step(a)
+        info = unbatch(self.core.infos(terms, success, reason))
+        return self._obs(), float(reward[0]), bool(done[0]), False, info
+
+    def _obs(self):
+        obs = self.core.observations()
+        if isinstance(obs, dict):
+            return {k: v[0] for k, v in obs.items()}
+        return obs[0]
 
     def render(self):
         if self.render_mode != "rgb_array":
             return None
         o = self.spec_cfg.options
-        return self.render_frame(o.render_width, o.render_height)
+        return self.core.render_frame(0, o.render_width, o.render_height)
 
-    def close(self) -> None:
-        self._renderers.clear()
-        self._closed = True
+    def render_frame(self, width: int, height: int, camera=None, hud: bool = False) -> np.ndarray:
+        """A frame of any size and camera (the HUD drawn when ``hud``)."""
+        return self.core.render_frame(0, width, height, camera, hud)
 
-    # ------------------------------------------------------------------ helpers
     def water_height(self, points) -> np.ndarray:
         """Total surface height z (m) at (K, 2) world (x, y) points, at the
         env's current time: ``(K,)``."""
         return self.world.surface_height(points)[0]
 
-    def render_frame(self, width: int, height: int, camera=None, hud: bool = False) -> np.ndarray:
-        """One uint8 (height, width, 3) frame of boat 0 from the configured camera."""
-        from boat_gym.render import Camera, Renderer
-
-        key = (width, height)
-        if key not in self._renderers:
-            self._renderers[key] = Renderer(width, height, self.world.hull.vertices, self.world.hull.faces)
-        o = self.spec_cfg.options
-        cam = camera or Camera(mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance)
-        hud_lines = None
-        if hud:
-            s = self.world.state_np[0]
-            e = euler_from_quat(s[3:7])
-            thr, rud = self.world.controls_applied()[0]
-            hud_lines = {
-                "speed": f"{np.linalg.norm(s[7:9]):5.2f} m/s",
-                "heading": f"{math.degrees(e[2]) % 360:5.1f} deg",
-                "throttle": f"{thr:+.2f}  rudder {rud:+.2f}",
-            }
-        self.world.water.ambient.advance(self.world._ambient_times(0.0))
-        return self._renderers[key].render(
-            self.world.water, self.world.state_np, cam, boat_index=0,
-            markers=self.task.markers(0), hud=hud_lines,
-        )
-
-    def _observation(self):
-        t = self.spec_cfg.options.obs_type
-        state = None
-        if t in ("state", "dict"):
-            state = np.nan_to_num(self.task.observe(self.world)[0], posinf=0.0, neginf=0.0).astype(np.float32)
-            if t == "state":
-                return state
-        o = self.spec_cfg.options
-        pixels = self.render_frame(o.pixel_width, o.pixel_height)
-        return pixels if t == "pixels" else {"state": state, "pixels": pixels}
-
-    def _info(self, terms: dict, success: bool, reason: int) -> dict:
-        w = self.world
-        f = w.forces()
-        info = {
-            "position": w.position()[0].copy(),
-            "velocity": w.velocity()[0].copy(),
-            "orientation": w.orientation()[0].copy(),
-            "angular_velocity": w.angular_velocity()[0].copy(),
-            "submerged_volume": float(w.submerged_volume()[0]),
-            "forces": {k: f[k][0].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")},
-            "is_success": bool(success),
-            "termination_reason": REASONS[reason],
-            "time": float(w.time[0]),
-            "num_wave_particles": int(np.asarray(getattr(w.water.wake, "num_particles", [0])).sum()),
-        }
-        info.update({f"reward_{k}": float(v) for k, v in terms.items()})
-        info.update(self.task.task_info(0))
-        self._last_info = info
-        return info
+    def close(self) -> None:
+        self.core.close()

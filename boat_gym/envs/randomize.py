@@ -50,12 +50,13 @@ def _check_options(options: dict) -> dict:
     return out
 
 
-def apply_randomization(world, idx, rngs, spec, options: dict | None = None) -> None:
+def apply_randomization(world, idx, rngs, spec, options: dict | None = None, redraw: bool = True) -> None:
     """Draw (or take from ``options``) each boat's parameters and redraw its sea.
 
     ``options`` keys (all optional): ``mass_scale``, ``com_shift`` ((3,) m, body
     axes), ``thrust_scale``, ``current`` ((2,) m/s, world), ``sea_state``,
-    ``wind_speed`` (m/s), ``wind_direction`` (rad).
+    ``wind_speed`` (m/s), ``wind_direction`` (rad). ``redraw=False`` keeps the
+    sea (a sea shared by several boats is not redrawn when one of them resets).
     """
     options = _check_options(options or {})
     r = spec.randomization
@@ -79,5 +80,5 @@ def apply_randomization(world, idx, rngs, spec, options: dict | None = None) -> 
             sea_opts["wind_speed"] = _draw(rng, r.wind_speed)
         if "wind_direction" not in sea_opts and r.wind_direction is not None:
             sea_opts["wind_direction"] = _draw(rng, r.wind_direction)
-        w = int(world.water.ambient_index_np[b]) if not world.water.calm else int(b)
-        redraw_sea(world, [w], [rng], spec.sea, sea_opts)
+        if redraw:
+            redraw_sea(world, [int(world.water.ambient_index_np[b])], [rng], spec.sea, sea_opts)

@@ -128,12 +128,12 @@ class WaypointTask(Task):
         wp[:, :2] = self.waypoints[b]
         return {"waypoints": wp, "active_waypoint": int(self.index[b])}
 
-    def task_info(self, b: int) -> dict:
+    def task_info(self) -> dict:
         cur, _ = self._targets()
         return {
-            "waypoint_index": int(self.index[b]),
-            "target": cur[b].copy(),
-            "distance": float(self.prev_dist[b]),
+            "waypoint_index": self.index.copy(),
+            "target": cur.copy(),
+            "distance": self.prev_dist.copy(),
         }
 
 

@@ -103,6 +103,21 @@ def ittc1957(rn: float, rn_min: float) -> float:
 
 
 @ti.func
+def fast_pow(x: float, e: float) -> float:
+    """x^e for x >= 0, with the common exponents 0.5, 1 and 2 done without exp/log."""
+    r = 0.0
+    if e == 0.5:
+        r = ti.sqrt(x)
+    elif e == 1.0:
+        r = x
+    elif e == 2.0:
+        r = x * x
+    elif x > 0.0:
+        r = ti.pow(x, e)
+    return r
+
+
+@ti.func
 def viscous_force(n: ti.math.vec3, vr: ti.math.vec3, area: float, cf: float, rho: float) -> ti.math.vec3:
     """Skin friction on one submerged triangle (spec 3.2): 1/2 rho C_f S |v|^2
     along minus the tangential flow direction; zero when the flow is normal
@@ -127,9 +142,9 @@ def pressure_drag(
     if vmag > 1e-9:
         cos_t = vr.dot(n) / vmag
         if cos_t >= 0.0:
-            f = -(cpd1 * vmag + cpd2 * vmag * vmag) * area * ti.pow(cos_t, fp) * n
+            f = -(cpd1 * vmag + cpd2 * vmag * vmag) * area * fast_pow(cos_t, fp) * n
         else:
-            f = (csd1 * vmag + csd2 * vmag * vmag) * area * ti.pow(-cos_t, fs) * n
+            f = (csd1 * vmag + csd2 * vmag * vmag) * area * fast_pow(-cos_t, fs) * n
     return f
 
 
@@ -193,13 +208,20 @@ def boat_substep(
         i0 = faces[j, 0]
         i1 = faces[j, 1]
         i2 = faces[j, 2]
+        h0 = scratch[b, i0, 3]
+        h1 = scratch[b, i1, 3]
+        h2 = scratch[b, i2, 3]
+        if h0 > 0.0 and h1 > 0.0 and h2 > 0.0:
+            # dry triangle: nothing submerged this step
+            tribuf[b, parity, j, 0] = 0.0
+            continue
         p0 = ti.math.vec3(scratch[b, i0, 0], scratch[b, i0, 1], scratch[b, i0, 2])
         p1 = ti.math.vec3(scratch[b, i1, 0], scratch[b, i1, 1], scratch[b, i1, 2])
         p2 = ti.math.vec3(scratch[b, i2, 0], scratch[b, i2, 1], scratch[b, i2, 2])
         cr = (p1 - p0).cross(p2 - p0)
         s_full = 0.5 * cr.norm()
         n = cr / ti.max(cr.norm(), 1e-20)
-        m = clip_triangle(p0, p1, p2, scratch[b, i0, 3], scratch[b, i1, 3], scratch[b, i2, 3])
+        m = clip_triangle(p0, p1, p2, h0, h1, h2)
         cnt = ti.cast(m[6, 0], ti.i32)
         a_sub = 0.0
         for k in range(cnt):
@@ -245,7 +267,7 @@ def boat_substep(
                     gamma = (a_sub * speed_j - a_prev * v_prev.norm()) / (s_full * dt)
                     f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / dt
                     ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
-                    fs = ti.pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
+                    fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
                     f_slam += fs
                     t_slam += (cj - p).cross(fs)
     # guard: the slamming impulse of one step never more than stops the boat
@@ -271,21 +293,22 @@ def boat_substep(
         area = sub[b, k, 6]
         vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
         depth = sub[b, k, 10]
-        r = c - p
+        f_tri = ti.math.vec3(0.0)
         if cfg[C_BUOY] > 0.0:
             fb = -rho * g * depth * area * n
             if cfg[C_FULL] <= 0.0:
                 fb = ti.math.vec3(0.0, 0.0, fb[2])
             f_b += fb
-            torque += r.cross(fb)
+            f_tri += fb
         if cfg[C_VISC] > 0.0:
             fv = viscous_force(n, vr, area, cf, rho)
             f_v += fv
-            torque += r.cross(fv)
+            f_tri += fv
         if cfg[C_PRESS] > 0.0:
             fp = pressure_drag(n, vr, area, cfg[C_CPD1], cfg[C_CPD2], cfg[C_FP], cfg[C_CSD1], cfg[C_CSD2], cfg[C_FS])
             f_p += fp
-            torque += r.cross(fp)
+            f_tri += fp
+        torque += (c - p).cross(f_tri)
 
     # engine thrust at the stern, only while the thrust point is under water
     tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p

@@ -1,0 +1,185 @@
+"""The native batched vector env: N boats stepped in the same kernel launches.
+
+``gymnasium.make_vec("boat_gym/Waypoint-v0", num_envs=N,
+vectorization_mode="vector_entry_point")`` builds a :class:`BoatVectorEnv`:
+one :class:`boat_gym.world.World` of N boats (no Python loop over sub-envs in
+the physics), Gymnasium 1.x next-step autoreset, per-sub-env seeds, and
+independent water per sub-env (one ocean world and one wake world per boat),
+or one sea shared by every boat with ``shared_water=True``.
+
+Sub-env ``i`` seeded with ``seed + i`` reproduces a single env seeded with
+``seed + i`` (same initial state, same sea, same rollout under the same
+actions) within float tolerance.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from boat_gym.envs.base import BoatCore, resolve_config, validate_actions
+from boat_gym.envs.waypoint import WaypointTask
+
+__all__ = ["BoatVectorEnv", "WaypointVectorEnv", "make_vector"]
+
+
+class BoatVectorEnv(VectorEnv):
+    """N boats of one task in one batched world.
+
+    Args:
+        num_envs: N.
+        render_mode: ``"rgb_array"`` (``render()`` returns a tuple of N frames).
+        max_episode_steps: truncation length (given by ``make_vec`` from the
+            registered id).
+        shared_water: one sea (and one wake world) for every boat.
+        config, **kwargs: as for the single env.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10, "autoreset_mode": AutoresetMode.NEXT_STEP}
+    task_cls: type = None
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+        shared_water: bool = False,
+        config=None,
+        **kwargs,
+    ) -> None:
+        if int(num_envs) < 1:
+            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        if max_episode_steps is not None and int(max_episode_steps) < 1:
+            raise ValueError(f"max_episode_steps must be >= 1, got {max_episode_steps}")
+        self.num_envs = int(num_envs)
+        self.render_mode = render_mode
+        self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
+        self.spec_cfg = spec
+        self.core = BoatCore(self.task_cls, self.num_envs, spec, shared_water=shared_water)
+        self.world = self.core.world
+        self.task = self.core.task
+        self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
+        self.single_action_space = self.core.action_space
+        self.single_observation_space = self.core.observation_space
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
+        self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+
+    # ------------------------------------------------------------------ seeding
+    def _seed(self, seed) -> None:
+        if seed is None:
+            return
+        seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
+        self._rngs = [seeding.np_random(s)[0] if s is not None else self._rngs[i] for i, s in enumerate(seeds)]
+
+    @property
+    def np_random_generators(self) -> list[np.random.Generator]:
+        """Each sub-env's random generator."""
+        return self._rngs
+
+    # ------------------------------------------------------------------ API
+    def reset(self, *, seed=None, options: dict | None = None):
+        """Reset every sub-env (``options["reset_mask"]`` (N,) bool resets only those)."""
+        self._seed(seed)
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        idx = np.arange(self.num_envs) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
+        self._reset_idx(idx, options)
+        zero = self.core.zero_terms()
+        info = self.core.infos(zero, np.zeros(self.num_envs, bool), np.zeros(self.num_envs, int))
+        return self.core.observations(), self._with_masks(info)
+
+    def _reset_idx(self, idx: np.ndarray, options: dict | None = None) -> None:
+        if len(idx) == 0:
+            return
+        self.core.reset_boats(idx, [self._rngs[i] for i in idx], options)
+        self._elapsed[idx] = 0
+        self._autoreset[idx] = False
+
+    def step(self, actions):
+        a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
+        # next-step autoreset: sub-envs that ended last step restart now and
+        # report their first observation (reward 0, not terminated)
+        resetting = np.flatnonzero(self._autoreset)
+        a[resetting] = 0.0
+        reward, terms, success, done, reason = self.core.step(a)
+        self._elapsed += 1
+        truncated = np.zeros(self.num_envs, dtype=bool)
+        if self.max_episode_steps is not None:
+            truncated = (self._elapsed >= self.max_episode_steps) & ~done
+        terminated = done.copy()
+        if len(resetting):
+            self._reset_idx(resetting)
+            reward[resetting] = 0.0
+            terminated[resetting] = False
+            truncated[resetting] = False
+            success[resetting] = False
+            reason[resetting] = 0
+            for v in terms.values():
+                v[resetting] = 0.0
+        self._autoreset = terminated | truncated
+        info = self.core.infos(terms, success, reason)
+        return self.core.observations(), reward.astype(np.float64), terminated, truncated, self._with_masks(info)
+
+    def step_same_step(self, actions):
+        """A step with same-step autoreset (as SB3 expects): ended sub-envs are
+        reset at once; their last observation is returned separately.
+
+        Returns ``(obs, reward, terminated, truncated, info, final_obs)``;
+        ``final_obs`` is the batch of observations *before* the resets.
+        """
+        a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
+        reward, terms, success, done, reason = self.core.step(a)
+        self._elapsed += 1
+        truncated = np.zeros(self.num_envs, dtype=bool)
+        if self.max_episode_steps is not None:
+            truncated = (self._elapsed >= self.max_episode_steps) & ~done
+        info = self.core.infos(terms, success, reason)
+        final_obs = self.core.observations()
+        ended = np.flatnonzero(done | truncated)
+        obs = final_obs
+        if len(ended):
+            self._reset_idx(ended)
+            obs = self.core.observations()
+        return obs, reward.astype(np.float64), done, truncated, info, final_obs
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        o = self.spec_cfg.options
+        return tuple(self.core.render_frame(b, o.render_width, o.render_height) for b in range(self.num_envs))
+
+    def water_height(self, points) -> np.ndarray:
+        """Surface height (m) at (K, 2) or (N, K, 2) world (x, y) points: ``(N, K)``."""
+        return self.world.surface_height(points)
+
+    def close_extras(self, **kwargs) -> None:
+        self.core.close()
+
+    def _with_masks(self, info: dict) -> dict:
+        out = {}
+        for k, v in info.items():
+            out[k] = self._with_masks(v) if isinstance(v, dict) else v
+            out[f"_{k}"] = np.ones(self.num_envs, dtype=bool)
+        return out
+
+
+class WaypointVectorEnv(BoatVectorEnv):
+    """Native vector env of ``boat_gym/Waypoint-v0`` (see :class:`boat_gym.envs.waypoint.WaypointEnv`)."""
+
+    task_cls = WaypointTask
+
+
+def make_vector(env_id: str, num_envs: int, **kwargs) -> BoatVectorEnv:
+    """Shorthand for ``gymnasium.make_vec(env_id, num_envs, vectorization_mode="vector_entry_point")``."""
+    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
