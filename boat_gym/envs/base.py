@@ -395,9 +395,10 @@ class BoatCore:
         e = euler_from_quat(s[3:7])
         thr, rud = self.world.controls_applied()[b]
         return {
-            "speed": f"speed {np.linalg.norm(s[7:9]):5.2f} m/s",
-            "heading": f"heading {math.degrees(e[2]) % 360:5.1f} deg",
-            "throttle": f"throttle {thr:+.2f}  rudder {rud:+.2f}",
+            "speed": f"{np.linalg.norm(s[7:9]):5.2f} m/s",
+            "heading": f"{math.degrees(e[2]) % 360:5.1f} deg",
+            "throttle": f"{thr:+.2f}",
+            "rudder": f"{rud:+.2f}",
         }
 
     def close(self) -> None:

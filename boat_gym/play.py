@@ -1,0 +1,155 @@
+"""Drive a boat yourself: ``python -m boat_gym.play`` (needs the ``play`` extra, pygame).
+
+Controls (as in the source thesis, table 5.1):
+
+| key / mouse | action |
+|-------------|--------|
+| W / S | more forward / reverse throttle (held) |
+| A / D | rudder to port (left) / starboard (right) while held |
+| mouse motion | orbit the camera around the boat |
+| mouse wheel | zoom in / out |
+| right click | lock / unlock the camera |
+| Space | pause / resume |
+| Escape | quit |
+
+A HUD shows speed, heading, throttle and rudder. Runs headless with
+``SDL_VIDEODRIVER=dummy`` (for tests).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+__all__ = ["PlayApp", "main"]
+
+
+class PlayApp:
+    """A pygame window around one boat_gym env.
+
+    Args:
+        env_id: a boat_gym id.
+        width, height: window size, px.
+        throttle_rate: throttle change per second while W / S are held, 1/s.
+        **env_kwargs: passed to ``gymnasium.make``.
+    """
+
+    def __init__(self, env_id: str = "boat_gym/Waypoint-v0", width: int = 960, height: int = 540,
+                 throttle_rate: float = 1.0, seed: int | None = 0, **env_kwargs) -> None:
+        try:
+            import pygame
+        except ImportError as exc:  # pragma: no cover - depends on the extra
+            raise ImportError("play mode needs pygame: pip install 'boat_gym[play]'") from exc
+        import gymnasium as gym
+
+        import boat_gym  # noqa: F401
+        from boat_gym.render import Camera
+
+        self.pg = pygame
+        pygame.init()
+        self.screen = pygame.display.set_mode((int(width), int(height)))
+        pygame.display.set_caption(f"boat_gym - {env_id}")
+        self.env = gym.make(env_id, **env_kwargs)
+        self.obs, self.info = self.env.reset(seed=seed)
+        self.width, self.height = int(width), int(height)
+        self.camera = Camera(mode="chase", yaw=0.0, pitch=0.35, distance=14.0)
+        self.throttle = 0.0
+        self.rudder = 0.0
+        self.throttle_rate = float(throttle_rate)
+        self.paused = False
+        self.camera_locked = False
+        self.running = True
+        self.steps = 0
+        self.dt = self.env.unwrapped.spec_cfg.physics.control_dt
+        self._held: set[int] = set()
+
+    # ------------------------------------------------------------- input
+    def handle_event(self, event) -> None:
+        pg = self.pg
+        if event.type == pg.QUIT:
+            self.running = False
+        elif event.type == pg.KEYDOWN:
+            if event.key == pg.K_ESCAPE:
+                self.running = False
+            elif event.key == pg.K_SPACE:
+                self.paused = not self.paused
+            else:
+                self._held.add(event.key)
+        elif event.type == pg.KEYUP:
+            self._held.discard(event.key)
+        elif event.type == pg.MOUSEBUTTONDOWN and event.button == 3:
+            self.camera_locked = not self.camera_locked
+        elif event.type == pg.MOUSEWHEEL:
+            self.camera.distance = float(np.clip(self.camera.distance * (0.9 ** event.y), 3.0, 200.0))
+        elif event.type == pg.MOUSEMOTION and not self.camera_locked:
+            dx, dy = event.rel
+            self.camera.yaw -= 0.005 * dx
+            self.camera.pitch = float(np.clip(self.camera.pitch + 0.005 * dy, 0.02, 1.5))
+
+    def _update_controls(self) -> None:
+        pg = self.pg
+        if pg.K_w in self._held:
+            self.throttle = min(1.0, self.throttle + self.throttle_rate * self.dt)
+        if pg.K_s in self._held:
+            self.throttle = max(-1.0, self.throttle - self.throttle_rate * self.dt)
+        left, right = pg.K_a in self._held, pg.K_d in self._held
+        self.rudder = 1.0 if left and not right else -1.0 if right and not left else 0.0
+
+    # ------------------------------------------------------------- loop
+    def tick(self, events=None) -> np.ndarray:
+        """Handle events, advance one control step (unless paused), draw; returns the frame."""
+        for event in self.pg.event.get() if events is None else events:
+            self.handle_event(event)
+        self._update_controls()
+        if not self.paused and self.running:
+            action = np.array([self.throttle, self.rudder], dtype=np.float32)
+            self.obs, _, term, trunc, self.info = self.env.step(action)
+            self.steps += 1
+            if term or trunc:
+                self.obs, self.info = self.env.reset()
+        frame = self.env.unwrapped.render_frame(self.width, self.height, camera=self.camera, hud=True)
+        if self.paused:
+            frame[: 24, -90:] = 0
+        surf = self.pg.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
+        self.screen.blit(surf, (0, 0))
+        self.pg.display.flip()
+        return frame
+
+    def run(self, max_steps: int | None = None) -> None:
+        clock = self.pg.time.Clock()
+        fps = round(1.0 / self.dt)
+        while self.running and (max_steps is None or self.steps < max_steps):
+            self.tick()
+            clock.tick(fps)
+        self.close()
+
+    def close(self) -> None:
+        self.env.close()
+        self.pg.quit()
+
+    def heading(self) -> float:
+        """Current heading, rad (from world +x towards +y)."""
+        return math.atan2(self.obs[10], self.obs[11])
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description="Drive a boat_gym boat with the keyboard and mouse.")
+    parser.add_argument("--env", default="boat_gym/Waypoint-v0", help="environment id")
+    parser.add_argument("--width", type=int, default=960)
+    parser.add_argument("--height", type=int, default=540)
+    parser.add_argument("--sea-state", type=int, default=None, help="WMO sea-state code 0-6")
+    parser.add_argument("--no-wake", action="store_true", help="switch the wake off")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    kwargs = {}
+    if args.sea_state is not None:
+        kwargs["sea_state"] = args.sea_state
+    if args.no_wake:
+        kwargs["wake"] = False
+    PlayApp(args.env, args.width, args.height, seed=args.seed, **kwargs).run()
+
+
+if __name__ == "__main__":
+    main()
