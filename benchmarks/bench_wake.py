@@ -1,0 +1,303 @@
+"""Wave-particle wake benchmark: prints JSON (medians over several runs, ms).
+
+    python benchmarks/bench_wake.py [--runs 15] [--quick]
+
+Figures:
+- ``step_ms``: one Wake.step (split scan + commit + map) with 10k / 100k live
+  particles spread over the 512^2 / 100 m map, per filter;
+- ``generator_ms``: the extra cost of emitting from a hull (box, 448 rows);
+- ``map_ms``: the map rebuild alone, per filter, and the exact filter's
+  error against the footprint map (= the analytic sum at texel centres);
+- ``split_due``: finding the particles due, full scan vs. a step-indexed
+  schedule (bucket per step, as in the thesis) at 100k live particles;
+- ``rl``: 64 worlds x 1 boat with ``WakeConfig.rl()`` after a warm-up run of
+  boxes moving at 5 m/s.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+import taichi as ti
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from boat_gym import backend  # noqa: E402
+
+
+def median_ms(fn, runs):
+    fn()
+    ti.sync()
+    out = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        ti.sync()
+        out.append((time.perf_counter() - t0) * 1e3)
+    return float(np.median(out))
+
+
+def nd(a, dtype=None):
+    a = np.asarray(a)
+    arr = ti.ndarray(dtype or backend.real(), a.shape)
+    arr.from_numpy(a.astype(np.int32 if dtype == ti.i32 else backend.real_np()))
+    return arr
+
+
+def box_rows(cx, cy, vel, length=8.0, beam=3.0, draft=0.6, nx=16, ny=6):
+    rows = []
+    dx, dy = length / nx, beam / ny
+    for i in range(nx):
+        for j in range(ny):
+            x = cx - length / 2 + (i + 0.5) * dx
+            y = cy - beam / 2 + (j + 0.5) * dy
+            rows.append([x, y, -draft, 0, 0, -1, dx * dy, *vel, draft, 0])
+    for j in range(ny):
+        y = cy - beam / 2 + (j + 0.5) * dy
+        for sgn in (1, -1):
+            rows.append(
+                [cx + sgn * length / 2, y, -draft / 2, sgn, 0, 0, dy * draft, *vel, draft / 2, 0]
+            )
+    for i in range(nx):
+        x = cx - length / 2 + (i + 0.5) * dx
+        for sgn in (1, -1):
+            rows.append(
+                [x, cy + sgn * beam / 2, -draft / 2, 0, sgn, 0, dx * draft, *vel, draft / 2, 0]
+            )
+    return np.array(rows)
+
+
+class Hulls:
+    def __init__(self, nb, rows=None):
+        self.state_np = np.zeros((nb, 13))
+        self.state_np[:, 3] = 1.0
+        self.state_np[:, 1] = 0.0
+        self.rows = rows
+        n = 0 if rows is None else len(rows)
+        self.sub_np = np.zeros((nb, max(n, 8), 12))
+        if rows is not None:
+            self.sub_np[:, :n] = rows
+        self.state = nd(self.state_np)
+        self.sub = nd(self.sub_np)
+        self.nsub = nd(np.full(nb, n), ti.i32)
+
+    def move(self, dxy):
+        self.state_np[:, 0:2] += dxy
+        self.sub_np[:, :, 0:2] += dxy
+        self.state.from_numpy(self.state_np.astype(backend.real_np()))
+        self.sub.from_numpy(self.sub_np.astype(backend.real_np()))
+
+
+def filled_wake(n, filt, rng, cap=100_000):
+    from boat_gym.water.wake import Wake, WakeConfig
+
+    wk = Wake(1, config=WakeConfig(capacity=cap, filter=filt))
+    xy = rng.uniform(-48, 48, size=(n, 2))
+    th = rng.uniform(0, 2 * math.pi, n)
+    rows = np.zeros((n, 8))
+    rows[:, 0:2] = xy - np.stack([np.cos(th), np.sin(th)], 1)
+    rows[:, 2] = np.cos(th)
+    rows[:, 3] = np.sin(th)
+    rows[:, 4] = 1.0
+    rows[:, 5] = 0.0
+    rows[:, 6] = rng.uniform(-0.05, 0.05, n)
+    rows[:, 7] = 1e-3  # never splits within the benchmark
+    wk.add_particles(0, rows)
+    return wk
+
+
+# -- the thesis's step-indexed split schedule, for comparison with the scan ----
+
+
+@ti.kernel
+def _schedule_push(
+    bucket: ti.types.ndarray(dtype=ti.i32, ndim=2),
+    count: ti.types.ndarray(dtype=ti.i32, ndim=1),
+    tsplit: ti.types.ndarray(ndim=1),
+    first: ti.i32,
+    n: ti.i32,
+    step: ti.i32,
+    dt: float,
+):
+    """Insert slots first..first+n (new particles) into the bucket of their
+    split step (a ring of K buckets; farther ones wait in the last)."""
+    k = bucket.shape[0]
+    for q in range(n):
+        s = first + q
+        ahead = ti.min(ti.max(ti.cast(ti.ceil(tsplit[s] / dt), ti.i32) - step, 1), k - 1)
+        bk = (step + ahead) % k
+        j = ti.atomic_add(count[bk], 1)
+        if j < bucket.shape[1]:
+            bucket[bk, j] = s
+
+
+@ti.kernel
+def _schedule_pop(
+    bucket: ti.types.ndarray(dtype=ti.i32, ndim=2),
+    count: ti.types.ndarray(dtype=ti.i32, ndim=1),
+    tsplit: ti.types.ndarray(ndim=1),
+    out: ti.types.ndarray(dtype=ti.i32, ndim=1),
+    step: ti.i32,
+    t: float,
+):
+    bk = step % bucket.shape[0]
+    for j in range(ti.min(count[bk], bucket.shape[1])):
+        s = bucket[bk, j]
+        if tsplit[s] <= t:  # still valid (not overwritten)
+            ti.atomic_add(out[0], 1)
+    count[bk] = 0
+
+
+@ti.kernel
+def _scan_due(tev: ti.types.ndarray(ndim=2), out: ti.types.ndarray(dtype=ti.i32, ndim=1), t: float):
+    """Pass 1 of the split scan: count the due slots per chunk of 2048."""
+    nch = (tev.shape[1] + 2047) // 2048
+    for w, ch in ti.ndrange(tev.shape[0], nch):
+        cnt = 0
+        for s in range(ch * 2048, ti.min(tev.shape[1], (ch + 1) * 2048)):
+            if tev[w, s] <= t:
+                cnt += 1
+        out[ch % out.shape[0]] = cnt
+
+
+def bench_split_due(runs, n=100_000, new_per_step=1000):
+    rng = np.random.default_rng(1)
+    ts = rng.uniform(0.1, 60.0, n)
+    tev = nd(ts[None, :])
+    tsp = nd(ts)
+    k, width = 256, 8192
+    bucket = ti.ndarray(ti.i32, (k, width))
+    count = ti.ndarray(ti.i32, (k,))
+    count.fill(0)
+    out = ti.ndarray(ti.i32, (64,))
+    dt = 0.1
+    state = {"step": 0}
+
+    def schedule_step():
+        st = state["step"]
+        first = (st * new_per_step) % (n - new_per_step)
+        _schedule_push(bucket, count, tsp, first, new_per_step, st, dt)
+        _schedule_pop(bucket, count, tsp, out, st, st * dt)
+        state["step"] = st + 1
+
+    def scan_step():
+        _scan_due(tev, out, 0.05)  # nothing due: the scan's fixed cost
+
+    return {
+        "scan_ms": median_ms(scan_step, runs),
+        "schedule_ms": median_ms(schedule_step, runs),
+        "live": n,
+        "schedule_new_per_step": new_per_step,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=15)
+    ap.add_argument("--quick", action="store_true", help="fewer runs, no 100k exact map")
+    args = ap.parse_args()
+    runs = 5 if args.quick else args.runs
+    info = backend.init()
+    from boat_gym.water.wake import Wake, WakeConfig
+
+    rng = np.random.default_rng(0)
+    res = {
+        "backend": info.resolved,
+        "precision": info.precision,
+        "cpu_threads": os.cpu_count(),
+        "step_ms": {},
+        "map_ms": {},
+    }
+    still = Hulls(1)
+    hull = Hulls(1, box_rows(0, 0, (5.0, 0, 0)))
+    for n in (10_000, 100_000):
+        for filt in ("footprint", "exact"):
+            if args.quick and filt == "exact" and n == 100_000:
+                continue
+            wk = filled_wake(n, filt, rng)
+            clock = {"t": 0.0}
+
+            def step(wk=wk, src=still, clock=clock):
+                clock["t"] += 0.1
+                wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub)
+
+            res["step_ms"][f"{filt}_{n // 1000}k"] = median_ms(step, runs)
+            res["map_ms"][f"{filt}_{n // 1000}k"] = median_ms(
+                lambda wk=wk: wk.rebuild_maps(still.state), runs
+            )
+    # exact filter vs footprint (analytic) on the same particles
+    err = {}
+    for n in (10_000,):
+        wf = filled_wake(n, "footprint", np.random.default_rng(5))
+        we = filled_wake(n, "exact", np.random.default_rng(5))
+        wf.rebuild_maps(still.state)
+        we.rebuild_maps(still.state)
+        mf = wf.map_numpy()[0][0, ..., :3]
+        me = we.map_numpy()[0][0, ..., :3]
+        d = me - mf
+        err = {
+            "particles": n,
+            "max_abs_m": float(np.abs(d).max()),
+            "rms_m": float(np.sqrt((d**2).mean())),
+            "rms_over_rms_signal": float(np.sqrt((d**2).mean() / (mf**2).mean())),
+            "max_over_max_amplitude": float(np.abs(d).max() / 0.05),
+        }
+    res["exact_vs_footprint_error"] = err
+    res["split_due"] = bench_split_due(runs)
+    # generator alone: a tiny map and an empty ring, with / without a hull
+    gcfg = WakeConfig(capacity=4096, map_resolution=8, map_size=8.0, radius=0.5)
+    gen = {}
+    for key, src in (("still", still), ("hull", hull)):
+        wk = Wake(1, config=gcfg)
+        clock = {"t": 0.0}
+
+        def gstep(wk=wk, src=src, clock=clock):
+            clock["t"] += 0.1
+            wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub)
+
+        gen[key] = median_ms(gstep, runs)
+    res["generator_ms"] = {
+        "step_with_hull_tiny_map": gen["hull"],
+        "step_without_hull_tiny_map": gen["still"],
+        "generator": gen["hull"] - gen["still"],
+        "hull_rows": int(len(hull.rows)),
+        "silhouette": gcfg.silhouette_resolution,
+    }
+    # RL setting: 64 worlds, one boat each, boxes at 5 m/s
+    nw = 64
+    cfg = WakeConfig.rl()
+    wk = Wake(nw, config=cfg)
+    src = Hulls(nw, box_rows(0, 0, (5.0, 0, 0)))
+    t = 0.0
+    for _ in range(100 if not args.quick else 40):
+        t += 0.1
+        src.move((0.5, 0.0))
+        wk.step(t, 0.1, src.state, src.sub, src.nsub)
+    clock = {"t": t}
+
+    def rl_step():
+        clock["t"] += 0.1
+        wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub)
+
+    res["rl"] = {
+        "worlds": nw,
+        "config": {
+            "capacity": cfg.capacity,
+            "map": f"{cfg.map_resolution}^2 over {cfg.map_size} m",
+            "silhouette": cfg.silhouette_resolution,
+            "damping_time_s": cfg.damping_time,
+            "min_amplitude_m": cfg.min_amplitude,
+        },
+        "live_per_world_mean": float(wk.num_particles.mean()),
+        "step_ms": median_ms(rl_step, runs),
+        "map_ms": median_ms(lambda: wk.rebuild_maps(src.state), runs),
+    }
+    print(json.dumps(res, indent=2))
+
+
+if __name__ == "__main__":
+    main()

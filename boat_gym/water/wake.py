@@ -1,0 +1,497 @@
+"""The interactive wake: wave particles emitted by the hulls (spec section 5).
+
+:class:`Wake` is a wake model in the sense of ``docs/CONTRACTS.md``: it owns
+one ring buffer of wave particles per *wake world* (boats of one world share
+their particles and see each other's wakes), emits particles from the
+submerged-triangle buffer the hull writes, advances / splits / culls them, and
+rebuilds one displacement map per boat, centred on the boat.
+
+One :meth:`Wake.step` = two kernel launches whatever the number of boats and
+worlds, with no host copy (the world times are kept on the device and only
+uploaded when they do not continue by ``dt``, e.g. after a reset):
+
+1. ``wake_generator.step_kernel``: split / cull the particles due (:mod:`wake_particles`),
+   generate this step's particles from the hulls (:mod:`wake_generator`),
+   commit both into the rings;
+2. ``wake_map.map_kernel``: rebuild the maps (:mod:`wake_map`).
+
+Everything is deterministic: the same inputs give bit-identical particles and
+maps however the threads are scheduled.
+
+Particle speed: deep-water waves of wavelength lambda travel at
+``sqrt(g lambda / (2 pi))``; a particle of radius r is a crest of width 2r,
+so by default ``c = sqrt(g r / pi)`` (2.50 m/s for r = 2 m; the thesis's
+reference code used 0.5 m/s, which makes wakes five times too narrow in
+angle). With a constant c the envelope of the wake of a source at speed U is
+the Mach cone of half-angle ``asin(c / U)``; the Kelvin half-angle 19.5 deg is
+reached at U = 3 c (7.5 m/s = 14.6 kn for r = 2 m).
+"""
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+import taichi as ti
+
+from boat_gym import backend
+from boat_gym.water import wake_generator as wg
+from boat_gym.water import wake_map as wm
+from boat_gym.water import wake_particles as wp
+from boat_gym.water.wake_particles import particle_displacement
+
+__all__ = ["WakeConfig", "Wake", "particle_displacement", "GRAVITY"]
+
+#: gravitational acceleration, m/s^2
+GRAVITY = 9.81
+
+_FILTERS = ("footprint", "exact")
+#: most texels of the filter radius r / cell
+MAX_HALO = 64
+
+
+@dataclass(frozen=True)
+class WakeConfig:
+    """Wave-particle wake parameters (validated on construction).
+
+    capacity: particles per wake world (ring buffer size), in [16, 2**24];
+        when full the oldest are overwritten. Default 100,000 (thesis).
+    radius: particle radius r, m, in (0, 50]; the wave crest is 2r wide.
+        Default 2.0 (reference).
+    speed: particle speed c, m/s, in (0, 100], or None for the deep-water
+        phase speed of wavelength 2r, ``sqrt(g r / pi)`` (default; 2.50 m/s
+        at r = 2 m). See :attr:`particle_speed`.
+    min_amplitude: particles (new, children, or damped) with |a| below this
+        are dropped, m, in [0, 1]. Default 1e-4.
+    damping_time: e-folding time tau of the amplitude, s, in (0, inf];
+        inf (default) = no damping.
+    silhouette_resolution: S, texels per side of the hull silhouette, a power
+        of two in [8, 256]. Default 32 (thesis).
+    direct_depth_tolerance: an upward-facing triangle whose depth is within
+        this of its silhouette texel's top is "direct", m, in [0, 10].
+        Default 0.05.
+    map_resolution: M, texels per side of each boat's map, in [8, 4096].
+        Default 512 (thesis).
+    map_size: side of each boat's map, m, in (0, 10000]. Default 100.0
+        (reference); r / (map_size / M) must not exceed 64 texels.
+    filter: ``"footprint"`` (per-particle exact splatting, default) or
+        ``"exact"`` (point splat + windowed convolution, thesis 4.3.3).
+    split_capacity: most split children staged per world per step, in
+        [1, 2**24], or None for ``max(1024, capacity // 4)``; a parent whose
+        children do not fit splits the next step.
+    active: False switches the wake off: maps are zero and marked inactive
+        (``meta[:, 3] = 0``), :meth:`Wake.step` does nothing.
+    """
+
+    capacity: int = 100_000
+    radius: float = 2.0
+    speed: float | None = None
+    min_amplitude: float = 1e-4
+    damping_time: float = math.inf
+    silhouette_resolution: int = 32
+    direct_depth_tolerance: float = 0.05
+    map_resolution: int = 512
+    map_size: float = 100.0
+    filter: str = "footprint"
+    split_capacity: int | None = None
+    active: bool = True
+
+    def __post_init__(self) -> None:
+        def check(name, ok, allowed):
+            if not ok:
+                raise ValueError(
+                    f"WakeConfig.{name} must be {allowed}, got {getattr(self, name)!r}"
+                )
+
+        def is_int(v):
+            return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+
+        def is_num(v):
+            return (
+                isinstance(v, (int, float, np.number))
+                and not isinstance(v, bool)
+                and not (isinstance(v, float) and math.isnan(v))
+            )
+
+        check(
+            "capacity",
+            is_int(self.capacity) and 16 <= self.capacity <= 2**24,
+            "an int in [16, 2**24]",
+        )
+        check("radius", is_num(self.radius) and 0 < self.radius <= 50, "in (0, 50] m")
+        check(
+            "speed",
+            self.speed is None or (is_num(self.speed) and 0 < self.speed <= 100),
+            "None or in (0, 100] m/s",
+        )
+        check(
+            "min_amplitude",
+            is_num(self.min_amplitude) and 0 <= self.min_amplitude <= 1,
+            "in [0, 1] m",
+        )
+        check("damping_time", is_num(self.damping_time) and self.damping_time > 0, "in (0, inf] s")
+        s = self.silhouette_resolution
+        check(
+            "silhouette_resolution",
+            is_int(s) and 8 <= s <= 256 and (s & (s - 1)) == 0,
+            "a power of two in [8, 256]",
+        )
+        check(
+            "direct_depth_tolerance",
+            is_num(self.direct_depth_tolerance) and 0 <= self.direct_depth_tolerance <= 10,
+            "in [0, 10] m",
+        )
+        check(
+            "map_resolution",
+            is_int(self.map_resolution) and 8 <= self.map_resolution <= 4096,
+            "an int in [8, 4096]",
+        )
+        check("map_size", is_num(self.map_size) and 0 < self.map_size <= 10000, "in (0, 10000] m")
+        check("filter", self.filter in _FILTERS, f"one of {_FILTERS}")
+        check(
+            "split_capacity",
+            self.split_capacity is None
+            or (is_int(self.split_capacity) and 1 <= self.split_capacity <= 2**24),
+            "None or an int in [1, 2**24]",
+        )
+        check("active", isinstance(self.active, (bool, np.bool_)), "a bool")
+        if self.halo > MAX_HALO:
+            raise ValueError(
+                f"WakeConfig.radius / (map_size / map_resolution) must be <= {MAX_HALO} texels, "
+                f"got radius={self.radius} m over cells of {self.map_cell:.4g} m "
+                f"({self.halo} texels): lower map_resolution or radius"
+            )
+
+    @property
+    def particle_speed(self) -> float:
+        """c, m/s: ``speed`` or, if None, ``sqrt(g r / pi)``."""
+        if self.speed is not None:
+            return float(self.speed)
+        return math.sqrt(GRAVITY * self.radius / math.pi)
+
+    @property
+    def map_cell(self) -> float:
+        """Texel size of the maps, m."""
+        return self.map_size / self.map_resolution
+
+    @property
+    def halo(self) -> int:
+        """Filter radius in texels, ceil(r / cell)."""
+        return int(math.ceil(self.radius / self.map_cell - 1e-9))
+
+    @property
+    def split_slots(self) -> int:
+        """Split children staged per world per step."""
+        if self.split_capacity is not None:
+            return int(self.split_capacity)
+        return max(1024, self.capacity // 4)
+
+    @classmethod
+    def thesis(cls, **overrides) -> "WakeConfig":
+        """The thesis's sizes: 100,000 particles, 32^2 silhouette, 512^2 map over
+        100 m, r = 2 m (with the physical speed c = 2.5 m/s)."""
+        return cls(**overrides)
+
+    @classmethod
+    def rl(cls, **overrides) -> "WakeConfig":
+        """Cheap settings for RL envs with many worlds: 8192 particles per
+        world, 16^2 silhouette, 64^2 map over 40 m (0.625 m texels), r = 2 m,
+        10 s damping, min amplitude 1e-3 m."""
+        kw = dict(
+            capacity=8192,
+            silhouette_resolution=16,
+            map_resolution=64,
+            map_size=40.0,
+            damping_time=10.0,
+            min_amplitude=1e-3,
+        )
+        kw.update(overrides)
+        return cls(**kw)
+
+    def replace(self, **changes) -> "WakeConfig":
+        """A copy with some fields changed (validated)."""
+        kw = {f.name: getattr(self, f.name) for f in fields(self)}
+        kw.update(changes)
+        return WakeConfig(**kw)
+
+
+# ---------------------------------------------------------------------------
+
+
+class Wake:
+    """Wave-particle wakes of ``num_boats`` boats in one or more wake worlds.
+
+    Args:
+        num_boats: B.
+        boat_world: ``(B,)`` int, the wake world of each boat (default: boat
+            b in world b). Worlds are ``0 .. max(boat_world)``; boats of one
+            world share their particles.
+        config: :class:`WakeConfig` (default ``WakeConfig()``, the thesis
+            sizes; see :meth:`WakeConfig.rl` for many worlds).
+
+    Attributes:
+        maps: ``ti.ndarray`` ``(B, M, M, 4)`` ``[dz, dx, dy, 0]`` in m.
+        meta: ``ti.ndarray`` ``(B, 4)`` ``[origin_x, origin_y, cell, active]``.
+        num_worlds: W.
+        config: the config.
+    """
+
+    def __init__(self, num_boats: int, boat_world=None, config: "WakeConfig | None" = None):
+        backend.init()
+        self.config = cfg = config if config is not None else WakeConfig()
+        if not isinstance(cfg, WakeConfig):
+            raise TypeError(f"config must be a WakeConfig, got {type(cfg).__name__}")
+        self.num_boats = nb = int(num_boats)
+        if nb < 1:
+            raise ValueError(f"num_boats must be >= 1, got {num_boats}")
+        bw = np.arange(nb) if boat_world is None else np.asarray(boat_world)
+        if bw.shape != (nb,) or not np.issubdtype(bw.dtype, np.integer) or np.any(bw < 0):
+            raise ValueError(f"boat_world must be ({nb},) non-negative ints, got {boat_world!r}")
+        self.boat_world = bw.astype(np.int32)
+        self.num_worlds = nw = int(bw.max()) + 1
+        rank = np.zeros(nb, dtype=np.int32)
+        for w in range(nw):
+            idx = np.flatnonzero(bw == w)
+            rank[idx] = np.arange(idx.size)
+        per_world = int(np.bincount(bw, minlength=nw).max())
+
+        real = backend.real()
+        s = cfg.silhouette_resolution
+        self._levels = int(round(math.log2(s)))
+        m = cfg.map_resolution
+        halo = cfg.halo
+        cap = cfg.capacity
+        nch = (cap + wp.CHUNK - 1) // wp.CHUNK
+        emax = 2 * s * s
+        emit0 = cfg.split_slots
+        self._exact = cfg.filter == "exact"
+
+        self.maps = ti.ndarray(real, (nb, m, m, 4))
+        self.meta = ti.ndarray(real, (nb, 4))
+        self._P = ti.ndarray(real, (nw, cap, wp.NP))
+        self._tev = ti.ndarray(real, (nw, cap))
+        self._stage = ti.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
+        self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
+        self._bfl = ti.ndarray(real, (nb, wg.NF))
+        self._bint = ti.ndarray(ti.i32, (nb, 4))
+        self._wint = ti.ndarray(ti.i32, (nw, wp.W_CHUNK0 + 2 * nch))
+        self._wtime = ti.ndarray(ti.f64, (nw,))
+        self._par = ti.ndarray(real, (wg.NPAR,))
+        self._X = ti.ndarray(real, (nw, cap, 3))
+        pad = m + 2 * halo if self._exact else 1
+        mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
+        self._acc = ti.ndarray(ti.i64, (nb, pad, pad, 1))
+        self._tiles = ti.ndarray(ti.i32, (nb, mt, mt))
+        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
+        self._mask = ti.ndarray(ti.i32, (nw,))
+
+        bint = np.zeros((nb, 4), dtype=np.int32)
+        bint[:, wp.B_WORLD] = self.boat_world
+        bint[:, wp.B_RANK] = rank
+        self._bint.from_numpy(bint)
+        self._wint.from_numpy(np.zeros((nw, wp.W_CHUNK0 + 2 * nch), dtype=np.int32))
+        self._wtime.from_numpy(np.zeros(nw))
+        par = np.zeros(wg.NPAR)
+        par[wg.PAR_R] = cfg.radius
+        par[wg.PAR_C] = cfg.particle_speed
+        par[wg.PAR_AMIN] = cfg.min_amplitude
+        par[wg.PAR_INVTAU] = 0.0 if math.isinf(cfg.damping_time) else 1.0 / cfg.damping_time
+        par[wg.PAR_DEPTHTOL] = cfg.direct_depth_tolerance
+        par[wg.PAR_SPLITCAP] = emit0
+        par[wg.PAR_EMIT0] = emit0
+        par[wg.PAR_EMAX] = emax
+        par[wg.PAR_CELL] = cfg.map_cell
+        par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
+        # footprint filter: (boat, band) threads; ~16 of them keep 2-16 cores busy
+        par[wg.PAR_BANDS] = max(1, min(m // 8, -(-16 // nb)))
+        self._par_np = par
+        self._par.from_numpy(par.astype(backend.real_np()))
+        self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
+        for arr in (self._P, self._tev, self._stage, self._pyr, self._bfl, self.maps, self.meta):
+            arr.fill(0)
+        self._t_host = np.zeros(nw)
+        self._active = bool(cfg.active)
+        self.reset()
+
+    # -- the contract ----------------------------------------------------------
+
+    @property
+    def num_particles(self) -> np.ndarray:
+        """``(W,)`` int: live particles per world (one small device read)."""
+        return self._wint.to_numpy()[:, wp.W_LIVE].astype(np.int64)
+
+    @property
+    def active(self) -> bool:
+        return self._active
+
+    def step(self, t, dt: float, state, sub, nsub) -> None:
+        """Emit, split / cull, and rebuild the maps; once per control step.
+
+        Args:
+            t: world time after the step, s: float or ``(W,)``.
+            dt: the control step, s (> 0).
+            state: ``ti.ndarray`` ``(B, 13)`` boat states.
+            sub: ``ti.ndarray`` ``(B, 2T, 12)`` submerged triangles.
+            nsub: ``ti.ndarray`` ``(B,)`` int32 rows used in ``sub``.
+        """
+        t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,))
+        dt = float(dt)
+        if not dt > 0.0:
+            raise ValueError(f"dt must be > 0 s, got {dt}")
+        expected = self._t_host + dt
+        # the device keeps the times: upload only when t does not continue by dt
+        advance = 1 if np.all(np.abs(t - expected) <= 1e-9 * np.maximum(1.0, np.abs(t))) else 0
+        if not advance:
+            self._wtime.from_numpy(np.ascontiguousarray(t))
+        self._t_host = expected if advance else t.copy()
+        if not self._active:
+            return
+        wg.step_kernel(
+            state,
+            sub,
+            nsub,
+            self._P,
+            self._tev,
+            self._stage,
+            self._pyr,
+            self._bfl,
+            self._bint,
+            self._wint,
+            self._wtime,
+            self._par,
+            dt,
+            advance,
+            self._levels,
+        )
+        self.rebuild_maps(state)
+
+    def rebuild_maps(self, state) -> None:
+        """Rebuild every boat's map around ``state`` at the current world times."""
+        wm.map_kernel(
+            state,
+            self._P,
+            self._X,
+            self._wtime,
+            self._bint,
+            self._acc,
+            self._tiles,
+            self._lut,
+            self.maps,
+            self.meta,
+            self._par,
+            self._exact,
+        )
+
+    def reset(self, worlds=None) -> None:
+        """Free the particles of ``worlds`` (default all) and restart their time
+        at 0; the maps of their boats read zero until the next step."""
+        mask = np.zeros(self.num_worlds, dtype=np.int32)
+        if worlds is None:
+            mask[:] = 1
+        else:
+            idx = np.atleast_1d(np.asarray(worlds, dtype=np.int64))
+            if np.any(idx < 0) or np.any(idx >= self.num_worlds):
+                raise ValueError(f"worlds must be in [0, {self.num_worlds - 1}], got {worlds!r}")
+            mask[idx] = 1
+        self._mask.from_numpy(mask)
+        wp.reset_kernel(self._P, self._tev, self._wint, self._wtime, self._mask)
+        self._t_host = np.where(mask != 0, 0.0, self._t_host)
+        maps = self.maps.to_numpy()
+        maps[mask[self.boat_world] != 0] = 0.0
+        self.maps.from_numpy(maps)
+
+    def set_active(self, active: bool) -> None:
+        """Switch the wake on or off (off: zero maps, ``meta[:, 3] = 0``)."""
+        self._active = bool(active)
+        self._par_np[wg.PAR_ACTIVE] = 1.0 if active else 0.0
+        self._par.from_numpy(self._par_np.astype(backend.real_np()))
+        if not active:
+            self.maps.fill(0)
+            meta = self.meta.to_numpy()
+            meta[:, 3] = 0.0
+            self.meta.from_numpy(meta)
+
+    # -- numpy helpers (tests, renderer, tools) --------------------------------
+
+    def time(self) -> np.ndarray:
+        """``(W,)`` world times the particles were last advanced to, s."""
+        return self._wtime.to_numpy()
+
+    def particles(self, world: int = 0) -> dict:
+        """The live particles of one world as numpy arrays (slot order).
+
+        Keys: ``slot`` (N,), ``origin`` (N, 2) m, ``birth`` (N, 2) m,
+        ``birth_time`` (N,) s, ``amplitude`` (N,) m at birth, ``direction``
+        (N, 2), ``dispersion`` (N,) rad, ``split_time`` (N,) s,
+        ``death_time`` (N,) s, ``position`` (N, 2) m and ``amplitude_now``
+        (N,) m at the world's time, ``radius`` m, ``speed`` m/s, ``time`` s.
+        """
+        w = int(world)
+        P = self._P.to_numpy()[w].astype(np.float64)
+        t = float(self._wtime.to_numpy()[w])
+        slot = np.flatnonzero(P[:, wp.P_A] != 0.0)
+        P = P[slot]
+        cfg = self.config
+        c = cfg.particle_speed
+        o = P[:, [wp.P_OX, wp.P_OY]]
+        d = P[:, [wp.P_DX, wp.P_DY]]
+        l0 = P[:, wp.P_L0]
+        tb = P[:, wp.P_TB]
+        iso = P[:, wp.P_PHI] >= wp.ISOTROPIC
+        pos = np.where(iso[:, None], o, o + (l0 + c * (t - tb))[:, None] * d)
+        inv_tau = float(self._par_np[wg.PAR_INVTAU])
+        return {
+            "slot": slot,
+            "origin": o,
+            "birth": o + l0[:, None] * d,
+            "birth_time": tb,
+            "amplitude": P[:, wp.P_A],
+            "direction": d,
+            "dispersion": P[:, wp.P_PHI],
+            "split_time": P[:, wp.P_TS],
+            "death_time": P[:, wp.P_TD],
+            "position": pos,
+            "amplitude_now": P[:, wp.P_A] * np.exp(-(t - tb) * inv_tau),
+            "radius": cfg.radius,
+            "speed": c,
+            "time": t,
+        }
+
+    def displacement(self, points, world: int = 0) -> np.ndarray:
+        """Analytic wake ``(K, 3)`` ``[dz, dx, dy]`` (m) of one world's particles
+        at world ``points`` ``(K, 2)`` (sum of eqs. 3.5 / 3.6; slow, for tests)."""
+        p = self.particles(world)
+        return wp.displacement_numpy(points, p["position"], p["amplitude_now"], p["radius"])
+
+    def map_numpy(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(maps (B, M, M, 4), meta (B, 4))`` as float64 numpy arrays."""
+        return self.maps.to_numpy().astype(np.float64), self.meta.to_numpy().astype(np.float64)
+
+    def add_particles(self, world: int, rows) -> None:
+        """Append particles to a world's ring (tests and tools).
+
+        Args:
+            rows: ``(N, 8)`` ``[Ox, Oy, dx, dy, l0, t_b, a, phi]`` (m, s, rad):
+                origin, unit direction, birth distance from the origin, birth
+                time, amplitude at birth, dispersion (2 pi: circular).
+        """
+        rows = np.asarray(rows, dtype=np.float64).reshape(-1, 8)
+        src = ti.ndarray(backend.real(), rows.shape)
+        src.from_numpy(rows.astype(backend.real_np()))
+        par = self._par_np
+        wp.load_kernel(
+            self._P,
+            self._tev,
+            self._wint,
+            src,
+            int(world),
+            float(par[wg.PAR_R]),
+            float(par[wg.PAR_C]),
+            float(par[wg.PAR_AMIN]),
+            float(par[wg.PAR_INVTAU]),
+        )
+
+    def set_time(self, t) -> None:
+        """Set the world times (s, float or ``(W,)``) without stepping."""
+        t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,)).copy()
+        self._wtime.from_numpy(t)
+        self._t_host = t

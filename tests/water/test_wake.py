@@ -1,0 +1,356 @@
+"""Wave-particle wake (spec section 5) against analytic answers."""
+
+import math
+
+import numpy as np
+import pytest
+import taichi as ti
+
+from boat_gym import backend
+from boat_gym.water import wake_particles as wp
+from boat_gym.water.wake import Wake, WakeConfig, particle_displacement
+from boat_gym.water.water import NoWake, Water
+
+VF = wp.VOLUME_FACTOR
+
+
+def nd(a, dtype=None):
+    a = np.asarray(a)
+    arr = ti.ndarray(dtype or backend.real(), a.shape)
+    arr.from_numpy(a.astype(np.int32 if dtype == ti.i32 else backend.real_np()))
+    return arr
+
+
+def boat_state(xy=(0.0, 0.0), yaw=0.0, n=1):
+    s = np.zeros((n, 13))
+    s[:, 0:2] = xy
+    s[:, 3] = math.cos(yaw / 2)
+    s[:, 6] = math.sin(yaw / 2)
+    return s
+
+
+def box_rows(cx, cy, length, beam, draft, vel, nx=8, ny=4, deck_depth=None):
+    """Submerged triangles of a box (bottom, 4 sides; optional submerged deck),
+    one row per small patch: [c, n, area, v, depth, tri]."""
+    rows = []
+    dx, dy = length / nx, beam / ny
+    for i in range(nx):
+        for j in range(ny):
+            x = cx - length / 2 + (i + 0.5) * dx
+            y = cy - beam / 2 + (j + 0.5) * dy
+            rows.append([x, y, -draft, 0, 0, -1, dx * dy, *vel, draft, 0])
+            if deck_depth is not None:
+                rows.append([x, y, -deck_depth, 0, 0, 1, dx * dy, *vel, deck_depth, 0])
+    top = 0.0 if deck_depth is None else deck_depth
+    zc, h = -(draft + top) / 2, draft - top
+    for j in range(ny):
+        y = cy - beam / 2 + (j + 0.5) * dy
+        for sgn in (1, -1):
+            rows.append([cx + sgn * length / 2, y, zc, sgn, 0, 0, dy * h, *vel, -zc, 0])
+    for i in range(nx):
+        x = cx - length / 2 + (i + 0.5) * dx
+        for sgn in (1, -1):
+            rows.append([x, cy + sgn * beam / 2, zc, 0, sgn, 0, dx * h, *vel, -zc, 0])
+    return np.array(rows)
+
+
+class Source:
+    """Synthetic hull input: the ndarrays a World would hand the wake."""
+
+    def __init__(self, rows_per_boat, states):
+        self.nb = len(rows_per_boat)
+        t2 = max(8, max(len(r) for r in rows_per_boat))
+        sub = np.zeros((self.nb, t2, 12))
+        for b, r in enumerate(rows_per_boat):
+            sub[b, : len(r)] = r
+        self.sub_np = sub
+        self.n = np.array([len(r) for r in rows_per_boat], dtype=np.int32)
+        self.state_np = np.asarray(states, dtype=np.float64).reshape(self.nb, 13)
+        self.state = nd(self.state_np)
+        self.sub = nd(sub)
+        self.nsub = nd(self.n, ti.i32)
+
+    def move(self, dxy):
+        """Translate every boat and its triangles by dxy (m)."""
+        self.state_np[:, 0:2] += dxy
+        self.sub_np[:, :, 0:2] += dxy
+        self.state.from_numpy(self.state_np.astype(backend.real_np()))
+        self.sub.from_numpy(self.sub_np.astype(backend.real_np()))
+
+
+def empty_source(nb=1, states=None):
+    return Source([np.zeros((0, 12))] * nb, boat_state(n=nb) if states is None else states)
+
+
+def one_particle_wake(filt, pos, amp=0.3, cfg=None):
+    cfg = cfg or WakeConfig(capacity=64, map_resolution=64, map_size=32.0, filter=filt)
+    wk = Wake(1, config=cfg)
+    # directed, dispersion 1e-3 (never splits in this test), at pos at t = 0
+    wk.add_particles(0, [[pos[0] - 1.0, pos[1], 1.0, 0.0, 1.0, 0.0, amp, 1e-3]])
+    src = empty_source()
+    wk.rebuild_maps(src.state)
+    return wk
+
+
+def texel_centres(meta, m):
+    i = np.arange(m) + 0.5
+    x = meta[0] + i * meta[2]
+    y = meta[1] + i * meta[2]
+    return np.stack(np.meshgrid(x, y, indexing="ij"), axis=-1)
+
+
+# --------------------------------------------------------------------------
+
+
+def test_particle_kernel_is_eqs_3_5_3_6():
+    r, a = 2.0, 0.7
+    got = particle_displacement([[0.0, 0.0], [1.0, 0.0], [0.0, -1.0], [2.0, 0.0], [3, 3]], a, r)
+    s2 = math.sqrt(2) / 2
+    want = [[a, 0, 0], [a / 2, -a * s2, 0], [a / 2, 0, a * s2], [0, 0, 0], [0, 0, 0]]
+    np.testing.assert_allclose(got, want, atol=1e-12)
+    # the radial volume integral is pi (1/2 - 2/pi^2) a r^2 = 0.934 a r^2
+    x = (np.arange(800) + 0.5) / 800 * 2 * r - r
+    g = np.stack(np.meshgrid(x, x, indexing="ij"), -1)
+    vol = particle_displacement(g, a, r)[..., 0].sum() * (2 * r / 800) ** 2
+    assert vol == pytest.approx(VF * a * r * r, rel=1e-4)
+    assert VF == pytest.approx(0.934, abs=5e-4)
+
+
+@pytest.mark.parametrize("filt", ["footprint", "exact"])
+def test_one_particle_map_matches_analytic(filt):
+    """Map texels equal eqs. 3.5 / 3.6 within 1e-3 of the amplitude (the exact
+    filter: a particle on a texel centre, where point splatting is exact)."""
+    a = 0.3
+    cell = 0.5
+    pos = (0.25 + 3 * cell, 0.25 - 5 * cell) if filt == "exact" else (1.37, -2.11)
+    wk = one_particle_wake(filt, pos, a)
+    maps, meta = wk.map_numpy()
+    assert meta[0, 3] == 1.0 and meta[0, 2] == pytest.approx(cell)
+    xy = texel_centres(meta[0], 64)
+    want = particle_displacement(xy - np.array(pos), a, 2.0)
+    assert np.abs(maps[0, ..., :3] - want).max() < 1e-3 * a
+    assert np.abs(want[..., 0]).max() > 0.9 * a  # the particle is on the map
+    # the direct evaluation (numpy helper) agrees too
+    np.testing.assert_allclose(
+        wk.displacement(xy.reshape(-1, 2)), want.reshape(-1, 3), atol=1e-5 * a
+    )
+
+
+def test_subdivision_conserves_amplitude_volume_and_lies_on_the_circle():
+    cfg = WakeConfig(capacity=256, map_resolution=16, map_size=16.0, min_amplitude=0.0)
+    wk = Wake(1, config=cfg)
+    r, c = cfg.radius, cfg.particle_speed
+    a, phi, l0, theta = 0.2, 0.6, 1.0, 0.4
+    d = np.array([math.cos(theta), math.sin(theta)])
+    o = np.array([3.0, -2.0])
+    wk.add_particles(0, [[*o, *d, l0, 0.0, a, phi]])
+    t_split = (r / (2 * phi) - l0) / c
+    assert wk.particles(0)["split_time"][0] == pytest.approx(t_split, rel=1e-5)
+    src = empty_source()
+    wk.step(t_split + 1e-3, t_split + 1e-3, src.state, src.sub, src.nsub)
+    p = wk.particles(0)
+    assert wk.num_particles[0] == 3 and len(p["slot"]) == 3
+    assert p["amplitude"].sum() == pytest.approx(a, rel=1e-6)
+    assert (p["amplitude"] * VF * r * r).sum() == pytest.approx(a * VF * r * r, rel=1e-6)
+    np.testing.assert_allclose(p["dispersion"], phi / 3, rtol=1e-6)
+    np.testing.assert_allclose(p["birth_time"], t_split, rtol=1e-5)
+    rel = p["birth"] - o
+    np.testing.assert_allclose(np.hypot(rel[:, 0], rel[:, 1]), r / (2 * phi), rtol=1e-5)
+    ang = np.sort(np.arctan2(rel[:, 1], rel[:, 0]))
+    np.testing.assert_allclose(ang, theta + np.array([-phi / 3, 0, phi / 3]), atol=1e-5)
+    np.testing.assert_allclose(p["direction"], rel / np.hypot(rel[:, :1], rel[:, 1:]), atol=1e-5)
+    # a circular particle (phi = 2 pi) splits into 3 at 120 degrees, then a
+    # step over two more generations gives 27 evenly spaced ones
+    wk.reset()
+    wk.add_particles(0, [[*o, 1.0, 0.0, 0.0, 0.0, a, 2 * math.pi]])
+    t1 = r / (4 * math.pi) / c
+    wk.step(t1 + 1e-3, t1 + 1e-3, src.state, src.sub, src.nsub)
+    p = wk.particles(0)
+    ang = np.sort(np.mod(np.arctan2(*(p["birth"] - o).T[::-1]), 2 * math.pi))
+    np.testing.assert_allclose(np.diff(ang), 2 * math.pi / 3, atol=1e-5)
+    t3 = 9 * r / (4 * math.pi) / c
+    wk.step(t3 + 1e-3, t3 - t1, src.state, src.sub, src.nsub)
+    p = wk.particles(0)
+    assert len(p["slot"]) == 27
+    assert p["amplitude"].sum() == pytest.approx(a, rel=1e-5)
+    rel = p["birth"] - o
+    np.testing.assert_allclose(np.hypot(*rel.T), 9 * r / (4 * math.pi), rtol=1e-5)
+    ang = np.sort(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * math.pi))
+    np.testing.assert_allclose(np.diff(ang), 2 * math.pi / 27, atol=1e-4)
+
+
+def test_children_below_min_amplitude_are_dropped_and_damping_culls():
+    cfg = WakeConfig(
+        capacity=64, map_resolution=16, map_size=16.0, min_amplitude=0.05, damping_time=1.0
+    )
+    wk = Wake(1, config=cfg)
+    wk.add_particles(
+        0,
+        [
+            [0, 0, 1, 0, 0, 0.0, 0.1, 2 * math.pi],  # children 0.1/3 < 0.05
+            [0, 0, 1, 0, 1, 0.0, 0.2, 1e-3],
+        ],
+    )  # no split; dies at ln(4) s
+    src = empty_source()
+    wk.step(0.5, 0.5, src.state, src.sub, src.nsub)
+    p = wk.particles(0)
+    assert len(p["slot"]) == 1 and p["amplitude_now"][0] == pytest.approx(0.2 * math.exp(-0.5))
+    assert p["death_time"][0] == pytest.approx(math.log(4.0), rel=1e-5)
+    wk.step(1.5, 1.0, src.state, src.sub, src.nsub)
+    assert wk.num_particles[0] == 0
+
+
+def _random_hull(seed, deck=True):
+    rng = np.random.default_rng(seed)
+    rows = box_rows(
+        0.3, -0.2, 5.0, 2.0, 0.6, (0, 0, 0), nx=10, ny=5, deck_depth=0.2 if deck else None
+    )
+    rows[:, 7:10] = rng.normal(size=(len(rows), 3))
+    return rows
+
+
+def test_emitted_volume_equals_wave_effects_and_pyramid_conserves_indirect():
+    dt = 0.1
+    cfg = WakeConfig(capacity=4096, map_resolution=32, map_size=32.0, min_amplitude=0.0)
+    for seed, yaw in ((0, 0.0), (1, 0.7)):
+        rows = _random_hull(seed)
+        wk = Wake(1, config=cfg)
+        src = Source([rows], boat_state((0.3, -0.2), yaw))
+        wk.step(dt, dt, src.state, src.sub, src.nsub)
+        p = wk.particles(0)
+        e = rows[:, 6] * np.einsum("kc,kc->k", rows[:, 3:6], rows[:, 7:10]) * dt
+        direct = (rows[:, 5] > 0) & (rows[:, 10] < 0.25)  # the deck
+        vol = p["amplitude"] * VF * cfg.radius**2
+        iso = p["dispersion"] >= wp.ISOTROPIC
+        tol = 1e-4 * np.abs(e).sum()
+        assert vol.sum() == pytest.approx(e.sum(), abs=tol)
+        assert vol[iso].sum() == pytest.approx(e[direct].sum(), abs=tol)
+        # indirect effects reach the silhouette boundary exactly
+        assert vol[~iso].sum() == pytest.approx(e[~direct].sum(), abs=tol)
+        assert (~iso).sum() >= 4 * 8  # one per boundary texel with volume
+        # boundary particles point away from the hull, i.e. outwards
+        out = p["birth"] - np.array([0.3, -0.2])
+        assert np.all(np.einsum("kc,kc->k", out[~iso], p["direction"][~iso]) > 0)
+
+
+def test_ring_buffer_caps_and_overwrites_oldest_first():
+    cfg = WakeConfig(capacity=64, map_resolution=16, map_size=16.0)
+    wk = Wake(1, config=cfg)
+    for batch in range(3):
+        rows = [[0, 0, 1, 0, 1, 0.0, 1.0 + batch * 100 + k, 1e-3] for k in range(40)]
+        wk.add_particles(0, rows)
+        assert wk.num_particles[0] == min(64, 40 * (batch + 1))
+    amps = np.sort(wk.particles(0)["amplitude"])
+    np.testing.assert_allclose(
+        amps, np.sort([1.0 + b * 100 + k for b in (1, 2) for k in range(40)])[-64:]
+    )
+    # through the generator: a heaving hull emits more than the capacity
+    rows = box_rows(0, 0, 4.0, 2.0, 0.5, (0, 0, -1.0), deck_depth=0.1)
+    wk = Wake(1, config=WakeConfig(capacity=300, map_resolution=16, map_size=16.0))
+    src = Source([rows], boat_state())
+    births = []
+    for k in range(6):
+        wk.step(0.1 * (k + 1), 0.1, src.state, src.sub, src.nsub)
+        assert 0 < wk.num_particles[0] <= 300
+        births.append(np.sort(wk.particles(0)["birth_time"]))
+    assert births[-1].min() > 0.1 + 1e-6  # the first step's particles are gone
+
+
+def test_wake_envelope_is_the_mach_cone():
+    """Circular waves from a source at U > c: half-angle asin(c / U)."""
+    cfg = WakeConfig(capacity=60_000, map_resolution=128, map_size=100.0, min_amplitude=1e-6)
+    c = cfg.particle_speed
+    u, dt, steps = 3.0 * c, 0.1, 60
+    plate = box_rows(0, 0, 1.0, 1.0, 0.3, (u, 0, 0.5), nx=2, ny=2, deck_depth=0.1)
+    plate = plate[(plate[:, 5] > 0)]  # only the deck: direct effects
+    wk = Wake(1, config=cfg)
+    src = Source([plate], boat_state())
+    for k in range(steps):
+        src.move((u * dt, 0.0))
+        wk.step(dt * (k + 1), dt, src.state, src.sub, src.nsub)
+    xs = src.state_np[0, 0]
+    p = wk.particles(0)
+    behind = xs - p["position"][:, 0]
+    sel = (behind > 15.0) & (behind < u * dt * steps - 5.0)
+    ang = np.arctan2(np.abs(p["position"][sel, 1]), behind[sel])
+    want = math.asin(c / u)
+    assert ang.max() == pytest.approx(want, rel=0.15)
+    # the same cone in the map: the outer edge of the wake |dz| > 2% of its peak
+    maps, meta = wk.map_numpy()
+    xy = texel_centres(meta[0], 128)
+    dz = np.abs(maps[0, ..., 0])
+    edge = []
+    for x in (xs - 25.0, xs - 40.0):
+        i = int(round((x - meta[0, 0]) / meta[0, 2] - 0.5))
+        hit = np.flatnonzero(dz[i] > 0.02 * dz.max())
+        edge.append(np.abs(xy[i, hit, 1]).max())
+    slope = (edge[1] - edge[0]) / 15.0
+    assert math.atan(slope) == pytest.approx(want, rel=0.15)
+
+
+def test_inactive_wake_and_nowake_give_exactly_zero():
+    rows = box_rows(0, 0, 4.0, 2.0, 0.5, (3.0, 0, 0.2), deck_depth=0.1)
+    pts = np.stack(np.meshgrid(np.linspace(-10, 10, 9), np.linspace(-10, 10, 9)), -1).reshape(-1, 2)
+    wk = Wake(1, config=WakeConfig(capacity=2048, map_resolution=64, map_size=40.0))
+    src = Source([rows], boat_state())
+    wk.step(0.1, 0.1, src.state, src.sub, src.nsub)
+    wk.step(0.2, 0.1, src.state, src.sub, src.nsub)
+    assert np.abs(Water(1, wake=wk).height(pts)).max() > 1e-4  # on: a wake
+    wk.set_active(False)
+    wk.step(0.3, 0.1, src.state, src.sub, src.nsub)
+    assert np.all(Water(1, wake=wk).height(pts) == 0.0)
+    maps, meta = wk.map_numpy()
+    assert np.all(maps == 0.0) and np.all(meta[:, 3] == 0.0)
+    off = Wake(1, config=WakeConfig(capacity=64, map_resolution=16, map_size=16.0, active=False))
+    off.step(0.1, 0.1, src.state, src.sub, src.nsub)
+    assert off.num_particles[0] == 0 and np.all(Water(1, wake=off).height(pts) == 0.0)
+    assert np.all(Water(1, wake=NoWake(1)).height(pts) == 0.0)
+
+
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        ({"capacity": 0}, "capacity"),
+        ({"capacity": 2.5}, "capacity"),
+        ({"radius": -1.0}, "radius"),
+        ({"speed": 0.0}, "speed"),
+        ({"min_amplitude": 2.0}, "min_amplitude"),
+        ({"damping_time": 0.0}, "damping_time"),
+        ({"silhouette_resolution": 24}, "silhouette_resolution"),
+        ({"direct_depth_tolerance": -0.1}, "direct_depth_tolerance"),
+        ({"map_resolution": 4}, "map_resolution"),
+        ({"map_size": float("nan")}, "map_size"),
+        ({"filter": "gauss"}, "filter"),
+        ({"split_capacity": 0}, "split_capacity"),
+        ({"active": 1}, "active"),
+        ({"radius": 20.0, "map_size": 10.0}, "radius"),
+    ],
+)
+def test_bad_config_raises(kw, field):
+    with pytest.raises(ValueError, match=field):
+        WakeConfig(**kw)
+
+
+def test_worlds_share_within_and_not_across_deterministically():
+    rows = box_rows(0, 0, 4.0, 2.0, 0.5, (4.0, 0, 0.3), deck_depth=0.1)
+    far = box_rows(500, 0, 4.0, 2.0, 0.5, (0, 0, 0), deck_depth=0.1)  # at rest: no effects
+    states = np.concatenate([boat_state((0, 0)), boat_state((6.0, 3.0)), boat_state((0, 0))])
+
+    def run():
+        cfg = WakeConfig(capacity=4096, map_resolution=64, map_size=40.0)
+        wk = Wake(3, boat_world=[0, 0, 1], config=cfg)
+        src = Source([rows, far, far], states)
+        for k in range(5):
+            wk.step(0.1 * (k + 1), 0.1, src.state, src.sub, src.nsub)
+        return wk
+
+    wk, wk2 = run(), run()
+    n = wk.num_particles
+    assert n[0] > 0 and n[1] == 0
+    maps, meta = wk.map_numpy()
+    assert np.abs(maps[1, ..., 0]).max() > 1e-4  # boat 1 sees boat 0's wake
+    assert np.all(maps[2] == 0.0)  # boat 2 is in another world
+    np.testing.assert_array_equal(maps, wk2.map_numpy()[0])
+    np.testing.assert_array_equal(wk._P.to_numpy(), wk2._P.to_numpy())
+    wk.reset(worlds=[0])
+    assert wk.num_particles[0] == 0 and np.all(wk.map_numpy()[0][:2] == 0.0)
