@@ -107,7 +107,9 @@ def validate(obj) -> None:
             n = meta.get("length")
             if n is not None and len(value) != n:
                 raise ValueError(f"{name} must have {n} elements, got {len(value)}")
-            value = tuple(_check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value))
+            value = tuple(
+                _check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value)
+            )
         elif hint is dict or hint_s.startswith("dict"):
             if not isinstance(value, dict):
                 raise ValueError(f"{name} must be a mapping, got {value!r}")
@@ -121,9 +123,7 @@ def from_dict(cls, data: dict | None = None, **overrides):
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(merged) - names)
     if unknown:
-        raise ValueError(
-            f"unknown {cls.__name__} key(s) {unknown}; allowed keys: {sorted(names)}"
-        )
+        raise ValueError(f"unknown {cls.__name__} key(s) {unknown}; allowed keys: {sorted(names)}")
     return cls(**merged)
 
 
@@ -219,7 +219,12 @@ class BoatConfig(_Validated):
     )
     mass: float | None = param(None, "kg", "boat mass (None: the hull's default)", 1.0, 1e7)
     com_offset: tuple = param(
-        (0.0, 0.0, 0.0), "m", "centre-of-mass shift from the volume centroid, mesh frame", -50, 50, length=3
+        (0.0, 0.0, 0.0),
+        "m",
+        "centre-of-mass shift from the volume centroid, mesh frame",
+        -50,
+        50,
+        length=3,
     )
     thrust_max: float = param(1500.0, "N", "engine thrust at full throttle", 0.0, 1e7)
     reverse_fraction: float = param(0.5, "", "reverse thrust as a fraction of thrust_max", 0.0, 1.0)

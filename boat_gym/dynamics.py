@@ -9,7 +9,6 @@ angular momentum ``L = R I_body R^T omega`` so that gyroscopic coupling is
 kept; the quaternion is renormalised every step.
 """
 
-
 import taichi as ti
 
 __all__ = ["quat_to_mat", "quat_mul", "integrate", "is_finite_state"]
@@ -63,7 +62,9 @@ def integrate(
 
 
 @ti.func
-def is_finite_state(p: ti.math.vec3, q: ti.math.vec4, v: ti.math.vec3, w: ti.math.vec3, vmax: float) -> bool:
+def is_finite_state(
+    p: ti.math.vec3, q: ti.math.vec4, v: ti.math.vec3, w: ti.math.vec3, vmax: float
+) -> bool:
     ok = True
     for i in ti.static(range(3)):
         # NaN fails every comparison; inf fails the bound

@@ -36,8 +36,15 @@ class PlayApp:
         **env_kwargs: passed to ``gymnasium.make``.
     """
 
-    def __init__(self, env_id: str = "boat_gym/Waypoint-v0", width: int = 960, height: int = 540,
-                 throttle_rate: float = 1.0, seed: int | None = 0, **env_kwargs) -> None:
+    def __init__(
+        self,
+        env_id: str = "boat_gym/Waypoint-v0",
+        width: int = 960,
+        height: int = 540,
+        throttle_rate: float = 1.0,
+        seed: int | None = 0,
+        **env_kwargs,
+    ) -> None:
         try:
             import pygame
         except ImportError as exc:  # pragma: no cover - depends on the extra
@@ -82,7 +89,7 @@ class PlayApp:
         elif event.type == pg.MOUSEBUTTONDOWN and event.button == 3:
             self.camera_locked = not self.camera_locked
         elif event.type == pg.MOUSEWHEEL:
-            self.camera.distance = float(np.clip(self.camera.distance * (0.9 ** event.y), 3.0, 200.0))
+            self.camera.distance = float(np.clip(self.camera.distance * (0.9**event.y), 3.0, 200.0))
         elif event.type == pg.MOUSEMOTION and not self.camera_locked:
             dx, dy = event.rel
             self.camera.yaw -= 0.005 * dx
@@ -109,9 +116,11 @@ class PlayApp:
             self.steps += 1
             if term or trunc:
                 self.obs, self.info = self.env.reset()
-        frame = self.env.unwrapped.render_frame(self.width, self.height, camera=self.camera, hud=True)
+        frame = self.env.unwrapped.render_frame(
+            self.width, self.height, camera=self.camera, hud=True
+        )
         if self.paused:
-            frame[: 24, -90:] = 0
+            frame[:24, -90:] = 0
         surf = self.pg.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
         self.screen.blit(surf, (0, 0))
         self.pg.display.flip()
@@ -135,7 +144,9 @@ class PlayApp:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description="Drive a boat_gym boat with the keyboard and mouse.")
+    parser = argparse.ArgumentParser(
+        description="Drive a boat_gym boat with the keyboard and mouse."
+    )
     parser.add_argument("--env", default="boat_gym/Waypoint-v0", help="environment id")
     parser.add_argument("--width", type=int, default=960)
     parser.add_argument("--height", type=int, default=540)

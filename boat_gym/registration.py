@@ -6,7 +6,12 @@ import gymnasium as gym
 
 #: (id, entry point, vector entry point, max_episode_steps)
 _ENVS = (
-    ("boat_gym/Waypoint-v0", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv", 600),
+    (
+        "boat_gym/Waypoint-v0",
+        "boat_gym.envs.waypoint:WaypointEnv",
+        "boat_gym.envs.vector:WaypointVectorEnv",
+        600,
+    ),
 )
 
 ENV_IDS: tuple[str, ...] = tuple(e[0] for e in _ENVS)

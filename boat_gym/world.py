@@ -46,6 +46,7 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
     F.friction_coefficient_kernel(rn, float(reynolds_min), out)
     return out.astype(np.float64)
 
+
 STATE_SIZE = 13
 FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity")
 
@@ -362,7 +363,9 @@ class World:
                 hi = mid
         z_eq = 0.5 * (lo + hi)
         dz = 1e-3 * (zmax - zmin)
-        a_wp = (lift(z_eq - dz) - lift(z_eq + dz)) / (2 * dz * self.physics.rho * self.physics.gravity)
+        a_wp = (lift(z_eq - dz) - lift(z_eq + dz)) / (
+            2 * dz * self.physics.rho * self.physics.gravity
+        )
         self.set_physics(saved_phys)
         self.bp_np = saved_bp
         self.bp.from_numpy(saved_bp.astype(backend.real_np()))

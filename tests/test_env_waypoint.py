@@ -23,7 +23,12 @@ def test_spaces_and_info_keys():
     assert env.action_space == gym.spaces.Box(-1, 1, (2,), np.float32)
     assert obs.shape == (19,) and obs.dtype == np.float32
     assert env.observation_space.contains(obs)
-    for key, shape in [("position", (3,)), ("velocity", (3,)), ("orientation", (4,)), ("angular_velocity", (3,))]:
+    for key, shape in [
+        ("position", (3,)),
+        ("velocity", (3,)),
+        ("orientation", (4,)),
+        ("angular_velocity", (3,)),
+    ]:
         assert np.shape(info[key]) == shape
     assert info["submerged_volume"] > 0
     assert set(info["forces"]) == {"buoyancy", "viscous", "pressure", "slamming", "thrust"}
@@ -32,7 +37,13 @@ def test_spaces_and_info_keys():
     obs, reward, term, trunc, info2 = env.step(env.action_space.sample())
     # reset and step carry the same keys (the reward terms included)
     assert set(info) == set(info2)
-    for k in ("reward_progress", "reward_arrival", "reward_action", "reward_time", "reward_failure"):
+    for k in (
+        "reward_progress",
+        "reward_arrival",
+        "reward_action",
+        "reward_time",
+        "reward_failure",
+    ):
         assert k in info2
     assert reward == pytest.approx(sum(info2[k] for k in info2 if k.startswith("reward_")))
     assert info2["is_success"] is False
@@ -89,7 +100,8 @@ def test_random_actions_stay_finite():
 
 
 @pytest.mark.parametrize(
-    "action", [[np.nan, 0.0], [0.0, np.inf], [1.0], [1.0, 0.0, 0.0], [[1.0, 0.0], [0.0, 0.0]], "fast"]
+    "action",
+    [[np.nan, 0.0], [0.0, np.inf], [1.0], [1.0, 0.0, 0.0], [[1.0, 0.0], [0.0, 0.0]], "fast"],
 )
 def test_bad_actions_raise(action):
     env = make()

@@ -32,7 +32,15 @@ def roll_of(world, b=0):
 # ---------------------------------------------------------------- immersion
 @pytest.mark.parametrize(
     "z_c, heel_deg, trim_deg",
-    [(0.0, 0, 0), (0.2, 0, 0), (-0.3, 0, 0), (0.1, 10, 0), (0.0, 0, 5), (-0.1, 12, -4), (0.15, -8, 3)],
+    [
+        (0.0, 0, 0),
+        (0.2, 0, 0),
+        (-0.3, 0, 0),
+        (0.1, 10, 0),
+        (0.0, 0, 5),
+        (-0.1, 12, -4),
+        (0.15, -8, 3),
+    ],
 )
 def test_box_submerged_volume_and_buoyancy_are_analytic(z_c, heel_deg, trim_deg):
     w = box_world()
@@ -262,7 +270,9 @@ def test_engine_off_energy_never_grows():
     w = box_world(mass=2000.0)
     z_eq, _ = w.equilibrium_height()
     q = _quat_from_euler(math.radians(15), math.radians(4), 0.0)
-    w.set_state([0], (0.0, 0.0, z_eq + 0.15), q, velocity=(1.0, 0.5, 0.0), angular_velocity=(0, 0, 0.3))
+    w.set_state(
+        [0], (0.0, 0.0, z_eq + 0.15), q, velocity=(1.0, 0.5, 0.0), angular_velocity=(0, 0, 0.3)
+    )
     e0 = w.mechanical_energy()[0]
     scale = 2000.0 * G * D  # energy scale of the problem
     energies = []

@@ -55,8 +55,15 @@ REASONS = ("", "success", "capsized", "out_of_area", "physics_error")
 class EnvOptions(_Validated):
     """Observation and action modes, rendering."""
 
-    obs_type: str = param("state", "", "observation: state vector, pixels, or both", choices=("state", "pixels", "dict"))
-    action_type: str = param("continuous", "", "continuous Box(2) or Discrete(15)", choices=("continuous", "discrete"))
+    obs_type: str = param(
+        "state",
+        "",
+        "observation: state vector, pixels, or both",
+        choices=("state", "pixels", "dict"),
+    )
+    action_type: str = param(
+        "continuous", "", "continuous Box(2) or Discrete(15)", choices=("continuous", "discrete")
+    )
     render_width: int = param(640, "px", "rgb_array frame width", 16, 4096)
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
@@ -72,14 +79,22 @@ class RandomizationConfig(_Validated):
     """Ranges drawn uniformly at every reset (domain randomisation); equal
     bounds switch a parameter's randomisation off."""
 
-    mass_scale: tuple = param((1.0, 1.0), "", "factor on the hull's mass and inertia", 0.2, 5.0, length=2)
+    mass_scale: tuple = param(
+        (1.0, 1.0), "", "factor on the hull's mass and inertia", 0.2, 5.0, length=2
+    )
     com_shift_x: tuple = param((0.0, 0.0), "m", "centre-of-mass shift forward", -5.0, 5.0, length=2)
     com_shift_y: tuple = param((0.0, 0.0), "m", "centre-of-mass shift to port", -5.0, 5.0, length=2)
     com_shift_z: tuple = param((0.0, 0.0), "m", "centre-of-mass shift upward", -5.0, 5.0, length=2)
     thrust_scale: tuple = param((1.0, 1.0), "", "factor on thrust_max", 0.0, 5.0, length=2)
-    current_speed: tuple = param((0.0, 0.0), "m/s", "water current speed (random direction)", 0.0, 5.0, length=2)
-    wind_speed: tuple | None = param(None, "m/s", "wind speed range (None: the sea config's)", 0.0, 40.0, length=2)
-    wind_direction: tuple | None = param(None, "rad", "wind direction range (None: fixed)", -7.0, 7.0, length=2)
+    current_speed: tuple = param(
+        (0.0, 0.0), "m/s", "water current speed (random direction)", 0.0, 5.0, length=2
+    )
+    wind_speed: tuple | None = param(
+        None, "m/s", "wind speed range (None: the sea config's)", 0.0, 40.0, length=2
+    )
+    wind_direction: tuple | None = param(
+        None, "rad", "wind direction range (None: fixed)", -7.0, 7.0, length=2
+    )
     sea_state: tuple | None = param(None, "", "sea-state code range (None: fixed)", 0, 6, length=2)
 
 
@@ -95,8 +110,10 @@ class EnvSpec:
     task: object
 
     def to_dict(self) -> dict:
-        return {k: dataclasses.asdict(getattr(self, k)) for k in
-                ("sea", "boat", "physics", "randomization", "options", "task")}
+        return {
+            k: dataclasses.asdict(getattr(self, k))
+            for k in ("sea", "boat", "physics", "randomization", "options", "task")
+        }
 
 
 _FLAT_SECTIONS = (("sea", SeaConfig), ("boat", BoatConfig), ("options", EnvOptions))
@@ -209,12 +226,27 @@ class Task:
         v_b = body_frame(R, s[:, 7:10])
         w_b = body_frame(R, s[:, 10:13])
         e = euler_from_quat(s[:, 3:7])
-        att = np.stack([np.sin(e[:, 0]), np.cos(e[:, 0]), np.sin(e[:, 1]), np.cos(e[:, 1]),
-                        np.sin(e[:, 2]), np.cos(e[:, 2])], axis=1)
+        att = np.stack(
+            [
+                np.sin(e[:, 0]),
+                np.cos(e[:, 0]),
+                np.sin(e[:, 1]),
+                np.cos(e[:, 1]),
+                np.sin(e[:, 2]),
+                np.cos(e[:, 2]),
+            ],
+            axis=1,
+        )
         return np.concatenate([v_b, w_b, att], axis=1), R
 
-    def place_level(self, world: World, idx: np.ndarray, xy: np.ndarray, yaw: np.ndarray,
-                    speed: np.ndarray | None = None) -> None:
+    def place_level(
+        self,
+        world: World,
+        idx: np.ndarray,
+        xy: np.ndarray,
+        yaw: np.ndarray,
+        speed: np.ndarray | None = None,
+    ) -> None:
         """Put boats level at their floating height over the local surface."""
         z_eq, a_wp = world.equilibrium_height()
         ms = world.bp_np[idx, 0] / world.hull.mass
@@ -223,7 +255,9 @@ class Task:
         pts = np.zeros((world.num_boats, 1, 2))
         pts[idx, 0] = xy
         h = world.surface_height(pts)[idx, 0]
-        q = np.stack([np.cos(yaw / 2), np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2)], axis=1)
+        q = np.stack(
+            [np.cos(yaw / 2), np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2)], axis=1
+        )
         vel = None
         if speed is not None:
             vel = np.stack([speed * np.cos(yaw), speed * np.sin(yaw), np.zeros_like(yaw)], axis=1)
@@ -259,7 +293,9 @@ def validate_actions(actions, action_type: str, num: int) -> np.ndarray:
     if action_type == "discrete":
         a = np.asarray(actions)
         if a.shape not in ((num,), () if num == 1 else (num,)):
-            raise ValueError(f"action must be an integer in [0, 14] (shape {(num,) if num > 1 else ()}), got shape {a.shape}")
+            raise ValueError(
+                f"action must be an integer in [0, 14] (shape {(num,) if num > 1 else ()}), got shape {a.shape}"
+            )
         if not np.issubdtype(a.dtype, np.integer):
             if not np.all(np.isfinite(a.astype(np.float64))) or np.any(a != np.round(a)):
                 raise ValueError(f"action must be an integer in [0, 14], got {actions!r}")
@@ -270,10 +306,14 @@ def validate_actions(actions, action_type: str, num: int) -> np.ndarray:
     try:
         a = np.asarray(actions, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"action must be numbers [throttle, rudder] in [-1, 1], got {actions!r}") from exc
+        raise ValueError(
+            f"action must be numbers [throttle, rudder] in [-1, 1], got {actions!r}"
+        ) from exc
     expect = (2,) if num == 1 else (num, 2)
     if a.shape != expect and not (num == 1 and a.shape == (1, 2)):
-        raise ValueError(f"action must have shape {expect} ([throttle, rudder] in [-1, 1]), got {a.shape}")
+        raise ValueError(
+            f"action must have shape {expect} ([throttle, rudder] in [-1, 1]), got {a.shape}"
+        )
     a = a.reshape(num, 2)
     if not np.all(np.isfinite(a)):
         raise ValueError(f"action must be finite [throttle, rudder] in [-1, 1], got {actions!r}")
@@ -291,7 +331,9 @@ class BoatCore:
         self.spec = spec
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
-        self.world = build_world(self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water)
+        self.world = build_world(
+            self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water
+        )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}
         o = spec.options
@@ -339,7 +381,9 @@ class BoatCore:
             if t == "state":
                 return state
         o = self.spec.options
-        pixels = np.stack([self.render_frame(b, o.pixel_width, o.pixel_height) for b in range(self.num_boats)])
+        pixels = np.stack(
+            [self.render_frame(b, o.pixel_width, o.pixel_height) for b in range(self.num_boats)]
+        )
         return pixels if t == "pixels" else {"state": state, "pixels": pixels}
 
     def infos(self, terms: dict, success: np.ndarray, reason: np.ndarray) -> dict:
@@ -352,13 +396,17 @@ class BoatCore:
             "orientation": w.orientation().copy(),
             "angular_velocity": w.angular_velocity().copy(),
             "submerged_volume": w.submerged_volume().copy(),
-            "forces": {k: f[k].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")},
+            "forces": {
+                k: f[k].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")
+            },
             "is_success": np.asarray(success, dtype=bool).copy(),
             "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
             "time": w.time[w.world_of_boat].copy(),
             "num_wave_particles": self.wave_particles(),
         }
-        info.update({f"reward_{k}": np.asarray(v, dtype=np.float64).copy() for k, v in terms.items()})
+        info.update(
+            {f"reward_{k}": np.asarray(v, dtype=np.float64).copy() for k, v in terms.items()}
+        )
         info.update(self.task.task_info())
         return info
 
@@ -373,7 +421,9 @@ class BoatCore:
             return np.full(self.num_boats, int(n[0]))
         return n[self.world.world_of_boat]
 
-    def render_frame(self, b: int, width: int, height: int, camera=None, hud: bool = False) -> np.ndarray:
+    def render_frame(
+        self, b: int, width: int, height: int, camera=None, hud: bool = False
+    ) -> np.ndarray:
         """One uint8 (height, width, 3) frame centred on boat ``b``."""
         from boat_gym.render import Camera, Renderer
 
@@ -382,7 +432,9 @@ class BoatCore:
             h = self.world.hull
             self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
         o = self.spec.options
-        cam = camera or Camera(mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance)
+        cam = camera or Camera(
+            mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
+        )
         hud_lines = self.hud(b) if hud else None
         w = self.world
         w.water.ambient.advance(w._ambient_times(0.0))

@@ -40,17 +40,25 @@ def _check_options(options: dict) -> dict:
     for key, (lo, hi) in checks.items():
         if key in out and out[key] is not None:
             v = out[key]
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.number)) or not lo <= v <= hi:
+            if (
+                isinstance(v, bool)
+                or not isinstance(v, (int, float, np.number))
+                or not lo <= v <= hi
+            ):
                 raise ValueError(f"reset option {key} must be in [{lo}, {hi}], got {v!r}")
     for key, n, bound in (("com_shift", 3, 5.0), ("current", 2, 5.0)):
         if key in out and out[key] is not None:
             v = np.asarray(out[key], dtype=np.float64)
             if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(np.abs(v) > bound):
-                raise ValueError(f"reset option {key} must be {n} numbers in [-{bound}, {bound}], got {out[key]!r}")
+                raise ValueError(
+                    f"reset option {key} must be {n} numbers in [-{bound}, {bound}], got {out[key]!r}"
+                )
     return out
 
 
-def apply_randomization(world, idx, rngs, spec, options: dict | None = None, redraw: bool = True) -> None:
+def apply_randomization(
+    world, idx, rngs, spec, options: dict | None = None, redraw: bool = True
+) -> None:
     """Draw (or take from ``options``) each boat's parameters and redraw its sea.
 
     ``options`` keys (all optional): ``mass_scale``, ``com_shift`` ((3,) m, body
@@ -61,7 +69,7 @@ def apply_randomization(world, idx, rngs, spec, options: dict | None = None, red
     options = _check_options(options or {})
     r = spec.randomization
     idx = np.atleast_1d(idx)
-    for b, rng in zip(idx, rngs):
+    for b, rng in zip(idx, rngs, strict=True):
         ms = options.get("mass_scale", _draw(rng, r.mass_scale))
         com = options.get("com_shift")
         if com is None:
@@ -73,7 +81,9 @@ def apply_randomization(world, idx, rngs, spec, options: dict | None = None, red
             ang = float(rng.uniform(-np.pi, np.pi)) if speed > 0 else 0.0
             cur = (speed * np.cos(ang), speed * np.sin(ang))
         world.set_boat_params([int(b)], mass_scale=ms, com_shift=com, thrust_scale=ts, current=cur)
-        sea_opts = {k: options[k] for k in ("sea_state", "wind_speed", "wind_direction") if k in options}
+        sea_opts = {
+            k: options[k] for k in ("sea_state", "wind_speed", "wind_direction") if k in options
+        }
         if "sea_state" not in sea_opts and r.sea_state is not None:
             sea_opts["sea_state"] = int(rng.integers(int(r.sea_state[0]), int(r.sea_state[1]) + 1))
         if "wind_speed" not in sea_opts and r.wind_speed is not None:

@@ -48,7 +48,9 @@ class SB3VecEnv(VecEnv):
         self._actions = np.asarray(actions)
 
     def step_wait(self):
-        obs, reward, terminated, truncated, info, final_obs = self.venv.step_same_step(self._actions)
+        obs, reward, terminated, truncated, info, final_obs = self.venv.step_same_step(
+            self._actions
+        )
         done = terminated | truncated
         self._ep_return += reward
         self._ep_len += 1
@@ -61,7 +63,9 @@ class SB3VecEnv(VecEnv):
             d.update({k: float(v[i]) for k, v in info.items() if k.startswith("reward_")})
             if done[i]:
                 d["terminal_observation"] = (
-                    {k: v[i] for k, v in final_obs.items()} if isinstance(final_obs, dict) else final_obs[i]
+                    {k: v[i] for k, v in final_obs.items()}
+                    if isinstance(final_obs, dict)
+                    else final_obs[i]
                 )
                 d["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
                 d["episode"] = {"r": float(self._ep_return[i]), "l": int(self._ep_len[i])}
@@ -99,7 +103,9 @@ class SB3VecEnv(VecEnv):
 
 def make_sb3_vec_env(env_id: str, num_envs: int, seed: int | None = None, **kwargs) -> SB3VecEnv:
     """An :class:`SB3VecEnv` of ``num_envs`` boats of ``env_id``."""
-    venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    venv = gym.make_vec(
+        env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs
+    )
     env = SB3VecEnv(venv)
     if seed is not None:
         env.seed(seed)

@@ -98,7 +98,7 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options: dict | None 
     options = options or {}
     u = sea_wind_speed(sea, options.get("sea_state"), options.get("wind_speed"))
     direction = float(options.get("wind_direction", sea.wind_direction))
-    for w, rng in zip(np.atleast_1d(worlds), rngs):
+    for w, rng in zip(np.atleast_1d(worlds), rngs, strict=True):
         amb.reset(
             worlds=[int(w)],
             seed=int(rng.integers(0, 2**31 - 1)),

@@ -38,7 +38,11 @@ class BoatVectorEnv(VectorEnv):
         config, **kwargs: as for the single env.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10, "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata = {
+        "render_modes": ["rgb_array"],
+        "render_fps": 10,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
     task_cls: type = None
 
     def __init__(
@@ -53,7 +57,9 @@ class BoatVectorEnv(VectorEnv):
         if int(num_envs) < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
+            )
         if max_episode_steps is not None and int(max_episode_steps) < 1:
             raise ValueError(f"max_episode_steps must be >= 1, got {max_episode_steps}")
         self.num_envs = int(num_envs)
@@ -77,10 +83,16 @@ class BoatVectorEnv(VectorEnv):
     def _seed(self, seed) -> None:
         if seed is None:
             return
-        seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
+        seeds = (
+            [seed + i for i in range(self.num_envs)]
+            if isinstance(seed, (int, np.integer))
+            else list(seed)
+        )
         if len(seeds) != self.num_envs:
             raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
-        self._rngs = [seeding.np_random(s)[0] if s is not None else self._rngs[i] for i, s in enumerate(seeds)]
+        self._rngs = [
+            seeding.np_random(s)[0] if s is not None else self._rngs[i] for i, s in enumerate(seeds)
+        ]
 
     @property
     def np_random_generators(self) -> list[np.random.Generator]:
@@ -93,7 +105,11 @@ class BoatVectorEnv(VectorEnv):
         self._seed(seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
-        idx = np.arange(self.num_envs) if mask is None else np.flatnonzero(np.asarray(mask, dtype=bool))
+        idx = (
+            np.arange(self.num_envs)
+            if mask is None
+            else np.flatnonzero(np.asarray(mask, dtype=bool))
+        )
         self._reset_idx(idx, options)
         zero = self.core.zero_terms()
         info = self.core.infos(zero, np.zeros(self.num_envs, bool), np.zeros(self.num_envs, int))
@@ -129,7 +145,13 @@ class BoatVectorEnv(VectorEnv):
                 v[resetting] = 0.0
         self._autoreset = terminated | truncated
         info = self.core.infos(terms, success, reason)
-        return self.core.observations(), reward.astype(np.float64), terminated, truncated, self._with_masks(info)
+        return (
+            self.core.observations(),
+            reward.astype(np.float64),
+            terminated,
+            truncated,
+            self._with_masks(info),
+        )
 
     def step_same_step(self, actions):
         """A step with same-step autoreset (as SB3 expects): ended sub-envs are
@@ -157,7 +179,9 @@ class BoatVectorEnv(VectorEnv):
         if self.render_mode != "rgb_array":
             return None
         o = self.spec_cfg.options
-        return tuple(self.core.render_frame(b, o.render_width, o.render_height) for b in range(self.num_envs))
+        return tuple(
+            self.core.render_frame(b, o.render_width, o.render_height) for b in range(self.num_envs)
+        )
 
     def water_height(self, points) -> np.ndarray:
         """Surface height (m) at (K, 2) or (N, K, 2) world (x, y) points: ``(N, K)``."""
@@ -182,4 +206,6 @@ class WaypointVectorEnv(BoatVectorEnv):
 
 def make_vector(env_id: str, num_envs: int, **kwargs) -> BoatVectorEnv:
     """Shorthand for ``gymnasium.make_vec(env_id, num_envs, vectorization_mode="vector_entry_point")``."""
-    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    return gym.make_vec(
+        env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs
+    )

@@ -17,18 +17,32 @@ class WaypointConfig(_Validated):
     """Waypoint task parameters."""
 
     num_waypoints: int = param(3, "", "waypoints per episode", 1, 50)
-    leg_min: float = param(20.0, "m", "shortest distance between consecutive waypoints", 1.0, 1000.0)
+    leg_min: float = param(
+        20.0, "m", "shortest distance between consecutive waypoints", 1.0, 1000.0
+    )
     leg_max: float = param(35.0, "m", "longest distance between consecutive waypoints", 1.0, 1000.0)
-    max_turn: float = param(1.0, "rad", "largest change of bearing from one leg to the next", 0.0, 3.1416)
-    arrival_radius: float = param(4.0, "m", "a waypoint is reached within this distance", 0.1, 100.0)
-    area_radius: float = param(200.0, "m", "the episode ends beyond this distance from the start", 10.0, 1e5)
-    capsize_angle: float = param(70.0, "deg", "tilt of the deck that counts as capsizing", 10.0, 180.0)
-    progress_weight: float = param(1.0, "1/m", "reward per metre of progress towards the waypoint", 0.0, 100.0)
+    max_turn: float = param(
+        1.0, "rad", "largest change of bearing from one leg to the next", 0.0, 3.1416
+    )
+    arrival_radius: float = param(
+        4.0, "m", "a waypoint is reached within this distance", 0.1, 100.0
+    )
+    area_radius: float = param(
+        200.0, "m", "the episode ends beyond this distance from the start", 10.0, 1e5
+    )
+    capsize_angle: float = param(
+        70.0, "deg", "tilt of the deck that counts as capsizing", 10.0, 180.0
+    )
+    progress_weight: float = param(
+        1.0, "1/m", "reward per metre of progress towards the waypoint", 0.0, 100.0
+    )
     arrival_bonus: float = param(10.0, "", "reward for reaching a waypoint", 0.0, 1e4)
     action_cost: float = param(0.01, "", "cost per unit squared action per step", 0.0, 10.0)
     time_cost: float = param(0.01, "", "cost per step", 0.0, 10.0)
     failure_penalty: float = param(10.0, "", "penalty for capsizing or leaving the area", 0.0, 1e4)
-    initial_speed: tuple = param((0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2)
+    initial_speed: tuple = param(
+        (0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2
+    )
 
 
 class WaypointTask(Task):
@@ -45,7 +59,9 @@ class WaypointTask(Task):
     def __init__(self, config: WaypointConfig, num_boats: int, physics) -> None:
         super().__init__(config, num_boats, physics)
         if config.leg_min > config.leg_max:
-            raise ValueError(f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)")
+            raise ValueError(
+                f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)"
+            )
         K = config.num_waypoints
         self.waypoints = np.zeros((num_boats, K, 2))
         self.index = np.zeros(num_boats, dtype=np.int64)
@@ -54,7 +70,7 @@ class WaypointTask(Task):
 
     def reset(self, idx, rngs, world) -> None:
         c = self.config
-        for b, rng in zip(idx, rngs):
+        for b, rng in zip(idx, rngs, strict=True):
             yaw = float(rng.uniform(-np.pi, np.pi))
             pos = np.zeros(2)
             bearing = yaw + float(rng.uniform(-c.max_turn, c.max_turn))
@@ -64,7 +80,9 @@ class WaypointTask(Task):
                 self.waypoints[b, k] = pos
                 bearing += float(rng.uniform(-c.max_turn, c.max_turn))
             speed = float(rng.uniform(*c.initial_speed))
-            self.place_level(world, np.array([b]), np.zeros((1, 2)), np.array([yaw]), np.array([speed]))
+            self.place_level(
+                world, np.array([b]), np.zeros((1, 2)), np.array([yaw]), np.array([speed])
+            )
             self.start[b] = 0.0
             self.index[b] = 0
         self.prev_dist[idx] = self._distance(world)[idx]
@@ -113,7 +131,13 @@ class WaypointTask(Task):
         failure = np.where(capsized | out | blown, -c.failure_penalty, 0.0)
         action = -c.action_cost * np.sum(np.asarray(actions) ** 2, axis=1)
         time = np.full(self.num_boats, -c.time_cost)
-        terms = {"progress": progress, "arrival": arrival, "action": action, "time": time, "failure": failure}
+        terms = {
+            "progress": progress,
+            "arrival": arrival,
+            "action": action,
+            "time": time,
+            "failure": failure,
+        }
         reward = progress + arrival + action + time + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
         reason[finished] = 1

@@ -22,7 +22,6 @@ Array layouts (all float unless noted; B boats, V vertices, T triangles):
 - ``sub (B, 2T, 12)``, ``tribuf (B, 2, T, 4)``, ``scratch (B, V, 4)``.
 """
 
-
 import taichi as ti
 
 from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
@@ -118,7 +117,9 @@ def fast_pow(x: float, e: float) -> float:
 
 
 @ti.func
-def viscous_force(n: ti.math.vec3, vr: ti.math.vec3, area: float, cf: float, rho: float) -> ti.math.vec3:
+def viscous_force(
+    n: ti.math.vec3, vr: ti.math.vec3, area: float, cf: float, rho: float
+) -> ti.math.vec3:
     """Skin friction on one submerged triangle (spec 3.2): 1/2 rho C_f S |v|^2
     along minus the tangential flow direction; zero when the flow is normal
     to the triangle or the triangle is at rest relative to the water."""
@@ -170,6 +171,7 @@ def boat_substep(
     tau: float,
     weight: float,
     integrate_on: ti.i32,
+    write_sub: ti.i32,
 ):
     dt = cfg[C_DT]
     rho = cfg[C_RHO]
@@ -198,6 +200,11 @@ def boat_substep(
     # 2. clipping, per-triangle buffers, slamming
     f_slam = ti.math.vec3(0.0)
     t_slam = ti.math.vec3(0.0)
+    f_b = ti.math.vec3(0.0)
+    f_p = ti.math.vec3(0.0)
+    f_vu = ti.math.vec3(0.0)  # skin friction / C_f
+    t_vu = ti.math.vec3(0.0)
+    torque = ti.math.vec3(0.0)
     lmin = 1e30
     lmax = -1e30
     volume = 0.0
@@ -236,16 +243,64 @@ def boat_substep(
                 c = (a + bb + c3) / 3.0
                 depth = ti.max(-(ha + hb + hc) / 3.0, 0.0)
                 vel = v + w.cross(c - p)
-                row = ti.Vector([c[0], c[1], c[2], n[0], n[1], n[2], area, vel[0], vel[1], vel[2], depth, ti.cast(j, float)])
-                for e in ti.static(range(SUB_W)):
-                    sub[b, ns, e] = row[e]
+                if write_sub != 0:
+                    row = ti.Vector(
+                        [
+                            c[0],
+                            c[1],
+                            c[2],
+                            n[0],
+                            n[1],
+                            n[2],
+                            area,
+                            vel[0],
+                            vel[1],
+                            vel[2],
+                            depth,
+                            ti.cast(j, float),
+                        ]
+                    )
+                    for e in ti.static(range(SUB_W)):
+                        sub[b, ns, e] = row[e]
                 ns += 1
+                # pressure forces on this submerged triangle; skin friction is
+                # summed without C_f (it needs the waterline length, known only
+                # after the loop) and scaled once below: the result is the same
+                vr = vel - cur
+                f_tri = ti.math.vec3(0.0)
+                if cfg[C_BUOY] > 0.0:
+                    fb = -rho * g * depth * area * n
+                    if cfg[C_FULL] <= 0.0:
+                        fb = ti.math.vec3(0.0, 0.0, fb[2])
+                    f_b += fb
+                    f_tri += fb
+                if cfg[C_PRESS] > 0.0:
+                    fp = pressure_drag(
+                        n,
+                        vr,
+                        area,
+                        cfg[C_CPD1],
+                        cfg[C_CPD2],
+                        cfg[C_FP],
+                        cfg[C_CSD1],
+                        cfg[C_CSD2],
+                        cfg[C_FS],
+                    )
+                    f_p += fp
+                    f_tri += fp
+                torque += (c - p).cross(f_tri)
+                if cfg[C_VISC] > 0.0:
+                    fv = viscous_force(n, vr, area, 1.0, rho)
+                    f_vu += fv
+                    t_vu += (c - p).cross(fv)
                 a_sub += area
                 wetted += area
                 volume += depth * area * (-n[2])
                 hpot += n[2] * 0.5 * area * triangle_h_moment(ha, hb, hc)
                 for e in ti.static(range(3)):
-                    x_along = (ti.math.vec3(m[3 * k + e, 0], m[3 * k + e, 1], m[3 * k + e, 2]) - p).dot(fwd)
+                    x_along = (
+                        ti.math.vec3(m[3 * k + e, 0], m[3 * k + e, 1], m[3 * k + e, 2]) - p
+                    ).dot(fwd)
                     lmin = ti.min(lmin, x_along)
                     lmax = ti.max(lmax, x_along)
         # double buffer: this step's (A_j, v_j) at [parity], the previous at [1 - parity]
@@ -262,7 +317,9 @@ def boat_substep(
                 if cos_t >= 0.0:
                     a_prev = tribuf[b, 1 - parity, j, 0]
                     v_prev = ti.math.vec3(
-                        tribuf[b, 1 - parity, j, 1], tribuf[b, 1 - parity, j, 2], tribuf[b, 1 - parity, j, 3]
+                        tribuf[b, 1 - parity, j, 1],
+                        tribuf[b, 1 - parity, j, 2],
+                        tribuf[b, 1 - parity, j, 3],
                     )
                     gamma = (a_sub * speed_j - a_prev * v_prev.norm()) / (s_full * dt)
                     f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / dt
@@ -279,36 +336,12 @@ def boat_substep(
         f_slam *= sc
         t_slam *= sc
 
-    # 3. pressure forces on the submerged triangles
+    # 3. skin friction with the ITTC-1957 C_f of this step's waterline length
     l_wl = ti.max(lmax - lmin, 0.0)
     speed = v_rel.norm()
     cf = ittc1957(speed * l_wl / cfg[C_NU], cfg[C_RNMIN])
-    f_b = ti.math.vec3(0.0)
-    f_v = ti.math.vec3(0.0)
-    f_p = ti.math.vec3(0.0)
-    torque = t_slam
-    for k in range(ns):
-        c = ti.math.vec3(sub[b, k, 0], sub[b, k, 1], sub[b, k, 2])
-        n = ti.math.vec3(sub[b, k, 3], sub[b, k, 4], sub[b, k, 5])
-        area = sub[b, k, 6]
-        vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
-        depth = sub[b, k, 10]
-        f_tri = ti.math.vec3(0.0)
-        if cfg[C_BUOY] > 0.0:
-            fb = -rho * g * depth * area * n
-            if cfg[C_FULL] <= 0.0:
-                fb = ti.math.vec3(0.0, 0.0, fb[2])
-            f_b += fb
-            f_tri += fb
-        if cfg[C_VISC] > 0.0:
-            fv = viscous_force(n, vr, area, cf, rho)
-            f_v += fv
-            f_tri += fv
-        if cfg[C_PRESS] > 0.0:
-            fp = pressure_drag(n, vr, area, cfg[C_CPD1], cfg[C_CPD2], cfg[C_FP], cfg[C_CSD1], cfg[C_CSD2], cfg[C_FS])
-            f_p += fp
-            f_tri += fp
-        torque += (c - p).cross(f_tri)
+    f_v = cf * f_vu
+    torque += t_slam + cf * t_vu
 
     # engine thrust at the stern, only while the thrust point is under water
     tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p
@@ -394,9 +427,27 @@ def physics_step(
             for s in range(substeps):
                 if out[b, D_STATUS] == 0.0:
                     boat_substep(
-                        b, state, bp, controls, cfg, verts, faces, amb, patch, amb_index,
-                        wake, wmeta, scratch, tribuf, sub, out,
-                        (parity0 + s) % 2, tau0 + s * cfg[C_DT], weight, integrate_on,
+                        b,
+                        state,
+                        bp,
+                        controls,
+                        cfg,
+                        verts,
+                        faces,
+                        amb,
+                        patch,
+                        amb_index,
+                        wake,
+                        wmeta,
+                        scratch,
+                        tribuf,
+                        sub,
+                        out,
+                        (parity0 + s) % 2,
+                        tau0 + s * cfg[C_DT],
+                        weight,
+                        integrate_on,
+                        ti.cast(s == substeps - 1, ti.i32),
                     )
         nsub[b] = ti.cast(out[b, D_NSUB], ti.i32)
         for e in range(13):
@@ -424,7 +475,9 @@ def reset_rows(
 
 
 @ti.kernel
-def friction_coefficient_kernel(rn: ti.types.ndarray(ndim=1), rn_min: float, out: ti.types.ndarray(ndim=1)):
+def friction_coefficient_kernel(
+    rn: ti.types.ndarray(ndim=1), rn_min: float, out: ti.types.ndarray(ndim=1)
+):
     for i in range(rn.shape[0]):
         out[i] = ittc1957(rn[i], rn_min)
 
@@ -448,7 +501,17 @@ def triangle_forces_kernel(
             cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
             vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
             fv = viscous_force(n, vr, sub[b, k, 6], cf[b], cfg[C_RHO])
-            fp = pressure_drag(n, vr, sub[b, k, 6], cfg[C_CPD1], cfg[C_CPD2], cfg[C_FP], cfg[C_CSD1], cfg[C_CSD2], cfg[C_FS])
+            fp = pressure_drag(
+                n,
+                vr,
+                sub[b, k, 6],
+                cfg[C_CPD1],
+                cfg[C_CPD2],
+                cfg[C_FP],
+                cfg[C_CSD1],
+                cfg[C_CSD2],
+                cfg[C_FS],
+            )
             for e in ti.static(range(3)):
                 out[b, k, e] = fv[e]
                 out[b, k, 3 + e] = fp[e]

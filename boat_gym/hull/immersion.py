@@ -11,7 +11,6 @@ triangles (0, 1 or 2). Sub-triangles lie in the plane of the original, so
 they keep its outward normal; callers use the original normal.
 """
 
-
 import taichi as ti
 
 __all__ = ["clip_triangle", "triangle_h_moment"]

@@ -379,7 +379,9 @@ def make_hull(
     elif isinstance(hull, str) and os.path.splitext(hull)[1].lower() in (".obj", ".stl", ".ply"):
         unknown = set(params) - {"scale"}
         if unknown:
-            raise ValueError(f"unknown hull_params {sorted(unknown)} for a mesh file; allowed: ['scale']")
+            raise ValueError(
+                f"unknown hull_params {sorted(unknown)} for a mesh file; allowed: ['scale']"
+            )
         mesh = load_mesh(hull, **params)
         name = hull
     else:

@@ -35,7 +35,6 @@ sea).
 Axes: world x east, y north, z up (ROS REP-103). SI units throughout.
 """
 
-
 import numpy as np
 import taichi as ti
 
@@ -76,9 +75,7 @@ def _ambient_bilerp(amb: ti.template(), w: ti.i32, u: float, v: float) -> ti.mat
 
 
 @ti.func
-def ambient_sample(
-    amb: ti.template(), patch: float, w: ti.i32, x: float, y: float
-) -> ti.math.vec4:
+def ambient_sample(amb: ti.template(), patch: float, w: ti.i32, x: float, y: float) -> ti.math.vec4:
     """Ambient channels [h, dh/dt, Dx, Dy] at the world point whose *displaced*
     position is (x, y). ``patch`` <= 0 means calm water (all zero)."""
     r = ti.math.vec4(0.0)

@@ -73,12 +73,16 @@ class Water:
         self.wake = wake if wake is not None else NoWake(self.num_boats)
         if ambient_index is None:
             nw = self.ambient.num_worlds
-            ambient_index = np.arange(self.num_boats) if nw == self.num_boats else np.zeros(
-                self.num_boats, dtype=np.int64
+            ambient_index = (
+                np.arange(self.num_boats)
+                if nw == self.num_boats
+                else np.zeros(self.num_boats, dtype=np.int64)
             )
         ambient_index = np.asarray(ambient_index, dtype=np.int32)
-        if ambient_index.shape != (self.num_boats,) or np.any(ambient_index < 0) or np.any(
-            ambient_index >= self.ambient.num_worlds
+        if (
+            ambient_index.shape != (self.num_boats,)
+            or np.any(ambient_index < 0)
+            or np.any(ambient_index >= self.ambient.num_worlds)
         ):
             raise ValueError(
                 f"ambient_index must have shape ({self.num_boats},) with values in "
