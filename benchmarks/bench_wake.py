@@ -5,7 +5,7 @@
 Figures:
 - ``step_ms``: one Wake.step (split scan + commit + map) with 10k / 100k live
   particles spread over the 512^2 / 100 m map, per filter;
-- ``generator_ms``: the extra cost of emitting from a hull (box, 448 rows);
+- ``generator_ms``: the extra cost of emitting from a hull (box, 140 rows);
 - ``map_ms``: the map rebuild alone, per filter, and the exact filter's
   error against the footprint map (= the analytic sum at texel centres);
 - ``split_due``: finding the particles due, full scan vs. a step-indexed
