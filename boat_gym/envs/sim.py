@@ -79,10 +79,11 @@ def build_world(
         wake = Wake(
             B,
             boat_world=world_of_boat,
-            config=WakeConfig(
+            config=WakeConfig.rl(
                 capacity=sea.wake_capacity,
                 map_resolution=sea.wake_resolution,
                 map_size=sea.wake_size,
+                damping_time=sea.wake_damping_time,
             ),
         )
     water = Water(B, ambient=ambient, wake=wake, ambient_index=ambient_index)

@@ -79,8 +79,8 @@ class RenderConfig:
     spec_power: float = 1200.0
     spec_strength: float = 3.0
     crest_gain: float = 0.35
-    foam_height_start: float = 0.03
-    foam_height_full: float = 0.25
+    foam_height_start: float = 0.01
+    foam_height_full: float = 0.12
     foam_color: Colour = (0.96, 0.98, 1.0)
     foam_frequency: float = 1.6
     absorption: float = 1.5

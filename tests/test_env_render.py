@@ -1,0 +1,137 @@
+"""Rendering through the envs: rgb_array frames, pixel observations, videos."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import boat_gym  # noqa: F401
+from boat_gym.render import Camera, project_points, video_frame_count, write_video
+from boat_gym.render.camera import camera_frame
+
+CALM = dict(sea_state=0)
+
+
+def test_rgb_array_frames_and_fps():
+    env = gym.make("boat_gym/Waypoint-v0", render_mode="rgb_array", wake=False, **CALM)
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (480, 640, 3) and frame.dtype == np.uint8
+    # render_fps matches the control step
+    assert env.metadata["render_fps"] == round(1.0 / env.unwrapped.spec_cfg.physics.control_dt)
+    small = gym.make(
+        "boat_gym/Waypoint-v0",
+        render_mode="rgb_array",
+        render_width=160,
+        render_height=120,
+        wake=False,
+        **CALM,
+    )
+    small.reset(seed=0)
+    assert small.render().shape == (120, 160, 3)
+
+
+def test_identical_seeded_scenes_give_identical_frames():
+    frames = []
+    for _ in range(2):
+        env = gym.make(
+            "boat_gym/Waypoint-v0",
+            render_mode="rgb_array",
+            render_width=128,
+            render_height=96,
+            **CALM,
+        )
+        env.reset(seed=4)
+        for _ in range(5):
+            env.step(np.array([0.8, 0.2], np.float32))
+        frames.append(env.render())
+    np.testing.assert_array_equal(frames[0], frames[1])
+
+
+def test_pixel_observations_come_from_the_renderer_at_their_size():
+    env = gym.make("boat_gym/Waypoint-v0", obs_type="pixels", wake=False, **CALM)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (96, 96, 3) and obs.dtype == np.uint8
+    assert env.observation_space.contains(obs)
+    direct = env.unwrapped.render_frame(96, 96)
+    np.testing.assert_array_equal(obs, direct)
+    denv = gym.make("boat_gym/Waypoint-v0", obs_type="dict", wake=False, **CALM)
+    dobs, _ = denv.reset(seed=0)
+    assert set(dobs) == {"state", "pixels"} and dobs["state"].shape == (19,)
+    assert denv.observation_space.contains(dobs)
+
+
+def test_boat_pixels_differ_from_the_water():
+    env = gym.make("boat_gym/Waypoint-v0", render_mode="rgb_array", wake=False, **CALM)
+    env.reset(seed=0)
+    u = env.unwrapped
+    frame = env.render()
+    cam = Camera(
+        mode="chase",
+        pitch=u.spec_cfg.options.camera_pitch,
+        distance=u.spec_cfg.options.camera_distance,
+    )
+    state = u.world.state_np[0]
+    R = u.world.rotation()[0]
+    verts = u.world.hull.vertices @ R.T + state[:3]
+    above = verts[verts[:, 2] > 0.05]
+    uv, depth = project_points(camera_frame(cam, state), 640, 480, above)
+    inside = np.floor(uv[depth > 0]).astype(int)
+    ok = (inside[:, 0] >= 0) & (inside[:, 0] < 640) & (inside[:, 1] >= 0) & (inside[:, 1] < 480)
+    cx, cy = np.median(inside[ok], axis=0).astype(int)
+    water = frame[470, 320].astype(int)  # bottom centre: open water in front of the camera
+    assert np.abs(frame[cy, cx].astype(int) - water).sum() > 40
+
+
+def _foam_pixels(wake: bool) -> int:
+    """Pixels around the boat that the wake brightens: the same scene rendered
+    with the env's wake maps and with no wake at all."""
+    from boat_gym.water.water import NoWake
+
+    env = gym.make("boat_gym/Waypoint-v0", render_mode="rgb_array", wake=wake, **CALM)
+    env.reset(seed=1)
+    for _ in range(60):
+        env.step(np.array([1.0, 0.0], np.float32))
+    u = env.unwrapped
+    with_wake = u.render_frame(640, 480).astype(int)  # chase camera, behind the boat
+    water = u.world.water
+    saved, water.wake = water.wake, NoWake(1)
+    without = u.render_frame(640, 480).astype(int)
+    water.wake = saved
+    brighter = (with_wake - without).sum(axis=2) > 60
+    return int(brighter[200:330, 200:440].sum())
+
+
+def test_foam_behind_a_moving_boat_only_with_the_wake():
+    assert _foam_pixels(False) == 0
+    assert _foam_pixels(True) > 200
+
+
+def test_rollout_video_and_record_video_wrapper(tmp_path):
+    env = gym.make(
+        "boat_gym/Waypoint-v0",
+        render_mode="rgb_array",
+        render_width=160,
+        render_height=120,
+        wake=False,
+        **CALM,
+    )
+    env.reset(seed=0)
+    frames = []
+    for _ in range(12):
+        env.step(np.array([0.7, 0.0], np.float32))
+        frames.append(env.render())
+    path = write_video(frames, str(tmp_path / "roll.mp4"), fps=env.metadata["render_fps"])
+    assert video_frame_count(path) == 12
+
+    pytest.importorskip("moviepy")
+    from gymnasium.wrappers import RecordVideo
+
+    rec = RecordVideo(
+        env, str(tmp_path / "rv"), episode_trigger=lambda e: True, disable_logger=True
+    )
+    rec.reset(seed=0)
+    for _ in range(10):
+        rec.step(np.array([0.5, 0.0], np.float32))
+    rec.close()
+    videos = list((tmp_path / "rv").glob("*.mp4"))
+    assert videos and video_frame_count(str(videos[0])) >= 10
