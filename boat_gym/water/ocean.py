@@ -1,0 +1,813 @@
+"""The ambient FFT ocean (Tessendorf 2001; spec section 1).
+
+:class:`Ocean` is an *ambient model* (``docs/CONTRACTS.md``): after
+``advance(t)`` its ``maps`` (``ti.ndarray (W, N, N, 4)``, channels
+``[h, dh/dt, Dx, Dy]``, layout of :mod:`boat_gym.water.surface`) hold W
+independent periodic seas at the times t, which the hull reads through
+``surface.surface_sample``. It is also usable on its own: height,
+displacement and normal maps as numpy arrays, and point queries.
+
+Quick start::
+
+    from boat_gym.water.ocean import Ocean
+    sea = Ocean(wind_speed=10.0, wind_direction=0.0, seed=1)   # 256^2, L = 362 m
+    sea.advance(3.0)
+    h = sea.height_map(0)                   # (N, N) m, h[i, j] at (i L/N, j L/N)
+    z = sea.height([[0.0, 0.0], [5.0, 2.0]])  # (W, K) m at world (x, y)
+    sea = Ocean.from_sea_state(4, num_worlds=8, seed=range(8))  # 8 seas, Hs 1.875 m
+
+**Axes and signs.** World x east, y north, z up. ``wind_direction`` (rad) is
+where the wind blows *towards*, counter-clockwise from +x towards +y; waves
+travel with it (spectrum components against the wind keep the fraction
+``against_wind`` of their energy, default 0). The h0(k) mode travels along
++k (time sign flipped from Tessendorf's paper; see
+:func:`boat_gym.water.spectrum.height_spectrum`). The horizontal displacement
+is ``D(k) = +i lambda (k / |k|) h(k, t)``, i.e. ``D = -lambda a sin(k.x - w t)
+k_hat`` for the wave ``a cos(k.x - w t)``: surface points move towards the
+crests (Gerstner-like), so ``choppiness`` lambda > 0 sharpens crests and
+flattens troughs. (Tessendorf's ``-i`` with ``x + lambda D`` does the
+opposite for lambda > 0.) ``dh/dt`` is spectral:
+``d/dt h(k, t) = -i w (h0(k) e^{-i w t} - conj(h0(-k)) e^{i w t})``.
+
+**Per update** (``advance``), with the default ``fft_backend`` on the CPU:
+numpy's SIMD float32 trig computes the phasors ``e^{-i w t}`` (one per
+Hermitian pair of modes), one evolution kernel writes the spectra of ``h + i dh/dt`` and ``Dx + i Dy``
+(two real fields packed in each complex transform) into a host array that the
+kernel reads and writes in place (numpy arrays are zero-copy kernel arguments
+on the CPU), scipy's or numpy's pocketfft runs two ``ifft2`` per world, one
+kernel interleaves the result into ``maps`` (the hand-off), and (with
+``normals=True``) one kernel computes the normal map: 2-3 launches, whatever
+W. With ``fft_backend="taichi"`` it is one launch (evolution, all Stockham
+stages of :mod:`boat_gym.water.fft`, the last stage writing ``maps``), plus
+the normals.
+
+**Time precision.** Phases ``w t`` are formed in the simulator precision: in
+f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
+0.5 m grid; keep t per episode (the envs do) for long runs.
+"""
+
+import numpy as np
+import taichi as ti
+
+from boat_gym import backend
+from boat_gym.water import fft as _fft
+from boat_gym.water import spectrum as _spec
+from boat_gym.water import surface
+from boat_gym.water.spectrum import check_real
+
+__all__ = ["Ocean", "FFT_BACKENDS", "DEFAULT_RESOLUTION"]
+
+#: accepted ``fft_backend`` values
+FFT_BACKENDS = ("auto", "taichi", "numpy", "scipy")
+#: default grid size N
+DEFAULT_RESOLUTION = 256
+
+
+# --------------------------------------------------------------------------- kernels
+
+
+@ti.func
+def _write4(spec: ti.template(), planar: ti.template(), lg: ti.template(), w, i, j, a, b, c, d):
+    """Both packed spectra at (w, i, j) into a flat buffer: interleaved
+    ``(W, N, N, 4)`` or, with ``planar``, ``(W, 2, N, N, 2)``."""
+    if ti.static(planar):
+        o = ((w << (2 * lg + 1)) + (i << lg) + j) * 2
+        plane = ti.static(1 << (2 * lg + 1))
+        spec[o] = a
+        spec[o + 1] = b
+        spec[o + plane] = c
+        spec[o + plane + 1] = d
+    else:
+        o = ((w << (2 * lg)) + (i << lg) + j) * 4
+        spec[o] = a
+        spec[o + 1] = b
+        spec[o + 2] = c
+        spec[o + 3] = d
+
+
+@ti.func
+def _evolve_all(
+    h0: ti.template(),
+    times: ti.template(),
+    cs: ti.template(),
+    spec: ti.template(),
+    dk,
+    g,
+    lam,
+    lg: ti.template(),
+    planar: ti.template(),
+    host_trig: ti.template(),
+):
+    """Top-level loop writing the spectra of ``h + i dh/dt`` and ``Dx + i Dy``.
+
+    h0 (flat ``(W, N, N, 4)``): ``[Re, Im] h0(k), [Re, Im] h0(-k)``. Each
+    thread handles a Hermitian pair (k, -k), which shares w(k) and the
+    phasor: threads run over rows i < N/2; row 0 pairs j with N - j; row N/2
+    (Nyquist) is written as zero. ``spec``: flat, see :func:`_write4`.
+    With ``host_trig`` the phasors come from ``cs`` (flat ``(2, W, N^2/2)``:
+    cos, sin of w(k) t per pair, computed by numpy's SIMD trig, ~10x faster
+    than scalar ``ti.cos`` / ``ti.sin`` on the CPU); else from ``times``.
+    """
+    n = ti.static(1 << lg)
+    half = ti.static(n // 2)
+    for idx in range(h0.shape[0] >> 3):
+        w = idx >> (2 * lg - 1)
+        i = (idx >> lg) & (half - 1)
+        j = idx & (n - 1)
+        if i == 0:
+            _write4(spec, planar, lg, w, half, j, 0.0, 0.0, 0.0, 0.0)
+        if i > 0 or j <= half:
+            mi = (n - i) & (n - 1)
+            mj = (n - j) & (n - 1)
+            kx = dk * i
+            ky = dk * ti.select(j < half, j, j - n)
+            k = ti.sqrt(kx * kx + ky * ky)
+            omega = ti.sqrt(g * k)
+            s = 0.0
+            c = 0.0
+            if ti.static(host_trig):
+                c = cs[idx]
+                s = cs[(cs.shape[0] >> 1) + idx]
+            else:
+                s = ti.sin(omega * times[w])
+                c = ti.cos(omega * times[w])
+            o = ((w << (2 * lg)) + (i << lg) + j) * 4
+            ar = h0[o]
+            ai = h0[o + 1]
+            mr = h0[o + 2]
+            m_i = h0[o + 3]
+            # A = h0(k) e^{-i w t}, B = conj(h0(-k)) e^{+i w t}, H = A + B
+            a_r = ar * c + ai * s
+            a_i = ai * c - ar * s
+            b_r = mr * c + m_i * s
+            b_i = mr * s - m_i * c
+            hr = a_r + b_r
+            hi = a_i + b_i
+            # dh/dt = -i w (A - B): h + i dh/dt -> H + w (A - B); at -k its conjugate pair
+            dr = omega * (a_r - b_r)
+            di = omega * (a_i - b_i)
+            inv_k = 0.0
+            if k > 0.0:
+                inv_k = lam / k
+            ux = kx * inv_k
+            uy = ky * inv_k
+            # Dx + i Dy = i lam H (k / |k|); at -k: H -> conj H, k -> -k
+            _write4(
+                spec, planar, lg, w, i, j, hr + dr, hi + di, -hr * uy - hi * ux, hr * ux - hi * uy
+            )
+            _write4(
+                spec, planar, lg, w, mi, mj, hr - dr, di - hi, hr * uy - hi * ux, -hr * ux - hi * uy
+            )
+
+
+@ti.kernel
+def _evolve(
+    h0: ti.types.ndarray(ndim=1),
+    cs: ti.types.ndarray(ndim=1),
+    spec: ti.types.ndarray(ndim=1),
+    dk: float,
+    g: float,
+    lam: float,
+    lg: ti.template(),
+    planar: ti.template(),
+):
+    """The packed spectra into the flat host array ``spec`` (planar for numpy.fft),
+    with the phasors ``cs`` computed on the host."""
+    _evolve_all(h0, cs, cs, spec, dk, g, lam, lg, planar, True)
+
+
+@ti.kernel
+def _evolve_times(
+    h0: ti.types.ndarray(ndim=1),
+    times: ti.types.ndarray(ndim=1),
+    spec: ti.types.ndarray(ndim=1),
+    dk: float,
+    g: float,
+    lam: float,
+    lg: ti.template(),
+    planar: ti.template(),
+):
+    """As :func:`_evolve` with in-kernel trig from the per-world ``times`` (f64 runs)."""
+    _evolve_all(h0, times, times, spec, dk, g, lam, lg, planar, False)
+
+
+@ti.kernel
+def _unpack(
+    res: ti.types.ndarray(ndim=1),
+    maps: ti.types.ndarray(ndim=4),
+    lg: ti.template(),
+    planar: ti.template(),
+):
+    """The host -> maps hand-off: maps[w, i, j] = the two complex fields of the
+    flat FFT output ``res`` (interleaved ``(W, N, N, 4)`` or planar
+    ``(W, 2, N, N, 2)``)."""
+    n = ti.static(1 << lg)
+    for idx in range(maps.shape[0] << (2 * lg)):
+        w = idx >> (2 * lg)
+        i = (idx >> lg) & (n - 1)
+        j = idx & (n - 1)
+        if ti.static(planar):
+            o = ((w << (2 * lg + 1)) + (i << lg) + j) * 2
+            plane = ti.static(1 << (2 * lg + 1))
+            maps[w, i, j, 0] = res[o]
+            maps[w, i, j, 1] = res[o + 1]
+            maps[w, i, j, 2] = res[o + plane]
+            maps[w, i, j, 3] = res[o + plane + 1]
+        else:
+            for c in ti.static(range(4)):
+                maps[w, i, j, c] = res[idx * 4 + c]
+
+
+@ti.kernel
+def _advance_taichi(
+    h0: ti.types.ndarray(ndim=1),
+    times: ti.types.ndarray(ndim=1),
+    tw: ti.types.ndarray(ndim=1),
+    buf_a: ti.types.ndarray(ndim=1),
+    buf_b: ti.types.ndarray(ndim=1),
+    maps: ti.types.ndarray(ndim=4),
+    dk: float,
+    g: float,
+    lam: float,
+    lg: ti.template(),
+):
+    """Evolution and the whole inverse FFT in one launch; the last stage writes maps."""
+    _evolve_all(h0, times, times, buf_a, dk, g, lam, lg, False, False)
+    _fft.ifft2_stages(buf_a, buf_b, maps, True, tw, lg, 2, 1)
+
+
+@ti.kernel
+def _normals_kernel(
+    maps: ti.types.ndarray(ndim=4), spacing: float, out: ti.types.ndarray(ndim=4), lg: ti.template()
+):
+    """Unit normals of the displaced surface (central differences, periodic)."""
+    n = ti.static(1 << lg)
+    for idx in range(maps.shape[0] << (2 * lg)):
+        w = idx >> (2 * lg)
+        i = (idx >> lg) & (n - 1)
+        j = idx & (n - 1)
+        ip = (i + 1) & (n - 1)
+        im = (i - 1) & (n - 1)
+        jp = (j + 1) & (n - 1)
+        jm = (j - 1) & (n - 1)
+        tan_i = ti.math.vec3(
+            2.0 * spacing + maps[w, ip, j, 2] - maps[w, im, j, 2],
+            maps[w, ip, j, 3] - maps[w, im, j, 3],
+            maps[w, ip, j, 0] - maps[w, im, j, 0],
+        )
+        tan_j = ti.math.vec3(
+            maps[w, i, jp, 2] - maps[w, i, jm, 2],
+            2.0 * spacing + maps[w, i, jp, 3] - maps[w, i, jm, 3],
+            maps[w, i, jp, 0] - maps[w, i, jm, 0],
+        )
+        nrm = ti.math.normalize(ti.math.cross(tan_i, tan_j))
+        for c in ti.static(range(3)):
+            out[w, i, j, c] = nrm[c]
+
+
+@ti.kernel
+def _copy_flat(src: ti.types.ndarray(ndim=1), dst: ti.types.ndarray(ndim=1), offset: ti.i32):
+    """dst[offset + i] = src[i] (host -> device upload of some worlds' h0;
+    ~50x faster than ``from_numpy`` of the whole array on the CPU)."""
+    for i in range(src.shape[0]):
+        dst[offset + i] = src[i]
+
+
+@ti.kernel
+def _sample_kernel(
+    maps: ti.types.ndarray(ndim=4),
+    patch: float,
+    points: ti.types.ndarray(ndim=3),
+    out: ti.types.ndarray(ndim=3),
+):
+    """out[w, k] = surface.ambient_sample at world point points[w, k] of world w."""
+    for w, k in ti.ndrange(points.shape[0], points.shape[1]):
+        r = surface.ambient_sample(maps, patch, w, points[w, k, 0], points[w, k, 1])
+        for c in ti.static(range(4)):
+            out[w, k, c] = r[c]
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
+    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64, checked."""
+    if np.ndim(value) == 0:
+        return np.full(num, check_real(name, value, lo, hi))
+    vals = list(np.asarray(value, dtype=object).reshape(-1))
+    if len(vals) != num:
+        raise ValueError(f"{name} must be a scalar or have {num} entries (one per world)")
+    return np.array([check_real(name, v, lo, hi) for v in vals], dtype=np.float64)
+
+
+def _own_stream(seed) -> np.random.Generator:
+    """The ocean's own stream for ``reset(seed=None)``: reproducible from an int
+    seed (distinct from the per-world streams), the caller's Generator itself,
+    or fresh OS entropy."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0:
+        return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(0xB0A7,)))
+    return np.random.default_rng()
+
+
+def _world_rngs(seed, count: int, fallback: np.random.Generator) -> list:
+    """One numpy Generator per world being drawn.
+
+    ``seed``: None (draw from ``fallback``), an int / SeedSequence (used as is
+    for one world, spawned into ``count`` independent streams for several), a
+    Generator (shared: worlds draw from it in order), or a sequence of
+    ``count`` of these.
+    """
+    if seed is None:
+        return [fallback] * count
+    if isinstance(seed, np.random.Generator):
+        return [seed] * count
+    if isinstance(seed, (int, np.integer, np.random.SeedSequence)) and not isinstance(seed, bool):
+        if isinstance(seed, (int, np.integer)) and seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed}")
+        if count == 1:
+            return [np.random.default_rng(seed)]
+        ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(int(seed))
+        return [np.random.default_rng(s) for s in ss.spawn(count)]
+    try:
+        seeds = list(seed)
+    except TypeError:
+        raise ValueError(
+            "seed must be None, a non-negative int, a numpy Generator or SeedSequence, "
+            f"or a sequence of {count} of these, got {seed!r}"
+        ) from None
+    if len(seeds) != count:
+        raise ValueError(f"seed must have {count} entries (one per world), got {len(seeds)}")
+    return [_world_rngs(s, 1, fallback)[0] for s in seeds]
+
+
+def _resolve_backend(choice: str) -> str:
+    if choice not in FFT_BACKENDS:
+        raise ValueError(f"fft_backend must be one of {FFT_BACKENDS}, got {choice!r}")
+    if choice == "scipy":
+        try:
+            import scipy.fft  # noqa: F401
+        except ImportError:
+            raise ValueError("fft_backend='scipy' needs scipy, which is not installed") from None
+    if choice != "auto":
+        return choice
+    if backend.active().resolved not in ("x64", "arm64"):
+        return "taichi"  # a GPU: the host FFT would add two device-host copies
+    try:
+        import scipy.fft  # noqa: F401
+
+        return "scipy"
+    except ImportError:
+        return "numpy"
+
+
+# --------------------------------------------------------------------------- the ocean
+
+
+class Ocean:
+    """W independent periodic FFT seas (Phillips spectrum calibrated to the
+    Pierson-Moskowitz Hs), advanced together in a fixed, small number of
+    kernel launches.
+
+    Args:
+        resolution: N, grid points per side, a power of two from 16 to 1024
+            (default 256; 128 or 64 are cheaper, see ``default_patch_size``).
+        patch_size: L, side of the periodic square patch, m (> 0). Default:
+            ``spectrum.default_patch_size(max wind speed)`` = max(4 peak
+            wavelengths, 50 m) (362 m at U = 10 m/s). Shared by all worlds.
+        wind_speed: U10, wind speed 10 m above the sea, m/s (>= 0; 0 = calm):
+            a scalar or one per world (default 10).
+        wind_direction: rad, where the wind blows towards, counter-clockwise
+            from +x (east) towards +y (north): scalar or one per world
+            (default 0).
+        choppiness: lambda >= 0, horizontal displacement scale (0 = none,
+            default 1).
+        seed: None (fresh OS entropy), an int, a numpy Generator or
+            SeedSequence, or a sequence of one per world. An int for several
+            worlds is spawned into independent per-world streams; world w of
+            ``seed=[s0, s1, ...]`` equals ``Ocean(seed=s_w)``.
+        num_worlds: W >= 1, independent seas (one per boat or sub-env) in one
+            batch; 1 = one shared sea.
+        against_wind: fraction in [0, 1] of spectral energy kept by components
+            travelling against the wind (default 0: every component has a
+            downwind velocity component).
+        small_wave_length: l_s >= 0, m: spectrum times ``exp(-k^2 l_s^2)``
+            (default 0 = off).
+        gravity: g > 0, m/s^2.
+        fft_backend: ``"auto"`` (CPU: ``"scipy"`` if installed, else
+            ``"numpy"``; GPU: ``"taichi"``), ``"taichi"`` (Stockham kernels),
+            ``"numpy"`` or ``"scipy"`` (pocketfft on the host).
+        normals: keep ``normal_maps`` (``(W, N, N, 3)``) up to date in every
+            ``advance`` (one more launch); otherwise :meth:`normal_map`
+            computes them on request.
+
+    Attributes:
+        maps: ``ti.ndarray (W, N, N, 4)`` of ``[h, dh/dt, Dx, Dy]`` (m, m/s,
+            m, m) at ``time``; grid point (i, j) is the undisplaced world
+            point ``(i L/N, j L/N)``.
+        patch_size: L, m (always > 0, also for calm worlds, whose maps are 0).
+        num_worlds, resolution: W and N.
+        time: ``(W,)`` float64, s: the time each world's maps show.
+        wind_speed, wind_direction: ``(W,)`` float64, m/s and rad.
+        choppiness, against_wind, small_wave_length, gravity: as given.
+        fft_backend: the backend in use (``"auto"`` resolved).
+        normal_maps: ``ti.ndarray (W, N, N, 3)`` or None.
+
+    Raises:
+        ValueError: any parameter out of range or not finite (the message
+            names the parameter and the allowed range).
+    """
+
+    def __init__(
+        self,
+        resolution: int = DEFAULT_RESOLUTION,
+        patch_size: float | None = None,
+        wind_speed=10.0,
+        wind_direction=0.0,
+        choppiness: float = 1.0,
+        seed=None,
+        num_worlds: int = 1,
+        *,
+        against_wind: float = 0.0,
+        small_wave_length: float = 0.0,
+        gravity: float = _spec.GRAVITY,
+        fft_backend: str = "auto",
+        normals: bool = False,
+    ) -> None:
+        backend.init()
+        if isinstance(num_worlds, bool) or not isinstance(num_worlds, (int, np.integer)):
+            raise ValueError(f"num_worlds must be an integer >= 1, got {num_worlds!r}")
+        if num_worlds < 1:
+            raise ValueError(f"num_worlds must be an integer >= 1, got {num_worlds}")
+        self.num_worlds = int(num_worlds)
+        self.resolution = _fft.check_size(resolution, "resolution")
+        self._lg = self.resolution.bit_length() - 1
+        self.gravity = check_real("gravity", gravity, 0.0, None, lo_open=True)
+        self.choppiness = check_real("choppiness", choppiness, 0.0)
+        self.against_wind = check_real("against_wind", against_wind, 0.0, 1.0)
+        self.small_wave_length = check_real("small_wave_length", small_wave_length, 0.0)
+        self.wind_speed = _per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
+        self.wind_direction = _per_world("wind_direction", wind_direction, self.num_worlds)
+        if patch_size is None:
+            patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
+        self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
+        self.fft_backend = _resolve_backend(fft_backend)
+        self._real = backend.real_np()
+        self._cplx = np.complex64 if self._real == np.float32 else np.complex128
+        # numpy >= 2 can write the FFT into a preallocated array
+        self._np_out = {}
+        self._rng = _own_stream(seed)
+        self._allocate(bool(normals))
+        self.time = np.zeros(self.num_worlds)
+        self._h0_c = np.zeros((self.num_worlds, self.resolution, self.resolution), np.complex128)
+        self._design_hs = np.zeros(self.num_worlds)
+        self._draw(np.arange(self.num_worlds), seed)
+        self.advance(0.0)
+
+    # ------------------------------------------------------------------ builders
+
+    @classmethod
+    def from_sea_state(cls, sea_state, wind_direction=0.0, **kwargs) -> "Ocean":
+        """An ocean whose worlds are fully developed PM seas of WMO sea states.
+
+        ``sea_state``: int 0-6, or one per world (then ``num_worlds`` defaults
+        to their number). Each world's wind speed is
+        ``spectrum.sea_state_wind_speed(code)`` (Hs at the middle of the
+        band, PM relation inverted). Code 0 is exactly calm: all-zero maps
+        (``patch_size`` stays > 0). Other kwargs as for :class:`Ocean`.
+        """
+        codes = np.atleast_1d(np.asarray(sea_state, dtype=object))
+        codes = [_spec.check_sea_state(c) for c in codes.reshape(-1)]
+        if np.ndim(sea_state) > 0:
+            kwargs.setdefault("num_worlds", len(codes))
+        g = kwargs.get("gravity", _spec.GRAVITY)
+        winds = [_spec.sea_state_wind_speed(c, g) for c in codes]
+        return cls(
+            wind_speed=winds if np.ndim(sea_state) > 0 else winds[0],
+            wind_direction=wind_direction,
+            **kwargs,
+        )
+
+    @classmethod
+    def from_spectrum(
+        cls, amplitudes, patch_size: float, choppiness: float = 0.0, **kwargs
+    ) -> "Ocean":
+        """An ocean from explicit initial amplitudes h0(k) (for tests, swell).
+
+        ``amplitudes``: complex ``(N, N)`` or ``(W, N, N)``, m, in natural FFT
+        order (index (i, j) <-> ``k = 2 pi (fftfreq(N, 1/N)[i], ...[j]) / L``);
+        the Nyquist row / column and k = 0 are ignored. Each h0(k) is the wave
+        ``2 |h0(k)| cos(k . x - w t + arg h0(k))`` travelling along +k. A
+        single mode of amplitude a (m) on wave numbers (n, m)::
+
+            h0 = np.zeros((N, N), complex); h0[n % N, m % N] = a / 2
+            sea = Ocean.from_spectrum(h0, patch_size=L)
+
+        Other kwargs as for :class:`Ocean` (``wind_speed`` etc. then only
+        matter for a later :meth:`reset`).
+        """
+        h0 = np.asarray(amplitudes, dtype=np.complex128)
+        if h0.ndim == 2:
+            h0 = h0[None]
+        if h0.ndim != 3 or h0.shape[1] != h0.shape[2]:
+            raise ValueError(f"amplitudes must have shape (N, N) or (W, N, N), got {h0.shape}")
+        if not np.all(np.isfinite(h0)):
+            raise ValueError("amplitudes must be finite")
+        kwargs.setdefault("wind_speed", 0.0)
+        sea = cls(
+            resolution=h0.shape[-1],
+            patch_size=patch_size,
+            choppiness=choppiness,
+            num_worlds=h0.shape[0],
+            seed=0,
+            **kwargs,
+        )
+        sea._set_amplitudes(np.arange(sea.num_worlds), h0)
+        sea.advance(0.0)
+        return sea
+
+    # ------------------------------------------------------------------ state
+
+    def _allocate(self, normals: bool) -> None:
+        w, n = self.num_worlds, self.resolution
+        real = backend.real()
+        size = w * n * n * 4
+        self.maps = surface.zeros((w, n, n, 4))
+        # private buffers are flat: 1D indexing is ~3x cheaper than 4D in Taichi's CPU code
+        self._h0 = ti.ndarray(real, (size,))
+        self._h0_host = np.zeros((w, n, n, 4), self._real)
+        self._times = np.zeros(w, self._real)
+        self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None
+        if self.fft_backend == "taichi":
+            self._tw = ti.ndarray(real, (2 * n,))
+            self._tw.from_numpy(_fft.twiddle_table(n, self._real).reshape(-1))
+            self._buf_a = ti.ndarray(real, (size,))
+            self._buf_b = ti.ndarray(real, (size,))
+        else:
+            # numpy.fft is faster on planar fields, scipy.fft on the interleaved maps layout
+            self._planar = self.fft_backend == "numpy"
+            shape = (w, 2, n, n) if self._planar else (w, n, n, 2)
+            self._spec_c = np.zeros(shape, self._cplx)
+            self._spec_f = self._spec_c.view(self._real).reshape(-1)
+            self._res_c = np.zeros(shape, self._cplx)
+            if self._planar and int(np.__version__.split(".")[0]) >= 2:
+                self._np_out = {"out": self._res_c}
+            if self.fft_backend == "scipy":
+                import scipy.fft
+
+                self._scipy_fft = scipy.fft
+            # phasors by numpy's SIMD float32 trig (its float64 trig is scalar: f64
+            # runs keep the in-kernel trig); w(k) of each Hermitian pair, kernel order
+            self._host_trig = self._real == np.float32
+            if self._host_trig:
+                kx, ky = _spec.wave_vectors(n, self.patch_size)
+                omega = np.sqrt(self.gravity * np.hypot(kx, ky))[: n // 2]
+                self._omega_pairs = omega.reshape(-1).astype(self._real)
+                self._phase = np.zeros((w, self._omega_pairs.size), self._real)
+                self._cs = np.zeros((2, w, self._omega_pairs.size), self._real)
+                self._cs_flat = self._cs.reshape(-1)
+
+    def _set_amplitudes(self, worlds: np.ndarray, h0: np.ndarray) -> None:
+        """Store h0 of ``worlds`` (host copy + device upload); zero k = 0 and Nyquist."""
+        h0 = np.array(h0, dtype=np.complex128)
+        h0 *= _spec._resolved_mask(self.resolution)
+        self._h0_c[worlds] = h0
+        m = _spec.mirror(h0)
+        packed = np.stack([h0.real, h0.imag, m.real, m.imag], axis=-1)
+        self._h0_host[worlds] = packed.astype(self._real)
+        per_world = self.resolution * self.resolution * 4
+        for w in np.unique(worlds):
+            _copy_flat(self._h0_host[w].reshape(-1), self._h0, int(w) * per_world)
+        var = np.sum(np.abs(h0) ** 2 + np.abs(m) ** 2, axis=(-2, -1))
+        self._design_hs[worlds] = 4.0 * np.sqrt(var)
+
+    def _draw(self, worlds: np.ndarray, seed) -> None:
+        rngs = _world_rngs(seed, len(worlds), self._rng)
+        h0 = np.empty((len(worlds), self.resolution, self.resolution), np.complex128)
+        hs = np.empty(len(worlds))
+        for a, (w, rng) in enumerate(zip(worlds, rngs, strict=True)):
+            p = _spec.calibrated_spectrum(
+                self.resolution,
+                self.patch_size,
+                float(self.wind_speed[w]),
+                float(self.wind_direction[w]),
+                self.against_wind,
+                self.small_wave_length,
+                self.gravity,
+            )
+            h0[a] = _spec.draw_amplitudes(p, rng)
+            hs[a] = 4.0 * np.sqrt(np.sum(p + _spec.mirror(p)))
+        self._set_amplitudes(worlds, h0)
+        self._design_hs[worlds] = hs
+
+    def _worlds(self, worlds) -> np.ndarray:
+        if worlds is None:
+            return np.arange(self.num_worlds)
+        idx = np.atleast_1d(np.asarray(worlds))
+        if idx.dtype == bool:
+            if idx.shape != (self.num_worlds,):
+                raise ValueError(f"a boolean worlds mask must have shape ({self.num_worlds},)")
+            idx = np.flatnonzero(idx)
+        if idx.size and (
+            not np.issubdtype(idx.dtype, np.integer)
+            or idx.min() < 0
+            or idx.max() >= self.num_worlds
+        ):
+            raise ValueError(
+                f"worlds must be indices in [0, {self.num_worlds - 1}], got {worlds!r}"
+            )
+        return idx.astype(np.int64)
+
+    def reset(
+        self,
+        worlds=None,
+        seed=None,
+        wind_speed=None,
+        wind_direction=None,
+        sea_state=None,
+    ) -> None:
+        """Re-draw the spectra of some worlds (per-episode randomisation).
+
+        Args:
+            worlds: None (all), indices or a boolean mask of length W.
+            seed: randomness for the new phases/amplitudes: None (the
+                ocean's own stream), an int (one world: used as is; several:
+                spawned), the caller's numpy Generator (worlds draw from it in
+                order), or one per world. Never ``ti.random``.
+            wind_speed: new U10 (m/s, >= 0) for these worlds: scalar or one
+                per world; None keeps each world's.
+            wind_direction: new direction (rad), scalar or one per world.
+            sea_state: WMO code(s) 0-6 instead of ``wind_speed`` (sets it to
+                the code's PM wind speed).
+
+        The patch size and choppiness stay. The reset worlds' maps are
+        recomputed at their current ``time``.
+        """
+        idx = self._worlds(worlds)
+        if idx.size == 0:
+            return
+        if sea_state is not None:
+            if wind_speed is not None:
+                raise ValueError("give wind_speed or sea_state, not both")
+            codes = np.atleast_1d(np.asarray(sea_state, dtype=object)).reshape(-1)
+            winds = [
+                _spec.sea_state_wind_speed(_spec.check_sea_state(c), self.gravity) for c in codes
+            ]
+            wind_speed = winds if np.ndim(sea_state) > 0 else winds[0]
+        # validate everything before changing any state
+        speed = None if wind_speed is None else _per_world("wind_speed", wind_speed, idx.size, 0.0)
+        direction = (
+            None
+            if wind_direction is None
+            else _per_world("wind_direction", wind_direction, idx.size)
+        )
+        _world_rngs(seed, idx.size, self._rng)  # raises on a bad seed
+        if speed is not None:
+            self.wind_speed[idx] = speed
+        if direction is not None:
+            self.wind_direction[idx] = direction
+        self._draw(idx, seed)
+        self.advance(self.time)
+
+    # ------------------------------------------------------------------ update
+
+    def advance(self, t) -> None:
+        """Fill ``maps`` with the seas at time ``t`` (s): a float for every
+        world or a ``(W,)`` array (finite)."""
+        tt = np.asarray(t, dtype=np.float64)
+        if tt.ndim == 0:
+            tt = np.full(self.num_worlds, float(tt))
+        if tt.shape != (self.num_worlds,):
+            raise ValueError(
+                f"t must be a float or have shape ({self.num_worlds},), got {tt.shape}"
+            )
+        if not np.all(np.isfinite(tt)):
+            raise ValueError("t must be finite (seconds)")
+        self.time = tt.copy()
+        self._times[:] = tt
+        dk = 2.0 * np.pi / self.patch_size
+        args = (dk, self.gravity, self.choppiness, self._lg)
+        if self.fft_backend == "taichi":
+            _advance_taichi(
+                self._h0, self._times, self._tw, self._buf_a, self._buf_b, self.maps, *args
+            )
+        else:
+            self._evolve_host(args)
+            if self._planar:
+                res = np.fft.ifft2(self._spec_c, norm="forward", **self._np_out)
+                if res.dtype != self._cplx:  # numpy < 2 computes in complex128
+                    res = res.astype(self._cplx)
+            else:
+                # in place (no new array, so no page faults for large batches)
+                res = self._scipy_fft.ifft2(
+                    self._spec_c, axes=(1, 2), norm="forward", overwrite_x=True
+                )
+            _unpack(res.view(self._real).reshape(-1), self.maps, self._lg, self._planar)
+        if self.normal_maps is not None:
+            _normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
+
+    def _evolve_host(self, args) -> None:
+        """Host backends: the packed spectra at ``self._times`` into ``_spec_c``."""
+        if self._host_trig:
+            np.multiply(self._times[:, None], self._omega_pairs[None, :], out=self._phase)
+            np.cos(self._phase, out=self._cs[0])
+            np.sin(self._phase, out=self._cs[1])
+            _evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar)
+        else:
+            _evolve_times(self._h0, self._times, self._spec_f, *args, self._planar)
+
+    # ------------------------------------------------------------------ maps
+
+    @property
+    def grid_spacing(self) -> float:
+        """L / N, m."""
+        return self.patch_size / self.resolution
+
+    @property
+    def significant_wave_height(self) -> np.ndarray:
+        """``(W,)`` expected Hs = 4 sqrt(E[h^2]) (m) of each world's spectrum:
+        the PM value for Phillips worlds (``spectrum.pm_significant_wave_height``)."""
+        return self._design_hs.copy()
+
+    @property
+    def peak_wavelength(self) -> np.ndarray:
+        """``(W,)`` Phillips peak wavelength ``2 pi sqrt(2) U^2 / g``, m."""
+        return np.array([_spec.peak_wavelength(u, self.gravity) for u in self.wind_speed])
+
+    def _select(self, arr: np.ndarray, world):
+        if world is None:
+            return arr
+        return arr[self._worlds(world)[0]] if np.ndim(world) == 0 else arr[self._worlds(world)]
+
+    def map_array(self, world=None) -> np.ndarray:
+        """``maps`` as numpy: ``(W, N, N, 4)``, or ``(N, N, 4)`` for one world."""
+        return self._select(self.maps.to_numpy(), world)
+
+    def height_map(self, world=None) -> np.ndarray:
+        """h (m) on the grid: ``(W, N, N)`` or ``(N, N)``; [i, j] at (i L/N, j L/N)."""
+        return self.map_array(world)[..., 0]
+
+    def vertical_velocity_map(self, world=None) -> np.ndarray:
+        """dh/dt (m/s) on the grid: ``(W, N, N)`` or ``(N, N)``."""
+        return self.map_array(world)[..., 1]
+
+    def displacement_map(self, world=None) -> np.ndarray:
+        """(Dx, Dy) (m) on the grid: ``(W, N, N, 2)`` or ``(N, N, 2)``."""
+        return self.map_array(world)[..., 2:4]
+
+    def normal_map(self, world=None) -> np.ndarray:
+        """Unit upward normals of the displaced surface (central differences
+        of the displaced grid points): ``(W, N, N, 3)`` or ``(N, N, 3)``."""
+        out = self.normal_maps
+        if out is None:
+            out = surface.zeros((self.num_worlds, self.resolution, self.resolution, 3))
+            _normals_kernel(self.maps, self.grid_spacing, out, self._lg)
+        return self._select(out.to_numpy(), world)
+
+    def grid_points(self) -> np.ndarray:
+        """``(N, N, 2)`` undisplaced world (x, y) of the grid points, m."""
+        x = np.arange(self.resolution) * self.grid_spacing
+        return np.stack(np.meshgrid(x, x, indexing="ij"), axis=-1)
+
+    def spectrum(self, t=None, world: int = 0) -> np.ndarray:
+        """h(k, t) of one world, complex128 ``(N, N)`` in natural FFT order,
+        computed on the host in float64 (``h = ifft2(., norm="forward")``)."""
+        tt = self.time[self._worlds(world)[0]] if t is None else check_real("t", t)
+        return _spec.height_spectrum(
+            self._h0_c[self._worlds(world)[0]], self.patch_size, tt, self.gravity
+        )
+
+    # ------------------------------------------------------------------ queries
+
+    def sample(self, points) -> np.ndarray:
+        """``[h, dh/dt, Dx, Dy]`` of the surface point whose displaced
+        position is world (x, y), via ``surface.ambient_sample`` (periodic,
+        bilinear, fixed-point inversion of the displacement).
+
+        Args:
+            points: m, ``(K, 2)`` for every world or ``(W, K, 2)``.
+
+        Returns:
+            ``(W, K, 4)`` float64.
+        """
+        p = surface.as_points(points, self.num_worlds)
+        pts = np.ascontiguousarray(p, dtype=self._real)
+        out = np.zeros(pts.shape[:2] + (4,), self._real)
+        _sample_kernel(self.maps, float(self.patch_size), pts, out)
+        return out.astype(np.float64)
+
+    def height(self, points) -> np.ndarray:
+        """Surface height z (m) at world (x, y) points: ``(W, K)``."""
+        return self.sample(points)[..., 0]
+
+    def vertical_velocity(self, points) -> np.ndarray:
+        """Vertical surface velocity dh/dt (m/s) at world (x, y) points: ``(W, K)``."""
+        return self.sample(points)[..., 1]
+
+    def __repr__(self) -> str:
+        return (
+            f"Ocean(resolution={self.resolution}, patch_size={self.patch_size:.4g}, "
+            f"num_worlds={self.num_worlds}, choppiness={self.choppiness:g}, "
+            f"fft_backend={self.fft_backend!r})"
+        )
