@@ -1,0 +1,96 @@
+"""The wake coupled to whole boats: its envelope, boats feeling each other's
+wakes, and the switch."""
+
+import math
+
+import numpy as np
+import pytest
+
+from boat_gym.config import BoatConfig, PhysicsConfig
+from boat_gym.water.wake import Wake, WakeConfig
+from boat_gym.water.water import Water
+from boat_gym.world import World
+
+
+def _world(num_boats, wake_cfg=None, world_of_boat=None):
+    wob = np.zeros(num_boats, dtype=np.int64) if world_of_boat is None else world_of_boat
+    wake = None
+    if wake_cfg is not None:
+        wake = Wake(num_boats, boat_world=wob, config=wake_cfg)
+    water = Water(num_boats, wake=wake)
+    return World(num_boats, BoatConfig(), PhysicsConfig(), water=water, world_of_boat=wob)
+
+
+def test_boat_wake_envelope_half_angle():
+    """A motorboat at U > c leaves particles inside the cone of half-angle asin(c/U)."""
+    cfg = WakeConfig(capacity=100_000, map_resolution=64, map_size=40.0, min_amplitude=1e-6)
+    c = cfg.particle_speed
+    w = _world(1, cfg)
+    z, _ = w.equilibrium_height()
+    U = 2.6 * c  # 6.5 m/s
+    w.set_state([0], (0.0, 0.0, z), velocity=(U, 0.0, 0.0))
+    # hold the speed: tow the boat at constant U (reset the velocity each step)
+    for _ in range(80):
+        w.step()
+        s = w.state_np[0].copy()
+        w.set_state([0], (s[0], 0.0, s[2]), velocity=(U, 0.0, s[9]))
+    xs = w.position()[0, 0]
+    p = w.water.wake.particles(0)
+    behind = xs - p["position"][:, 0]
+    strong = np.abs(p["amplitude"]) > 1e-3 * np.abs(p["amplitude"]).max()
+    # the edge of the wake: widest particle in two stations behind the boat;
+    # its slope is the envelope (the hull's beam only offsets the edge)
+    edge = []
+    for d in (15.0, 35.0):
+        sel = strong & (np.abs(behind - d) < 2.0)
+        assert sel.sum() > 10
+        edge.append(np.abs(p["position"][sel, 1]).max())
+    angle = math.atan((edge[1] - edge[0]) / 20.0)
+    assert angle == pytest.approx(math.asin(c / U), rel=0.15)
+
+
+def _crossing(wake_on: bool):
+    """Boat 0 runs east along y = 0; boat 1 runs north across its track."""
+    cfg = WakeConfig.rl(capacity=20_000) if wake_on else None
+    w = _world(2, cfg)
+    z, _ = w.equilibrium_height()
+    q_north = (math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4))
+    w.set_state([0, 1], [(0.0, 0.0, z), (40.0, -30.0, z)], [(1, 0, 0, 0), q_north])
+    heave, roll = [], []
+    for k in range(140):
+        w.set_controls([1.0, 0.0 if k < 40 else 0.8], [0.0, 0.0])
+        w.step()
+        y1 = w.position()[1, 1]
+        if -8.0 < y1 < 8.0:  # boat 1 is crossing boat 0's track
+            heave.append(w.velocity()[1, 2])
+            roll.append(w.angular_velocity()[1, 1])  # heading north: roll is about world y
+    return np.std(heave), np.std(roll), len(heave)
+
+
+def test_crossing_a_wake_gives_more_heave_and_roll_than_calm_water():
+    h_calm, r_calm, n_calm = _crossing(False)
+    h_wake, r_wake, n_wake = _crossing(True)
+    assert n_calm > 5 and n_wake > 5
+    assert h_wake > 1.5 * h_calm
+    assert r_wake > 1.5 * r_calm
+
+
+def test_wake_switch_gives_exactly_the_ambient_surface():
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+
+    pts = np.stack(np.meshgrid(np.linspace(-15, 15, 7), np.linspace(-15, 15, 7)), -1).reshape(-1, 2)
+    heights = {}
+    for wake in (True, False):
+        env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=wake)
+        env.reset(seed=0)
+        for _ in range(30):
+            _, _, _, _, info = env.step(np.array([1.0, 0.0], np.float32))
+        heights[wake] = env.unwrapped.water_height(info["position"][:2] + pts)
+        if wake:
+            assert info["num_wave_particles"] > 0
+        else:
+            assert info["num_wave_particles"] == 0
+    assert np.abs(heights[True]).max() > 1e-3  # the wake is there
+    assert np.all(heights[False] == 0.0)  # calm water and no wake: exactly flat
