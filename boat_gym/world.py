@@ -145,6 +145,10 @@ class World:
         for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out):
             arr.fill(0)
         self._parity = 0
+        self._all = ti.ndarray(ti.i32, (B,))
+        self._all.fill(1)
+        self._some = ti.ndarray(ti.i32, (B,))
+        self._calm = Water(B)  # flat water for hydrostatic queries
         self._controls_np = np.zeros((B, 2))
         self._write_cfg()
         self.bp_np = np.zeros((B, F.NBP))
@@ -227,7 +231,9 @@ class World:
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
 
     # ------------------------------------------------------------------ state
-    def set_state(self, boats, position, orientation=None, velocity=None, angular_velocity=None):
+    def set_state(
+        self, boats, position, orientation=None, velocity=None, angular_velocity=None, evaluate=True
+    ):
         """Place boats (indices ``boats``) and clear their force history.
 
         Args:
@@ -258,7 +264,8 @@ class World:
         F.reset_rows(mask, full.astype(backend.real_np()), self.state, self.tribuf, self.out)
         self._controls_np[idx] = 0.0
         self._controls[:] = self._controls_np
-        self._evaluate()
+        if evaluate:
+            self._evaluate(mask)
 
     def reset_worlds(self, worlds) -> None:
         """Restart the clocks (and wakes) of some worlds."""
@@ -276,15 +283,14 @@ class World:
         t[self.water.ambient_index_np] = self.time[self.world_of_boat] + offset
         return t
 
-    def _run(self, substeps: int, integrate_on: int, tau0: float) -> None:
-        w = self.water
+    def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
+        w = water or self.water
         F.physics_step(
             self.state, self.bp, self._controls, self.cfg, self.verts, self.faces,
             w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
             self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,
-            substeps, self._parity, tau0, integrate_on,
+            self._all if mask is None else mask, substeps, parity0, tau0, integrate_on,
         )  # fmt: skip
-        self._parity = (self._parity + substeps) % 2
         host = self._host.astype(np.float64)
         self._state_np = host[:, :STATE_SIZE]
         self._out_np = host[:, STATE_SIZE:]
@@ -294,10 +300,18 @@ class World:
         the boats (the slamming history then holds the current state)."""
         self._evaluate()
 
-    def _evaluate(self) -> None:
-        """Forces at the current state, without moving (fills the buffers)."""
-        self.water.ambient.advance(self._ambient_times(0.0))
-        self._run(1, 0, 0.0)
+    def _evaluate(self, mask: np.ndarray | None = None, calm: bool = False) -> None:
+        """Forces at the current state of the boats in ``mask`` (default all),
+        without moving them; their slamming history is set to the current
+        state (the previous-step buffer), other boats are untouched."""
+        if not calm:
+            self.water.ambient.advance(self._ambient_times(0.0))
+        m = None
+        if mask is not None and not np.all(mask):
+            self._some.from_numpy(np.asarray(mask, dtype=np.int32))
+            m = self._some
+        # write the evaluation into the slot the next step reads as its history
+        self._run(1, 0, 0.0, (self._parity + 1) % 2, mask=m, water=self._calm if calm else None)
 
     # ------------------------------------------------------------------ step
     def set_controls(self, throttle, rudder) -> None:
@@ -326,7 +340,8 @@ class World:
         p = self.physics
         T = p.control_dt
         self.water.ambient.advance(self._ambient_times(T / 2))
-        self._run(p.substeps, 1, -T / 2)
+        self._run(p.substeps, 1, -T / 2, self._parity)
+        self._parity = (self._parity + p.substeps) % 2
         self.time += T
         self.shared_clock += T
         if hasattr(self.water.wake, "step"):
@@ -336,8 +351,8 @@ class World:
     def equilibrium_height(self, mass_scale: float = 1.0) -> tuple[float, float]:
         """Height of the centre of mass above calm water at which the level boat
         floats, and the waterplane area there: ``(z_eq in m, A_wp in m^2)``.
-        Found by bisection on the buoyancy of boat 0 (restores nothing: call
-        before placing the boats)."""
+        Found by bisection on the buoyancy of boat 0 in flat water (restores
+        nothing: call before placing the boats)."""
         key = round(float(mass_scale), 6)
         if key in self._draft_cache:
             return self._draft_cache[key]
@@ -352,7 +367,8 @@ class World:
         all_boats = np.arange(self.num_boats)
 
         def lift(z: float) -> float:
-            self.set_state(all_boats, (0.0, 0.0, z))
+            self.set_state(all_boats, (0.0, 0.0, z), evaluate=False)
+            self._evaluate(calm=True)
             return float(self._out_np[0, F.O_BUOY + 2])
 
         for _ in range(40):

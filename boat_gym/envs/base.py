@@ -326,13 +326,14 @@ class BoatCore:
     B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
 
     def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
-        from boat_gym.envs.sim import build_world
+        from boat_gym.envs.sim import build_world, max_wind_speed
 
         self.spec = spec
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
         self.world = build_world(
-            self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water
+            self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water,
+            max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}

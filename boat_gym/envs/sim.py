@@ -25,9 +25,9 @@ def sea_wind_speed(sea: SeaConfig, sea_state: int | None = None, wind_speed=None
     code = sea.sea_state if sea_state is None else int(sea_state)
     if code == 0:
         return 0.0
-    from boat_gym.water.ocean import wind_speed_for_sea_state
+    from boat_gym.water.spectrum import sea_state_wind_speed
 
-    return float(wind_speed_for_sea_state(code))
+    return float(sea_state_wind_speed(code))
 
 
 def build_world(
@@ -38,12 +38,15 @@ def build_world(
     shared_water: bool = False,
     seeds=None,
     world_of_boat=None,
+    max_wind_speed: float | None = None,
 ) -> World:
     """A :class:`World` of ``num_boats`` boats on the configured sea.
 
     Args:
         shared_water: one ocean (and one wake world) for every boat instead
             of one per boat.
+        max_wind_speed: the strongest wind (m/s) the sea will be reset to
+            (domain randomisation): the default patch is sized for it.
         seeds: per-ambient-world ocean seeds (ints).
         world_of_boat: boats -> worlds (default: one world per boat, or all
             on world 0 when ``shared_water``).
@@ -58,18 +61,19 @@ def build_world(
     ambient = None
     ambient_index = None
     u = sea_wind_speed(sea)
-    if u > 0.0:
+    if u > 0.0 or (max_wind_speed or 0.0) > 0.0:
         from boat_gym.water.ocean import Ocean
+        from boat_gym.water.spectrum import default_patch_size
 
-        n_amb = num_worlds
+        patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0))
         ambient = Ocean(
-            num_worlds=n_amb,
+            num_worlds=num_worlds,
             resolution=sea.ocean_resolution,
-            patch_size=sea.ocean_patch,
+            patch_size=patch,
             wind_speed=u,
             wind_direction=sea.wind_direction,
             choppiness=sea.choppiness,
-            seed=seeds if seeds is not None else 0,
+            seed=list(seeds) if seeds is not None else list(range(num_worlds)),
         )
         ambient_index = world_of_boat
     wake = None
@@ -90,14 +94,29 @@ def build_world(
     return World(B, boat=boat, physics=physics, water=water, world_of_boat=world_of_boat)
 
 
+def max_wind_speed(sea: SeaConfig, randomization) -> float:
+    """The strongest wind (m/s) a sea config and its randomisation ranges can ask for."""
+    u = sea_wind_speed(sea)
+    if randomization.sea_state is not None:
+        u = max(u, sea_wind_speed(sea, sea_state=int(randomization.sea_state[1])))
+    if randomization.wind_speed is not None:
+        u = max(u, float(randomization.wind_speed[1]))
+    return u
+
+
 def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options: dict | None = None) -> None:
     """Draw new ambient seas for some worlds at reset (new spectra from each
     world's generator; sea state / wind from ``options`` when given)."""
     amb = world.water.ambient
-    if world.water.calm or not hasattr(amb, "reset"):
-        return
     options = options or {}
     u = sea_wind_speed(sea, options.get("sea_state"), options.get("wind_speed"))
+    if world.water.calm or not hasattr(amb, "reset"):
+        if u > 0.0:
+            raise ValueError(
+                "this env was made with calm water (sea_state=0): make it with sea_state in "
+                "[1, 6] (or randomization.sea_state) to draw waves at reset"
+            )
+        return
     direction = float(options.get("wind_direction", sea.wind_direction))
     for w, rng in zip(np.atleast_1d(worlds), rngs, strict=True):
         amb.reset(

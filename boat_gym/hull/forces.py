@@ -407,6 +407,7 @@ def physics_step(
     out: ti.types.ndarray(ndim=2),
     nsub: ti.types.ndarray(ndim=1),
     host: ti.types.ndarray(ndim=2),
+    mask: ti.types.ndarray(ndim=1),
     substeps: ti.i32,
     parity0: ti.i32,
     tau0: float,
@@ -416,11 +417,12 @@ def physics_step(
 
     Boats run in parallel; each boat's substeps run in order inside one
     thread, so one launch does the whole control step. A boat whose status
-    is non-zero (blown up) is left untouched until it is reset. ``controls``
+    is non-zero (blown up) is left untouched until it is reset, and so is a
+    boat whose ``mask`` entry is 0. ``controls``
     and ``host`` may be numpy arrays: ``host (B, 13 + NOUT)`` receives the
     state and the output rows (the one host copy per step)."""
     for b in range(state.shape[0]):
-        if out[b, D_STATUS] == 0.0:
+        if mask[b] != 0 and out[b, D_STATUS] == 0.0:
             for e in range(24):
                 out[b, e] = 0.0
             weight = 1.0 / substeps
