@@ -51,44 +51,50 @@ NUM_INVERSION_ITERS = 4
 
 
 @ti.func
-def _ambient_bilerp(amb: ti.template(), w: ti.i32, u: float, v: float) -> ti.math.vec4:
-    """Bilinear, periodic sample of the 4 ambient channels at grid coords (u, v)."""
-    n = amb.shape[1]
+def _corners(n: ti.i32, u: float, v: float):
+    """Periodic bilinear stencil at grid coords (u, v): indices and weights."""
     fu = ti.floor(u)
     fv = ti.floor(v)
     au = u - fu
     av = v - fv
-    i0 = ti.cast(fu, ti.i32) % n
-    j0 = ti.cast(fv, ti.i32) % n
-    i0 = (i0 + n) % n
-    j0 = (j0 + n) % n
-    i1 = (i0 + 1) % n
-    j1 = (j0 + 1) % n
-    r = ti.math.vec4(0.0)
-    for c in ti.static(range(4)):
-        s00 = amb[w, i0, j0, c]
-        s10 = amb[w, i1, j0, c]
-        s01 = amb[w, i0, j1, c]
-        s11 = amb[w, i1, j1, c]
-        r[c] = (s00 * (1.0 - au) + s10 * au) * (1.0 - av) + (s01 * (1.0 - au) + s11 * au) * av
+    i0 = ((ti.cast(fu, ti.i32) % n) + n) % n
+    j0 = ((ti.cast(fv, ti.i32) % n) + n) % n
+    return i0, j0, (i0 + 1) % n, (j0 + 1) % n, au, av
+
+
+@ti.func
+def _bilerp2(amb: ti.template(), w: ti.i32, u: float, v: float, c0: ti.template()) -> ti.math.vec2:
+    """Bilinear, periodic sample of channels c0, c0 + 1 at grid coords (u, v)."""
+    i0, j0, i1, j1, au, av = _corners(amb.shape[1], u, v)
+    r = ti.math.vec2(0.0)
+    for k in ti.static(range(2)):
+        c = c0 + k
+        r[k] = (amb[w, i0, j0, c] * (1.0 - au) + amb[w, i1, j0, c] * au) * (1.0 - av) + (
+            amb[w, i0, j1, c] * (1.0 - au) + amb[w, i1, j1, c] * au
+        ) * av
     return r
 
 
 @ti.func
-def ambient_sample(amb: ti.template(), patch: float, w: ti.i32, x: float, y: float) -> ti.math.vec4:
+def ambient_sample(
+    amb: ti.template(), patch: float, w: ti.i32, x: float, y: float
+) -> ti.math.vec4:
     """Ambient channels [h, dh/dt, Dx, Dy] at the world point whose *displaced*
-    position is (x, y). ``patch`` <= 0 means calm water (all zero)."""
+    position is (x, y). ``patch`` <= 0 means calm water (all zero). The
+    inversion iterations read only the displacement channels."""
     r = ti.math.vec4(0.0)
     if patch > 0.0:
         n = amb.shape[1]
         scale = n / patch
         qx = x
         qy = y
+        d = ti.math.vec2(0.0)
         for _ in ti.static(range(NUM_INVERSION_ITERS)):
-            s = _ambient_bilerp(amb, w, qx * scale, qy * scale)
-            qx = x - s[2]
-            qy = y - s[3]
-        r = _ambient_bilerp(amb, w, qx * scale, qy * scale)
+            d = _bilerp2(amb, w, qx * scale, qy * scale, 2)
+            qx = x - d[0]
+            qy = y - d[1]
+        hv = _bilerp2(amb, w, qx * scale, qy * scale, 0)
+        r = ti.math.vec4(hv[0], hv[1], d[0], d[1])
     return r
 
 
