@@ -1,11 +1,9 @@
-"""Render the README pictures to docs/img/*.png.
+"""Render the README pictures to docs/img/*.png from real simulations.
 
-    python benchmarks/make_readme_frames.py [--out docs/img] [--real]
+    python benchmarks/make_readme_frames.py [--out docs/img] [--width 960 --height 540]
 
-By default the sea is synthetic (boat_gym.render.synthetic: sinusoids with
-choppy displacement, and a V-shaped wake map). ``--real`` uses the project's
-ocean (``boat_gym.water.ocean.Ocean``) when it exists; rerun with it once the
-ocean and the wake simulation are in.
+Each picture is a frame of a boat_gym env (FFT ocean, wave-particle wake,
+simulated hull) after a scripted controller has driven it for a while.
 """
 
 from __future__ import annotations
@@ -17,67 +15,45 @@ import os
 import numpy as np
 
 
-def make_water(real: bool):
-    from boat_gym.render.synthetic import SinusoidSea, VWake
-    from boat_gym.water.water import Water
-
-    ambient = None
-    if real:
-        from boat_gym.water.ocean import Ocean  # provided by the ocean component
-
-        ambient = Ocean()
-        ambient.advance(10.0)
-    else:
-        ambient = SinusoidSea(n=256, patch_size=100.0)
-    wake = VWake(1, m=256, size=60.0, amplitude=0.3)
-    return Water(1, ambient=ambient, wake=wake), wake
+def drive(env, steps: int, seed: int = 0):
+    """Steer towards the task's target with a P-controller."""
+    obs, _ = env.reset(seed=seed)
+    for _ in range(steps):
+        bearing = math.atan2(obs[13], obs[12])
+        obs, _, term, trunc, _ = env.step(np.array([0.9, np.clip(2.0 * bearing, -1, 1)], np.float32))
+        if term or trunc:
+            obs, _ = env.reset()
+    return env
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs", "img"))
-    ap.add_argument("--real", action="store_true", help="use boat_gym.water.ocean.Ocean")
     ap.add_argument("--width", type=int, default=960)
     ap.add_argument("--height", type=int, default=540)
     args = ap.parse_args()
 
-    from boat_gym import backend
-
-    backend.init()
     import cv2
+    import gymnasium as gym
 
-    from boat_gym.render import Camera, Renderer
+    import boat_gym  # noqa: F401
+    from boat_gym.render import Camera
 
-    water, wake = make_water(args.real)
-    yaw = 0.35
-    state = np.zeros((1, 13))
-    state[0, 3], state[0, 6] = math.cos(yaw / 2), math.sin(yaw / 2)
-    state[0, 7:9] = [4.0 * math.cos(yaw), 4.0 * math.sin(yaw)]
-    wake.stamp(state)
-    state[0, 2] = water.height([[0.0, 0.0]])[0, 0]
-    markers = {
-        "waypoints": np.array([[18.0, 10.0, 0.0], [34.0, -2.0, 0.0], [50.0, 14.0, 0.0]]),
-        "active_waypoint": 0,
-        "path": np.array([[0.0, 0.0], [18.0, 10.0], [34.0, -2.0], [50.0, 14.0]]),
-        "station": (10.0, -10.0, 5.0),
-    }
-    hud = {"speed": "4.00 m/s", "heading": f"{math.degrees(yaw):.0f} deg", "throttle": 0.6}
-    shots = {
-        "chase": (Camera(yaw=0.45, pitch=0.28, distance=11.0), markers, hud),
-        "side": (Camera(yaw=1.9, pitch=0.12, distance=9.0), None, None),
-        "top": (Camera(mode="top", distance=45.0), markers, None),
-    }
     os.makedirs(args.out, exist_ok=True)
-    r = Renderer(args.width, args.height)
-    for name, (cam, mk, hd) in shots.items():
-        img = r.render(water, state, cam, markers=mk, hud=hd)
-        path = os.path.join(args.out, f"render_{name}.png")
-        cv2.imwrite(path, img[:, :, ::-1])
+
+    def save(name, frame):
+        path = os.path.join(args.out, name)
+        cv2.imwrite(path, np.ascontiguousarray(frame[:, :, ::-1]))
         print(path)
-    obs = Renderer(96, 96).render(water, state, Camera(), markers=markers)
-    path = os.path.join(args.out, "render_obs_96.png")
-    cv2.imwrite(path, obs[:, :, ::-1])
-    print(path)
+
+    env = drive(gym.make("boat_gym/Waypoint-v0"), 60, seed=2).unwrapped
+    save("render_chase.png", env.render_frame(args.width, args.height, hud=True))
+    side = Camera(mode="chase", yaw=2.1, pitch=0.25, distance=16.0)
+    save("render_side.png", env.render_frame(args.width, args.height, camera=side))
+    save("render_top.png", env.render_frame(args.width, args.height, camera=Camera(mode="top", distance=60.0)))
+    save("render_obs_96.png", env.render_frame(96, 96))
+    rough = drive(gym.make("boat_gym/Waypoint-v0", sea_state=5), 40, seed=3).unwrapped
+    save("render_rough.png", rough.render_frame(args.width, args.height, camera=side, hud=True))
 
 
 if __name__ == "__main__":
