@@ -1,0 +1,93 @@
+# boat_gym/StationKeeping-v0: every env parameter at its default value.
+# Load with gymnasium.make("boat_gym/StationKeeping-v0", config="configs/env/station_keeping.yaml");
+# keywords given to make() override these. Comments: unit; meaning; allowed range.
+# Regenerate with: python tests/test_configs.py --write
+
+# --- task (StationKeepingConfig)
+current_speed: [0.2, 0.6]  # m/s; range of the task's water current (random direction; see Starting State); in [0, 5] m/s
+heading_offset: 0.2  # rad; largest angle between the target heading and the upstream direction; in [0, 3.1416] rad
+initial_distance: [0.0, 5.0]  # m; range of the start's distance from the station; in [0, 1000] m
+initial_heading_error: 0.5  # rad; largest initial heading error; in [0, 3.1416] rad
+station_radius: 3.0  # m; success: within this distance of the station; in [0.1, 100] m
+heading_tolerance: 0.35  # rad; success: within this heading error; in [0.01, 3.1416] rad
+hold_time: 20.0  # s; success: inside both tolerances for this long, without a break; in [0, 10000] s
+area_radius: 50.0  # m; the episode ends beyond this distance from the station; in [1, 100000] m
+capsize_angle: 70.0  # deg; tilt of the deck that counts as capsizing; in [10, 180] deg
+position_weight: 1.0  # -; reward per step at the station (exp kernel); in [0, 100]
+position_scale: 4.0  # m; width of the position kernel exp(-(d/scale)^2); in [0.1, 1000] m
+heading_weight: 0.5  # -; reward per step on the target heading (exp kernel); in [0, 100]
+heading_scale: 0.4  # rad; width of the heading kernel exp(-(e/scale)^2); in [0.01, 10] rad
+effort_cost: 0.05  # -; cost per unit squared action per step; in [0, 10]
+failure_penalty: 50.0  # -; penalty for capsizing, leaving the area or a blow-up; in [0, 10000]
+
+# --- sea (SeaConfig)
+sea_state: 3  # -; WMO sea-state code (0 calm .. 6 very rough); in [0, 6]
+wind_speed: null  # m/s; wind speed at 10 m (overrides sea_state's); in [0, 40] m/s
+wind_direction: 0.0  # rad; direction the wind blows towards, from +x (east) towards +y (north); in [-7, 7] rad
+ocean_resolution: 64  # -; FFT grid N (power of two); in [16, 1024]
+ocean_patch: null  # m; ocean patch size L (None: chosen from the wind speed); in [1, 10000] m
+choppiness: 1.0  # -; horizontal displacement factor lambda; in [0, 2]
+wake: true  # -; wave-particle wake on; true or false
+wake_resolution: 64  # -; wake displacement map texels per side; in [8, 4096]
+wake_size: 40.0  # m; wake displacement map width; in [4, 1000] m
+wake_capacity: 8192  # -; wave particles per world (ring buffer); in [16, 1.67772e+07]
+wake_damping_time: 10.0  # s; e-folding time of wave-particle amplitudes; in [0.1, 1e+09] s
+
+# --- boat (BoatConfig)
+hull: motorboat  # -; hull name (box, wigley, motorboat) or .obj/.stl/.ply path; a string
+hull_params: {}  # m; keyword arguments of the hull builder; a mapping
+mass: null  # kg; boat mass (None: the hull's default); in [1, 1e+07] kg
+com_offset: [0.0, 0.0, 0.0]  # m; centre-of-mass shift from the volume centroid, mesh frame; in [-50, 50] m
+thrust_max: 1500.0  # N; engine thrust at full throttle; in [0, 1e+07] N
+reverse_fraction: 0.5  # -; reverse thrust as a fraction of thrust_max; in [0, 1]
+rudder_max: 0.35  # rad; largest deflection of the thrust direction; in [0, 1.3] rad
+throttle_rate: 2.0  # 1/s; throttle slew-rate limit (fraction of full range per s; 0 = none); in [0, 1000] 1/s
+rudder_rate: 4.0  # 1/s; rudder slew-rate limit (fraction of full range per s; 0 = none); in [0, 1000] 1/s
+
+# --- observation / action modes, rendering (EnvOptions)
+obs_type: state  # -; observation: state vector, pixels, or both; one of ['state', 'pixels', 'dict']
+action_type: continuous  # -; continuous Box(2) or Discrete(15); one of ['continuous', 'discrete']
+render_width: 640  # px; rgb_array frame width; in [16, 4096] px
+render_height: 480  # px; rgb_array frame height; in [16, 4096] px
+pixel_width: 96  # px; pixel observation width; in [16, 1024] px
+pixel_height: 96  # px; pixel observation height; in [16, 1024] px
+camera: chase  # -; render camera; one of ['chase', 'top']
+camera_distance: 14.0  # m; chase camera distance; in [1, 500] m
+camera_pitch: 0.35  # rad; chase camera elevation; in [0, 1.55] rad
+camera_yaw: 0.0  # rad; chase camera azimuth relative to the heading; in [-7, 7] rad
+
+# --- hull-water force model and integrator (PhysicsConfig)
+physics:
+  dt: 0.02  # s; physics step; in [0.0001, 0.05] s
+  substeps: 5  # -; physics steps per control step; in [1, 50]
+  rho: 1000.0  # kg/m^3; water density; in [500, 1100] kg/m^3
+  gravity: 9.81  # m/s^2; gravitational acceleration; in [0, 20] m/s^2
+  nu: 1.0533e-06  # m^2/s; kinematic viscosity of water; in [1e-07, 0.0001] m^2/s
+  buoyancy_full_vector: true  # -; buoyancy as the full pressure vector (False: vertical only, as the thesis); true or false
+  buoyancy: true  # -; hydrostatic pressure force on; true or false
+  viscous: true  # -; ITTC-1957 skin friction on; true or false
+  pressure_drag: true  # -; Kerner pressure / suction drag on; true or false
+  slamming: true  # -; slamming force on; true or false
+  c_pd1: 10.0  # N s/m^3; pressure drag, linear coefficient; in [0, 10000] N s/m^3
+  c_pd2: 10.0  # N s^2/m^4; pressure drag, quadratic coefficient; in [0, 10000] N s^2/m^4
+  f_p: 0.5  # -; pressure drag falloff exponent; in [0, 5]
+  c_sd1: 10.0  # N s/m^3; suction drag, linear coefficient; in [0, 10000] N s/m^3
+  c_sd2: 10.0  # N s^2/m^4; suction drag, quadratic coefficient; in [0, 10000] N s^2/m^4
+  f_s: 0.5  # -; suction drag falloff exponent; in [0, 5]
+  slam_gamma_max: 20.0  # m/s^2; slamming: Gamma_max (reference code: 2.0, which at dt = 0.02 s makes slamming a permanent drag of the order of the thrust; see docs/physics.md); in [0.001, 10000] m/s^2
+  slam_power: 2.0  # -; slamming: exponent p; in [0.1, 10]
+  reynolds_min: 10000.0  # -; ITTC-1957 guard: C_f is evaluated at max(Rn, reynolds_min); in [200, 1e+07]
+  max_speed: 200.0  # m/s; a boat faster than this is reported as a physics blow-up; in [1, 10000] m/s
+
+# --- domain randomisation, drawn uniformly at every reset (RandomizationConfig);
+# equal bounds switch a parameter off, null keeps the sea config's value
+randomization:
+  mass_scale: [1.0, 1.0]  # -; factor on the hull's mass and inertia; in [0.2, 5]
+  com_shift_x: [0.0, 0.0]  # m; centre-of-mass shift forward; in [-5, 5] m
+  com_shift_y: [0.0, 0.0]  # m; centre-of-mass shift to port; in [-5, 5] m
+  com_shift_z: [0.0, 0.0]  # m; centre-of-mass shift upward; in [-5, 5] m
+  thrust_scale: [1.0, 1.0]  # -; factor on thrust_max; in [0, 5]
+  current_speed: [0.0, 0.0]  # m/s; water current speed (random direction); in [0, 5] m/s
+  wind_speed: null  # m/s; wind speed range (None: the sea config's); in [0, 40] m/s
+  wind_direction: null  # rad; wind direction range (None: fixed); in [-7, 7] rad
+  sea_state: null  # -; sea-state code range (None: fixed); in [0, 6]

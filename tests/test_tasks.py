@@ -1,0 +1,477 @@
+"""The task envs (Waypoint, PathFollow, StationKeeping, Seakeeping): API
+checks, single vs vector env, autoreset, determinism, domain randomisation
+and scripted controllers.
+
+Most tests run on calm water without a wake (fast); ``test_default_sea``
+runs each task on its default sea.
+"""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import boat_gym  # noqa: F401  (registers the ids it knows)
+from boat_gym.hull import forces as F
+
+CALM = dict(sea_state=0, wake=False)
+
+#: id -> (entry point, vector entry point, max_episode_steps); the same rows
+#: as boat_gym/registration.py's _ENVS table
+ENVS = {
+    "boat_gym/Waypoint-v0": ("boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv", 600),
+    "boat_gym/PathFollow-v0": (
+        "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600,
+    ),
+    "boat_gym/StationKeeping-v0": (
+        "boat_gym.envs.station_keeping:StationKeepingEnv",
+        "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600,
+    ),
+    "boat_gym/Seakeeping-v0": (
+        "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600,
+    ),
+}  # fmt: skip
+IDS = tuple(ENVS)
+NEW_IDS = IDS[1:]
+
+
+def register_missing() -> None:
+    """Register the ids that boat_gym.registration does not (yet) know."""
+    for env_id, (entry, vec_entry, steps) in ENVS.items():
+        if env_id not in gym.registry:
+            gym.register(
+                id=env_id, entry_point=entry, vector_entry_point=vec_entry, max_episode_steps=steps
+            )
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _registered():
+    register_missing()
+
+
+def make(env_id, **kw):
+    return gym.make(env_id, **{**CALM, **kw})
+
+
+def make_vec(env_id, n, **kw):
+    return gym.make_vec(
+        env_id, num_envs=n, vectorization_mode="vector_entry_point", **{**CALM, **kw}
+    )
+
+
+def _ocean_ready() -> bool:
+    """The FFT ocean and the wake are committed by other work; skip the
+    default-sea tests until both import."""
+    try:
+        from boat_gym.config import SeaConfig
+        from boat_gym.envs.sim import sea_wind_speed
+        from boat_gym.water import ocean, wake  # noqa: F401
+
+        return sea_wind_speed(SeaConfig(sea_state=3)) > 0
+    except Exception:  # pragma: no cover - depends on the ocean's state
+        return False
+
+
+# ---------------------------------------------------------------- API
+@pytest.mark.parametrize("action_type", ["continuous", "discrete"])
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env(env_id, action_type):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    check_env(make(env_id, action_type=action_type).unwrapped, skip_render_check=True)
+    sb3_check_env(make(env_id, action_type=action_type).unwrapped, warn=True)
+
+
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_spaces_info_and_reward_terms(env_id):
+    env = make(env_id)
+    task = env.unwrapped.task
+    obs, info = env.reset(seed=1)
+    assert obs.shape == (task.obs_dim,) and obs.dtype == np.float32
+    assert env.observation_space.shape == (len(task.obs_names),)
+    assert env.spec.max_episode_steps == 600
+    for _ in range(3):
+        obs, reward, term, trunc, info2 = env.step(env.action_space.sample())
+    assert set(info) == set(info2)
+    terms = [k for k in info2 if k.startswith("reward_")]
+    assert sorted(terms) == sorted(f"reward_{t}" for t in task.reward_terms)
+    assert reward == pytest.approx(sum(info2[k] for k in terms))
+    assert all(info[k] == 0.0 for k in terms)
+    assert isinstance(info2["is_success"], bool)
+    assert info2["termination_reason"] in (
+        "",
+        "success",
+        "capsized",
+        "out_of_area",
+        "physics_error",
+    )
+    # observations do not share memory between steps
+    obs2, *_ = env.step(env.action_space.sample())
+    assert not np.shares_memory(obs, obs2)
+    env.close()
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_markers_are_renderable(env_id):
+    from boat_gym.render.renderer import _parse_markers
+
+    env = make(env_id)
+    env.reset(seed=0)
+    markers = env.unwrapped.task.markers(0)
+    assert markers
+    _parse_markers(markers)  # raises on a malformed marker
+    if "path" in markers:
+        assert np.shape(markers["path"])[1] == 2 and len(markers["path"]) >= 2
+
+
+# ---------------------------------------------------------------- vector env
+@pytest.mark.parametrize("env_id", IDS)
+def test_vector_env_equals_single_envs(env_id):
+    seed, n, steps = 11, 4, 50
+    venv = make_vec(env_id, n)
+    obs_v, _ = venv.reset(seed=seed)
+    singles = [make(env_id) for _ in range(n)]
+    obs_s = np.stack([e.reset(seed=seed + i)[0] for i, e in enumerate(singles)])
+    np.testing.assert_allclose(obs_v, obs_s, rtol=1e-5, atol=1e-5)
+    rng = np.random.default_rng(0)
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        obs_v, r_v, term_v, trunc_v, _ = venv.step(a)
+        out = [e.step(a[i]) for i, e in enumerate(singles)]
+        np.testing.assert_allclose(obs_v, np.stack([o[0] for o in out]), rtol=1e-4, atol=1e-4)
+        np.testing.assert_allclose(r_v, [o[1] for o in out], rtol=1e-4, atol=1e-4)
+        assert list(term_v) == [o[2] for o in out]
+        assert not np.any(term_v), "the comparison needs episodes longer than 50 steps"
+    venv.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_sub_env_autoreset(env_id):
+    seed, n = 3, 3
+    venv, ref = make_vec(env_id, n), make_vec(env_id, n)
+    venv.reset(seed=seed)
+    ref.reset(seed=seed)
+    zero = np.zeros((n, 2), np.float32)
+    for _ in range(3):
+        venv.step(zero)
+        ref.step(zero)
+    # capsize sub-env 0 only; the reference re-places its boat 0 where it is
+    # (World.set_state re-evaluates the forces of every boat, which shifts
+    # the others' slamming history a little: both worlds get the same)
+    w, wr = venv.unwrapped.world, ref.unwrapped.world
+    q = np.array([math.cos(math.pi / 4), math.sin(math.pi / 4), 0, 0])
+    w.set_state([0], w.position()[:1].copy(), q[None])
+    s0 = wr.state_np[:1].copy()
+    wr.set_state([0], s0[:, 0:3], s0[:, 3:7], s0[:, 7:10], s0[:, 10:13])
+    obs, rew, term, trunc, info = venv.step(zero)
+    obs_r, rew_r, *_ = ref.step(zero)
+    assert term[0] and not term[1:].any() and not trunc.any()
+    assert info["termination_reason"][0] == "capsized"
+    np.testing.assert_allclose(obs[1:], obs_r[1:], rtol=1e-4, atol=1e-4)
+    # next step: sub-env 0 restarts (its reset observation, reward 0, not terminated)
+    obs, rew, term, trunc, info = venv.step(zero)
+    obs_r, rew_r, *_ = ref.step(zero)
+    single = make(env_id)
+    single.reset(seed=seed)
+    first, _ = single.reset()  # the second episode of sub-env 0's generator
+    np.testing.assert_allclose(obs[0], first, rtol=1e-5, atol=1e-5)
+    assert rew[0] == 0.0 and not term[0] and not trunc[0]
+    assert all(info[f"reward_{t}"][0] == 0.0 for t in venv.unwrapped.task.reward_terms)
+    # the others continue. Known World effect: placing one boat
+    # (World.set_state re-evaluates every boat's forces) changes the other
+    # boats' slamming history, so their next slamming force differs by a few
+    # per mille of m g; Seakeeping observes (col 18) and rewards it
+    cols = np.arange(obs.shape[1]) != (18 if env_id == "boat_gym/Seakeeping-v0" else -1)
+    np.testing.assert_allclose(obs[1:, cols], obs_r[1:, cols], rtol=1e-4, atol=1e-4)
+    np.testing.assert_allclose(obs[1:, ~cols], obs_r[1:, ~cols], atol=0.02)
+    slam_tol = 0.01 if env_id == "boat_gym/Seakeeping-v0" else 1e-4
+    np.testing.assert_allclose(rew[1:], rew_r[1:], rtol=1e-4, atol=slam_tol)
+    venv.close()
+    ref.close()
+
+
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_vector_truncation_then_reset(env_id):
+    venv = make_vec(env_id, 2, max_episode_steps=5)
+    obs0, _ = venv.reset(seed=0)
+    zero = np.zeros((2, 2), np.float32)
+    for _ in range(5):
+        obs, rew, term, trunc, _ = venv.step(zero)
+    assert trunc.all() and not term.any()
+    obs, rew, term, trunc, _ = venv.step(zero)
+    assert not trunc.any() and np.all(rew == 0.0)
+    single = make(env_id)
+    single.reset(seed=1)
+    np.testing.assert_allclose(obs[1], single.reset()[0], rtol=1e-5, atol=1e-5)
+
+
+# ---------------------------------------------------------------- determinism
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_seeded_determinism(env_id):
+    def rollout(seed):
+        env = make(env_id)
+        obs, _ = env.reset(seed=seed)
+        env.action_space.seed(seed)
+        out = [obs]
+        for _ in range(30):
+            obs, r, *_ = env.step(env.action_space.sample())
+            out.append(np.append(obs, r))
+        return np.concatenate([o.ravel() for o in out])
+
+    a, b, c = rollout(5), rollout(5), rollout(6)
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_random_initial_states(env_id):
+    env = make(env_id)
+    obs = np.stack([env.reset(seed=s)[0] for s in range(4)])
+    assert np.ptp(obs, axis=0).max() > 1e-3
+
+
+# ---------------------------------------------------------------- randomisation
+@pytest.mark.parametrize("env_id", IDS)
+def test_reset_options_set_boat_parameters(env_id):
+    env = make(env_id)
+    w = env.unwrapped.world
+    opts = dict(mass_scale=1.2, com_shift=(0.1, -0.05, 0.02), thrust_scale=0.8, current=(0.3, -0.1))
+    env.reset(seed=0, options=opts)
+    bp = w.bp_np[0]
+    assert bp[F.BP_MASS] == pytest.approx(1.2 * w.hull.mass)
+    np.testing.assert_allclose(bp[F.BP_DCOM : F.BP_DCOM + 3], opts["com_shift"])
+    assert bp[F.BP_TMAX] == pytest.approx(0.8 * w.boat.thrust_max)
+    np.testing.assert_allclose(bp[F.BP_CUR : F.BP_CUR + 2], opts["current"])
+    env.reset(seed=0)
+    assert env.unwrapped.world.bp_np[0, F.BP_MASS] == pytest.approx(w.hull.mass)
+    with pytest.raises(ValueError, match="mass_scale"):
+        env.reset(options=dict(mass_scale=10.0))
+
+
+@pytest.mark.parametrize("env_id", NEW_IDS)
+def test_randomization_config_ranges(env_id):
+    rand = dict(
+        mass_scale=[0.8, 1.2],
+        thrust_scale=[0.5, 0.7],
+        com_shift_x=[-0.1, 0.1],
+        current_speed=[0.1, 0.2],
+    )
+    env = make(env_id, randomization=rand)
+    w = env.unwrapped.world
+    masses, thrusts, shifts, currents = [], [], [], []
+    for s in range(5):
+        env.reset(seed=s)
+        bp = w.bp_np[0]
+        masses.append(bp[F.BP_MASS] / w.hull.mass)
+        thrusts.append(bp[F.BP_TMAX] / w.boat.thrust_max)
+        shifts.append(bp[F.BP_DCOM])
+        currents.append(np.linalg.norm(bp[F.BP_CUR : F.BP_CUR + 2]))
+    assert all(0.8 <= m <= 1.2 for m in masses) and np.ptp(masses) > 0.01
+    assert all(0.5 <= t <= 0.7 for t in thrusts) and np.ptp(thrusts) > 0.01
+    assert all(-0.1 <= x <= 0.1 for x in shifts) and np.ptp(shifts) > 0.01
+    # the randomised current wins over StationKeeping's own
+    np.testing.assert_array_less(np.array(currents) - 1e-9, 0.2)
+    assert min(currents) >= 0.1 - 1e-9
+
+
+def test_station_keeping_draws_its_current_and_faces_upstream():
+    env = make("boat_gym/StationKeeping-v0")
+    w = env.unwrapped.world
+    speeds = []
+    for s in range(4):
+        _, info = env.reset(seed=s)
+        cur = w.bp_np[0, F.BP_CUR : F.BP_CUR + 2]
+        speeds.append(np.linalg.norm(cur))
+        upstream = math.atan2(-cur[1], -cur[0])
+        off = (info["target_heading"] - upstream + math.pi) % (2 * math.pi) - math.pi
+        assert abs(off) <= 0.2 + 1e-9
+    assert all(0.2 <= v <= 0.6 for v in speeds)
+    # the task's current keeps the other randomised parameters
+    env.reset(seed=0, options=dict(mass_scale=1.3))
+    assert w.bp_np[0, F.BP_MASS] == pytest.approx(1.3 * w.hull.mass)
+    assert np.linalg.norm(w.bp_np[0, F.BP_CUR : F.BP_CUR + 2]) >= 0.2
+    env = make("boat_gym/StationKeeping-v0", current_speed=(0.0, 0.0))
+    env.reset(seed=0)
+    assert not np.any(env.unwrapped.world.bp_np[0, F.BP_CUR : F.BP_CUR + 2])
+
+
+# ---------------------------------------------------------------- task logic
+def test_path_follow_observation_geometry():
+    env = make("boat_gym/PathFollow-v0")
+    obs, info = env.reset(seed=2)
+    task = env.unwrapped.task
+    assert obs[12] == pytest.approx(info["cross_track_error"], abs=1e-5)
+    assert abs(obs[12]) <= 2.0 + 1e-6  # initial_offset
+    assert abs(obs[13]) <= 0.3 + 1e-5  # initial_heading_error
+    assert obs[20] == pytest.approx(150.0, abs=1e-3)
+    # path: starts at the origin, 150 m long, curvature within max_curvature
+    pts = task.points[0]
+    seg = np.diff(pts, axis=0)
+    assert np.allclose(pts[0], 0.0)
+    assert np.linalg.norm(seg, axis=1).sum() == pytest.approx(150.0, rel=1e-6)
+    assert np.abs(np.diff(task.tangent[0])).max() <= 0.03 * task.ds + 1e-9
+    # look-ahead point 1 (5 m ahead) in the body frame
+    yaw = math.atan2(obs[10], obs[11])
+    p = task._point_at(np.array([[task.s[0] + 5.0]]))[0, 0] - info["position"][:2]
+    assert obs[14] == pytest.approx(math.cos(yaw) * p[0] + math.sin(yaw) * p[1], abs=1e-3)
+    assert obs[15] == pytest.approx(-math.sin(yaw) * p[0] + math.cos(yaw) * p[1], abs=1e-3)
+
+
+def test_path_follow_ends_off_path_and_at_the_end():
+    env = make("boat_gym/PathFollow-v0")
+    env.reset(seed=0)
+    w, task = env.unwrapped.world, env.unwrapped.task
+    # far to the side of the path: out of area
+    n = np.array([-math.sin(task.tangent[0, 0]), math.cos(task.tangent[0, 0])])
+    p = w.position()[0].copy()
+    p[:2] = 25.0 * n
+    w.set_state([0], p, w.orientation()[:1].copy())
+    *_, term, trunc, info = env.step(np.zeros(2, np.float32))
+    assert term and info["termination_reason"] == "out_of_area" and info["reward_failure"] < 0
+    # near the end, on the path: success (the mean error so far is small)
+    env.reset(seed=0)
+    task.s[0] = 147.0
+    p = w.position()[0].copy()
+    p[:2] = task.points[0, -2]
+    w.set_state([0], p, w.orientation()[:1].copy())
+    task.xte_sum[0], task.steps[0] = 0.0, 10
+    *_, term, trunc, info = env.step(np.zeros(2, np.float32))
+    assert term and info["is_success"] and info["termination_reason"] == "success"
+    assert info["reward_completion"] > 0 and info["path_completed"]
+    # at the end with a large mean error: terminated, not a success
+    env.reset(seed=0)
+    task.s[0] = 147.0
+    w.set_state([0], p, w.orientation()[:1].copy())
+    task.xte_sum[0], task.steps[0] = 100.0, 10
+    *_, term, trunc, info = env.step(np.zeros(2, np.float32))
+    assert term and not info["is_success"] and info["termination_reason"] == ""
+
+
+def test_station_keeping_success_needs_hold_time():
+    env = make("boat_gym/StationKeeping-v0", hold_time=1.0, initial_distance=(0.0, 0.0),
+               initial_heading_error=0.0, current_speed=(0.0, 0.0))  # fmt: skip
+    env.reset(seed=0)
+    successes = []
+    for _ in range(12):
+        *_, term, trunc, info = env.step(np.zeros(2, np.float32))
+        successes.append(info["is_success"])
+    assert successes[:9] == [False] * 9 and successes[9:] == [True] * 3
+    assert info["hold_time"] == pytest.approx(1.2)
+
+
+def test_seakeeping_course_relative_to_the_waves():
+    from boat_gym.envs.seakeeping import DEFAULT_SEA_STATE, _with_default_sea
+
+    env = make("boat_gym/Seakeeping-v0", sea_angles=(135.0,))
+    for s in range(4):
+        obs, info = env.reset(seed=s)
+        # calm water: the waves' direction is +x, head seas = -x
+        assert abs(info["sea_angle"]) == pytest.approx(math.radians(135.0))
+        course = math.pi + info["sea_angle"]
+        assert math.cos(info["commanded_course"] - course) == pytest.approx(1.0)
+        assert 3.0 <= info["commanded_speed"] <= 6.0
+        assert obs[14] == pytest.approx(info["commanded_speed"], rel=1e-6)
+        assert abs(obs[13]) < 0.05  # starts at the commanded speed
+    assert _with_default_sea(None, {}) == {"sea_state": DEFAULT_SEA_STATE}
+    assert _with_default_sea(None, {"sea_state": 0}) == {"sea_state": 0}
+    assert _with_default_sea({"sea_state": 2}, {}) == {}
+
+
+# ---------------------------------------------------------------- scripted controllers
+def _run(env, ctrl, seed, steps=600):
+    obs, info = env.reset(seed=seed)
+    total, hist = 0.0, []
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(ctrl(obs))
+        total += r
+        hist.append(info)
+        if term or trunc:
+            break
+    return total, hist
+
+
+def test_path_follow_pure_pursuit_controller():
+    env = make("boat_gym/PathFollow-v0")
+
+    def pursuit(o):  # steer at the look-ahead point 15 m ahead
+        return np.array(
+            [0.5, np.clip(2.0 * math.atan2(o[17], o[16]) - 1.0 * o[5], -1, 1)], np.float32
+        )
+
+    ret, hist = _run(env, pursuit, seed=2)
+    ret0, hist0 = _run(env, lambda o: np.zeros(2, np.float32), seed=2)
+    assert hist[-1]["is_success"] and hist[-1]["termination_reason"] == "success"
+    assert hist[-1]["mean_cross_track_error"] < 2.0
+    assert ret > ret0 + 100.0
+
+
+def test_station_keeping_p_controller_beats_zero_action():
+    env = make("boat_gym/StationKeeping-v0")
+
+    def p_control(o):
+        x, y, _, sh, ch = o[12:17]
+        he = math.atan2(sh, ch) + np.clip(0.05 * y, -0.3, 0.3)
+        thr = np.clip(0.05 * x - 0.1 * o[0] + 0.1 * min(abs(he), 1.0), -0.3, 0.4)
+        return np.array([thr, np.clip(6.0 * he - 2.0 * o[5], -1, 1)], np.float32)
+
+    ret, hist = _run(env, p_control, seed=2, steps=400)
+    ret0, hist0 = _run(env, lambda o: np.zeros(2, np.float32), seed=2, steps=400)
+    d = np.mean([h["distance"] for h in hist])
+    d0 = np.mean([h["distance"] for h in hist0])
+    assert d < 0.5 * d0 and hist[-1]["distance"] < 3.0
+    assert hist[-1]["is_success"] and ret > ret0
+
+
+def test_seakeeping_p_controller_holds_course_and_speed():
+    env = make("boat_gym/Seakeeping-v0")
+
+    def p_control(o):
+        thr = np.interp(o[14], [0, 2.9, 5.7, 7.6], [0, 0.1, 0.3, 0.5]) + 0.2 * o[13]
+        return np.array([np.clip(thr, -1, 1), np.clip(2.0 * o[12] - 0.5 * o[5], -1, 1)], np.float32)
+
+    ret, hist = _run(env, p_control, seed=0, steps=350)
+    ret0, hist0 = _run(env, lambda o: np.zeros(2, np.float32), seed=0, steps=350)
+    last, last0 = hist[-1], hist0[-1]
+    assert last["mean_course_error"] < 0.05 and last["mean_speed_error"] < 1.0
+    assert last["mean_speed_error"] < 0.5 * last0["mean_speed_error"]
+    assert last["is_success"] and not last0["is_success"] and ret > ret0
+
+
+# ---------------------------------------------------------------- default sea
+@pytest.mark.skipif(not _ocean_ready(), reason="the FFT ocean / wake are not importable yet")
+@pytest.mark.parametrize("env_id", IDS)
+def test_default_sea(env_id):
+    env = gym.make(env_id)
+    spec = env.unwrapped.spec_cfg
+    assert spec.sea.wake
+    assert spec.sea.sea_state == (4 if env_id == "boat_gym/Seakeeping-v0" else 3)
+    obs, info = env.reset(seed=0)
+    z0 = info["position"][2]
+    zs, slam = [], []
+    for _ in range(40):
+        obs, r, term, trunc, info = env.step(np.array([0.4, 0.0], np.float32))
+        assert np.all(np.isfinite(obs)) and np.isfinite(r)
+        zs.append(info["position"][2])
+        slam.append(np.linalg.norm(info["forces"]["slamming"]))
+        if term:
+            break
+    assert not term, info["termination_reason"]
+    assert np.ptp(zs) > 0.01 or abs(zs[-1] - z0) > 0.01  # the waves move the boat
+    assert info["num_wave_particles"] > 0  # the wake is on
+    if env_id == "boat_gym/Seakeeping-v0":
+        assert np.isfinite(info["mean_slamming"]) and np.max(slam) >= 0.0
+    env.close()
+    # vector env = single envs on the default sea too (one sea per sub-env)
+    venv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point")
+    obs_v, _ = venv.reset(seed=5)
+    singles = [gym.make(env_id) for _ in range(2)]
+    obs_s = np.stack([e.reset(seed=5 + i)[0] for i, e in enumerate(singles)])
+    a = np.tile(np.array([0.5, 0.1], np.float32), (2, 1))
+    for _ in range(10):
+        np.testing.assert_allclose(obs_v, obs_s, rtol=1e-4, atol=1e-4)
+        obs_v, *_ = venv.step(a)
+        obs_s = np.stack([e.step(a[i])[0] for i, e in enumerate(singles)])
+    venv.close()
