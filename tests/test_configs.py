@@ -16,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import yaml
-from test_tasks import CALM, register_missing
+from test_tasks import CALM
 
 import boat_gym  # noqa: F401
 from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig, describe
@@ -34,11 +34,6 @@ CONFIGS = {
     "boat_gym/Seakeeping-v0": ("seakeeping", SeakeepingConfig),
 }
 IDS = tuple(CONFIGS)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _registered():
-    register_missing()
 
 
 def path_of(env_id) -> pathlib.Path:

@@ -12,42 +12,26 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import boat_gym  # noqa: F401  (registers the ids it knows)
+import boat_gym  # noqa: F401  (registers the ids)
 from boat_gym.hull import forces as F
+from boat_gym.registration import ENV_IDS
 
 CALM = dict(sea_state=0, wake=False)
 
-#: id -> (entry point, vector entry point, max_episode_steps); the same rows
-#: as boat_gym/registration.py's _ENVS table
-ENVS = {
-    "boat_gym/Waypoint-v0": ("boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv", 600),
-    "boat_gym/PathFollow-v0": (
-        "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600,
-    ),
-    "boat_gym/StationKeeping-v0": (
-        "boat_gym.envs.station_keeping:StationKeepingEnv",
-        "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600,
-    ),
-    "boat_gym/Seakeeping-v0": (
-        "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600,
-    ),
-}  # fmt: skip
-IDS = tuple(ENVS)
+IDS = ENV_IDS
 NEW_IDS = IDS[1:]
 
 
-def register_missing() -> None:
-    """Register the ids that boat_gym.registration does not (yet) know."""
-    for env_id, (entry, vec_entry, steps) in ENVS.items():
-        if env_id not in gym.registry:
-            gym.register(
-                id=env_id, entry_point=entry, vector_entry_point=vec_entry, max_episode_steps=steps
-            )
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _registered():
-    register_missing()
+def test_every_id_is_registered_with_a_vector_entry_point():
+    assert set(IDS) == {
+        "boat_gym/Waypoint-v0",
+        "boat_gym/PathFollow-v0",
+        "boat_gym/StationKeeping-v0",
+        "boat_gym/Seakeeping-v0",
+    }
+    for env_id in IDS:
+        spec = gym.spec(env_id)
+        assert spec.vector_entry_point is not None and spec.max_episode_steps == 600
 
 
 def make(env_id, **kw):
@@ -58,19 +42,6 @@ def make_vec(env_id, n, **kw):
     return gym.make_vec(
         env_id, num_envs=n, vectorization_mode="vector_entry_point", **{**CALM, **kw}
     )
-
-
-def _ocean_ready() -> bool:
-    """The FFT ocean and the wake are committed by other work; skip the
-    default-sea tests until both import."""
-    try:
-        from boat_gym.config import SeaConfig
-        from boat_gym.envs.sim import sea_wind_speed
-        from boat_gym.water import ocean, wake  # noqa: F401
-
-        return sea_wind_speed(SeaConfig(sea_state=3)) > 0
-    except Exception:  # pragma: no cover - depends on the ocean's state
-        return False
 
 
 # ---------------------------------------------------------------- API
@@ -106,6 +77,7 @@ def test_spaces_info_and_reward_terms(env_id):
         "capsized",
         "out_of_area",
         "physics_error",
+        "path_end",
     )
     # observations do not share memory between steps
     obs2, *_ = env.step(env.action_space.sample())
@@ -159,8 +131,7 @@ def test_sub_env_autoreset(env_id):
         venv.step(zero)
         ref.step(zero)
     # capsize sub-env 0 only; the reference re-places its boat 0 where it is
-    # (World.set_state re-evaluates the forces of every boat, which shifts
-    # the others' slamming history a little: both worlds get the same)
+    # (World.set_state evaluates only the boats it places)
     w, wr = venv.unwrapped.world, ref.unwrapped.world
     q = np.array([math.cos(math.pi / 4), math.sin(math.pi / 4), 0, 0])
     w.set_state([0], w.position()[:1].copy(), q[None])
@@ -170,7 +141,7 @@ def test_sub_env_autoreset(env_id):
     obs_r, rew_r, *_ = ref.step(zero)
     assert term[0] and not term[1:].any() and not trunc.any()
     assert info["termination_reason"][0] == "capsized"
-    np.testing.assert_allclose(obs[1:], obs_r[1:], rtol=1e-4, atol=1e-4)
+    np.testing.assert_array_equal(obs[1:], obs_r[1:])
     # next step: sub-env 0 restarts (its reset observation, reward 0, not terminated)
     obs, rew, term, trunc, info = venv.step(zero)
     obs_r, rew_r, *_ = ref.step(zero)
@@ -180,15 +151,10 @@ def test_sub_env_autoreset(env_id):
     np.testing.assert_allclose(obs[0], first, rtol=1e-5, atol=1e-5)
     assert rew[0] == 0.0 and not term[0] and not trunc[0]
     assert all(info[f"reward_{t}"][0] == 0.0 for t in venv.unwrapped.task.reward_terms)
-    # the others continue. Known World effect: placing one boat
-    # (World.set_state re-evaluates every boat's forces) changes the other
-    # boats' slamming history, so their next slamming force differs by a few
-    # per mille of m g; Seakeeping observes (col 18) and rewards it
-    cols = np.arange(obs.shape[1]) != (18 if env_id == "boat_gym/Seakeeping-v0" else -1)
-    np.testing.assert_allclose(obs[1:, cols], obs_r[1:, cols], rtol=1e-4, atol=1e-4)
-    np.testing.assert_allclose(obs[1:, ~cols], obs_r[1:, ~cols], atol=0.02)
-    slam_tol = 0.01 if env_id == "boat_gym/Seakeeping-v0" else 1e-4
-    np.testing.assert_allclose(rew[1:], rew_r[1:], rtol=1e-4, atol=slam_tol)
+    # the others continue exactly as if nothing happened to sub-env 0 (a
+    # reset places and evaluates only its own boat)
+    np.testing.assert_array_equal(obs[1:], obs_r[1:])
+    np.testing.assert_array_equal(rew[1:], rew_r[1:])
     venv.close()
     ref.close()
 
@@ -347,7 +313,7 @@ def test_path_follow_ends_off_path_and_at_the_end():
     w.set_state([0], p, w.orientation()[:1].copy())
     task.xte_sum[0], task.steps[0] = 100.0, 10
     *_, term, trunc, info = env.step(np.zeros(2, np.float32))
-    assert term and not info["is_success"] and info["termination_reason"] == ""
+    assert term and not info["is_success"] and info["termination_reason"] == "path_end"
 
 
 def test_station_keeping_success_needs_hold_time():
@@ -441,7 +407,6 @@ def test_seakeeping_p_controller_holds_course_and_speed():
 
 
 # ---------------------------------------------------------------- default sea
-@pytest.mark.skipif(not _ocean_ready(), reason="the FFT ocean / wake are not importable yet")
 @pytest.mark.parametrize("env_id", IDS)
 def test_default_sea(env_id):
     env = gym.make(env_id)

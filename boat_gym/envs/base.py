@@ -48,7 +48,7 @@ __all__ = [
     "euler_from_quat",
 ]
 
-REASONS = ("", "success", "capsized", "out_of_area", "physics_error")
+REASONS = ("", "success", "capsized", "out_of_area", "physics_error", "path_end")
 
 
 @dataclass(frozen=True)

@@ -222,14 +222,14 @@ class PathFollowTask(Task):
         }  # fmt: skip
         reward = progress + cross + heading + action + completion + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
+        reason[at_end] = 5  # "path_end": the end reached without the accuracy
         reason[succeeded] = 1
         reason[off_path] = 3
         reason[capsized] = 2
         reason[blown] = 4
         self.completed = at_end
-        # reaching the end always ends the episode; without meeting the
-        # cross-track criterion the reason stays "" (is_success False)
-        done = (reason > 0) | at_end
+        # reaching the end always ends the episode
+        done = reason > 0
         return reward, terms, succeeded & ~failed, done, reason
 
     def markers(self, b: int) -> dict:
@@ -309,8 +309,8 @@ class PathFollowEnv(BoatEnv):
     path's end. ``info["is_success"]`` is True (termination reason
     ``"success"``) if the mean ``|cross-track error|`` over the episode's steps
     is at most ``success_cross_track`` m (default 2 m); otherwise the episode
-    ends with ``is_success`` False and ``termination_reason`` ``""``
-    (``info["path_completed"]`` tells that the end was reached). Also
+    ends with ``is_success`` False and ``termination_reason`` ``"path_end"``
+    (``info["path_completed"]`` also tells that the end was reached). Also
     terminated on capsizing, ``|e| > max_cross_track`` (``"out_of_area"``) or
     a physics blow-up (``"physics_error"``). Truncated after
     ``max_episode_steps`` = 600 steps (60 s at the default 0.1 s control step;
