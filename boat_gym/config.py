@@ -247,7 +247,7 @@ class SeaConfig(_Validated):
     water exactly.
     """
 
-    sea_state: int = param(3, "", "WMO sea-state code (0 calm .. 6 very rough)", 0, 6)
+    sea_state: int = param(4, "", "WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough)", 0, 6)
     wind_speed: float | None = param(
         None, "m/s", "wind speed at 10 m (overrides sea_state's)", 0.0, 40.0
     )

@@ -232,7 +232,7 @@ class WaypointEnv(BoatEnv):
     | hull | ``"motorboat"`` | - | ``box``, ``wigley``, ``motorboat`` or a mesh path |
     | hull_params | {} | m | e.g. for ``box``: ``length``, ``beam``, ``depth`` |
     | mass | hull default (900 kg for the motorboat) | kg | boat mass |
-    | sea_state | 3 | - | WMO code 0-6 (0 = calm water exactly) |
+    | sea_state | 4 (moderate) | - | WMO code 0-6 (0 = calm water exactly) |
     | wind_speed / wind_direction | from sea_state / 0 | m/s, rad | the wind |
     | wake | True | - | wave-particle wake on |
     | num_waypoints, leg_min, leg_max, arrival_radius, ... | see ``WaypointConfig`` | | task |

@@ -28,7 +28,7 @@ completion_bonus: 20.0  # -; reward for reaching the end successfully; in [0, 10
 failure_penalty: 10.0  # -; penalty for capsizing, leaving the path or a blow-up; in [0, 10000]
 
 # --- sea (SeaConfig)
-sea_state: 3  # -; WMO sea-state code (0 calm .. 6 very rough); in [0, 6]
+sea_state: 4  # -; WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough); in [0, 6]
 wind_speed: null  # m/s; wind speed at 10 m (overrides sea_state's); in [0, 40] m/s
 wind_direction: 0.0  # rad; direction the wind blows towards, from +x (east) towards +y (north); in [-7, 7] rad
 ocean_resolution: 64  # -; FFT grid N (power of two); in [16, 1024]
