@@ -12,7 +12,7 @@ ocean and the wake fill the maps; hull code never changes when they do.
     2: Dx     horizontal (choppy) displacement along world x, m
     3: Dy     horizontal (choppy) displacement along world y, m
 
-Grid point ``(i, j)`` is the *undisplaced* point ``x = i L / N``,
+N is a power of two. Grid point ``(i, j)`` is the *undisplaced* point ``x = i L / N``,
 ``y = j L / N`` (L = patch size, m); the surface point it stands for is
 ``(x + Dx, y + Dy, h)``. A height query at world ``p`` inverts the
 displacement with fixed-point iterations ``q <- p - D(q)`` and samples ``h(q)``
@@ -52,14 +52,16 @@ NUM_INVERSION_ITERS = 4
 
 @ti.func
 def _corners(n: ti.i32, u: float, v: float):
-    """Periodic bilinear stencil at grid coords (u, v): indices and weights."""
+    """Periodic bilinear stencil at grid coords (u, v): indices and weights.
+    n is a power of two, so the wrap is a bit mask (also for negative u, v)."""
     fu = ti.floor(u)
     fv = ti.floor(v)
     au = u - fu
     av = v - fv
-    i0 = ((ti.cast(fu, ti.i32) % n) + n) % n
-    j0 = ((ti.cast(fv, ti.i32) % n) + n) % n
-    return i0, j0, (i0 + 1) % n, (j0 + 1) % n, au, av
+    m = n - 1
+    i0 = ti.cast(fu, ti.i32) & m
+    j0 = ti.cast(fv, ti.i32) & m
+    return i0, j0, (i0 + 1) & m, (j0 + 1) & m, au, av
 
 
 @ti.func
