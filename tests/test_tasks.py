@@ -55,6 +55,17 @@ def test_check_env(env_id, action_type):
     sb3_check_env(make(env_id, action_type=action_type).unwrapped, warn=True)
 
 
+@pytest.mark.parametrize("obs_type", ["pixels", "dict"])
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env_pixel_modes(env_id, obs_type):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    kw = dict(obs_type=obs_type, render_mode="rgb_array", render_width=64, render_height=48)
+    check_env(make(env_id, **kw).unwrapped)
+    sb3_check_env(make(env_id, **kw).unwrapped, warn=True)
+
+
 @pytest.mark.parametrize("env_id", NEW_IDS)
 def test_spaces_info_and_reward_terms(env_id):
     env = make(env_id)
