@@ -156,8 +156,8 @@ def test_yaml_loads_through_gym_make(env_id):
 
 def test_seakeeping_default_sea_state():
     cfg = str(path_of("boat_gym/Seakeeping-v0"))
-    assert default_spec("boat_gym/Seakeeping-v0").sea.sea_state == DEFAULT_SEA_STATE == 4
-    assert resolve_config(SeakeepingConfig, cfg).sea.sea_state == 4
+    assert default_spec("boat_gym/Seakeeping-v0").sea.sea_state == DEFAULT_SEA_STATE == 5
+    assert resolve_config(SeakeepingConfig, cfg).sea.sea_state == 5
     # keywords and the file beat the env's default
     env = gym.make("boat_gym/Seakeeping-v0", config=cfg, sea_state=0, wake=False)
     assert env.unwrapped.spec_cfg.sea.sea_state == 0

@@ -20,7 +20,7 @@ __all__ = [
 ]
 
 #: the env's default WMO sea state (the other envs default to SeaConfig's 3)
-DEFAULT_SEA_STATE = 4
+DEFAULT_SEA_STATE = 5
 
 
 @dataclass(frozen=True)
@@ -229,7 +229,7 @@ class SeakeepingEnv(BoatEnv):
     random, relative to the direction the waves travel (the wind's,
     ``wind_direction``, which ``randomization`` or reset options may vary),
     and a speed in ``speed`` m/s. The default sea is rougher than the other
-    envs': ``sea_state`` 4 (about 1.9 m significant wave height) unless the
+    envs': ``sea_state`` 5, rough (about 3.25 m significant wave height), unless the
     keywords or the config file say otherwise. On calm water the course is
     relative to +x.
 
@@ -291,7 +291,7 @@ class SeakeepingEnv(BoatEnv):
     |---------|---------|------|---------|
     | render_mode | None | - | ``"rgb_array"`` |
     | config | None | - | YAML file (``configs/env/seakeeping.yaml``) with any keys below |
-    | sea_state | 4 | - | WMO code 0-6 (this env's default) |
+    | sea_state | 5 (rough) | - | WMO code 0-6 (this env's default) |
     | other sea / boat keys | as Waypoint-v0 | | ``wind_speed``, ``wind_direction``, ``wake``, ``hull``, ``mass``, ... |
     | sea_angles | (0, 135) | deg | commanded course off head seas |
     | speed | (3, 6) | m/s | commanded speed range |

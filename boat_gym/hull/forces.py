@@ -134,18 +134,28 @@ def viscous_force(
 
 @ti.func
 def pressure_drag(
-    n: ti.math.vec3, vr: ti.math.vec3, area: float,
-    cpd1: float, cpd2: float, fp: float, csd1: float, csd2: float, fs: float,
-) -> ti.math.vec3:  # fmt: skip
-    """Kerner's pressure (facing the flow) and suction (facing away) drag (spec 3.3)."""
+    n: ti.math.vec3, vr: ti.math.vec3, area: float, cfg: ti.template()
+) -> ti.math.vec3:
+    """Kerner's pressure (facing the flow) and suction (facing away) drag
+    (spec 3.3), with the coefficients C_PD1, C_PD2, f_P, C_SD1, C_SD2, f_S of ``cfg``."""
     f = ti.math.vec3(0.0)
     vmag = vr.norm()
     if vmag > 1e-9:
         cos_t = vr.dot(n) / vmag
         if cos_t >= 0.0:
-            f = -(cpd1 * vmag + cpd2 * vmag * vmag) * area * fast_pow(cos_t, fp) * n
+            f = (
+                -(cfg[C_CPD1] * vmag + cfg[C_CPD2] * vmag * vmag)
+                * area
+                * fast_pow(cos_t, cfg[C_FP])
+                * n
+            )
         else:
-            f = (csd1 * vmag + csd2 * vmag * vmag) * area * fast_pow(-cos_t, fs) * n
+            f = (
+                (cfg[C_CSD1] * vmag + cfg[C_CSD2] * vmag * vmag)
+                * area
+                * fast_pow(-cos_t, cfg[C_FS])
+                * n
+            )
     return f
 
 
@@ -275,17 +285,7 @@ def boat_substep(
                     f_b += fb
                     f_tri += fb
                 if cfg[C_PRESS] > 0.0:
-                    fp = pressure_drag(
-                        n,
-                        vr,
-                        area,
-                        cfg[C_CPD1],
-                        cfg[C_CPD2],
-                        cfg[C_FP],
-                        cfg[C_CSD1],
-                        cfg[C_CSD2],
-                        cfg[C_FS],
-                    )
+                    fp = pressure_drag(n, vr, area, cfg)
                     f_p += fp
                     f_tri += fp
                 torque += (c - p).cross(f_tri)
@@ -503,17 +503,7 @@ def triangle_forces_kernel(
             cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
             vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
             fv = viscous_force(n, vr, sub[b, k, 6], cf[b], cfg[C_RHO])
-            fp = pressure_drag(
-                n,
-                vr,
-                sub[b, k, 6],
-                cfg[C_CPD1],
-                cfg[C_CPD2],
-                cfg[C_FP],
-                cfg[C_CSD1],
-                cfg[C_CSD2],
-                cfg[C_FS],
-            )
+            fp = pressure_drag(n, vr, sub[b, k, 6], cfg)
             for e in ti.static(range(3)):
                 out[b, k, e] = fv[e]
                 out[b, k, 3 + e] = fp[e]

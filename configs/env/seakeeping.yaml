@@ -24,7 +24,7 @@ success_min_time: 30.0  # s; success is judged after at least this long; in [0, 
 course_marker_length: 400.0  # m; length of the commanded-course marker line; in [1, 100000] m
 
 # --- sea (SeaConfig)
-sea_state: 4  # -; WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough); in [0, 6]
+sea_state: 5  # -; WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough); in [0, 6]
 wind_speed: null  # m/s; wind speed at 10 m (overrides sea_state's); in [0, 40] m/s
 wind_direction: 0.0  # rad; direction the wind blows towards, from +x (east) towards +y (north); in [-7, 7] rad
 ocean_resolution: 64  # -; FFT grid N (power of two); in [16, 1024]
