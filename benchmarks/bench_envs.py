@@ -31,32 +31,6 @@ sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 TASKS = ("Waypoint", "PathFollow", "StationKeeping", "Seakeeping")
-ENTRY = {
-    "Waypoint": ("boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv"),
-    "PathFollow": (
-        "boat_gym.envs.path_follow:PathFollowEnv",
-        "boat_gym.envs.path_follow:PathFollowVectorEnv",
-    ),
-    "StationKeeping": (
-        "boat_gym.envs.station_keeping:StationKeepingEnv",
-        "boat_gym.envs.station_keeping:StationKeepingVectorEnv",
-    ),
-    "Seakeeping": (
-        "boat_gym.envs.seakeeping:SeakeepingEnv",
-        "boat_gym.envs.seakeeping:SeakeepingVectorEnv",
-    ),
-}
-
-
-def _register() -> None:
-    import gymnasium as gym
-
-    for name, (entry, vec_entry) in ENTRY.items():
-        env_id = f"boat_gym/{name}-v0"
-        if env_id not in gym.registry:
-            gym.register(
-                id=env_id, entry_point=entry, vector_entry_point=vec_entry, max_episode_steps=600
-            )
 
 
 def _median_rate(run, steps: int, repeats: int) -> tuple[float, float, float]:
@@ -142,7 +116,6 @@ def run() -> dict:
     from boat_gym import backend
 
     info = backend.init(arch=args.arch)
-    _register()
     kw = dict(sea_state=0, wake=False) if args.calm else {}
     out = {
         "arch": info.resolved,

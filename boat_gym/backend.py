@@ -97,7 +97,11 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
         os.environ.get("BOAT_GYM_PRECISION") or "f32", _PRECISIONS, "BOAT_GYM_PRECISION"
     )
 
-    import taichi as ti
+    import contextlib
+    import sys
+
+    with contextlib.redirect_stdout(sys.stderr):
+        import taichi as ti
 
     ti_arch = {
         "cpu": ti.cpu,
@@ -110,7 +114,8 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
     fp = ti.f32 if precision == "f32" else ti.f64
     kwargs = {"log_level": ti.WARN, "offline_cache": True}
     kwargs.update(ti_kwargs)
-    ti.init(arch=ti_arch, default_fp=fp, default_ip=ti.i32, **kwargs)
+    with contextlib.redirect_stdout(sys.stderr):  # Taichi's "Starting on arch" line
+        ti.init(arch=ti_arch, default_fp=fp, default_ip=ti.i32, **kwargs)
     resolved = str(ti.lang.impl.current_cfg().arch).split(".")[-1]
     if arch != "cpu" and resolved in ("x64", "arm64"):
         # ti.init silently falls back to the CPU when the GPU is missing.

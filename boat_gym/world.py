@@ -26,9 +26,9 @@ The number of kernel launches per step does not depend on B.
 from __future__ import annotations
 
 import numpy as np
-import taichi as ti
 
 from boat_gym import backend
+from boat_gym._taichi import ti
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.hull import forces as F
 from boat_gym.hull.mesh import Hull, make_hull

@@ -1,6 +1,7 @@
 """Headless software renderer (Taichi kernels): water, wake foam, hulls, sky,
 task markers; chase and top-down cameras; mp4 output."""
 
+import boat_gym._taichi  # noqa: F401  (Taichi's banner to stderr)
 from boat_gym.render.camera import Camera, CameraFrame, camera_frame, heading, project_points
 from boat_gym.render.mesh import default_boat_mesh
 from boat_gym.render.renderer import RenderConfig, Renderer, draw_hud

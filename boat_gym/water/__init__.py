@@ -1,6 +1,8 @@
 """Water models: the water interface, calm water, the FFT ocean and the wake.
 
-Submodules are imported on demand so that ``import boat_gym.water`` stays cheap;
-``from boat_gym.water.water import Water, CalmSea`` and
-``from boat_gym.water.ocean import Ocean`` give the classes.
+``from boat_gym.water.water import Water, CalmSea``,
+``from boat_gym.water.ocean import Ocean`` and
+``from boat_gym.water.wake import Wake, WakeConfig`` give the classes.
 """
+
+import boat_gym._taichi  # noqa: F401  (Taichi's banner to stderr)
