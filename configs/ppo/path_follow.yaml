@@ -1,0 +1,21 @@
+# PPO on boat_gym/PathFollow-v0 (rl-baselines3-zoo hyperparams format; see waypoint.yaml).
+# Follow a curved path (cross-track error, progress along the path).
+# Same settings as Waypoint-v0 (tuned there); train with
+#   python train/ppo.py --config configs/ppo/path_follow.yaml --output runs/path_follow
+boat_gym/PathFollow-v0:
+  n_envs: 32
+  n_timesteps: !!float 3e5
+  policy: MlpPolicy
+  policy_kwargs: "dict(net_arch=[64, 64])"
+  normalize: true
+  n_steps: 64
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  env_kwargs: {}

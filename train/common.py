@@ -1,0 +1,431 @@
+"""Shared pieces of the training scripts: the rl-baselines3-zoo style config
+loader, schedule and ``policy_kwargs`` parsing, model folders and loading a
+trained policy.
+
+Config files (``configs/ppo/*.yaml``) follow rl-baselines3-zoo's
+``hyperparams/ppo.yml``: a mapping keyed by env id whose value holds
+
+* the zoo keys ``n_envs``, ``n_timesteps`` (``!!float 1e6``), ``policy``,
+  ``policy_kwargs`` (a string ``"dict(net_arch=[64, 64], activation_fn=nn.Tanh)"``,
+  parsed without ``eval``), ``normalize`` (``true`` or a mapping / ``dict(...)``
+  string of ``VecNormalize`` keyword arguments) and ``env_kwargs``;
+* PPO's hyperparameters (``learning_rate``, ``n_steps``, ``batch_size``, ...);
+  ``learning_rate``, ``clip_range`` and ``clip_range_vf`` take schedules
+  ``lin_<initial value>`` (linear decay to 0 over training).
+
+Any other key raises :class:`ValueError` naming it.
+
+A model folder (what ``train/ppo.py`` writes, e.g. ``models/waypoint/``) holds
+``model.zip``, ``vecnormalize.pkl`` (when trained with ``normalize``) and the
+resolved ``config.yaml`` (a valid config file: it trains the same run again).
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import os
+import pickle
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+__all__ = [
+    "REPO_ROOT",
+    "DEFAULT_MODEL_DIR",
+    "DEFAULT_ENV_ID",
+    "ZOO_KEYS",
+    "PPO_KEYS",
+    "parse_schedule",
+    "parse_python_dict",
+    "parse_policy_kwargs",
+    "normalize_kwargs",
+    "load_config",
+    "validate_hyperparams",
+    "ppo_kwargs",
+    "save_config",
+    "ModelFiles",
+    "model_files",
+    "TrainedPolicy",
+    "load_policy",
+    "set_torch_threads",
+    "wilson_interval",
+]
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_MODEL_DIR = REPO_ROOT / "models" / "waypoint"
+DEFAULT_ENV_ID = "boat_gym/Waypoint-v0"
+
+#: rl-baselines3-zoo keys this loader understands (besides PPO's own)
+ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize", "env_kwargs")
+#: PPO constructor arguments a config may set
+PPO_KEYS = (
+    "learning_rate",
+    "n_steps",
+    "batch_size",
+    "n_epochs",
+    "gamma",
+    "gae_lambda",
+    "clip_range",
+    "clip_range_vf",
+    "normalize_advantage",
+    "ent_coef",
+    "vf_coef",
+    "max_grad_norm",
+    "use_sde",
+    "sde_sample_freq",
+    "target_kl",
+    "stats_window_size",
+    "seed",
+)
+SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
+_INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "sde_sample_freq", "stats_window_size")
+_FLOAT_RE = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+# ------------------------------------------------------------------ parsing
+def parse_schedule(value: Any, name: str = "schedule"):
+    """A constant (float) or rl-zoo's ``"lin_<x>"``: linear from ``x`` at the
+    start of training to 0 at the end (SB3's :class:`LinearSchedule`).
+
+    Raises:
+        ValueError: anything else (the value and ``name`` in the message).
+    """
+    from stable_baselines3.common.utils import LinearSchedule
+
+    if isinstance(value, bool):
+        raise ValueError(f"{name}: expected a number or 'lin_<number>', got {value!r}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if isinstance(value, str):
+        text = value.strip()
+        if text.startswith("lin_"):
+            num = text[4:]
+            if _FLOAT_RE.match(num):
+                return LinearSchedule(float(num), 0.0, 1.0)
+        elif _FLOAT_RE.match(text):
+            return float(text)
+    raise ValueError(
+        f"{name}: expected a number or 'lin_<number>' (e.g. 'lin_3e-4'), got {value!r}"
+    )
+
+
+# names a dict(...) string may refer to: torch activations and optimisers
+def _allowed_names() -> dict[str, Any]:
+    import torch
+
+    names: dict[str, Any] = {}
+    for act in ("Tanh", "ReLU", "ELU", "LeakyReLU", "SiLU", "GELU", "Sigmoid", "Identity"):
+        cls = getattr(torch.nn, act)
+        for prefix in ("nn.", "th.nn.", "torch.nn."):
+            names[prefix + act] = cls
+    for opt in ("Adam", "AdamW", "RMSprop", "SGD"):
+        cls = getattr(torch.optim, opt)
+        for prefix in ("optim.", "th.optim.", "torch.optim."):
+            names[prefix + opt] = cls
+    return names
+
+
+def _dotted(node: ast.AST) -> str | None:
+    if isinstance(node, ast.Name):
+        return node.id
+    if isinstance(node, ast.Attribute):
+        base = _dotted(node.value)
+        return None if base is None else f"{base}.{node.attr}"
+    return None
+
+
+def _safe_value(node: ast.AST, names: dict[str, Any], text: str) -> Any:
+    if isinstance(node, ast.Call):
+        if _dotted(node.func) != "dict" or node.args:
+            raise ValueError(f"only dict(key=value, ...) calls are allowed, in {text!r}")
+        return {kw.arg: _safe_value(kw.value, names, text) for kw in node.keywords}
+    if isinstance(node, ast.Dict):
+        return {
+            ast.literal_eval(k): _safe_value(v, names, text)
+            for k, v in zip(node.keys, node.values, strict=True)
+        }
+    if isinstance(node, (ast.List, ast.Tuple)):
+        items = [_safe_value(e, names, text) for e in node.elts]
+        return items if isinstance(node, ast.List) else tuple(items)
+    dotted = _dotted(node)
+    if dotted is not None and dotted not in ("True", "False", "None"):
+        if dotted not in names:
+            allowed = sorted(k for k in names if k.startswith(("nn.", "optim.")))
+            raise ValueError(f"unknown name {dotted!r} in {text!r}; allowed: {allowed}")
+        return names[dotted]
+    try:
+        return ast.literal_eval(node)
+    except ValueError as exc:
+        raise ValueError(f"not a literal: {ast.unparse(node)!r} in {text!r}") from exc
+
+
+def parse_python_dict(text: str) -> dict:
+    """A mapping from the string ``"dict(a=1, b=[2, 3], act=nn.Tanh)"`` (or a
+    ``{...}`` literal) without ``eval``: literals, nested ``dict(...)`` and
+    a few torch names (``nn.Tanh``, ``nn.ReLU``, ... ``th.optim.Adam``)."""
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        raise ValueError(f"cannot parse {text!r}: {exc.msg}") from exc
+    value = _safe_value(tree.body, _allowed_names(), text)
+    if not isinstance(value, dict):
+        raise ValueError(f"expected dict(...) or {{...}}, got {text!r}")
+    return value
+
+
+def parse_policy_kwargs(value: Any) -> dict:
+    """``policy_kwargs`` as a string (zoo form) or a mapping -> dict."""
+    if value is None:
+        return {}
+    if isinstance(value, str):
+        return parse_python_dict(value)
+    if isinstance(value, dict):
+        return dict(value)
+    raise ValueError(f"policy_kwargs: expected a 'dict(...)' string or a mapping, got {value!r}")
+
+
+def normalize_kwargs(value: Any, gamma: float | None = None) -> dict | None:
+    """``normalize`` -> VecNormalize keyword arguments, or None when off.
+
+    ``true`` gives obs and reward normalisation; a mapping or ``dict(...)``
+    string gives those keyword arguments. As in rl-zoo, the reward
+    normaliser's ``gamma`` is the algorithm's unless given.
+    """
+    if value is None or value is False:
+        return None
+    if value is True:
+        kwargs: dict = {}
+    elif isinstance(value, str):
+        kwargs = parse_python_dict(value)
+    elif isinstance(value, dict):
+        kwargs = dict(value)
+    else:
+        raise ValueError(f"normalize: expected true/false, a mapping or 'dict(...)', got {value!r}")
+    allowed = {
+        "norm_obs",
+        "norm_reward",
+        "clip_obs",
+        "clip_reward",
+        "gamma",
+        "epsilon",
+        "norm_obs_keys",
+    }
+    unknown = sorted(set(kwargs) - allowed)
+    if unknown:
+        raise ValueError(
+            f"normalize: unknown VecNormalize keys {unknown}; allowed: {sorted(allowed)}"
+        )
+    if gamma is not None:
+        kwargs.setdefault("gamma", float(gamma))
+    return kwargs
+
+
+# ------------------------------------------------------------------ configs
+def validate_hyperparams(hp: dict, source: str = "config") -> dict:
+    """Check one env's hyperparameters: unknown keys rejected (named), numbers
+    given as strings (``"1e6"`` without ``!!float``) converted, and the
+    zoo-only entries parsed once so that errors show at load time.
+
+    Returns a new dict (the values as written, numbers converted).
+    """
+    if not isinstance(hp, dict):
+        raise ValueError(
+            f"{source}: expected a mapping of hyperparameters, got {type(hp).__name__}"
+        )
+    allowed = set(ZOO_KEYS) | set(PPO_KEYS)
+    unknown = sorted(set(hp) - allowed)
+    if unknown:
+        raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    out = dict(hp)
+    for k, v in out.items():
+        if isinstance(v, str) and k not in SCHEDULE_KEYS and _FLOAT_RE.match(v.strip()):
+            out[k] = float(v)
+    if "n_timesteps" not in out:
+        raise ValueError(f"{source}: 'n_timesteps' is required")
+    if not isinstance(out["n_timesteps"], (int, float)) or out["n_timesteps"] < 1:
+        raise ValueError(
+            f"{source}: n_timesteps must be a positive number, got {out['n_timesteps']!r}"
+        )
+    for k in _INT_KEYS:
+        if k in out:
+            v = out[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or v != int(v):
+                raise ValueError(f"{source}: {k} must be an integer, got {v!r}")
+            out[k] = int(v)
+    if out.get("n_envs", 1) < 1:
+        raise ValueError(f"{source}: n_envs must be >= 1, got {out['n_envs']}")
+    env_kwargs = out.get("env_kwargs")
+    if env_kwargs is not None and not isinstance(env_kwargs, dict):
+        raise ValueError(f"{source}: env_kwargs must be a mapping, got {env_kwargs!r}")
+    policy = out.get("policy", "MlpPolicy")
+    if policy not in ("MlpPolicy", "CnnPolicy", "MultiInputPolicy"):
+        raise ValueError(
+            f"{source}: policy must be MlpPolicy, CnnPolicy or MultiInputPolicy, got {policy!r}"
+        )
+    for k in SCHEDULE_KEYS:
+        if out.get(k) is not None:
+            parse_schedule(out[k], f"{source}: {k}")
+    try:
+        parse_policy_kwargs(out.get("policy_kwargs"))
+        normalize_kwargs(out.get("normalize"))
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from exc
+    return out
+
+
+def load_config(path: str | os.PathLike, env_id: str | None = None) -> tuple[str, dict]:
+    """Read a zoo-style YAML file; returns ``(env_id, hyperparameters)``.
+
+    Args:
+        path: the YAML file (a mapping keyed by env id).
+        env_id: which entry to take; may be omitted when the file has one.
+
+    Raises:
+        ValueError: a malformed file, a missing id, an unknown key.
+    """
+    path = Path(path)
+    with open(path, encoding="utf-8") as f:
+        data = yaml.safe_load(f)
+    if not isinstance(data, dict) or not data:
+        raise ValueError(f"{path}: expected a mapping keyed by env id")
+    if env_id is None:
+        if len(data) != 1:
+            raise ValueError(f"{path}: holds {sorted(data)}; choose one with --env")
+        env_id = next(iter(data))
+    if env_id not in data:
+        raise ValueError(f"{path}: no entry for {env_id!r} (has {sorted(data)})")
+    return env_id, validate_hyperparams(data[env_id], f"{path} [{env_id}]")
+
+
+def ppo_kwargs(hp: dict) -> dict:
+    """PPO constructor keyword arguments from validated hyperparameters
+    (schedules and ``policy_kwargs`` parsed; zoo-only keys dropped)."""
+    out = {k: hp[k] for k in PPO_KEYS if k in hp}
+    for k in SCHEDULE_KEYS:
+        if out.get(k) is not None:
+            out[k] = parse_schedule(out[k], k)
+    out["policy"] = hp.get("policy", "MlpPolicy")
+    out["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
+    return out
+
+
+def save_config(path: str | os.PathLike, env_id: str, hp: dict, header: str = "") -> None:
+    """Write ``{env_id: hp}`` as YAML (loadable again by :func:`load_config`),
+    ``header`` lines as comments on top."""
+    text = yaml.safe_dump({env_id: dict(hp)}, sort_keys=False, default_flow_style=False)
+    lines = [f"# {line}" if line else "#" for line in header.splitlines()]
+    Path(path).write_text("\n".join(lines) + ("\n" if lines else "") + text, encoding="utf-8")
+
+
+# ------------------------------------------------------------------ models
+@dataclass(frozen=True)
+class ModelFiles:
+    """The files of one trained policy."""
+
+    model: Path
+    vecnormalize: Path | None
+    config: Path | None
+
+
+def model_files(path: str | os.PathLike) -> ModelFiles:
+    """Locate ``model.zip``, the VecNormalize statistics and ``config.yaml``
+    from a model folder or a ``.zip`` (a final model or an SB3 checkpoint
+    ``<prefix>_<N>_steps.zip``, whose statistics are
+    ``<prefix>_vecnormalize_<N>_steps.pkl``)."""
+    p = Path(path)
+    if p.is_dir():
+        zip_path = p / "model.zip"
+    else:
+        zip_path = p if p.suffix == ".zip" else p.with_suffix(".zip")
+    if not zip_path.exists():
+        raise FileNotFoundError(f"no model at {zip_path}")
+    folder = zip_path.parent
+    m = re.match(r"^(.*)_(\d+)_steps$", zip_path.stem)
+    candidates = []
+    if m:
+        candidates.append(folder / f"{m.group(1)}_vecnormalize_{m.group(2)}_steps.pkl")
+    candidates.append(folder / "vecnormalize.pkl")
+    vecnorm = next((c for c in candidates if c.exists()), None)
+    config = next(
+        (c for c in (folder / "config.yaml", folder.parent / "config.yaml") if c.exists()), None
+    )
+    return ModelFiles(zip_path, vecnorm, config)
+
+
+class TrainedPolicy:
+    """A trained PPO policy with its observation normalisation, acting on raw
+    observations (as the env returns them).
+
+    Attributes:
+        model: the SB3 PPO model (on the CPU).
+        obs_rms: VecNormalize's observation statistics, or None.
+        env_id, hyperparams: from the saved ``config.yaml`` (None / {} without one).
+    """
+
+    def __init__(
+        self, model, vecnormalize=None, env_id: str | None = None, hyperparams: dict | None = None
+    ):
+        self.model = model
+        self.vecnormalize = vecnormalize
+        self.env_id = env_id
+        self.hyperparams = hyperparams or {}
+
+    @property
+    def env_kwargs(self) -> dict:
+        return dict(self.hyperparams.get("env_kwargs") or {})
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        """Observations normalised with the training statistics (frozen)."""
+        vn = self.vecnormalize
+        if vn is None or not vn.norm_obs:
+            return obs
+        return vn.normalize_obs(obs)
+
+    def act(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """Actions for a batch ``(N, obs_dim)`` (or a single observation)."""
+        action, _ = self.model.predict(self.normalize(obs), deterministic=deterministic)
+        return action
+
+
+def load_policy(path: str | os.PathLike = DEFAULT_MODEL_DIR) -> TrainedPolicy:
+    """Load a model folder or ``.zip`` (see :func:`model_files`) for inference:
+    VecNormalize statistics frozen (``training=False``), no reward
+    normalisation; the optimiser's schedules are not needed and replaced."""
+    from stable_baselines3 import PPO
+
+    files = model_files(path)
+    custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
+    model = PPO.load(files.model, device="cpu", custom_objects=custom)
+    vn = None
+    if files.vecnormalize is not None:
+        with open(files.vecnormalize, "rb") as f:
+            vn = pickle.load(f)
+        vn.training = False
+        vn.norm_reward = False
+    env_id, hp = None, {}
+    if files.config is not None:
+        env_id, hp = load_config(files.config)
+    return TrainedPolicy(model, vn, env_id, hp)
+
+
+def set_torch_threads(n: int) -> None:
+    """Torch intra-op threads (1 is fastest for small MLPs next to the simulator)."""
+    import torch
+
+    torch.set_num_threads(max(1, int(n)))
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (95% for the default z)."""
+    if n <= 0:
+        return (0.0, 1.0)
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
