@@ -393,11 +393,10 @@ class Wake:
                 raise ValueError(f"worlds must be in [0, {self.num_worlds - 1}], got {worlds!r}")
             mask[idx] = 1
         self._mask.from_numpy(mask)
-        wp.reset_kernel(self._P, self._tev, self._wint, self._wtime, self._mask)
+        wp.reset_kernel(
+            self._P, self._tev, self._wint, self._wtime, self._mask, self._bint, self.maps
+        )
         self._t_host = np.where(mask != 0, 0.0, self._t_host)
-        maps = self.maps.to_numpy()
-        maps[mask[self.boat_world] != 0] = 0.0
-        self.maps.from_numpy(maps)
 
     def set_active(self, active: bool) -> None:
         """Switch the wake on or off (off: zero maps, ``meta[:, 3] = 0``)."""

@@ -411,8 +411,11 @@ def reset_kernel(
     wint: ti.types.ndarray(ndim=2),
     wtime: ti.types.ndarray(ndim=1),
     mask: ti.types.ndarray(ndim=1),
+    bint: ti.types.ndarray(ndim=2),
+    maps: ti.types.ndarray(ndim=4),
 ):
-    """Free every slot of the worlds w with mask[w] != 0; their time restarts at 0."""
+    """Free every slot of the worlds w with mask[w] != 0; their time restarts
+    at 0 and the maps of their boats read zero."""
     for w, s in ti.ndrange(P.shape[0], P.shape[1]):
         if mask[w] != 0:
             P[w, s, P_A] = 0.0
@@ -422,6 +425,9 @@ def reset_kernel(
             wint[w, W_HEAD] = 0
             wint[w, W_LIVE] = 0
             wtime[w] = 0.0
+    for b, i, j, c in ti.ndrange(maps.shape[0], maps.shape[1], maps.shape[2], maps.shape[3]):
+        if mask[bint[b, B_WORLD]] != 0:
+            maps[b, i, j, c] = 0.0
 
 
 @ti.kernel
