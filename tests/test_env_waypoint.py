@@ -88,8 +88,9 @@ def test_scripted_policy_reaches_waypoints():
     assert info["is_success"] and info["termination_reason"] == "success"
 
 
-def test_random_actions_stay_finite():
-    env = make(num_waypoints=2, area_radius=60.0)
+@pytest.mark.parametrize("sea", [CALM, {}], ids=["calm", "default_sea"])
+def test_random_actions_stay_finite(sea):
+    env = gym.make("boat_gym/Waypoint-v0", num_waypoints=2, area_radius=60.0, **sea)
     obs, _ = env.reset(seed=0)
     rng = np.random.default_rng(0)
     for _ in range(10_000):
