@@ -56,9 +56,8 @@ def main() -> None:
         libc.mallopt(-3, 1 << 28)  # M_MMAP_THRESHOLD
         libc.mallopt(-1, 1 << 29)  # M_TRIM_THRESHOLD
 
-    import taichi as ti
-
     from boat_gym import backend
+    from boat_gym._taichi import ti  # banner to stderr
 
     info = backend.init(arch=args.arch)
     from boat_gym.water import fft as tfft

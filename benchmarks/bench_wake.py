@@ -22,11 +22,11 @@ import sys
 import time
 
 import numpy as np
-import taichi as ti
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from boat_gym import backend  # noqa: E402
+from boat_gym._taichi import ti  # noqa: E402  (banner to stderr)
 
 
 def median_ms(fn, runs):

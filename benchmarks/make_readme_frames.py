@@ -20,7 +20,9 @@ def drive(env, steps: int, seed: int = 0):
     obs, _ = env.reset(seed=seed)
     for _ in range(steps):
         bearing = math.atan2(obs[13], obs[12])
-        obs, _, term, trunc, _ = env.step(np.array([0.9, np.clip(2.0 * bearing, -1, 1)], np.float32))
+        obs, _, term, trunc, _ = env.step(
+            np.array([0.9, np.clip(2.0 * bearing, -1, 1)], np.float32)
+        )
         if term or trunc:
             obs, _ = env.reset()
     return env
@@ -50,7 +52,10 @@ def main() -> None:
     save("render_chase.png", env.render_frame(args.width, args.height, hud=True))
     side = Camera(mode="chase", yaw=2.1, pitch=0.25, distance=16.0)
     save("render_side.png", env.render_frame(args.width, args.height, camera=side))
-    save("render_top.png", env.render_frame(args.width, args.height, camera=Camera(mode="top", distance=60.0)))
+    save(
+        "render_top.png",
+        env.render_frame(args.width, args.height, camera=Camera(mode="top", distance=60.0)),
+    )
     save("render_obs_96.png", env.render_frame(96, 96))
     rough = drive(gym.make("boat_gym/Waypoint-v0", sea_state=5), 40, seed=3).unwrapped
     save("render_rough.png", rough.render_frame(args.width, args.height, camera=side, hud=True))

@@ -1,11 +1,15 @@
-"""Import Taichi with its start-up banner on stderr, not stdout (so that
-boat_gym's command-line tools can print JSON on stdout). Importing Taichi
-does not initialise it: :mod:`boat_gym.backend` does that."""
+"""Import Taichi without its version banner on stdout (so that boat_gym's
+command-line tools can print JSON on stdout); ``ENABLE_TAICHI_HEADER_PRINT``
+set by the user wins. Importing Taichi does not initialise it:
+:mod:`boat_gym.backend` does that.
 
-import contextlib
-import sys
+(stdout must not be redirected while Taichi is imported: Taichi then takes it
+for a notebook and wraps every kernel call with a print-buffer flush.)"""
 
-with contextlib.redirect_stdout(sys.stderr):
-    import taichi as ti  # noqa: F401
+import os
+
+os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
+
+import taichi as ti  # noqa: E402
 
 __all__ = ["ti"]

@@ -100,8 +100,7 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
     import contextlib
     import sys
 
-    with contextlib.redirect_stdout(sys.stderr):
-        import taichi as ti
+    from boat_gym._taichi import ti
 
     ti_arch = {
         "cpu": ti.cpu,

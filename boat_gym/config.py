@@ -247,7 +247,9 @@ class SeaConfig(_Validated):
     water exactly.
     """
 
-    sea_state: int = param(4, "", "WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough)", 0, 6)
+    sea_state: int = param(
+        4, "", "WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough)", 0, 6
+    )
     wind_speed: float | None = param(
         None, "m/s", "wind speed at 10 m (overrides sea_state's)", 0.0, 40.0
     )
@@ -263,4 +265,6 @@ class SeaConfig(_Validated):
     wake_resolution: int = param(64, "", "wake displacement map texels per side", 8, 4096)
     wake_size: float = param(40.0, "m", "wake displacement map width", 4.0, 1000.0)
     wake_capacity: int = param(8192, "", "wave particles per world (ring buffer)", 16, 2**24)
-    wake_damping_time: float = param(10.0, "s", "e-folding time of wave-particle amplitudes", 0.1, 1e9)
+    wake_damping_time: float = param(
+        10.0, "s", "e-folding time of wave-particle amplitudes", 0.1, 1e9
+    )

@@ -332,7 +332,11 @@ class BoatCore:
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
         self.world = build_world(
-            self.num_boats, spec.sea, spec.boat, spec.physics, shared_water=shared_water,
+            self.num_boats,
+            spec.sea,
+            spec.boat,
+            spec.physics,
+            shared_water=shared_water,
             max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)

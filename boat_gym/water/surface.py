@@ -78,9 +78,7 @@ def _bilerp2(amb: ti.template(), w: ti.i32, u: float, v: float, c0: ti.template(
 
 
 @ti.func
-def ambient_sample(
-    amb: ti.template(), patch: float, w: ti.i32, x: float, y: float
-) -> ti.math.vec4:
+def ambient_sample(amb: ti.template(), patch: float, w: ti.i32, x: float, y: float) -> ti.math.vec4:
     """Ambient channels [h, dh/dt, Dx, Dy] at the world point whose *displaced*
     position is (x, y). ``patch`` <= 0 means calm water (all zero). The
     inversion iterations read only the displacement channels."""

@@ -28,6 +28,7 @@ reached at U = 3 c (7.5 m/s = 14.6 kn for r = 2 m).
 """
 
 import math
+import os
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -301,8 +302,11 @@ class Wake:
         par[wg.PAR_EMAX] = emax
         par[wg.PAR_CELL] = cfg.map_cell
         par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
-        # footprint filter: (boat, band) threads; ~16 of them keep 2-16 cores busy
-        par[wg.PAR_BANDS] = max(1, min(m // 8, -(-16 // nb)))
+        # footprint filter: (boat, band) threads, each scanning all the world's
+        # particles for its rows: as many as the CPU has cores (more would
+        # only repeat the scan), 16 on a GPU
+        threads = 16 if backend.active().resolved not in ("x64", "arm64") else (os.cpu_count() or 1)
+        par[wg.PAR_BANDS] = max(1, min(m // 8, -(-threads // nb)))
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))

@@ -72,7 +72,9 @@ class Water:
         self.ambient = ambient if ambient is not None else CalmSea()
         n = int(self.ambient.maps.shape[1])
         if n & (n - 1) != 0 or self.ambient.maps.shape[1] != self.ambient.maps.shape[2]:
-            raise ValueError(f"ambient maps must be N x N with N a power of two, got {self.ambient.maps.shape}")
+            raise ValueError(
+                f"ambient maps must be N x N with N a power of two, got {self.ambient.maps.shape}"
+            )
         self.wake = wake if wake is not None else NoWake(self.num_boats)
         if ambient_index is None:
             nw = self.ambient.num_worlds
