@@ -4,6 +4,8 @@ and the layout of its ``scene`` array; the kernel is in
 
 import taichi as ti
 
+from boat_gym.water.surface import wake_sample
+
 vec3 = ti.math.vec3
 vec4 = ti.math.vec4
 
@@ -67,23 +69,12 @@ def _wake(
 ) -> vec3:
     """(dz, dx, dy) of the first visible boat's wake map that covers (x, y)."""
     r = vec3(0.0)
-    m = wake.shape[1]
     for k in range(nb):
         b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
-        if wmeta[b, 3] > 0.0:
-            cell = wmeta[b, 2]
-            u = (x - wmeta[b, 0]) / cell - 0.5
-            v = (y - wmeta[b, 1]) / cell - 0.5
-            if u >= 0.0 and v >= 0.0 and u < m - 1 and v < m - 1:
-                i0 = ti.cast(ti.floor(u), ti.i32)
-                j0 = ti.cast(ti.floor(v), ti.i32)
-                au = u - i0
-                av = v - j0
-                for c in ti.static(range(3)):
-                    r[c] = (wake[b, i0, j0, c] * (1.0 - au) + wake[b, i0 + 1, j0, c] * au) * (
-                        1.0 - av
-                    ) + (wake[b, i0, j0 + 1, c] * (1.0 - au) + wake[b, i0 + 1, j0 + 1, c] * au) * av
-                break
+        s = wake_sample(wake, wmeta, b, x, y)
+        if s[3] > 0.0:
+            r = vec3(s[0], s[1], s[2])
+            break
     return r
 
 

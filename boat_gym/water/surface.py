@@ -42,6 +42,7 @@ __all__ = [
     "surface_sample",
     "ambient_sample",
     "wake_height",
+    "wake_sample",
     "sample_surface_kernel",
     "NUM_INVERSION_ITERS",
 ]
@@ -99,23 +100,56 @@ def ambient_sample(amb: ti.template(), patch: float, w: ti.i32, x: float, y: flo
 
 
 @ti.func
-def wake_height(wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y: float) -> float:
-    """Vertical wake displacement dz (m) of boat b's wake map at world (x, y)."""
-    dz = 0.0
+def _wake_stencil(wmeta: ti.template(), b: ti.i32, m: ti.i32, x: float, y: float):
+    """Bilinear stencil of boat b's wake map at world (x, y): (inside, i0, j0, au, av)."""
+    inside = 0
+    i0 = 0
+    j0 = 0
+    au = 0.0
+    av = 0.0
     if wmeta[b, 3] > 0.0:
-        m = wake.shape[1]
         cell = wmeta[b, 2]
         u = (x - wmeta[b, 0]) / cell - 0.5
         v = (y - wmeta[b, 1]) / cell - 0.5
         if u >= 0.0 and v >= 0.0 and u < m - 1 and v < m - 1:
+            inside = 1
             i0 = ti.cast(ti.floor(u), ti.i32)
             j0 = ti.cast(ti.floor(v), ti.i32)
             au = u - i0
             av = v - j0
-            dz = (wake[b, i0, j0, 0] * (1.0 - au) + wake[b, i0 + 1, j0, 0] * au) * (1.0 - av) + (
-                wake[b, i0, j0 + 1, 0] * (1.0 - au) + wake[b, i0 + 1, j0 + 1, 0] * au
-            ) * av
+    return inside, i0, j0, au, av
+
+
+@ti.func
+def _wake_channel(wake: ti.template(), b, i0, j0, au, av, c: ti.template()) -> float:
+    return (wake[b, i0, j0, c] * (1.0 - au) + wake[b, i0 + 1, j0, c] * au) * (1.0 - av) + (
+        wake[b, i0, j0 + 1, c] * (1.0 - au) + wake[b, i0 + 1, j0 + 1, c] * au
+    ) * av
+
+
+@ti.func
+def wake_height(wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y: float) -> float:
+    """Vertical wake displacement dz (m) of boat b's wake map at world (x, y)."""
+    inside, i0, j0, au, av = _wake_stencil(wmeta, b, wake.shape[1], x, y)
+    dz = 0.0
+    if inside != 0:
+        dz = _wake_channel(wake, b, i0, j0, au, av, 0)
     return dz
+
+
+@ti.func
+def wake_sample(
+    wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y: float
+) -> ti.math.vec4:
+    """(dz, dx, dy, inside) of boat b's wake map at world (x, y), m; ``inside``
+    is 1 where the active map covers the point (else everything is 0)."""
+    inside, i0, j0, au, av = _wake_stencil(wmeta, b, wake.shape[1], x, y)
+    r = ti.math.vec4(0.0)
+    if inside != 0:
+        for c in ti.static(range(3)):
+            r[c] = _wake_channel(wake, b, i0, j0, au, av, c)
+        r[3] = 1.0
+    return r
 
 
 @ti.func
