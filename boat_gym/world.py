@@ -283,6 +283,16 @@ class World:
         t[self.water.ambient_index_np] = self.time[self.world_of_boat] + offset
         return t
 
+    def advance_ambient(self, offset: float = 0.0) -> None:
+        """Bring the ambient maps to the worlds' clocks plus ``offset`` (s);
+        nothing to do when they already hold that time (an ocean re-drawn at
+        reset refreshes its maps itself)."""
+        amb = self.water.ambient
+        t = self._ambient_times(offset)
+        held = getattr(amb, "time", None)
+        if held is None or np.shape(held) != t.shape or not np.array_equal(held, t):
+            amb.advance(t)
+
     def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
         w = water or self.water
         F.physics_step(
@@ -305,7 +315,7 @@ class World:
         without moving them; their slamming history is set to the current
         state (the previous-step buffer), other boats are untouched."""
         if not calm:
-            self.water.ambient.advance(self._ambient_times(0.0))
+            self.advance_ambient(0.0)
         m = None
         if mask is not None and not np.all(mask):
             self._some.from_numpy(np.asarray(mask, dtype=np.int32))
@@ -339,7 +349,7 @@ class World:
         """Advance every boat by one control step (``physics.control_dt`` s)."""
         p = self.physics
         T = p.control_dt
-        self.water.ambient.advance(self._ambient_times(T / 2))
+        self.advance_ambient(T / 2)
         self._run(p.substeps, 1, -T / 2, self._parity)
         self._parity = (self._parity + p.substeps) % 2
         self.time += T
@@ -484,5 +494,5 @@ class World:
 
     def surface_height(self, points) -> np.ndarray:
         """Total surface height z (m) at world (x, y) points, ``(B, K)``."""
-        self.water.ambient.advance(self._ambient_times(0.0))
+        self.advance_ambient(0.0)
         return self.water.height(points)

@@ -442,7 +442,7 @@ class BoatCore:
         )
         hud_lines = self.hud(b) if hud else None
         w = self.world
-        w.water.ambient.advance(w._ambient_times(0.0))
+        w.advance_ambient(0.0)
         return self._renderers[key].render(
             w.water, w.state_np, cam, boat_index=b, markers=self.task.markers(b), hud=hud_lines
         )
