@@ -22,7 +22,7 @@ import boat_gym  # noqa: F401
 from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig, describe
 from boat_gym.envs.base import EnvOptions, RandomizationConfig, resolve_config
 from boat_gym.envs.path_follow import PathFollowConfig
-from boat_gym.envs.seakeeping import DEFAULT_SEA_STATE, SeakeepingConfig, _with_default_sea
+from boat_gym.envs.seakeeping import DEFAULT_SEA_STATE, SeakeepingConfig
 from boat_gym.envs.station_keeping import StationKeepingConfig
 from boat_gym.envs.waypoint import WaypointConfig
 
@@ -41,10 +41,7 @@ def path_of(env_id) -> pathlib.Path:
 
 
 def default_spec(env_id, **kw):
-    task_cls = CONFIGS[env_id][1]
-    if env_id == "boat_gym/Seakeeping-v0":
-        kw = _with_default_sea(None, kw)
-    return resolve_config(task_cls, None, **kw)
+    return resolve_config(CONFIGS[env_id][1], None, **kw)
 
 
 def _yaml_value(v) -> str:

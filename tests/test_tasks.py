@@ -340,7 +340,8 @@ def test_station_keeping_success_needs_hold_time():
 
 
 def test_seakeeping_course_relative_to_the_waves():
-    from boat_gym.envs.seakeeping import DEFAULT_SEA_STATE, _with_default_sea
+    from boat_gym.envs.base import resolve_config
+    from boat_gym.envs.seakeeping import DEFAULT_SEA_STATE, SeakeepingConfig
 
     env = make("boat_gym/Seakeeping-v0", sea_angles=(135.0,))
     for s in range(4):
@@ -352,9 +353,9 @@ def test_seakeeping_course_relative_to_the_waves():
         assert 3.0 <= info["commanded_speed"] <= 6.0
         assert obs[14] == pytest.approx(info["commanded_speed"], rel=1e-6)
         assert abs(obs[13]) < 0.05  # starts at the commanded speed
-    assert _with_default_sea(None, {}) == {"sea_state": DEFAULT_SEA_STATE}
-    assert _with_default_sea(None, {"sea_state": 0}) == {"sea_state": 0}
-    assert _with_default_sea({"sea_state": 2}, {}) == {}
+    assert resolve_config(SeakeepingConfig).sea.sea_state == DEFAULT_SEA_STATE
+    assert resolve_config(SeakeepingConfig, sea_state=0).sea.sea_state == 0
+    assert resolve_config(SeakeepingConfig, {"sea_state": 2}).sea.sea_state == 2
 
 
 # ---------------------------------------------------------------- scripted controllers

@@ -124,8 +124,10 @@ def resolve_config(task_config_cls, config=None, **kwargs) -> EnvSpec:
 
     Flat keys go to the section that declares them; ``physics`` and
     ``randomization`` take mappings. Unknown keys raise ValueError naming them.
+    A task's own defaults of env keys (the config class's ``env_defaults``,
+    e.g. a rougher sea) sit below the file and the keywords.
     """
-    data: dict = {}
+    data: dict = dict(getattr(task_config_cls, "env_defaults", {}))
     if config is not None:
         data.update(load_yaml(config) if not isinstance(config, dict) else dict(config))
     for k in ("physics", "randomization"):

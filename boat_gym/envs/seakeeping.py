@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-from boat_gym.config import _Validated, load_yaml, param
+from boat_gym.config import _Validated, param
 from boat_gym.envs.base import BoatEnv, Task, euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.vector import BoatVectorEnv
@@ -26,6 +27,9 @@ DEFAULT_SEA_STATE = 5
 @dataclass(frozen=True)
 class SeakeepingConfig(_Validated):
     """Seakeeping task parameters."""
+
+    #: env defaults of this task, below the config file and the keywords
+    env_defaults: ClassVar[dict] = {"sea_state": DEFAULT_SEA_STATE}
 
     sea_angles: tuple = param(
         (0.0, 135.0), "deg",
@@ -204,19 +208,6 @@ class SeakeepingTask(Task):
         }
 
 
-def _with_default_sea(config, kwargs: dict) -> dict:
-    """``kwargs`` with ``sea_state`` = :data:`DEFAULT_SEA_STATE` unless the
-    keywords or the config file give one."""
-    if "sea_state" in kwargs:
-        return kwargs
-    data = (
-        {} if config is None else (dict(config) if isinstance(config, dict) else load_yaml(config))
-    )
-    if "sea_state" not in data:
-        kwargs = {**kwargs, "sea_state": DEFAULT_SEA_STATE}
-    return kwargs
-
-
 class SeakeepingEnv(BoatEnv):
     """
     ## Description
@@ -308,25 +299,8 @@ class SeakeepingEnv(BoatEnv):
 
     task_cls = SeakeepingTask
 
-    def __init__(self, render_mode: str | None = None, config=None, **kwargs) -> None:
-        super().__init__(
-            render_mode=render_mode, config=config, **_with_default_sea(config, kwargs)
-        )
-
 
 class SeakeepingVectorEnv(BoatVectorEnv):
     """Native vector env of ``boat_gym/Seakeeping-v0`` (see :class:`SeakeepingEnv`)."""
 
     task_cls = SeakeepingTask
-
-    def __init__(
-        self,
-        num_envs: int = 1,
-        render_mode: str | None = None,
-        max_episode_steps: int | None = None,
-        shared_water: bool = False,
-        config=None,
-        **kwargs,
-    ) -> None:
-        kwargs = _with_default_sea(config, kwargs)
-        super().__init__(num_envs, render_mode, max_episode_steps, shared_water, config, **kwargs)
