@@ -20,7 +20,7 @@ __all__ = [
     "DEFAULT_SEA_STATE",
 ]
 
-#: the env's default WMO sea state (the other envs default to SeaConfig's 3)
+#: the env's default WMO sea state (the other envs default to SeaConfig's 4)
 DEFAULT_SEA_STATE = 5
 
 
