@@ -69,7 +69,9 @@ def apply_randomization(
     options = _check_options(options or {})
     r = spec.randomization
     idx = np.atleast_1d(idx)
-    for b, rng in zip(idx, rngs, strict=True):
+    params: dict[str, list] = {"mass_scale": [], "com_shift": [], "thrust_scale": [], "current": []}
+    seas: list[dict] = []
+    for rng in rngs:
         ms = options.get("mass_scale", _draw(rng, r.mass_scale))
         com = options.get("com_shift")
         if com is None:
@@ -80,7 +82,13 @@ def apply_randomization(
             speed = _draw(rng, r.current_speed)
             ang = float(rng.uniform(-np.pi, np.pi)) if speed > 0 else 0.0
             cur = (speed * np.cos(ang), speed * np.sin(ang))
-        world.set_boat_params([int(b)], mass_scale=ms, com_shift=com, thrust_scale=ts, current=cur)
+        for key, value in (
+            ("mass_scale", ms),
+            ("com_shift", com),
+            ("thrust_scale", ts),
+            ("current", cur),
+        ):
+            params[key].append(value)
         sea_opts = {
             k: options[k] for k in ("sea_state", "wind_speed", "wind_direction") if k in options
         }
@@ -90,5 +98,11 @@ def apply_randomization(
             sea_opts["wind_speed"] = _draw(rng, r.wind_speed)
         if "wind_direction" not in sea_opts and r.wind_direction is not None:
             sea_opts["wind_direction"] = _draw(rng, r.wind_direction)
-        if redraw:
-            redraw_sea(world, [int(world.water.ambient_index_np[b])], [rng], spec.sea, sea_opts)
+        seas.append(sea_opts)
+    if len(idx) != len(seas):
+        raise ValueError(
+            f"apply_randomization needs one generator per boat, got {len(seas)} for {len(idx)}"
+        )
+    world.set_boat_params(idx, **{k: np.asarray(v, dtype=np.float64) for k, v in params.items()})
+    if redraw:
+        redraw_sea(world, world.water.ambient_index_np[idx], rngs, spec.sea, seas)

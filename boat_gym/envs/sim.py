@@ -104,24 +104,28 @@ def max_wind_speed(sea: SeaConfig, randomization) -> float:
     return u
 
 
-def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options: dict | None = None) -> None:
-    """Draw new ambient seas for some worlds at reset (new spectra from each
-    world's generator; sea state / wind from ``options`` when given)."""
+def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None:
+    """Draw new ambient seas for some worlds at reset, in one batched reset:
+    new spectra from each world's generator, sea state / wind from that
+    world's entry of ``options`` (a dict for all, or one dict per world)."""
+    worlds = [int(w) for w in np.atleast_1d(worlds)]
+    if options is None or isinstance(options, dict):
+        options = [options or {}] * len(worlds)
     amb = world.water.ambient
-    options = options or {}
-    u = sea_wind_speed(sea, options.get("sea_state"), options.get("wind_speed"))
+    winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
     if world.water.calm or not hasattr(amb, "reset"):
-        if u > 0.0:
+        if max(winds, default=0.0) > 0.0:
             raise ValueError(
                 "this env was made with calm water (sea_state=0): make it with sea_state in "
                 "[1, 6] (or randomization.sea_state) to draw waves at reset"
             )
         return
-    direction = float(options.get("wind_direction", sea.wind_direction))
-    for w, rng in zip(np.atleast_1d(worlds), rngs, strict=True):
-        amb.reset(
-            worlds=[int(w)],
-            seed=int(rng.integers(0, 2**31 - 1)),
-            wind_speed=u,
-            wind_direction=direction,
+    if not worlds:
+        return
+    seeds = [int(rng.integers(0, 2**31 - 1)) for rng in rngs]
+    if len(seeds) != len(worlds):
+        raise ValueError(
+            f"redraw_sea needs one generator per world, got {len(seeds)} for {len(worlds)}"
         )
+    directions = [float(o.get("wind_direction", sea.wind_direction)) for o in options]
+    amb.reset(worlds=worlds, seed=seeds, wind_speed=winds, wind_direction=directions)
