@@ -5,9 +5,11 @@ For N = 64, 128, 256, 512 and each FFT backend: median ms of one
 ``maps``; with and without the normal map), next to the same transforms alone
 (two complex N x N inverse FFTs per world) in numpy.fft, scipy.fft and the
 Taichi Stockham kernel, measured in the same process. Ratios are against
-numpy.fft alone. The host backends' update is also split into its parts (evolve = host
+numpy.fft alone; the target's ratio (``ratio_default_update_to_numpy_fft``)
+times the default update and numpy.fft alternately, so both see the same load. The host backends' update is also split into its parts (evolve = host
 phasors + evolution kernel; hand-off = the kernel copying the FFT output
-into ``maps``; normals kernel).
+into ``maps``, 0 where scipy transforms the CPU's host maps in place; normals
+kernel).
 
 Usage::
 
@@ -41,6 +43,23 @@ def _median_ms(fn, reps: int, warmup: int = 3) -> float:
         fn()
         ts.append(time.perf_counter() - t0)
     return round(float(np.median(ts)) * 1e3, 4)
+
+
+def _paired_ms(fa, fb, reps: int, warmup: int = 3) -> tuple[float, float]:
+    """Median ms of ``fa`` and of ``fb``, timed alternately (a, b, a, b, ...) so
+    that both see the same machine load."""
+    for _ in range(warmup):
+        fa()
+        fb()
+    ta, tb = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        fa()
+        t1 = time.perf_counter()
+        fb()
+        tb.append(time.perf_counter() - t1)
+        ta.append(t1 - t0)
+    return round(float(np.median(ta)) * 1e3, 4), round(float(np.median(tb)) * 1e3, 4)
 
 
 def main() -> None:
@@ -132,13 +151,17 @@ def main() -> None:
                         lambda sea=sea, ev_args=ev_args: (sea._evolve_host(ev_args), ti.sync()),
                         reps,
                     )
-                    row[f"{be}_handoff_kernel_ms"] = _median_ms(
-                        lambda sea=sea, resf=resf: (
-                            oc._unpack(resf, sea.maps, sea._lg, sea._planar),
-                            ti.sync(),
-                        ),
-                        reps,
-                    )
+                    if sea._in_place:
+                        # the FFT transforms the maps in place: nothing to hand off
+                        row[f"{be}_handoff_kernel_ms"] = 0.0
+                    else:
+                        row[f"{be}_handoff_kernel_ms"] = _median_ms(
+                            lambda sea=sea, resf=resf: (
+                                oc._unpack(resf, sea.maps, sea._lg, sea._planar, sea._serial),
+                                ti.sync(),
+                            ),
+                            reps,
+                        )
                 if normals and be == backends[0]:
                     row["normals_kernel_ms"] = _median_ms(
                         lambda sea=sea: (
@@ -151,7 +174,21 @@ def main() -> None:
                     )
         base = row["numpy_fft_alone_ms"]
         default = out["default_backend"]
-        row["ratio_default_update_to_numpy_fft"] = round(row[f"update_{default}_ms"] / base, 3)
+        # the target's ratio: the default update and numpy.fft alone, timed alternately
+        sea = oc.Ocean(resolution=n, patch_size=200.0, wind_speed=8.0, num_worlds=w, seed=1)
+        t = [0.0]
+
+        def step(sea=sea, t=t):
+            t[0] += 0.1
+            sea.advance(t[0])
+            ti.sync()
+
+        row["paired_numpy_fft_alone_ms"], row["paired_default_update_ms"] = _paired_ms(
+            lambda spec=spec, res=res: np.fft.ifft2(spec, norm="forward", out=res), step, 3 * reps
+        )
+        row["ratio_default_update_to_numpy_fft"] = round(
+            row["paired_default_update_ms"] / row["paired_numpy_fft_alone_ms"], 3
+        )
         row["ratio_default_update_normals_to_numpy_fft"] = round(
             row[f"update_{default}_normals_ms"] / base, 3
         )

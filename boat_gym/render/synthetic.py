@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.water import surface
 
 __all__ = ["SinusoidSea", "VWake"]
 
@@ -33,13 +34,12 @@ class SinusoidSea:
     def __init__(
         self, n=128, patch_size=64.0, waves=DEFAULT_WAVES, choppiness=0.8, num_worlds=1
     ) -> None:
-        import taichi as ti
 
         backend.init()
         self.n, self.patch_size, self.num_worlds = int(n), float(patch_size), int(num_worlds)
         self.waves = tuple(waves)
         self.choppiness = float(choppiness)
-        self.maps = ti.ndarray(backend.real(), (self.num_worlds, self.n, self.n, 4))
+        self.maps = surface.ambient_zeros((self.num_worlds, self.n, self.n, 4))
         self.time = np.zeros(self.num_worlds)
         self.advance(0.0)
 
@@ -63,9 +63,7 @@ class SinusoidSea:
         """Maps hold the sea at t (s; scalar or (num_worlds,), world 0's time is used)."""
         self.time = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,)).copy()
         m = self.host_maps(float(self.time[0]))
-        self.maps.from_numpy(
-            np.broadcast_to(m, (self.num_worlds,) + m.shape).astype(backend.real_np())
-        )
+        surface.write(self.maps, np.broadcast_to(m, (self.num_worlds,) + m.shape))
 
     def reset(self, worlds=None, **kwargs) -> None:
         self.advance(0.0)

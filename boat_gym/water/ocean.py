@@ -1,7 +1,7 @@
 """The ambient FFT ocean (Tessendorf 2001; spec section 1).
 
 :class:`Ocean` is an *ambient model* (``docs/CONTRACTS.md``): after
-``advance(t)`` its ``maps`` (``ti.ndarray (W, N, N, 4)``, channels
+``advance(t)`` its ``maps`` (``(W, N, N, 4)``, channels
 ``[h, dh/dt, Dx, Dy]``, layout of :mod:`boat_gym.water.surface`) hold W
 independent periodic seas at the times t, which the hull reads through
 ``surface.surface_sample``. It is also usable on its own: height,
@@ -32,12 +32,16 @@ opposite for lambda > 0.) ``dh/dt`` is spectral:
 **Per update** (``advance``), with the default ``fft_backend`` on the CPU:
 numpy's SIMD float32 trig computes the phasors ``e^{-i w t}`` (one per
 Hermitian pair of modes), one evolution kernel writes the spectra of ``h + i dh/dt`` and ``Dx + i Dy``
-(two real fields packed in each complex transform) into a host array that the
-kernel reads and writes in place (numpy arrays are zero-copy kernel arguments
-on the CPU), scipy's or numpy's pocketfft runs two ``ifft2`` per world, one
-kernel interleaves the result into ``maps`` (the hand-off), and (with
-``normals=True``) one kernel computes the normal map: 2-3 launches, whatever
-W. With ``fft_backend="taichi"`` it is one launch (evolution, all Stockham
+(two real fields packed in each complex transform) into ``maps`` itself
+(on the CPU the maps are a numpy array, a zero-copy kernel argument, and
+their ``[h, dh/dt, Dx, Dy]`` layout is exactly the two packed complex
+fields), and scipy's pocketfft transforms them in place (two ``ifft2`` per
+world): no hand-off copy. numpy's pocketfft (``fft_backend="numpy"``, faster
+on planar fields and unable to transform in place) works on a planar host
+array, and one kernel interleaves its result into ``maps`` (the hand-off).
+With ``normals=True`` one more kernel computes the normal map: 1-3 launches,
+whatever W. Below ``SERIAL_MAX_POINTS`` grid points these kernels run on one
+thread (waking the thread pool costs more than the work). With ``fft_backend="taichi"`` it is one launch (evolution, all Stockham
 stages of :mod:`boat_gym.water.fft`, the last stage writing ``maps``), plus
 the normals.
 
@@ -61,6 +65,10 @@ __all__ = ["Ocean", "FFT_BACKENDS", "DEFAULT_RESOLUTION"]
 FFT_BACKENDS = ("auto", "taichi", "numpy", "scipy")
 #: default grid size N
 DEFAULT_RESOLUTION = 256
+#: on the CPU, the per-update kernels of an ocean with at most this many grid
+#: points in all (W N^2) run on one thread: waking the thread pool costs
+#: ~0.1 ms, more than these loops take at that size
+SERIAL_MAX_POINTS = 1 << 16
 
 
 # --------------------------------------------------------------------------- kernels
@@ -97,6 +105,7 @@ def _evolve_all(
     lg: ti.template(),
     planar: ti.template(),
     host_trig: ti.template(),
+    serial: ti.template(),
 ):
     """Top-level loop writing the spectra of ``h + i dh/dt`` and ``Dx + i Dy``.
 
@@ -104,12 +113,14 @@ def _evolve_all(
     thread handles a Hermitian pair (k, -k), which shares w(k) and the
     phasor: threads run over rows i < N/2; row 0 pairs j with N - j; row N/2
     (Nyquist) is written as zero. ``spec``: flat, see :func:`_write4`.
-    With ``host_trig`` the phasors come from ``cs`` (flat ``(2, W, N^2/2)``:
+    With ``host_trig`` the phasors come from ``cs`` (flat: ``(2, W, N^2/2)``
     cos, sin of w(k) t per pair, computed by numpy's SIMD trig, ~10x faster
-    than scalar ``ti.cos`` / ``ti.sin`` on the CPU); else from ``times``.
+    than scalar ``ti.cos`` / ``ti.sin`` on the CPU; then the per-pair table
+    w(k), kx / |k|, ky / |k|, each ``(N^2/2,)``); else from ``times``.
     """
     n = ti.static(1 << lg)
     half = ti.static(n // 2)
+    ti.loop_config(serialize=serial)
     for idx in range(h0.shape[0] >> 3):
         w = idx >> (2 * lg - 1)
         i = (idx >> lg) & (half - 1)
@@ -119,18 +130,33 @@ def _evolve_all(
         if i > 0 or j <= half:
             mi = (n - i) & (n - 1)
             mj = (n - j) & (n - 1)
-            kx = dk * i
-            ky = dk * ti.select(j < half, j, j - n)
-            k = ti.sqrt(kx * kx + ky * ky)
-            omega = ti.sqrt(g * k)
             s = 0.0
             c = 0.0
+            omega = 0.0
+            ux = 0.0
+            uy = 0.0
             if ti.static(host_trig):
+                # cs: cos, sin (W pairs each), then w(k), kx / |k|, ky / |k| of each pair
+                pairs = ti.static(1 << (2 * lg - 1))
+                q = idx & (pairs - 1)
+                nw = cs.shape[0] - 3 * pairs
                 c = cs[idx]
-                s = cs[(cs.shape[0] >> 1) + idx]
+                s = cs[(nw >> 1) + idx]
+                omega = cs[nw + q]
+                ux = lam * cs[nw + pairs + q]
+                uy = lam * cs[nw + 2 * pairs + q]
             else:
+                kx = dk * i
+                ky = dk * ti.select(j < half, j, j - n)
+                k = ti.sqrt(kx * kx + ky * ky)
+                omega = ti.sqrt(g * k)
                 s = ti.sin(omega * times[w])
                 c = ti.cos(omega * times[w])
+                inv_k = 0.0
+                if k > 0.0:
+                    inv_k = lam / k
+                ux = kx * inv_k
+                uy = ky * inv_k
             o = ((w << (2 * lg)) + (i << lg) + j) * 4
             ar = h0[o]
             ai = h0[o + 1]
@@ -146,11 +172,6 @@ def _evolve_all(
             # dh/dt = -i w (A - B): h + i dh/dt -> H + w (A - B); at -k its conjugate pair
             dr = omega * (a_r - b_r)
             di = omega * (a_i - b_i)
-            inv_k = 0.0
-            if k > 0.0:
-                inv_k = lam / k
-            ux = kx * inv_k
-            uy = ky * inv_k
             # Dx + i Dy = i lam H (k / |k|); at -k: H -> conj H, k -> -k
             _write4(
                 spec, planar, lg, w, i, j, hr + dr, hi + di, -hr * uy - hi * ux, hr * ux - hi * uy
@@ -170,10 +191,11 @@ def _evolve(
     lam: float,
     lg: ti.template(),
     planar: ti.template(),
+    serial: ti.template(),
 ):
     """The packed spectra into the flat host array ``spec`` (planar for numpy.fft),
     with the phasors ``cs`` computed on the host."""
-    _evolve_all(h0, cs, cs, spec, dk, g, lam, lg, planar, True)
+    _evolve_all(h0, cs, cs, spec, dk, g, lam, lg, planar, True, serial)
 
 
 @ti.kernel
@@ -186,9 +208,10 @@ def _evolve_times(
     lam: float,
     lg: ti.template(),
     planar: ti.template(),
+    serial: ti.template(),
 ):
     """As :func:`_evolve` with in-kernel trig from the per-world ``times`` (f64 runs)."""
-    _evolve_all(h0, times, times, spec, dk, g, lam, lg, planar, False)
+    _evolve_all(h0, times, times, spec, dk, g, lam, lg, planar, False, serial)
 
 
 @ti.kernel
@@ -197,11 +220,13 @@ def _unpack(
     maps: ti.types.ndarray(ndim=4),
     lg: ti.template(),
     planar: ti.template(),
+    serial: ti.template(),
 ):
     """The host -> maps hand-off: maps[w, i, j] = the two complex fields of the
     flat FFT output ``res`` (interleaved ``(W, N, N, 4)`` or planar
     ``(W, 2, N, N, 2)``)."""
     n = ti.static(1 << lg)
+    ti.loop_config(serialize=serial)
     for idx in range(maps.shape[0] << (2 * lg)):
         w = idx >> (2 * lg)
         i = (idx >> lg) & (n - 1)
@@ -232,7 +257,7 @@ def _advance_taichi(
     lg: ti.template(),
 ):
     """Evolution and the whole inverse FFT in one launch; the last stage writes maps."""
-    _evolve_all(h0, times, times, buf_a, dk, g, lam, lg, False, False)
+    _evolve_all(h0, times, times, buf_a, dk, g, lam, lg, False, False, False)
     _fft.ifft2_stages(buf_a, buf_b, maps, True, tw, lg, 2, 1)
 
 
@@ -403,9 +428,10 @@ class Ocean:
             computes them on request.
 
     Attributes:
-        maps: ``ti.ndarray (W, N, N, 4)`` of ``[h, dh/dt, Dx, Dy]`` (m, m/s,
-            m, m) at ``time``; grid point (i, j) is the undisplaced world
-            point ``(i L/N, j L/N)``.
+        maps: ``(W, N, N, 4)`` of ``[h, dh/dt, Dx, Dy]`` (m, m/s, m, m) at
+            ``time`` (a numpy array on the CPU, a ``ti.ndarray`` on a GPU:
+            ``surface.ambient_zeros``); grid point (i, j) is the undisplaced
+            world point ``(i L/N, j L/N)``.
         patch_size: L, m (always > 0, also for calm worlds, whose maps are 0).
         num_worlds, resolution: W and N.
         time: ``(W,)`` float64, s: the time each world's maps show.
@@ -454,6 +480,11 @@ class Ocean:
         self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
         self.fft_backend = _resolve_backend(fft_backend)
         self._real = backend.real_np()
+        # small batches: one thread (waking the CPU thread pool costs more than the loop)
+        self._serial = bool(
+            backend.active().resolved in ("x64", "arm64")
+            and self.num_worlds * self.resolution**2 <= SERIAL_MAX_POINTS
+        )
         self._cplx = np.complex64 if self._real == np.float32 else np.complex128
         # numpy >= 2 can write the FFT into a preallocated array
         self._np_out = {}
@@ -533,7 +564,7 @@ class Ocean:
         w, n = self.num_worlds, self.resolution
         real = backend.real()
         size = w * n * n * 4
-        self.maps = surface.zeros((w, n, n, 4))
+        self.maps = surface.ambient_zeros((w, n, n, 4))
         # private buffers are flat: 1D indexing is ~3x cheaper than 4D in Taichi's CPU code
         self._h0 = ti.ndarray(real, (size,))
         self._h0_host = np.zeros((w, n, n, 4), self._real)
@@ -548,7 +579,13 @@ class Ocean:
             # numpy.fft is faster on planar fields, scipy.fft on the interleaved maps layout
             self._planar = self.fft_backend == "numpy"
             shape = (w, 2, n, n) if self._planar else (w, n, n, 2)
-            self._spec_c = np.zeros(shape, self._cplx)
+            # scipy on host maps: the spectra are written into maps and transformed
+            # in place (the maps layout is the two packed complex fields), no hand-off
+            self._in_place = not self._planar and isinstance(self.maps, np.ndarray)
+            if self._in_place:
+                self._spec_c = self.maps.view(self._cplx)
+            else:
+                self._spec_c = np.zeros(shape, self._cplx)
             self._spec_f = self._spec_c.view(self._real).reshape(-1)
             self._res_c = np.zeros(shape, self._cplx)
             if self._planar and int(np.__version__.split(".")[0]) >= 2:
@@ -562,11 +599,20 @@ class Ocean:
             self._host_trig = self._real == np.float32
             if self._host_trig:
                 kx, ky = _spec.wave_vectors(n, self.patch_size)
-                omega = np.sqrt(self.gravity * np.hypot(kx, ky))[: n // 2]
-                self._omega_pairs = omega.reshape(-1).astype(self._real)
-                self._phase = np.zeros((w, self._omega_pairs.size), self._real)
-                self._cs = np.zeros((2, w, self._omega_pairs.size), self._real)
-                self._cs_flat = self._cs.reshape(-1)
+                k = np.hypot(kx, ky)[: n // 2].reshape(-1)
+                pairs = k.size
+                self._omega_pairs = np.sqrt(self.gravity * k).astype(self._real)
+                self._phase = np.zeros((w, pairs), self._real)
+                inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
+                self._cs_flat = np.zeros(2 * w * pairs + 3 * pairs, self._real)
+                self._cs = self._cs_flat[: 2 * w * pairs].reshape(2, w, pairs)
+                self._cs_flat[2 * w * pairs :] = np.concatenate(
+                    [
+                        self._omega_pairs,
+                        kx[: n // 2].reshape(-1) * inv_k,
+                        ky[: n // 2].reshape(-1) * inv_k,
+                    ]
+                )
 
     def _set_amplitudes(self, worlds: np.ndarray, h0: np.ndarray) -> None:
         """Store h0 of ``worlds`` (host copy + device upload); zero k = 0 and Nyquist."""
@@ -703,7 +749,18 @@ class Ocean:
                 res = self._scipy_fft.ifft2(
                     self._spec_c, axes=(1, 2), norm="forward", overwrite_x=True
                 )
-            _unpack(res.view(self._real).reshape(-1), self.maps, self._lg, self._planar)
+                if self._in_place:
+                    if not np.shares_memory(res, self.maps):
+                        self._spec_c[...] = res  # a scipy that did not transform in place
+                    res = None
+            if res is not None:
+                _unpack(
+                    res.view(self._real).reshape(-1),
+                    self.maps,
+                    self._lg,
+                    self._planar,
+                    self._serial,
+                )
         if self.normal_maps is not None:
             _normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
 
@@ -713,9 +770,9 @@ class Ocean:
             np.multiply(self._times[:, None], self._omega_pairs[None, :], out=self._phase)
             np.cos(self._phase, out=self._cs[0])
             np.sin(self._phase, out=self._cs[1])
-            _evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar)
+            _evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar, self._serial)
         else:
-            _evolve_times(self._h0, self._times, self._spec_f, *args, self._planar)
+            _evolve_times(self._h0, self._times, self._spec_f, *args, self._planar, self._serial)
 
     # ------------------------------------------------------------------ maps
 
@@ -742,7 +799,7 @@ class Ocean:
 
     def map_array(self, world=None) -> np.ndarray:
         """``maps`` as numpy: ``(W, N, N, 4)``, or ``(N, N, 4)`` for one world."""
-        return self._select(self.maps.to_numpy(), world)
+        return self._select(surface.to_numpy(self.maps), world)
 
     def height_map(self, world=None) -> np.ndarray:
         """h (m) on the grid: ``(W, N, N)`` or ``(N, N)``; [i, j] at (i L/N, j L/N)."""

@@ -4,15 +4,17 @@ Every water model hands the simulator the same two kinds of map, and the hull
 reads the surface only through :func:`surface_sample` (a ``ti.func``). The
 ocean and the wake fill the maps; hull code never changes when they do.
 
-**Ambient maps** (one per *ambient world*, periodic over the patch):
-``ti.ndarray`` of shape ``(Wa, N, N, 4)``, float, channels
+**Ambient maps** (one per *ambient world*, periodic over the patch): an
+array of shape ``(Wa, N, N, 4)``, float, channels
 
     0: h      surface height z at the grid point, m
     1: dh/dt  vertical surface velocity, m/s
     2: Dx     horizontal (choppy) displacement along world x, m
     3: Dy     horizontal (choppy) displacement along world y, m
 
-N is a power of two. Grid point ``(i, j)`` is the *undisplaced* point ``x = i L / N``,
+On the CPU the array is a C-contiguous numpy array (kernels read it in
+place, and the host FFT writes into it without a copy); on a GPU a
+``ti.ndarray`` (:func:`ambient_zeros` makes the right one). N is a power of two. Grid point ``(i, j)`` is the *undisplaced* point ``x = i L / N``,
 ``y = j L / N`` (L = patch size, m); the surface point it stands for is
 ``(x + Dx, y + Dy, h)``. A height query at world ``p`` inverts the
 displacement with fixed-point iterations ``q <- p - D(q)`` and samples ``h(q)``
@@ -199,6 +201,40 @@ def zeros(shape, dtype=None):
     arr = ti.ndarray(dtype or backend.real(), shape)
     arr.fill(0)
     return arr
+
+
+def host_arrays() -> bool:
+    """Whether ambient maps are host numpy arrays (the CPU archs): kernels read
+    and write a C-contiguous numpy array in place, so the host FFT can fill
+    the maps without a copy. On a GPU they are ``ti.ndarray`` on the device."""
+    from boat_gym import backend
+
+    return backend.active().resolved in ("x64", "arm64")
+
+
+def ambient_zeros(shape, dtype=None):
+    """Zero-filled ambient maps of the simulator precision: a numpy array on
+    the CPU (see :func:`host_arrays`), else a ``ti.ndarray``."""
+    from boat_gym import backend
+
+    if host_arrays():
+        return np.zeros(shape, backend.real_np() if dtype is None else dtype)
+    return zeros(shape, dtype)
+
+
+def to_numpy(arr) -> np.ndarray:
+    """A numpy copy of a map, whether a numpy array or a ``ti.ndarray``."""
+    return arr.copy() if isinstance(arr, np.ndarray) else arr.to_numpy()
+
+
+def write(arr, values) -> None:
+    """Overwrite a float map (numpy array or ``ti.ndarray``) with ``values`` of its shape."""
+    from boat_gym import backend
+
+    if isinstance(arr, np.ndarray):
+        arr[...] = values
+    else:
+        arr.from_numpy(np.ascontiguousarray(values, dtype=backend.real_np()))
 
 
 def as_points(points, num_boats: int) -> np.ndarray:

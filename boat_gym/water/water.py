@@ -29,7 +29,7 @@ class CalmSea:
 
     def __init__(self) -> None:
         backend.init()
-        self.maps = surface.zeros((1, 1, 1, 4))
+        self.maps = surface.ambient_zeros((1, 1, 1, 4))
         self.patch_size = 0.0
         self.num_worlds = 1
         self.time = np.zeros(1)

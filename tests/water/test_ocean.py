@@ -235,6 +235,30 @@ def test_fft_backends_agree(other):
         assert np.linalg.norm(a - b) < 1e-5 * np.linalg.norm(b)
 
 
+def test_scipy_backend_transforms_the_host_maps_in_place():
+    """On the CPU the maps are a numpy array that the evolution kernel fills
+    with the packed spectra and scipy's FFT transforms in place: the same
+    buffer before and after, and the same sea as the Taichi FFT."""
+    pytest.importorskip("scipy")
+    from boat_gym.water import surface
+
+    if not surface.host_arrays():
+        pytest.skip("maps are device arrays on a GPU")
+    sea = Ocean(32, wind_speed=8.0, seed=3, fft_backend="scipy")
+    ref = Ocean(32, wind_speed=8.0, seed=3, fft_backend="taichi")
+    assert isinstance(sea.maps, np.ndarray) and sea.maps.flags.c_contiguous
+    buf = sea.maps
+    before = sea.map_array()
+    sea.advance(4.0)
+    ref.advance(4.0)
+    assert sea.maps is buf
+    after = sea.map_array()
+    assert not np.array_equal(before, after)
+    assert np.linalg.norm(after - ref.map_array()) < 1e-5 * np.linalg.norm(after)
+    after[...] = 0.0  # map_array is a copy: the sea is untouched
+    assert np.any(sea.height_map(0) != 0.0)
+
+
 # --------------------------------------------------------------------------- point queries
 
 
