@@ -91,7 +91,11 @@ def bench_vector(env_id: str, n: int, kw: dict, steps: int, repeats: int, shared
 
 def main() -> None:
     """Runs the benchmarks with stdout sent to stderr (Taichi prints banners
-    there), then prints the JSON alone on stdout."""
+    there), then prints the JSON alone on stdout. boat_gym (and Taichi) is
+    imported first: Taichi imported under a redirected stdout would take it
+    for a notebook and flush a print buffer around every kernel call."""
+    import boat_gym  # noqa: F401
+
     with contextlib.redirect_stdout(sys.stderr):
         out = run()
     print(json.dumps(out, indent=2))
@@ -124,7 +128,7 @@ def run() -> dict:
         "python": platform.python_version(),
         "sea": "calm, no wake"
         if args.calm
-        else "each env's default sea (Seakeeping: 4, else 3), wakes on",
+        else "each env's default sea (Seakeeping: WMO 5, else 4), wakes on",
         "repeats": repeats,
         "single_env": {},
         "vector_env": {},

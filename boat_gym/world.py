@@ -116,6 +116,7 @@ class World:
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
             raise ValueError(f"water is for {self.water.num_boats} boats, the world has {B}")
+        self.max_com_shift = self._wake_window_slack()
         wob = np.arange(B) if world_of_boat is None else np.asarray(world_of_boat, dtype=np.int64)
         if wob.shape != (B,) or wob.min() < 0:
             raise ValueError(f"world_of_boat must have shape ({B},) with values >= 0")
@@ -213,6 +214,13 @@ class World:
         cu = np.broadcast_to(np.asarray(current, dtype=np.float64), (n, 2))
         if np.any(ms <= 0) or np.any(ts < 0):
             raise ValueError("mass_scale must be > 0 and thrust_scale >= 0")
+        limit = self.max_com_shift
+        if limit is not None and np.any(np.linalg.norm(dc, axis=1) > limit + 1e-9):
+            raise ValueError(
+                f"com_shift must be at most {limit:.3g} m long in this world: its wake "
+                "maps are hull windows sized for the randomisation's com_shift ranges "
+                "(widen randomization.com_shift_x/y/z to allow more)"
+            )
         rows = np.zeros((n, F.NBP))
         rows[:, F.BP_MASS] = h.mass * ms
         for k in range(n):
@@ -492,7 +500,28 @@ class World:
         n = int(self._out_np[boat, F.D_NSUB])
         return self.sub.to_numpy()[boat, :n].astype(np.float64)
 
+    def _wake_window_slack(self) -> float | None:
+        """With hull-window wake maps: how far (m) the centre of mass may be
+        shifted (``set_boat_params``) with every hull point still inside the
+        window; None when the wake maps are not hull windows."""
+        cfg = getattr(self.water.wake, "config", None)
+        if cfg is None or getattr(cfg, "hull_window", None) is None:
+            return None
+        h = self.hull
+        reach = float(max(np.linalg.norm(h.vertices, axis=1).max(), np.linalg.norm(h.thrust_point)))
+        # the window is centred on the texel of the CoM: (M / 2 - 1) texels are
+        # covered (bilinear stencil included) on every side
+        half = (cfg.step_resolution / 2 - 1) * cfg.map_cell
+        if half < reach:
+            raise ValueError(
+                f"the wake's hull_window ({cfg.hull_window:.3g} m) does not cover the "
+                f"hull: it must be at least {2 * (reach + cfg.map_cell):.3g} m"
+            )
+        return half - reach
+
     def surface_height(self, points) -> np.ndarray:
-        """Total surface height z (m) at world (x, y) points, ``(B, K)``."""
+        """Total surface height z (m) at world (x, y) points, ``(B, K)``
+        (the wake from its full map around each boat, see ``Wake.view``)."""
         self.advance_ambient(0.0)
-        return self.water.height(points)
+        view = getattr(self.water.wake, "view", None)
+        return self.water.height(points, wake_maps=view(self.state) if view else None)

@@ -94,3 +94,39 @@ def test_wake_switch_gives_exactly_the_ambient_surface():
             assert info["num_wave_particles"] == 0
     assert np.abs(heights[True]).max() > 1e-3  # the wake is there
     assert np.all(heights[False] == 0.0)  # calm water and no wake: exactly flat
+
+
+def test_hull_window_wake_gives_the_same_motion():
+    """Two boats crossing each other's wakes move the same whether every step
+    rebuilds the whole 40 m maps or only the hull windows: the texels are
+    identical; only the last bits of the bilinear weights differ (they are
+    measured from each map's own origin), so 10 s of motion agree to 1e-3."""
+    runs = []
+    for window in (None, 9.0):
+        w = _world(2, WakeConfig.rl(capacity=20_000, hull_window=window))
+        z, _ = w.equilibrium_height()
+        q_north = (math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4))
+        w.set_state([0, 1], [(0.0, 0.0, z), (30.0, -20.0, z)], [(1, 0, 0, 0), q_north])
+        for k in range(100):
+            w.set_controls([1.0, 0.0 if k < 30 else 0.8], [0.0, 0.0])
+            w.step()
+        runs.append(w.state_np.copy())
+    assert np.abs(runs[0][:, 7:10]).max() > 1.0  # they are under way
+    np.testing.assert_allclose(runs[1], runs[0], rtol=0.0, atol=1e-3)
+
+
+def test_com_shift_beyond_the_hull_window_is_refused():
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+
+    env = gym.make("boat_gym/Waypoint-v0", sea_state=0)
+    limit = env.unwrapped.core.world.max_com_shift
+    assert limit >= 1.0
+    env.reset(seed=0, options={"com_shift": (0.5, 0.3, 0.0)})
+    with pytest.raises(ValueError, match="com_shift"):
+        env.reset(seed=0, options={"com_shift": (limit + 0.5, 0.0, 0.0)})
+    # a wider randomisation range widens the window
+    env2 = gym.make("boat_gym/Waypoint-v0", sea_state=0, randomization={"com_shift_x": (-3.0, 3.0)})
+    assert env2.unwrapped.core.world.max_com_shift >= 3.0
+    env2.reset(seed=0, options={"com_shift": (2.9, 0.0, 0.0)})

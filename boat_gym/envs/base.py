@@ -328,7 +328,7 @@ class BoatCore:
     B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
 
     def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
-        from boat_gym.envs.sim import build_world, max_wind_speed
+        from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
 
         self.spec = spec
         self.num_boats = int(num_boats)
@@ -340,6 +340,7 @@ class BoatCore:
             spec.physics,
             shared_water=shared_water,
             max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
+            max_com_shift=max_com_shift(spec.randomization),
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}

@@ -39,6 +39,7 @@ def build_world(
     seeds=None,
     world_of_boat=None,
     max_wind_speed: float | None = None,
+    max_com_shift: float = 0.0,
 ) -> World:
     """A :class:`World` of ``num_boats`` boats on the configured sea.
 
@@ -47,6 +48,9 @@ def build_world(
             of one per boat.
         max_wind_speed: the strongest wind (m/s) the sea will be reset to
             (domain randomisation): the default patch is sized for it.
+        max_com_shift: the longest centre-of-mass shift (m) randomisation
+            will ask for: the wake's hull windows are sized for the hull
+            plus this.
         seeds: per-ambient-world ocean seeds (ints).
         world_of_boat: boats -> worlds (default: one world per boat, or all
             on world 0 when ``shared_water``).
@@ -78,8 +82,15 @@ def build_world(
         ambient_index = world_of_boat
     wake = None
     if sea.wake:
+        from boat_gym.hull.mesh import make_hull
         from boat_gym.water.wake import Wake, WakeConfig
 
+        # the hull reads the wake only under itself: rebuild just that window
+        # every step (the full map is built for renders and surface queries)
+        h = make_hull(boat.hull, boat.hull_params, boat.mass, boat.com_offset)
+        reach = max(np.linalg.norm(h.vertices, axis=1).max(), np.linalg.norm(h.thrust_point))
+        cell = sea.wake_size / sea.wake_resolution
+        window = min(sea.wake_size, 2.0 * (reach + float(max_com_shift) + cell))
         wake = Wake(
             B,
             boat_world=world_of_boat,
@@ -88,10 +99,24 @@ def build_world(
                 map_resolution=sea.wake_resolution,
                 map_size=sea.wake_size,
                 damping_time=sea.wake_damping_time,
+                hull_window=window,
             ),
         )
     water = Water(B, ambient=ambient, wake=wake, ambient_index=ambient_index)
     return World(B, boat=boat, physics=physics, water=water, world_of_boat=world_of_boat)
+
+
+#: centre-of-mass shift (m) every env allows in reset options, beyond its
+#: randomisation ranges
+COM_SHIFT_ALLOWANCE = 1.0
+
+
+def max_com_shift(randomization) -> float:
+    """The longest centre-of-mass shift (m) an env must allow: its
+    randomisation ranges' corner, at least :data:`COM_SHIFT_ALLOWANCE`."""
+    r = randomization
+    corner = [max(abs(lo), abs(hi)) for lo, hi in (r.com_shift_x, r.com_shift_y, r.com_shift_z)]
+    return max(COM_SHIFT_ALLOWANCE, float(np.linalg.norm(corner)))
 
 
 def max_wind_speed(sea: SeaConfig, randomization) -> float:

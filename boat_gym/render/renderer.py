@@ -372,10 +372,14 @@ class Renderer:
         scratch = self._ensure("_scratch", 8 + 3 * len(visible) * self.num_triangles)
         cfg = self.config
         img = np.empty((self.height, self.width, 3), dtype=np.uint8)
+        view = getattr(water.wake, "view", None)
+        wake_maps, wake_meta = (
+            view(state) if view is not None else (water.wake.maps, water.wake.meta)
+        )
         render_kernel(
             water.ambient.maps,
-            water.wake.maps,
-            water.wake.meta,
+            wake_maps,
+            wake_meta,
             scene,
             self._tris,
             self._zbuf,

@@ -50,6 +50,8 @@ f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
 0.5 m grid; keep t per episode (the envs do) for long runs.
 """
 
+import os
+
 import numpy as np
 import taichi as ti
 
@@ -69,6 +71,8 @@ DEFAULT_RESOLUTION = 256
 #: points in all (W N^2) run on one thread: waking the thread pool costs
 #: ~0.1 ms, more than these loops take at that size
 SERIAL_MAX_POINTS = 1 << 16
+#: from this many grid points in all (W N^2), scipy's FFT runs on every core
+PARALLEL_FFT_POINTS = 1 << 16
 
 
 # --------------------------------------------------------------------------- kernels
@@ -313,6 +317,14 @@ def _sample_kernel(
 
 
 # --------------------------------------------------------------------------- helpers
+
+
+def _cpu_threads() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
@@ -594,6 +606,8 @@ class Ocean:
                 import scipy.fft
 
                 self._scipy_fft = scipy.fft
+                # threads pay from ~2^16 grid points in all (e.g. 256^2, or 16 x 64^2)
+                self._fft_workers = _cpu_threads() if w * n * n >= PARALLEL_FFT_POINTS else 1
             # phasors by numpy's SIMD float32 trig (its float64 trig is scalar: f64
             # runs keep the in-kernel trig); w(k) of each Hermitian pair, kernel order
             self._host_trig = self._real == np.float32
@@ -747,7 +761,11 @@ class Ocean:
             else:
                 # in place (no new array, so no page faults for large batches)
                 res = self._scipy_fft.ifft2(
-                    self._spec_c, axes=(1, 2), norm="forward", overwrite_x=True
+                    self._spec_c,
+                    axes=(1, 2),
+                    norm="forward",
+                    overwrite_x=True,
+                    workers=self._fft_workers,
                 )
                 if self._in_place:
                     if not np.shares_memory(res, self.maps):

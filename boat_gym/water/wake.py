@@ -81,6 +81,13 @@ class WakeConfig:
         children do not fit splits the next step.
     active: False switches the wake off: maps are zero and marked inactive
         (``meta[:, 3] = 0``), :meth:`Wake.step` does nothing.
+    hull_window: None (default: every step rebuilds the whole
+        ``map_size`` map), or a side in m, in (0, map_size]: every step
+        rebuilds only a window of that side (rounded up to whole texels of the
+        same grid) around each boat, which is all the hull reads; the texels
+        are bit-identical to the full map's, and the cost (~ particles within
+        r of the window) falls with its area. The full map is then built on
+        request (:meth:`Wake.view`, which the renderer calls).
     """
 
     capacity: int = 100_000
@@ -95,6 +102,7 @@ class WakeConfig:
     filter: str = "footprint"
     split_capacity: int | None = None
     active: bool = True
+    hull_window: float | None = None
 
     def __post_init__(self) -> None:
         def check(name, ok, allowed):
@@ -155,6 +163,12 @@ class WakeConfig:
             "None or an int in [1, 2**24]",
         )
         check("active", isinstance(self.active, (bool, np.bool_)), "a bool")
+        check(
+            "hull_window",
+            self.hull_window is None
+            or (is_num(self.hull_window) and 0 < self.hull_window <= self.map_size),
+            f"None or in (0, map_size = {self.map_size}] m",
+        )
         if self.halo > MAX_HALO:
             raise ValueError(
                 f"WakeConfig.radius / (map_size / map_resolution) must be <= {MAX_HALO} texels, "
@@ -173,6 +187,17 @@ class WakeConfig:
     def map_cell(self) -> float:
         """Texel size of the maps, m."""
         return self.map_size / self.map_resolution
+
+    @property
+    def step_resolution(self) -> int:
+        """Texels per side of the maps rebuilt every step: ``map_resolution``,
+        or the hull window's (at least ``hull_window`` m, at least 4, at most
+        ``map_resolution``, of the same parity so that it lies on its grid)."""
+        if self.hull_window is None:
+            return int(self.map_resolution)
+        par = self.map_resolution % 2
+        m = 2 * int(math.ceil(0.5 * (self.hull_window / self.map_cell - par) - 1e-9)) + par
+        return int(min(self.map_resolution, max(4 + par, m)))
 
     @property
     def halo(self) -> int:
@@ -230,7 +255,8 @@ class Wake:
             sizes; see :meth:`WakeConfig.rl` for many worlds).
 
     Attributes:
-        maps: ``ti.ndarray`` ``(B, M, M, 4)`` ``[dz, dx, dy, 0]`` in m.
+        maps: ``ti.ndarray`` ``(B, M, M, 4)`` ``[dz, dx, dy, 0]`` in m, M =
+            ``config.step_resolution`` (the hull window's, if set).
         meta: ``ti.ndarray`` ``(B, 4)`` ``[origin_x, origin_y, cell, active]``.
         num_worlds: W.
         config: the config.
@@ -258,7 +284,7 @@ class Wake:
         real = backend.real()
         s = cfg.silhouette_resolution
         self._levels = int(round(math.log2(s)))
-        m = cfg.map_resolution
+        m = cfg.step_resolution
         halo = cfg.halo
         cap = cfg.capacity
         nch = (cap + wp.CHUNK - 1) // wp.CHUNK
@@ -278,10 +304,8 @@ class Wake:
         self._wtime = ti.ndarray(ti.f64, (nw,))
         self._par = ti.ndarray(real, (wg.NPAR,))
         self._X = ti.ndarray(real, (nw, cap, 3))
-        pad = m + 2 * halo if self._exact else 1
-        mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        self._acc = ti.ndarray(ti.i64, (nb, pad, pad, 1))
-        self._tiles = ti.ndarray(ti.i32, (nb, mt, mt))
+        self._xn = ti.ndarray(ti.i32, (nw,))
+        self._acc, self._tiles = self._filter_buffers(m)
         self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
         self._mask = ti.ndarray(ti.i32, (nw,))
 
@@ -305,8 +329,7 @@ class Wake:
         # footprint filter: (boat, band) threads, each scanning all the world's
         # particles for its rows: as many as the CPU has cores (more would
         # only repeat the scan), 16 on a GPU
-        threads = 16 if backend.active().resolved not in ("x64", "arm64") else (os.cpu_count() or 1)
-        par[wg.PAR_BANDS] = max(1, min(m // 8, -(-threads // nb)))
+        par[wg.PAR_BANDS] = self._bands(m)
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
@@ -314,7 +337,24 @@ class Wake:
             arr.fill(0)
         self._t_host = np.zeros(nw)
         self._active = bool(cfg.active)
+        self._view = None  # full-size maps for the renderer (hull_window only)
         self.reset()
+
+    def _filter_buffers(self, m: int):
+        """The exact filter's accumulation and tile buffers for M = m maps."""
+        halo = self.config.halo
+        pad = m + 2 * halo if self._exact else 1
+        mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
+        return ti.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), ti.ndarray(
+            ti.i32, (self.num_boats, mt, mt)
+        )
+
+    def _bands(self, m: int) -> int:
+        """Footprint filter: (boat, band) threads, each scanning all the world's
+        particles for its rows: as many as the CPU has cores (more would only
+        repeat the scan), 16 on a GPU."""
+        threads = 16 if backend.active().resolved not in ("x64", "arm64") else (os.cpu_count() or 1)
+        return max(1, min(m // 8, -(-threads // self.num_boats)))
 
     # -- the contract ----------------------------------------------------------
 
@@ -374,6 +414,7 @@ class Wake:
             state,
             self._P,
             self._X,
+            self._xn,
             self._wtime,
             self._bint,
             self._acc,
@@ -384,6 +425,53 @@ class Wake:
             self._par,
             self._exact,
         )
+
+    def view(self, state):
+        """``(maps, meta)`` of the full ``map_size`` map around every boat at
+        the current world times (for the renderer). Without ``hull_window``
+        these are :attr:`maps` / :attr:`meta` themselves; with it they are
+        rebuilt now from the particles (one launch) into separate buffers.
+
+        Args:
+            state: ``(B, 13)`` boat states (``ti.ndarray`` or numpy; only
+                x, y are read): the maps are centred on the boats.
+        """
+        cfg = self.config
+        if cfg.hull_window is None or cfg.step_resolution == cfg.map_resolution:
+            return self.maps, self.meta
+        if self._view is None:
+            m = cfg.map_resolution
+            acc, tiles = self._filter_buffers(m)
+            par = ti.ndarray(backend.real(), (wg.NPAR,))
+            self._view = {
+                "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
+                "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
+                "acc": acc,
+                "tiles": tiles,
+                "par": par,
+            }
+        v = self._view
+        par = self._par_np.copy()
+        par[wg.PAR_BANDS] = self._bands(cfg.map_resolution)
+        v["par"].from_numpy(par.astype(backend.real_np()))
+        if isinstance(state, np.ndarray):
+            state = np.ascontiguousarray(state, dtype=backend.real_np())
+        wm.map_kernel(
+            state,
+            self._P,
+            self._X,
+            self._xn,
+            self._wtime,
+            self._bint,
+            v["acc"],
+            v["tiles"],
+            self._lut,
+            v["maps"],
+            v["meta"],
+            v["par"],
+            self._exact,
+        )
+        return v["maps"], v["meta"]
 
     def reset(self, worlds=None) -> None:
         """Free the particles of ``worlds`` (default all) and restart their time

@@ -102,10 +102,18 @@ def _tap(
 
 
 @ti.func
+def _anchor(state: ti.template(), b: ti.i32, cell: float):
+    """Boat b's anchor: the corner of the grid cell under its centre of mass,
+    m; every map of boat b (whatever M) is centred on it."""
+    return ti.floor(state[b, 0] / cell) * cell, ti.floor(state[b, 1] / cell) * cell
+
+
+@ti.func
 def build_maps(
     state: ti.template(),
     P: ti.template(),
     X: ti.template(),
+    xn: ti.template(),
     wtime: ti.template(),
     bint: ti.template(),
     acc: ti.template(),
@@ -128,22 +136,28 @@ def build_maps(
     rr = r / cell
     inv_r2 = 1.0 / (r * r)
     cap = P.shape[1]
+    # texel i's centre is the anchor + (i - cen) cell
+    mh = m // 2
+    cen = 0.5 * m - 0.5
     for b in range(nb):
         meta[b, 0] = (ti.floor(state[b, 0] / cell) - 0.5 * m) * cell
         meta[b, 1] = (ti.floor(state[b, 1] / cell) - 0.5 * m) * cell
         meta[b, 2] = cell
         meta[b, 3] = active
-    # positions and damped amplitudes at each world's time (0: free slot)
-    for w, s in ti.ndrange(P.shape[0], cap):
-        a = 0.0
-        x = ti.math.vec2(0.0)
-        if P[w, s, wp.P_A] != 0.0 and active > 0.0:
+    # the live particles of each world, compacted in slot order (so the filters
+    # scan only those): positions and damped amplitudes at the world's time
+    for w in range(P.shape[0]):
+        nlive = 0
+        if active > 0.0:
             t = ti.cast(wtime[w], ti.f32)
-            x = wp.position(P, w, s, t, c)
-            a = wp.amplitude(P, w, s, t, inv_tau)
-        X[w, s, 0] = x[0]
-        X[w, s, 1] = x[1]
-        X[w, s, 2] = a
+            for s in range(cap):
+                if P[w, s, wp.P_A] != 0.0:
+                    x = wp.position(P, w, s, t, c)
+                    X[w, nlive, 0] = x[0]
+                    X[w, nlive, 1] = x[1]
+                    X[w, nlive, 2] = wp.amplitude(P, w, s, t, inv_tau)
+                    nlive += 1
+        xn[w] = nlive
     for b, i, j in ti.ndrange(nb, m, m):
         for ch in ti.static(range(4)):
             maps[b, i, j, ch] = 0.0
@@ -156,23 +170,29 @@ def build_maps(
             w = bint[b, wp.B_WORLD]
             r0 = band * bh
             r1 = ti.min(r0 + bh, m) - 1
-            ox = meta[b, 0]
-            oy = meta[b, 1]
-            for s in range(cap):
+            ax, ay = _anchor(state, b, cell)
+            for s in range(xn[w]):
                 a = X[w, s, 2]
                 if a != 0.0:
-                    u = (X[w, s, 0] - ox) / cell - 0.5
-                    v = (X[w, s, 1] - oy) / cell - 0.5
+                    # offsets from the boat's anchor texel, the same in every
+                    # map of this grid (the hull windows' texels equal the full
+                    # map's bit for bit); the texel set is decided by q < 1
+                    # alone, the index ranges only bound it (one texel wider)
+                    rx = X[w, s, 0] - ax
+                    ry = X[w, s, 1] - ay
+                    u = rx / cell + cen
+                    v = ry / cell + cen
                     if u + rr >= r0 and u - rr <= r1 and v + rr >= 0.0 and v - rr <= m - 1:
-                        i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32), r0)
-                        i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32), r1)
+                        i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32) - 1, r0)
+                        i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32) + 1, r1)
                         for i in range(i0, i1 + 1):
-                            du = i - u
+                            px = (i - cen) * cell - rx
+                            du = px / cell
                             half = ti.sqrt(ti.max(rr * rr - du * du, 0.0))
-                            j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32), 0)
-                            j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32), m - 1)
+                            j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
+                            j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
                             for j in range(j0, j1 + 1):
-                                _tap(maps, lut, b, i, j, du * cell, (j - v) * cell, a, inv_r2)
+                                _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
     else:
         halo = (acc.shape[1] - m) // 2
         mt = tiles.shape[1]
@@ -182,15 +202,24 @@ def build_maps(
             tiles[b, i, j] = 0
         for b, s in ti.ndrange(nb, cap):
             w = bint[b, wp.B_WORLD]
-            a = X[w, s, 2]
+            a = 0.0
+            if s < xn[w]:
+                a = X[w, s, 2]
             if a != 0.0:
-                u = (X[w, s, 0] - meta[b, 0]) / cell - 0.5
-                v = (X[w, s, 1] - meta[b, 1]) / cell - 0.5
+                ax, ay = _anchor(state, b, cell)
+                # split into the whole texels and the fraction from the anchor,
+                # so the fraction is the same in every map of this grid
+                bu = (X[w, s, 0] - ax) / cell + (cen - mh)
+                bv = (X[w, s, 1] - ay) / cell + (cen - mh)
+                fbu = ti.floor(bu)
+                fbv = ti.floor(bv)
+                u = bu + mh
+                v = bv + mh
                 if u > -rr - 1.0 and v > -rr - 1.0 and u < m + rr and v < m + rr:
-                    i0 = ti.cast(ti.floor(u), ti.i32)
-                    j0 = ti.cast(ti.floor(v), ti.i32)
-                    fu = u - i0
-                    fv = v - j0
+                    i0 = ti.cast(fbu, ti.i32) + mh
+                    j0 = ti.cast(fbv, ti.i32) + mh
+                    fu = bu - fbu
+                    fv = bv - fbv
                     for di, dj in ti.static(ti.ndrange(2, 2)):
                         ii = i0 + di + halo
                         jj = j0 + dj + halo
@@ -230,6 +259,7 @@ def map_kernel(
     state: ti.types.ndarray(ndim=2),
     P: ti.types.ndarray(ndim=3),
     X: ti.types.ndarray(ndim=3),
+    xn: ti.types.ndarray(dtype=ti.i32, ndim=1),
     wtime: ti.types.ndarray(ndim=1),
     bint: ti.types.ndarray(ndim=2),
     acc: ti.types.ndarray(dtype=ti.i64, ndim=4),
@@ -241,4 +271,4 @@ def map_kernel(
     exact: ti.template(),
 ):
     """Rebuild every boat's map (``exact``: the windowed-convolution filter)."""
-    build_maps(state, P, X, wtime, bint, acc, tiles, lut, maps, meta, par, exact)
+    build_maps(state, P, X, xn, wtime, bint, acc, tiles, lut, maps, meta, par, exact)

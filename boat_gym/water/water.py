@@ -103,13 +103,16 @@ class Water:
         """True when the ambient sea is flat (patch size <= 0)."""
         return self.ambient.patch_size <= 0.0
 
-    def surface(self, points, tau: float = 0.0) -> np.ndarray:
+    def surface(self, points, tau: float = 0.0, wake_maps=None) -> np.ndarray:
         """Height and vertical velocity of the total surface.
 
         Args:
             points: world (x, y) in m, ``(K, 2)`` (the same points for every
                 boat) or ``(B, K, 2)``.
             tau: time after the maps' reference time, s.
+            wake_maps: ``(maps, meta)`` to read the wake from instead of the
+                wake model's own (e.g. ``Wake.view``: the full map around
+                each boat when the per-step maps are hull windows).
 
         Returns:
             ``(B, K, 2)`` array of (height z in m, dh/dt in m/s); the wake
@@ -133,14 +136,13 @@ class Water:
             self.ambient.maps,
             float(self.ambient.patch_size),
             self.ambient_index,
-            self.wake.maps,
-            self.wake.meta,
+            *(wake_maps if wake_maps is not None else (self.wake.maps, self.wake.meta)),
             pts,
             float(tau),
             out,
         )
         return out.to_numpy().astype(np.float64)
 
-    def height(self, points, tau: float = 0.0) -> np.ndarray:
+    def height(self, points, tau: float = 0.0, wake_maps=None) -> np.ndarray:
         """Surface height z (m) at world (x, y) points: ``(B, K)``."""
-        return self.surface(points, tau)[..., 0]
+        return self.surface(points, tau, wake_maps)[..., 0]

@@ -324,6 +324,8 @@ def test_inactive_wake_and_nowake_give_exactly_zero():
         ({"split_capacity": 0}, "split_capacity"),
         ({"active": 1}, "active"),
         ({"radius": 20.0, "map_size": 10.0}, "radius"),
+        ({"hull_window": 0.0}, "hull_window"),
+        ({"hull_window": 200.0}, "hull_window"),
     ],
 )
 def test_bad_config_raises(kw, field):
@@ -354,3 +356,49 @@ def test_worlds_share_within_and_not_across_deterministically():
     np.testing.assert_array_equal(wk._P.to_numpy(), wk2._P.to_numpy())
     wk.reset(worlds=[0])
     assert wk.num_particles[0] == 0 and np.all(wk.map_numpy()[0][:2] == 0.0)
+
+
+@pytest.mark.parametrize("filt", ["footprint", "exact"])
+def test_hull_window_maps_are_the_full_maps_texels(filt):
+    """Per-step hull windows hold exactly (bit for bit) the full map's texels
+    on the same grid, and ``view`` rebuilds the full map itself."""
+    import taichi as ti
+
+    from boat_gym import backend
+
+    nb = 3
+    rng = np.random.default_rng(4)
+    state = np.zeros((nb, 13), backend.real_np())
+    state[:, 0:2] = rng.uniform(-6.0, 6.0, (nb, 2))
+    state[:, 3] = 1.0
+    st = ti.ndarray(backend.real(), (nb, 13))
+    st.from_numpy(state)
+    base = dict(capacity=4096, map_resolution=64, map_size=40.0, filter=filt, min_amplitude=1e-6)
+    full = Wake(nb, config=WakeConfig(**base))
+    win = Wake(nb, config=WakeConfig(hull_window=9.0, **base))
+    assert win.config.step_resolution == 16 and win.maps.shape == (nb, 16, 16, 4)
+    rows = np.zeros((600, 8))
+    rows[:, 0:2] = rng.uniform(-20.0, 20.0, (600, 2))
+    ang = rng.uniform(0, 2 * np.pi, 600)
+    rows[:, 2], rows[:, 3] = np.cos(ang), np.sin(ang)
+    rows[:, 6] = rng.uniform(0.01, 0.05, 600)
+    rows[:, 7] = 0.4
+    for w in range(nb):
+        full.add_particles(w, rows)
+        win.add_particles(w, rows)
+    full.rebuild_maps(st)
+    win.rebuild_maps(st)
+    fm, fmeta = full.map_numpy()
+    wm_, wmeta = win.map_numpy()
+    cell = 40.0 / 64
+    assert np.any(wm_[..., 0] != 0.0)
+    for b in range(nb):
+        off = np.round((wmeta[b, :2] - fmeta[b, :2]) / cell).astype(int)
+        assert np.allclose(wmeta[b, :2], fmeta[b, :2] + off * cell)
+        block = fm[b, off[0] : off[0] + 16, off[1] : off[1] + 16]
+        np.testing.assert_array_equal(wm_[b], block)
+    vmaps, vmeta = win.view(st)
+    np.testing.assert_array_equal(vmaps.to_numpy(), full.maps.to_numpy())
+    np.testing.assert_array_equal(vmeta.to_numpy(), full.meta.to_numpy())
+    # and without a window, view is the per-step map itself
+    assert full.view(st)[0] is full.maps
