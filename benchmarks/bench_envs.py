@@ -94,7 +94,7 @@ def main() -> None:
     there), then prints the JSON alone on stdout. boat_gym (and Taichi) is
     imported first: Taichi imported under a redirected stdout would take it
     for a notebook and flush a print buffer around every kernel call."""
-    import boat_gym  # noqa: F401
+    import boat_gym._taichi  # noqa: F401
 
     with contextlib.redirect_stdout(sys.stderr):
         out = run()

@@ -35,6 +35,7 @@ import numpy as np
 import taichi as ti
 
 from boat_gym import backend
+from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_map as wm
 from boat_gym.water import wake_particles as wp
@@ -300,11 +301,25 @@ class Wake:
         self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
         self._bfl = ti.ndarray(real, (nb, wg.NF))
         self._bint = ti.ndarray(ti.i32, (nb, 4))
-        self._wint = ti.ndarray(ti.i32, (nw, wp.W_CHUNK0 + 2 * nch))
+        # per-world counters (head, live, ...): a numpy array on the CPU, which
+        # the kernels update in place, so reading the live counts costs no copy
+        wshape = (nw, wp.W_CHUNK0 + 2 * nch)
+        if surface.host_arrays():
+            self._wint = np.zeros(wshape, dtype=np.int32)
+        else:
+            self._wint = ti.ndarray(ti.i32, wshape)
+            self._wint.from_numpy(np.zeros(wshape, dtype=np.int32))
         self._wtime = ti.ndarray(ti.f64, (nw,))
         self._par = ti.ndarray(real, (wg.NPAR,))
         self._X = ti.ndarray(real, (nw, cap, 3))
         self._xn = ti.ndarray(ti.i32, (nw,))
+        # the boat of each one-boat world (-1: a world of several boats)
+        counts = np.bincount(self.boat_world, minlength=nw)
+        wboat = np.full(nw, -1, dtype=np.int32)
+        single = np.flatnonzero(counts[self.boat_world] == 1)
+        wboat[self.boat_world[single]] = single
+        self._wboat = ti.ndarray(ti.i32, (nw,))
+        self._wboat.from_numpy(wboat)
         self._acc, self._tiles = self._filter_buffers(m)
         self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
         self._mask = ti.ndarray(ti.i32, (nw,))
@@ -313,7 +328,6 @@ class Wake:
         bint[:, wp.B_WORLD] = self.boat_world
         bint[:, wp.B_RANK] = rank
         self._bint.from_numpy(bint)
-        self._wint.from_numpy(np.zeros((nw, wp.W_CHUNK0 + 2 * nch), dtype=np.int32))
         self._wtime.from_numpy(np.zeros(nw))
         par = np.zeros(wg.NPAR)
         par[wg.PAR_R] = cfg.radius
@@ -361,7 +375,7 @@ class Wake:
     @property
     def num_particles(self) -> np.ndarray:
         """``(W,)`` int: live particles per world (one small device read)."""
-        return self._wint.to_numpy()[:, wp.W_LIVE].astype(np.int64)
+        return surface.to_numpy(self._wint)[:, wp.W_LIVE].astype(np.int64)
 
     @property
     def active(self) -> bool:
@@ -410,19 +424,24 @@ class Wake:
 
     def rebuild_maps(self, state) -> None:
         """Rebuild every boat's map around ``state`` at the current world times."""
+        self._build(state, self._acc, self._tiles, self.maps, self.meta, self._par)
+
+    def _build(self, state, acc, tiles, maps, meta, par) -> None:
+        """One map-kernel launch into ``maps`` / ``meta`` (M = their size)."""
         wm.map_kernel(
             state,
             self._P,
             self._X,
             self._xn,
+            self._wboat,
             self._wtime,
             self._bint,
-            self._acc,
-            self._tiles,
+            acc,
+            tiles,
             self._lut,
-            self.maps,
-            self.meta,
-            self._par,
+            maps,
+            meta,
+            par,
             self._exact,
         )
 
@@ -456,21 +475,7 @@ class Wake:
         v["par"].from_numpy(par.astype(backend.real_np()))
         if isinstance(state, np.ndarray):
             state = np.ascontiguousarray(state, dtype=backend.real_np())
-        wm.map_kernel(
-            state,
-            self._P,
-            self._X,
-            self._xn,
-            self._wtime,
-            self._bint,
-            v["acc"],
-            v["tiles"],
-            self._lut,
-            v["maps"],
-            v["meta"],
-            v["par"],
-            self._exact,
-        )
+        self._build(state, v["acc"], v["tiles"], v["maps"], v["meta"], v["par"])
         return v["maps"], v["meta"]
 
     def reset(self, worlds=None) -> None:

@@ -114,6 +114,7 @@ def build_maps(
     P: ti.template(),
     X: ti.template(),
     xn: ti.template(),
+    wboat: ti.template(),
     wtime: ti.template(),
     bint: ti.template(),
     acc: ti.template(),
@@ -145,18 +146,27 @@ def build_maps(
         meta[b, 2] = cell
         meta[b, 3] = active
     # the live particles of each world, compacted in slot order (so the filters
-    # scan only those): positions and damped amplitudes at the world's time
+    # scan only those): positions and damped amplitudes at the world's time. A
+    # world of one boat keeps only the particles that reach its map (the
+    # others add nothing to any of its texels)
+    reach = (0.5 * m + 1.0) * cell + r
     for w in range(P.shape[0]):
         nlive = 0
         if active > 0.0:
             t = ti.cast(wtime[w], ti.f32)
+            wb = wboat[w]
+            cx = 0.0
+            cy = 0.0
+            if wb >= 0:
+                cx, cy = _anchor(state, wb, cell)
             for s in range(cap):
                 if P[w, s, wp.P_A] != 0.0:
                     x = wp.position(P, w, s, t, c)
-                    X[w, nlive, 0] = x[0]
-                    X[w, nlive, 1] = x[1]
-                    X[w, nlive, 2] = wp.amplitude(P, w, s, t, inv_tau)
-                    nlive += 1
+                    if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
+                        X[w, nlive, 0] = x[0]
+                        X[w, nlive, 1] = x[1]
+                        X[w, nlive, 2] = wp.amplitude(P, w, s, t, inv_tau)
+                        nlive += 1
         xn[w] = nlive
     for b, i, j in ti.ndrange(nb, m, m):
         for ch in ti.static(range(4)):
@@ -260,6 +270,7 @@ def map_kernel(
     P: ti.types.ndarray(ndim=3),
     X: ti.types.ndarray(ndim=3),
     xn: ti.types.ndarray(dtype=ti.i32, ndim=1),
+    wboat: ti.types.ndarray(dtype=ti.i32, ndim=1),
     wtime: ti.types.ndarray(ndim=1),
     bint: ti.types.ndarray(ndim=2),
     acc: ti.types.ndarray(dtype=ti.i64, ndim=4),
@@ -271,4 +282,4 @@ def map_kernel(
     exact: ti.template(),
 ):
     """Rebuild every boat's map (``exact``: the windowed-convolution filter)."""
-    build_maps(state, P, X, xn, wtime, bint, acc, tiles, lut, maps, meta, par, exact)
+    build_maps(state, P, X, xn, wboat, wtime, bint, acc, tiles, lut, maps, meta, par, exact)
