@@ -11,7 +11,8 @@ Figures:
 - ``split_due``: finding the particles due, full scan vs. a step-indexed
   schedule (bucket per step, as in the thesis) at 100k live particles;
 - ``rl``: 64 worlds x 1 boat with ``WakeConfig.rl()`` after a warm-up run of
-  boxes moving at 5 m/s.
+  boxes moving at 5 m/s; ``rl_hull_window``: the same with the per-step maps
+  cut to a 9 m hull window, as the envs do.
 """
 
 import argparse
@@ -267,35 +268,38 @@ def main():
         "hull_rows": int(len(hull.rows)),
         "silhouette": gcfg.silhouette_resolution,
     }
-    # RL setting: 64 worlds, one boat each, boxes at 5 m/s
+    # RL setting: 64 worlds, one boat each, boxes at 5 m/s; the whole map every
+    # step, and (as the envs do) only a 9 m hull window of it
     nw = 64
-    cfg = WakeConfig.rl()
-    wk = Wake(nw, config=cfg)
-    src = Hulls(nw, box_rows(0, 0, (5.0, 0, 0)))
-    t = 0.0
-    for _ in range(100 if not args.quick else 40):
-        t += 0.1
-        src.move((0.5, 0.0))
-        wk.step(t, 0.1, src.state, src.sub, src.nsub)
-    clock = {"t": t}
+    for key, window in (("rl", None), ("rl_hull_window", 9.0)):
+        cfg = WakeConfig.rl(hull_window=window)
+        wk = Wake(nw, config=cfg)
+        src = Hulls(nw, box_rows(0, 0, (5.0, 0, 0)))
+        t = 0.0
+        for _ in range(100 if not args.quick else 40):
+            t += 0.1
+            src.move((0.5, 0.0))
+            wk.step(t, 0.1, src.state, src.sub, src.nsub)
+        clock = {"t": t}
 
-    def rl_step():
-        clock["t"] += 0.1
-        wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub)
+        def rl_step(wk=wk, src=src, clock=clock):
+            clock["t"] += 0.1
+            wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub)
 
-    res["rl"] = {
-        "worlds": nw,
-        "config": {
-            "capacity": cfg.capacity,
-            "map": f"{cfg.map_resolution}^2 over {cfg.map_size} m",
-            "silhouette": cfg.silhouette_resolution,
-            "damping_time_s": cfg.damping_time,
-            "min_amplitude_m": cfg.min_amplitude,
-        },
-        "live_per_world_mean": float(wk.num_particles.mean()),
-        "step_ms": median_ms(rl_step, runs),
-        "map_ms": median_ms(lambda: wk.rebuild_maps(src.state), runs),
-    }
+        res[key] = {
+            "worlds": nw,
+            "config": {
+                "capacity": cfg.capacity,
+                "map": f"{cfg.map_resolution}^2 over {cfg.map_size} m",
+                "step_map": f"{cfg.step_resolution}^2",
+                "silhouette": cfg.silhouette_resolution,
+                "damping_time_s": cfg.damping_time,
+                "min_amplitude_m": cfg.min_amplitude,
+            },
+            "live_per_world_mean": float(wk.num_particles.mean()),
+            "step_ms": median_ms(rl_step, runs),
+            "map_ms": median_ms(lambda wk=wk, src=src: wk.rebuild_maps(src.state), runs),
+        }
     print(json.dumps(res, indent=2))
 
 

@@ -4,7 +4,7 @@
 #   python train/ppo.py --config configs/ppo/seakeeping.yaml --output runs/seakeeping
 boat_gym/Seakeeping-v0:
   n_envs: 32
-  n_timesteps: !!float 3e5
+  n_timesteps: !!float 1e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64])"
   normalize: true

@@ -4,7 +4,7 @@
 #   python train/ppo.py --config configs/ppo/station_keeping.yaml --output runs/station_keeping
 boat_gym/StationKeeping-v0:
   n_envs: 32
-  n_timesteps: !!float 3e5
+  n_timesteps: !!float 1e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64])"
   normalize: true
