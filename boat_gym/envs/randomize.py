@@ -62,7 +62,7 @@ def apply_randomization(
     """Draw (or take from ``options``) each boat's parameters and redraw its sea.
 
     ``options`` keys (all optional): ``mass_scale``, ``com_shift`` ((3,) m, body
-    axes), ``thrust_scale``, ``current`` ((2,) m/s, world), ``sea_state``,
+    axes; at most ``sim.max_com_shift`` long, >= 1 m), ``thrust_scale``, ``current`` ((2,) m/s, world), ``sea_state``,
     ``wind_speed`` (m/s), ``wind_direction`` (rad). ``redraw=False`` keeps the
     sea (a sea shared by several boats is not redrawn when one of them resets).
     """
