@@ -81,6 +81,7 @@ def main() -> None:
     info = backend.init(arch=args.arch)
     from boat_gym.water import fft as tfft
     from boat_gym.water import ocean as oc
+    from boat_gym.water import ocean_kernels as ok
 
     try:
         import scipy.fft as sfft
@@ -157,7 +158,7 @@ def main() -> None:
                     else:
                         row[f"{be}_handoff_kernel_ms"] = _median_ms(
                             lambda sea=sea, resf=resf: (
-                                oc._unpack(resf, sea.maps, sea._lg, sea._planar, sea._serial),
+                                ok.unpack(resf, sea.maps, sea._lg, sea._planar, sea._serial),
                                 ti.sync(),
                             ),
                             reps,
@@ -165,9 +166,7 @@ def main() -> None:
                 if normals and be == backends[0]:
                     row["normals_kernel_ms"] = _median_ms(
                         lambda sea=sea: (
-                            oc._normals_kernel(
-                                sea.maps, sea.grid_spacing, sea.normal_maps, sea._lg
-                            ),
+                            ok.normals_kernel(sea.maps, sea.grid_spacing, sea.normal_maps, sea._lg),
                             ti.sync(),
                         ),
                         reps,

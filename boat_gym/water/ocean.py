@@ -57,6 +57,7 @@ import taichi as ti
 
 from boat_gym import backend
 from boat_gym.water import fft as _fft
+from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
 from boat_gym.water import surface
 from boat_gym.water.spectrum import check_real
@@ -73,247 +74,6 @@ DEFAULT_RESOLUTION = 256
 SERIAL_MAX_POINTS = 1 << 16
 #: from this many grid points in all (W N^2), scipy's FFT runs on every core
 PARALLEL_FFT_POINTS = 1 << 16
-
-
-# --------------------------------------------------------------------------- kernels
-
-
-@ti.func
-def _write4(spec: ti.template(), planar: ti.template(), lg: ti.template(), w, i, j, a, b, c, d):
-    """Both packed spectra at (w, i, j) into a flat buffer: interleaved
-    ``(W, N, N, 4)`` or, with ``planar``, ``(W, 2, N, N, 2)``."""
-    if ti.static(planar):
-        o = ((w << (2 * lg + 1)) + (i << lg) + j) * 2
-        plane = ti.static(1 << (2 * lg + 1))
-        spec[o] = a
-        spec[o + 1] = b
-        spec[o + plane] = c
-        spec[o + plane + 1] = d
-    else:
-        o = ((w << (2 * lg)) + (i << lg) + j) * 4
-        spec[o] = a
-        spec[o + 1] = b
-        spec[o + 2] = c
-        spec[o + 3] = d
-
-
-@ti.func
-def _evolve_all(
-    h0: ti.template(),
-    times: ti.template(),
-    cs: ti.template(),
-    spec: ti.template(),
-    dk,
-    g,
-    lam,
-    lg: ti.template(),
-    planar: ti.template(),
-    host_trig: ti.template(),
-    serial: ti.template(),
-):
-    """Top-level loop writing the spectra of ``h + i dh/dt`` and ``Dx + i Dy``.
-
-    h0 (flat ``(W, N, N, 4)``): ``[Re, Im] h0(k), [Re, Im] h0(-k)``. Each
-    thread handles a Hermitian pair (k, -k), which shares w(k) and the
-    phasor: threads run over rows i < N/2; row 0 pairs j with N - j; row N/2
-    (Nyquist) is written as zero. ``spec``: flat, see :func:`_write4`.
-    With ``host_trig`` the phasors come from ``cs`` (flat: ``(2, W, N^2/2)``
-    cos, sin of w(k) t per pair, computed by numpy's SIMD trig, ~10x faster
-    than scalar ``ti.cos`` / ``ti.sin`` on the CPU; then the per-pair table
-    w(k), kx / |k|, ky / |k|, each ``(N^2/2,)``); else from ``times``.
-    """
-    n = ti.static(1 << lg)
-    half = ti.static(n // 2)
-    ti.loop_config(serialize=serial)
-    for idx in range(h0.shape[0] >> 3):
-        w = idx >> (2 * lg - 1)
-        i = (idx >> lg) & (half - 1)
-        j = idx & (n - 1)
-        if i == 0:
-            _write4(spec, planar, lg, w, half, j, 0.0, 0.0, 0.0, 0.0)
-        if i > 0 or j <= half:
-            mi = (n - i) & (n - 1)
-            mj = (n - j) & (n - 1)
-            s = 0.0
-            c = 0.0
-            omega = 0.0
-            ux = 0.0
-            uy = 0.0
-            if ti.static(host_trig):
-                # cs: cos, sin (W pairs each), then w(k), kx / |k|, ky / |k| of each pair
-                pairs = ti.static(1 << (2 * lg - 1))
-                q = idx & (pairs - 1)
-                nw = cs.shape[0] - 3 * pairs
-                c = cs[idx]
-                s = cs[(nw >> 1) + idx]
-                omega = cs[nw + q]
-                ux = lam * cs[nw + pairs + q]
-                uy = lam * cs[nw + 2 * pairs + q]
-            else:
-                kx = dk * i
-                ky = dk * ti.select(j < half, j, j - n)
-                k = ti.sqrt(kx * kx + ky * ky)
-                omega = ti.sqrt(g * k)
-                s = ti.sin(omega * times[w])
-                c = ti.cos(omega * times[w])
-                inv_k = 0.0
-                if k > 0.0:
-                    inv_k = lam / k
-                ux = kx * inv_k
-                uy = ky * inv_k
-            o = ((w << (2 * lg)) + (i << lg) + j) * 4
-            ar = h0[o]
-            ai = h0[o + 1]
-            mr = h0[o + 2]
-            m_i = h0[o + 3]
-            # A = h0(k) e^{-i w t}, B = conj(h0(-k)) e^{+i w t}, H = A + B
-            a_r = ar * c + ai * s
-            a_i = ai * c - ar * s
-            b_r = mr * c + m_i * s
-            b_i = mr * s - m_i * c
-            hr = a_r + b_r
-            hi = a_i + b_i
-            # dh/dt = -i w (A - B): h + i dh/dt -> H + w (A - B); at -k its conjugate pair
-            dr = omega * (a_r - b_r)
-            di = omega * (a_i - b_i)
-            # Dx + i Dy = i lam H (k / |k|); at -k: H -> conj H, k -> -k
-            _write4(
-                spec, planar, lg, w, i, j, hr + dr, hi + di, -hr * uy - hi * ux, hr * ux - hi * uy
-            )
-            _write4(
-                spec, planar, lg, w, mi, mj, hr - dr, di - hi, hr * uy - hi * ux, -hr * ux - hi * uy
-            )
-
-
-@ti.kernel
-def _evolve(
-    h0: ti.types.ndarray(ndim=1),
-    cs: ti.types.ndarray(ndim=1),
-    spec: ti.types.ndarray(ndim=1),
-    dk: float,
-    g: float,
-    lam: float,
-    lg: ti.template(),
-    planar: ti.template(),
-    serial: ti.template(),
-):
-    """The packed spectra into the flat host array ``spec`` (planar for numpy.fft),
-    with the phasors ``cs`` computed on the host."""
-    _evolve_all(h0, cs, cs, spec, dk, g, lam, lg, planar, True, serial)
-
-
-@ti.kernel
-def _evolve_times(
-    h0: ti.types.ndarray(ndim=1),
-    times: ti.types.ndarray(ndim=1),
-    spec: ti.types.ndarray(ndim=1),
-    dk: float,
-    g: float,
-    lam: float,
-    lg: ti.template(),
-    planar: ti.template(),
-    serial: ti.template(),
-):
-    """As :func:`_evolve` with in-kernel trig from the per-world ``times`` (f64 runs)."""
-    _evolve_all(h0, times, times, spec, dk, g, lam, lg, planar, False, serial)
-
-
-@ti.kernel
-def _unpack(
-    res: ti.types.ndarray(ndim=1),
-    maps: ti.types.ndarray(ndim=4),
-    lg: ti.template(),
-    planar: ti.template(),
-    serial: ti.template(),
-):
-    """The host -> maps hand-off: maps[w, i, j] = the two complex fields of the
-    flat FFT output ``res`` (interleaved ``(W, N, N, 4)`` or planar
-    ``(W, 2, N, N, 2)``)."""
-    n = ti.static(1 << lg)
-    ti.loop_config(serialize=serial)
-    for idx in range(maps.shape[0] << (2 * lg)):
-        w = idx >> (2 * lg)
-        i = (idx >> lg) & (n - 1)
-        j = idx & (n - 1)
-        if ti.static(planar):
-            o = ((w << (2 * lg + 1)) + (i << lg) + j) * 2
-            plane = ti.static(1 << (2 * lg + 1))
-            maps[w, i, j, 0] = res[o]
-            maps[w, i, j, 1] = res[o + 1]
-            maps[w, i, j, 2] = res[o + plane]
-            maps[w, i, j, 3] = res[o + plane + 1]
-        else:
-            for c in ti.static(range(4)):
-                maps[w, i, j, c] = res[idx * 4 + c]
-
-
-@ti.kernel
-def _advance_taichi(
-    h0: ti.types.ndarray(ndim=1),
-    times: ti.types.ndarray(ndim=1),
-    tw: ti.types.ndarray(ndim=1),
-    buf_a: ti.types.ndarray(ndim=1),
-    buf_b: ti.types.ndarray(ndim=1),
-    maps: ti.types.ndarray(ndim=4),
-    dk: float,
-    g: float,
-    lam: float,
-    lg: ti.template(),
-):
-    """Evolution and the whole inverse FFT in one launch; the last stage writes maps."""
-    _evolve_all(h0, times, times, buf_a, dk, g, lam, lg, False, False, False)
-    _fft.ifft2_stages(buf_a, buf_b, maps, True, tw, lg, 2, 1)
-
-
-@ti.kernel
-def _normals_kernel(
-    maps: ti.types.ndarray(ndim=4), spacing: float, out: ti.types.ndarray(ndim=4), lg: ti.template()
-):
-    """Unit normals of the displaced surface (central differences, periodic)."""
-    n = ti.static(1 << lg)
-    for idx in range(maps.shape[0] << (2 * lg)):
-        w = idx >> (2 * lg)
-        i = (idx >> lg) & (n - 1)
-        j = idx & (n - 1)
-        ip = (i + 1) & (n - 1)
-        im = (i - 1) & (n - 1)
-        jp = (j + 1) & (n - 1)
-        jm = (j - 1) & (n - 1)
-        tan_i = ti.math.vec3(
-            2.0 * spacing + maps[w, ip, j, 2] - maps[w, im, j, 2],
-            maps[w, ip, j, 3] - maps[w, im, j, 3],
-            maps[w, ip, j, 0] - maps[w, im, j, 0],
-        )
-        tan_j = ti.math.vec3(
-            maps[w, i, jp, 2] - maps[w, i, jm, 2],
-            2.0 * spacing + maps[w, i, jp, 3] - maps[w, i, jm, 3],
-            maps[w, i, jp, 0] - maps[w, i, jm, 0],
-        )
-        nrm = ti.math.normalize(ti.math.cross(tan_i, tan_j))
-        for c in ti.static(range(3)):
-            out[w, i, j, c] = nrm[c]
-
-
-@ti.kernel
-def _copy_flat(src: ti.types.ndarray(ndim=1), dst: ti.types.ndarray(ndim=1), offset: ti.i32):
-    """dst[offset + i] = src[i] (host -> device upload of some worlds' h0;
-    ~50x faster than ``from_numpy`` of the whole array on the CPU)."""
-    for i in range(src.shape[0]):
-        dst[offset + i] = src[i]
-
-
-@ti.kernel
-def _sample_kernel(
-    maps: ti.types.ndarray(ndim=4),
-    patch: float,
-    points: ti.types.ndarray(ndim=3),
-    out: ti.types.ndarray(ndim=3),
-):
-    """out[w, k] = surface.ambient_sample at world point points[w, k] of world w."""
-    for w, k in ti.ndrange(points.shape[0], points.shape[1]):
-        r = surface.ambient_sample(maps, patch, w, points[w, k, 0], points[w, k, 1])
-        for c in ti.static(range(4)):
-            out[w, k, c] = r[c]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -638,7 +398,7 @@ class Ocean:
         self._h0_host[worlds] = packed.astype(self._real)
         per_world = self.resolution * self.resolution * 4
         for w in np.unique(worlds):
-            _copy_flat(self._h0_host[w].reshape(-1), self._h0, int(w) * per_world)
+            K.copy_flat(self._h0_host[w].reshape(-1), self._h0, int(w) * per_world)
         var = np.sum(np.abs(h0) ** 2 + np.abs(m) ** 2, axis=(-2, -1))
         self._design_hs[worlds] = 4.0 * np.sqrt(var)
 
@@ -749,7 +509,7 @@ class Ocean:
         dk = 2.0 * np.pi / self.patch_size
         args = (dk, self.gravity, self.choppiness, self._lg)
         if self.fft_backend == "taichi":
-            _advance_taichi(
+            K.advance_taichi(
                 self._h0, self._times, self._tw, self._buf_a, self._buf_b, self.maps, *args
             )
         else:
@@ -772,7 +532,7 @@ class Ocean:
                         self._spec_c[...] = res  # a scipy that did not transform in place
                     res = None
             if res is not None:
-                _unpack(
+                K.unpack(
                     res.view(self._real).reshape(-1),
                     self.maps,
                     self._lg,
@@ -780,7 +540,7 @@ class Ocean:
                     self._serial,
                 )
         if self.normal_maps is not None:
-            _normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
+            K.normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
 
     def _evolve_host(self, args) -> None:
         """Host backends: the packed spectra at ``self._times`` into ``_spec_c``."""
@@ -788,9 +548,9 @@ class Ocean:
             np.multiply(self._times[:, None], self._omega_pairs[None, :], out=self._phase)
             np.cos(self._phase, out=self._cs[0])
             np.sin(self._phase, out=self._cs[1])
-            _evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar, self._serial)
+            K.evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar, self._serial)
         else:
-            _evolve_times(self._h0, self._times, self._spec_f, *args, self._planar, self._serial)
+            K.evolve_times(self._h0, self._times, self._spec_f, *args, self._planar, self._serial)
 
     # ------------------------------------------------------------------ maps
 
@@ -837,7 +597,7 @@ class Ocean:
         out = self.normal_maps
         if out is None:
             out = surface.zeros((self.num_worlds, self.resolution, self.resolution, 3))
-            _normals_kernel(self.maps, self.grid_spacing, out, self._lg)
+            K.normals_kernel(self.maps, self.grid_spacing, out, self._lg)
         return self._select(out.to_numpy(), world)
 
     def grid_points(self) -> np.ndarray:
@@ -869,7 +629,7 @@ class Ocean:
         p = surface.as_points(points, self.num_worlds)
         pts = np.ascontiguousarray(p, dtype=self._real)
         out = np.zeros(pts.shape[:2] + (4,), self._real)
-        _sample_kernel(self.maps, float(self.patch_size), pts, out)
+        K.sample_kernel(self.maps, float(self.patch_size), pts, out)
         return out.astype(np.float64)
 
     def height(self, points) -> np.ndarray:
