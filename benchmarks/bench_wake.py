@@ -28,6 +28,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from boat_gym import backend  # noqa: E402
 from boat_gym._taichi import ti  # noqa: E402  (banner to stderr)
+from boat_gym.water.synthetic import (  # noqa: E402
+    Source,
+    boat_state,
+    box_rows,
+    empty_source,
+    nd,
+)
 
 
 def median_ms(fn, runs):
@@ -42,55 +49,8 @@ def median_ms(fn, runs):
     return float(np.median(out))
 
 
-def nd(a, dtype=None):
-    a = np.asarray(a)
-    arr = ti.ndarray(dtype or backend.real(), a.shape)
-    arr.from_numpy(a.astype(np.int32 if dtype == ti.i32 else backend.real_np()))
-    return arr
-
-
-def box_rows(cx, cy, vel, length=8.0, beam=3.0, draft=0.6, nx=16, ny=6):
-    rows = []
-    dx, dy = length / nx, beam / ny
-    for i in range(nx):
-        for j in range(ny):
-            x = cx - length / 2 + (i + 0.5) * dx
-            y = cy - beam / 2 + (j + 0.5) * dy
-            rows.append([x, y, -draft, 0, 0, -1, dx * dy, *vel, draft, 0])
-    for j in range(ny):
-        y = cy - beam / 2 + (j + 0.5) * dy
-        for sgn in (1, -1):
-            rows.append(
-                [cx + sgn * length / 2, y, -draft / 2, sgn, 0, 0, dy * draft, *vel, draft / 2, 0]
-            )
-    for i in range(nx):
-        x = cx - length / 2 + (i + 0.5) * dx
-        for sgn in (1, -1):
-            rows.append(
-                [x, cy + sgn * beam / 2, -draft / 2, 0, sgn, 0, dx * draft, *vel, draft / 2, 0]
-            )
-    return np.array(rows)
-
-
-class Hulls:
-    def __init__(self, nb, rows=None):
-        self.state_np = np.zeros((nb, 13))
-        self.state_np[:, 3] = 1.0
-        self.state_np[:, 1] = 0.0
-        self.rows = rows
-        n = 0 if rows is None else len(rows)
-        self.sub_np = np.zeros((nb, max(n, 8), 12))
-        if rows is not None:
-            self.sub_np[:, :n] = rows
-        self.state = nd(self.state_np)
-        self.sub = nd(self.sub_np)
-        self.nsub = nd(np.full(nb, n), ti.i32)
-
-    def move(self, dxy):
-        self.state_np[:, 0:2] += dxy
-        self.sub_np[:, :, 0:2] += dxy
-        self.state.from_numpy(self.state_np.astype(backend.real_np()))
-        self.sub.from_numpy(self.sub_np.astype(backend.real_np()))
+#: an 8 x 3 m box at 0.6 m draft moving at 5 m/s, 140 submerged patches
+_BOX = box_rows(0.0, 0.0, 8.0, 3.0, 0.6, (5.0, 0.0, 0.0), nx=16, ny=6)
 
 
 def filled_wake(n, filt, rng, cap=100_000):
@@ -213,8 +173,8 @@ def main():
         "step_ms": {},
         "map_ms": {},
     }
-    still = Hulls(1)
-    hull = Hulls(1, box_rows(0, 0, (5.0, 0, 0)))
+    still = empty_source()
+    hull = Source([_BOX], boat_state())
     for n in (10_000, 100_000):
         for filt in ("footprint", "exact"):
             if args.quick and filt == "exact" and n == 100_000:
@@ -265,7 +225,7 @@ def main():
         "step_with_hull_tiny_map": gen["hull"],
         "step_without_hull_tiny_map": gen["still"],
         "generator": gen["hull"] - gen["still"],
-        "hull_rows": int(len(hull.rows)),
+        "hull_rows": int(hull.n[0]),
         "silhouette": gcfg.silhouette_resolution,
     }
     # RL setting: 64 worlds, one boat each, boxes at 5 m/s; the whole map every
@@ -274,7 +234,7 @@ def main():
     for key, window in (("rl", None), ("rl_hull_window", 9.0)):
         cfg = WakeConfig.rl(hull_window=window)
         wk = Wake(nw, config=cfg)
-        src = Hulls(nw, box_rows(0, 0, (5.0, 0, 0)))
+        src = Source([_BOX] * nw, boat_state(n=nw))
         t = 0.0
         for _ in range(100 if not args.quick else 40):
             t += 0.1
