@@ -548,9 +548,8 @@ class Ocean:
             np.multiply(self._times[:, None], self._omega_pairs[None, :], out=self._phase)
             np.cos(self._phase, out=self._cs[0])
             np.sin(self._phase, out=self._cs[1])
-            K.evolve(self._h0, self._cs_flat, self._spec_f, *args, self._planar, self._serial)
-        else:
-            K.evolve_times(self._h0, self._times, self._spec_f, *args, self._planar, self._serial)
+        phase = self._cs_flat if self._host_trig else self._times
+        K.evolve(self._h0, phase, self._spec_f, *args, self._planar, self._host_trig, self._serial)
 
     # ------------------------------------------------------------------ maps
 

@@ -14,7 +14,6 @@ from boat_gym.water import surface
 
 __all__ = [
     "evolve",
-    "evolve_times",
     "unpack",
     "advance_taichi",
     "normals_kernel",
@@ -133,34 +132,21 @@ def evolve_all(
 @ti.kernel
 def evolve(
     h0: ti.types.ndarray(ndim=1),
-    cs: ti.types.ndarray(ndim=1),
+    phase: ti.types.ndarray(ndim=1),
     spec: ti.types.ndarray(ndim=1),
     dk: float,
     g: float,
     lam: float,
     lg: ti.template(),
     planar: ti.template(),
+    host_trig: ti.template(),
     serial: ti.template(),
 ):
-    """The packed spectra into the flat host array ``spec`` (planar for numpy.fft),
-    with the phasors ``cs`` computed on the host."""
-    evolve_all(h0, cs, cs, spec, dk, g, lam, lg, planar, True, serial)
-
-
-@ti.kernel
-def evolve_times(
-    h0: ti.types.ndarray(ndim=1),
-    times: ti.types.ndarray(ndim=1),
-    spec: ti.types.ndarray(ndim=1),
-    dk: float,
-    g: float,
-    lam: float,
-    lg: ti.template(),
-    planar: ti.template(),
-    serial: ti.template(),
-):
-    """As :func:`evolve` with in-kernel trig from the per-world ``times`` (f64 runs)."""
-    evolve_all(h0, times, times, spec, dk, g, lam, lg, planar, False, serial)
+    """The packed spectra into the flat host array ``spec`` (planar for
+    numpy.fft). ``phase``: with ``host_trig`` the phasors and per-pair table
+    computed on the host (``cs`` of :func:`evolve_all`), else the per-world
+    times for in-kernel trig (f64 runs)."""
+    evolve_all(h0, phase, phase, spec, dk, g, lam, lg, planar, host_trig, serial)
 
 
 @ti.kernel
