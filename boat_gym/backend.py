@@ -47,6 +47,14 @@ class BackendInfo:
     resolved: str
     precision: str
 
+    @property
+    def on_cpu(self) -> bool:
+        """True when Taichi runs on the host CPU (x64 or arm64)."""
+        return self.resolved in CPU_ARCHES
+
+
+#: Taichi's host-CPU architectures
+CPU_ARCHES = ("x64", "arm64")
 
 _active: BackendInfo | None = None
 
@@ -116,7 +124,7 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
     with contextlib.redirect_stdout(sys.stderr):  # Taichi's "Starting on arch" line
         ti.init(arch=ti_arch, default_fp=fp, default_ip=ti.i32, **kwargs)
     resolved = str(ti.lang.impl.current_cfg().arch).split(".")[-1]
-    if arch != "cpu" and resolved in ("x64", "arm64"):
+    if arch != "cpu" and resolved in CPU_ARCHES:
         # ti.init silently falls back to the CPU when the GPU is missing.
         ti.reset()
         raise RuntimeError(f"arch={arch!r} was asked for but no such device is available")
@@ -132,6 +140,16 @@ def is_initialized() -> bool:
 def active() -> BackendInfo:
     """The active backend, initialising the default one if needed."""
     return _active if _active is not None else init()
+
+
+def cpu_threads() -> int:
+    """CPU cores this process may run on."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def real():

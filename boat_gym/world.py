@@ -507,8 +507,7 @@ class World:
         cfg = getattr(self.water.wake, "config", None)
         if cfg is None or getattr(cfg, "hull_window", None) is None:
             return None
-        h = self.hull
-        reach = float(max(np.linalg.norm(h.vertices, axis=1).max(), np.linalg.norm(h.thrust_point)))
+        reach = self.hull.reach
         # the window is centred on the texel of the CoM: (M / 2 - 1) texels are
         # covered (bilinear stencil included) on every side
         half = (cfg.step_resolution / 2 - 1) * cfg.map_cell

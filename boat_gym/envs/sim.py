@@ -88,9 +88,8 @@ def build_world(
         # the hull reads the wake only under itself: rebuild just that window
         # every step (the full map is built for renders and surface queries)
         h = make_hull(boat.hull, boat.hull_params, boat.mass, boat.com_offset)
-        reach = max(np.linalg.norm(h.vertices, axis=1).max(), np.linalg.norm(h.thrust_point))
         cell = sea.wake_size / sea.wake_resolution
-        window = min(sea.wake_size, 2.0 * (reach + float(max_com_shift) + cell))
+        window = min(sea.wake_size, 2.0 * (h.reach + float(max_com_shift) + cell))
         wake = Wake(
             B,
             boat_world=world_of_boat,

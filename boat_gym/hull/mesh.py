@@ -271,6 +271,13 @@ class Hull:
         return int(len(self.faces))
 
     @property
+    def reach(self) -> float:
+        """Farthest hull point (vertex or thrust point) from the centre of mass, m."""
+        return float(
+            max(np.linalg.norm(self.vertices, axis=1).max(), np.linalg.norm(self.thrust_point))
+        )
+
+    @property
     def length(self) -> float:
         """Overall length along body x, m."""
         return float(self.extents[0])

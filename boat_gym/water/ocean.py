@@ -50,8 +50,6 @@ f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
 0.5 m grid; keep t per episode (the envs do) for long runs.
 """
 
-import os
-
 import numpy as np
 import taichi as ti
 
@@ -77,14 +75,6 @@ PARALLEL_FFT_POINTS = 1 << 16
 
 
 # --------------------------------------------------------------------------- helpers
-
-
-def _cpu_threads() -> int:
-    """CPU cores this process may run on."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
 
 
 def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
@@ -149,7 +139,7 @@ def _resolve_backend(choice: str) -> str:
             raise ValueError("fft_backend='scipy' needs scipy, which is not installed") from None
     if choice != "auto":
         return choice
-    if backend.active().resolved not in ("x64", "arm64"):
+    if not backend.active().on_cpu:
         return "taichi"  # a GPU: the host FFT would add two device-host copies
     try:
         import scipy.fft  # noqa: F401
@@ -254,8 +244,7 @@ class Ocean:
         self._real = backend.real_np()
         # small batches: one thread (waking the CPU thread pool costs more than the loop)
         self._serial = bool(
-            backend.active().resolved in ("x64", "arm64")
-            and self.num_worlds * self.resolution**2 <= SERIAL_MAX_POINTS
+            backend.active().on_cpu and self.num_worlds * self.resolution**2 <= SERIAL_MAX_POINTS
         )
         self._cplx = np.complex64 if self._real == np.float32 else np.complex128
         # numpy >= 2 can write the FFT into a preallocated array
@@ -367,7 +356,7 @@ class Ocean:
 
                 self._scipy_fft = scipy.fft
                 # threads pay from ~2^16 grid points in all (e.g. 256^2, or 16 x 64^2)
-                self._fft_workers = _cpu_threads() if w * n * n >= PARALLEL_FFT_POINTS else 1
+                self._fft_workers = backend.cpu_threads() if w * n * n >= PARALLEL_FFT_POINTS else 1
             # phasors by numpy's SIMD float32 trig (its float64 trig is scalar: f64
             # runs keep the in-kernel trig); w(k) of each Hermitian pair, kernel order
             self._host_trig = self._real == np.float32

@@ -209,7 +209,7 @@ def host_arrays() -> bool:
     the maps without a copy. On a GPU they are ``ti.ndarray`` on the device."""
     from boat_gym import backend
 
-    return backend.active().resolved in ("x64", "arm64")
+    return backend.active().on_cpu
 
 
 def ambient_zeros(shape, dtype=None):

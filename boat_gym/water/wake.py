@@ -28,7 +28,6 @@ reached at U = 3 c (7.5 m/s = 14.6 kn for r = 2 m).
 """
 
 import math
-import os
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -367,7 +366,7 @@ class Wake:
         """Footprint filter: (boat, band) threads, each scanning all the world's
         particles for its rows: as many as the CPU has cores (more would only
         repeat the scan), 16 on a GPU."""
-        threads = 16 if backend.active().resolved not in ("x64", "arm64") else (os.cpu_count() or 1)
+        threads = backend.cpu_threads() if backend.active().on_cpu else 16
         return max(1, min(m // 8, -(-threads // self.num_boats)))
 
     # -- the contract ----------------------------------------------------------
