@@ -1,0 +1,706 @@
+"""The validation report: each physical check with its expected value, the
+measured value, the tolerance and a verdict.
+
+Every check is a function ``check_*(quick: bool) -> list[Check]`` that builds
+its own :class:`~boat_gym.world.World` (or ocean) through the public API and
+measures what a user would see. ``quick=True`` runs a shorter version (fewer
+time steps, fewer refinements) with the same tolerance; the test suite runs
+the quick versions (``tests/test_validation.py``), ``benchmarks/validate.py``
+the full ones and writes the table into ``docs/physics.md``.
+
+Tolerances are relative (``rel``) or absolute (``abs``) as each row says.
+Rows of kind ``"plausibility"`` compare the default motorboat's manoeuvring
+with criteria written for ships (IMO MSC.137(76)); they are reported with
+their verdict but describe a small, fast, lightly damped planing craft, not a
+model error.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+__all__ = ["Check", "CHECKS", "run", "markdown_table"]
+
+RHO, G = 1000.0, 9.81
+BOX = dict(length=4.0, beam=2.0, depth=1.0)
+BOX_MASS = 2000.0
+
+
+@dataclass
+class Check:
+    """One row of the report.
+
+    name: short id; quantity: what is compared (with its unit);
+    expected / measured: values (floats); tolerance: allowed deviation;
+    mode: ``"rel"`` (|m - e| <= tol |e|), ``"abs"`` (|m - e| <= tol),
+    ``"max"`` (m <= e, tolerance unused) or ``"min"`` (m >= e);
+    kind: ``"check"`` (a model property) or ``"plausibility"``.
+    """
+
+    name: str
+    quantity: str
+    expected: float
+    measured: float
+    tolerance: float
+    mode: str = "rel"
+    kind: str = "check"
+    note: str = ""
+
+    @property
+    def passed(self) -> bool:
+        m, e, t = self.measured, self.expected, self.tolerance
+        if not math.isfinite(m):
+            return False
+        if self.mode == "rel":
+            return abs(m - e) <= t * abs(e)
+        if self.mode == "abs":
+            return abs(m - e) <= t
+        if self.mode == "max":
+            return m <= e
+        if self.mode == "min":
+            return m >= e
+        raise ValueError(f"unknown mode {self.mode!r}")
+
+    @property
+    def verdict(self) -> str:
+        return "pass" if self.passed else "FAIL"
+
+    def tolerance_text(self) -> str:
+        if self.mode == "rel":
+            return f"{self.tolerance:.3g} rel"
+        if self.mode == "abs":
+            return f"{self.tolerance:.3g} abs"
+        return "<= expected" if self.mode == "max" else ">= expected"
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["verdict"] = self.verdict
+        return d
+
+
+# ------------------------------------------------------------------ builders
+def _world(hull="box", hull_params=None, mass=None, physics=None, water=None, **boat):
+    from boat_gym.config import BoatConfig, PhysicsConfig
+    from boat_gym.world import World
+
+    if hull == "box" and hull_params is None:
+        hull_params = dict(BOX)
+        mass = BOX_MASS if mass is None else mass
+    cfg = BoatConfig(hull=hull, hull_params=hull_params or {}, mass=mass, **boat)
+    return World(1, cfg, physics or PhysicsConfig(), water=water)
+
+
+def _still(**kw):
+    from boat_gym.config import PhysicsConfig
+
+    return PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, **kw)
+
+
+def _box_keel_to_com(w) -> float:
+    """KG of a world's hull, m: centre of mass above the lowest hull point."""
+    return -float(w.hull.vertices[:, 2].min())
+
+
+def _box_gm(w, mass=BOX_MASS) -> tuple[float, float]:
+    """Transverse GM and draft of the box hull of ``w`` (wall-sided, upright)."""
+    L, B = BOX["length"], BOX["beam"]
+    t = mass / (RHO * L * B)
+    kb = t / 2
+    bm = B**2 / (12 * t)
+    return kb + bm - _box_keel_to_com(w), t
+
+
+def _crossing_period(x: np.ndarray, dt: float) -> float:
+    up = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]
+    if len(up) < 2:
+        return float("nan")
+    t = (up + (-x[up] / (x[up + 1] - x[up]))) * dt
+    return float(np.mean(np.diff(t)))
+
+
+def _euler(w) -> np.ndarray:
+    from boat_gym.envs.base import euler_from_quat
+
+    return euler_from_quat(w.orientation()[0])
+
+
+# ------------------------------------------------------------------ hydrostatics
+def check_hydrostatics(quick: bool) -> list[Check]:
+    """Submerged volume and buoyancy of a box at drafts, heel and trim against
+    L B (D/2 - z / R_zz) (the waterplane cuts the side walls only)."""
+    from boat_gym.world import _quat_from_euler
+
+    w = _world()
+    L, B, D = BOX["length"], BOX["beam"], BOX["depth"]
+    errs = []
+    for z, heel, trim in [(0.0, 0, 0), (0.2, 0, 0), (0.1, 10, 0), (0.0, 0, 5), (-0.1, 12, -4)]:
+        q = _quat_from_euler(math.radians(heel), math.radians(trim), 0.3)
+        w.set_state([0], (1.0, -2.0, z), q)
+        v = L * B * (D / 2 - z / w.rotation()[0][2, 2])
+        errs.append(abs(w.submerged_volume()[0] / v - 1))
+        errs.append(abs(w.forces()["buoyancy"][0][2] / (RHO * G * v) - 1))
+    return [
+        Check(
+            "hydrostatics",
+            "box volume and buoyancy at 5 poses, worst relative error",
+            0.0,
+            float(max(errs)),
+            1e-4,
+            "abs",
+        )
+    ]
+
+
+def check_draft(quick: bool) -> list[Check]:
+    """Equilibrium draft of the box: m / (rho L B)."""
+    w = _world()
+    z_eq, a_wp = w.equilibrium_height()
+    # the CoM sits z_eq above the water; the keel is KG below the CoM
+    measured = _box_keel_to_com(w) - z_eq
+    L, B = BOX["length"], BOX["beam"]
+    return [
+        Check("draft", "box draft, m", BOX_MASS / (RHO * L * B), measured, 1e-3),
+        Check("waterplane", "box waterplane area, m^2", L * B, a_wp, 1e-3),
+    ]
+
+
+def check_heave_period(quick: bool) -> list[Check]:
+    """Undamped small heave of the box: 2 pi sqrt(m / (rho g A_wp)) (no added mass)."""
+    w = _world(physics=_still())
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq - 0.02))
+    steps = int((8.0 if quick else 16.0) / w.physics.control_dt)
+    z = []
+    for _ in range(steps):
+        w.step()
+        z.append(w.position()[0, 2] - z_eq)
+    L, B = BOX["length"], BOX["beam"]
+    expected = 2 * math.pi * math.sqrt(BOX_MASS / (RHO * G * L * B))
+    return [
+        Check(
+            "heave_period",
+            "box heave period, s",
+            expected,
+            _crossing_period(np.array(z), w.physics.control_dt),
+            0.03,
+        )
+    ]
+
+
+def check_roll_period(quick: bool) -> list[Check]:
+    """Undamped small roll of the box: 2 pi sqrt(I_xx / (m g GM)) (no added inertia)."""
+    from boat_gym.world import _quat_from_euler
+
+    w = _world(physics=_still())
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq), _quat_from_euler(math.radians(3.0), 0.0, 0.0))
+    steps = int((8.0 if quick else 16.0) / w.physics.control_dt)
+    roll = []
+    for _ in range(steps):
+        w.step()
+        roll.append(_euler(w)[0])
+    gm, _ = _box_gm(w)
+    ixx = float(w.hull.inertia[0, 0])
+    expected = 2 * math.pi * math.sqrt(ixx / (BOX_MASS * G * gm))
+    return [
+        Check(
+            "roll_period",
+            "box roll period, s",
+            expected,
+            _crossing_period(np.array(roll), w.physics.control_dt),
+            0.03,
+        )
+    ]
+
+
+def _righting_arm(w, heel: float, draft: float) -> float:
+    """GZ (m) of the box heeled by ``heel`` rad about the centre of its
+    waterplane (which keeps the displacement of a wall-sided hull)."""
+    from boat_gym.world import _quat_from_euler, quat_to_matrix
+
+    q = _quat_from_euler(heel, 0.0, 0.0)
+
+    Rm = quat_to_matrix(q)
+    g_above_wl = _box_keel_to_com(w) - draft  # CoM above the waterplane centre, m
+    pos = Rm @ np.array([0.0, 0.0, g_above_wl])
+    w.set_state([0], pos, q)
+    return -float(w.forces()["torque"][0][0]) / (w.hull.mass * G)
+
+
+def check_gm_and_righting(quick: bool) -> list[Check]:
+    """Transverse GM of the box from the righting moment at 1 degree, against
+    KB + BM - KG; GZ at 10 degrees against the wall-sided formula
+    sin(phi) (GM + BM tan^2(phi) / 2)."""
+    w = _world(physics=_still())
+    gm, draft = _box_gm(w)
+    bm = BOX["beam"] ** 2 / (12 * draft)
+    phi1 = math.radians(1.0)
+    gm_measured = _righting_arm(w, phi1, draft) / math.sin(phi1)
+    rows = [Check("gm", "box transverse GM from the righting moment, m", gm, gm_measured, 0.01)]
+    gm_of = getattr(w, "metacentric_height", None)
+    if gm_of is not None:
+        rows.append(Check("gm_report", "box GM reported by World, m", gm, _gm_value(gm_of()), 0.02))
+    phi = math.radians(10.0)
+    gz = math.sin(phi) * (gm + 0.5 * bm * math.tan(phi) ** 2)
+    rows.append(
+        Check("righting", "box GZ at 10 deg heel, m", gz, _righting_arm(w, phi, draft), 0.01)
+    )
+    return rows
+
+
+def _gm_value(value) -> float:
+    """The transverse GM of boat 0 from whatever World.metacentric_height returns."""
+    if isinstance(value, dict):
+        value = value.get("transverse", next(iter(value.values())))
+    arr = np.atleast_1d(np.asarray(value, dtype=np.float64))
+    return float(arr.ravel()[0])
+
+
+def check_built_in_hulls_gm(quick: bool) -> list[Check]:
+    """Every built-in hull at its default loading is stable (GM > 0)."""
+    rows = []
+    for hull in ("box", "wigley", "motorboat"):
+        w = _world(hull=hull, hull_params={} if hull != "box" else None, physics=_still())
+        gm_of = getattr(w, "metacentric_height", None)
+        if gm_of is not None:
+            gm = _gm_value(gm_of())
+        else:  # from the righting moment at 1 degree about the level equilibrium
+            from boat_gym.world import _quat_from_euler
+
+            z_eq, _ = w.equilibrium_height()
+            phi = math.radians(1.0)
+            w.set_state([0], (0.0, 0.0, z_eq), _quat_from_euler(phi, 0.0, 0.0))
+            gm = -float(w.forces()["torque"][0][0]) / (w.hull.mass * G * math.sin(phi))
+        rows.append(Check(f"gm_{hull}", f"{hull} transverse GM, m (> 0)", 0.0, gm, 0.0, "min"))
+    return rows
+
+
+def check_ittc(quick: bool) -> list[Check]:
+    """ITTC-1957 C_f at Rn = 1e6 .. 1e9 against the line's reference values."""
+    from boat_gym.world import friction_coefficient
+
+    ref = {1e6: 0.0046875, 1e7: 0.0030, 1e8: 0.0020833, 1e9: 0.0015306}
+    cf = friction_coefficient(np.array(list(ref)))
+    err = float(np.max(np.abs(cf / np.array(list(ref.values())) - 1)))
+    return [Check("ittc1957", "C_f at Rn 1e6..1e9, worst relative error", 0.0, err, 1e-4, "abs")]
+
+
+# ------------------------------------------------------------------ at rest
+def _rest_world(hull: str, **kw):
+    w = _world(hull=hull, hull_params=None if hull == "box" else kw.pop("hull_params", {}), **kw)
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq))
+    return w
+
+
+def check_static_yaw_torque(quick: bool) -> list[Check]:
+    """Hydrostatic yaw torque of each built-in hull floating level at rest in
+    calm water (a pressure field symmetric about the vertical gives none):
+    below 1e-4 m g L."""
+    rows = []
+    for hull in ("box", "wigley", "motorboat"):
+        w = _rest_world(hull)
+        scale = w.hull.mass * G * w.hull.length
+        tz = abs(float(w.forces()["torque"][0][2]))
+        rows.append(
+            Check(
+                f"yaw_torque_{hull}",
+                f"{hull} static yaw torque / (m g L)",
+                1e-4,
+                tz / scale,
+                0,
+                "max",
+            )
+        )
+    return rows
+
+
+def check_energy_from_rest(quick: bool) -> list[Check]:
+    """A box and the motorboat left at rest in calm water, engine off, every
+    force on: the yaw rate stays below 1e-4 rad/s and the mechanical energy
+    does not grow (by more than 1e-6 m g L)."""
+    rows = []
+    seconds = 30.0 if quick else 120.0
+    for hull in ("box", "motorboat"):
+        w = _rest_world(hull)
+        w.evaluate()
+        e0 = float(w.mechanical_energy()[0])
+        emax, rmax = e0, 0.0
+        for _ in range(int(seconds / w.physics.control_dt)):
+            w.step()
+            emax = max(emax, float(w.mechanical_energy()[0]))
+            rmax = max(rmax, abs(float(w.angular_velocity()[0, 2])))
+        scale = w.hull.mass * G * w.hull.length
+        rows.append(
+            Check(
+                f"rest_yaw_{hull}",
+                f"{hull} |yaw rate| over {seconds:.0f} s at rest, rad/s",
+                1e-4,
+                rmax,
+                0,
+                "max",
+            )
+        )
+        rows.append(
+            Check(
+                f"rest_energy_{hull}",
+                f"{hull} energy gained over {seconds:.0f} s at rest / (m g L)",
+                1e-6,
+                (emax - e0) / scale,
+                0,
+                "max",
+            )
+        )
+    return rows
+
+
+# ------------------------------------------------------------------ running
+def _run_straight(physics, seconds: float, throttle: float = 1.0):
+    """The default motorboat in calm water at full throttle: (speed history
+    m/s, the world)."""
+    w = _world(hull="motorboat", physics=physics)
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq))
+    speeds = []
+    for _ in range(int(round(seconds / w.physics.control_dt))):
+        w.set_controls(throttle, 0.0)
+        w.step()
+        speeds.append(float(np.linalg.norm(w.velocity()[0, :2])))
+    return np.array(speeds), w
+
+
+def check_top_speed_dt(quick: bool) -> list[Check]:
+    """Top speed of the default motorboat at full throttle in calm water for
+    physics steps dt = 0.04 .. 0.005 s (same 0.2 s control step): the spread
+    within 2% of the mean; and in steady running the slamming force is under
+    5% of the drag."""
+    from boat_gym.config import PhysicsConfig
+
+    dts = (0.04, 0.02, 0.01) if quick else (0.04, 0.02, 0.01, 0.005)
+    seconds = 40.0 if quick else 60.0
+    tops, shares = [], []
+    for dt in dts:
+        phys = PhysicsConfig(dt=dt, substeps=int(round(0.2 / dt)))
+        v, w = _run_straight(phys, seconds)
+        n = int(10.0 / w.physics.control_dt)
+        tops.append(float(np.mean(v[-n:])))
+        f = w.forces()
+        u = w.velocity()[0] / max(np.linalg.norm(w.velocity()[0]), 1e-9)
+        drag = -float(np.dot(f["viscous"][0] + f["pressure"][0], u))
+        shares.append(abs(float(np.dot(f["slamming"][0], u))) / max(drag, 1e-9))
+    tops = np.array(tops)
+    spread = float((tops.max() - tops.min()) / tops.mean())
+    dt_text = "/".join(f"{d:g}" for d in dts)
+    return [
+        Check(
+            "top_speed_dt",
+            f"motorboat top speed spread over dt = {dt_text} s (speeds "
+            + ", ".join(f"{t:.2f}" for t in tops)
+            + " m/s), relative",
+            0.02,
+            spread,
+            0,
+            "max",
+        ),
+        Check(
+            "slamming_share",
+            "steady running: slamming force / drag, worst dt",
+            0.05,
+            float(max(shares)),
+            0,
+            "max",
+        ),
+    ]
+
+
+def check_slamming_spike(quick: bool) -> list[Check]:
+    """A box dropped from 1 m above its floating height: the peak upward
+    slamming force at dt = 0.02, 0.01 (and 0.005) s agrees within 10%."""
+    from boat_gym.config import PhysicsConfig
+
+    dts = (0.02, 0.01) if quick else (0.02, 0.01, 0.005)
+    peaks = []
+    for dt in dts:
+        w = _world(physics=PhysicsConfig(dt=dt, substeps=1))
+        z_eq, _ = w.equilibrium_height()
+        w.set_state([0], (0.0, 0.0, z_eq + 1.0))
+        peak = 0.0
+        for _ in range(int(round(1.5 / dt))):
+            w.step()
+            peak = max(peak, float(w.forces()["slamming"][0][2]))
+        peaks.append(peak)
+    peaks = np.array(peaks)
+    spread = float((peaks.max() - peaks.min()) / max(peaks.mean(), 1e-9))
+    weight = BOX_MASS * G
+    return [
+        Check(
+            "slam_spike_dt",
+            "1 m drop: peak slamming force spread over dt (peaks "
+            + ", ".join(f"{p / weight:.2f}" for p in peaks)
+            + " m g), relative",
+            0.10,
+            spread,
+            0,
+            "max",
+        ),
+        Check(
+            "slam_spike",
+            "1 m drop: peak slamming force / (m g) (> 0.5)",
+            0.5,
+            float(peaks.min() / weight),
+            0,
+            "min",
+        ),
+    ]
+
+
+# ------------------------------------------------------------------ waves
+def check_dispersion(quick: bool) -> list[Check]:
+    """A single deep-water mode moves at sqrt(g / k)."""
+    from boat_gym.water.ocean import Ocean
+
+    n, patch, nx, ny, amp = 64, 100.0, 3, -2, 0.8
+    h0 = np.zeros((n, n), complex)
+    h0[nx % n, ny % n] = amp / 2
+    sea = Ocean.from_spectrum(h0, patch_size=patch, choppiness=0.0)
+    kv = 2 * np.pi * np.array([nx, ny]) / patch
+    k = float(np.linalg.norm(kv))
+    g = sea.grid_points()
+    x, y = g[..., 0], g[..., 1]
+
+    def phase(t):
+        sea.advance(t)
+        h = sea.height_map(0).astype(np.float64)
+        return np.angle(np.sum(h * np.exp(-1j * (kv[0] * x + kv[1] * y))))
+
+    dphi = (phase(6.0) - phase(5.0) + np.pi) % (2 * np.pi) - np.pi
+    return [Check("dispersion", "phase speed of one mode, m/s", math.sqrt(G / k), -dphi / k, 0.01)]
+
+
+def check_hs(quick: bool) -> list[Check]:
+    """4 std of the surface height where hulls sample it (random points,
+    through the same interpolation and choppy inversion) at the envs' default
+    ocean settings, against the sea-state code's Hs."""
+    from boat_gym.config import SeaConfig
+    from boat_gym.water import spectrum as sp
+    from boat_gym.water.ocean import Ocean
+
+    sea_cfg = SeaConfig()
+    worlds = 4 if quick else 16
+    rows = []
+    for code in (3, 4, 5, 6):
+        u = sp.sea_state_wind_speed(code)
+        sea = Ocean(
+            num_worlds=worlds,
+            resolution=sea_cfg.ocean_resolution,
+            patch_size=sea_cfg.ocean_patch or sp.default_patch_size(u),
+            wind_speed=u,
+            wind_direction=sea_cfg.wind_direction,
+            choppiness=sea_cfg.choppiness,
+            seed=list(range(100 + 10 * code, 100 + 10 * code + worlds)),
+        )
+        rng = np.random.default_rng(code)
+        var = []
+        for t in (0.0, 37.0) if quick else (0.0, 23.0, 61.0, 97.0):
+            sea.advance(np.full(worlds, t))
+            pts = rng.uniform(0, sea.patch_size, (2048, 2))
+            h = sea.height(pts).astype(np.float64)
+            var.append(np.var(h, axis=1))
+        hs = 4 * math.sqrt(float(np.mean(var)))
+        rows.append(
+            Check(
+                f"hs_ss{code}",
+                f"Hs at random points, sea state {code}, m",
+                sp.sea_state_hs(code),
+                hs,
+                0.05,
+            )
+        )
+    return rows
+
+
+# ------------------------------------------------------------------ manoeuvring
+def _turning_circle(seconds_approach: float):
+    """Full rudder to port from steady full-ahead running: (advance, tactical
+    diameter, steady turning diameter, boat length), m."""
+    from boat_gym.config import PhysicsConfig
+
+    w = _world(hull="motorboat", physics=PhysicsConfig())
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq))
+    for _ in range(int(seconds_approach / w.physics.control_dt)):
+        w.set_controls(1.0, 0.0)
+        w.step()
+    p0 = w.position()[0, :2].copy()
+    psi0 = _euler(w)[2]
+    heading = np.array([math.cos(psi0), math.sin(psi0)])
+    left = np.array([-heading[1], heading[0]])
+    psi_prev, turned = psi0, 0.0
+    advance = tactical = float("nan")
+    track = []
+    for _ in range(int(120.0 / w.physics.control_dt)):
+        w.set_controls(1.0, 1.0)
+        w.step()
+        psi = _euler(w)[2]
+        turned += (psi - psi_prev + math.pi) % (2 * math.pi) - math.pi
+        psi_prev = psi
+        d = w.position()[0, :2] - p0
+        track.append(d)
+        if math.isnan(advance) and turned >= math.pi / 2:
+            advance = float(np.dot(d, heading))
+        if math.isnan(tactical) and turned >= math.pi:
+            tactical = float(np.dot(d, left))
+        if turned >= 4 * math.pi:
+            break
+    track = np.array(track)
+    # steady turning diameter: the extent of the last full turn
+    last = track[len(track) // 2 :]
+    diameter = float(np.mean(np.ptp(last, axis=0)))
+    return advance, tactical, diameter, w.hull.length
+
+
+def _zigzag(angle_deg: float):
+    """10/10 zig-zag from steady full-ahead running: (first, second overshoot
+    in degrees, L / V in s)."""
+    from boat_gym.config import PhysicsConfig
+
+    w = _world(hull="motorboat", physics=PhysicsConfig())
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq))
+    for _ in range(int(40.0 / w.physics.control_dt)):
+        w.set_controls(1.0, 0.0)
+        w.step()
+    speed = float(np.linalg.norm(w.velocity()[0, :2]))
+    rud = math.radians(angle_deg) / w.boat.rudder_max
+    psi0 = _euler(w)[2]
+    psi_prev, dpsi = psi0, 0.0
+    sign = 1.0
+    overshoots, peak, switched = [], 0.0, False
+    for _ in range(int(120.0 / w.physics.control_dt)):
+        w.set_controls(1.0, sign * rud)
+        w.step()
+        psi = _euler(w)[2]
+        dpsi += (psi - psi_prev + math.pi) % (2 * math.pi) - math.pi
+        psi_prev = psi
+        deg = math.degrees(dpsi)
+        if switched:
+            # after a switch the heading keeps going the old way: its extreme is the overshoot
+            peak = max(peak, -sign * deg)
+        if sign * deg >= angle_deg:
+            if switched:
+                overshoots.append(peak - angle_deg)
+            sign = -sign
+            switched, peak = True, -sign * deg
+            if len(overshoots) >= 2:
+                break
+    while len(overshoots) < 2:
+        overshoots.append(float("nan"))
+    return overshoots[0], overshoots[1], w.hull.length / max(speed, 1e-6)
+
+
+def check_manoeuvring(quick: bool) -> list[Check]:
+    """The default motorboat's turning circle at full rudder and its 10/10
+    zig-zag, beside the IMO MSC.137(76) ship criteria (advance <= 4.5 L,
+    tactical diameter <= 5 L; first overshoot <= 10 deg and second <= 25 deg
+    for L / V < 10 s). Plausibility rows: a small craft is expected to pass
+    them by a wide margin."""
+    adv, tac, dia, length = _turning_circle(20.0 if quick else 40.0)
+    o1, o2, lv = _zigzag(10.0)
+    note_d = f"steady turning diameter {dia:.1f} m = {dia / length:.2f} L"
+    return [
+        Check(
+            "advance",
+            "turning circle advance / L",
+            4.5,
+            adv / length,
+            0,
+            "max",
+            "plausibility",
+            note_d,
+        ),
+        Check(
+            "tactical_diameter",
+            "tactical diameter / L",
+            5.0,
+            tac / length,
+            0,
+            "max",
+            "plausibility",
+            note_d,
+        ),
+        Check(
+            "zigzag_1",
+            f"10/10 zig-zag first overshoot, deg (L/V = {lv:.2f} s)",
+            10.0,
+            o1,
+            0,
+            "max",
+            "plausibility",
+        ),
+        Check(
+            "zigzag_2", "10/10 zig-zag second overshoot, deg", 25.0, o2, 0, "max", "plausibility"
+        ),
+    ]
+
+
+CHECKS: dict[str, Callable[[bool], list[Check]]] = {
+    "hydrostatics": check_hydrostatics,
+    "draft": check_draft,
+    "heave_period": check_heave_period,
+    "roll_period": check_roll_period,
+    "gm_righting": check_gm_and_righting,
+    "hull_gm": check_built_in_hulls_gm,
+    "ittc1957": check_ittc,
+    "static_yaw": check_static_yaw_torque,
+    "energy_from_rest": check_energy_from_rest,
+    "top_speed_dt": check_top_speed_dt,
+    "slamming_spike": check_slamming_spike,
+    "dispersion": check_dispersion,
+    "hs": check_hs,
+    "manoeuvring": check_manoeuvring,
+}
+
+
+def run(names=None, quick: bool = False, log=None) -> list[Check]:
+    """Run the named checks (default: all) and return their rows."""
+    rows = []
+    for name in names or CHECKS:
+        if name not in CHECKS:
+            raise ValueError(f"unknown check {name!r}; allowed: {sorted(CHECKS)}")
+        t0 = time.perf_counter()
+        out = CHECKS[name](quick)
+        if log is not None:
+            log(f"{name}: {time.perf_counter() - t0:.1f} s, " + ", ".join(r.verdict for r in out))
+        rows.extend(out)
+    return rows
+
+
+def _fmt(x: float) -> str:
+    if not math.isfinite(x):
+        return str(x)
+    if x == 0:
+        return "0"
+    if abs(x) >= 1e4 or abs(x) < 1e-3:
+        return f"{x:.3e}"
+    return f"{x:.4g}"
+
+
+def markdown_table(rows: list[Check]) -> str:
+    """The report as a Markdown table."""
+    lines = [
+        "| check | quantity | expected | measured | tolerance | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        verdict = r.verdict if r.kind == "check" else f"{r.verdict} (plausibility)"
+        q = r.quantity + (f"; {r.note}" if r.note else "")
+        lines.append(
+            f"| {r.name} | {q} | {_fmt(r.expected)} | {_fmt(r.measured)} | "
+            f"{r.tolerance_text()} | {verdict} |"
+        )
+    return "\n".join(lines)
