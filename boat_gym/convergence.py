@@ -1,0 +1,143 @@
+"""Convergence of what users see with the numerical settings.
+
+Each study refines one knob and measures the default motorboat's top speed,
+steady turning diameter at full rudder, and heave and roll response in
+regular waves. :func:`refine_hull` subdivides the hull mesh (each triangle
+into four) and keeps the mass properties of the original mesh, so only the
+discretisation of the hull surface changes; the physics step is refined
+through ``PhysicsConfig.dt`` at a fixed control step.
+
+``benchmarks/convergence.py`` runs the studies and writes their table into
+``docs/physics.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+__all__ = ["refine_hull", "measure", "hull_study", "dt_study", "relative_to_finest"]
+
+
+def refine_hull(hull, levels: int = 1):
+    """``hull`` with each triangle split into four, ``levels`` times (the same
+    surface, so the same mass properties, which are kept as they are)."""
+    import trimesh
+
+    v, f = hull.vertices, hull.faces
+    for _ in range(int(levels)):
+        v, f = trimesh.remesh.subdivide(v, f)
+    return dataclasses.replace(
+        hull, vertices=np.asarray(v, np.float64), faces=np.asarray(f, np.int32)
+    )
+
+
+def _regular_wave(direction: float, wavelength: float, amplitude: float, n: int = 64):
+    """One deep-water mode, z = a cos(k . x - w t), travelling towards ``direction`` (rad)."""
+    from boat_gym.water.ocean import Ocean
+
+    h0 = np.zeros((n, n), complex)
+    if abs(math.cos(direction)) > 0.5:
+        h0[1 if math.cos(direction) > 0 else -1, 0] = amplitude / 2
+    else:
+        h0[0, 1 if math.sin(direction) > 0 else -1] = amplitude / 2
+    return Ocean.from_spectrum(h0, patch_size=wavelength, choppiness=0.0)
+
+
+def _world(hull, physics, ambient=None):
+    from boat_gym.water.water import Water
+    from boat_gym.world import World
+
+    water = Water(1, ambient=ambient) if ambient is not None else None
+    w = World(1, hull, physics, water=water)
+    z_eq, _ = w.equilibrium_height()
+    h = w.surface_height([[0.0, 0.0]])[0, 0] if ambient is not None else 0.0
+    w.set_state([0], (0.0, 0.0, z_eq + h))
+    return w
+
+
+def _top_speed_and_turn(hull, physics, seconds: float) -> tuple[float, float]:
+    w = _world(hull, physics)
+    n = int(round(seconds / w.physics.control_dt))
+    v = []
+    for _ in range(n):
+        w.set_controls(1.0, 0.0)
+        w.step()
+        v.append(float(np.linalg.norm(w.velocity()[0, :2])))
+    top = float(np.mean(v[-max(1, n // 4) :]))
+    track = []
+    for _ in range(n):
+        w.set_controls(1.0, 1.0)
+        w.step()
+        track.append(w.position()[0, :2].copy())
+    last = np.array(track[n // 2 :])
+    return top, float(np.mean(np.ptp(last, axis=0)))
+
+
+def _wave_response(hull, physics, direction: float, seconds: float) -> tuple[float, float]:
+    """(heave amplitude / wave amplitude, roll amplitude / wave slope) in a
+    regular wave of 15 m travelling towards ``direction`` (boat heading +x, at rest)."""
+    wavelength, amp = 15.0, 0.15
+    w = _world(hull, physics, _regular_wave(direction, wavelength, amp))
+    from boat_gym.envs.base import euler_from_quat
+
+    n = int(round(seconds / w.physics.control_dt))
+    z, roll = [], []
+    for _ in range(n):
+        w.step()
+        z.append(w.position()[0, 2])
+        roll.append(euler_from_quat(w.orientation()[0])[0])
+    tail = slice(n // 2, None)
+    heave = 0.5 * float(np.ptp(np.array(z)[tail])) / amp
+    slope = 2 * math.pi / wavelength * amp
+    return heave, 0.5 * float(np.ptp(np.array(roll)[tail])) / slope
+
+
+def measure(hull, physics, quick: bool = False) -> dict:
+    """The quantities of one setting: top speed (m/s), steady turning diameter
+    (m), heave RAO in head waves, roll RAO in beam waves (15 m regular waves)."""
+    seconds = 30.0 if quick else 50.0
+    top, turn = _top_speed_and_turn(hull, physics, seconds)
+    heave, _ = _wave_response(hull, physics, 0.0, seconds)
+    _, roll = _wave_response(hull, physics, math.pi / 2, seconds)
+    return {"top_speed": top, "turning_diameter": turn, "heave_rao": heave, "roll_rao": roll}
+
+
+def relative_to_finest(rows: list[dict], keys) -> list[dict]:
+    """Each row's relative deviation from the last (finest) row, per key."""
+    ref = rows[-1]
+    return [
+        {k: abs(r[k] - ref[k]) / max(abs(ref[k]), 1e-12) for k in keys} for r in rows
+    ]
+
+
+def hull_study(levels=(0, 1, 2), quick: bool = False) -> list[dict]:
+    """The default motorboat with its mesh subdivided ``levels`` times."""
+    from boat_gym.config import PhysicsConfig
+    from boat_gym.hull.mesh import make_hull
+
+    base = make_hull("motorboat")
+    rows = []
+    for lv in levels:
+        h = refine_hull(base, lv)
+        r = measure(h, PhysicsConfig(), quick)
+        r.update(setting=f"{h.num_triangles} triangles", knob="hull", value=h.num_triangles)
+        rows.append(r)
+    return rows
+
+
+def dt_study(dts=(0.04, 0.02, 0.01, 0.005), control_dt: float = 0.2, quick: bool = False):
+    """The default motorboat at physics steps ``dts`` (s), same control step."""
+    from boat_gym.config import PhysicsConfig
+    from boat_gym.hull.mesh import make_hull
+
+    hull = make_hull("motorboat")
+    rows = []
+    for dt in dts:
+        phys = PhysicsConfig(dt=dt, substeps=int(round(control_dt / dt)))
+        r = measure(hull, phys, quick)
+        r.update(setting=f"dt = {dt:g} s", knob="dt", value=dt)
+        rows.append(r)
+    return rows

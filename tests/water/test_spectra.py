@@ -1,0 +1,121 @@
+"""Sea spectra (boat_gym.water.spectra) against their analytic moments."""
+
+import math
+
+import numpy as np
+import pytest
+
+from boat_gym.water.spectra import PM_PEAK_COEFFICIENT, SeaSpectrum, Spreading
+from boat_gym.water.spectrum import mirror
+
+G = 9.81
+
+
+def _m0_from_density(s: SeaSpectrum) -> float:
+    k = np.linspace(1e-4, 4.0, 8000)
+    th = np.linspace(-np.pi, np.pi, 721)
+    K, TH = np.meshgrid(k, th, indexing="ij")
+    return float(np.trapezoid(np.trapezoid(s.density(K, TH), th, axis=1), k))
+
+
+def test_pierson_moskowitz_by_wind_speed():
+    u = 10.0
+    s = SeaSpectrum.pierson_moskowitz(wind_speed=u)
+    u195 = 1.026 * u
+    assert s.hs == pytest.approx(0.21 * u195**2 / G, rel=1e-12)
+    assert s.tp == pytest.approx(2 * math.pi * u195 / (PM_PEAK_COEFFICIENT * G), rel=2e-3)
+    assert 4 * math.sqrt(s.moment(0)) == pytest.approx(s.hs, rel=1e-9)
+    # the analytic PM spectrum: S(w) = 5/16 Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4)
+    wp = 2 * math.pi / s.params["tp"]
+    w = np.array([0.7, 1.0, 1.5]) * wp
+    exact = 5 / 16 * s.hs**2 * wp**4 * w**-5 * np.exp(-1.25 * (wp / w) ** 4)
+    np.testing.assert_allclose(s.frequency_density(w), exact, rtol=2e-3)
+    # the directional density integrates to m0 (wave number and direction)
+    assert 4 * math.sqrt(_m0_from_density(s)) == pytest.approx(s.hs, rel=2e-3)
+
+
+@pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0])
+def test_jonswap_hs_tp_and_peak_enhancement(gamma):
+    s = SeaSpectrum.jonswap(hs=2.0, tp=7.5, gamma=gamma, direction=0.4)
+    pm = SeaSpectrum.pierson_moskowitz(hs=2.0, tp=7.5)
+    assert s.hs == 2.0 and 4 * math.sqrt(s.moment(0)) == pytest.approx(2.0, rel=1e-9)
+    assert s.tp == pytest.approx(7.5, rel=2e-3)
+    assert s.peak_wavelength == pytest.approx(G * 7.5**2 / (2 * math.pi), rel=4e-3)
+    wp = 2 * math.pi / 7.5
+    ratio = s.frequency_density(wp) / pm.frequency_density(wp)
+    # S_J(wp) / S_PM(wp) = A gamma with DNV's normalisation A ~ 1 - 0.287 ln gamma
+    assert ratio / gamma == pytest.approx(1 - 0.287 * math.log(gamma), rel=0.02)
+    assert 4 * math.sqrt(_m0_from_density(s)) == pytest.approx(2.0, rel=2e-3)
+    assert s.mean_direction == pytest.approx(0.4, abs=1e-9)
+
+
+def test_phillips_is_scaled_to_the_pm_hs_of_its_wind():
+    s = SeaSpectrum.phillips(9.0, direction=-0.7)
+    assert s.hs == pytest.approx(0.21 * (1.026 * 9.0) ** 2 / G, rel=1e-12)
+    assert 4 * math.sqrt(_m0_from_density(s)) == pytest.approx(s.hs, rel=3e-3)
+    # the k-space peak of Tessendorf's P(k) lies at k = 1 / (l sqrt 2), l = U^2 / g
+    k = np.linspace(0.01, 1.0, 20000)
+    pk = s.density(k, -0.7) / k  # P(k) along the wind
+    assert k[np.argmax(pk)] == pytest.approx(G / (9.0**2 * math.sqrt(2)), rel=1e-3)
+    upwind = SeaSpectrum.phillips(9.0, direction=0.0, against_wind=0.5)
+    assert upwind.density(0.1, math.pi) / upwind.density(0.1, 0.0) == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("s", [2.0, 10.0, 40.0])
+def test_cos2s_spreading_mean_direction_and_width(s):
+    sp = Spreading("cos2s", s, 1.2)
+    th = np.linspace(-np.pi, np.pi, 200001) + 1.2
+    assert np.trapezoid(sp.density(th), th) == pytest.approx(1.0, rel=1e-6)
+    mean, width = sp.mean_direction_and_width()
+    # |<e^{i theta}>| = s / (s + 1) for cos^2s(theta / 2)
+    assert mean == pytest.approx(1.2, abs=1e-9)
+    assert width == pytest.approx(math.sqrt(2 / (s + 1)), rel=1e-4)
+
+
+def test_cos2_spreading():
+    sp = Spreading("cos2", direction=-0.3)
+    mean, width = sp.mean_direction_and_width()
+    assert mean == pytest.approx(-0.3, abs=1e-9)
+    assert width == pytest.approx(math.sqrt(2 * (1 - 8 / (3 * math.pi))), rel=1e-4)
+    assert sp.density(-0.3 + 2.0) == 0.0  # nothing beyond 90 degrees
+
+
+def test_sum_of_wind_sea_and_swell():
+    sea = SeaSpectrum.jonswap(1.5, 6.0, direction=0.0)
+    swell = SeaSpectrum.pierson_moskowitz(1.0, 13.0, direction=math.pi / 2, s=40.0)
+    both = sea + swell
+    assert both.kind == "sum" and len(both.parts) == 2
+    assert both.hs == pytest.approx(math.hypot(1.5, 1.0), rel=1e-12)
+    assert 4 * math.sqrt(both.moment(0)) == pytest.approx(both.hs, rel=1e-6)
+    # the spectrum has two peaks; Tp is the higher one's
+    w = np.linspace(0.2, 2.0, 4000)
+    S = both.frequency_density(w)
+    assert S[np.argmin(np.abs(w - 2 * math.pi / 13.0))] > 0.5 * both.frequency_density(2 * math.pi / 13.0)
+    assert both.tp == pytest.approx(max((sea, swell), key=lambda p: p.frequency_density(2 * math.pi / p.tp)).tp, rel=3e-3)
+    k = 0.25
+    assert both.density(k, 0.3) == pytest.approx(sea.density(k, 0.3) + swell.density(k, 0.3))
+
+
+def test_grid_variance_resolves_the_spectrum():
+    s = SeaSpectrum.jonswap(2.0, 7.5, direction=0.9)
+    p = s.grid_variance(256, 4 * s.peak_wavelength)
+    assert p[0, 0] == 0.0 and np.all(p[128, :] == 0.0) and np.all(p[:, 128] == 0.0)
+    assert 4 * math.sqrt(np.sum(p + mirror(p))) == pytest.approx(2.0, rel=0.01)
+
+
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda: SeaSpectrum.jonswap(hs=-1.0, tp=7.0), "hs"),
+        (lambda: SeaSpectrum.jonswap(hs=1.0, tp=float("nan")), "tp"),
+        (lambda: SeaSpectrum.jonswap(hs=1.0, tp=7.0, gamma=9.0), "gamma"),
+        (lambda: SeaSpectrum.pierson_moskowitz(hs=1.0), "tp"),
+        (lambda: SeaSpectrum.pierson_moskowitz(wind_speed=5.0, hs=1.0), "wind_speed"),
+        (lambda: Spreading("fan"), "spreading"),
+        (lambda: Spreading("cos2s", s=0.0), "spreading exponent"),
+        (lambda: SeaSpectrum.phillips(0.0), "wind_speed"),
+    ],
+)
+def test_bad_spectrum_input_names_the_parameter(call, name):
+    with pytest.raises(ValueError, match=name):
+        call()
