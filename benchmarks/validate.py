@@ -42,7 +42,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the short versions the tests run")
     parser.add_argument("--only", nargs="+", metavar="NAME", help="run only these checks")
-    parser.add_argument("--write-docs", action="store_true", help="write the table into docs/physics.md")
+    parser.add_argument(
+        "--write-docs", action="store_true", help="write the table into docs/physics.md"
+    )
     args = parser.parse_args(argv)
 
     sys.path.insert(0, ROOT)

@@ -108,9 +108,7 @@ def measure(hull, physics, quick: bool = False) -> dict:
 def relative_to_finest(rows: list[dict], keys) -> list[dict]:
     """Each row's relative deviation from the last (finest) row, per key."""
     ref = rows[-1]
-    return [
-        {k: abs(r[k] - ref[k]) / max(abs(ref[k]), 1e-12) for k in keys} for r in rows
-    ]
+    return [{k: abs(r[k] - ref[k]) / max(abs(ref[k]), 1e-12) for k in keys} for r in rows]
 
 
 def hull_study(levels=(0, 1, 2), quick: bool = False) -> list[dict]:

@@ -147,7 +147,10 @@ class SeaSpectrum:
             raise ValueError("a Pierson-Moskowitz spectrum needs hs and tp (or wind_speed)")
         return cls(
             "pm",
-            {"hs": check_real("hs", hs, 0.0, 30.0, True), "tp": check_real("tp", tp, 0.0, 60.0, True)},
+            {
+                "hs": check_real("hs", hs, 0.0, 30.0, True),
+                "tp": check_real("tp", tp, 0.0, 60.0, True),
+            },
             Spreading(spreading, s, direction),
             gravity=g,
         )

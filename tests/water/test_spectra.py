@@ -90,8 +90,12 @@ def test_sum_of_wind_sea_and_swell():
     # the spectrum has two peaks; Tp is the higher one's
     w = np.linspace(0.2, 2.0, 4000)
     S = both.frequency_density(w)
-    assert S[np.argmin(np.abs(w - 2 * math.pi / 13.0))] > 0.5 * both.frequency_density(2 * math.pi / 13.0)
-    assert both.tp == pytest.approx(max((sea, swell), key=lambda p: p.frequency_density(2 * math.pi / p.tp)).tp, rel=3e-3)
+    assert S[np.argmin(np.abs(w - 2 * math.pi / 13.0))] > 0.5 * both.frequency_density(
+        2 * math.pi / 13.0
+    )
+    assert both.tp == pytest.approx(
+        max((sea, swell), key=lambda p: p.frequency_density(2 * math.pi / p.tp)).tp, rel=3e-3
+    )
     k = 0.25
     assert both.density(k, 0.3) == pytest.approx(sea.density(k, 0.3) + swell.density(k, 0.3))
 
