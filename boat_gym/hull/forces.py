@@ -160,6 +160,41 @@ def pressure_drag(
 
 
 @ti.func
+def hydrostatic_load(
+    ra: ti.math.vec3,
+    rb: ti.math.vec3,
+    rc: ti.math.vec3,
+    ha: float,
+    hb: float,
+    hc: float,
+    area: float,
+    n: ti.math.vec3,
+    cfg: ti.template(),
+):
+    """Hydrostatic force and its exact moment on one submerged (sub-)triangle
+    (spec 3.1). ``ra, rb, rc`` are the vertices relative to the moment's
+    reference point, ``ha, hb, hc`` their heights above the surface. The
+    pressure rho g max(-h, 0) is linear over the triangle, so
+
+        F = -n A (p_a + p_b + p_c) / 3,
+        M = -(integral of p r dA) x n,
+        integral of p r dA = A / 12 [(p_a + p_b + p_c)(r_a + r_b + r_c) + sum p_i r_i].
+
+    With ``buoyancy_full_vector`` off only the vertical part of the pressure
+    load is kept, for the force and the moment alike (n -> (0, 0, n_z))."""
+    rg = cfg[C_RHO] * cfg[C_G]
+    pa = rg * ti.max(-ha, 0.0)
+    pb = rg * ti.max(-hb, 0.0)
+    pc = rg * ti.max(-hc, 0.0)
+    ps = pa + pb + pc
+    ipr = area / 12.0 * (ps * (ra + rb + rc) + pa * ra + pb * rb + pc * rc)
+    nv = n
+    if cfg[C_FULL] <= 0.0:
+        nv = ti.math.vec3(0.0, 0.0, n[2])
+    return -area * ps / 3.0 * nv, -ipr.cross(nv)
+
+
+@ti.func
 def boat_substep(
     b: ti.i32,
     state: ti.template(),
@@ -277,18 +312,15 @@ def boat_substep(
                 # summed without C_f (it needs the waterline length, known only
                 # after the loop) and scaled once below: the result is the same
                 vr = vel - cur
-                f_tri = ti.math.vec3(0.0)
                 if cfg[C_BUOY] > 0.0:
-                    fb = -rho * g * depth * area * n
-                    if cfg[C_FULL] <= 0.0:
-                        fb = ti.math.vec3(0.0, 0.0, fb[2])
+                    fb, tb = hydrostatic_load(a - p, bb - p, c3 - p, ha, hb, hc, area, n, cfg)
                     f_b += fb
-                    f_tri += fb
+                    torque += tb
                 if cfg[C_PRESS] > 0.0:
                     fp = pressure_drag(n, vr, area, cfg)
                     f_p += fp
-                    f_tri += fp
-                torque += (c - p).cross(f_tri)
+                    # drag loads are not linear over the triangle: centroid rule
+                    torque += (c - p).cross(fp)
                 if cfg[C_VISC] > 0.0:
                     fv = viscous_force(n, vr, area, 1.0, rho)
                     f_vu += fv
