@@ -218,10 +218,19 @@ class BoatConfig(_Validated):
         metadata={"unit": "m", "doc": "keyword arguments of the hull builder"},
     )
     mass: float | None = param(None, "kg", "boat mass (None: the hull's default)", 1.0, 1e7)
+    kg: float | None = param(
+        None,
+        "m",
+        "centre of gravity above the hull's lowest point, shell-plus-ballast loading "
+        "(None: the hull's default: box and mesh files a uniform solid, wigley 0.5 draft, "
+        "motorboat 0.4 depth)",
+        1e-3,
+        1e3,
+    )
     com_offset: tuple = param(
         (0.0, 0.0, 0.0),
         "m",
-        "centre-of-mass shift from the volume centroid, mesh frame",
+        "centre-of-mass shift from the loading's centre of mass, mesh frame",
         -50,
         50,
         length=3,

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from boat_gym import backend
+from boat_gym import backend, hydrostatics
 from boat_gym._taichi import ti
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.hull import forces as F
@@ -111,7 +111,11 @@ class World:
         else:
             self.boat = boat or BoatConfig()
             self.hull = make_hull(
-                self.boat.hull, self.boat.hull_params, self.boat.mass, self.boat.com_offset
+                self.boat.hull,
+                self.boat.hull_params,
+                self.boat.mass,
+                self.boat.com_offset,
+                kg="default" if self.boat.kg is None else self.boat.kg,
             )
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
@@ -405,6 +409,22 @@ class World:
         self.bp.from_numpy(saved_bp.astype(backend.real_np()))
         self._draft_cache[key] = (z_eq, a_wp)
         return z_eq, a_wp
+
+    def equilibrium_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Calm-water equilibrium of each boat (its own mass and centre of
+        mass), heading +x: ``(z (B,) m, orientation (B, 4))`` - the height of
+        the centre of mass and the quaternion of its heel and trim. Restores
+        the state (:func:`boat_gym.hydrostatics.equilibrium_pose`)."""
+        pose = hydrostatics.equilibrium_pose(self)
+        return pose[:, 0].copy(), hydrostatics.pose_quaternion(pose[:, 1], pose[:, 2])
+
+    def metacentric_height(self) -> np.ndarray:
+        """``(B, 2)`` transverse and longitudinal metacentric heights GM_T,
+        GM_L (m) of each boat at its calm-water equilibrium: the roll and
+        pitch stiffness with heave free over m g (``KB + BM - KG`` for a
+        wall-sided hull). Positive: the boat rights itself. Restores the
+        state (:func:`boat_gym.hydrostatics.metacentric_heights`)."""
+        return hydrostatics.metacentric_heights(self)
 
     # ------------------------------------------------------------------ accessors
     @property

@@ -87,7 +87,13 @@ def build_world(
 
         # the hull reads the wake only under itself: rebuild just that window
         # every step (the full map is built for renders and surface queries)
-        h = make_hull(boat.hull, boat.hull_params, boat.mass, boat.com_offset)
+        h = make_hull(
+            boat.hull,
+            boat.hull_params,
+            boat.mass,
+            boat.com_offset,
+            kg="default" if boat.kg is None else boat.kg,
+        )
         cell = sea.wake_size / sea.wake_resolution
         window = min(sea.wake_size, 2.0 * (h.reach + float(max_com_shift) + cell))
         wake = Wake(

@@ -11,11 +11,23 @@ in the *mesh frame*: x forward (bow), y to port, z up, metres. Built-in hulls:
 - :func:`load_mesh` - an OBJ / STL / PLY file read by trimesh, rejected when it
   is not watertight or not consistently oriented.
 
-Mass properties (:class:`Hull`) come from the mesh as a solid of uniform
-density scaled to the given mass: volume, centroid, inertia tensor about the
-centre of mass. The centre of mass is the volume centroid plus an optional
-``com_offset`` (mesh frame, m). The simulator's *body frame* has its origin at
-the centre of mass and the mesh frame's axes.
+Mass properties (:class:`Hull`) come from one of two loadings, scaled to
+the given mass:
+
+- *uniform solid* (``kg=None``): volume centroid and inertia of the closed
+  mesh filled with matter of uniform density;
+- *shell plus ballast* (``kg`` given, the height of the centre of gravity
+  above the hull's lowest point, m): part of the mass is a shell of uniform
+  areal density over the hull surface, the rest a point ballast on the
+  centre of the keel (under the shell's centroid) - or, for a ``kg`` above
+  the shell's centroid, a point weight at the deck - in the proportion that
+  puts the centre of gravity at ``kg``. Real boats carry their weight low:
+  the built-in motorboat and Wigley hull default to this loading
+  (:data:`DEFAULT_KG`).
+
+The centre of mass may be shifted further by ``com_offset`` (mesh frame, m,
+parallel-axis theorem). The simulator's *body frame* has its origin at the
+centre of mass and the mesh frame's axes.
 """
 
 from __future__ import annotations
@@ -27,7 +39,18 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-__all__ = ["Hull", "box", "wigley", "motorboat", "load_mesh", "make_hull", "HULL_NAMES"]
+__all__ = [
+    "Hull",
+    "box",
+    "wigley",
+    "motorboat",
+    "load_mesh",
+    "make_hull",
+    "shell_properties",
+    "default_kg",
+    "HULL_NAMES",
+    "DEFAULT_KG",
+]
 
 HULL_NAMES = ("box", "wigley", "motorboat")
 
@@ -287,6 +310,11 @@ class Hull:
         """Overall beam along body y, m."""
         return float(self.extents[1])
 
+    @property
+    def kg(self) -> float:
+        """Height of the centre of gravity above the hull's lowest point, m."""
+        return float(-self.vertices[:, 2].min())
+
     @classmethod
     def from_mesh(
         cls,
@@ -295,15 +323,20 @@ class Hull:
         com_offset=(0.0, 0.0, 0.0),
         thrust_point=None,
         name: str = "mesh",
+        kg: float | None = None,
     ) -> Hull:
-        """Mass properties of ``mesh`` as a uniform solid scaled to ``mass`` (kg).
+        """Mass properties of ``mesh`` scaled to ``mass`` (kg).
 
         Args:
-            com_offset: shift of the centre of mass from the volume centroid,
-                mesh frame, m.
+            com_offset: shift of the centre of mass from the loading's centre
+                of mass, mesh frame, m.
             thrust_point: mesh-frame engine thrust point, m (default: the
                 stern, on the centre line, 10% of the depth above the lowest
                 point of the hull).
+            kg: None for a uniform solid; else the height of the centre of
+                gravity above the lowest point of the hull, m, strictly
+                between the lowest and the highest point, reached with the
+                shell-plus-ballast loading (module docstring).
         """
         mass = float(mass)
         if not math.isfinite(mass) or not 1.0 <= mass <= 1e7:
@@ -319,11 +352,14 @@ class Hull:
                 f"got {off.tolist()}"
             )
         volume = float(mesh.volume)
-        centroid = np.asarray(mesh.center_mass, dtype=np.float64)
+        if kg is None:
+            centroid = np.asarray(mesh.center_mass, dtype=np.float64)
+            # inertia about the centroid for unit density, scaled to the mass
+            inertia_c = np.asarray(mesh.moment_inertia, dtype=np.float64) * (mass / volume)
+        else:
+            centroid, inertia_c = _shell_ballast(mesh, mass, kg)
         com = centroid + off
-        # inertia about the centroid for unit density, scaled to the mass, then
         # moved to the centre of mass (parallel-axis theorem)
-        inertia_c = np.asarray(mesh.moment_inertia, dtype=np.float64) * (mass / volume)
         d = off
         inertia = inertia_c + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
         if thrust_point is None:
@@ -346,7 +382,72 @@ class Hull:
         )
 
 
+def shell_properties(mesh: trimesh.Trimesh) -> tuple[float, np.ndarray, np.ndarray]:
+    """Area (m^2), area centroid (m) and inertia tensor about that centroid of
+    the hull surface as a shell of unit areal density (kg m^2 per kg/m^2),
+    exact for the triangles: integral of r r^T over a triangle =
+    A / 12 (sum r_i r_i^T + (sum r_i)(sum r_i)^T)."""
+    tri = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)]  # (T, 3, 3)
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    total = float(area.sum())
+    centroid = (area[:, None] * tri.mean(axis=1)).sum(axis=0) / total
+    r = tri - centroid
+    s = r.sum(axis=1)
+    second = np.einsum("t,tij->ij", area / 12.0, np.einsum("tki,tkj->tij", r, r)) + np.einsum(
+        "t,ti,tj->ij", area / 12.0, s, s
+    )
+    inertia = np.trace(second) * np.eye(3) - second
+    return total, centroid, inertia
+
+
+def _shell_ballast(mesh: trimesh.Trimesh, mass: float, kg: float) -> tuple[np.ndarray, np.ndarray]:
+    """Centre of mass (mesh frame) and inertia about it of the shell-plus-ballast
+    loading with its centre of gravity ``kg`` m above the hull's lowest point."""
+    v = np.asarray(mesh.vertices, dtype=np.float64)
+    lo, hi = v[:, 2].min(), v[:, 2].max()
+    kg = float(kg)
+    if not math.isfinite(kg) or not 0.0 < kg < hi - lo:
+        raise ValueError(
+            f"kg must be in (0, {hi - lo:.6g}) m (above the hull's lowest point, "
+            f"below its highest), got {kg!r}"
+        )
+    area, c_shell, i_shell = shell_properties(mesh)
+    z_g = lo + kg
+    # the point weight sits on the keel below the shell's centroid, or at the
+    # deck above it when the centre of gravity is to be above the shell's
+    z_w = lo if z_g <= c_shell[2] else hi
+    frac = 0.0 if z_w == c_shell[2] else (c_shell[2] - z_g) / (c_shell[2] - z_w)
+    m_w = mass * frac
+    m_s = mass - m_w
+    com = np.array([c_shell[0], c_shell[1], z_g])
+    point = np.array([c_shell[0], c_shell[1], z_w])
+
+    def shift(m, d):
+        return m * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+
+    inertia = i_shell * (m_s / area) + shift(m_s, c_shell - com) + shift(m_w, point - com)
+    return com, inertia
+
+
 _DEFAULT_MASS = {"box": None, "wigley": None, "motorboat": 900.0}
+
+#: Default loading of the built-in hulls: the centre of gravity's height above
+#: the keel as a fraction of a builder parameter (None: uniform solid).
+DEFAULT_KG = {"box": None, "wigley": (0.5, "draft"), "motorboat": (0.4, "depth")}
+
+
+def default_kg(hull: str, hull_params: dict | None = None) -> float | None:
+    """KG (m above the lowest point) of a built-in hull's default loading, or
+    None (uniform solid) for the box and mesh files."""
+    rule = DEFAULT_KG.get(hull)
+    if rule is None:
+        return None
+    import inspect
+
+    frac, key = rule
+    builder = {"wigley": wigley, "motorboat": motorboat}[hull]
+    value = (hull_params or {}).get(key, inspect.signature(builder).parameters[key].default)
+    return frac * float(value)
 
 
 def make_hull(
@@ -355,6 +456,7 @@ def make_hull(
     mass: float | None = None,
     com_offset=(0.0, 0.0, 0.0),
     thrust_point=None,
+    kg: float | None | str = "default",
 ) -> Hull:
     """Build a :class:`Hull` from a name in :data:`HULL_NAMES` or a mesh path.
 
@@ -369,6 +471,11 @@ def make_hull(
             the closed volume for box and wigley files: it floats at about half
             its depth).
         com_offset: mesh frame, m. thrust_point: mesh frame, m.
+        kg: centre of gravity above the hull's lowest point, m, with the
+            shell-plus-ballast loading; None: uniform solid; ``"default"``:
+            the hull's default loading (:func:`default_kg`: the box and mesh
+            files a uniform solid, the Wigley hull KG = 0.5 draft, the
+            motorboat KG = 0.4 depth).
     """
     params = dict(hull_params or {})
     builders = {"box": box, "wigley": wigley, "motorboat": motorboat}
@@ -398,4 +505,8 @@ def make_hull(
     if thrust_point is None and name == "motorboat":
         lo = mesh.vertices.min(axis=0)
         thrust_point = (lo[0] - 0.1, 0.0, lo[2] - 0.25)  # outboard's propeller below the keel
-    return Hull.from_mesh(mesh, mass, com_offset, thrust_point, name=name)
+    if isinstance(kg, str):
+        if kg != "default":
+            raise ValueError(f"kg must be a number (m), None or 'default', got {kg!r}")
+        kg = default_kg(name, params)
+    return Hull.from_mesh(mesh, mass, com_offset, thrust_point, name=name, kg=kg)
