@@ -195,6 +195,14 @@ class PhysicsConfig(_Validated):
         1e4,
     )
     slam_power: float = param(2.0, "", "slamming: exponent p", 0.1, 10.0)
+    slam_time: float | None = param(
+        0.1,
+        "s",
+        "slamming: impact time scale tau, in place of dt in F_stop and the time over which "
+        "Gamma is smoothed (None: tau = dt, unsmoothed, as the thesis: not convergent in dt)",
+        1e-3,
+        10.0,
+    )
     reynolds_min: float = param(
         1e4, "", "ITTC-1957 guard: C_f is evaluated at max(Rn, reynolds_min)", 200.0, 1e7
     )

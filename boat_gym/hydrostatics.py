@@ -72,9 +72,7 @@ def calm_loads(world, pose: np.ndarray) -> np.ndarray:
     world._evaluate(calm=True)
     o = world._out_np
     weight = world.bp_np[:, F.BP_MASS] * world.physics.gravity
-    return np.stack(
-        [o[:, F.O_BUOY + 2] - weight, o[:, F.O_TORQUE], o[:, F.O_TORQUE + 1]], axis=1
-    )
+    return np.stack([o[:, F.O_BUOY + 2] - weight, o[:, F.O_TORQUE], o[:, F.O_TORQUE + 1]], axis=1)
 
 
 def _jacobian(world, pose: np.ndarray, steps: np.ndarray) -> np.ndarray:
@@ -100,14 +98,12 @@ def equilibrium_pose(world, z0=None, iterations: int = 20) -> np.ndarray:
     1e-6 m g and the moments below 1e-6 m g L (L the largest hull extent) or
     after ``iterations``."""
     B = world.num_boats
-    if z0 is None:
-        z0 = world.equilibrium_height()[0]
     steps, length = _scales(world)
     mg = world.bp_np[:, F.BP_MASS] * world.physics.gravity
     tol = np.stack([1e-6 * mg, 1e-6 * mg * length, 1e-6 * mg * length], axis=1)
     pose = np.zeros((B, 3))
-    pose[:, 0] = z0
     with _Saved(world):
+        pose[:, 0] = world.equilibrium_height()[0] if z0 is None else z0
         for _ in range(iterations):
             r = calm_loads(world, pose)
             if np.all(np.abs(r) <= tol):

@@ -185,6 +185,10 @@ class World:
         c[F.C_PRESS] = float(p.pressure_drag)
         c[F.C_SLAM] = float(p.slamming)
         c[F.C_SB] = self.hull.area
+        if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
+            c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
+        else:
+            c[F.C_SLAMT], c[F.C_SLAMA] = p.slam_time, -np.expm1(-p.dt / p.slam_time)
         self.cfg.from_numpy(c.astype(backend.real_np()))
 
     def set_physics(self, physics: PhysicsConfig) -> None:
@@ -319,7 +323,9 @@ class World:
 
     def evaluate(self) -> None:
         """Recompute forces and diagnostics at the current state without moving
-        the boats (the slamming history then holds the current state)."""
+        the boats. The slamming history then holds the current state, and the
+        slamming force (an impact force, from the change since the last step)
+        is reported as zero."""
         self._evaluate()
 
     def _evaluate(self, mask: np.ndarray | None = None, calm: bool = False) -> None:

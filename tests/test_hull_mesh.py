@@ -4,7 +4,16 @@ import numpy as np
 import pytest
 import trimesh
 
-from boat_gym.hull.mesh import HULL_NAMES, box, load_mesh, make_hull, motorboat, wigley
+from boat_gym.hull.mesh import (
+    HULL_NAMES,
+    box,
+    default_kg,
+    load_mesh,
+    make_hull,
+    motorboat,
+    shell_properties,
+    wigley,
+)
 
 
 @pytest.mark.parametrize("name", HULL_NAMES)
@@ -13,8 +22,71 @@ def test_builtin_hulls_are_closed_and_outward(name):
     mesh = trimesh.Trimesh(hull.vertices, hull.faces, process=False)
     assert mesh.is_watertight and mesh.is_winding_consistent
     assert mesh.volume > 0  # outward normals give a positive signed volume
-    # body frame: origin at the centre of mass (uniform solid, no offset)
-    np.testing.assert_allclose(mesh.center_mass, 0.0, atol=1e-9)
+    kg = default_kg(name)
+    if kg is None:
+        # body frame: origin at the centre of mass (uniform solid, no offset)
+        np.testing.assert_allclose(mesh.center_mass, 0.0, atol=1e-9)
+    else:
+        # shell-plus-ballast loading: the centre of gravity kg above the keel,
+        # on the centre line
+        assert hull.kg == pytest.approx(kg, abs=1e-12)
+        assert abs(hull.vertices[:, 1].max() + hull.vertices[:, 1].min()) < 1e-9
+
+
+def test_default_loading_carries_the_weight_low():
+    # the uniform solid puts the motorboat's centre of mass 0.53 m above the
+    # keel of a 0.9 m hull; its default loading 0.4 depth
+    solid = make_hull("motorboat", kg=None)
+    assert solid.kg == pytest.approx(0.53, abs=0.01)
+    assert make_hull("motorboat").kg == pytest.approx(0.36, abs=1e-12)
+    assert make_hull("motorboat", dict(depth=1.2)).kg == pytest.approx(0.48, abs=1e-12)
+    assert make_hull("wigley", dict(draft=0.3)).kg == pytest.approx(0.15, abs=1e-12)
+
+
+def _box_shell_inertia(L, B, D, sigma=1.0):
+    """Thin-shell inertia of a closed L x B x D box about its centre (areal density sigma)."""
+
+    def axis(a, b, c):  # about the axis along a; faces normal to a, b, c
+        return sigma * (
+            2 * b * c * (b**2 + c**2) / 12  # the two faces normal to the axis
+            + 2 * a * c * (c**2 / 12 + (b / 2) ** 2)  # faces normal to b
+            + 2 * a * b * (b**2 / 12 + (c / 2) ** 2)  # faces normal to c
+        )
+
+    return np.diag([axis(L, B, D), axis(B, L, D), axis(D, L, B)])
+
+
+@pytest.mark.parametrize("divisions", [1, 4])
+def test_shell_properties_of_a_box_are_analytic(divisions):
+    L, B, D = 4.0, 2.0, 1.0
+    area, centroid, inertia = shell_properties(box(L, B, D, divisions=divisions))
+    assert area == pytest.approx(2 * (L * B + L * D + B * D), rel=1e-12)
+    np.testing.assert_allclose(centroid, 0.0, atol=1e-12)
+    np.testing.assert_allclose(inertia, _box_shell_inertia(L, B, D), rtol=1e-10, atol=1e-9)
+
+
+@pytest.mark.parametrize("kg", [0.1, 0.3, 0.5, 0.8])
+def test_shell_plus_ballast_box(kg):
+    # the shell's centroid is mid-depth: below it a keel ballast, above it a
+    # deck weight makes up the rest; I_zz is the shell's (both points on the z axis)
+    L, B, D, m = 4.0, 2.0, 1.0, 2000.0
+    hull = make_hull("box", dict(length=L, beam=B, depth=D), mass=m, kg=kg)
+    assert hull.kg == pytest.approx(kg, abs=1e-12)
+    np.testing.assert_allclose(hull.com[:2], 0.0, atol=1e-12)
+    z_w = 0.0 if kg <= D / 2 else D  # the point weight, above the keel
+    m_w = m * (D / 2 - kg) / (D / 2 - z_w)
+    m_s = m - m_w
+    shell = _box_shell_inertia(L, B, D, sigma=m_s / (2 * (L * B + L * D + B * D)))
+    d_s, d_w = D / 2 - kg, z_w - kg
+    expected_xx = shell[0, 0] + m_s * d_s**2 + m_w * d_w**2
+    assert hull.inertia[0, 0] == pytest.approx(expected_xx, rel=1e-9)
+    assert hull.inertia[2, 2] == pytest.approx(shell[2, 2], rel=1e-9)
+
+
+@pytest.mark.parametrize("kg", [0.0, 1.0, -0.1, float("nan")])
+def test_kg_outside_the_hull_is_rejected(kg):
+    with pytest.raises(ValueError, match="kg must be in"):
+        make_hull("box", dict(length=4, beam=2, depth=1), mass=1000.0, kg=kg)
 
 
 def test_box_mass_properties_are_analytic():

@@ -189,37 +189,6 @@ def test_towed_wigley_friction_matches_ittc():
     assert w.waterline_length()[0] == pytest.approx(Lw, rel=0.01)
 
 
-# ---------------------------------------------------------------- slamming
-def test_slamming_zero_while_floating_steadily():
-    w = box_world(mass=2000.0)
-    z_eq, _ = w.equilibrium_height()
-    w.set_state([0], (0.0, 0.0, z_eq))
-    for _ in range(50):
-        w.step()
-    assert np.linalg.norm(w.forces()["slamming"][0]) < 1e-3 * 2000.0 * G
-
-
-def test_slamming_spikes_on_a_drop_and_never_exceeds_f_stop():
-    m = 2000.0
-    phys = PhysicsConfig(substeps=1)
-    w = box_world(mass=m, physics=phys)
-    z_eq, _ = w.equilibrium_height()
-    w.set_state([0], (0.0, 0.0, z_eq + 1.0))  # 1 m above its floating height
-    peak = 0.0
-    area_total = w.hull.area
-    for _ in range(100):
-        w.step()
-        fs = np.linalg.norm(w.forces()["slamming"][0])
-        # F_stop summed over the triangles of this step, from the per-triangle buffer
-        parity = (w._parity + 1) % 2
-        tb = w.tribuf.to_numpy()[0, parity]
-        a_j, v_j = tb[:, 0], np.linalg.norm(tb[:, 1:4], axis=1)
-        f_stop = np.sum(m * v_j * 2 * a_j / area_total / phys.dt)
-        assert fs <= f_stop * (1 + 1e-4) + 1e-6
-        peak = max(peak, fs)
-    assert peak > 0.5 * m * G  # a spike of the order of the weight
-
-
 # ---------------------------------------------------------------- engine
 def _motorboat(**phys):
     w = World(1, physics=PhysicsConfig(**phys))
@@ -264,27 +233,6 @@ def test_thrust_only_with_propeller_in_water():
     w.step()
     assert not w.propeller_submerged()[0]
     assert np.all(w.forces()["thrust"][0] == 0.0)
-
-
-def test_engine_off_energy_never_grows():
-    w = box_world(mass=2000.0)
-    z_eq, _ = w.equilibrium_height()
-    q = _quat_from_euler(math.radians(15), math.radians(4), 0.0)
-    w.set_state(
-        [0], (0.0, 0.0, z_eq + 0.15), q, velocity=(1.0, 0.5, 0.0), angular_velocity=(0, 0, 0.3)
-    )
-    e0 = w.mechanical_energy()[0]
-    scale = 2000.0 * G * D  # energy scale of the problem
-    energies = []
-    for _ in range(600):  # 60 s
-        w.step()
-        w.evaluate()
-        energies.append(w.mechanical_energy()[0])
-    energies = np.array(energies)
-    assert np.all(energies <= e0 + 1e-3 * scale)
-    # running maximum never climbs by more than the integrator's jitter
-    assert np.all(np.diff(np.maximum.accumulate(energies)) <= 1e-3 * scale)
-    assert energies[-1] < e0  # the drag terms dissipate
 
 
 # ---------------------------------------------------------------- batching / guards

@@ -19,7 +19,18 @@ Array layouts (all float unless noted; B boats, V vertices, T triangles):
 - ``cfg (NCFG,)``: physics constants, indices ``C_*`` below.
 - ``out (B, NOUT)``: forces averaged over the control step (``O_*`` world
   (3,) vectors in N, torque in N m about the centre of mass) and diagnostics.
-- ``sub (B, 2T, 12)``, ``tribuf (B, 2, T, 4)``, ``scratch (B, V, 4)``.
+- ``sub (B, 2T, 12)``, ``scratch (B, V, 4)``.
+- ``tribuf (B, 2, T, 4)``: per hull triangle, double-buffered (this step at
+  ``[parity]``, the previous at ``[1 - parity]``): the smoothed swept-volume
+  rate (m^3/s), the submerged area A_j (m^2), the speed of the triangle's
+  centre through the water |v_j| (m/s) and the slamming rate Gamma_j (m/s^2).
+
+Slamming (spec 3.4 with a physical time scale tau = ``C_SLAMT`` in place of
+dt, see docs/physics.md): the swept-volume rate V_j = A_j |v_j| is smoothed
+by a first-order filter of time constant tau (``C_SLAMA`` = 1 - exp(-dt/tau),
+the filter's exact step), Gamma_j = (V_j - Vbar_j) / (S_j tau) is its rate of
+change, F_stop = -m v_j (2 A_j / S_b) / tau. With ``C_SLAMT = dt`` and
+``C_SLAMA = 1`` this is the thesis's one-step form.
 """
 
 import taichi as ti
@@ -50,8 +61,10 @@ from boat_gym.water.surface import surface_sample
     C_PRESS,
     C_SLAM,
     C_SB,
-) = range(20)
-NCFG = 20
+    C_SLAMT,
+    C_SLAMA,
+) = range(22)
+NCFG = 22
 
 # per-boat parameter indices
 BP_MASS = 0
@@ -264,8 +277,14 @@ def boat_substep(
         h1 = scratch[b, i1, 3]
         h2 = scratch[b, i2, 3]
         if h0 > 0.0 and h1 > 0.0 and h2 > 0.0:
-            # dry triangle: nothing submerged this step
-            tribuf[b, parity, j, 0] = 0.0
+            # dry triangle: nothing submerged; the smoothed swept-volume rate decays
+            vbar = 0.0
+            if integrate_on != 0:
+                vbar = (1.0 - cfg[C_SLAMA]) * tribuf[b, 1 - parity, j, 0]
+            tribuf[b, parity, j, 0] = vbar
+            tribuf[b, parity, j, 1] = 0.0
+            tribuf[b, parity, j, 2] = 0.0
+            tribuf[b, parity, j, 3] = 0.0
             continue
         p0 = ti.math.vec3(scratch[b, i0, 0], scratch[b, i0, 1], scratch[b, i0, 2])
         p1 = ti.math.vec3(scratch[b, i1, 0], scratch[b, i1, 1], scratch[b, i1, 2])
@@ -335,30 +354,33 @@ def boat_substep(
                     ).dot(fwd)
                     lmin = ti.min(lmin, x_along)
                     lmax = ti.max(lmax, x_along)
-        # double buffer: this step's (A_j, v_j) at [parity], the previous at [1 - parity]
+        # slamming from the swept-volume rate V_j = A_j |v_j| of the whole hull
+        # triangle and its smoothed history (double buffer: [1 - parity] holds
+        # the previous step's); an evaluation without integration sets the
+        # history to the current state
         cj = (p0 + p1 + p2) / 3.0
         vj = v + w.cross(cj - p) - cur
-        tribuf[b, parity, j, 0] = a_sub
-        tribuf[b, parity, j, 1] = vj[0]
-        tribuf[b, parity, j, 2] = vj[1]
-        tribuf[b, parity, j, 3] = vj[2]
-        if cfg[C_SLAM] > 0.0 and a_sub > 0.0 and s_full > 0.0:
-            speed_j = vj.norm()
-            if speed_j > 1e-6:
-                cos_t = vj.dot(n) / speed_j
-                if cos_t >= 0.0:
-                    a_prev = tribuf[b, 1 - parity, j, 0]
-                    v_prev = ti.math.vec3(
-                        tribuf[b, 1 - parity, j, 1],
-                        tribuf[b, 1 - parity, j, 2],
-                        tribuf[b, 1 - parity, j, 3],
-                    )
-                    gamma = (a_sub * speed_j - a_prev * v_prev.norm()) / (s_full * dt)
-                    f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / dt
-                    ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
-                    fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
-                    f_slam += fs
-                    t_slam += (cj - p).cross(fs)
+        speed_j = vj.norm()
+        vol_rate = a_sub * speed_j
+        vbar_prev = tribuf[b, 1 - parity, j, 0]
+        gamma = 0.0
+        if s_full > 0.0:
+            gamma = (vol_rate - vbar_prev) / (s_full * cfg[C_SLAMT])
+        vbar = vol_rate
+        if integrate_on != 0:
+            vbar = vbar_prev + cfg[C_SLAMA] * (vol_rate - vbar_prev)
+        tribuf[b, parity, j, 0] = vbar
+        tribuf[b, parity, j, 1] = a_sub
+        tribuf[b, parity, j, 2] = speed_j
+        tribuf[b, parity, j, 3] = gamma
+        if cfg[C_SLAM] > 0.0 and integrate_on != 0 and a_sub > 0.0 and speed_j > 1e-6:
+            cos_t = vj.dot(n) / speed_j
+            if cos_t >= 0.0:
+                f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / cfg[C_SLAMT]
+                ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
+                fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
+                f_slam += fs
+                t_slam += (cj - p).cross(fs)
     # guard: the slamming impulse of one step never more than stops the boat
     v_rel = v - cur
     imp = f_slam.norm() * dt
