@@ -125,7 +125,7 @@ def main(dts=DTS, **physics) -> dict:
         for k in ("top_speed", "turning_diameter", "heave_period", "heave_decay",
                   "drop_peak_motorboat_mg",
                   "drop_peak_box_mg"):  # fmt: skip
-            r[k + "_rel_err"] = r[k] / finest[k] - 1.0
+            r[k + "_rel_err"] = r[k] / finest[k] - 1.0 if finest[k] else None
     return {"control_step_s": 0.1, "reference_dt": min(rows), "by_dt": rows}
 
 
