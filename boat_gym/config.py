@@ -189,8 +189,8 @@ class PhysicsConfig(_Validated):
     slam_gamma_max: float = param(
         20.0,
         "m/s^2",
-        "slamming: Gamma_max (reference code: 2.0, which at dt = 0.02 s makes slamming a "
-        "permanent drag of the order of the thrust; see docs/physics.md)",
+        "slamming: Gamma_max, the swept-volume acceleration at which the term saturates "
+        "(reference code: 2.0, with its one-step form at dt = 0.02 s; see docs/physics.md)",
         1e-3,
         1e4,
     )

@@ -37,7 +37,8 @@ wake_damping_time: 10.0  # s; e-folding time of wave-particle amplitudes; in [0.
 hull: motorboat  # -; hull name (box, wigley, motorboat) or .obj/.stl/.ply path; a string
 hull_params: {}  # m; keyword arguments of the hull builder; a mapping
 mass: null  # kg; boat mass (None: the hull's default); in [1, 1e+07] kg
-com_offset: [0.0, 0.0, 0.0]  # m; centre-of-mass shift from the volume centroid, mesh frame; in [-50, 50] m
+kg: null  # m; centre of gravity above the hull's lowest point, shell-plus-ballast loading (None: the hull's default: box and mesh files a uniform solid, wigley 0.5 draft, motorboat 0.4 depth); in [0.001, 1000] m
+com_offset: [0.0, 0.0, 0.0]  # m; centre-of-mass shift from the loading's centre of mass, mesh frame; in [-50, 50] m
 thrust_max: 1500.0  # N; engine thrust at full throttle; in [0, 1e+07] N
 reverse_fraction: 0.5  # -; reverse thrust as a fraction of thrust_max; in [0, 1]
 rudder_max: 0.35  # rad; largest deflection of the thrust direction; in [0, 1.3] rad
@@ -74,8 +75,9 @@ physics:
   c_sd1: 10.0  # N s/m^3; suction drag, linear coefficient; in [0, 10000] N s/m^3
   c_sd2: 10.0  # N s^2/m^4; suction drag, quadratic coefficient; in [0, 10000] N s^2/m^4
   f_s: 0.5  # -; suction drag falloff exponent; in [0, 5]
-  slam_gamma_max: 20.0  # m/s^2; slamming: Gamma_max (reference code: 2.0, which at dt = 0.02 s makes slamming a permanent drag of the order of the thrust; see docs/physics.md); in [0.001, 10000] m/s^2
+  slam_gamma_max: 20.0  # m/s^2; slamming: Gamma_max, the swept-volume acceleration at which the term saturates (reference code: 2.0, with its one-step form at dt = 0.02 s; see docs/physics.md); in [0.001, 10000] m/s^2
   slam_power: 2.0  # -; slamming: exponent p; in [0.1, 10]
+  slam_time: 0.1  # s; slamming: impact time scale tau, in place of dt in F_stop and the time over which Gamma is smoothed (None: tau = dt, unsmoothed, as the thesis: not convergent in dt); in [0.001, 10] s
   reynolds_min: 10000.0  # -; ITTC-1957 guard: C_f is evaluated at max(Rn, reynolds_min); in [200, 1e+07]
   max_speed: 200.0  # m/s; a boat faster than this is reported as a physics blow-up; in [1, 10000] m/s
 
