@@ -189,12 +189,20 @@ class PhysicsConfig(_Validated):
     slam_gamma_max: float = param(
         20.0,
         "m/s^2",
-        "slamming: Gamma_max (reference code: 2.0, which at dt = 0.02 s makes slamming a "
-        "permanent drag of the order of the thrust; see docs/physics.md)",
+        "slamming: Gamma_max, the swept-volume acceleration at which the term saturates "
+        "(reference code: 2.0, with its one-step form at dt = 0.02 s; see docs/physics.md)",
         1e-3,
         1e4,
     )
     slam_power: float = param(2.0, "", "slamming: exponent p", 0.1, 10.0)
+    slam_time: float | None = param(
+        0.1,
+        "s",
+        "slamming: impact time scale tau, in place of dt in F_stop and the time over which "
+        "Gamma is smoothed (None: tau = dt, unsmoothed, as the thesis: not convergent in dt)",
+        1e-3,
+        10.0,
+    )
     reynolds_min: float = param(
         1e4, "", "ITTC-1957 guard: C_f is evaluated at max(Rn, reynolds_min)", 200.0, 1e7
     )
@@ -218,10 +226,19 @@ class BoatConfig(_Validated):
         metadata={"unit": "m", "doc": "keyword arguments of the hull builder"},
     )
     mass: float | None = param(None, "kg", "boat mass (None: the hull's default)", 1.0, 1e7)
+    kg: float | None = param(
+        None,
+        "m",
+        "centre of gravity above the hull's lowest point, shell-plus-ballast loading "
+        "(None: the hull's default: box and mesh files a uniform solid, wigley 0.5 draft, "
+        "motorboat 0.4 depth)",
+        1e-3,
+        1e3,
+    )
     com_offset: tuple = param(
         (0.0, 0.0, 0.0),
         "m",
-        "centre-of-mass shift from the volume centroid, mesh frame",
+        "centre-of-mass shift from the loading's centre of mass, mesh frame",
         -50,
         50,
         length=3,

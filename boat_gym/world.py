@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from boat_gym import backend
+from boat_gym import backend, hydrostatics
 from boat_gym._taichi import ti
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.hull import forces as F
@@ -111,7 +111,11 @@ class World:
         else:
             self.boat = boat or BoatConfig()
             self.hull = make_hull(
-                self.boat.hull, self.boat.hull_params, self.boat.mass, self.boat.com_offset
+                self.boat.hull,
+                self.boat.hull_params,
+                self.boat.mass,
+                self.boat.com_offset,
+                kg="default" if self.boat.kg is None else self.boat.kg,
             )
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
@@ -181,6 +185,10 @@ class World:
         c[F.C_PRESS] = float(p.pressure_drag)
         c[F.C_SLAM] = float(p.slamming)
         c[F.C_SB] = self.hull.area
+        if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
+            c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
+        else:
+            c[F.C_SLAMT], c[F.C_SLAMA] = p.slam_time, -np.expm1(-p.dt / p.slam_time)
         self.cfg.from_numpy(c.astype(backend.real_np()))
 
     def set_physics(self, physics: PhysicsConfig) -> None:
@@ -315,7 +323,9 @@ class World:
 
     def evaluate(self) -> None:
         """Recompute forces and diagnostics at the current state without moving
-        the boats (the slamming history then holds the current state)."""
+        the boats. The slamming history then holds the current state, and the
+        slamming force (an impact force, from the change since the last step)
+        is reported as zero."""
         self._evaluate()
 
     def _evaluate(self, mask: np.ndarray | None = None, calm: bool = False) -> None:
@@ -405,6 +415,22 @@ class World:
         self.bp.from_numpy(saved_bp.astype(backend.real_np()))
         self._draft_cache[key] = (z_eq, a_wp)
         return z_eq, a_wp
+
+    def equilibrium_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Calm-water equilibrium of each boat (its own mass and centre of
+        mass), heading +x: ``(z (B,) m, orientation (B, 4))`` - the height of
+        the centre of mass and the quaternion of its heel and trim. Restores
+        the state (:func:`boat_gym.hydrostatics.equilibrium_pose`)."""
+        pose = hydrostatics.equilibrium_pose(self)
+        return pose[:, 0].copy(), hydrostatics.pose_quaternion(pose[:, 1], pose[:, 2])
+
+    def metacentric_height(self) -> np.ndarray:
+        """``(B, 2)`` transverse and longitudinal metacentric heights GM_T,
+        GM_L (m) of each boat at its calm-water equilibrium: the roll and
+        pitch stiffness with heave free over m g (``KB + BM - KG`` for a
+        wall-sided hull). Positive: the boat rights itself. Restores the
+        state (:func:`boat_gym.hydrostatics.metacentric_heights`)."""
+        return hydrostatics.metacentric_heights(self)
 
     # ------------------------------------------------------------------ accessors
     @property

@@ -19,7 +19,18 @@ Array layouts (all float unless noted; B boats, V vertices, T triangles):
 - ``cfg (NCFG,)``: physics constants, indices ``C_*`` below.
 - ``out (B, NOUT)``: forces averaged over the control step (``O_*`` world
   (3,) vectors in N, torque in N m about the centre of mass) and diagnostics.
-- ``sub (B, 2T, 12)``, ``tribuf (B, 2, T, 4)``, ``scratch (B, V, 4)``.
+- ``sub (B, 2T, 12)``, ``scratch (B, V, 4)``.
+- ``tribuf (B, 2, T, 4)``: per hull triangle, double-buffered (this step at
+  ``[parity]``, the previous at ``[1 - parity]``): the smoothed swept-volume
+  rate (m^3/s), the submerged area A_j (m^2), the speed of the triangle's
+  centre through the water |v_j| (m/s) and the slamming rate Gamma_j (m/s^2).
+
+Slamming (spec 3.4 with a physical time scale tau = ``C_SLAMT`` in place of
+dt, see docs/physics.md): the swept-volume rate V_j = A_j |v_j| is smoothed
+by a first-order filter of time constant tau (``C_SLAMA`` = 1 - exp(-dt/tau),
+the filter's exact step), Gamma_j = (V_j - Vbar_j) / (S_j tau) is its rate of
+change, F_stop = -m v_j (2 A_j / S_b) / tau. With ``C_SLAMT = dt`` and
+``C_SLAMA = 1`` this is the thesis's one-step form.
 """
 
 import taichi as ti
@@ -50,8 +61,10 @@ from boat_gym.water.surface import surface_sample
     C_PRESS,
     C_SLAM,
     C_SB,
-) = range(20)
-NCFG = 20
+    C_SLAMT,
+    C_SLAMA,
+) = range(22)
+NCFG = 22
 
 # per-boat parameter indices
 BP_MASS = 0
@@ -160,6 +173,41 @@ def pressure_drag(
 
 
 @ti.func
+def hydrostatic_load(
+    ra: ti.math.vec3,
+    rb: ti.math.vec3,
+    rc: ti.math.vec3,
+    ha: float,
+    hb: float,
+    hc: float,
+    area: float,
+    n: ti.math.vec3,
+    cfg: ti.template(),
+):
+    """Hydrostatic force and its exact moment on one submerged (sub-)triangle
+    (spec 3.1). ``ra, rb, rc`` are the vertices relative to the moment's
+    reference point, ``ha, hb, hc`` their heights above the surface. The
+    pressure rho g max(-h, 0) is linear over the triangle, so
+
+        F = -n A (p_a + p_b + p_c) / 3,
+        M = -(integral of p r dA) x n,
+        integral of p r dA = A / 12 [(p_a + p_b + p_c)(r_a + r_b + r_c) + sum p_i r_i].
+
+    With ``buoyancy_full_vector`` off only the vertical part of the pressure
+    load is kept, for the force and the moment alike (n -> (0, 0, n_z))."""
+    rg = cfg[C_RHO] * cfg[C_G]
+    pa = rg * ti.max(-ha, 0.0)
+    pb = rg * ti.max(-hb, 0.0)
+    pc = rg * ti.max(-hc, 0.0)
+    ps = pa + pb + pc
+    ipr = area / 12.0 * (ps * (ra + rb + rc) + pa * ra + pb * rb + pc * rc)
+    nv = n
+    if cfg[C_FULL] <= 0.0:
+        nv = ti.math.vec3(0.0, 0.0, n[2])
+    return -area * ps / 3.0 * nv, -ipr.cross(nv)
+
+
+@ti.func
 def boat_substep(
     b: ti.i32,
     state: ti.template(),
@@ -229,8 +277,14 @@ def boat_substep(
         h1 = scratch[b, i1, 3]
         h2 = scratch[b, i2, 3]
         if h0 > 0.0 and h1 > 0.0 and h2 > 0.0:
-            # dry triangle: nothing submerged this step
-            tribuf[b, parity, j, 0] = 0.0
+            # dry triangle: nothing submerged; the smoothed swept-volume rate decays
+            vbar = 0.0
+            if integrate_on != 0:
+                vbar = (1.0 - cfg[C_SLAMA]) * tribuf[b, 1 - parity, j, 0]
+            tribuf[b, parity, j, 0] = vbar
+            tribuf[b, parity, j, 1] = 0.0
+            tribuf[b, parity, j, 2] = 0.0
+            tribuf[b, parity, j, 3] = 0.0
             continue
         p0 = ti.math.vec3(scratch[b, i0, 0], scratch[b, i0, 1], scratch[b, i0, 2])
         p1 = ti.math.vec3(scratch[b, i1, 0], scratch[b, i1, 1], scratch[b, i1, 2])
@@ -277,18 +331,15 @@ def boat_substep(
                 # summed without C_f (it needs the waterline length, known only
                 # after the loop) and scaled once below: the result is the same
                 vr = vel - cur
-                f_tri = ti.math.vec3(0.0)
                 if cfg[C_BUOY] > 0.0:
-                    fb = -rho * g * depth * area * n
-                    if cfg[C_FULL] <= 0.0:
-                        fb = ti.math.vec3(0.0, 0.0, fb[2])
+                    fb, tb = hydrostatic_load(a - p, bb - p, c3 - p, ha, hb, hc, area, n, cfg)
                     f_b += fb
-                    f_tri += fb
+                    torque += tb
                 if cfg[C_PRESS] > 0.0:
                     fp = pressure_drag(n, vr, area, cfg)
                     f_p += fp
-                    f_tri += fp
-                torque += (c - p).cross(f_tri)
+                    # drag loads are not linear over the triangle: centroid rule
+                    torque += (c - p).cross(fp)
                 if cfg[C_VISC] > 0.0:
                     fv = viscous_force(n, vr, area, 1.0, rho)
                     f_vu += fv
@@ -303,30 +354,33 @@ def boat_substep(
                     ).dot(fwd)
                     lmin = ti.min(lmin, x_along)
                     lmax = ti.max(lmax, x_along)
-        # double buffer: this step's (A_j, v_j) at [parity], the previous at [1 - parity]
+        # slamming from the swept-volume rate V_j = A_j |v_j| of the whole hull
+        # triangle and its smoothed history (double buffer: [1 - parity] holds
+        # the previous step's); an evaluation without integration sets the
+        # history to the current state
         cj = (p0 + p1 + p2) / 3.0
         vj = v + w.cross(cj - p) - cur
-        tribuf[b, parity, j, 0] = a_sub
-        tribuf[b, parity, j, 1] = vj[0]
-        tribuf[b, parity, j, 2] = vj[1]
-        tribuf[b, parity, j, 3] = vj[2]
-        if cfg[C_SLAM] > 0.0 and a_sub > 0.0 and s_full > 0.0:
-            speed_j = vj.norm()
-            if speed_j > 1e-6:
-                cos_t = vj.dot(n) / speed_j
-                if cos_t >= 0.0:
-                    a_prev = tribuf[b, 1 - parity, j, 0]
-                    v_prev = ti.math.vec3(
-                        tribuf[b, 1 - parity, j, 1],
-                        tribuf[b, 1 - parity, j, 2],
-                        tribuf[b, 1 - parity, j, 3],
-                    )
-                    gamma = (a_sub * speed_j - a_prev * v_prev.norm()) / (s_full * dt)
-                    f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / dt
-                    ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
-                    fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
-                    f_slam += fs
-                    t_slam += (cj - p).cross(fs)
+        speed_j = vj.norm()
+        vol_rate = a_sub * speed_j
+        vbar_prev = tribuf[b, 1 - parity, j, 0]
+        gamma = 0.0
+        if s_full > 0.0:
+            gamma = (vol_rate - vbar_prev) / (s_full * cfg[C_SLAMT])
+        vbar = vol_rate
+        if integrate_on != 0:
+            vbar = vbar_prev + cfg[C_SLAMA] * (vol_rate - vbar_prev)
+        tribuf[b, parity, j, 0] = vbar
+        tribuf[b, parity, j, 1] = a_sub
+        tribuf[b, parity, j, 2] = speed_j
+        tribuf[b, parity, j, 3] = gamma
+        if cfg[C_SLAM] > 0.0 and integrate_on != 0 and a_sub > 0.0 and speed_j > 1e-6:
+            cos_t = vj.dot(n) / speed_j
+            if cos_t >= 0.0:
+                f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / cfg[C_SLAMT]
+                ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
+                fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
+                f_slam += fs
+                t_slam += (cj - p).cross(fs)
     # guard: the slamming impulse of one step never more than stops the boat
     v_rel = v - cur
     imp = f_slam.norm() * dt
