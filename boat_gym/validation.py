@@ -292,9 +292,10 @@ def check_ittc(quick: bool) -> list[Check]:
 
 # ------------------------------------------------------------------ at rest
 def _rest_world(hull: str, **kw):
+    """A boat at its calm-water equilibrium pose (height, heel and trim), at rest."""
     w = _world(hull=hull, hull_params=None if hull == "box" else kw.pop("hull_params", {}), **kw)
-    z_eq, _ = w.equilibrium_height()
-    w.set_state([0], (0.0, 0.0, z_eq))
+    z_eq, q_eq = w.equilibrium_pose()
+    w.set_state([0], (0.0, 0.0, float(z_eq[0])), q_eq[0])
     return w
 
 
@@ -321,9 +322,10 @@ def check_static_yaw_torque(quick: bool) -> list[Check]:
 
 
 def check_energy_from_rest(quick: bool) -> list[Check]:
-    """A box and the motorboat left at rest in calm water, engine off, every
-    force on: the yaw rate stays below 1e-4 rad/s and the mechanical energy
-    does not grow (by more than 1e-6 m g L)."""
+    """A box and the motorboat left at rest at their equilibrium pose in calm
+    water, engine off, every force on: the yaw rate stays below 1e-4 rad/s
+    and the mechanical energy does not grow (by more than 1e-6 m g L); the
+    motorboat released level, off its trim, loses energy."""
     rows = []
     seconds = 30.0 if quick else 120.0
     for hull in ("box", "motorboat"):
@@ -356,6 +358,31 @@ def check_energy_from_rest(quick: bool) -> list[Check]:
                 "max",
             )
         )
+    # released level, off its trim: the boat pitches into its pose and the drag
+    # damps it; the energy at the end is below the start (semi-implicit Euler's
+    # bounded energy error is O(dt) on the way)
+    w = _world(hull="motorboat")
+    z_eq, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z_eq))
+    w.evaluate()
+    e0 = float(w.mechanical_energy()[0])
+    tail = []
+    n = int(seconds / w.physics.control_dt)
+    for i in range(n):
+        w.step()
+        if i >= n - int(5.0 / w.physics.control_dt):
+            tail.append(float(w.mechanical_energy()[0]))
+    scale = w.hull.mass * G * w.hull.length
+    rows.append(
+        Check(
+            "release_energy_motorboat",
+            "motorboat released level (off trim): energy change over the last 5 s / (m g L) (<= 0)",
+            0.0,
+            (float(np.mean(tail)) - e0) / scale,
+            0,
+            "max",
+        )
+    )
     return rows
 
 
