@@ -19,6 +19,7 @@ __all__ = [
     "param",
     "validate",
     "from_dict",
+    "suggest",
     "load_yaml",
     "describe",
     "PhysicsConfig",
@@ -64,7 +65,8 @@ def _range_text(meta: dict) -> str:
 
 def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{name} must be a {kind.__name__} {_range_text(meta)}, got {value!r}")
+        noun = "an integer" if kind is int else "a number"
+        raise ValueError(f"{name} must be {noun} {_range_text(meta)}, got {value!r}")
     if kind is int:
         if float(value) != int(value):
             raise ValueError(f"{name} must be an integer {_range_text(meta)}, got {value!r}")
@@ -123,8 +125,25 @@ def from_dict(cls, data: dict | None = None, **overrides):
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(merged) - names)
     if unknown:
-        raise ValueError(f"unknown {cls.__name__} key(s) {unknown}; allowed keys: {sorted(names)}")
+        raise ValueError(
+            f"unknown {cls.__name__} key(s) {unknown}{suggest(unknown, names)}; "
+            f"allowed keys: {sorted(names)}"
+        )
     return cls(**merged)
+
+
+def suggest(unknown, allowed) -> str:
+    """``"; did you mean 'x'?"`` naming the allowed key closest to each unknown
+    key (difflib), or ``""`` when none is close."""
+    import difflib
+
+    allowed = sorted(str(a) for a in allowed)
+    pairs = []
+    for key in unknown:
+        close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
+        if close:
+            pairs.append(f"{close[0]!r} for {str(key)!r}" if len(unknown) > 1 else repr(close[0]))
+    return f"; did you mean {', '.join(pairs)}?" if pairs else ""
 
 
 def load_yaml(path: str | os.PathLike) -> dict:

@@ -12,7 +12,10 @@ Controls (as in the source thesis, table 5.1):
 | Space | pause / resume |
 | Escape | quit |
 
-A HUD shows speed, heading, throttle and rudder. Runs headless with
+A HUD shows speed, heading, throttle and rudder. Without a display (no X11
+or Wayland session: SDL falls back to its ``offscreen`` or ``dummy`` driver,
+which shows nothing) ``python -m boat_gym.play`` says so and exits with
+status 2; :class:`PlayApp` itself runs headless with
 ``SDL_VIDEODRIVER=dummy`` (for tests).
 """
 
@@ -20,10 +23,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 
-__all__ = ["PlayApp", "main"]
+__all__ = ["PlayApp", "main", "display_problem"]
+
+#: SDL video drivers that open no window
+HEADLESS_DRIVERS = ("offscreen", "dummy")
 
 
 class PlayApp:
@@ -143,6 +150,29 @@ class PlayApp:
         return math.atan2(self.obs[10], self.obs[11])
 
 
+def display_problem() -> str | None:
+    """Why no window can be shown here (pygame missing, or SDL's video driver
+    is a headless one), or None when a display is available."""
+    try:
+        import pygame
+    except ImportError:
+        return "play mode needs pygame: pip install 'boat_gym[play]'"
+    try:
+        pygame.display.init()
+        driver = pygame.display.get_driver()
+    except pygame.error as exc:
+        return f"no display: pygame cannot open one ({exc})"
+    finally:
+        pygame.display.quit()
+    if driver in HEADLESS_DRIVERS:
+        return (
+            f"no display: SDL's video driver is {driver!r}, which shows no window (run "
+            "python -m boat_gym.play in a desktop session, or with DISPLAY / WAYLAND_DISPLAY "
+            "set; for a video without a display use train/record.py)"
+        )
+    return None
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
         description="Drive a boat_gym boat with the keyboard and mouse."
@@ -154,6 +184,10 @@ def main(argv=None) -> None:
     parser.add_argument("--no-wake", action="store_true", help="switch the wake off")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
+    problem = display_problem()
+    if problem is not None:
+        print(f"boat_gym.play: {problem}", file=sys.stderr)
+        raise SystemExit(2)
     kwargs = {}
     if args.sea_state is not None:
         kwargs["sea_state"] = args.sea_state

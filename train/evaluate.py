@@ -1,14 +1,26 @@
-"""Evaluate a trained policy: N episodes with the deterministic policy.
+"""Evaluate a trained policy or a baseline controller: N seeded episodes.
 
     python train/evaluate.py                                     # models/waypoint, 100 episodes
     python train/evaluate.py --model runs/wp --episodes 100 --output runs/wp/eval.json
     python train/evaluate.py --model runs/wp/checkpoints/ppo_400000_steps.zip --episodes 20
+    python train/evaluate.py --policy baseline --env boat_gym/PathFollow-v0   # the task's baseline
+    python train/evaluate.py --policy dp                         # dp on StationKeeping-v0
+
+``--policy`` picks what acts: ``model`` (the PPO model of ``--model``, the
+default), a baseline controller of :mod:`boat_gym.baselines` (``los``,
+``ilos``, ``dp``, ``autopilot``) or ``baseline`` (the ``--env`` task's own
+baseline). A baseline's default env is its first task (Waypoint-v0 for los
+and ilos).
 
 Reports the success rate with its 95% Wilson interval, mean and std of the
 return, mean episode length, the mean per-episode sum of every reward term
 (``info["reward_<term>"]``), the count of each termination reason
 (``success``, ``capsized``, ``out_of_area``, ``physics_error`` or
-``time_limit``) and every episode's seed, return, length and outcome.
+``time_limit``), the mean episode time in s (and that of the successful
+episodes), the task's own scores (the means over episodes of the task's
+``info`` entries at each episode's end, :data:`TASK_SCORES`, e.g.
+``mean_cross_track_error`` on PathFollow-v0) and every episode's seed,
+return, length and outcome.
 
 Reproducibility: episode ``k`` (0-based) starts from a reset seeded with
 ``seed + k`` (default seed 10000, away from the training seeds 0..n_envs-1),
@@ -42,10 +54,25 @@ from train.common import (
     wilson_interval,
 )
 
-__all__ = ["EVAL_SEED", "evaluate", "main"]
+__all__ = ["EVAL_SEED", "TASK_SCORES", "POLICIES", "evaluate", "main"]
 
 #: default seed of episode 0 (episode k uses EVAL_SEED + k)
 EVAL_SEED = 10_000
+#: task ``info`` entries averaged over the episodes' last steps (those the env has;
+#: ``heading_error`` as its magnitude)
+TASK_SCORES = (
+    "waypoint_index",
+    "mean_cross_track_error",
+    "path_progress",
+    "distance",
+    "heading_error",
+    "hold_time",
+    "mean_course_error",
+    "mean_speed_error",
+    "mean_slamming",
+)
+#: ``--policy`` choices: a trained model, a named baseline, the task's baseline
+POLICIES = ("model", "los", "ilos", "dp", "autopilot", "baseline")
 
 
 def evaluate(
@@ -56,23 +83,45 @@ def evaluate(
     env_id: str | None = None,
     env_kwargs: dict | None = None,
     deterministic: bool = True,
+    policy: str = "model",
 ) -> dict:
     """Run ``episodes`` episodes and return the summary (see the module doc).
 
     Args:
-        model: a model folder, a ``.zip`` or a loaded :class:`TrainedPolicy`.
+        model: a model folder, a ``.zip``, a loaded :class:`TrainedPolicy` or
+            a :class:`boat_gym.baselines.Baseline` (used when ``policy`` is
+            ``"model"``).
         seed: episode ``k`` is reset with ``seed + k``.
         n_envs: boats stepped together (speed only).
-        env_id, env_kwargs: default to the model's ``config.yaml``;
-            ``env_kwargs`` given here replace the config's entirely.
+        env_id, env_kwargs: default to the model's ``config.yaml`` (for a
+            baseline: its first task, the env defaults); ``env_kwargs``
+            given here replace the config's entirely.
+        policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
+            with the env's control step.
     """
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
+    from boat_gym import baselines
 
-    policy = model if isinstance(model, TrainedPolicy) else load_policy(model)
-    env_id = env_id or policy.env_id or DEFAULT_ENV_ID
-    env_kwargs = policy.env_kwargs if env_kwargs is None else dict(env_kwargs)
+    if policy not in POLICIES:
+        raise ValueError(f"policy must be one of {list(POLICIES)}, got {policy!r}")
+    if policy != "model":
+        actor = None
+        if env_id is None:
+            env_id = (
+                DEFAULT_ENV_ID if policy == "baseline" else baselines.BASELINES[policy].env_ids[0]
+            )
+        model = policy
+    elif isinstance(model, (TrainedPolicy, baselines.Baseline)):
+        actor = model
+    else:
+        actor = load_policy(model)
+    if actor is not None:
+        env_id = env_id or actor.env_id or DEFAULT_ENV_ID
+    if env_kwargs is None:
+        env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
+    env_kwargs = dict(env_kwargs)
     episodes = int(episodes)
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -80,6 +129,10 @@ def evaluate(
     t0 = time.perf_counter()
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **env_kwargs)
     venv = venv.unwrapped if hasattr(venv, "unwrapped") else venv
+    dt = float(venv.spec_cfg.physics.control_dt)
+    if actor is None:
+        actor = baselines.make_baseline(policy, env_id, dt=dt)
+    reset_memory = getattr(actor, "reset", None)
     try:
         obs, _ = venv.reset(seed=[seed + k for k in range(n)])
         slot_ep = list(range(n))  # which episode each boat runs (-1: idle)
@@ -88,8 +141,10 @@ def evaluate(
         length = np.zeros(n, dtype=np.int64)
         terms: dict[str, np.ndarray] = {}
         results: dict[int, dict] = {}
+        if reset_memory is not None:
+            reset_memory()
         while len(results) < episodes:
-            action = policy.act(obs, deterministic=deterministic)
+            action = actor.act(obs, deterministic=deterministic)
             obs, reward, term, trunc, info, _ = venv.step_same_step(action)
             ret += reward
             length += 1
@@ -111,6 +166,11 @@ def evaluate(
                         "length": int(length[i]),
                         "reason": reason,
                         "terms": {k: float(v[i]) for k, v in terms.items()},
+                        "scores": {
+                            k: float(abs(info[k][i]) if k == "heading_error" else info[k][i])
+                            for k in TASK_SCORES
+                            if k in info
+                        },
                     }
                 ret[i] = 0.0
                 length[i] = 0
@@ -125,6 +185,8 @@ def evaluate(
             if any(s is not None for s in reseed):
                 mask = np.array([s is not None for s in reseed])
                 obs, _ = venv.reset(seed=reseed, options={"reset_mask": mask})
+            if reset_memory is not None and len(ended):
+                reset_memory(ended)  # these boats start new episodes
     finally:
         venv.close()
     wall = time.perf_counter() - t0
@@ -137,10 +199,15 @@ def evaluate(
     for e in eps:
         reasons[e["reason"]] = reasons.get(e["reason"], 0) + 1
     term_names = sorted(eps[0]["terms"])
+    succ_lengths = [e["length"] for e in eps if e["success"]]
     return {
         "env_id": env_id,
         "env_kwargs": env_kwargs,
-        "model": str(model) if not isinstance(model, TrainedPolicy) else None,
+        "policy": policy if policy != "model" else getattr(actor, "name", None) or "model",
+        "policy_config": (
+            dict(actor.config.to_dict()) if isinstance(actor, baselines.Baseline) else None
+        ),
+        "model": str(model) if not isinstance(model, (TrainedPolicy, baselines.Baseline)) else None,
         "episodes": episodes,
         "deterministic": bool(deterministic),
         "seed": int(seed),
@@ -154,9 +221,13 @@ def evaluate(
         "return_std": float(returns.std()),
         "length_mean": float(lengths.mean()),
         "length_std": float(lengths.std()),
-        "success_length_mean": (
-            float(np.mean([e["length"] for e in eps if e["success"]])) if succ else None
-        ),
+        "success_length_mean": float(np.mean(succ_lengths)) if succ else None,
+        "control_dt": dt,
+        "episode_time_mean_s": float(lengths.mean() * dt),
+        "success_time_mean_s": float(np.mean(succ_lengths) * dt) if succ else None,
+        "task_scores_mean": {
+            k: float(np.mean([e["scores"][k] for e in eps])) for k in sorted(eps[0]["scores"])
+        },
         "reward_terms_mean": {
             k.removeprefix("reward_"): float(np.mean([e["terms"][k] for e in eps]))
             for k in term_names
@@ -164,7 +235,7 @@ def evaluate(
         "termination_reasons": dict(sorted(reasons.items())),
         "wall_time_s": round(wall, 2),
         "per_episode": [
-            {k: e[k] for k in ("episode", "seed", "success", "return", "length", "reason")}
+            {k: e[k] for k in ("episode", "seed", "success", "return", "length", "reason", "scores")}
             for e in eps
         ],
     }
@@ -172,26 +243,48 @@ def evaluate(
 
 def summary_line(res: dict) -> str:
     lo, hi = res["success_ci95"]
+    scores = ", ".join(f"{k} {v:.3g}" for k, v in res.get("task_scores_mean", {}).items())
     return (
-        f"{res['env_id']}: success {res['success_rate']:.2f} [{lo:.2f}, {hi:.2f}] over "
-        f"{res['episodes']} episodes; return {res['return_mean']:.1f} +- {res['return_std']:.1f}; "
-        f"length {res['length_mean']:.0f}; ends {res['termination_reasons']}; {res['wall_time_s']:.0f} s"
+        f"{res['env_id']} ({res.get('policy', 'model')}): success {res['success_rate']:.2f} "
+        f"[{lo:.2f}, {hi:.2f}] over {res['episodes']} episodes; return {res['return_mean']:.1f} "
+        f"+- {res['return_std']:.1f}; length {res['length_mean']:.0f} "
+        f"({res.get('episode_time_mean_s', float('nan')):.1f} s); scores: {scores}; "
+        f"ends {res['termination_reasons']}; {res['wall_time_s']:.0f} s"
     )
 
 
 def main(argv: list[str] | None = None) -> dict:
     ap = argparse.ArgumentParser(
-        description="Evaluate a trained boat_gym PPO policy (deterministic actions).",
+        description="Evaluate a trained boat_gym PPO policy (deterministic actions) or a "
+        "baseline controller over seeded episodes; prints a summary and writes the JSON.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    ap.add_argument("--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip")
-    ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument(
+        "--policy",
+        choices=POLICIES,
+        default="model",
+        help="what acts: the PPO model of --model, a boat_gym.baselines controller, or "
+        "'baseline' (the --env task's own: los, ilos, dp or autopilot)",
+    )
+    ap.add_argument(
+        "--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip (--policy model)"
+    )
+    ap.add_argument("--episodes", type=int, default=100, help="number of episodes")
     ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
-    ap.add_argument("--n-envs", type=int, default=16, help="boats stepped together")
-    ap.add_argument("--env", default=None, help="env id (default: the model's config)")
-    ap.add_argument("--stochastic", action="store_true", help="sample actions instead")
-    ap.add_argument("--output", default=None, help="write the JSON here")
-    ap.add_argument("--threads", type=int, default=1, help="torch threads")
+    ap.add_argument(
+        "--n-envs", type=int, default=16, help="boats stepped together (speed only, not results)"
+    )
+    ap.add_argument(
+        "--env",
+        default=None,
+        help="env id (default: the model's config; a baseline's first task; Waypoint-v0 for "
+        "'baseline')",
+    )
+    ap.add_argument(
+        "--stochastic", action="store_true", help="sample the model's actions instead of its mean"
+    )
+    ap.add_argument("--output", default=None, help="write the JSON summary to this path")
+    ap.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
     args = ap.parse_args(argv)
     set_torch_threads(args.threads)
     res = evaluate(
@@ -201,6 +294,7 @@ def main(argv: list[str] | None = None) -> dict:
         n_envs=args.n_envs,
         env_id=args.env,
         deterministic=not args.stochastic,
+        policy=args.policy,
     )
     print(summary_line(res))
     if args.output:

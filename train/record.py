@@ -1,11 +1,18 @@
-"""Record an mp4 of a rollout: a trained policy, random actions or a scripted
-P-controller, seen by the chase camera with the HUD (speed, heading,
-throttle / rudder).
+"""Record a video of a rollout: a trained policy, a baseline controller
+(:mod:`boat_gym.baselines`), random actions or a scripted P-controller, seen
+by the chase camera with the HUD (speed, heading, throttle / rudder).
 
     python train/record.py                                    # models/waypoint -> videos/waypoint.mp4
     python train/record.py --model runs/wp --output runs/wp/video.mp4 --seed 3
     python train/record.py --policy scripted --env-kwargs sea_state:0 --steps 200
     python train/record.py --policy random --width 320 --height 240
+    python train/record.py --policy dp                        # StationKeeping-v0's baseline
+    python train/record.py --gif --width 320 --height 240     # videos/waypoint.gif, for a README
+
+Videos are H.264 mp4 files (browsers play them) when imageio-ffmpeg is
+installed (``pip install 'boat_gym[video]'``), else OpenCV's mp4v
+(``--codec``); an output path ending in ``.gif``, or ``--gif``, writes an
+animated GIF.
 
 Without ``--steps`` one episode is recorded (up to the env's time limit);
 with ``--steps N`` exactly N control steps are (a new episode starts when
@@ -33,7 +40,11 @@ import numpy as np
 
 from train.common import DEFAULT_ENV_ID, DEFAULT_MODEL_DIR, REPO_ROOT, load_policy
 
-__all__ = ["scripted_action", "make_actor", "rollout_frames", "record", "main"]
+__all__ = ["POLICIES", "scripted_action", "make_actor", "rollout_frames", "record", "main"]
+
+#: ``--policy`` choices
+POLICIES = ("model", "random", "scripted", "los", "ilos", "dp", "autopilot", "baseline")
+_BASELINE_NAMES = POLICIES[3:]
 
 
 def scripted_action(obs: np.ndarray) -> np.ndarray:
@@ -44,8 +55,14 @@ def scripted_action(obs: np.ndarray) -> np.ndarray:
 
 def make_actor(policy, env, seed: int = 0, trained=None) -> Callable[[np.ndarray], np.ndarray]:
     """``act(obs) -> action`` for ``"random"`` (the env's action space, seeded),
-    ``"scripted"`` (:func:`scripted_action`) or a trained policy (deterministic;
-    ``trained`` is the loaded :class:`train.common.TrainedPolicy`)."""
+    ``"scripted"`` (:func:`scripted_action`), a baseline name (the
+    :class:`boat_gym.baselines.Baseline` itself, whose ``reset()`` starts an
+    episode) or a trained policy (deterministic; ``trained`` is the loaded
+    :class:`train.common.TrainedPolicy`)."""
+    if str(policy) in _BASELINE_NAMES:
+        from boat_gym.baselines import make_baseline
+
+        return make_baseline(str(policy), env.spec.id if env.spec else None, env=env)
     if str(policy) == "random":
         env.action_space.seed(seed)
         return lambda obs: env.action_space.sample()
@@ -70,7 +87,10 @@ def rollout_frames(
     ``stats`` (if given) receives episodes, returns and successes."""
     stats = stats if stats is not None else {}
     stats.update(episodes=[], steps=0)
+    reset_memory = getattr(act, "reset", None)
     obs, _ = env.reset(seed=seed)
+    if reset_memory is not None:
+        reset_memory()
     yield env.unwrapped.render_frame(width, height, camera=camera, hud=True)
     ret, n = 0.0, 0
     while steps is None or stats["steps"] < steps:
@@ -92,6 +112,8 @@ def rollout_frames(
                 yield env.unwrapped.render_frame(width, height, camera=camera, hud=True)
                 return
             obs, _ = env.reset()
+            if reset_memory is not None:
+                reset_memory()
             ret, n = 0.0, 0
         yield env.unwrapped.render_frame(width, height, camera=camera, hud=True)
 
@@ -108,26 +130,39 @@ def record(
     seed: int = 0,
     camera: str | None = None,
     stats: dict | None = None,
+    codec: str = "auto",
+    gif: bool = False,
 ) -> tuple[str, int]:
     """Write the video; returns ``(path, number of frames)``.
 
     Args:
-        policy: model folder / ``.zip``, ``"random"`` or ``"scripted"``.
-        output: the mp4 (default ``videos/<task>.mp4``, or ``video.mp4`` in
-            the model folder when that is not the shipped default).
-        env_id, env_kwargs: default to the model's config (Waypoint-v0 and
-            the env defaults for random / scripted); ``env_kwargs`` given here
-            are merged over the config's.
+        policy: model folder / ``.zip``, ``"random"``, ``"scripted"`` or a
+            baseline (``"los"``, ``"ilos"``, ``"dp"``, ``"autopilot"``,
+            ``"baseline"``: the env's own).
+        output: the mp4 or ``.gif`` (default ``videos/<task>.mp4``, or
+            ``video.mp4`` in the model folder when that is not the shipped
+            default; ``.gif`` instead with ``gif``).
+        env_id, env_kwargs: default to the model's config (for a baseline its
+            first task; Waypoint-v0 and the env defaults for random /
+            scripted / baseline); ``env_kwargs`` given here are merged over
+            the config's.
         steps: control steps to record (None: one episode).
         fps: default the env's ``render_fps``.
         camera: ``"chase"`` or ``"top"`` (default: the env's, chase).
+        codec: mp4 codec (:data:`boat_gym.render.video.CODECS`).
+        gif: write an animated GIF (the default output's suffix ``.gif``).
     """
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
     from boat_gym.render import Camera, write_video
 
-    trained = None if str(policy) in ("random", "scripted") else load_policy(policy)
+    from boat_gym.baselines import BASELINES
+
+    named = str(policy) in ("random", "scripted", *_BASELINE_NAMES)
+    trained = None if named else load_policy(policy)
+    if env_id is None and str(policy) in BASELINES:
+        env_id = BASELINES[str(policy)].env_ids[0]
     env_id = env_id or (trained.env_id if trained else None) or DEFAULT_ENV_ID
     kwargs = {**(trained.env_kwargs if trained else {}), **(env_kwargs or {})}
     env = gym.make(env_id, **kwargs)
@@ -139,6 +174,8 @@ def record(
             output = p / "video.mp4"
         else:
             output = REPO_ROOT / "videos" / f"{task}.mp4"
+        if gif:
+            output = Path(output).with_suffix(".gif")
     cam = None
     if camera is not None:
         o = env.unwrapped.spec_cfg.options
@@ -150,7 +187,7 @@ def record(
     try:
         frames = rollout_frames(env, act, steps, width, height, seed, cam, stats)
         counter = _Counter(frames)
-        path = write_video(counter, output, fps=fps)
+        path = write_video(counter, output, fps=fps, codec=codec)
     finally:
         env.close()
     stats["frames"] = counter.n
@@ -174,14 +211,29 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
     from train.ppo import parse_overrides
 
     ap = argparse.ArgumentParser(
-        description="Record an mp4 of a boat_gym rollout (chase camera, HUD).",
+        description="Record a video (H.264 mp4, or a GIF) of a boat_gym rollout (chase camera, HUD).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     ap.add_argument("--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip")
-    ap.add_argument("--policy", choices=("model", "random", "scripted"), default="model")
+    ap.add_argument(
+        "--policy",
+        choices=POLICIES,
+        default="model",
+        help="what acts: --model's PPO policy, random actions, the scripted P-controller, a "
+        "boat_gym.baselines controller or 'baseline' (the --env task's own)",
+    )
     ap.add_argument("--env", default=None, help="env id (default: the model's config)")
     ap.add_argument("--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE")
-    ap.add_argument("--output", default=None, help="mp4 path (default videos/<task>.mp4)")
+    ap.add_argument(
+        "--output", default=None, help="mp4 or .gif path (default videos/<task>.mp4 or .gif)"
+    )
+    ap.add_argument("--gif", action="store_true", help="write an animated GIF (for READMEs)")
+    ap.add_argument(
+        "--codec",
+        choices=("auto", "h264", "mp4v"),
+        default="auto",
+        help="mp4 codec: auto is H.264 with imageio-ffmpeg installed, else mp4v",
+    )
     ap.add_argument("--steps", type=int, default=None, help="control steps (default: one episode)")
     ap.add_argument("--width", type=int, default=640)
     ap.add_argument("--height", type=int, default=480)
@@ -203,6 +255,8 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
         seed=args.seed,
         camera=args.camera,
         stats=stats,
+        codec=args.codec,
+        gif=args.gif,
     )
     for e in stats.get("episodes", []):
         print(f"episode: return {e['return']:.1f}, {e['length']} steps, {e['reason'] or 'running'}")

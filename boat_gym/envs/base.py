@@ -33,6 +33,7 @@ from boat_gym.config import (
     from_dict,
     load_yaml,
     param,
+    suggest,
 )
 from boat_gym.world import World, quat_to_matrix
 
@@ -153,7 +154,10 @@ def resolve_config(task_config_cls, config=None, **kwargs) -> EnvSpec:
             unknown.append(key)
     if unknown:
         allowed = sorted(set(owners) | task_fields | {"physics", "randomization", "config"})
-        raise ValueError(f"unknown env key(s) {sorted(unknown)}; allowed keys: {allowed}")
+        raise ValueError(
+            f"unknown env key(s) {sorted(unknown)}{suggest(sorted(unknown), allowed)}; "
+            f"allowed keys: {allowed}"
+        )
     return EnvSpec(
         sea=from_dict(SeaConfig, sections["sea"]),
         boat=from_dict(BoatConfig, sections["boat"]),
@@ -481,6 +485,16 @@ def unbatch(info: dict, b: int = 0) -> dict:
     return out
 
 
+def _warn_no_render_mode(env) -> None:
+    """Gymnasium's warning for ``render()`` on an env made without a render mode."""
+    env_id = env.spec.id if getattr(env, "spec", None) is not None else type(env).__name__
+    gym.logger.warn(
+        "You are calling render method without specifying any render mode. "
+        "You can specify the render_mode at initialization, "
+        f'e.g. gym.make("{env_id}", render_mode="rgb_array")'
+    )
+
+
 class BoatEnv(gym.Env):
     """Base Gymnasium env: one boat, one task (see the task envs' docstrings)."""
 
@@ -521,7 +535,8 @@ class BoatEnv(gym.Env):
         return obs[0]
 
     def render(self):
-        if self.render_mode != "rgb_array":
+        if self.render_mode is None:
+            _warn_no_render_mode(self)
             return None
         o = self.spec_cfg.options
         return self.core.render_frame(0, o.render_width, o.render_height)

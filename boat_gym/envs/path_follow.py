@@ -303,6 +303,24 @@ class PathFollowEnv(BoatEnv):
     ``initial_offset`` m, heading along the path's first tangent within
     ``initial_heading_error`` rad, at ``initial_speed`` (default at rest).
 
+    ## Reset Options
+
+    ``reset(seed=None, options=None)``: ``options`` (every key optional) set
+    this episode's values instead of the ``randomization`` draws:
+
+    | key | unit | meaning |
+    |-----|------|---------|
+    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
+    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
+    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
+    | current | m/s | (x, y) water current, world frame, each within 5 |
+    | sea_state | - | WMO code 0-6 (a new sea) |
+    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
+    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
+
+    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
+    only those sub-envs).
+
     ## Episode End
 
     Terminated when the closest point comes within ``end_tolerance`` m of the

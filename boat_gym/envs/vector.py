@@ -20,7 +20,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from boat_gym.envs.base import BoatCore, resolve_config, validate_actions
+from boat_gym.envs.base import BoatCore, _warn_no_render_mode, resolve_config, validate_actions
 from boat_gym.envs.waypoint import WaypointTask
 
 __all__ = ["BoatVectorEnv", "WaypointVectorEnv", "make_vector"]
@@ -78,6 +78,7 @@ class BoatVectorEnv(VectorEnv):
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._was_reset = np.zeros(self.num_envs, dtype=bool)
 
     # ------------------------------------------------------------------ seeding
     def _seed(self, seed) -> None:
@@ -119,10 +120,19 @@ class BoatVectorEnv(VectorEnv):
         if len(idx) == 0:
             return
         self.core.reset_boats(idx, [self._rngs[i] for i in idx], options)
+        self._was_reset[idx] = True
         self._elapsed[idx] = 0
         self._autoreset[idx] = False
 
+    def _check_reset(self) -> None:
+        if not self._was_reset.all():
+            never = np.flatnonzero(~self._was_reset).tolist()
+            raise gym.error.ResetNeeded(
+                f"Cannot call step() before reset(): sub-env(s) {never} were never reset"
+            )
+
     def step(self, actions):
+        self._check_reset()
         a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
         # next-step autoreset: sub-envs that ended last step restart now and
         # report their first observation (reward 0, not terminated)
@@ -160,6 +170,7 @@ class BoatVectorEnv(VectorEnv):
         Returns ``(obs, reward, terminated, truncated, info, final_obs)``;
         ``final_obs`` is the batch of observations *before* the resets.
         """
+        self._check_reset()
         a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
         reward, terms, success, done, reason = self.core.step(a)
         self._elapsed += 1
@@ -176,7 +187,8 @@ class BoatVectorEnv(VectorEnv):
         return obs, reward.astype(np.float64), done, truncated, info, final_obs
 
     def render(self):
-        if self.render_mode != "rgb_array":
+        if self.render_mode is None:
+            _warn_no_render_mode(self)
             return None
         o = self.spec_cfg.options
         return tuple(
