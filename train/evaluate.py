@@ -253,7 +253,8 @@ def summary_line(res: dict) -> str:
     )
 
 
-def main(argv: list[str] | None = None) -> dict:
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of :func:`main` (every argument with its help)."""
     ap = argparse.ArgumentParser(
         description="Evaluate a trained boat_gym PPO policy (deterministic actions) or a "
         "baseline controller over seeded episodes; prints a summary and writes the JSON.",
@@ -285,7 +286,11 @@ def main(argv: list[str] | None = None) -> dict:
     )
     ap.add_argument("--output", default=None, help="write the JSON summary to this path")
     ap.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> dict:
+    args = build_parser().parse_args(argv)
     set_torch_threads(args.threads)
     res = evaluate(
         args.model,

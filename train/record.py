@@ -150,7 +150,7 @@ def record(
         fps: default the env's ``render_fps``.
         camera: ``"chase"`` or ``"top"`` (default: the env's, chase).
         codec: mp4 codec (:data:`boat_gym.render.video.CODECS`).
-        gif: write an animated GIF (the default output's suffix ``.gif``).
+        gif: write an animated GIF (``output``'s suffix becomes ``.gif``).
     """
     import gymnasium as gym
 
@@ -174,8 +174,8 @@ def record(
             output = p / "video.mp4"
         else:
             output = REPO_ROOT / "videos" / f"{task}.mp4"
-        if gif:
-            output = Path(output).with_suffix(".gif")
+    if gif:
+        output = Path(output).with_suffix(".gif")
     cam = None
     if camera is not None:
         o = env.unwrapped.spec_cfg.options

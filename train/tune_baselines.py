@@ -39,12 +39,13 @@ OBJECTIVES = {
     "boat_gym/Seakeeping-v0": "mean_course_error",
 }
 
-#: the grids the shipped gains were chosen from
+#: the grids the shipped gains were chosen from (16 episodes each, seeds 20000 + k;
+#: the fields not in a grid at their defaults)
 DEFAULT_GRIDS = {
-    "los": {"lookahead": [5.0, 8.0, 12.0], "heading_kp": [1.0, 1.5, 2.5]},
-    "ilos": {"lookahead": [6.0, 8.0, 12.0], "sigma": [0.2, 0.5, 1.0]},
-    "dp": {"surge_kp": [0.05, 0.1], "sway_kp": [0.03, 0.06], "steerage_throttle": [0.05, 0.15]},
-    "autopilot": {"heading_kp": [1.0, 1.5, 2.5], "speed_kp": [0.2, 0.4]},
+    "los": {"heading_kp": [1.5, 3.0, 5.0, 8.0], "lookahead": [8.0, 12.0]},
+    "ilos": {"sigma": [0.2, 0.5, 1.0]},
+    "dp": {"surge_kp": [0.05, 0.15], "steerage_throttle": [0.05, 0.2]},
+    "autopilot": {"heading_kp": [1.5, 4.0, 8.0], "heading_kd": [0.3, 0.8]},
 }
 
 

@@ -18,7 +18,7 @@ class AutopilotConfig(_Validated):
     """Gains of the heading and speed loops (rudder and throttle are fractions
     of their full range, 1 = full)."""
 
-    heading_kp: float = param(1.5, "1/rad", "rudder per rad of heading error", 0.0, 100.0)
+    heading_kp: float = param(4.0, "1/rad", "rudder per rad of heading error", 0.0, 100.0)
     heading_ki: float = param(0.05, "1/(rad s)", "rudder per rad s of integrated heading error", 0.0, 100.0)
     heading_kd: float = param(0.8, "s/rad", "rudder per rad/s of yaw rate (damping)", 0.0, 100.0)
     heading_i_limit: float = param(0.3, "", "largest rudder from the heading integral", 0.0, 1.0)
@@ -85,7 +85,7 @@ class Autopilot(Baseline):
     the commanded speed ``U_d`` is observed too (feedforward), and the yaw
     rate ``r`` (rad/s) damps the heading loop::
 
-        rudder   = clip(1.5 e_c + 0.05 int(e_c) dt - 0.8 r, -1, 1)
+        rudder   = clip(4 e_c + 0.05 int(e_c) dt - 0.8 r, -1, 1)
         throttle = clip(0.08 U_d + 0.3 e_U + 0.1 int(e_U) dt, -1, 1)
 
     Reads observation entries 5 (r), 12 (course error), 13 (speed error)

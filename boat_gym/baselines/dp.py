@@ -29,9 +29,13 @@ class DPConfig(AutopilotConfig):
     sway_kd: float = param(0.2, "rad s/m", "heading offset per m/s of sway speed", 0.0, 100.0)
     sway_limit: float = param(0.25, "rad", "largest heading offset from the target heading", 0.0, 1.5)
     steerage_throttle: float = param(
-        0.1, "", "smallest |throttle| while the heading error exceeds steerage_error", 0.0, 1.0
-    )
+        0.2, "", "back-and-fill throttle amplitude while the heading error exceeds steerage_error",
+        0.0, 1.0,
+    )  # fmt: skip
     steerage_error: float = param(0.15, "rad", "heading error that calls for steerage", 0.0, 3.2)
+    steerage_period: float = param(
+        1.5, "s", "back-and-fill cycle: ahead for its first third, astern for the rest", 0.1, 60.0
+    )
 
 
 class DynamicPositioning(Baseline):
@@ -56,12 +60,16 @@ class DynamicPositioning(Baseline):
     PID on ``e_psi = e_h + delta``; its sign follows the applied throttle's
     (entry 17), since reversing the engine reverses the turn)::
 
-        rudder = clip(1.5 e_psi + 0.05 int(e_psi) dt - 0.8 r, -1, 1)
+        rudder = clip(4 e_psi + 0.05 int(e_psi) dt - 0.8 r, -1, 1)
 
-    The engine is the only source of yaw moment, so while ``|e_psi|`` exceeds
-    ``steerage_error`` (0.15 rad) the throttle is at least
-    ``steerage_throttle`` (0.1) in magnitude, ahead unless the station is
-    astern by more than 1 m.
+    **Steerage.** The engine is the only source of yaw moment, and holding
+    against a weak current needs little thrust, so while ``|e_psi|`` exceeds
+    ``steerage_error`` (0.15 rad) the boat *backs and fills* (the single-screw
+    turn on the spot): ``steerage_throttle`` (0.2) is added ahead for the
+    first third of every ``steerage_period`` (1.5 s) and taken off (astern)
+    for the rest. Astern thrust is half of ahead thrust (``reverse_fraction``
+    0.5), so the surge pushes cancel over a cycle while the rudder, whose
+    sign follows the throttle's, turns the bow the same way in both phases.
     """
 
     name = "dp"
@@ -92,11 +100,13 @@ class DynamicPositioning(Baseline):
         self.loops.resize(n)
         self.surge.resize(n)
         self.sway.resize(n)
+        self.phase = np.zeros(n)  # s into the back-and-fill cycle
 
     def _reset(self, mask) -> None:
         self.loops.reset(mask)
         self.surge.reset(mask)
         self.sway.reset(mask)
+        self.phase[mask] = 0.0
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         c = self.config
@@ -106,8 +116,8 @@ class DynamicPositioning(Baseline):
         delta = self.sway(y, self.dt, rate=obs[:, i["v"]])
         e_psi = np.arctan2(obs[:, i["sin_he"]], obs[:, i["cos_he"]]) + delta
         need = np.abs(e_psi) > c.steerage_error
-        ahead = np.where(x < -1.0, -1.0, 1.0)
-        floor = c.steerage_throttle
-        thr = np.where(need & (np.abs(thr) < floor), ahead * floor, thr)
+        self.phase = np.where(need, (self.phase + self.dt) % c.steerage_period, 0.0)
+        fill = np.where(self.phase < c.steerage_period / 3.0, 1.0, -1.0)
+        thr = np.clip(thr + np.where(need, c.steerage_throttle * fill, 0.0), -1.0, 1.0)
         rud = self.loops.rudder(e_psi, obs[:, i["r"]], self.dt, obs[:, i["throttle"]])
         return np.stack([thr, rud], axis=1)
