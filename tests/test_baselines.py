@@ -191,4 +191,6 @@ def test_dp_backs_and_fills_to_turn_on_the_spot():
     # 15 steps of 0.1 s per cycle: ahead while the phase is below 0.5 s, astern after
     expect = [0.2 if ((k + 1) * 0.1) % 1.5 < 0.5 else -0.2 for k in range(30)]
     np.testing.assert_allclose(thr, expect, atol=1e-6)
-    assert np.mean(np.where(np.array(thr) > 0, 1.0, -0.5) * np.abs(thr)) == pytest.approx(0.0, abs=0.02)
+    assert np.mean(np.where(np.array(thr) > 0, 1.0, -0.5) * np.abs(thr)) == pytest.approx(
+        0.0, abs=0.02
+    )

@@ -235,7 +235,10 @@ def evaluate(
         "termination_reasons": dict(sorted(reasons.items())),
         "wall_time_s": round(wall, 2),
         "per_episode": [
-            {k: e[k] for k in ("episode", "seed", "success", "return", "length", "reason", "scores")}
+            {
+                k: e[k]
+                for k in ("episode", "seed", "success", "return", "length", "reason", "scores")
+            }
             for e in eps
         ],
     }

@@ -155,9 +155,8 @@ def record(
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
-    from boat_gym.render import Camera, write_video
-
     from boat_gym.baselines import BASELINES
+    from boat_gym.render import Camera, write_video
 
     named = str(policy) in ("random", "scripted", *_BASELINE_NAMES)
     trained = None if named else load_policy(policy)

@@ -19,7 +19,9 @@ class AutopilotConfig(_Validated):
     of their full range, 1 = full)."""
 
     heading_kp: float = param(4.0, "1/rad", "rudder per rad of heading error", 0.0, 100.0)
-    heading_ki: float = param(0.05, "1/(rad s)", "rudder per rad s of integrated heading error", 0.0, 100.0)
+    heading_ki: float = param(
+        0.05, "1/(rad s)", "rudder per rad s of integrated heading error", 0.0, 100.0
+    )
     heading_kd: float = param(0.8, "s/rad", "rudder per rad/s of yaw rate (damping)", 0.0, 100.0)
     heading_i_limit: float = param(0.3, "", "largest rudder from the heading integral", 0.0, 1.0)
     speed_kp: float = param(0.3, "s/m", "throttle per m/s of speed error", 0.0, 100.0)

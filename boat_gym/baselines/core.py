@@ -128,7 +128,9 @@ class Baseline:
 
         env_id = env_id or self.env_ids[0]
         if env_id not in self.env_ids:
-            raise ValueError(f"env_id for {self.name} must be one of {list(self.env_ids)}, got {env_id!r}")
+            raise ValueError(
+                f"env_id for {self.name} must be one of {list(self.env_ids)}, got {env_id!r}"
+            )
         if not (isinstance(dt, (int, float)) and 0.0 < dt <= 10.0):
             raise ValueError(f"dt must be a control step in (0, 10] s, got {dt!r}")
         self.env_id = env_id

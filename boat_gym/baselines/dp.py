@@ -24,10 +24,16 @@ class DPConfig(AutopilotConfig):
     surge_ki: float = param(0.01, "1/(m s)", "throttle per m s of integrated offset", 0.0, 100.0)
     surge_kd: float = param(0.3, "s/m", "throttle per m/s of surge speed (damping)", 0.0, 100.0)
     surge_i_limit: float = param(0.3, "", "largest throttle from the surge integral", 0.0, 1.0)
-    sway_kp: float = param(0.05, "rad/m", "heading offset per m of sideways station offset", 0.0, 10.0)
-    sway_ki: float = param(0.005, "rad/(m s)", "heading offset per m s of integrated offset", 0.0, 10.0)
+    sway_kp: float = param(
+        0.05, "rad/m", "heading offset per m of sideways station offset", 0.0, 10.0
+    )
+    sway_ki: float = param(
+        0.005, "rad/(m s)", "heading offset per m s of integrated offset", 0.0, 10.0
+    )
     sway_kd: float = param(0.2, "rad s/m", "heading offset per m/s of sway speed", 0.0, 100.0)
-    sway_limit: float = param(0.25, "rad", "largest heading offset from the target heading", 0.0, 1.5)
+    sway_limit: float = param(
+        0.25, "rad", "largest heading offset from the target heading", 0.0, 1.5
+    )
     steerage_throttle: float = param(
         0.2, "", "back-and-fill throttle amplitude while the heading error exceeds steerage_error",
         0.0, 1.0,

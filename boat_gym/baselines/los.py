@@ -179,7 +179,9 @@ class LOSGuidance(Baseline):
         if self.waypoint_mode:
             e_psi = np.where(along <= delta, bearing, e_psi)
         speed = np.hypot(obs[:, i["u"]], obs[:, i["v"]])
-        u_d = c.cruise_speed * (1.0 - c.turn_slowdown * np.minimum(np.abs(e_psi) / (np.pi / 2), 1.0))
+        u_d = c.cruise_speed * (
+            1.0 - c.turn_slowdown * np.minimum(np.abs(e_psi) / (np.pi / 2), 1.0)
+        )
         thr = self.loops.throttle(u_d, speed, self.dt)
         rud = self.loops.rudder(e_psi, obs[:, i["r"]], self.dt)
         return np.stack([thr, rud], axis=1)
