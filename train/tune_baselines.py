@@ -44,7 +44,9 @@ OBJECTIVES = {
 DEFAULT_GRIDS = {
     "los": {"heading_kp": [1.5, 3.0, 5.0, 8.0], "lookahead": [8.0, 12.0]},
     "ilos": {"sigma": [0.2, 0.5, 1.0]},
-    "dp": {"surge_kp": [0.05, 0.15], "steerage_throttle": [0.05, 0.2]},
+    # dp: every combination held 0-2 of 16 episodes on the default sea (within noise);
+    # steerage_throttle 0.2 is kept for its steadier heading on calm water
+    "dp": {"sway_limit": [0.1, 0.25], "steerage_throttle": [0.1, 0.2]},
     "autopilot": {"heading_kp": [1.5, 4.0, 8.0], "heading_kd": [0.3, 0.8]},
 }
 
