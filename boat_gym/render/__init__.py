@@ -1,11 +1,11 @@
 """Headless software renderer (Taichi kernels): water, wake foam, hulls, sky,
-task markers; chase and top-down cameras; mp4 output."""
+task markers; chase and top-down cameras; H.264 mp4 and GIF output."""
 
 import boat_gym._taichi  # noqa: F401  (Taichi's banner to stderr)
 from boat_gym.render.camera import Camera, CameraFrame, camera_frame, heading, project_points
 from boat_gym.render.mesh import default_boat_mesh
 from boat_gym.render.renderer import RenderConfig, Renderer, draw_hud
-from boat_gym.render.video import video_frame_count, write_video
+from boat_gym.render.video import video_codec, video_frame_count, write_gif, write_video
 
 __all__ = [
     "Camera",
@@ -17,6 +17,8 @@ __all__ = [
     "draw_hud",
     "heading",
     "project_points",
+    "video_codec",
     "video_frame_count",
+    "write_gif",
     "write_video",
 ]
