@@ -85,3 +85,30 @@ def test_boat_pitches_and_rolls_in_a_sea():
     # waves from 0.6 rad off the bow: both roll and pitch are excited
     assert np.std(rates[:, 0]) > 0.02 and np.std(rates[:, 1]) > 0.02
     assert np.all(np.isfinite(w.state_np))
+
+
+@pytest.mark.parametrize("sea_state", [3, 4, 5, 6])
+def test_hs_where_the_hulls_sample_the_sea(sea_state):
+    """4 std(h) of the envs' surface (World.surface_height: the bilinear
+    sampler the hull reads) within 5 % of the Pierson-Moskowitz Hs, at random
+    points and at the grid points, at the default ocean settings (N = 64,
+    choppiness 1): the interpolation gain puts them at ~0.97 and ~1.03; 16
+    worlds at 3 times hold the realisations' ~4 % scatter to ~1 %."""
+    from boat_gym.config import SeaConfig
+    from boat_gym.envs.sim import build_world
+    from boat_gym.water.spectrum import pm_significant_wave_height, sea_state_wind_speed
+
+    b = 16
+    sea = SeaConfig(sea_state=sea_state, wake=False)
+    w = build_world(b, sea, BoatConfig(), PhysicsConfig(), seeds=list(range(100, 100 + b)))
+    amb = w.water.ambient
+    n, patch = amb.resolution, amb.patch_size
+    rng = np.random.default_rng(0)
+    rand, nodes = [], []
+    for t in (0.0, 7.3, 19.1):
+        w.time[:] = t
+        rand.append(w.surface_height(rng.uniform(0.0, patch, size=(b, 1000, 2))))
+        nodes.append(w.surface_height(rng.integers(0, n, size=(b, 1000, 2)) * (patch / n)))
+    hs = pm_significant_wave_height(sea_state_wind_speed(sea_state))
+    assert 4.0 * np.std(rand) == pytest.approx(hs, rel=0.05)
+    assert 4.0 * np.std(nodes) == pytest.approx(hs, rel=0.05)

@@ -98,6 +98,8 @@ def build_world(
                 map_resolution=sea.wake_resolution,
                 map_size=sea.wake_size,
                 damping_time=sea.wake_damping_time,
+                silhouette_resolution=sea.wake_silhouette,
+                min_amplitude=sea.wake_min_amplitude,
                 hull_window=window,
             ),
         )

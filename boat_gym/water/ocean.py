@@ -188,6 +188,12 @@ class Ocean:
         normals: keep ``normal_maps`` (``(W, N, N, 3)``) up to date in every
             ``advance`` (one more launch); otherwise :meth:`normal_map`
             computes them on request.
+        interpolation_gain: scale each mode's variance by
+            ``spectrum.bilinear_gain`` (default True), so that 4 std(h) of
+            the bilinearly interpolated surface (what ``surface_sample``, the
+            hull and height queries read) is the calibrated Hs; False:
+            the grid points hold it (``significant_wave_height`` is the
+            calibrated value either way).
 
     Attributes:
         maps: ``(W, N, N, 4)`` of ``[h, dh/dt, Dx, Dy]`` (m, m/s, m, m) at
@@ -222,6 +228,7 @@ class Ocean:
         gravity: float = _spec.GRAVITY,
         fft_backend: str = "auto",
         normals: bool = False,
+        interpolation_gain: bool = True,
     ) -> None:
         backend.init()
         if isinstance(num_worlds, bool) or not isinstance(num_worlds, (int, np.integer)):
@@ -235,6 +242,10 @@ class Ocean:
         self.choppiness = check_real("choppiness", choppiness, 0.0)
         self.against_wind = check_real("against_wind", against_wind, 0.0, 1.0)
         self.small_wave_length = check_real("small_wave_length", small_wave_length, 0.0)
+        if not isinstance(interpolation_gain, (bool, np.bool_)):
+            raise ValueError(f"interpolation_gain must be a bool, got {interpolation_gain!r}")
+        self.interpolation_gain = bool(interpolation_gain)
+        self._gain = _spec.bilinear_gain(self.resolution)
         self.wind_speed = _per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
         self.wind_direction = _per_world("wind_direction", wind_direction, self.num_worlds)
         if patch_size is None:
@@ -405,8 +416,10 @@ class Ocean:
                 self.small_wave_length,
                 self.gravity,
             )
-            h0[a] = _spec.draw_amplitudes(p, rng)
             hs[a] = 4.0 * np.sqrt(np.sum(p + _spec.mirror(p)))
+            if self.interpolation_gain:
+                p = p * self._gain
+            h0[a] = _spec.draw_amplitudes(p, rng)
         self._set_amplitudes(worlds, h0)
         self._design_hs[worlds] = hs
 

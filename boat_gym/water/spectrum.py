@@ -63,6 +63,7 @@ __all__ = [
     "wave_vectors",
     "mirror",
     "calibrated_spectrum",
+    "bilinear_gain",
     "draw_amplitudes",
     "height_spectrum",
     "check_real",
@@ -245,6 +246,37 @@ def calibrated_spectrum(
     total = np.sum(p + mirror(p))
     p *= (hs / 4.0) ** 2 / total
     return p
+
+
+#: most variance gain :func:`bilinear_gain` gives one mode
+MAX_BILINEAR_GAIN = 4.0
+#: exponent of :func:`bilinear_gain`: 1 would make the interpolated field's
+#: variance exact and the grid points' about 10 % (Hs 5 %) high at N = 64;
+#: 0.8 splits the difference (with choppiness 1 at the envs' N = 64: Hs at
+#: random points 0.966, at grid points 1.027 of the calibrated value)
+BILINEAR_GAIN_EXPONENT = 0.8
+
+
+def bilinear_gain(n: int) -> np.ndarray:
+    """Variance gain ``G(k) = T(k)^-beta``, ``(N, N)`` in natural order, that
+    pre-compensates the smoothing of periodic bilinear interpolation
+    (beta = :data:`BILINEAR_GAIN_EXPONENT`).
+
+    A mode ``exp(i k . x)`` read bilinearly at a uniformly random point of a
+    grid of spacing ``d`` keeps, on average, the fraction
+    ``T(k) = (2 + cos(kx d)) / 3 * (2 + cos(ky d)) / 3`` of its variance (1 at
+    the grid points; 1/3 per axis at the Nyquist frequency): the mean over
+    ``u`` in [0, 1] of ``|(1 - u) + u exp(i k d)|^2``. Scaling ``P(k)`` by
+    ``1 / T`` would make the expected variance of the interpolated field,
+    which the hull and ``water_height`` read, the calibrated
+    ``(Hs / 4)^2``, but the grid points (which the renderer draws) would then
+    hold ``sum P / T``; ``beta < 1`` shares the error between the two. The
+    gain is capped at :data:`MAX_BILINEAR_GAIN` near Nyquist. It depends only
+    on ``k d`` (2 pi n / N per axis), not on the patch size.
+    """
+    ang = 2.0 * np.pi * np.fft.fftfreq(n)
+    t = (2.0 + np.cos(ang)) / 3.0
+    return np.minimum(1.0 / np.outer(t, t), MAX_BILINEAR_GAIN) ** BILINEAR_GAIN_EXPONENT
 
 
 def draw_amplitudes(p: np.ndarray, rng: np.random.Generator) -> np.ndarray:

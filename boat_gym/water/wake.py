@@ -46,6 +46,7 @@ __all__ = ["WakeConfig", "Wake", "particle_displacement", "GRAVITY"]
 GRAVITY = 9.81
 
 _FILTERS = ("footprint", "exact")
+_WEAK_SPLITS = ("keep", "drop")
 #: most texels of the filter radius r / cell
 MAX_HALO = 64
 
@@ -61,8 +62,16 @@ class WakeConfig:
     speed: particle speed c, m/s, in (0, 100], or None for the deep-water
         phase speed of wavelength 2r, ``sqrt(g r / pi)`` (default; 2.50 m/s
         at r = 2 m). See :attr:`particle_speed`.
-    min_amplitude: particles (new, children, or damped) with |a| below this
-        are dropped, m, in [0, 1]. Default 1e-4.
+    min_amplitude: a_min, m, in [0, 1]. Default 1e-4. New particles and
+        damped ones below it are dropped; what happens to split children
+        below it is ``weak_splits``'.
+    weak_splits: ``"drop"`` (default): split children below
+        ``min_amplitude`` are dropped (spec 5.2, the thesis). ``"keep"``: a
+        particle splits only through the generations whose children stay at
+        or above ``min_amplitude``, and one whose children would all be
+        weaker stops splitting and runs on as it is (its volume stays in the
+        wake, carried by fewer, stronger particles; the front then breaks
+        into beads along the particles' directions).
     damping_time: e-folding time tau of the amplitude, s, in (0, inf];
         inf (default) = no damping.
     silhouette_resolution: S, texels per side of the hull silhouette, a power
@@ -94,6 +103,7 @@ class WakeConfig:
     radius: float = 2.0
     speed: float | None = None
     min_amplitude: float = 1e-4
+    weak_splits: str = "drop"
     damping_time: float = math.inf
     silhouette_resolution: int = 32
     direct_depth_tolerance: float = 0.05
@@ -137,6 +147,7 @@ class WakeConfig:
             is_num(self.min_amplitude) and 0 <= self.min_amplitude <= 1,
             "in [0, 1] m",
         )
+        check("weak_splits", self.weak_splits in _WEAK_SPLITS, f"one of {_WEAK_SPLITS}")
         check("damping_time", is_num(self.damping_time) and self.damping_time > 0, "in (0, inf] s")
         s = self.silhouette_resolution
         check(
@@ -338,6 +349,7 @@ class Wake:
         par[wg.PAR_EMIT0] = emit0
         par[wg.PAR_EMAX] = emax
         par[wg.PAR_CELL] = cfg.map_cell
+        par[wg.PAR_KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
         par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
         # footprint filter: (boat, band) threads, each scanning all the world's
         # particles for its rows: as many as the CPU has cores (more would

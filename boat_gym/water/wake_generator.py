@@ -68,7 +68,8 @@ NF = 8
     PAR_CELL,
     PAR_ACTIVE,
     PAR_BANDS,
-) = range(11)
+    PAR_KEEPWEAK,
+) = range(12)
 NPAR = 16
 
 #: half side of a triangle's silhouette footprint per sqrt(projected area):
@@ -399,6 +400,7 @@ def step_kernel(
         par[PAR_C],
         par[PAR_AMIN],
         par[PAR_INVTAU],
+        ti.cast(par[PAR_KEEPWEAK], ti.i32),
     )
     generate(state, sub, nsub, pyr, bfl, stage, bint, wtime, par, ti.cast(dt, ti.f32), levels)
     wp.commit(

@@ -227,22 +227,47 @@ def children_count(
     c: float,
     a_min: float,
     inv_tau: float,
+    keep: ti.i32,
 ) -> ti.i32:
-    """Particles that replace particle (w, s) if it is due at t (0: it dies)."""
+    """Particles that replace particle (w, s) if it is due at t: 3^g children
+    (g generations), 0 if it dies, -1 if it stays as it is and splits no more.
+
+    A child below ``a_min`` is dropped when ``keep`` is 0 (spec 5.2). When
+    ``keep`` is 1, the particle splits through only the generations whose
+    children stay at or above ``a_min``, and one that cannot split once stops
+    splitting (-1): its volume stays in the wake as fewer, stronger particles."""
     n = 0
     if P[w, s, P_TS] <= t and P[w, s, P_TS] < P[w, s, P_TD]:
         g = generations(P, w, s, t, r, c)
         n = 1
         for _ in range(g):
             n *= 3
-        tg = ti.max(
-            P[w, s, P_TB] + (r / (2.0 * P[w, s, P_PHI]) * n / 3.0 - P[w, s, P_L0]) / c,
-            P[w, s, P_TB],
-        )
-        ac = P[w, s, P_A] * ti.exp(-(tg - P[w, s, P_TB]) * inv_tau) / n
-        if ti.abs(ac) < a_min or ac == 0.0:
+        ac = _child_amplitude(P, w, s, n, r, c, inv_tau)
+        if keep != 0:
+            for _ in range(MAX_GENERATIONS):
+                if n > 1 and ti.abs(ac) < a_min:
+                    n = n // 3
+                    if n > 1:
+                        ac = _child_amplitude(P, w, s, n, r, c, inv_tau)
+            if n == 1:
+                n = -1
+        if n > 0 and (ti.abs(ac) < a_min or ac == 0.0):
+            n = 0
+        if P[w, s, P_A] == 0.0:
             n = 0
     return n
+
+
+@ti.func
+def _child_amplitude(
+    P: ti.template(), w: ti.i32, s: ti.i32, n: ti.i32, r: float, c: float, inv_tau: float
+) -> float:
+    """Amplitude (m) of each of the n = 3^g children of particle (w, s)."""
+    tg = ti.max(
+        P[w, s, P_TB] + (r / (2.0 * P[w, s, P_PHI]) * n / 3.0 - P[w, s, P_L0]) / c,
+        P[w, s, P_TB],
+    )
+    return P[w, s, P_A] * ti.exp(-(tg - P[w, s, P_TB]) * inv_tau) / n
 
 
 @ti.func
@@ -297,6 +322,7 @@ def split_passes(
     c: float,
     a_min: float,
     inv_tau: float,
+    keep: ti.i32,
 ):
     """Find the particles due at each world's time, write their children to the
     split region S[w, 0 : nsplit] and free their slots (3 passes; pass 3 visits
@@ -312,7 +338,7 @@ def split_passes(
         due = 0
         for s in range(ch * CHUNK, ti.min(cap, (ch + 1) * CHUNK)):
             if tev[w, s] <= t:
-                cnt += children_count(P, w, s, t, r, c, a_min, inv_tau)
+                cnt += ti.max(children_count(P, w, s, t, r, c, a_min, inv_tau, keep), 0)
                 due += 1
         wint[w, W_CHUNK0 + ch] = cnt
         wint[w, W_CHUNK0 + nch + ch] = due
@@ -334,14 +360,18 @@ def split_passes(
             last = 0  # nothing due in this chunk
         for s in range(ch * CHUNK, last):
             if tev[w, s] <= t:
-                n = children_count(P, w, s, t, r, c, a_min, inv_tau)
-                if k + n <= split_cap:
+                n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
+                if n < 0:
+                    # too weak to split: it stays, and splits no more
+                    P[w, s, P_TS] = T_INF
+                    tev[w, s] = P[w, s, P_TD]
+                elif k + n <= split_cap:
                     if n > 0:
                         write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
                         ti.atomic_max(wint[w, W_NSPLIT], k + n)
                     kill(P, tev, w, s)
                     ti.atomic_sub(wint[w, W_LIVE], 1)
-                k += n
+                k += ti.max(n, 0)
 
 
 @ti.func

@@ -65,9 +65,27 @@ def test_calibration_is_analytic_sum():
         assert np.all(p[N // 2, :] == 0) and p[0, 0] == 0
     # over 16 independent worlds: each world's variance has ~9 % scatter (N_eff ~ 130),
     # their mean ~2.2 %; 10 % is > 4 sigma
-    sea = Ocean(N, wind_speed=6.0, num_worlds=16, seed=5, choppiness=0.0)
+    sea = Ocean(N, wind_speed=6.0, num_worlds=16, seed=5, choppiness=0.0, interpolation_gain=False)
     var = sea.height_map().astype(np.float64).var(axis=(1, 2))
     assert var.mean() == pytest.approx((sp.pm_significant_wave_height(6.0) / 4) ** 2, rel=0.10)
+    # with the interpolation gain the grid points hold sum_k G(k) (P(k) + P(-k))
+    gained = Ocean(N, wind_speed=6.0, num_worlds=16, seed=5, choppiness=0.0)
+    p = sp.calibrated_spectrum(N, gained.patch_size, 6.0, 0.0)
+    g = sp.bilinear_gain(N)
+    var_g = gained.height_map().astype(np.float64).var(axis=(1, 2))
+    assert var_g.mean() == pytest.approx(np.sum(g * (p + sp.mirror(p))), rel=0.10)
+
+
+def test_bilinear_gain_is_the_inverse_mean_transfer():
+    """G(k) = T(k)^-beta, T = the mean of |(1 - u) + u e^{i k d}|^2 over u
+    (per axis), computed here by quadrature; 1 at k = 0, capped near Nyquist."""
+    n = 16
+    u = (np.arange(4000) + 0.5) / 4000
+    ang = 2 * np.pi * np.fft.fftfreq(n)
+    t1 = np.array([np.mean(np.abs((1 - u) + u * np.exp(1j * a)) ** 2) for a in ang])
+    expected = np.minimum(1 / np.outer(t1, t1), sp.MAX_BILINEAR_GAIN) ** sp.BILINEAR_GAIN_EXPONENT
+    np.testing.assert_allclose(sp.bilinear_gain(n), expected, rtol=1e-6)
+    assert sp.bilinear_gain(n)[0, 0] == 1.0
 
 
 @pytest.mark.parametrize("u", [3.0, 5.0, 10.0, 15.0, 20.0])
@@ -263,7 +281,9 @@ def test_scipy_backend_transforms_the_host_maps_in_place():
 
 
 def test_point_queries():
-    sea = Ocean(N, patch_size=100.0, wind_speed=9.0, seed=8, choppiness=1.0)
+    # the inversion on the grid's own field (the interpolation gain steepens the
+    # short waves of this small patch beyond the bound's 3 % of Hs)
+    sea = Ocean(N, patch_size=100.0, wind_speed=9.0, seed=8, choppiness=1.0, interpolation_gain=False)
     sea.advance(1.5)
     m = sea.map_array(0).reshape(-1, 4).astype(np.float64)
     q = sea.grid_points().reshape(-1, 2)
