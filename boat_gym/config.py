@@ -272,5 +272,5 @@ class SeaConfig(_Validated):
         16, "", "hull silhouette texels per side (power of two)", 8, 256
     )
     wake_min_amplitude: float = param(
-        1e-3, "m", "wave particles below this amplitude are dropped", 0.0, 1.0
+        2e-4, "m", "wave particles below this amplitude are dropped", 0.0, 1.0
     )

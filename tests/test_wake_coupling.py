@@ -49,6 +49,29 @@ def test_boat_wake_envelope_half_angle():
     assert angle == pytest.approx(math.asin(c / U), rel=0.15)
 
 
+@pytest.mark.parametrize("speed", [6.5, 9.16])
+def test_envs_wake_leaves_a_v_in_the_height_field(speed):
+    """Under the envs' default wake settings (build_world from SeaConfig()),
+    the V's edge in water_height's field (the outermost point above 2 % of
+    the crest, 4-19 m behind the boat) has the half-angle asin(c/U) of the
+    particles' Mach cone within 15 % (measured 1.01 and 0.98 of it)."""
+    from benchmarks.wake_v import wake_half_angle
+
+    r = wake_half_angle(speed)
+    assert r["expected"] == pytest.approx(math.degrees(math.asin(r["particle_speed"] / speed)))
+    assert r["angle"] == pytest.approx(r["expected"], rel=0.15)
+
+
+def test_coarse_min_amplitude_loses_the_v():
+    """The measurement can fail: with a 1e-3 m minimum amplitude the split
+    children at the V's edges are dropped and the edge does not widen."""
+    from boat_gym.config import SeaConfig
+    from benchmarks.wake_v import wake_half_angle
+
+    r = wake_half_angle(6.5, SeaConfig(wake_min_amplitude=1e-3))
+    assert r["angle"] < 0.5 * r["expected"]
+
+
 def _crossing(wake_on: bool):
     """Boat 0 runs east along y = 0; boat 1 runs north across its track."""
     cfg = WakeConfig.rl(capacity=20_000) if wake_on else None

@@ -232,14 +232,15 @@ class WakeConfig:
     def rl(cls, **overrides) -> "WakeConfig":
         """Cheap settings for RL envs with many worlds: 8192 particles per
         world, 16^2 silhouette, 64^2 map over 40 m (0.625 m texels), r = 2 m,
-        10 s damping, min amplitude 1e-3 m."""
+        10 s damping, min amplitude 2e-4 m (the weakest that still keeps the
+        edges of the V: at 5e-4 m they are dropped, see docs/physics.md)."""
         kw = dict(
             capacity=8192,
             silhouette_resolution=16,
             map_resolution=64,
             map_size=40.0,
             damping_time=10.0,
-            min_amplitude=1e-3,
+            min_amplitude=2e-4,
         )
         kw.update(overrides)
         return cls(**kw)

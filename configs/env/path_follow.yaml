@@ -40,7 +40,7 @@ wake_size: 40.0  # m; wake displacement map width; in [4, 1000] m
 wake_capacity: 8192  # -; wave particles per world (ring buffer); in [16, 1.67772e+07]
 wake_damping_time: 10.0  # s; e-folding time of wave-particle amplitudes; in [0.1, 1e+09] s
 wake_silhouette: 16  # -; hull silhouette texels per side (power of two); in [8, 256]
-wake_min_amplitude: 0.001  # m; wave particles below this amplitude are dropped; in [0, 1] m
+wake_min_amplitude: 0.0002  # m; wave particles below this amplitude are dropped; in [0, 1] m
 
 # --- boat (BoatConfig)
 hull: motorboat  # -; hull name (box, wigley, motorboat) or .obj/.stl/.ply path; a string

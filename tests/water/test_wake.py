@@ -133,6 +133,44 @@ def test_children_below_min_amplitude_are_dropped_and_damping_culls():
     assert wk.num_particles[0] == 0
 
 
+def test_weak_splits_keep_splits_only_while_children_are_strong_enough():
+    """weak_splits="keep": a circular particle of amplitude 0.5 due for three
+    generations (children 0.5/27 < a_min = 0.05 <= 0.5/9) splits through two
+    (9 children of 0.5/9); one due to split into children below a_min stops
+    splitting and keeps its amplitude (the volume stays: sum a is conserved)."""
+    r = 2.0
+    cfg = WakeConfig(
+        capacity=256, map_resolution=16, map_size=16.0, min_amplitude=0.05, weak_splits="keep"
+    )
+    c = cfg.particle_speed
+    wk = Wake(1, config=cfg)
+    wk.add_particles(
+        0,
+        [
+            [0, 0, 1, 0, 0, 0.0, 0.5, 2 * math.pi],
+            [5, 5, 1, 0, 1, 0.0, 0.1, 0.5],  # children 0.1/3 < 0.05: stays
+        ],
+    )
+    # the circular one's generation-3 circle l_3 = 9 r / (4 pi)
+    t = (9 * r / (4 * math.pi)) / c + 0.01
+    src = empty_source()
+    wk.step(t, t, src.state, src.sub, src.nsub)
+    p = wk.particles(0)
+    circ = np.hypot(*(p["origin"] - 0.0).T) < 1e-6
+    assert circ.sum() == 9
+    np.testing.assert_allclose(p["amplitude"][circ], 0.5 / 9, rtol=1e-5)
+    # the weak one runs on unsplit, at its amplitude, and never splits again
+    weak = ~circ
+    assert weak.sum() == 1 and p["amplitude"][weak][0] == pytest.approx(0.1)
+    assert p["split_time"][weak][0] > 1e29
+    assert p["amplitude"].sum() == pytest.approx(0.6, rel=1e-5)
+    # "drop" (the spec) loses both: 9 children of 0.5/9 is fine, 0.1/3 is dropped
+    wk2 = Wake(1, config=cfg.replace(weak_splits="drop"))
+    wk2.add_particles(0, [[5, 5, 1, 0, 1, 0.0, 0.1, 0.5]])
+    wk2.step(t, t, src.state, src.sub, src.nsub)
+    assert wk2.num_particles[0] == 0
+
+
 def _random_hull(seed, deck=True):
     rng = np.random.default_rng(seed)
     rows = box_rows(
@@ -248,6 +286,7 @@ def test_inactive_wake_and_nowake_give_exactly_zero():
         ({"radius": -1.0}, "radius"),
         ({"speed": 0.0}, "speed"),
         ({"min_amplitude": 2.0}, "min_amplitude"),
+        ({"weak_splits": "merge"}, "weak_splits"),
         ({"damping_time": 0.0}, "damping_time"),
         ({"silhouette_resolution": 24}, "silhouette_resolution"),
         ({"direct_depth_tolerance": -0.1}, "direct_depth_tolerance"),
