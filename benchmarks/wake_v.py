@@ -1,17 +1,18 @@
 """The V of a boat's wake, measured from the height field the envs read.
 
-    PYTHONPATH=. python benchmarks/wake_v.py [--speeds 6.5 9.16] [--silhouette S] [--min-amplitude A]
+    PYTHONPATH=. python benchmarks/wake_v.py [--speeds 6.5 9.16] [--silhouette S]
+        [--min-amplitude A] [--resolution M] [--capacity N]
 
 :func:`wake_half_angle` builds a one-boat world exactly as the envs do
 (:func:`boat_gym.envs.sim.build_world` from a :class:`SeaConfig`, calm
 water), tows the default boat straight along +x at a constant speed U,
 samples :meth:`World.surface_height` (ambient + the wake's full map, the
-``water_height`` path) on a grid behind it, finds the wake's edge at several
-stations behind the boat (the outer flank of the V's crest: the outermost
-point where the surface is above half that side's crest height) and fits the
-half-angle of the edge line.
-With the particle speed c the envelope of the wake is the Mach cone of
-half-angle ``asin(c / U)``.
+``water_height`` path) on a grid behind it, finds the wake's edge at stations 4-19 m
+behind the boat (on each side, the outermost point where the surface is above
+2 % of that side's crest) and fits the half-angle of the edge line (median
+over a few snapshots). With the particle speed c the envelope of the wake is
+the Mach cone of half-angle ``asin(c / U)``; docs/physics.md (Wake) gives the
+figures. Prints JSON (without the height field).
 """
 
 from __future__ import annotations
@@ -160,6 +161,7 @@ def wake_half_angle(
 
 
 def main(argv=None) -> None:
+    import boat_gym._taichi  # noqa: F401  (banner to stderr)
     from boat_gym.config import SeaConfig
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -167,6 +169,7 @@ def main(argv=None) -> None:
     ap.add_argument("--silhouette", type=int, default=None)
     ap.add_argument("--min-amplitude", type=float, default=None)
     ap.add_argument("--resolution", type=int, default=None)
+    ap.add_argument("--capacity", type=int, default=None)
     args = ap.parse_args(argv)
     kw = {}
     if args.silhouette is not None:
@@ -175,6 +178,8 @@ def main(argv=None) -> None:
         kw["wake_min_amplitude"] = args.min_amplitude
     if args.resolution is not None:
         kw["wake_resolution"] = args.resolution
+    if args.capacity is not None:
+        kw["wake_capacity"] = args.capacity
     sea = SeaConfig(**kw)
     res = []
     for u in args.speeds:

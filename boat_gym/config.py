@@ -268,9 +268,7 @@ class SeaConfig(_Validated):
     wake_damping_time: float = param(
         10.0, "s", "e-folding time of wave-particle amplitudes", 0.1, 1e9
     )
-    wake_silhouette: int = param(
-        16, "", "hull silhouette texels per side (power of two)", 8, 256
-    )
+    wake_silhouette: int = param(16, "", "hull silhouette texels per side (power of two)", 8, 256)
     wake_min_amplitude: float = param(
         2e-4, "m", "wave particles below this amplitude are dropped", 0.0, 1.0
     )

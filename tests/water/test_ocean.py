@@ -283,7 +283,9 @@ def test_scipy_backend_transforms_the_host_maps_in_place():
 def test_point_queries():
     # the inversion on the grid's own field (the interpolation gain steepens the
     # short waves of this small patch beyond the bound's 3 % of Hs)
-    sea = Ocean(N, patch_size=100.0, wind_speed=9.0, seed=8, choppiness=1.0, interpolation_gain=False)
+    sea = Ocean(
+        N, patch_size=100.0, wind_speed=9.0, seed=8, choppiness=1.0, interpolation_gain=False
+    )
     sea.advance(1.5)
     m = sea.map_array(0).reshape(-1, 4).astype(np.float64)
     q = sea.grid_points().reshape(-1, 2)
