@@ -9,7 +9,7 @@ sea states 3-6 at the default patch, against the ocean grid N, with and
 without the interpolation gain (:func:`hs_ratios`).
 
 **wake**: the half-angle of the V in the height field over ``asin(c/U)`` and
-the mean crest height behind the boat (:func:`wake_v.wake_half_angle`) at
+the mean crest height behind the boat (:func:`boat_gym.water.wake_shape.wake_half_angle`) at
 6.5 and 9.16 m/s against the silhouette S, the map resolution M (40 m map),
 the minimum particle amplitude and the ring capacity, one at a time from the
 envs' defaults, and the particles alive.
@@ -93,9 +93,8 @@ def _hs_part(quick: bool) -> dict:
 
 
 def _wake_part(quick: bool) -> dict:
-    from wake_v import wake_half_angle
-
     from boat_gym.config import SeaConfig
+    from boat_gym.water.wake_shape import wake_half_angle
 
     base = SeaConfig()
     sweeps = {

@@ -518,7 +518,7 @@ def check_hs(quick: bool) -> list[Check]:
     from boat_gym.water.ocean import Ocean
 
     sea_cfg = SeaConfig()
-    worlds = 4 if quick else 16
+    worlds = 16 if quick else 64
     rows = []
     for code in (3, 4, 5, 6):
         u = sp.sea_state_wind_speed(code)
@@ -546,6 +546,27 @@ def check_hs(quick: bool) -> list[Check]:
                 sp.sea_state_hs(code),
                 hs,
                 0.05,
+            )
+        )
+    return rows
+
+
+def check_wake_angle(quick: bool) -> list[Check]:
+    """The V a boat running straight in calm water leaves in the surface the
+    envs read, at the envs' default wake settings: its edge half-angle
+    against the Mach cone asin(c / U) of the particle speed c, at two speeds."""
+    from boat_gym.water.wake_shape import wake_half_angle
+
+    rows = []
+    for speed in (6.5, 9.16):
+        r = wake_half_angle(speed, snapshots=3 if quick else 5)
+        rows.append(
+            Check(
+                f"wake_angle_{speed:g}",
+                f"wake edge half-angle at {speed:g} m/s, deg",
+                r["expected"],
+                r["angle"],
+                0.15,
             )
         )
     return rows
@@ -689,6 +710,7 @@ CHECKS: dict[str, Callable[[bool], list[Check]]] = {
     "slamming_spike": check_slamming_spike,
     "dispersion": check_dispersion,
     "hs": check_hs,
+    "wake_angle": check_wake_angle,
     "manoeuvring": check_manoeuvring,
 }
 

@@ -55,7 +55,7 @@ def test_envs_wake_leaves_a_v_in_the_height_field(speed):
     the V's edge in water_height's field (the outermost point above 2 % of
     the crest, 4-19 m behind the boat) has the half-angle asin(c/U) of the
     particles' Mach cone within 15 % (measured 1.01 and 0.98 of it)."""
-    from benchmarks.wake_v import wake_half_angle
+    from boat_gym.water.wake_shape import wake_half_angle
 
     r = wake_half_angle(speed)
     assert r["expected"] == pytest.approx(math.degrees(math.asin(r["particle_speed"] / speed)))
@@ -65,7 +65,7 @@ def test_envs_wake_leaves_a_v_in_the_height_field(speed):
 def test_coarse_min_amplitude_loses_the_v():
     """The measurement can fail: with a 1e-3 m minimum amplitude the split
     children at the V's edges are dropped and the edge does not widen."""
-    from benchmarks.wake_v import wake_half_angle
+    from boat_gym.water.wake_shape import wake_half_angle
     from boat_gym.config import SeaConfig
 
     r = wake_half_angle(6.5, SeaConfig(wake_min_amplitude=1e-3))
