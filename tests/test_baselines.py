@@ -158,7 +158,7 @@ def test_los_drives_the_native_vector_env_through_every_waypoint():
     done = np.zeros(4, dtype=bool)
     finished_at = np.full(4, -1)
     starting, ended = None, np.zeros(4, dtype=bool)
-    for t in range(400):
+    for t in range(600):
         obs, _, term, trunc, info = venv.step(ctrl.act(obs, episode_start=starting))
         first = term & ~done
         finished_at[first] = t
@@ -168,7 +168,9 @@ def test_los_drives_the_native_vector_env_through_every_waypoint():
         if done.all():
             break
     venv.close()
-    assert np.all(finished_at > 0), finished_at  # three waypoints 20-35 m apart in < 40 s
+    # three waypoints 20-35 m apart in < 60 s (the hull turns on the spot at full
+    # rudder and loses its speed in every turn: docs/physics.md, manoeuvring)
+    assert np.all(finished_at > 0), finished_at
 
 
 def test_autopilot_holds_course_and_speed_on_calm_water():

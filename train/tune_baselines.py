@@ -42,7 +42,7 @@ OBJECTIVES = {
 #: the grids the shipped gains were chosen from (16 episodes each, seeds 20000 + k;
 #: the fields not in a grid at their defaults)
 DEFAULT_GRIDS = {
-    "los": {"heading_kp": [1.5, 3.0, 5.0, 8.0], "lookahead": [8.0, 12.0]},
+    "los": {"heading_kp": [1.5, 2.0, 3.0, 4.0, 8.0], "heading_kd": [0.5, 0.6, 1.0, 1.2, 1.5]},
     "ilos": {"sigma": [0.2, 0.5, 1.0]},
     # dp: every combination held 0-2 of 16 episodes on the default sea (within noise);
     # steerage_throttle 0.2 is kept for its steadier heading on calm water

@@ -39,8 +39,8 @@ class LOSConfig(AutopilotConfig):
     """LOS guidance parameters, and the heading and speed loops' gains (a
     stiffer heading loop than the autopilot's: LOS turns sharply)."""
 
-    heading_kp: float = param(8.0, "1/rad", "rudder per rad of heading error", 0.0, 100.0)
-    heading_kd: float = param(0.6, "s/rad", "rudder per rad/s of yaw rate (damping)", 0.0, 100.0)
+    heading_kp: float = param(3.0, "1/rad", "rudder per rad of heading error", 0.0, 100.0)
+    heading_kd: float = param(1.2, "s/rad", "rudder per rad/s of yaw rate (damping)", 0.0, 100.0)
     lookahead: float = param(12.0, "m", "LOS look-ahead distance Delta along the path", 0.1, 1e3)
     cruise_speed: float = param(
         12.0, "m/s", "commanded speed on a straight course (above the top speed: full ahead)",
@@ -88,7 +88,7 @@ class LOSGuidance(Baseline):
     **Inner loops** (:class:`~boat_gym.baselines.autopilot.HeadingSpeedLoops`,
     default gains)::
 
-        rudder   = clip(8 e_psi + 0.05 int(e_psi) dt - 0.6 r, -1, 1),  e_psi = psi_d - psi
+        rudder   = clip(3 e_psi + 0.05 int(e_psi) dt - 1.2 r, -1, 1),  e_psi = psi_d - psi
         throttle = clip(0.08 U_d + 0.3 (U_d - U) + 0.1 int(U_d - U) dt, -1, 1)
 
     with ``U = |(u, v)|`` (m/s, observed entries 0-1) and the commanded speed
