@@ -87,6 +87,22 @@ def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
     return np.array([check_real(name, v, lo, hi) for v in vals], dtype=np.float64)
 
 
+def _per_world_spectra(spectrum, num: int) -> list:
+    """``spectrum`` (None, a SeaSpectrum, or a sequence of ``num`` of them and
+    Nones) as a list of ``num`` entries."""
+    from boat_gym.water.spectra import SeaSpectrum
+
+    if spectrum is None or isinstance(spectrum, SeaSpectrum):
+        return [spectrum] * num
+    items = list(spectrum)
+    if len(items) != num:
+        raise ValueError(f"spectrum must be one SeaSpectrum or {num} (one per world), got {len(items)}")
+    for sp in items:
+        if sp is not None and not isinstance(sp, SeaSpectrum):
+            raise ValueError(f"spectrum entries must be SeaSpectrum or None, got {type(sp).__name__}")
+    return items
+
+
 def _own_stream(seed) -> np.random.Generator:
     """The ocean's own stream for ``reset(seed=None)``: reproducible from an int
     seed (distinct from the per-world streams), the caller's Generator itself,
@@ -188,6 +204,12 @@ class Ocean:
         normals: keep ``normal_maps`` (``(W, N, N, 3)``) up to date in every
             ``advance`` (one more launch); otherwise :meth:`normal_map`
             computes them on request.
+        spectrum: a :class:`boat_gym.water.spectra.SeaSpectrum` (JONSWAP,
+            Pierson-Moskowitz, Phillips, sums with swell), or one per world
+            (``None`` entries: the Phillips spectrum of that world's wind).
+            A world with a spectrum draws its amplitudes from
+            ``spectrum.grid_variance`` scaled so that the grid holds the
+            spectrum's Hs; ``wind_speed`` then does not shape its sea.
         interpolation_gain: scale each mode's variance by
             ``spectrum.bilinear_gain`` (default True), so that 4 std(h) of
             the bilinearly interpolated surface (what ``surface_sample``, the
@@ -228,6 +250,7 @@ class Ocean:
         gravity: float = _spec.GRAVITY,
         fft_backend: str = "auto",
         normals: bool = False,
+        spectrum=None,
         interpolation_gain: bool = True,
     ) -> None:
         backend.init()
@@ -248,8 +271,19 @@ class Ocean:
         self._gain = _spec.bilinear_gain(self.resolution)
         self.wind_speed = _per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
         self.wind_direction = _per_world("wind_direction", wind_direction, self.num_worlds)
+        self.spectra = _per_world_spectra(spectrum, self.num_worlds)
         if patch_size is None:
             patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
+            if any(sp is not None for sp in self.spectra):
+                patch_size = max(
+                    [_spec.MIN_PATCH_SIZE]
+                    + [_spec.PATCH_WAVELENGTHS * sp.peak_wavelength for sp in self.spectra if sp]
+                    + [
+                        _spec.default_patch_size(float(u), self.gravity)
+                        for u, sp in zip(self.wind_speed, self.spectra, strict=True)
+                        if sp is None and u > 0.0
+                    ]
+                )
         self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
         self.fft_backend = _resolve_backend(fft_backend)
         self._real = backend.real_np()
@@ -407,6 +441,16 @@ class Ocean:
         h0 = np.empty((len(worlds), self.resolution, self.resolution), np.complex128)
         hs = np.empty(len(worlds))
         for a, (w, rng) in enumerate(zip(worlds, rngs, strict=True)):
+            sea = self.spectra[w]
+            if sea is not None:
+                p = sea.grid_variance(self.resolution, self.patch_size)
+                total = float(np.sum(p + _spec.mirror(p)))
+                p = p * ((sea.hs / 4.0) ** 2 / total) if total > 0.0 else p
+                hs[a] = 4.0 * np.sqrt(np.sum(p + _spec.mirror(p)))
+                if self.interpolation_gain:
+                    p = p * self._gain
+                h0[a] = _spec.draw_amplitudes(p, rng)
+                continue
             p = _spec.calibrated_spectrum(
                 self.resolution,
                 self.patch_size,
@@ -448,6 +492,7 @@ class Ocean:
         wind_speed=None,
         wind_direction=None,
         sea_state=None,
+        spectrum=None,
     ) -> None:
         """Re-draw the spectra of some worlds (per-episode randomisation).
 
@@ -462,6 +507,10 @@ class Ocean:
             wind_direction: new direction (rad), scalar or one per world.
             sea_state: WMO code(s) 0-6 instead of ``wind_speed`` (sets it to
                 the code's PM wind speed).
+            spectrum: a :class:`~boat_gym.water.spectra.SeaSpectrum` (or one
+                per world) for these worlds; a new ``wind_speed`` or
+                ``sea_state`` returns them to the Phillips spectrum of their
+                wind.
 
         The patch size and choppiness stay. The reset worlds' maps are
         recomputed at their current ``time``.
@@ -484,9 +533,15 @@ class Ocean:
             if wind_direction is None
             else _per_world("wind_direction", wind_direction, idx.size)
         )
+        new_spectra = None if spectrum is None else _per_world_spectra(spectrum, idx.size)
         _world_rngs(seed, idx.size, self._rng)  # raises on a bad seed
         if speed is not None:
             self.wind_speed[idx] = speed
+            for w in idx:
+                self.spectra[w] = None
+        if new_spectra is not None:
+            for w, sp in zip(idx, new_spectra, strict=True):
+                self.spectra[w] = sp
         if direction is not None:
             self.wind_direction[idx] = direction
         self._draw(idx, seed)

@@ -12,8 +12,8 @@ G = 9.81
 
 
 def _m0_from_density(s: SeaSpectrum) -> float:
-    k = np.linspace(1e-4, 4.0, 8000)
-    th = np.linspace(-np.pi, np.pi, 721)
+    k = np.linspace(1e-4, 4.0, 3000)
+    th = np.linspace(-np.pi, np.pi, 361)
     K, TH = np.meshgrid(k, th, indexing="ij")
     return float(np.trapezoid(np.trapezoid(s.density(K, TH), th, axis=1), k))
 
@@ -123,3 +123,73 @@ def test_grid_variance_resolves_the_spectrum():
 def test_bad_spectrum_input_names_the_parameter(call, name):
     with pytest.raises(ValueError, match=name):
         call()
+
+
+# ------------------------------------------------------------------ oceans of a spectrum
+def _ocean(spectrum, worlds=8, n=64, **kw):
+    from boat_gym.water.ocean import Ocean
+
+    return Ocean(n, spectrum=spectrum, num_worlds=worlds, seed=list(range(worlds)), **kw)
+
+
+def test_ocean_of_a_jonswap_sea_has_its_hs_where_hulls_sample():
+    s = SeaSpectrum.jonswap(hs=2.0, tp=7.5, gamma=3.3, direction=0.5, s=10.0)
+    sea = _ocean(s, worlds=16)
+    assert sea.patch_size == pytest.approx(4 * s.peak_wavelength)
+    np.testing.assert_allclose(sea.significant_wave_height, 2.0, rtol=1e-9)
+    rng = np.random.default_rng(0)
+    var = []
+    for t in (0.0, 31.0, 77.0):
+        sea.advance(t)
+        var.append(np.var(sea.height(rng.uniform(0, sea.patch_size, (2048, 2))), axis=1))
+    # 16 seas x 3 times: the mean of the variance scatters ~1.5 %; 5 % on Hs
+    assert 4 * math.sqrt(np.mean(var)) == pytest.approx(2.0, rel=0.05)
+
+
+def test_peak_period_of_a_simulated_record():
+    """Tp from the spectrum of a 20-minute record at a point (Welch's
+    estimate, 0.005 Hz bins) within 5 % of the spectrum's Tp."""
+    from scipy.signal import welch
+
+    s = SeaSpectrum.jonswap(hs=1.5, tp=6.0, gamma=3.3, s=15.0)
+    sea = _ocean(s, worlds=8, n=64, choppiness=0.0)
+    dt, n = 0.5, 2400
+    rec = np.empty((n, 8))
+    for i in range(n):
+        sea.advance(i * dt)
+        rec[i] = sea.height([[13.0, 7.0]])[:, 0]
+    f, pxx = welch(rec, fs=1 / dt, nperseg=400, axis=0)
+    peak = f[np.argmax(pxx.mean(axis=1))]
+    assert 1.0 / peak == pytest.approx(6.0, rel=0.05)
+    # the record's variance is the spectrum's (m0 = Hs^2 / 16), within 10 %
+    assert 4 * math.sqrt(rec.var()) == pytest.approx(1.5, rel=0.10)
+
+
+@pytest.mark.parametrize("direction, s", [(0.5, 10.0), (-2.0, 40.0)])
+def test_ocean_spreading_mean_direction_and_width(direction, s):
+    """Energy-weighted circular mean and spread of the drawn amplitudes'
+    directions against the spreading function's (expected over the draw)."""
+    from boat_gym.water import spectrum as sp_mod
+
+    spec = SeaSpectrum.pierson_moskowitz(hs=1.0, tp=7.0, direction=direction, s=s)
+    sea = _ocean(spec, worlds=8, n=128, interpolation_gain=False)
+    kx, ky = sp_mod.wave_vectors(128, sea.patch_size)
+    e = np.abs(sea._h0_c) ** 2  # the wave along +k of each mode
+    z = np.sum(e * np.exp(1j * np.arctan2(ky, kx))) / np.sum(e)
+    mean, width = spec.spreading.mean_direction_and_width()
+    assert np.angle(z) == pytest.approx(mean, abs=math.radians(3))
+    assert math.sqrt(2 * (1 - abs(z))) == pytest.approx(width, rel=0.10)
+
+
+def test_wind_sea_plus_swell_and_reset():
+    swell = SeaSpectrum.pierson_moskowitz(hs=1.0, tp=12.0, direction=math.pi / 2, s=40.0)
+    sea_only = SeaSpectrum.jonswap(1.5, 5.0)
+    sea = _ocean(sea_only + swell, worlds=2)
+    np.testing.assert_allclose(sea.significant_wave_height, math.hypot(1.5, 1.0), rtol=1e-9)
+    sea.reset(worlds=[1], spectrum=sea_only, seed=4)
+    assert sea.spectra[1] is sea_only and sea.spectra[0].kind == "sum"
+    np.testing.assert_allclose(sea.significant_wave_height, [math.hypot(1.5, 1.0), 1.5], rtol=1e-9)
+    sea.reset(worlds=[0], wind_speed=6.0, seed=4)  # back to the Phillips sea of a wind
+    assert sea.spectra[0] is None
+    with pytest.raises(ValueError, match="spectrum"):
+        sea.reset(worlds=[0, 1], spectrum=[sea_only])
