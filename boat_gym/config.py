@@ -297,6 +297,15 @@ class SeaConfig(_Validated):
         None, "m", "ocean patch size L (None: chosen from the wind speed)", 1.0, 10000.0
     )
     choppiness: float = param(1.0, "", "horizontal displacement factor lambda", 0.0, 2.0)
+    sea: dict | None = dataclasses.field(
+        default=None,
+        metadata={
+            "unit": "",
+            "doc": "a sea spectrum instead of sea_state / wind_speed, e.g. {spectrum: jonswap, "
+            "hs: 2.0, tp: 7.5, gamma: 3.3, direction: 0.5, spreading: 10} (m, s, rad; "
+            "boat_gym.water.spectra.SeaSpectrum.from_dict); None: the Phillips sea of the wind",
+        },
+    )
     wake: bool = param(True, "", "wave-particle wake on")
     wake_resolution: int = param(64, "", "wake displacement map texels per side", 8, 4096)
     wake_size: float = param(40.0, "m", "wake displacement map width", 4.0, 1000.0)
@@ -308,3 +317,17 @@ class SeaConfig(_Validated):
     wake_min_amplitude: float = param(
         2e-4, "m", "wave particles below this amplitude are dropped", 0.0, 1.0
     )
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.sea is not None:
+            self.spectrum  # noqa: B018 - validates the mapping (ValueError naming the key)
+
+    @property
+    def spectrum(self):
+        """The :class:`boat_gym.water.spectra.SeaSpectrum` of ``sea`` (None without one)."""
+        if self.sea is None:
+            return None
+        from boat_gym.water.spectra import SeaSpectrum
+
+        return SeaSpectrum.from_dict(self.sea)

@@ -97,6 +97,20 @@ class RandomizationConfig(_Validated):
         None, "rad", "wind direction range (None: fixed)", -7.0, 7.0, length=2
     )
     sea_state: tuple | None = param(None, "", "sea-state code range (None: fixed)", 0, 6, length=2)
+    sea_hs: tuple | None = param(
+        None,
+        "m",
+        "significant wave height range of the sea= spectrum (None: fixed)",
+        0.01,
+        30.0,
+        length=2,
+    )
+    sea_tp: tuple | None = param(
+        None, "s", "peak period range of the sea= spectrum (None: fixed)", 0.5, 60.0, length=2
+    )
+    sea_direction: tuple | None = param(
+        None, "rad", "wave direction range of the sea= spectrum (None: fixed)", -7.0, 7.0, length=2
+    )
 
 
 @dataclass(frozen=True)
@@ -344,6 +358,7 @@ class BoatCore:
             spec.physics,
             shared_water=shared_water,
             max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
+            max_peak_period=spec.randomization.sea_tp[1] if spec.randomization.sea_tp else None,
             max_com_shift=max_com_shift(spec.randomization),
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)

@@ -17,6 +17,7 @@ RESET_OPTIONS = (
     "sea_state",
     "wind_speed",
     "wind_direction",
+    "sea",
 )
 
 
@@ -46,6 +47,12 @@ def _check_options(options: dict) -> dict:
                 or not lo <= v <= hi
             ):
                 raise ValueError(f"reset option {key} must be in [{lo}, {hi}], got {v!r}")
+    if out.get("sea") is not None:
+        from boat_gym.water.spectra import SeaSpectrum
+
+        SeaSpectrum.from_dict(out["sea"])  # ValueError naming the key
+        if "sea_state" in out or "wind_speed" in out:
+            raise ValueError("reset options: give sea or sea_state / wind_speed, not both")
     for key, n, bound in (("com_shift", 3, 5.0), ("current", 2, 5.0)):
         if key in out and out[key] is not None:
             v = np.asarray(out[key], dtype=np.float64)
@@ -63,7 +70,8 @@ def apply_randomization(
 
     ``options`` keys (all optional): ``mass_scale``, ``com_shift`` ((3,) m, body
     axes; at most ``sim.max_com_shift`` long, >= 1 m), ``thrust_scale``, ``current`` ((2,) m/s, world), ``sea_state``,
-    ``wind_speed`` (m/s), ``wind_direction`` (rad). ``redraw=False`` keeps the
+    ``wind_speed`` (m/s), ``wind_direction`` (rad), ``sea`` (a spectrum
+    mapping, see ``SeaConfig.sea``). ``redraw=False`` keeps the
     sea (a sea shared by several boats is not redrawn when one of them resets).
     """
     options = _check_options(options or {})
@@ -90,8 +98,15 @@ def apply_randomization(
         ):
             params[key].append(value)
         sea_opts = {
-            k: options[k] for k in ("sea_state", "wind_speed", "wind_direction") if k in options
+            k: options[k]
+            for k in ("sea_state", "wind_speed", "wind_direction", "sea")
+            if k in options
         }
+        if spec.sea.sea is not None and "sea" not in sea_opts:
+            for k in ("hs", "tp", "direction"):
+                bounds = getattr(r, f"sea_{k}")
+                if bounds is not None:
+                    sea_opts[f"sea_{k}"] = _draw(rng, bounds)
         if "sea_state" not in sea_opts and r.sea_state is not None:
             sea_opts["sea_state"] = int(rng.integers(int(r.sea_state[0]), int(r.sea_state[1]) + 1))
         if "wind_speed" not in sea_opts and r.wind_speed is not None:

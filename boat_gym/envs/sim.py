@@ -40,6 +40,7 @@ def build_world(
     world_of_boat=None,
     max_wind_speed: float | None = None,
     max_com_shift: float = 0.0,
+    max_peak_period: float | None = None,
 ) -> World:
     """A :class:`World` of ``num_boats`` boats on the configured sea.
 
@@ -48,6 +49,9 @@ def build_world(
             of one per boat.
         max_wind_speed: the strongest wind (m/s) the sea will be reset to
             (domain randomisation): the default patch is sized for it.
+        max_peak_period: the longest peak period (s) a spectrum sea will be
+            reset to (randomisation of ``sea_tp``): the patch holds 4 of its
+            wavelengths.
         max_com_shift: the longest centre-of-mass shift (m) randomisation
             will ask for: the wake's hull windows are sized for the hull
             plus this.
@@ -65,11 +69,17 @@ def build_world(
     ambient = None
     ambient_index = None
     u = sea_wind_speed(sea)
-    if u > 0.0 or (max_wind_speed or 0.0) > 0.0:
+    spectrum = sea.spectrum
+    if u > 0.0 or (max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
-        from boat_gym.water.spectrum import default_patch_size
+        from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
 
         patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0))
+        if spectrum is not None and sea.ocean_patch is None:
+            patch = max(patch, PATCH_WAVELENGTHS * spectrum.peak_wavelength)
+            if max_peak_period:
+                longest = spectrum.gravity * max_peak_period**2 / (2.0 * np.pi)
+                patch = max(patch, PATCH_WAVELENGTHS * longest)
         ambient = Ocean(
             num_worlds=num_worlds,
             resolution=sea.ocean_resolution,
@@ -78,6 +88,7 @@ def build_world(
             wind_direction=sea.wind_direction,
             choppiness=sea.choppiness,
             seed=list(seeds) if seeds is not None else list(range(num_worlds)),
+            spectrum=spectrum,
         )
         ambient_index = world_of_boat
     wake = None
@@ -145,8 +156,9 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
         options = [options or {}] * len(worlds)
     amb = world.water.ambient
     winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
+    spectra = [_world_spectrum(sea, o) for o in options]
     if world.water.calm or not hasattr(amb, "reset"):
-        if max(winds, default=0.0) > 0.0:
+        if max(winds, default=0.0) > 0.0 or any(sp is not None for sp in spectra):
             raise ValueError(
                 "this env was made with calm water (sea_state=0): make it with sea_state in "
                 "[1, 6] (or randomization.sea_state) to draw waves at reset"
@@ -160,4 +172,20 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
             f"redraw_sea needs one generator per world, got {len(seeds)} for {len(worlds)}"
         )
     directions = [float(o.get("wind_direction", sea.wind_direction)) for o in options]
-    amb.reset(worlds=worlds, seed=seeds, wind_speed=winds, wind_direction=directions)
+    amb.reset(
+        worlds=worlds, seed=seeds, wind_speed=winds, wind_direction=directions, spectrum=spectra
+    )
+
+
+def _world_spectrum(sea: SeaConfig, options: dict):
+    """The SeaSpectrum of one world at reset: the ``sea`` option (a mapping),
+    else none when the options pose a sea state or wind, else the config's
+    spectrum with the randomised ``hs`` / ``tp`` / ``direction`` of the options."""
+    from boat_gym.water.spectra import SeaSpectrum
+
+    if options.get("sea") is not None:
+        return SeaSpectrum.from_dict(options["sea"])
+    if sea.sea is None or "sea_state" in options or "wind_speed" in options:
+        return None
+    drawn = {k: options[f"sea_{k}"] for k in ("hs", "tp", "direction") if f"sea_{k}" in options}
+    return SeaSpectrum.from_dict({**sea.sea, **drawn}) if drawn else sea.spectrum

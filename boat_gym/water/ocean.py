@@ -96,10 +96,14 @@ def _per_world_spectra(spectrum, num: int) -> list:
         return [spectrum] * num
     items = list(spectrum)
     if len(items) != num:
-        raise ValueError(f"spectrum must be one SeaSpectrum or {num} (one per world), got {len(items)}")
+        raise ValueError(
+            f"spectrum must be one SeaSpectrum or {num} (one per world), got {len(items)}"
+        )
     for sp in items:
         if sp is not None and not isinstance(sp, SeaSpectrum):
-            raise ValueError(f"spectrum entries must be SeaSpectrum or None, got {type(sp).__name__}")
+            raise ValueError(
+                f"spectrum entries must be SeaSpectrum or None, got {type(sp).__name__}"
+            )
     return items
 
 

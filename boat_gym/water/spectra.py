@@ -60,6 +60,13 @@ PM_PEAK_COEFFICIENT = 0.877
 
 _SPREADINGS = ("cos2s", "cos2", "none")
 
+#: the keys of each spectrum in a ``sea`` mapping (besides ``spectrum`` and ``swell``)
+_SEA_KEYS = (
+    ("jonswap", ("hs", "tp", "gamma", "direction", "spreading")),
+    ("pm", ("hs", "tp", "wind_speed", "direction", "spreading")),
+    ("phillips", ("wind_speed", "direction", "against_wind", "hs")),
+)
+
 
 @dataclass(frozen=True)
 class Spreading:
@@ -219,6 +226,52 @@ class SeaSpectrum:
         if not flat:
             raise ValueError("SeaSpectrum.sum needs at least one part")
         return cls("sum", {}, Spreading(), tuple(flat), flat[0].gravity)
+
+    @classmethod
+    def from_dict(cls, data: dict, gravity: float = GRAVITY) -> SeaSpectrum:
+        """A spectrum from a mapping, as the envs' ``sea=`` keyword takes it::
+
+            {"spectrum": "jonswap", "hs": 2.0, "tp": 7.5, "gamma": 3.3,
+             "direction": 0.5, "spreading": 10,
+             "swell": {"spectrum": "pm", "hs": 1.0, "tp": 12.0, "direction": 2.0}}
+
+        ``spectrum``: ``"jonswap"``, ``"pm"`` (Pierson-Moskowitz) or
+        ``"phillips"``. ``hs`` m, ``tp`` s, ``gamma`` (JONSWAP), ``wind_speed``
+        m/s (PM instead of hs and tp; Phillips), ``direction`` rad (where the
+        waves travel towards), ``spreading``: the cos-2s exponent s (a number
+        > 0), ``"cos2"`` or ``"none"`` (long-crested), ``against_wind``
+        (Phillips); ``swell``: a second mapping, summed.
+
+        Raises:
+            ValueError: an unknown key (named, with the allowed ones) or value.
+        """
+        if not isinstance(data, dict):
+            raise ValueError(f"sea must be a mapping (spectrum, hs, tp, ...), got {data!r}")
+        kind = data.get("spectrum")
+        allowed = dict(_SEA_KEYS)
+        if kind not in allowed:
+            raise ValueError(f"sea spectrum must be one of {sorted(allowed)}, got {kind!r}")
+        unknown = sorted(set(data) - set(allowed[kind]) - {"spectrum", "swell"})
+        if unknown:
+            raise ValueError(
+                f"unknown sea key(s) {unknown} for spectrum {kind!r}; allowed: "
+                f"{sorted(set(allowed[kind]) | {'spectrum', 'swell'})}"
+            )
+        kw = {k: v for k, v in data.items() if k not in ("spectrum", "swell", "spreading")}
+        if kind != "phillips":
+            spread = data.get("spreading", 10.0)
+            if isinstance(spread, str):
+                kw["spreading"] = spread
+            else:
+                kw["spreading"], kw["s"] = "cos2s", spread
+        build = {"jonswap": cls.jonswap, "pm": cls.pierson_moskowitz, "phillips": cls.phillips}
+        try:
+            out = build[kind](gravity=gravity, **kw)
+        except (ValueError, TypeError) as e:
+            raise ValueError(f"sea ({kind}): {e}") from None
+        if data.get("swell") is not None:
+            out = out + cls.from_dict(data["swell"], gravity)
+        return out
 
     def __add__(self, other: SeaSpectrum) -> SeaSpectrum:
         return SeaSpectrum.sum(self, other)
