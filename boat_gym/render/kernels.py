@@ -237,7 +237,7 @@ def render_kernel(
         lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
         tid = k * ntri + t
         for c in ti.static(range(3)):
-            scratch[8 + 3 * tid + c] = tris[t, 9 + c] * lam
+            scratch[8 + 3 * tid + c] = tris[t, 9 + c] * lam * scene[o + 8 + c]
         r0 = pw0 - eye
         r1 = pw1 - eye
         r2 = pw2 - eye

@@ -305,6 +305,7 @@ class Renderer:
         boat_index: int = 0,
         markers: dict | None = None,
         hud: dict | None = None,
+        boat_tints=None,
     ) -> np.ndarray:
         """Render the world seen by ``camera`` around boat ``boat_index``.
 
@@ -323,6 +324,8 @@ class Renderer:
                 ``"station"`` (x, y, radius) ring on the water.
             hud: optional ``{label: value}`` text lines drawn top-left
                 (floats are shown with 2 decimals).
+            boat_tints: optional ``(B, 3)`` factors (linear RGB, >= 0) on
+                each boat's hull colours (default 1: every hull alike).
 
         Returns:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
@@ -357,6 +360,12 @@ class Renderer:
         poses[:, :3] = state[visible, :3]
         poses[:, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
         poses[:, 7] = visible
+        poses[:, 8:11] = 1.0
+        if boat_tints is not None:
+            tints = np.asarray(boat_tints, dtype=np.float64)
+            if tints.shape != (nboats, 3) or not np.all(np.isfinite(tints)) or np.any(tints < 0):
+                raise ValueError(f"boat_tints must be ({nboats}, 3) finite factors >= 0")
+            poses[:, 8:11] = tints[visible]
         scene_np = np.concatenate(
             [
                 _header(self.config, frame, self.width, self.height, station),

@@ -1,0 +1,244 @@
+"""M worlds of K boats in one :class:`boat_gym.world.World`: the batched
+machinery under the PettingZoo env and the vectorised training env.
+
+Boat ``b`` is boat ``b % K`` of world ``b // K``. Each world has its own
+clock, ocean and wake particles; the K boats of a world share that ocean
+and feel each other's wakes. One :meth:`MultiCore.step` is one
+:meth:`World.step` (one set of kernel launches for all M K boats).
+
+A boat that is out of its episode (goal reached, collision, capsize, ...)
+is *parked*: moved at rest to a berth far outside the playing area
+(``PARK_DISTANCE`` m from its world's origin) with the engine off, so that it
+neither blocks nor pushes the boats still racing, until its world resets.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium.utils import seeding
+
+from boat_gym.envs.base import EnvSpec, euler_from_quat, resolve_config
+from boat_gym.multi.collision import HullBox
+from boat_gym.multi.tasks import REASONS, TASKS
+
+__all__ = ["MultiCore", "make_spec", "PARK_DISTANCE", "RESET_KEYS", "SCENARIO_KEYS"]
+
+#: m, distance of the parking berths from the world origin
+PARK_DISTANCE = 5000.0
+#: m, distance between two berths
+PARK_SPACING = 50.0
+#: reset options that set a scenario (crossing: the first five; race: buoys)
+SCENARIO_KEYS = ("starts", "headings", "goals", "speeds", "thrust", "buoys")
+
+
+def _reset_keys():
+    from boat_gym.envs.randomize import RESET_OPTIONS
+
+    return tuple(RESET_OPTIONS) + SCENARIO_KEYS
+
+
+#: every key ``reset(options=...)`` accepts
+RESET_KEYS = _reset_keys()
+
+
+def make_spec(task: str, config=None, **kwargs) -> EnvSpec:
+    """The validated configuration of a multi-boat task (``task`` in ``TASKS``)."""
+    if task not in TASKS:
+        raise ValueError(f"task must be one of {sorted(TASKS)}, got {task!r}")
+    return resolve_config(TASKS[task].config_cls, config, **kwargs)
+
+
+class MultiCore:
+    """The world, the task and the per-world resets of M worlds of K boats.
+
+    Args:
+        task: ``"crossing"`` or ``"race"``.
+        num_worlds: M. num_boats: K (boats per world).
+        spec: an :class:`EnvSpec` from :func:`make_spec`.
+    """
+
+    def __init__(self, task: str, num_worlds: int, num_boats: int, spec: EnvSpec) -> None:
+        from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
+
+        if int(num_worlds) < 1:
+            raise ValueError(f"num_worlds must be >= 1, got {num_worlds}")
+        if spec.options.obs_type != "state":
+            raise ValueError(
+                f"obs_type must be 'state' for the multi-boat envs, got {spec.options.obs_type!r}"
+            )
+        self.task_name = task
+        self.spec = spec
+        self.M, self.K = int(num_worlds), int(num_boats)
+        self.B = self.M * self.K
+        self.task = TASKS[task](spec.task, self.M, self.K, spec.physics)  # validates K
+        self.world_of_boat = np.repeat(np.arange(self.M), self.K)
+        self.world = build_world(
+            self.B,
+            spec.sea,
+            spec.boat,
+            spec.physics,
+            world_of_boat=self.world_of_boat,
+            max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
+            max_com_shift=max_com_shift(spec.randomization),
+        )
+        self.task.box = HullBox(self.world.hull.vertices, spec.task.collision_margin)
+        self.alive = np.zeros(self.B, dtype=bool)
+        self.reason = np.zeros(self.B, dtype=np.int64)
+        self.success = np.zeros(self.B, dtype=bool)
+        self.rngs = [seeding.np_random(None)[0] for _ in range(self.M)]
+        self._renderers: dict = {}
+
+    @property
+    def obs_dim(self) -> int:
+        return self.task.obs_dim
+
+    def seed(self, seeds) -> None:
+        """One seed per world (None keeps that world's generator)."""
+        for m, s in enumerate(seeds):
+            if s is not None:
+                self.rngs[m] = seeding.np_random(int(s))[0]
+
+    def reset_worlds(self, worlds, options: dict | None = None) -> None:
+        """Randomise, redraw the sea of, restart and place the boats of ``worlds``.
+
+        ``options``: the single-agent reset options (``mass_scale``,
+        ``sea_state``, ...; see :mod:`boat_gym.envs.randomize`) plus the
+        task's scenario keys (crossing: ``starts``, ``headings``, ``goals``,
+        ``speeds``, ``thrust``; race: ``buoys``).
+        """
+        from boat_gym.envs.randomize import RESET_OPTIONS, apply_randomization
+
+        options = dict(options or {})
+        rand = {k: v for k, v in options.items() if k in RESET_OPTIONS}
+        scenario = {k: v for k, v in options.items() if k not in RESET_OPTIONS}
+        allowed = set(SCENARIO_KEYS)
+        unknown = sorted(set(scenario) - allowed)
+        if unknown:
+            raise ValueError(
+                f"unknown reset option(s) {unknown}; allowed: {sorted(set(RESET_OPTIONS) | allowed)}"
+            )
+        for m in np.atleast_1d(worlds):
+            m = int(m)
+            rng = self.rngs[m]
+            idx = self.task.boats_of(m)
+            # the first boat draws the sea of its world, the others only their parameters
+            apply_randomization(self.world, idx[:1], [rng], self.spec, rand, redraw=True)
+            if self.K > 1:
+                apply_randomization(
+                    self.world, idx[1:], [rng] * (self.K - 1), self.spec, rand, redraw=False
+                )
+            self.world.reset_worlds([m])
+            self.task.reset_world(m, rng, self.world, scenario)
+            self.alive[idx] = True
+            self.reason[idx] = 0
+            self.success[idx] = False
+
+    def step(self, actions: np.ndarray):
+        """One control step with ``(B, 2)`` actions (ignored for parked boats).
+
+        Returns ``(obs, reward, terms, success, done, reason)``: the
+        observations ``(B, D)`` before the boats that ended are parked, then
+        ``(B,)`` arrays; ``done`` marks the boats whose episode ended in this
+        step (parked afterwards)."""
+        a = np.where(self.alive[:, None], np.asarray(actions, dtype=np.float64), 0.0)
+        self.world.set_controls(a[:, 0], a[:, 1])
+        self.world.step()
+        reward, terms, success, done, reason = self.task.evaluate(self.world, a, self.alive)
+        done &= self.alive
+        self.reason = np.where(done, reason, self.reason)
+        self.success |= success & done
+        obs = self.observations()
+        ended = np.flatnonzero(done)
+        self.alive[ended] = False
+        self.park(ended)
+        return obs, reward, terms, success & done, done, reason
+
+    def park(self, idx) -> None:
+        """Move boats ``idx`` at rest, engine off, to their berths."""
+        idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
+        if len(idx) == 0:
+            return
+        m = idx // self.K
+        k = idx % self.K
+        xy = self.task.origin[m] + np.stack(
+            [np.full(len(idx), PARK_DISTANCE), PARK_SPACING * k.astype(np.float64)], axis=1
+        )
+        yaw = np.zeros(len(idx))
+        self.task.place_level(self.world, idx, xy, yaw, None)
+
+    def observations(self) -> np.ndarray:
+        """``(B, obs_dim)`` float32 (zeros for parked boats)."""
+        obs = self.task.observe(self.world, self.alive)
+        obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+        obs[~self.alive] = 0.0
+        return obs
+
+    def infos(self, terms: dict, reason: np.ndarray) -> dict:
+        """Batched infos (leading dimension B)."""
+        w = self.world
+        info = {
+            "position": w.position().copy(),
+            "velocity": w.velocity().copy(),
+            "heading": euler_from_quat(w.orientation())[:, 2],
+            "is_success": self.success.copy(),
+            "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
+            "time": w.time[self.world_of_boat].copy(),
+        }
+        info.update({f"reward_{k}": np.asarray(v, dtype=np.float64) for k, v in terms.items()})
+        info.update(self.task.task_info())
+        return info
+
+    def zero_terms(self) -> dict:
+        return {k: np.zeros(self.B) for k in self.task.reward_terms}
+
+    # ------------------------------------------------------------------ render
+    def render_frame(self, m: int, width: int, height: int, camera=None) -> np.ndarray:
+        """A frame of world ``m`` showing all its boats (one colour each, see
+        :data:`BOAT_COLOURS`), their wakes and the task's marks."""
+        from boat_gym.render import Camera, Renderer
+
+        key = (width, height)
+        if key not in self._renderers:
+            h = self.world.hull
+            self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
+        idx = self.task.boats_of(m)
+        live = idx[self.alive[idx]]
+        pos = self.world.position()[live if len(live) else idx, :2]
+        centre = pos.mean(axis=0)
+        spread = float(np.max(np.linalg.norm(pos - centre, axis=1))) if len(pos) else 0.0
+        follow = int((live if len(live) else idx)[np.argmin(np.linalg.norm(pos - centre, axis=1))])
+        cam = camera or Camera(
+            mode="chase",
+            relative=False,
+            yaw=-0.9,
+            pitch=0.75,
+            distance=max(30.0, 2.2 * spread + 20.0),
+            fov=55.0,
+        )
+        tints = np.ones((self.B, 3))
+        tints[idx] = np.asarray(BOAT_COLOURS)[np.arange(self.K) % len(BOAT_COLOURS)]
+        self.world.advance_ambient(0.0)
+        return self._renderers[key].render(
+            self.world.water,
+            self.world.state_np,
+            cam,
+            boat_index=follow,
+            markers=self.task.goal_markers(m),
+            boat_tints=tints,
+        )
+
+    def close(self) -> None:
+        self._renderers.clear()
+
+
+#: hull tints (linear RGB factors) of boats 0, 1, ... of a world
+BOAT_COLOURS = (
+    (1.0, 0.25, 0.2),
+    (0.25, 0.45, 1.0),
+    (1.0, 0.8, 0.15),
+    (0.3, 0.9, 0.35),
+    (0.85, 0.35, 1.0),
+    (0.2, 0.9, 0.95),
+    (1.0, 0.55, 0.15),
+    (0.6, 0.6, 0.6),
+)
