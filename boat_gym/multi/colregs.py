@@ -29,8 +29,9 @@ safe_distance``. It is classified once, at its onset, from the geometry:
 * **stand-on** (Rule 17(a)(i)): keeps its course and speed: compliant when,
   while the range exceeds ``stand_on_range`` (closer in, Rule 17(a)(ii) and
   (b) allow and then require its own action), its heading stays within
-  ``course_tolerance`` of the onset heading and its speed within
-  ``speed_tolerance`` of the onset speed.
+  ``course_tolerance`` of the onset heading and its speed does not fall more
+  than ``speed_tolerance`` below the onset speed (a boat still gathering
+  way towards its cruising speed is not counted as changing speed).
 
 An encounter is resolved when the range opens again (``d.dv > 0``) by more
 than ``resolve_margin`` beyond the closest range seen, when the range
@@ -90,7 +91,7 @@ class ColregsConfig(_Validated):
         15.0, "deg", "heading change a stand-on vessel may make", 0.0, 180.0
     )
     speed_tolerance: float = param(
-        1.0, "m/s", "speed change a stand-on vessel may make", 0.0, 100.0
+        1.0, "m/s", "loss of speed a stand-on vessel may have", 0.0, 100.0
     )
     resolve_margin: float = param(
         2.0, "m", "opening beyond the closest range that ends an encounter", 0.0, 1e3
@@ -221,7 +222,7 @@ class EncounterTracker:
         self.cpa_own_x = np.where(closer, rng * np.cos(beta_t), self.cpa_own_x)
         far = live & (rng > c.stand_on_range)
         dev_c = np.abs(wrap_angle(psi[:, :, None] - self.onset_heading))
-        dev_s = np.abs(speed[:, :, None] - self.onset_speed)
+        dev_s = np.maximum(self.onset_speed - speed[:, :, None], 0.0)  # a loss of speed
         self.course_dev = np.where(far, np.maximum(self.course_dev, dev_c), self.course_dev)
         self.speed_dev = np.where(far, np.maximum(self.speed_dev, dev_s), self.speed_dev)
 

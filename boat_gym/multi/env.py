@@ -129,6 +129,10 @@ class MultiBoatParallelEnv(ParallelEnv):
             )
         if isinstance(num_boats, bool) or not isinstance(num_boats, (int, np.integer)):
             raise ValueError(f"num_boats must be an integer, got {num_boats!r}")
+        self._init_args = dict(
+            task=task, num_boats=num_boats, render_mode=render_mode, max_cycles=max_cycles,
+            config=config, **kwargs,
+        )  # fmt: skip
         spec = make_spec(task, config, **kwargs)
         self.max_cycles = int(max_cycles if max_cycles is not None else MAX_CYCLES[task])
         if self.max_cycles < 1:
@@ -153,6 +157,12 @@ class MultiBoatParallelEnv(ParallelEnv):
             else gym.spaces.Discrete(15)
         )
         self._obs = gym.spaces.Box(-np.inf, np.inf, (self.core.obs_dim,), np.float32)
+
+    def __reduce__(self):
+        """Pickling (SuperSuit's vector constructors copy envs so) gives a
+        fresh env made with the same arguments; the simulation state (Taichi
+        arrays) is not copied."""
+        return (_rebuild, (self._init_args,))
 
     @functools.lru_cache(maxsize=None)  # noqa: B019 (one space object per agent)
     def observation_space(self, agent):
@@ -232,3 +242,7 @@ class MultiBoatParallelEnv(ParallelEnv):
 
     def close(self) -> None:
         self.core.close()
+
+
+def _rebuild(args: dict) -> MultiBoatParallelEnv:
+    return MultiBoatParallelEnv(**args)

@@ -83,7 +83,7 @@ class CrossingConfig(_Common):
     encounter_range: float = param(120.0, "m", "range within which COLREGs encounters start", 1.0, 1e5)
     stand_on_range: float = param(20.0, "m", "range below which a stand-on boat may act", 0.0, 1e4)
     course_tolerance: float = param(15.0, "deg", "heading change a stand-on boat may make", 0.0, 180.0)
-    speed_tolerance: float = param(1.0, "m/s", "speed change a stand-on boat may make", 0.0, 100.0)
+    speed_tolerance: float = param(1.0, "m/s", "loss of speed a stand-on boat may have", 0.0, 100.0)
 
 
 @dataclass(frozen=True)
@@ -324,27 +324,30 @@ class CrossingTask(MultiTask):
         return starts, headings, goals, speeds, thrust, kind
 
     def reset_world(self, m: int, rng, world, options: dict | None = None) -> None:
-        """Draw (or take from ``options``: ``starts``, ``headings``, ``goals``,
-        ``speeds``, ``thrust``) one world's scenario and place its boats."""
-        o = dict(options or {})
-        starts, headings, goals, speeds, thrust, kind = self.scenario(rng)
+        """Draw one world's scenario and place its boats, or take it from
+        ``options``: ``starts`` and ``goals`` ((K, 2) m, world), optional
+        ``headings`` ((K,) rad, default: towards the goals), ``speeds`` ((K,)
+        m/s, default 0) and ``thrust`` ((K,) factors, default 1)."""
+        o = {k: v for k, v in (options or {}).items() if v is not None}
         K = self.K
+        given = {}
         for key, shape in (("starts", (K, 2)), ("goals", (K, 2)), ("headings", (K,)), ("speeds", (K,)), ("thrust", (K,))):
-            if o.get(key) is not None:
+            if key in o:
                 v = np.asarray(o[key], dtype=np.float64)
                 if v.shape != shape or not np.all(np.isfinite(v)):
                     raise ValueError(f"reset option {key} must be finite with shape {shape}, got {v.shape}")
-                if key == "starts":
-                    starts = v
-                elif key == "goals":
-                    goals = v
-                elif key == "headings":
-                    headings = v
-                elif key == "speeds":
-                    speeds = v
-                else:
-                    thrust = v
-                kind[:] = 3
+                given[key] = v
+        if given:
+            if "starts" not in given or "goals" not in given:
+                raise ValueError("reset options starts and goals must be given together")
+            starts, goals = given["starts"], given["goals"]
+            d = goals - starts
+            headings = given.get("headings", np.arctan2(d[:, 1], d[:, 0]))
+            speeds = given.get("speeds", np.zeros(K))
+            thrust = given.get("thrust", np.ones(K))
+            kind = np.full(K, 3)
+        else:
+            starts, headings, goals, speeds, thrust, kind = self.scenario(rng)
         idx = self.boats_of(m)
         scale_thrust(world, idx, thrust)
         self._place(world, idx, starts, headings, speeds)

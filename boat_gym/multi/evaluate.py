@@ -1,0 +1,136 @@
+"""Evaluate a policy on the multi-boat tasks, and the scripted baseline.
+
+    python -m boat_gym.multi.evaluate --task crossing --num-boats 4 --episodes 50
+    python -m boat_gym.multi.evaluate --model runs/multi_crossing      # a trained PPO policy
+
+Prints JSON: the fraction of boats reaching their goal (crossing) or the
+finish (race) without a collision, collisions per episode (boats put out
+by a hull contact, halved: a contact involves two boats), COLREGs
+violations per encounter (crossing: over every vessel's role in every
+resolved encounter), and the mean episode length.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+from boat_gym.multi.vector import MultiBoatVectorEnv
+
+__all__ = ["scripted_policy", "evaluate", "load_sb3_policy", "main"]
+
+
+def scripted_policy(obs: np.ndarray, gain: float = 2.0) -> np.ndarray:
+    """The baseline: full ahead, rudder proportional to the bearing of the
+    goal (or next buoy), observation entries 12-13 (body x, y). It ignores
+    the other boats."""
+    obs = np.asarray(obs, dtype=np.float64)
+    bearing = np.arctan2(obs[:, 13], obs[:, 12])
+    return np.stack([np.ones(len(obs)), np.clip(gain * bearing, -1.0, 1.0)], axis=1)
+
+
+def load_sb3_policy(path: str):
+    """A deterministic policy from an SB3 PPO run folder (``model.zip`` and,
+    when present, ``vecnormalize.pkl``)."""
+    import pickle
+
+    from stable_baselines3 import PPO
+
+    model = PPO.load(os.path.join(path, "model.zip"), device="cpu")
+    norm = None
+    vn = os.path.join(path, "vecnormalize.pkl")
+    if os.path.exists(vn):
+        with open(vn, "rb") as f:
+            norm = pickle.load(f)
+
+    def policy(obs):
+        o = norm.normalize_obs(obs) if norm is not None else obs
+        return model.predict(o, deterministic=True)[0]
+
+    return policy
+
+
+def evaluate(
+    policy=scripted_policy,
+    task: str = "crossing",
+    num_boats: int = 4,
+    episodes: int = 20,
+    num_worlds: int = 8,
+    seed: int = 0,
+    **env_kwargs,
+) -> dict:
+    """Run ``episodes`` world episodes of ``num_boats`` boats (``num_worlds``
+    at a time; world ``m`` seeded ``seed + m``) and return the figures."""
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    M = max(1, min(int(num_worlds), int(episodes)))
+    env = MultiBoatVectorEnv(task, num_worlds=M, num_boats=num_boats, **env_kwargs)
+    K = env.K
+    obs, _ = env.reset(seed=seed)
+    acc = {k: np.zeros(M) for k in ("ok", "collided", "resolved", "violated", "steps")}
+    totals = {k: 0.0 for k in acc}
+    done_eps = 0
+    while done_eps < episodes:
+        obs, _, term, trunc, info, _, world_reset = env.step(policy(obs))
+        alive = info["alive"].reshape(M, K)
+        reason = info["termination_reason"].reshape(M, K)
+        ended = term.reshape(M, K)
+        acc["ok"] += (ended & (reason == "success")).sum(axis=1)
+        acc["collided"] += (ended & (reason == "collision")).sum(axis=1)
+        if "encounters_resolved" in info:
+            acc["resolved"] += info["encounters_resolved"].reshape(M, K).sum(axis=1)
+            acc["violated"] += info["colregs_violations"].reshape(M, K).sum(axis=1)
+        acc["steps"] += alive.any(axis=1)
+        for m in np.flatnonzero(world_reset):
+            if done_eps < episodes:
+                for k in acc:
+                    totals[k] += acc[k][m]
+                done_eps += 1
+            for k in acc:
+                acc[k][m] = 0.0
+    env.close()
+    n = float(episodes)
+    out = {
+        "task": task,
+        "num_boats": K,
+        "episodes": episodes,
+        "seed": seed,
+        "success_without_collision": totals["ok"] / (n * K),
+        "collisions_per_episode": totals["collided"] / 2.0 / n,
+        "mean_episode_steps": totals["steps"] / n,
+    }
+    if task == "crossing":
+        out["encounters_per_episode"] = totals["resolved"] / n
+        out["colregs_violations_per_encounter"] = (
+            totals["violated"] / totals["resolved"] if totals["resolved"] > 0 else 0.0
+        )
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--task", default="crossing", choices=("crossing", "race"))
+    p.add_argument("--num-boats", type=int, default=4)
+    p.add_argument("--episodes", type=int, default=50)
+    p.add_argument("--num-worlds", type=int, default=8)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--model", default=None, help="SB3 run folder (default: the scripted baseline)")
+    p.add_argument("--output", default=None, help="also write the JSON here")
+    a = p.parse_args(argv)
+    policy = load_sb3_policy(a.model) if a.model else scripted_policy
+    res = evaluate(policy, a.task, a.num_boats, a.episodes, a.num_worlds, a.seed)
+    res["policy"] = a.model or "scripted"
+    text = json.dumps(res, indent=2)
+    print(text)
+    if a.output:
+        with open(a.output, "w") as f:
+            f.write(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
