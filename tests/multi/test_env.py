@@ -1,0 +1,159 @@
+"""The PettingZoo env: API and seeding, observation layout, equality with
+single-agent envs for boats far apart, and one boat feeling another's wake."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+import boat_gym  # noqa: F401
+from boat_gym import multi
+
+
+@pytest.mark.parametrize("task, k", [("crossing", 2), ("crossing", 5), ("race", 3)])
+def test_pettingzoo_parallel_api_and_seed(task, k):
+    parallel_api_test(multi.parallel_env(task, num_boats=k, max_cycles=40), num_cycles=60)
+    parallel_seed_test(lambda: multi.parallel_env(task, num_boats=k, max_cycles=40))
+
+
+def test_aec_wrapper_steps_every_agent_in_turn():
+    from pettingzoo.test import api_test
+
+    env = multi.env("race", num_boats=2, max_cycles=20)
+    api_test(env, num_cycles=30)
+
+
+def test_bad_arguments_raise():
+    with pytest.raises(ValueError, match="num_boats"):
+        multi.parallel_env("crossing", num_boats=7)
+    with pytest.raises(ValueError, match="task"):
+        multi.parallel_env("regatta", num_boats=2)
+    with pytest.raises(ValueError, match="safe_distance"):
+        multi.parallel_env("crossing", num_boats=2, safe_distance=-1.0)
+    env = multi.parallel_env("crossing", num_boats=2, sea_state=0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="not in the episode"):
+        env.step({"boat_9": np.zeros(2, np.float32)})
+    with pytest.raises(ValueError, match="starts"):
+        env.reset(seed=0, options={"starts": np.zeros((3, 2)), "goals": np.zeros((2, 2))})
+
+
+def test_neighbour_observation_is_the_relative_state_in_the_heading_frame():
+    env = multi.parallel_env("crossing", num_boats=3, sea_state=0, wake=False, num_neighbors=3)
+    starts = np.array([[0.0, 0.0], [20.0, 0.0], [0.0, -50.0]])
+    goals = np.array([[0.0, 100.0], [120.0, 0.0], [0.0, -150.0]])  # boat 0 heads north
+    obs, _ = env.reset(seed=0, options={"starts": starts, "goals": goals, "speeds": [0.0, 2.0, 0.0]})
+    o = obs["boat_0"]
+    n0 = 12 + 3 + 2
+    assert o.shape == (n0 + 3 * 7,)
+    # goal 100 m dead ahead
+    np.testing.assert_allclose(o[12:15], [100.0, 0.0, 100.0], atol=1e-3)
+    # nearest: boat 1, 20 m east = 20 m to starboard (body y < 0) of a
+    # north-heading boat; it moves east at 2 m/s: vx_body 0, vy_body -2;
+    # its heading is 90 deg to starboard of boat 0's
+    nb = o[n0 : n0 + 7]
+    np.testing.assert_allclose(nb, [0.0, -20.0, 0.0, -2.0, -1.0, 0.0, 1.0], atol=2e-3)
+    # then boat 2, 50 m astern, heading south (relative heading pi)
+    nb = o[n0 + 7 : n0 + 14]
+    np.testing.assert_allclose(nb, [-50.0, 0.0, 0.0, 0.0, 0.0, -1.0, 1.0], atol=2e-3)
+    # the third slot is padding
+    assert np.all(o[n0 + 14 :] == 0.0)
+
+
+def test_two_boats_far_apart_move_as_two_single_agent_envs():
+    """Boats 850 m apart on one calm sea with wakes: the same physics as two
+    single-boat envs placed alike and given the same actions. The two boats'
+    wave particles share one pool, so float sums may come in another order:
+    equal to 1e-4 m and m/s (measured: bitwise for 80 steps, then 5e-7)."""
+    starts = np.array([[0.0, 0.0], [800.0, 300.0]])
+    yaw = np.array([0.3, 2.0])
+    speed = np.array([2.0, 1.0])
+    goals = starts + 500 * np.stack([np.cos(yaw), np.sin(yaw)], 1)
+    me = multi.parallel_env("crossing", num_boats=2, sea_state=0, area_radius=5000.0)
+    obs, _ = me.reset(seed=0, options={"starts": starts, "headings": yaw, "goals": goals, "speeds": speed})
+    singles = []
+    for k in range(2):
+        e = gym.make("boat_gym/Waypoint-v0", sea_state=0, area_radius=5000.0)
+        e.reset(seed=k)
+        u = e.unwrapped
+        u.task.place_level(u.world, np.array([0]), starts[k : k + 1], yaw[k : k + 1], speed[k : k + 1])
+        singles.append(e)
+    for t in range(100):
+        acts = np.array([[1.0, 0.6 * math.sin(0.1 * t + k)] for k in range(2)], np.float32)
+        obs, _, _, _, info = me.step({f"boat_{k}": acts[k] for k in range(2)})
+        for k in range(2):
+            so, _, _, _, si = singles[k].step(acts[k])
+            mi = info[f"boat_{k}"]
+            np.testing.assert_allclose(mi["position"], si["position"], rtol=0, atol=1e-4)
+            np.testing.assert_allclose(mi["velocity"], si["velocity"], rtol=0, atol=1e-4)
+            # the own-state part of the observation is the single env's
+            np.testing.assert_allclose(obs[f"boat_{k}"][:12], so[:12], rtol=0, atol=1e-4)
+    assert np.linalg.norm(info["boat_0"]["position"][:2]) > 20.0  # they did move
+    assert si["num_wave_particles"] > 100  # with wakes
+
+
+def _cross_wake(wake: bool):
+    """Boat 0 runs east along y = 0; boat 1 comes north across its track."""
+    env = multi.parallel_env("crossing", num_boats=2, sea_state=0, wake=wake, area_radius=1000.0)
+    starts = np.array([[0.0, 0.0], [40.0, -30.0]])
+    goals = np.array([[400.0, 0.0], [40.0, 300.0]])
+    env.reset(seed=0, options={"starts": starts, "goals": goals})
+    heave, roll = [], []
+    for k in range(140):
+        a = {"boat_0": np.array([1.0, 0.0], np.float32), "boat_1": np.array([0.0 if k < 40 else 0.8, 0.0], np.float32)}
+        env.step(a)
+        y1 = env.world.position()[1, 1]
+        if -8.0 < y1 < 8.0:
+            heave.append(env.world.velocity()[1, 2])
+            roll.append(env.world.angular_velocity()[1, 1])  # heading north: roll is about world y
+    assert env.agents == ["boat_0", "boat_1"]
+    return np.std(heave), np.std(roll), len(heave)
+
+
+def test_crossing_another_boats_wake_gives_more_heave_and_roll_than_calm_water():
+    h_calm, r_calm, n_calm = _cross_wake(False)
+    h_wake, r_wake, n_wake = _cross_wake(True)
+    assert n_calm > 5 and n_wake > 5
+    assert h_wake > 1.5 * h_calm
+    assert r_wake > 1.5 * r_calm
+
+
+def test_reaching_the_goal_ends_the_agent_with_success_and_parks_its_boat():
+    env = multi.parallel_env("crossing", num_boats=2, sea_state=0, wake=False)
+    starts = np.array([[0.0, 0.0], [0.0, 40.0]])
+    goals = np.array([[12.0, 0.0], [200.0, 40.0]])
+    env.reset(seed=0, options={"starts": starts, "goals": goals, "speeds": [3.0, 0.0]})
+    for _ in range(100):
+        _, rew, term, _, info = env.step({a: np.array([0.5, 0.0], np.float32) for a in env.agents})
+        if term.get("boat_0"):
+            break
+    assert term["boat_0"] and not term["boat_1"]
+    assert info["boat_0"]["is_success"] and info["boat_0"]["termination_reason"] == "success"
+    assert info["boat_0"]["reward_arrival"] == env.task.config.arrival_bonus
+    assert env.agents == ["boat_1"]
+    # parked far away, so boat 1 no longer sees it
+    assert np.linalg.norm(env.world.position()[0, :2]) > 1000.0
+    obs, _, _, _, _ = env.step({"boat_1": np.zeros(2, np.float32)})
+    assert np.all(obs["boat_1"][17:] == 0.0)
+
+
+def test_render_draws_every_boat_in_its_colour():
+    env = multi.parallel_env("race", num_boats=3, sea_state=0, render_mode="rgb_array", render_width=160, render_height=120)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step({a: np.array([1.0, 0.0], np.float32) for a in env.agents})
+    img = env.render().astype(np.int64)
+    assert img.shape == (120, 160, 3)
+    # boat 0's hull is red and boat 2's yellow (the sea and sky are blue-grey)
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    red = (r > 60) & (r > 1.8 * g) & (r > 1.8 * b)
+    yellow = (r > 60) & (g > 0.6 * r) & (r > 1.8 * b) & (g > 1.5 * b)
+    assert red.sum() > 3 and yellow.sum() > 3
+    # untinted (the renderer's default), no hull is yellow
+    from boat_gym.render import Camera
+
+    plain = env.core._renderers[(160, 120)].render(env.world.water, env.world.state_np, Camera(), 0)
+    pr, pg, pb = (plain[..., c].astype(np.int64) for c in range(3))
+    assert not np.any((pr > 60) & (pr > 1.8 * pg) & (pr > 1.8 * pb) & (pg > 0.6 * pr))

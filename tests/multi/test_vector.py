@@ -1,0 +1,95 @@
+"""Batched training: the M x K vector env, the SB3 adapter, SuperSuit, the
+evaluation of the scripted baseline."""
+
+import numpy as np
+import pytest
+
+from boat_gym import multi
+from boat_gym.multi.evaluate import evaluate, scripted_policy
+from boat_gym.multi.sb3 import make_multi_sb3_vec_env
+from boat_gym.multi.vector import MultiBoatVectorEnv
+
+
+def test_world_m_of_the_vector_env_is_the_parallel_env_seeded_seed_plus_m():
+    venv = MultiBoatVectorEnv("crossing", num_worlds=3, num_boats=2, sea_state=3)
+    obs, _ = venv.reset(seed=10)
+    penv = multi.parallel_env("crossing", num_boats=2, sea_state=3)
+    pobs, _ = penv.reset(seed=12)
+    np.testing.assert_allclose(obs[4:6], np.stack([pobs["boat_0"], pobs["boat_1"]]), atol=1e-5)
+    for _ in range(20):
+        a = scripted_policy(obs)
+        obs, *_ = venv.step(a)
+        pobs, *_ = penv.step({"boat_0": a[4].astype(np.float32), "boat_1": a[5].astype(np.float32)})
+    np.testing.assert_allclose(obs[4:6], np.stack([pobs["boat_0"], pobs["boat_1"]]), atol=1e-3)
+    # the worlds are independent seas: world 0 differs
+    assert np.abs(obs[0] - obs[4]).max() > 1e-3
+
+
+def test_sb3_adapter_pads_agents_that_are_out_until_their_world_resets():
+    env = make_multi_sb3_vec_env("race", 4, num_boats=2, seed=0, max_cycles=30, sea_state=0)
+    obs = env.reset()
+    assert obs.shape == (4, env.observation_space.shape[0])
+    venv = env.venv
+    lengths, padding_seen = [], False
+    for t in range(65):
+        act = np.tile([1.0, 0.0], (4, 1))
+        if t == 3:  # put agent 1 (world 0) out by hand: padding from now on
+            venv.core.alive[1] = False
+            venv.core.park([1])
+        obs, rew, done, infos = env.step(act)
+        if 3 < t < 29:
+            assert np.all(obs[1] == 0.0) and rew[1] == 0.0 and infos[1]["padding"]
+            padding_seen = True
+        for i, d in enumerate(infos):
+            if "episode" in d:
+                lengths.append((i, d["episode"]["l"]))
+        if t == 29:  # every world is truncated after 30 steps
+            assert done.all()
+            assert all(d.get("TimeLimit.truncated") for d in infos)
+            assert "episode" not in infos[1]  # padding is no episode
+    assert padding_seen
+    assert (0, 30) in lengths and (2, 30) in lengths and (3, 30) in lengths
+    assert (1, 30) not in lengths
+
+
+def test_ppo_learns_a_few_steps_on_the_adapter():
+    from stable_baselines3 import PPO
+
+    env = make_multi_sb3_vec_env("crossing", 4, num_boats=2, seed=0, sea_state=0)
+    model = PPO("MlpPolicy", env, n_steps=16, batch_size=32, n_epochs=1, seed=0)
+    model.learn(64)
+    assert model.num_timesteps == 64
+
+
+def test_supersuit_black_death_and_vector_constructors():
+    import supersuit as ss
+
+    env = ss.black_death_v3(multi.parallel_env("crossing", num_boats=2, max_cycles=20, sea_state=0))
+    v = ss.pettingzoo_env_to_vec_env_v1(env)
+    v = ss.concat_vec_envs_v1(v, 2, num_cpus=0, base_class="stable_baselines3")
+    obs = v.reset()
+    assert obs.shape == (4, 38)
+    for _ in range(25):
+        obs, rew, done, _ = v.step(np.zeros((4, 2), np.float32))
+    assert obs.shape == (4, 38) and np.all(np.isfinite(obs))
+
+
+def test_scripted_baseline_finishes_a_solo_race_and_evaluation_counts():
+    res = evaluate(scripted_policy, "race", num_boats=1, episodes=2, num_worlds=2, seed=0, sea_state=0)
+    assert res["success_without_collision"] == 1.0
+    assert res["collisions_per_episode"] == 0.0
+    assert 50 < res["mean_episode_steps"] < 700
+    with pytest.raises(ValueError, match="episodes"):
+        evaluate(scripted_policy, "race", episodes=0)
+
+
+def test_head_on_on_one_line_is_a_collision_for_the_scripted_baseline():
+    venv = MultiBoatVectorEnv("crossing", num_worlds=1, num_boats=2, sea_state=0, wake=False)
+    starts = np.array([[0.0, 0.0], [60.0, 0.0]])
+    obs, _ = venv.reset(seed=0, options={"starts": starts, "goals": starts[::-1], "speeds": [3.0, 3.0]})
+    for _ in range(200):
+        obs, _, term, _, info, _, reset = venv.step(scripted_policy(obs))
+        if term.any():
+            break
+    assert list(info["termination_reason"]) == ["collision", "collision"]
+    assert reset[0]  # both out: the world restarts
