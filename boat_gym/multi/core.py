@@ -211,8 +211,8 @@ class MultiCore:
             mode="chase",
             relative=False,
             yaw=-0.9,
-            pitch=0.75,
-            distance=max(30.0, 2.2 * spread + 20.0),
+            pitch=0.85,
+            distance=max(25.0, 1.3 * spread + 18.0),
             fov=55.0,
         )
         tints = np.ones((self.B, 3))

@@ -19,7 +19,10 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from boat_gym.multi.vector import MultiBoatVectorEnv
 
-__all__ = ["MultiSB3VecEnv", "make_multi_sb3_vec_env"]
+__all__ = ["MultiSB3VecEnv", "make_multi_sb3_vec_env", "ID_PREFIX"]
+
+#: config ids of the multi-boat tasks: ``ID_PREFIX + task``
+ID_PREFIX = "boat_gym/multi/"
 
 
 class MultiSB3VecEnv(VecEnv):
@@ -113,7 +116,11 @@ def make_multi_sb3_vec_env(
     task: str, n_envs: int, num_boats: int = 4, seed: int | None = None, **kwargs
 ) -> MultiSB3VecEnv:
     """An SB3 VecEnv of ``n_envs`` agents: ``n_envs / num_boats`` worlds of
-    ``num_boats`` boats (``n_envs`` must be a multiple of ``num_boats``)."""
+    ``num_boats`` boats (``n_envs`` must be a multiple of ``num_boats``).
+    ``task`` is a task name or a config id ``"boat_gym/multi/<task>"`` (as
+    keyed in ``configs/ppo/multi_*.yaml``)."""
+    if task.startswith(ID_PREFIX):
+        task = task[len(ID_PREFIX) :]
     n_envs, num_boats = int(n_envs), int(num_boats)
     if num_boats < 1 or n_envs < num_boats or n_envs % num_boats:
         raise ValueError(

@@ -93,3 +93,23 @@ def test_head_on_on_one_line_is_a_collision_for_the_scripted_baseline():
             break
     assert list(info["termination_reason"]) == ["collision", "collision"]
     assert reset[0]  # both out: the world restarts
+
+
+def test_ppo_config_loads_and_builds_the_shared_policy_env():
+    from pathlib import Path
+
+    from stable_baselines3 import PPO
+
+    from train.common import load_config, ppo_kwargs
+
+    path = Path(__file__).resolve().parents[2] / "configs" / "ppo" / "multi_crossing.yaml"
+    env_id, hp = load_config(path)
+    assert env_id == "boat_gym/multi/crossing"
+    kw = dict(hp["env_kwargs"])
+    k = kw.pop("num_boats")
+    assert hp["n_envs"] % k == 0
+    env = make_multi_sb3_vec_env(env_id, 2 * k, num_boats=k, seed=0, sea_state=0, **kw)
+    assert env.num_envs == 2 * k
+    args = ppo_kwargs(hp)
+    model = PPO(env=env, **{**args, "n_steps": 8, "batch_size": 16})
+    assert model.n_envs == 2 * k

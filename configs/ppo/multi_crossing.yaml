@@ -1,0 +1,28 @@
+# Parameter-shared PPO on the multi-boat crossing task (rl-baselines3-zoo
+# hyperparams format): every boat is one sub-env of one SB3 VecEnv, all
+# driven by one policy. n_envs agents = n_envs / num_boats worlds of
+# num_boats boats, stepped in one batched World
+# (boat_gym.multi.sb3.make_multi_sb3_vec_env("crossing", n_envs, num_boats=...)).
+# Not trained yet. Evaluate a run with
+#   python -m boat_gym.multi.evaluate --task crossing --num-boats 4 --model runs/multi_crossing
+# against the scripted baseline (python -m boat_gym.multi.evaluate --task crossing).
+# Episodes are at most 400 steps (40 s); 8 worlds x 4 boats give 32 agents,
+# n_steps 128 gives 4096 agent-steps per update.
+boat_gym/multi/crossing:
+  n_envs: 32
+  n_timesteps: !!float 3e6
+  policy: MlpPolicy
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"
+  normalize: true
+  n_steps: 128
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  env_kwargs:
+    num_boats: 4
