@@ -54,7 +54,9 @@ def main(argv=None) -> int:
             frames.append(env.render())
         if step == 45:
             # closer than the default overview, so that the wakes show
-            cam = Camera(mode="chase", relative=False, yaw=-1.2, pitch=0.75, distance=55.0, fov=55.0)
+            cam = Camera(
+                mode="chase", relative=False, yaw=-1.2, pitch=0.75, distance=55.0, fov=55.0
+            )
             picture = env.core.render_frame(0, a.width, a.height, camera=cam)
             if not a.video:
                 break

@@ -164,11 +164,11 @@ class MultiBoatParallelEnv(ParallelEnv):
         arrays) is not copied."""
         return (_rebuild, (self._init_args,))
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019 (one space object per agent)
+    @functools.cache  # noqa: B019 (one space object per agent)
     def observation_space(self, agent):
         return gym.spaces.Box(-np.inf, np.inf, (self.core.obs_dim,), np.float32)
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019
+    @functools.cache  # noqa: B019
     def action_space(self, agent):
         if self.spec_cfg.options.action_type == "continuous":
             return gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
@@ -188,7 +188,10 @@ class MultiBoatParallelEnv(ParallelEnv):
         options = dict(options or {})
         unknown = sorted(set(options) - set(RESET_KEYS))
         if unknown:  # PettingZoo's API test hands over arbitrary options
-            warnings.warn(f"unknown reset option(s) {unknown} ignored; known: {list(RESET_KEYS)}")
+            warnings.warn(
+                f"unknown reset option(s) {unknown} ignored; known: {list(RESET_KEYS)}",
+                stacklevel=2,
+            )
             options = {k: v for k, v in options.items() if k in RESET_KEYS}
         self.core.reset_worlds([0], options)
         self.agents = list(self.possible_agents)
@@ -202,7 +205,9 @@ class MultiBoatParallelEnv(ParallelEnv):
             raise TypeError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
         unknown = sorted(set(actions) - set(self.agents))
         if unknown:
-            raise ValueError(f"actions for agents not in the episode: {unknown}; live: {self.agents}")
+            raise ValueError(
+                f"actions for agents not in the episode: {unknown}; live: {self.agents}"
+            )
         a = np.zeros((self.core.B, 2))
         t = self.spec_cfg.options.action_type
         for agent, act in actions.items():
@@ -230,7 +235,11 @@ class MultiBoatParallelEnv(ParallelEnv):
             d = {}
             for key, v in info.items():
                 x = v[k]
-                d[key] = x.item() if isinstance(x, np.generic) else (x.copy() if isinstance(x, np.ndarray) else x)
+                d[key] = (
+                    x.item()
+                    if isinstance(x, np.generic)
+                    else (x.copy() if isinstance(x, np.ndarray) else x)
+                )
             out[agent] = d
         return out
 

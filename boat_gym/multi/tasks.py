@@ -17,7 +17,7 @@ import numpy as np
 from boat_gym.config import _Validated, param
 from boat_gym.envs.base import Task, body_frame, euler_from_quat
 from boat_gym.hull import forces as F
-from boat_gym.multi.colregs import ColregsConfig, EncounterTracker, cpa, wrap_angle
+from boat_gym.multi.colregs import ColregsConfig, EncounterTracker, cpa
 
 __all__ = [
     "MultiTask",
@@ -50,39 +50,80 @@ class _Common(_Validated):
 
     num_neighbors: int = param(3, "", "nearest other boats in the observation (padded)", 0, 16)
     sensor_range: float = param(200.0, "m", "other boats beyond this are not observed", 1.0, 1e5)
-    arrival_radius: float = param(4.0, "m", "a goal or buoy is reached within this distance", 0.1, 100.0)
-    area_radius: float = param(250.0, "m", "a boat beyond this distance from the world origin is out", 10.0, 1e5)
+    arrival_radius: float = param(
+        4.0, "m", "a goal or buoy is reached within this distance", 0.1, 100.0
+    )
+    area_radius: float = param(
+        250.0, "m", "a boat beyond this distance from the world origin is out", 10.0, 1e5
+    )
     capsize_angle: float = param(70.0, "deg", "deck tilt that counts as capsizing", 10.0, 180.0)
-    progress_weight: float = param(1.0, "1/m", "reward per metre of progress to the target", 0.0, 100.0)
-    arrival_bonus: float = param(10.0, "", "reward for reaching the goal (crossing) or a buoy (race)", 0.0, 1e4)
-    collision_penalty: float = param(20.0, "", "penalty for a hull contact (the boat is out)", 0.0, 1e4)
-    safe_distance: float = param(10.0, "m", "closest approach under which the cpa penalty applies", 0.1, 1e4)
-    cpa_weight: float = param(0.05, "", "per-step penalty per boat at zero closest approach", 0.0, 100.0)
+    progress_weight: float = param(
+        1.0, "1/m", "reward per metre of progress to the target", 0.0, 100.0
+    )
+    arrival_bonus: float = param(
+        10.0, "", "reward for reaching the goal (crossing) or a buoy (race)", 0.0, 1e4
+    )
+    collision_penalty: float = param(
+        20.0, "", "penalty for a hull contact (the boat is out)", 0.0, 1e4
+    )
+    safe_distance: float = param(
+        10.0, "m", "closest approach under which the cpa penalty applies", 0.1, 1e4
+    )
+    cpa_weight: float = param(
+        0.05, "", "per-step penalty per boat at zero closest approach", 0.0, 100.0
+    )
     cpa_horizon: float = param(20.0, "s", "look-ahead of the closest-approach prediction", 0.0, 1e4)
     action_cost: float = param(0.01, "", "cost per unit squared action per step", 0.0, 10.0)
     time_cost: float = param(0.01, "", "cost per step", 0.0, 10.0)
-    failure_penalty: float = param(10.0, "", "penalty for capsizing, leaving the area or a blow-up", 0.0, 1e4)
-    collision_margin: float = param(0.0, "m", "added to the hull box half extents in the contact test", 0.0, 10.0)
+    failure_penalty: float = param(
+        10.0, "", "penalty for capsizing, leaving the area or a blow-up", 0.0, 1e4
+    )
+    collision_margin: float = param(
+        0.0, "m", "added to the hull box half extents in the contact test", 0.0, 10.0
+    )
 
 
 @dataclass(frozen=True)
 class CrossingConfig(_Common):
     """Crossing task parameters."""
 
-    scenario_radius: float = param(40.0, "m", "distance from the start to the meeting point", 5.0, 1000.0)
-    meeting_spread: float = param(15.0, "m", "meeting points of the pairs lie within this radius", 0.0, 1000.0)
-    encounter_weights: tuple = param(
-        (1.0, 1.0, 1.0), "", "relative frequency of head-on, crossing and overtaking pairs", 0.0, 100.0, length=3
+    scenario_radius: float = param(
+        40.0, "m", "distance from the start to the meeting point", 5.0, 1000.0
     )
-    overtaken_thrust: float = param(0.5, "", "thrust factor of the slower boat of an overtaking pair", 0.05, 1.0)
-    initial_speed: tuple = param((2.0, 3.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2)
-    min_separation: float = param(10.0, "m", "closest two starts (or two goals) may be", 0.0, 1000.0)
-    colregs_penalty: float = param(5.0, "", "penalty per encounter whose rule the boat broke", 0.0, 1e4)
+    meeting_spread: float = param(
+        15.0, "m", "meeting points of the pairs lie within this radius", 0.0, 1000.0
+    )
+    encounter_weights: tuple = param(
+        (1.0, 1.0, 1.0),
+        "",
+        "relative frequency of head-on, crossing and overtaking pairs",
+        0.0,
+        100.0,
+        length=3,
+    )
+    overtaken_thrust: float = param(
+        0.5, "", "thrust factor of the slower boat of an overtaking pair", 0.05, 1.0
+    )
+    initial_speed: tuple = param(
+        (2.0, 3.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2
+    )
+    min_separation: float = param(
+        10.0, "m", "closest two starts (or two goals) may be", 0.0, 1000.0
+    )
+    colregs_penalty: float = param(
+        5.0, "", "penalty per encounter whose rule the boat broke", 0.0, 1e4
+    )
     colregs_bonus: float = param(1.0, "", "reward per encounter handled by the rules", 0.0, 1e4)
-    head_on_angle: float = param(10.0, "deg", "half-width of the head-on sector (Rule 14)", 0.1, 45.0)
-    encounter_range: float = param(120.0, "m", "range within which COLREGs encounters start", 1.0, 1e5)
+    head_on_angle: float = param(
+        10.0, "deg", "half-width of the head-on sector (Rule 14)", 0.1, 45.0
+    )
+    encounter_range: float = param(
+        120.0, "m", "range within which COLREGs encounters start", 1.0, 1e5
+    )
     stand_on_range: float = param(20.0, "m", "range below which a stand-on boat may act", 0.0, 1e4)
-    course_tolerance: float = param(15.0, "deg", "heading change a stand-on boat may make", 0.0, 180.0)
+    course_tolerance: float = param(
+        15.0, "deg", "heading change a stand-on boat may make", 0.0, 180.0
+    )
     speed_tolerance: float = param(1.0, "m/s", "loss of speed a stand-on boat may have", 0.0, 100.0)
 
 
@@ -93,11 +134,19 @@ class RaceConfig(_Common):
     num_buoys: int = param(3, "", "buoys to round before the finish", 1, 20)
     leg_min: float = param(35.0, "m", "shortest leg of the course", 5.0, 1000.0)
     leg_max: float = param(50.0, "m", "longest leg of the course", 5.0, 1000.0)
-    start_spacing: float = param(6.0, "m", "distance between neighbours on the start line", 2.0, 100.0)
+    start_spacing: float = param(
+        6.0, "m", "distance between neighbours on the start line", 2.0, 100.0
+    )
     finish_bonus: float = param(20.0, "", "reward for finishing", 0.0, 1e4)
-    rank_bonus: float = param(20.0, "", "extra reward for winning (falls linearly to 0 for the last place)", 0.0, 1e4)
-    cpa_weight: float = param(0.0, "", "per-step penalty per boat at zero closest approach", 0.0, 100.0)
-    safe_distance: float = param(3.0, "m", "closest approach under which the cpa penalty applies", 0.1, 1e4)
+    rank_bonus: float = param(
+        20.0, "", "extra reward for winning (falls linearly to 0 for the last place)", 0.0, 1e4
+    )
+    cpa_weight: float = param(
+        0.0, "", "per-step penalty per boat at zero closest approach", 0.0, 100.0
+    )
+    safe_distance: float = param(
+        3.0, "m", "closest approach under which the cpa penalty applies", 0.1, 1e4
+    )
     arrival_bonus: float = param(5.0, "", "reward for rounding a buoy", 0.0, 1e4)
 
 
@@ -180,12 +229,19 @@ class MultiTask(Task):
         base, R = self.base_observation(world)
         alive = np.ones(self.num_boats, bool) if alive is None else alive
         return np.concatenate(
-            [base, self.target_obs(world, R), world.controls_applied(), self.neighbours(world, R, alive)],
+            [
+                base,
+                self.target_obs(world, R),
+                world.controls_applied(),
+                self.neighbours(world, R, alive),
+            ],
             axis=1,
         ).astype(np.float32)
 
     def _place(self, world, idx, starts, headings, speeds) -> None:
-        self.place_level(world, np.asarray(idx), np.asarray(starts), np.asarray(headings), np.asarray(speeds))
+        self.place_level(
+            world, np.asarray(idx), np.asarray(starts), np.asarray(headings), np.asarray(speeds)
+        )
 
     def contacts(self, world, alive) -> np.ndarray:
         from boat_gym.multi.collision import collisions
@@ -265,7 +321,9 @@ class CrossingTask(MultiTask):
                 speed_tolerance=c.speed_tolerance,
             ),
         )
-        self.kind = np.zeros((self.M, self.K), dtype=np.int64)  # 0 head-on, 1 crossing, 2 overtaking, 3 alone
+        self.kind = np.zeros(
+            (self.M, self.K), dtype=np.int64
+        )  # 0 head-on, 1 crossing, 2 overtaking, 3 alone
         self.last_encounters = None
 
     # ---------------------------------------------------------------- scenario
@@ -286,7 +344,10 @@ class CrossingTask(MultiTask):
                 phi = base + np.pi * p / max(npairs + K % 2, 1) + float(rng.uniform(-0.3, 0.3))
                 u = np.array([np.cos(phi), np.sin(phi)])
                 n = np.array([-u[1], u[0]])
-                r, a = c.meeting_spread * math.sqrt(float(rng.uniform())), float(rng.uniform(0, 2 * np.pi))
+                r, a = (
+                    c.meeting_spread * math.sqrt(float(rng.uniform())),
+                    float(rng.uniform(0, 2 * np.pi)),
+                )
                 mp = r * np.array([np.cos(a), np.sin(a)])
                 i = 2 * p
                 if i + 1 >= K:  # the odd boat crosses the meeting area alone
@@ -300,7 +361,9 @@ class CrossingTask(MultiTask):
                     starts[i + 1], goals[i + 1] = mp + R * u + off, mp - R * u + off
                 else:
                     if k == 1:  # crossing at 45-135 deg from either side
-                        ang = float(rng.uniform(np.pi / 4, 3 * np.pi / 4)) * float(rng.choice([-1, 1]))
+                        ang = float(rng.uniform(np.pi / 4, 3 * np.pi / 4)) * float(
+                            rng.choice([-1, 1])
+                        )
                         v = np.array([np.cos(phi + ang), np.sin(phi + ang)])
                         starts[i], goals[i] = mp - R * u, mp + R * u
                         starts[i + 1], goals[i + 1] = mp - R * v, mp + R * v
@@ -331,11 +394,19 @@ class CrossingTask(MultiTask):
         o = {k: v for k, v in (options or {}).items() if v is not None}
         K = self.K
         given = {}
-        for key, shape in (("starts", (K, 2)), ("goals", (K, 2)), ("headings", (K,)), ("speeds", (K,)), ("thrust", (K,))):
+        for key, shape in (
+            ("starts", (K, 2)),
+            ("goals", (K, 2)),
+            ("headings", (K,)),
+            ("speeds", (K,)),
+            ("thrust", (K,)),
+        ):
             if key in o:
                 v = np.asarray(o[key], dtype=np.float64)
                 if v.shape != shape or not np.all(np.isfinite(v)):
-                    raise ValueError(f"reset option {key} must be finite with shape {shape}, got {v.shape}")
+                    raise ValueError(
+                        f"reset option {key} must be finite with shape {shape}, got {v.shape}"
+                    )
                 given[key] = v
         if given:
             if "starts" not in given or "goals" not in given:
@@ -418,7 +489,9 @@ class RaceTask(MultiTask):
         if not 1 <= int(num_boats) <= 8:
             raise ValueError(f"num_boats must be in [1, 8] for the race task, got {num_boats}")
         if config.leg_min > config.leg_max:
-            raise ValueError(f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)")
+            raise ValueError(
+                f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)"
+            )
         super().__init__(config, num_worlds, num_boats, physics)
         n = config.num_buoys + 1  # the finish is the last mark
         self.course = np.zeros((self.M, n, 2))
@@ -435,7 +508,9 @@ class RaceTask(MultiTask):
         yaw0 = float(rng.uniform(-np.pi, np.pi))
         pts, pos, bearing = [], np.zeros(2), yaw0
         for _ in range(c.num_buoys):
-            pos = pos + float(rng.uniform(c.leg_min, c.leg_max)) * np.array([np.cos(bearing), np.sin(bearing)])
+            pos = pos + float(rng.uniform(c.leg_min, c.leg_max)) * np.array(
+                [np.cos(bearing), np.sin(bearing)]
+            )
             pts.append(pos)
             bearing += 2 * np.pi / (c.num_buoys + 1) + float(rng.uniform(-0.3, 0.3))
         pts.append(np.zeros(2))
@@ -443,7 +518,9 @@ class RaceTask(MultiTask):
         if o.get("buoys") is not None:
             course = np.asarray(o["buoys"], dtype=np.float64)
             if course.shape != self.course.shape[1:] or not np.all(np.isfinite(course)):
-                raise ValueError(f"reset option buoys must be finite with shape {self.course.shape[1:]}")
+                raise ValueError(
+                    f"reset option buoys must be finite with shape {self.course.shape[1:]}"
+                )
             d0 = course[0]
             yaw0 = float(np.arctan2(d0[1], d0[0]))
         u = np.array([np.cos(yaw0), np.sin(yaw0)])
@@ -476,7 +553,8 @@ class RaceTask(MultiTask):
         nxt = np.where(last[:, None], 0.0, rb[:, 1, :2])
         frac = self.index / n
         return np.concatenate(
-            [rb[:, 0, :2], np.linalg.norm(rel[:, 0, :2], axis=1)[:, None], nxt, frac[:, None]], axis=1
+            [rb[:, 0, :2], np.linalg.norm(rel[:, 0, :2], axis=1)[:, None], nxt, frac[:, None]],
+            axis=1,
         )
 
     def evaluate(self, world, actions, alive):
@@ -510,7 +588,11 @@ class RaceTask(MultiTask):
         return reward, terms, finished & ~world.blown_up(), done, reason
 
     def task_info(self) -> dict:
-        return {"buoy_index": self.index.copy(), "rank": self.rank.copy(), "distance": self.prev_dist.copy()}
+        return {
+            "buoy_index": self.index.copy(),
+            "rank": self.rank.copy(),
+            "distance": self.prev_dist.copy(),
+        }
 
     def goal_markers(self, m: int) -> dict:
         wp = np.zeros((self.course.shape[1], 3))

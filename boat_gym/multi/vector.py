@@ -99,7 +99,15 @@ class MultiBoatVectorEnv:
             self.core.reset_worlds(worlds)
             self.cycles[worlds] = 0
             obs = self.core.observations()
-        return obs, reward.astype(np.float64), done & was_alive, truncated, info, final_obs, world_over
+        return (
+            obs,
+            reward.astype(np.float64),
+            done & was_alive,
+            truncated,
+            info,
+            final_obs,
+            world_over,
+        )
 
     def close(self) -> None:
         self.core.close()

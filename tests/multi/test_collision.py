@@ -105,6 +105,7 @@ def test_hull_box_and_contact_matrix():
 
 
 def test_env_terminates_both_boats_of_a_contact():
+    pytest.importorskip("pettingzoo")  # the `multi` extra
     from boat_gym import multi
 
     env = multi.parallel_env("crossing", num_boats=3, sea_state=0, wake=False)

@@ -95,6 +95,7 @@ def test_overtaking_roles_and_passing_distance():
 
 
 def test_env_classifies_a_head_on_encounter():
+    pytest.importorskip("pettingzoo")  # the `multi` extra
     from boat_gym import multi
 
     env = multi.parallel_env("crossing", num_boats=2, sea_state=0, wake=False)
@@ -103,7 +104,9 @@ def test_env_classifies_a_head_on_encounter():
     env.reset(seed=0, options={"starts": starts, "goals": goals, "speeds": [3.0, 3.0]})
     onset = None
     for _ in range(150):
-        _, _, term, trunc, info = env.step({a: np.array([0.6, 0.0], np.float32) for a in env.agents})
+        _, _, term, trunc, info = env.step(
+            {a: np.array([0.6, 0.0], np.float32) for a in env.agents}
+        )
         enc = env.task.last_encounters
         if onset is None and enc["started"].any():
             onset = enc["role"][0].copy()

@@ -6,6 +6,8 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+
+pytest.importorskip("pettingzoo")  # the `multi` extra
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 import boat_gym  # noqa: F401
@@ -44,7 +46,9 @@ def test_neighbour_observation_is_the_relative_state_in_the_heading_frame():
     env = multi.parallel_env("crossing", num_boats=3, sea_state=0, wake=False, num_neighbors=3)
     starts = np.array([[0.0, 0.0], [20.0, 0.0], [0.0, -50.0]])
     goals = np.array([[0.0, 100.0], [120.0, 0.0], [0.0, -150.0]])  # boat 0 heads north
-    obs, _ = env.reset(seed=0, options={"starts": starts, "goals": goals, "speeds": [0.0, 2.0, 0.0]})
+    obs, _ = env.reset(
+        seed=0, options={"starts": starts, "goals": goals, "speeds": [0.0, 2.0, 0.0]}
+    )
     o = obs["boat_0"]
     n0 = 12 + 3 + 2
     assert o.shape == (n0 + 3 * 7,)
@@ -72,13 +76,17 @@ def test_two_boats_far_apart_move_as_two_single_agent_envs():
     speed = np.array([2.0, 1.0])
     goals = starts + 500 * np.stack([np.cos(yaw), np.sin(yaw)], 1)
     me = multi.parallel_env("crossing", num_boats=2, sea_state=0, area_radius=5000.0)
-    obs, _ = me.reset(seed=0, options={"starts": starts, "headings": yaw, "goals": goals, "speeds": speed})
+    obs, _ = me.reset(
+        seed=0, options={"starts": starts, "headings": yaw, "goals": goals, "speeds": speed}
+    )
     singles = []
     for k in range(2):
         e = gym.make("boat_gym/Waypoint-v0", sea_state=0, area_radius=5000.0)
         e.reset(seed=k)
         u = e.unwrapped
-        u.task.place_level(u.world, np.array([0]), starts[k : k + 1], yaw[k : k + 1], speed[k : k + 1])
+        u.task.place_level(
+            u.world, np.array([0]), starts[k : k + 1], yaw[k : k + 1], speed[k : k + 1]
+        )
         singles.append(e)
     for t in range(100):
         acts = np.array([[1.0, 0.6 * math.sin(0.1 * t + k)] for k in range(2)], np.float32)
@@ -102,7 +110,10 @@ def _cross_wake(wake: bool):
     env.reset(seed=0, options={"starts": starts, "goals": goals})
     heave, roll = [], []
     for k in range(140):
-        a = {"boat_0": np.array([1.0, 0.0], np.float32), "boat_1": np.array([0.0 if k < 40 else 0.8, 0.0], np.float32)}
+        a = {
+            "boat_0": np.array([1.0, 0.0], np.float32),
+            "boat_1": np.array([0.0 if k < 40 else 0.8, 0.0], np.float32),
+        }
         env.step(a)
         y1 = env.world.position()[1, 1]
         if -8.0 < y1 < 8.0:
@@ -140,7 +151,14 @@ def test_reaching_the_goal_ends_the_agent_with_success_and_parks_its_boat():
 
 
 def test_render_draws_every_boat_in_its_colour():
-    env = multi.parallel_env("race", num_boats=3, sea_state=0, render_mode="rgb_array", render_width=160, render_height=120)
+    env = multi.parallel_env(
+        "race",
+        num_boats=3,
+        sea_state=0,
+        render_mode="rgb_array",
+        render_width=160,
+        render_height=120,
+    )
     env.reset(seed=0)
     for _ in range(5):
         env.step({a: np.array([1.0, 0.0], np.float32) for a in env.agents})

@@ -4,6 +4,8 @@ evaluation of the scripted baseline."""
 import numpy as np
 import pytest
 
+pytest.importorskip("pettingzoo")  # the `multi` extra
+
 from boat_gym import multi
 from boat_gym.multi.evaluate import evaluate, scripted_policy
 from boat_gym.multi.sb3 import make_multi_sb3_vec_env
@@ -75,7 +77,9 @@ def test_supersuit_black_death_and_vector_constructors():
 
 
 def test_scripted_baseline_finishes_a_solo_race_and_evaluation_counts():
-    res = evaluate(scripted_policy, "race", num_boats=1, episodes=2, num_worlds=2, seed=0, sea_state=0)
+    res = evaluate(
+        scripted_policy, "race", num_boats=1, episodes=2, num_worlds=2, seed=0, sea_state=0
+    )
     assert res["success_without_collision"] == 1.0
     assert res["collisions_per_episode"] == 0.0
     assert 50 < res["mean_episode_steps"] < 700
@@ -86,7 +90,9 @@ def test_scripted_baseline_finishes_a_solo_race_and_evaluation_counts():
 def test_head_on_on_one_line_is_a_collision_for_the_scripted_baseline():
     venv = MultiBoatVectorEnv("crossing", num_worlds=1, num_boats=2, sea_state=0, wake=False)
     starts = np.array([[0.0, 0.0], [60.0, 0.0]])
-    obs, _ = venv.reset(seed=0, options={"starts": starts, "goals": starts[::-1], "speeds": [3.0, 3.0]})
+    obs, _ = venv.reset(
+        seed=0, options={"starts": starts, "goals": starts[::-1], "speeds": [3.0, 3.0]}
+    )
     for _ in range(200):
         obs, _, term, _, info, _, reset = venv.step(scripted_policy(obs))
         if term.any():
