@@ -148,6 +148,9 @@ class RaceConfig(_Common):
         3.0, "m", "closest approach under which the cpa penalty applies", 0.1, 1e4
     )
     arrival_bonus: float = param(5.0, "", "reward for rounding a buoy", 0.0, 1e4)
+    arrival_radius: float = param(
+        8.0, "m", "a buoy (or the finish) counts as rounded within this distance", 0.1, 100.0
+    )
 
 
 class MultiTask(Task):
@@ -445,7 +448,8 @@ class CrossingTask(MultiTask):
             world.position()[:, :2].reshape(self.M, self.K, 2),
             world.velocity()[:, :2].reshape(self.M, self.K, 2),
             self.heading(world).reshape(self.M, self.K),
-            alive.reshape(self.M, self.K),
+            # boats that end now (goal, contact, ...) resolve their encounters now
+            (alive & (reason == 0)).reshape(self.M, self.K),
             contact,
         )
         self.last_encounters = enc

@@ -175,3 +175,37 @@ def test_render_draws_every_boat_in_its_colour():
     plain = env.core._renderers[(160, 120)].render(env.world.water, env.world.state_np, Camera(), 0)
     pr, pg, pb = (plain[..., c].astype(np.int64) for c in range(3))
     assert not np.any((pr > 60) & (pr > 1.8 * pg) & (pr > 1.8 * pb) & (pg > 0.6 * pr))
+
+
+def test_race_rounds_the_buoys_in_order_and_pays_the_rank():
+    from boat_gym.multi.evaluate import scripted_policy
+
+    env = multi.parallel_env(
+        "race", num_boats=2, sea_state=0, wake=False, num_buoys=2, start_spacing=12.0
+    )
+    buoys = np.array([[40.0, 0.0], [40.0, 40.0], [0.0, 0.0]])  # the last is the finish
+    obs, _ = env.reset(seed=0, options={"buoys": buoys})
+    # boat 1 idles for 3 s: boat 0 wins
+    seen, finish = [], {}
+    for t in range(700):
+        ag = list(env.agents)
+        act = scripted_policy(np.stack([obs[a] for a in ag])).astype(np.float32)
+        acts = dict(zip(ag, act, strict=True))
+        if t < 30 and "boat_1" in acts:
+            acts["boat_1"] = np.zeros(2, np.float32)
+        obs, rew, term, _, info = env.step(acts)
+        if "boat_0" in info:
+            seen.append(info["boat_0"]["buoy_index"])
+        for a in term:
+            if term[a]:
+                finish[a] = (
+                    info[a]["rank"],
+                    info[a]["reward_finish"],
+                    info[a]["termination_reason"],
+                )
+        if not env.agents:
+            break
+    assert np.all(np.diff(seen) >= 0) and sorted(set(seen)) == [0, 1, 2]
+    c = env.task.config
+    assert finish["boat_0"] == (1, c.finish_bonus + c.rank_bonus, "success")
+    assert finish["boat_1"] == (2, c.finish_bonus, "success")
