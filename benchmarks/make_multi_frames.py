@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     while env.agents:
         obs, *_ = env.step(_act(env, obs))
         step += 1
-        if a.video:
+        if a.video and env.agents:  # (the last boat out is parked at once)
             frames.append(env.render())
         if step == 45:
             # closer than the default overview, so that the wakes show

@@ -35,10 +35,9 @@ class MultiBoatParallelEnv(ParallelEnv):
     * ``"race"`` (K = 1-8, :class:`boat_gym.multi.tasks.RaceTask`): the boats
       start abreast ``start_spacing`` m apart and race round ``num_buoys``
       buoys to the finish at the start line. Close together they sail in
-      each other's wakes: the wave particles lift, roll and slow a boat
-      (heave, roll and added resistance come from the hull-water forces,
-      not from a reward term), so choosing a line out of, or riding, the
-      others' wakes is part of the race.
+      each other's wakes: the wave particles act on the hull through the
+      hull-water forces (heave, roll, drag; no reward term), so choosing a
+      line out of, or riding, the others' wakes is part of the race.
 
     ## Action Space
 
