@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import warnings
 
 import gymnasium as gym
@@ -149,13 +148,15 @@ class MultiBoatParallelEnv(ParallelEnv):
         self.agents: list[str] = []
         self._index = {a: k for k, a in enumerate(self.possible_agents)}
         self._cycles = 0
-        o = spec.options
-        self._act = (
-            gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-            if o.action_type == "continuous"
-            else gym.spaces.Discrete(15)
-        )
-        self._obs = gym.spaces.Box(-np.inf, np.inf, (self.core.obs_dim,), np.float32)
+        discrete = spec.options.action_type == "discrete"
+        self._obs_spaces = {
+            a: gym.spaces.Box(-np.inf, np.inf, (self.core.obs_dim,), np.float32)
+            for a in self.possible_agents
+        }
+        self._act_spaces = {
+            a: gym.spaces.Discrete(15) if discrete else gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+            for a in self.possible_agents
+        }
 
     def __reduce__(self):
         """Pickling (SuperSuit's vector constructors copy envs so) gives a
@@ -163,15 +164,11 @@ class MultiBoatParallelEnv(ParallelEnv):
         arrays) is not copied."""
         return (_rebuild, (self._init_args,))
 
-    @functools.cache  # noqa: B019 (one space object per agent)
     def observation_space(self, agent):
-        return gym.spaces.Box(-np.inf, np.inf, (self.core.obs_dim,), np.float32)
+        return self._obs_spaces[agent]
 
-    @functools.cache  # noqa: B019
     def action_space(self, agent):
-        if self.spec_cfg.options.action_type == "continuous":
-            return gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        return gym.spaces.Discrete(15)
+        return self._act_spaces[agent]
 
     @property
     def world(self):

@@ -209,3 +209,15 @@ def test_race_rounds_the_buoys_in_order_and_pays_the_rank():
     c = env.task.config
     assert finish["boat_0"] == (1, c.finish_bonus + c.rank_bonus, "success")
     assert finish["boat_1"] == (2, c.finish_bonus, "success")
+
+
+def test_discrete_actions_are_the_single_agent_discrete_space():
+    env = multi.parallel_env("crossing", num_boats=2, sea_state=0, action_type="discrete", max_cycles=5)
+    assert env.action_space("boat_0") == gym.spaces.Discrete(15)
+    env.reset(seed=0)
+    # index 3 * 4 + 1: full ahead, rudder 0
+    env.step({"boat_0": 13, "boat_1": 13})
+    np.testing.assert_allclose(env.world.controls_applied()[:, 1], 0.0)
+    assert np.all(env.world.controls_applied()[:, 0] > 0.1)
+    with pytest.raises(ValueError, match="integer"):
+        env.step({"boat_0": 15, "boat_1": 0})
