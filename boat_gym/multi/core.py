@@ -19,9 +19,14 @@ from gymnasium.utils import seeding
 
 from boat_gym.envs.base import EnvSpec, euler_from_quat, resolve_config
 from boat_gym.multi.collision import HullBox
-from boat_gym.multi.tasks import REASONS, TASKS
+from boat_gym.multi.crossing import CrossingTask
+from boat_gym.multi.race import RaceTask
+from boat_gym.multi.tasks import REASONS
 
-__all__ = ["MultiCore", "make_spec", "PARK_DISTANCE", "RESET_KEYS", "SCENARIO_KEYS"]
+#: task name -> task class
+TASKS = {"crossing": CrossingTask, "race": RaceTask}
+
+__all__ = ["TASKS", "MultiCore", "make_spec", "PARK_DISTANCE", "RESET_KEYS", "SCENARIO_KEYS"]
 
 #: m, distance of the parking berths from the world origin
 PARK_DISTANCE = 5000.0

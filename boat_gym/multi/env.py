@@ -26,12 +26,12 @@ class MultiBoatParallelEnv(ParallelEnv):
     particles, so every boat's wake acts on every hull, stepped in one set of
     kernel launches. The tasks (``task=``):
 
-    * ``"crossing"`` (K = 2-6, :class:`boat_gym.multi.tasks.CrossingTask`):
+    * ``"crossing"`` (K = 2-6, :class:`boat_gym.multi.crossing.CrossingTask`):
       the boats come in pairs whose goals make them meet head-on, cross at
       45-135 deg or overtake (the overtaken boat has ``overtaken_thrust`` of
       the thrust); an odd boat crosses the meeting area alone. Each boat
       drives to its own goal.
-    * ``"race"`` (K = 1-8, :class:`boat_gym.multi.tasks.RaceTask`): the boats
+    * ``"race"`` (K = 1-8, :class:`boat_gym.multi.race.RaceTask`): the boats
       start abreast ``start_spacing`` m apart and race round ``num_buoys``
       buoys to the finish at the start line. Close together they sail in
       each other's wakes: the wave particles act on the hull through the
@@ -101,8 +101,8 @@ class MultiBoatParallelEnv(ParallelEnv):
     its own colour, with their wakes and the goals or buoys),
     ``max_cycles``, ``config`` (YAML) and every single-agent keyword (sea,
     boat, ``physics``, ``randomization``, ``action_type``, render size) plus
-    the task's (:class:`~boat_gym.multi.tasks.CrossingConfig`,
-    :class:`~boat_gym.multi.tasks.RaceConfig`).
+    the task's (:class:`~boat_gym.multi.crossing.CrossingConfig`,
+    :class:`~boat_gym.multi.race.RaceConfig`).
     """
 
     metadata = {
