@@ -1,14 +1,13 @@
-"""Convergence of what users see with the numerical settings.
+"""Convergence of what users see with the hull mesh.
 
-Each study refines one knob and measures the default motorboat's top speed,
-steady turning diameter at full rudder, and heave and roll response in
-regular waves. :func:`refine_hull` subdivides the hull mesh (each triangle
-into four) and keeps the mass properties of the original mesh, so only the
-discretisation of the hull surface changes; the physics step is refined
-through ``PhysicsConfig.dt`` at a fixed control step.
-
-``benchmarks/convergence.py`` runs the studies and writes their table into
-``docs/physics.md``.
+:func:`hull_study` subdivides the default motorboat's mesh (each triangle
+into four, :func:`refine_hull`, keeping the mass properties of the original
+mesh, so only the discretisation of the hull surface changes) and measures
+its top speed, steady turning diameter at full rudder, and heave and roll
+response in regular waves. ``benchmarks/hull_convergence.py`` runs it and
+writes its table into ``docs/physics.md``; the physics step's study is
+``benchmarks/bench_convergence.py``, the water's
+``benchmarks/water_convergence.py``.
 """
 
 from __future__ import annotations
@@ -18,7 +17,7 @@ import math
 
 import numpy as np
 
-__all__ = ["refine_hull", "measure", "hull_study", "dt_study", "relative_to_finest"]
+__all__ = ["refine_hull", "measure", "hull_study", "relative_to_finest"]
 
 
 def refine_hull(hull, levels: int = 1):
@@ -122,20 +121,5 @@ def hull_study(levels=(0, 1, 2), quick: bool = False) -> list[dict]:
         h = refine_hull(base, lv)
         r = measure(h, PhysicsConfig(), quick)
         r.update(setting=f"{h.num_triangles} triangles", knob="hull", value=h.num_triangles)
-        rows.append(r)
-    return rows
-
-
-def dt_study(dts=(0.04, 0.02, 0.01, 0.005), control_dt: float = 0.2, quick: bool = False):
-    """The default motorboat at physics steps ``dts`` (s), same control step."""
-    from boat_gym.config import PhysicsConfig
-    from boat_gym.hull.mesh import make_hull
-
-    hull = make_hull("motorboat")
-    rows = []
-    for dt in dts:
-        phys = PhysicsConfig(dt=dt, substeps=int(round(control_dt / dt)))
-        r = measure(hull, phys, quick)
-        r.update(setting=f"dt = {dt:g} s", knob="dt", value=dt)
         rows.append(r)
     return rows

@@ -1,12 +1,12 @@
-"""Convergence study: what users see (top speed, steady turning diameter,
-heave and roll response in regular waves) as the hull mesh and the physics
-step are refined (see :mod:`boat_gym.convergence`).
+"""Hull-mesh convergence: what users see (top speed, steady turning diameter,
+heave and roll response in regular waves) as the hull mesh is subdivided
+(see :mod:`boat_gym.convergence`).
 
 Prints JSON and, with ``--write-docs``, writes the table into
 ``docs/physics.md`` between ``<!-- convergence:begin -->`` and
 ``<!-- convergence:end -->``.
 
-    python benchmarks/convergence.py [--quick] [--write-docs]
+    python benchmarks/hull_convergence.py [--quick] [--write-docs]
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def main(argv=None) -> int:
 
     t0 = time.perf_counter()
     studies = {}
-    for knob, fn in (("hull", C.hull_study), ("dt", C.dt_study)):
+    for knob, fn in (("hull", C.hull_study),):
         rows = fn(quick=args.quick)
         studies[knob] = {"rows": rows, "deviation": C.relative_to_finest(rows, KEYS)}
         print(f"{knob}: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
@@ -62,7 +62,7 @@ def main(argv=None) -> int:
             doc = fh.read()
         head, rest = doc.split(BEGIN, 1)
         _, tail = rest.split(END, 1)
-        note = f"\n_Made by `python benchmarks/convergence.py{' --quick' if args.quick else ''} --write-docs`._\n\n"
+        note = f"\n_Made by `python benchmarks/hull_convergence.py{' --quick' if args.quick else ''} --write-docs`._\n\n"
         with open(DOC, "w", encoding="utf-8") as fh:
             fh.write(head + BEGIN + note + text + "\n" + END + tail)
     return 0
