@@ -344,6 +344,7 @@ class BoatCore:
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}
+        self._foam = None  # the renderers' shared foam history
         o = spec.options
         self.action_space = (
             gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
@@ -433,12 +434,16 @@ class BoatCore:
         self, b: int, width: int, height: int, camera=None, hud: bool = False
     ) -> np.ndarray:
         """One uint8 (height, width, 3) frame centred on boat ``b``."""
-        from boat_gym.render import Camera, Renderer
+        from boat_gym.render import Camera, FoamStore, Renderer
 
+        if self._foam is None:
+            self._foam = FoamStore()
         key = (width, height)
         if key not in self._renderers:
             h = self.world.hull
-            self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
+            self._renderers[key] = Renderer(
+                width, height, h.vertices, h.faces, foam_store=self._foam
+            )
         o = self.spec.options
         cam = camera or Camera(
             mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
@@ -447,7 +452,14 @@ class BoatCore:
         w = self.world
         w.advance_ambient(0.0)
         return self._renderers[key].render(
-            w.water, w.state_np, cam, boat_index=b, markers=self.task.markers(b), hud=hud_lines
+            w.water,
+            w.state_np,
+            cam,
+            boat_index=b,
+            markers=self.task.markers(b),
+            hud=hud_lines,
+            throttle=w.controls_applied()[:, 0],
+            time=float(w.time[w.world_of_boat[b]]),
         )
 
     def hud(self, b: int) -> dict:
@@ -463,6 +475,7 @@ class BoatCore:
 
     def close(self) -> None:
         self._renderers.clear()
+        self._foam = None
 
 
 def unbatch(info: dict, b: int = 0) -> dict:

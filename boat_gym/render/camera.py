@@ -1,5 +1,6 @@
-"""Cameras for the software renderer: a chase camera orbiting a boat and a
-top-down camera, plus the pinhole projection the renderer's kernels use.
+"""Cameras for the software renderer: a chase camera behind a boat, a side
+camera beside it, a top-down camera, a free orbit camera for play, and the
+pinhole projection the renderer's kernels use.
 
 Frames and units: world x east, y north, z up (m); angles in radians except
 the field of view (degrees, vertical). The camera frame is right-handed in the
@@ -16,7 +17,7 @@ import numpy as np
 
 __all__ = ["Camera", "CameraFrame", "camera_frame", "heading", "project_points"]
 
-_MODES = ("chase", "top")
+_MODES = ("chase", "top", "side", "orbit")
 
 
 @dataclass
@@ -25,8 +26,12 @@ class Camera:
     interactive viewer can orbit it; :func:`camera_frame` validates it).
 
     Attributes:
-        mode: ``"chase"`` (orbit the boat at ``distance``, ``yaw``, ``pitch``)
-            or ``"top"`` (look straight down from ``distance`` above the boat).
+        mode: ``"chase"`` (orbit the boat at ``distance``, ``yaw``, ``pitch``),
+            ``"side"`` (the chase camera turned a quarter to the boat's port
+            side, ``yaw`` added), ``"top"`` (look straight down from
+            ``distance`` above the boat) or ``"orbit"`` (a free camera: world
+            fixed ``yaw`` and ``pitch`` around ``center``, or around the boat
+            when ``center`` is None; the play mode's mouse moves it).
         yaw: rad. Chase: azimuth of the eye around the boat; 0 puts the eye
             behind the boat (``relative=True``) or west of it, looking east
             (``relative=False``); positive turns the eye counter-clockwise
@@ -43,6 +48,10 @@ class Camera:
         target_height: m, the look-at point is this far above the boat's
             centre of mass.
         near: m, near clipping distance (hull triangles nearer are dropped).
+        center: ``(x, y, z)`` world m, the orbit camera's look-at point
+            (None: the boat's centre of mass plus ``target_height``).
+        frame_all: True: look at the centre of all the boats drawn and move
+            back (``distance`` at least) until all of them are in view.
     """
 
     mode: str = "chase"
@@ -53,6 +62,8 @@ class Camera:
     relative: bool = True
     target_height: float = 0.5
     near: float = 0.05
+    center: tuple[float, float, float] | None = None
+    frame_all: bool = False
 
     def validate(self) -> None:
         """Raise ValueError on an unknown mode or out-of-range values."""
@@ -67,6 +78,12 @@ class Camera:
         for name in ("yaw", "pitch", "target_height"):
             if not math.isfinite(float(getattr(self, name))):
                 raise ValueError(f"Camera.{name} must be finite")
+        if self.center is not None:
+            c = np.asarray(self.center, dtype=np.float64)
+            if c.shape != (3,) or not np.all(np.isfinite(c)):
+                raise ValueError(
+                    f"Camera.center must be a finite (x, y, z) in m, got {self.center}"
+                )
 
 
 @dataclass(frozen=True)
@@ -102,23 +119,34 @@ def _basis(forward: np.ndarray, up_hint: np.ndarray) -> tuple[np.ndarray, np.nda
     return right, up / np.linalg.norm(up)
 
 
-def camera_frame(camera: Camera, state_row) -> CameraFrame:
+def camera_frame(camera: Camera, state_row, group=None) -> CameraFrame:
     """Eye position and orientation of ``camera`` for the boat whose state row
-    (``(13,)``, the layout of ``docs/CONTRACTS.md``) is ``state_row``."""
+    (``(13,)``, the layout of ``docs/CONTRACTS.md``) is ``state_row``;
+    ``group`` ``(K, 13)``: the states of all the boats drawn (used by
+    ``frame_all``)."""
     camera.validate()
     s = np.asarray(state_row, dtype=np.float64)
-    target = s[:3] + np.array([0.0, 0.0, float(camera.target_height)])
-    psi = heading(s) if camera.relative else 0.0
-    if camera.mode == "chase":
-        az = float(camera.yaw) + psi
+    lift = np.array([0.0, 0.0, float(camera.target_height)])
+    target = s[:3] + lift
+    distance = float(camera.distance)
+    if camera.frame_all and group is not None and len(group) > 1:
+        pos = np.asarray(group, dtype=np.float64)[:, :3]
+        target = pos.mean(axis=0) + lift
+        radius = float(np.linalg.norm(pos[:, :2] - target[:2], axis=1).max()) + 4.0
+        distance = max(distance, radius / math.tan(math.radians(camera.fov) / 2.0) * 1.15)
+    if camera.mode == "orbit" and camera.center is not None:
+        target = np.asarray(camera.center, dtype=np.float64)
+    psi = heading(s) if camera.relative and camera.mode != "orbit" else 0.0
+    if camera.mode in ("chase", "side", "orbit"):
+        az = float(camera.yaw) + psi + (math.pi / 2.0 if camera.mode == "side" else 0.0)
         pitch = float(camera.pitch)
         cp = math.cos(pitch)
         offset = np.array([-math.cos(az) * cp, -math.sin(az) * cp, math.sin(pitch)])
-        eye = target + float(camera.distance) * offset
+        eye = target + distance * offset
         forward = -offset
         right, up = _basis(forward, np.array([0.0, 0.0, 1.0]))
     else:
-        eye = target + np.array([0.0, 0.0, float(camera.distance)])
+        eye = target + np.array([0.0, 0.0, distance])
         forward = np.array([0.0, 0.0, -1.0])
         # image-up direction: heading (relative) or north (world), turned by yaw
         a = float(camera.yaw) + (psi if camera.relative else math.pi / 2.0)

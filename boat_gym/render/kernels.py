@@ -33,44 +33,67 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     POSE_STRIDE,
     S_ABSORB,
     S_AMBIENT,
+    S_BOTTOMCOL,
     S_CREST,
+    S_DECKCOL,
     S_DEEP,
     S_EYE,
     S_F0,
     S_FAR,
-    S_FOAM0,
-    S_FOAM1,
+    S_FOAMCELL,
     S_FOAMCOL,
+    S_FOAMDECAY,
     S_FOAMFREQ,
+    S_FOAMORIG,
+    S_FOAMRATE,
+    S_FOAMSRC0,
+    S_FOAMSRC1,
     S_FOG,
     S_FWD,
     S_HORIZON,
     S_LINEW,
+    S_NCOL,
     S_NEAR,
+    S_PALETTE,
     S_PATHCOL,
     S_PIXANG,
     S_RIGHT,
     S_SCATTER,
-    S_SPEC,
-    S_SPECPOW,
     S_STATION,
     S_STATIONCOL,
+    S_STERNX,
     S_SUN,
     S_SUNCOL,
     S_TANX,
     S_TANY,
     S_UP,
     S_UWTINT,
+    S_WAKECREST,
+    S_WAKEGAIN,
+    S_WASH,
+    S_WCAP0,
+    S_WCAP1,
+    TRI_BOTTOM,
+    TRI_DECK,
+    TRI_TOPSIDES,
+    WASH_LENGTH,
+    WASH_WIDTH,
     WP_STRIDE,
     ZCLEAR,
     _bary,
+    _foam_sample,
+    _hull_shade,
     _markers,
     _noise,
     _raster,
     _seg_dist,
     _sky,
+    _sun_specular,
     _surf,
+    _tonemap,
     _v3,
+    _wake,
+    _whitecap,
     vec3,
     vec4,
 )
@@ -89,6 +112,9 @@ def render_kernel(
     vbuf: ti.types.ndarray(ndim=3),
     scratch: ti.types.ndarray(ndim=1),
     img: ti.types.ndarray(ndim=3),
+    foam: ti.types.ndarray(ndim=2),
+    ftag: ti.types.ndarray(ndim=3),
+    fdt: float,
     w: ti.i32,
     patch: float,
     nb: ti.i32,
@@ -125,7 +151,6 @@ def render_kernel(
     far = scene[S_FAR]
     pixang = scene[S_PIXANG]
     sun = _v3(scene, S_SUN)
-    amb_l = scene[S_AMBIENT]
 
     # ---- pass 1: finite-difference step (the finest map cell)
     scratch[0] = 1.0
@@ -135,6 +160,71 @@ def render_kernel(
         b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
         if wmeta[b, 3] > 0.0:
             ti.atomic_min(scratch[0], wmeta[b, 2])
+
+    # ---- pass 1b: the foam window (toroidal store; a texel that newly enters
+    # the window starts clean): decay over fdt s, grow where the wake is
+    # strong and behind a boat whose throttle is on
+    if fdt > 0.0:
+        nf = foam.shape[0]
+        fcell = scene[S_FOAMCELL]
+        oi = ti.cast(ti.floor(scene[S_FOAMORIG] / fcell + 0.5), ti.i32)
+        oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
+        keep = ti.exp(-fdt / scene[S_FOAMDECAY])
+        rate = scene[S_FOAMRATE] * fdt
+        src0 = scene[S_FOAMSRC0]
+        src1 = scene[S_FOAMSRC1]
+        for a, bq in ti.ndrange(nf, nf):
+            da = ti.raw_mod(a - oi, nf)
+            db = ti.raw_mod(bq - oj, nf)
+            if da < 0:
+                da += nf
+            if db < 0:
+                db += nf
+            ci = oi + da
+            cj = oj + db
+            f = foam[a, bq]
+            if ftag[a, bq, 0] != ci or ftag[a, bq, 1] != cj:
+                f = 0.0
+                ftag[a, bq, 0] = ci
+                ftag[a, bq, 1] = cj
+            x = (ci + 0.5) * fcell
+            y = (cj + 0.5) * fcell
+            src = 0.0
+            if nb > 0:
+                c0 = _wake(wake, wmeta, scene, nb, x, y)
+                gx = _wake(wake, wmeta, scene, nb, x + fcell, y)[0]
+                gx -= _wake(wake, wmeta, scene, nb, x - fcell, y)[0]
+                gy = _wake(wake, wmeta, scene, nb, x, y + fcell)[0]
+                gy -= _wake(wake, wmeta, scene, nb, x, y - fcell)[0]
+                strength = ti.abs(c0[0]) + 0.5 * ti.sqrt(gx * gx + gy * gy) / (2.0 * fcell)
+                src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
+            wash = 0.0
+            for k in range(nb):
+                o = HEADER + k * POSE_STRIDE
+                thr = scene[o + 8]
+                if thr > 0.02:
+                    qw = scene[o + 3]
+                    qx = scene[o + 4]
+                    qy = scene[o + 5]
+                    qz = scene[o + 6]
+                    hx = 1.0 - 2.0 * (qy * qy + qz * qz)
+                    hy = 2.0 * (qx * qy + qw * qz)
+                    hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
+                    hx /= hn
+                    hy /= hn
+                    # the wash: a stripe from the transom WASH_LENGTH m aft
+                    rx = x - (scene[o] + scene[S_STERNX] * hx)
+                    ry = y - (scene[o + 1] + scene[S_STERNX] * hy)
+                    aft = -(rx * hx + ry * hy)
+                    lat = rx * hy - ry * hx
+                    if aft > -0.3 and aft < WASH_LENGTH:
+                        wash += (
+                            thr
+                            * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
+                            * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+                        )
+            f = f * keep + (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
+            foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)
@@ -162,8 +252,18 @@ def render_kernel(
             vbuf[gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
         vbuf[gj, gi, 6] = srf[3]
         vbuf[gj, gi, 7] = srf[0] - srf[3]
+        cap = 0.0
+        if calm == 0:
+            jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
+            cap = ti.min(
+                ti.max((scene[S_WCAP0] - jac) / (scene[S_WCAP0] - scene[S_WCAP1]), 0.0), 1.0
+            )
+        vbuf[gj, gi, 11] = cap
         for c in ti.static(range(3)):
             vbuf[gj, gi, 8 + c] = pw[c]
+        # the normals see the wake's relief ``S_WAKEGAIN`` times steeper (its
+        # centimetre crests would not show in the sky's reflection otherwise)
+        vbuf[gj, gi, 10] = pw.z + (scene[S_WAKEGAIN] - 1.0) * srf[3]
     # normals from the grid neighbours' displaced positions (the grid spacing
     # is the pixel footprint, so this also filters distant waves)
     for gj, gi in ti.ndrange(gh, gw):
@@ -234,10 +334,19 @@ def render_kernel(
         nrm = (pw1 - pw0).cross(pw2 - pw0).normalized()
         if nrm.dot(eye - pw0) < 0.0:
             nrm = -nrm
-        lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
+        cls = ti.cast(tris[t, 12], ti.i32)
+        alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
+        if cls == TRI_TOPSIDES:
+            b = ti.cast(scene[o + 7], ti.i32)
+            alb = _v3(scene, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[S_NCOL], ti.i32)))
+        elif cls == TRI_DECK:
+            alb = _v3(scene, S_DECKCOL)
+        elif cls == TRI_BOTTOM:
+            alb = _v3(scene, S_BOTTOMCOL)
         tid = k * ntri + t
         for c in ti.static(range(3)):
-            scratch[8 + 3 * tid + c] = tris[t, 9 + c] * lam
+            scratch[8 + 6 * tid + c] = alb[c]
+            scratch[11 + 6 * tid + c] = nrm[c]
         r0 = pw0 - eye
         r1 = pw1 - eye
         r2 = pw2 - eye
@@ -280,7 +389,11 @@ def render_kernel(
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
             t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            obj = vec3(scratch[8 + 3 * tid], scratch[9 + 3 * tid], scratch[10 + 3 * tid])
+            alb = vec3(scratch[8 + 6 * tid], scratch[9 + 6 * tid], scratch[10 + 6 * tid])
+            hn = vec3(scratch[11 + 6 * tid], scratch[12 + 6 * tid], scratch[13 + 6 * tid])
+            ph = eye + t_obj * d
+            zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, nb, ph.x, ph.y)[0]
+            obj = _hull_shade(scene, alb, hn, ph, d, zs, 1.0)
         if nwp > 0:
             mk = _markers(scene, wp0, nwp, eye, d, pixang, px, py)
             if mk[0] < t_obj:
@@ -291,6 +404,7 @@ def render_kernel(
         nrm = vec3(0.0, 0.0, 1.0)
         wz = 0.0
         ha = 0.0
+        cap = 0.0
         key = zbuf[1, j, i]
         zbuf[1, j, i] = ti.i64(ZCLEAR)
         if key != ti.i64(ZCLEAR):
@@ -329,6 +443,7 @@ def render_kernel(
             nrm = vec3(v[0], v[1], v[2]).normalized()
             wz = v[3]
             ha = bc[0] * vbuf[gj, gi, 7] + bc[1] * vbuf[ja, ia, 7] + bc[2] * vbuf[jb, ib, 7]
+            cap = bc[0] * vbuf[gj, gi, 11] + bc[1] * vbuf[ja, ia, 11] + bc[2] * vbuf[jb, ib, 11]
         elif d.z < -1e-9 and eye.z > 0.0:
             t_w = -eye.z / d.z
             if t_w > far:
@@ -345,7 +460,7 @@ def render_kernel(
             r.z = ti.abs(r.z)
             refl = _sky(scene, r)
             # depth tint: lighter on crests, scattered light from the sun side
-            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST], 0.0), 1.0)
+            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST] + wz * scene[S_WAKECREST], 0.0), 1.0)
             diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
             body = _v3(scene, S_DEEP) + _v3(scene, S_SCATTER) * (0.25 + 0.75 * crest) * diff
             if t_obj < INF:
@@ -353,20 +468,18 @@ def render_kernel(
                 a = ti.exp(-scene[S_ABSORB] * (t_obj - t_w))
                 body = body * (1.0 - a) + obj * _v3(scene, S_UWTINT) * a
             col = body * (1.0 - fres) + refl * fres
-            rs = r.dot(sun)
-            if rs > 1.0 - 12.0 / scene[S_SPECPOW]:
-                col += _v3(scene, S_SUNCOL) * scene[S_SPEC] * ti.exp(scene[S_SPECPOW] * (rs - 1.0))
+            col += _sun_specular(scene, d, nrm, fres)
             hx = eye.x + t_w * d.x
             hy = eye.y + t_w * d.y
-            # foam grows with the wake height
-            fh = (wz - scene[S_FOAM0]) / (scene[S_FOAM1] - scene[S_FOAM0])
+            # foam: the accumulated wake / prop-wash foam and the whitecaps
+            fh = ti.max(_foam_sample(foam, scene, hx, hy), cap)
             if fh > 0.0:
                 ff = scene[S_FOAMFREQ]
                 tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(hx * ff * 3.1, hy * ff * 3.1)
-                foam = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
+                cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
                 # foam is lit by the sky as well as the sun
                 lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                col = col * (1.0 - foam) + _v3(scene, S_FOAMCOL) * lam * foam
+                col = col * (1.0 - cover) + _v3(scene, S_FOAMCOL) * lam * cover
             # task overlays on the water
             hw = ti.max(scene[S_LINEW], t_w * pixang)
             if has_station == 1:
@@ -398,5 +511,6 @@ def render_kernel(
         if t_fog > 0.0:
             fog = 1.0 - ti.exp(-scene[S_FOG] * t_fog)
             col = col * (1.0 - fog) + _v3(scene, S_HORIZON) * fog
+        col = _tonemap(scene, col)
         for c in ti.static(range(3)):
             img[j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

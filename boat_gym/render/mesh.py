@@ -94,18 +94,22 @@ def default_boat_mesh(
 
 def triangle_soup(
     vertices, faces, waterline_z: float | None = None
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Expand an indexed mesh to per-triangle data for the raster kernel.
 
-    Colours follow a simple livery: antifouling red on faces wholly below
-    ``waterline_z``
-    (body z, m; default 40 % of the way up the mesh's z range), light grey on
-    upward-facing faces above it (deck, roofs), white elsewhere.
+    Faces are classed as the underwater body (wholly below ``waterline_z``,
+    body z in m; default 40 % of the way up the mesh's z range), deck
+    (upward-facing faces above it: deck, roofs) and topsides (the rest); the
+    renderer paints each class with its :class:`RenderConfig` colour (the
+    topsides with the boat's own colour).
 
     Returns:
-        ``(tris (T, 9), colours (T, 3))``: the body-frame corners of each
-        triangle and its albedo in [0, 1].
+        ``(tris (T, 9), colours (T, 3), classes (T,))``: the body-frame
+        corners of each triangle, a default albedo in [0, 1] and the class
+        (``shading.TRI_TOPSIDES``, ``TRI_DECK``, ``TRI_BOTTOM``).
     """
+    from boat_gym.render.shading import TRI_BOTTOM, TRI_DECK, TRI_TOPSIDES
+
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces)
     if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0:
@@ -123,6 +127,9 @@ def triangle_soup(
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     nz = n[:, 2] / np.maximum(np.linalg.norm(n, axis=1), 1e-12)
     col = np.tile(np.array([0.92, 0.92, 0.90]), (len(f), 1))
+    cls = np.full(len(f), TRI_TOPSIDES, dtype=np.int64)
     col[nz > 0.7] = [0.62, 0.60, 0.56]
+    cls[nz > 0.7] = TRI_DECK
     col[top_z <= wl] = [0.62, 0.10, 0.08]
-    return tri.reshape(-1, 9), col
+    cls[top_z <= wl] = TRI_BOTTOM
+    return tri.reshape(-1, 9), col, cls

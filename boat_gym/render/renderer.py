@@ -17,10 +17,11 @@ import numpy as np
 from boat_gym import backend
 from boat_gym.render import shading as K
 from boat_gym.render.camera import Camera, camera_frame, project_points
+from boat_gym.render.foam import FoamStore
 from boat_gym.render.kernels import render_kernel
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
-__all__ = ["RenderConfig", "Renderer"]
+__all__ = ["FoamStore", "RenderConfig", "Renderer"]
 
 Colour = tuple[float, float, float]
 
@@ -39,11 +40,39 @@ class RenderConfig:
         water_scatter: light scattered back by the water (added, more on crests).
         fresnel_f0: Schlick reflectance of water at normal incidence (about 0.02).
         fog_density: 1/m, distance fog ``1 - exp(-fog_density * distance)``.
-        spec_power: sun specular exponent (Phong on the reflected ray).
+        sun_roughness: slope variance of the water's unresolved ripples (a
+            Beckmann lobe; Cox and Munk measured 0.003 + 0.00512 U for wind U
+            in m/s, part of which the maps resolve): spreads the sun's
+            reflection into glitter instead of a mirror disc.
         spec_strength: sun specular gain.
+        spec_max: cap of the sun's specular radiance (in sky-colour units).
+        tone_shoulder: linear output up to this level, then a smooth roll-off
+            below white (no clipped highlights).
         crest_gain: 1/m, how much wave height above the mean lightens the water.
-        foam_height_start: m, wake height at which foam starts.
-        foam_height_full: m, wake height of full foam coverage.
+        foam_source_start: m, wake strength (``|dz| + 0.5 m |grad dz|``) at
+            which foam starts to form.
+        foam_source_full: m, wake strength of the fastest foam growth.
+        foam_rate: 1/s, foam growth rate at full source.
+        foam_decay: s, e-folding time of foam once the source is gone.
+        foam_map_size: texels per side of the foam window around the
+            followed boat (world-fixed texels: the trail stays where it formed).
+        foam_map_cell: m, foam texel size.
+        foam_warmup: s, foam growth time credited to the first frame of a
+            scene (no history yet); later frames use the world time elapsed
+            since the previous frame, at most ``foam_max_dt``.
+        foam_max_dt: s, longest interval credited between two frames.
+        prop_wash: 1/s per unit throttle, foam growth rate in the prop wash (a
+            stripe ``shading.WASH_LENGTH`` m long aft of the transom).
+        whitecap_coverage: multiplier on the whitecap fraction of Monahan and
+            O'Muircheartaigh (1980), ``W = 3.84e-6 U^3.41`` (U wind speed at
+            10 m, m/s, from the ambient model's ``wind_speed``; none below
+            ``W = 1e-4``, about 3.3 m/s): the crests whose Jacobian of the
+            choppy displacement (Tessendorf) is in the lowest fraction W of
+            the map's Jacobian distribution carry foam.
+        wake_relief: the wake's height is exaggerated this many times in the
+            water's normals (not in its geometry) so that its centimetre
+            crests, the V, show in the shading.
+        wake_crest_gain: 1/m, how much wake height lightens the water.
         foam_color: albedo of foam.
         foam_frequency: 1/m, spatial frequency of the foam texture.
         absorption: 1/m, attenuation of a submerged hull seen through water.
@@ -62,8 +91,17 @@ class RenderConfig:
         buoy_radius: m, waypoint buoy (sphere) radius.
         path_color, station_color: overlay colours.
         waypoint_active, waypoint_pending, waypoint_reached: marker colours.
-        waterline_z: body z (m) below which the hull is painted antifouling
-            red; None: 40 % up the mesh's height.
+        waterline_z: body z (m) below which the hull is painted with
+            ``bottom_color``; None: 40 % up the mesh's height.
+        hull_colors: topside colours, boat ``b`` gets ``hull_colors[b % len]``
+            (at most 8).
+        deck_color: albedo of upward-facing faces (deck, cabin roof).
+        bottom_color: albedo of the underwater body (antifouling).
+        hull_specular: hull sun highlight gain (Blinn-Phong).
+        hull_shininess: hull highlight exponent (wet hull: 4x).
+        wet_band: m, height above the water up to which the hull looks wet.
+        wet_darkening: albedo factor of the wet hull.
+        waterline_width: m, half width of the light line where hull meets water.
         hud_scale: OpenCV font scale of the HUD per 480 px of image height.
     """
 
@@ -76,13 +114,25 @@ class RenderConfig:
     water_scatter: Colour = (0.0, 0.20, 0.22)
     fresnel_f0: float = 0.02
     fog_density: float = 0.003
-    spec_power: float = 1200.0
-    spec_strength: float = 3.0
+    sun_roughness: float = 0.01
+    spec_strength: float = 0.6
+    spec_max: float = 0.8
+    tone_shoulder: float = 0.75
     crest_gain: float = 0.35
-    foam_height_start: float = 0.01
-    foam_height_full: float = 0.12
+    foam_source_start: float = 0.05
+    foam_source_full: float = 0.25
+    foam_rate: float = 0.8
+    foam_decay: float = 20.0
+    foam_map_size: int = 256
+    foam_map_cell: float = 0.4
+    foam_warmup: float = 2.0
+    foam_max_dt: float = 2.0
+    prop_wash: float = 2.5
+    whitecap_coverage: float = 1.0
+    wake_relief: float = 4.0
+    wake_crest_gain: float = 4.0
     foam_color: Colour = (0.96, 0.98, 1.0)
-    foam_frequency: float = 1.6
+    foam_frequency: float = 2.5
     absorption: float = 1.5
     underwater_tint: Colour = (0.25, 0.55, 0.6)
     ambient_light: float = 0.35
@@ -99,6 +149,21 @@ class RenderConfig:
     waypoint_pending: Colour = (1.0, 0.45, 0.05)
     waypoint_reached: Colour = (0.55, 0.55, 0.55)
     waterline_z: float | None = None
+    hull_colors: tuple[Colour, ...] = (
+        (0.80, 0.22, 0.08),
+        (0.92, 0.92, 0.90),
+        (0.95, 0.72, 0.08),
+        (0.10, 0.22, 0.55),
+        (0.12, 0.55, 0.25),
+        (0.55, 0.18, 0.60),
+    )
+    deck_color: Colour = (0.85, 0.80, 0.70)
+    bottom_color: Colour = (0.35, 0.08, 0.07)
+    hull_specular: float = 0.35
+    hull_shininess: float = 40.0
+    wet_band: float = 0.12
+    wet_darkening: float = 0.6
+    waterline_width: float = 0.02
     hud_scale: float = 0.55
 
     def __post_init__(self) -> None:
@@ -109,13 +174,33 @@ class RenderConfig:
             arr = np.asarray(v, dtype=np.float64)
             if not np.all(np.isfinite(arr)):
                 raise ValueError(f"RenderConfig.{f.name} must be finite, got {v!r}")
-            if isinstance(f.default, tuple) and arr.shape != (3,):
+            if f.name == "hull_colors":
+                if arr.ndim != 2 or arr.shape[1] != 3 or not 1 <= len(arr) <= K.MAX_COLOURS:
+                    raise ValueError(
+                        f"RenderConfig.hull_colors must be 1 to {K.MAX_COLOURS} RGB triples, "
+                        f"got {v!r}"
+                    )
+            elif isinstance(f.default, tuple) and arr.shape != (3,):
                 raise ValueError(f"RenderConfig.{f.name} must be an RGB triple, got {v!r}")
         if not 0.0 <= self.fresnel_f0 <= 1.0:
             raise ValueError("RenderConfig.fresnel_f0 must be in [0, 1]")
-        if self.foam_height_full <= self.foam_height_start:
-            raise ValueError("RenderConfig.foam_height_full must exceed foam_height_start")
-        for name in ("grid_step", "far"):
+        if self.foam_source_full <= self.foam_source_start:
+            raise ValueError("RenderConfig.foam_source_full must exceed foam_source_start")
+        if self.whitecap_coverage < 0 or self.wake_relief < 0:
+            raise ValueError("RenderConfig.whitecap_coverage and wake_relief must be >= 0")
+        if not 0.0 < self.tone_shoulder < 0.97:
+            raise ValueError("RenderConfig.tone_shoulder must be in (0, 0.97)")
+        if not 4 <= int(self.foam_map_size) <= 4096:
+            raise ValueError("RenderConfig.foam_map_size must be in [4, 4096] texels")
+        for name in (
+            "grid_step",
+            "far",
+            "sun_roughness",
+            "foam_decay",
+            "foam_map_cell",
+            "foam_max_dt",
+            "wet_band",
+        ):
             if getattr(self, name) <= 0:
                 raise ValueError(f"RenderConfig.{name} must be > 0")
         if self.grid_margin < 0:
@@ -155,8 +240,21 @@ def _header(cfg: RenderConfig, frame, width: int, height: int, station) -> np.nd
     ):
         h[off : off + 3] = getattr(cfg, name)
     h[K.S_F0], h[K.S_FOG] = cfg.fresnel_f0, cfg.fog_density
-    h[K.S_SPECPOW], h[K.S_SPEC] = cfg.spec_power, cfg.spec_strength
-    h[K.S_FOAM0], h[K.S_FOAM1] = cfg.foam_height_start, cfg.foam_height_full
+    h[K.S_ROUGH], h[K.S_SPEC], h[K.S_SPECMAX] = cfg.sun_roughness, cfg.spec_strength, cfg.spec_max
+    h[K.S_SHOULDER] = cfg.tone_shoulder
+    h[K.S_WCAP0], h[K.S_WCAP1] = -1e6, -2e6  # no whitecaps (see Renderer._whitecaps)
+    h[K.S_WAKEGAIN], h[K.S_WAKECREST] = cfg.wake_relief, cfg.wake_crest_gain
+    h[K.S_HULLSPEC], h[K.S_HULLSHINE] = cfg.hull_specular, cfg.hull_shininess
+    h[K.S_DECKCOL : K.S_DECKCOL + 3] = cfg.deck_color
+    h[K.S_BOTTOMCOL : K.S_BOTTOMCOL + 3] = cfg.bottom_color
+    h[K.S_WETBAND], h[K.S_WETDARK] = cfg.wet_band, cfg.wet_darkening
+    h[K.S_WLWIDTH] = cfg.waterline_width
+    h[K.S_FOAMCELL], h[K.S_WASH] = cfg.foam_map_cell, cfg.prop_wash
+    h[K.S_FOAMRATE], h[K.S_FOAMDECAY] = cfg.foam_rate, cfg.foam_decay
+    h[K.S_FOAMSRC0], h[K.S_FOAMSRC1] = cfg.foam_source_start, cfg.foam_source_full
+    cols = np.asarray(cfg.hull_colors, dtype=np.float64)
+    h[K.S_NCOL] = len(cols)
+    h[K.S_PALETTE : K.S_PALETTE + cols.size] = cols.ravel()
     h[K.S_ABSORB], h[K.S_AMBIENT] = cfg.absorption, cfg.ambient_light
     h[K.S_CREST] = cfg.crest_gain
     h[K.S_LINEW], h[K.S_POLER] = cfg.line_width, cfg.pole_radius
@@ -217,6 +315,9 @@ class Renderer:
             at the centre of mass); default :func:`default_boat_mesh`.
         mesh_faces: ``(T, 3)`` int vertex indices.
         config: :class:`RenderConfig`.
+        foam_store: a :class:`FoamStore` to share the foam history with
+            other renderers of the same scene (e.g. a pixel-observation and an
+            rgb_array renderer); default: the renderer's own.
     """
 
     def __init__(
@@ -226,6 +327,7 @@ class Renderer:
         mesh_vertices=None,
         mesh_faces=None,
         config: RenderConfig | None = None,
+        foam_store: FoamStore | None = None,
     ) -> None:
         import taichi as ti
 
@@ -238,12 +340,15 @@ class Renderer:
             raise ValueError("give both mesh_vertices and mesh_faces, or neither")
         if mesh_vertices is None:
             mesh_vertices, mesh_faces = default_boat_mesh()
-        tri, col = triangle_soup(mesh_vertices, mesh_faces, self.config.waterline_z)
+        tri, col, cls = triangle_soup(mesh_vertices, mesh_faces, self.config.waterline_z)
         self.num_triangles = len(tri)
+        #: body x of the transom (m): where the prop wash starts
+        self.stern_x = float(np.asarray(mesh_vertices, dtype=np.float64)[:, 0].min())
         real = backend.real()
         self._real_np = backend.real_np()
-        self._tris = ti.ndarray(real, (self.num_triangles, 12))
-        self._tris.from_numpy(np.concatenate([tri, col], axis=1).astype(self._real_np))
+        self._tris = ti.ndarray(real, (self.num_triangles, 13))
+        soup = np.concatenate([tri, col, cls[:, None].astype(np.float64)], axis=1)
+        self._tris.from_numpy(soup.astype(self._real_np))
         self._zbuf = ti.ndarray(ti.i64, (2, self.height, self.width))
         # the kernel leaves the depth buffers cleared after each frame
         self._zbuf.from_numpy(np.full((2, self.height, self.width), K.ZCLEAR, dtype=np.int64))
@@ -253,9 +358,14 @@ class Renderer:
         gh = int(math.ceil((self.height + 2 * self._margin) / cfg.grid_step)) + 1
         if gw >= 2**15 or gh >= 2**15:
             raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
-        self._vbuf = ti.ndarray(real, (gh, gw, 11))
+        self._vbuf = ti.ndarray(real, (gh, gw, 12))
         self._scratch = None
         self._scene = None
+        self.foam = foam_store if foam_store is not None else FoamStore()
+
+    def reset_foam(self) -> None:
+        """Forget the accumulated foam (the next frame starts a new history)."""
+        self.foam.clear()
 
     def _ensure(self, attr: str, size: int):
         import taichi as ti
@@ -305,6 +415,8 @@ class Renderer:
         boat_index: int = 0,
         markers: dict | None = None,
         hud: dict | None = None,
+        throttle=None,
+        time: float | None = None,
     ) -> np.ndarray:
         """Render the world seen by ``camera`` around boat ``boat_index``.
 
@@ -323,6 +435,12 @@ class Renderer:
                 ``"station"`` (x, y, radius) ring on the water.
             hud: optional ``{label: value}`` text lines drawn top-left
                 (floats are shown with 2 decimals).
+            throttle: optional ``(B,)`` throttle in [-1, 1]: a boat with
+                forward throttle leaves prop-wash foam at its transom.
+            time: s, the world time of this frame (default: the ambient
+                model's clock of the boat's world). Foam grows and decays
+                over the time elapsed since the previous frame of this
+                renderer for the same water and boat.
 
         Returns:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
@@ -349,7 +467,7 @@ class Renderer:
         others = [b for b in np.nonzero(same)[0] if b != boat_index]
         visible = np.array([boat_index] + others, dtype=np.int64)
 
-        frame = camera_frame(camera, state[boat_index])
+        frame = camera_frame(camera, state[boat_index], state[visible])
         wps, path, station = _parse_markers(markers)
         wps = self._marker_boxes(frame, wps)
         poses = np.zeros((len(visible), K.POSE_STRIDE))
@@ -357,9 +475,27 @@ class Renderer:
         poses[:, :3] = state[visible, :3]
         poses[:, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
         poses[:, 7] = visible
+        if throttle is not None:
+            thr = np.asarray(throttle, dtype=np.float64).reshape(-1)
+            if thr.shape != (nboats,) or not np.all(np.isfinite(thr)):
+                raise ValueError(f"throttle must be {nboats} finite values in [-1, 1]")
+            poses[:, 8] = np.clip(thr[visible], -1.0, 1.0)
+        if time is None:
+            clock = getattr(water.ambient, "time", None)
+            if clock is not None:
+                time = float(np.asarray(clock).reshape(-1)[int(amb_idx[boat_index])])
+        foam, tags, fdt, forig = self.foam.window(
+            self.config, water, boat_index, time, state[boat_index]
+        )
+        header = _header(self.config, frame, self.width, self.height, station)
+        header[K.S_FOAMORIG : K.S_FOAMORIG + 2] = forig
+        header[K.S_STERNX] = self.stern_x
+        header[K.S_WCAP0 : K.S_WCAP1 + 1] = self.foam.whitecap_ramp(
+            water.ambient, int(amb_idx[boat_index]), self.config.whitecap_coverage
+        )
         scene_np = np.concatenate(
             [
-                _header(self.config, frame, self.width, self.height, station),
+                header,
                 poses.ravel(),
                 wps.ravel(),
                 path.ravel(),
@@ -369,7 +505,7 @@ class Renderer:
         buf = np.zeros(scene.shape[0], dtype=self._real_np)
         buf[: len(scene_np)] = scene_np
         scene.from_numpy(buf)
-        scratch = self._ensure("_scratch", 8 + 3 * len(visible) * self.num_triangles)
+        scratch = self._ensure("_scratch", 8 + 6 * len(visible) * self.num_triangles)
         cfg = self.config
         img = np.empty((self.height, self.width, 3), dtype=np.uint8)
         view = getattr(water.wake, "view", None)
@@ -386,6 +522,9 @@ class Renderer:
             self._vbuf,
             scratch,
             img,
+            foam,
+            tags,
+            fdt,
             int(amb_idx[boat_index]),
             float(water.ambient.patch_size),
             len(visible),

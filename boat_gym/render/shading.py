@@ -4,8 +4,6 @@ and the layout of its ``scene`` array; the kernel is in
 
 import taichi as ti
 
-from boat_gym.water.surface import wake_sample
-
 vec3 = ti.math.vec3
 vec4 = ti.math.vec4
 
@@ -16,20 +14,40 @@ S_SUN = 16  # unit vector towards the sun (3)
 S_PIXANG = 19  # rad per pixel (vertical)
 S_ZENITH, S_HORIZON, S_SUNCOL = 20, 23, 26
 S_DEEP, S_SCATTER, S_FOAMCOL = 29, 32, 35
-S_F0, S_FOG, S_SPECPOW, S_SPEC = 38, 39, 40, 41
-S_FOAM0, S_FOAM1, S_ABSORB, S_AMBIENT = 42, 43, 44, 45
+S_F0, S_FOG, S_SPEC = 38, 39, 41
+S_WAKECREST = 40  # 1/m, lightening of the water per m of wake height
+S_WAKEGAIN = 42  # the wake's relief gain in the normals
+S_ABSORB, S_AMBIENT = 44, 45
 S_CREST = 47
 S_STATION = 48  # x, y, radius
 S_LINEW, S_POLER, S_POLEH, S_BUOYR = 51, 52, 53, 54
 S_PATHCOL, S_STATIONCOL = 55, 58
 S_WPACTIVE, S_WPPENDING, S_WPDONE = 61, 64, 67
 S_UWTINT, S_FOAMFREQ = 70, 73
-HEADER = 80
-POSE_STRIDE = 8
+S_ROUGH, S_SPECMAX = 74, 75  # sun lobe slope variance; cap of the sun's specular
+S_WCAP0, S_WCAP1 = 76, 77  # Jacobian of no / full whitecap
+S_HULLSPEC, S_HULLSHINE = 78, 79
+S_DECKCOL, S_BOTTOMCOL = 80, 83
+S_WETBAND, S_WETDARK, S_WLWIDTH = 86, 87, 88  # m, factor, m
+S_FOAMORIG = 89  # x, y of the foam window's texel (0, 0) corner, m
+S_FOAMCELL, S_STERNX = 91, 92  # foam texel, m; body x of the transom, m
+S_WASH = 93  # prop-wash foam per unit throttle, 1/s
+S_FOAMRATE, S_FOAMDECAY = 94, 95  # 1/s; s
+S_FOAMSRC0, S_FOAMSRC1 = 96, 97  # wake strength of no / full foam source
+S_SHOULDER = 98  # tone-map shoulder start (0..1)
+S_NCOL = 99  # hull colours in the palette
+S_PALETTE = 100  # up to MAX_COLOURS RGB triples
+MAX_COLOURS = 8
+HEADER = S_PALETTE + 3 * MAX_COLOURS
+POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
 WP_STRIDE = 8
+#: triangle classes of the hull soup (column 12 of the triangle array)
+TRI_TOPSIDES, TRI_DECK, TRI_BOTTOM, TRI_FIXED = 0, 1, 2, 3
 
 ZCLEAR = 0x7FFFFFFFFFFFFFFF
 INF = 1e30
+WASH_LENGTH, WASH_WIDTH = 4.0, 0.7  # m, the prop-wash stripe aft of the transom
+TAPER = 4.0  # texels over which a wake map fades in from its border
 
 
 @ti.func
@@ -64,18 +82,80 @@ def _amb(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> vec4:
 
 
 @ti.func
+def _cr_weights(t: float) -> vec4:
+    """Catmull-Rom weights of the taps at -1, 0, 1, 2 for 0 <= t < 1."""
+    t2 = t * t
+    t3 = t2 * t
+    return vec4(
+        -0.5 * t3 + t2 - 0.5 * t,
+        1.5 * t3 - 2.5 * t2 + 1.0,
+        -1.5 * t3 + 2.0 * t2 + 0.5 * t,
+        0.5 * t3 - 0.5 * t2,
+    )
+
+
+@ti.func
+def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> vec3:
+    """Periodic Catmull-Rom sample of the ambient (h, Dx, Dy) at grid coords
+    (u, v). It interpolates the texels like the bilinear sampler the physics
+    uses, but its slope is continuous: no facets or seams along map cells
+    larger than a pixel. n is a power of two."""
+    fu = ti.floor(u)
+    fv = ti.floor(v)
+    wu = _cr_weights(u - fu)
+    wv = _cr_weights(v - fv)
+    m = n - 1
+    i0 = ti.cast(fu, ti.i32) - 1
+    j0 = ti.cast(fv, ti.i32) - 1
+    r = vec3(0.0)
+    for b in ti.static(range(4)):
+        j = (j0 + b) & m
+        row = vec3(0.0)
+        for a in ti.static(range(4)):
+            i = (i0 + a) & m
+            row += wu[a] * vec3(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3])
+        r += wv[b] * row
+    return r
+
+
+@ti.func
 def _wake(
     wake: ti.template(), wmeta: ti.template(), scene: ti.template(), nb: ti.i32, x: float, y: float
 ) -> vec3:
-    """(dz, dx, dy) of the first visible boat's wake map that covers (x, y)."""
+    """(dz, dx, dy) of the visible boats' wake maps at (x, y), Catmull-Rom
+    (continuous slopes: the wake's crests shade without facets). Each map
+    fades to zero over its outer ``TAPER`` texels (no seam where a map ends)
+    and overlapping maps (of one wake world: the same waves) are averaged."""
     r = vec3(0.0)
+    wsum = 0.0
+    m = wake.shape[1]
     for k in range(nb):
         b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
-        s = wake_sample(wake, wmeta, b, x, y)
-        if s[3] > 0.0:
-            r = vec3(s[0], s[1], s[2])
-            break
-    return r
+        if wmeta[b, 3] > 0.0:
+            cell = wmeta[b, 2]
+            u = (x - wmeta[b, 0]) / cell - 0.5
+            v = (y - wmeta[b, 1]) / cell - 0.5
+            edge = ti.min(ti.min(u, v), ti.min(m - 1.0 - u, m - 1.0 - v))
+            if edge > 1.0:
+                a = ti.min((edge - 1.0) / TAPER, 1.0)
+                a = a * a * (3.0 - 2.0 * a)
+                fu = ti.floor(u)
+                fv = ti.floor(v)
+                wu = _cr_weights(u - fu)
+                wv = _cr_weights(v - fv)
+                i0 = ti.cast(fu, ti.i32) - 1
+                j0 = ti.cast(fv, ti.i32) - 1
+                s = vec3(0.0)
+                for jb in ti.static(range(4)):
+                    row = vec3(0.0)
+                    for ia in ti.static(range(4)):
+                        i = i0 + ia
+                        j = j0 + jb
+                        row += wu[ia] * vec3(wake[b, i, j, 0], wake[b, i, j, 1], wake[b, i, j, 2])
+                    s += wv[jb] * row
+                r += a * s
+                wsum += a
+    return r / ti.max(wsum, 1.0)
 
 
 @ti.func
@@ -95,11 +175,127 @@ def _surf(
     """Total surface at the *undisplaced* point (x, y): (h, Dx, Dy, wake dz)."""
     r = vec4(0.0)
     if calm == 0:
-        a = _amb(amb, w, n, x * scale, y * scale)
-        r = vec4(a[0], a[2], a[3], 0.0)
+        a = _amb_cubic(amb, w, n, x * scale, y * scale)
+        r = vec4(a[0], a[1], a[2], 0.0)
     if nb > 0:
         wk = _wake(wake, wmeta, scene, nb, x, y)
         r += vec4(wk[0], wk[1], wk[2], wk[0])
+    return r
+
+
+@ti.func
+def _whitecap(
+    amb: ti.template(), w: ti.i32, n: ti.i32, scale: float, x: float, y: float, step: float
+) -> float:
+    """Jacobian ``J = (1 + dDx/dx)(1 + dDy/dy) - dDx/dy dDy/dx`` of the choppy
+    displacement at the undisplaced point (x, y), differenced over ``step`` m
+    (at least a map cell: the pixel footprint filters distant crests); J < 1
+    where the surface is compressed, J <= 0 where it folds (a breaking crest)."""
+    e = step * scale
+    u = x * scale
+    v = y * scale
+    ax = _amb(amb, w, n, u + e, v) - _amb(amb, w, n, u - e, v)
+    ay = _amb(amb, w, n, u, v + e) - _amb(amb, w, n, u, v - e)
+    inv = 0.5 / step
+    jxx = ax[2] * inv
+    jyx = ax[3] * inv
+    jxy = ay[2] * inv
+    jyy = ay[3] * inv
+    return (1.0 + jxx) * (1.0 + jyy) - jxy * jyx
+
+
+@ti.func
+def _tonemap(scene: ti.template(), c: vec3) -> vec3:
+    """Linear below the shoulder, then an exponential roll-off that never
+    reaches 1 (no clipped, blown-out highlights)."""
+    s0 = scene[S_SHOULDER]
+    r = vec3(0.0)
+    for k in ti.static(range(3)):
+        x = ti.max(c[k], 0.0)
+        if x > s0:
+            x = s0 + (0.97 - s0) * (1.0 - ti.exp(-(x - s0) / (0.97 - s0)))
+        r[k] = x
+    return r
+
+
+@ti.func
+def _sun_specular(scene: ti.template(), d: vec3, nrm: vec3, fres: float) -> vec3:
+    """Sun glitter: a Beckmann lobe of slope variance ``S_ROUGH`` (the
+    sub-pixel roughness no map resolves) around the half vector, weighted by
+    the Fresnel term and capped at ``S_SPECMAX``."""
+    sun = _v3(scene, S_SUN)
+    h = (sun - d).normalized()
+    c = ti.max(nrm.dot(h), 1e-3)
+    c2 = c * c
+    s2 = scene[S_ROUGH]
+    tan2 = (1.0 - c2) / c2
+    dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
+    cosv = ti.max(-d.dot(nrm), 0.05)
+    spec = 0.0
+    if nrm.dot(sun) > 0.0:
+        spec = ti.min(scene[S_SPEC] * fres * dist / (4.0 * cosv), scene[S_SPECMAX])
+    return _v3(scene, S_SUNCOL) * spec
+
+
+@ti.func
+def _hull_shade(
+    scene: ti.template(), alb: vec3, nrm: vec3, p: vec3, d: vec3, zs: float, wet: float
+) -> vec3:
+    """A hull point ``p`` with albedo ``alb`` and normal ``nrm`` (facing the
+    eye along ``d``), the water surface at ``zs`` (m) beside it: Lambert +
+    ambient + a Blinn-Phong sun highlight; wet (darker, glossier) below
+    ``zs + S_WETBAND`` scaled by ``wet``, a light line where it meets the water."""
+    sun = _v3(scene, S_SUN)
+    amb_l = scene[S_AMBIENT]
+    dz = p.z - zs
+    band = scene[S_WETBAND]
+    wetness = 0.0
+    if dz < 0.0:
+        wetness = 1.0
+    elif dz < band:
+        wetness = (1.0 - dz / band) * wet
+    a = alb * (1.0 - (1.0 - scene[S_WETDARK]) * wetness)
+    lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
+    h = (sun - d).normalized()
+    shine = scene[S_HULLSHINE] * (1.0 + 3.0 * wetness)
+    spec = scene[S_HULLSPEC] * (1.0 + wetness) * ti.pow(ti.max(nrm.dot(h), 0.0), shine)
+    c = a * lam + _v3(scene, S_SUNCOL) * spec
+    if ti.abs(dz) < scene[S_WLWIDTH]:
+        c = c * 0.35 + _v3(scene, S_FOAMCOL) * 0.65 * lam
+    return c
+
+
+@ti.func
+def _foam_sample(foam: ti.template(), scene: ti.template(), x: float, y: float) -> float:
+    """Bilinear sample of the foam window at world (x, y) (0 outside it)."""
+    f = foam.shape[0]
+    cell = scene[S_FOAMCELL]
+    u = (x - scene[S_FOAMORIG]) / cell - 0.5
+    v = (y - scene[S_FOAMORIG + 1]) / cell - 0.5
+    r = 0.0
+    if u >= 0.0 and v >= 0.0 and u < f - 1.0 and v < f - 1.0:
+        i0 = ti.cast(ti.floor(u), ti.i32)
+        j0 = ti.cast(ti.floor(v), ti.i32)
+        au = u - i0
+        av = v - j0
+        # texel (i, j) of the window lives at (i + o) mod f in the toroidal store
+        oi = ti.cast(ti.floor(scene[S_FOAMORIG] / cell + 0.5), ti.i32)
+        oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / cell + 0.5), ti.i32)
+        a0 = ti.raw_mod(i0 + oi, f)
+        b0 = ti.raw_mod(j0 + oj, f)
+        if a0 < 0:
+            a0 += f
+        if b0 < 0:
+            b0 += f
+        a1 = a0 + 1
+        b1 = b0 + 1
+        if a1 == f:
+            a1 = 0
+        if b1 == f:
+            b1 = 0
+        r = (foam[a0, b0] * (1.0 - au) + foam[a1, b0] * au) * (1.0 - av) + (
+            foam[a0, b1] * (1.0 - au) + foam[a1, b1] * au
+        ) * av
     return r
 
 

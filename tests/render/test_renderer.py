@@ -142,7 +142,7 @@ def test_camera_frames_orthonormal():
     f = camera_frame(Camera(), state[0])
     assert np.dot(f.eye[:2] - state[0, :2], [math.cos(0.7), math.sin(0.7)]) < 0
     with pytest.raises(ValueError):
-        camera_frame(Camera(mode="side"), state[0])
+        camera_frame(Camera(mode="sideways"), state[0])
 
 
 def test_markers_drawn(small):
