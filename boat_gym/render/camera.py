@@ -138,7 +138,7 @@ def camera_frame(camera: Camera, state_row, group=None) -> CameraFrame:
         target = np.asarray(camera.center, dtype=np.float64)
     psi = heading(s) if camera.relative and camera.mode != "orbit" else 0.0
     if camera.mode in ("chase", "side", "orbit"):
-        az = float(camera.yaw) + psi + (math.pi / 2.0 if camera.mode == "side" else 0.0)
+        az = float(camera.yaw) + psi - (math.pi / 2.0 if camera.mode == "side" else 0.0)
         pitch = float(camera.pitch)
         cp = math.cos(pitch)
         offset = np.array([-math.cos(az) * cp, -math.sin(az) * cp, math.sin(pitch)])

@@ -35,7 +35,8 @@ class FoamStore:
     :class:`boat_gym.water.water.Water`; a different one clears the store)."""
 
     def __init__(self) -> None:
-        self._windows: dict = {}  # boat -> [foam (F, F), tags (F, F, 2) i32, last time s]
+        # boat -> [foam (F, F), tags (F, F, 2) i32, last time s, origin m, cell m]
+        self._windows: dict = {}
         self._owner = None
         self._jacobian_sd: dict = {}
 
@@ -43,11 +44,16 @@ class FoamStore:
         """Forget all foam (the next frame of each boat starts a new history)."""
         self._windows.clear()
 
-    def foam(self, boat_index: int = 0) -> np.ndarray | None:
-        """The toroidal foam store of a boat's window, ``(F, F)`` in [0, 1]
-        (None before its first frame)."""
+    def foam(self, boat_index: int = 0) -> tuple[np.ndarray, np.ndarray] | None:
+        """A boat's foam window at its last frame: ``(foam (F, F) in [0, 1],
+        origin (2,) m)``, texel ``[i, j]`` centred at ``origin + (i + 0.5,
+        j + 0.5) * foam_map_cell`` (None before its first frame)."""
         st = self._windows.get(int(boat_index))
-        return None if st is None else st[0].to_numpy()
+        if st is None:
+            return None
+        f = st[0].to_numpy()
+        shift = np.rint(st[3] / st[4]).astype(np.int64)
+        return np.roll(f, (-shift[0], -shift[1]), axis=(0, 1)), st[3].copy()
 
     def window(self, cfg, water, boat_index: int, time: float | None, centre) -> tuple:
         """``(foam, tags, dt s, origin (2,) m)`` of a frame of ``boat_index`` at
@@ -66,7 +72,7 @@ class FoamStore:
             foam.fill(0)
             tags = ti.ndarray(ti.i32, (f, f, 2))
             tags.fill(NO_CELL)
-            st = self._windows[boat_index] = [foam, tags, None]
+            st = self._windows[boat_index] = [foam, tags, None, np.zeros(2), 1.0]
         last = st[2]
         if time is None or last is None or time < last:
             if last is not None:
@@ -78,6 +84,7 @@ class FoamStore:
         st[2] = time
         cell = cfg.foam_map_cell
         origin = (np.floor(np.asarray(centre[:2], dtype=np.float64) / cell) - f // 2) * cell
+        st[3], st[4] = origin, cell
         return st[0], st[1], float(dt), origin
 
     def whitecap_ramp(self, ambient, world: int, coverage: float = 1.0) -> tuple[float, float]:

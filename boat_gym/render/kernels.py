@@ -93,6 +93,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     _tonemap,
     _v3,
     _wake,
+    _wake_strength,
     _whitecap,
     vec3,
     vec4,
@@ -164,67 +165,64 @@ def render_kernel(
     # ---- pass 1b: the foam window (toroidal store; a texel that newly enters
     # the window starts clean): decay over fdt s, grow where the wake is
     # strong and behind a boat whose throttle is on
-    if fdt > 0.0:
-        nf = foam.shape[0]
-        fcell = scene[S_FOAMCELL]
-        oi = ti.cast(ti.floor(scene[S_FOAMORIG] / fcell + 0.5), ti.i32)
-        oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
-        keep = ti.exp(-fdt / scene[S_FOAMDECAY])
-        rate = scene[S_FOAMRATE] * fdt
-        src0 = scene[S_FOAMSRC0]
-        src1 = scene[S_FOAMSRC1]
-        for a, bq in ti.ndrange(nf, nf):
-            da = ti.raw_mod(a - oi, nf)
-            db = ti.raw_mod(bq - oj, nf)
-            if da < 0:
-                da += nf
-            if db < 0:
-                db += nf
-            ci = oi + da
-            cj = oj + db
-            f = foam[a, bq]
-            if ftag[a, bq, 0] != ci or ftag[a, bq, 1] != cj:
-                f = 0.0
-                ftag[a, bq, 0] = ci
-                ftag[a, bq, 1] = cj
-            x = (ci + 0.5) * fcell
-            y = (cj + 0.5) * fcell
-            src = 0.0
-            if nb > 0:
-                c0 = _wake(wake, wmeta, scene, nb, x, y)
-                gx = _wake(wake, wmeta, scene, nb, x + fcell, y)[0]
-                gx -= _wake(wake, wmeta, scene, nb, x - fcell, y)[0]
-                gy = _wake(wake, wmeta, scene, nb, x, y + fcell)[0]
-                gy -= _wake(wake, wmeta, scene, nb, x, y - fcell)[0]
-                strength = ti.abs(c0[0]) + 0.5 * ti.sqrt(gx * gx + gy * gy) / (2.0 * fcell)
-                src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
-            wash = 0.0
-            for k in range(nb):
-                o = HEADER + k * POSE_STRIDE
-                thr = scene[o + 8]
-                if thr > 0.02:
-                    qw = scene[o + 3]
-                    qx = scene[o + 4]
-                    qy = scene[o + 5]
-                    qz = scene[o + 6]
-                    hx = 1.0 - 2.0 * (qy * qy + qz * qz)
-                    hy = 2.0 * (qx * qy + qw * qz)
-                    hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
-                    hx /= hn
-                    hy /= hn
-                    # the wash: a stripe from the transom WASH_LENGTH m aft
-                    rx = x - (scene[o] + scene[S_STERNX] * hx)
-                    ry = y - (scene[o + 1] + scene[S_STERNX] * hy)
-                    aft = -(rx * hx + ry * hy)
-                    lat = rx * hy - ry * hx
-                    if aft > -0.3 and aft < WASH_LENGTH:
-                        wash += (
-                            thr
-                            * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
-                            * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
-                        )
-            f = f * keep + (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
-            foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
+    nf = foam.shape[0]
+    fcell = scene[S_FOAMCELL]
+    oi = ti.cast(ti.floor(scene[S_FOAMORIG] / fcell + 0.5), ti.i32)
+    oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
+    keep = ti.exp(-fdt / scene[S_FOAMDECAY])
+    rate = scene[S_FOAMRATE] * fdt
+    src0 = scene[S_FOAMSRC0]
+    src1 = scene[S_FOAMSRC1]
+    nrow = nf
+    if fdt <= 0.0:
+        nrow = 0
+    for a, bq in ti.ndrange(nrow, nf):
+        da = ti.raw_mod(a - oi, nf)
+        db = ti.raw_mod(bq - oj, nf)
+        if da < 0:
+            da += nf
+        if db < 0:
+            db += nf
+        ci = oi + da
+        cj = oj + db
+        f = foam[a, bq]
+        if ftag[a, bq, 0] != ci or ftag[a, bq, 1] != cj:
+            f = 0.0
+            ftag[a, bq, 0] = ci
+            ftag[a, bq, 1] = cj
+        x = (ci + 0.5) * fcell
+        y = (cj + 0.5) * fcell
+        src = 0.0
+        if nb > 0:
+            strength = _wake_strength(wake, wmeta, scene, nb, x, y)
+            src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
+        wash = 0.0
+        for k in range(nb):
+            o = HEADER + k * POSE_STRIDE
+            thr = scene[o + 8]
+            if thr > 0.02:
+                qw = scene[o + 3]
+                qx = scene[o + 4]
+                qy = scene[o + 5]
+                qz = scene[o + 6]
+                hx = 1.0 - 2.0 * (qy * qy + qz * qz)
+                hy = 2.0 * (qx * qy + qw * qz)
+                hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
+                hx /= hn
+                hy /= hn
+                # the wash: a stripe from the transom WASH_LENGTH m aft
+                rx = x - (scene[o] + scene[S_STERNX] * hx)
+                ry = y - (scene[o + 1] + scene[S_STERNX] * hy)
+                aft = -(rx * hx + ry * hy)
+                lat = rx * hy - ry * hx
+                if aft > -0.3 and aft < WASH_LENGTH:
+                    wash += (
+                        thr
+                        * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
+                        * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+                    )
+        f = f * keep + (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
+        foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)
@@ -458,7 +456,7 @@ def render_kernel(
             fres = f0s + (1.0 - f0s) * c1 * c1 * c1 * c1 * c1
             r = d - 2.0 * d.dot(nrm) * nrm
             r.z = ti.abs(r.z)
-            refl = _sky(scene, r)
+            refl = _sky(scene, r, 0)
             # depth tint: lighter on crests, scattered light from the sun side
             crest = ti.min(ti.max(0.5 + ha * scene[S_CREST] + wz * scene[S_WAKECREST], 0.0), 1.0)
             diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
@@ -506,7 +504,7 @@ def render_kernel(
             col = _v3(scene, S_HORIZON)
             t_fog = 0.0
         else:
-            col = _sky(scene, d)
+            col = _sky(scene, d, 1)
             t_fog = 0.0
         if t_fog > 0.0:
             fog = 1.0 - ti.exp(-scene[S_FOG] * t_fog)

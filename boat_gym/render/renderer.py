@@ -25,6 +25,9 @@ __all__ = ["FoamStore", "RenderConfig", "Renderer"]
 
 Colour = tuple[float, float, float]
 
+#: the water grid reaches this many margins below the screen (one elsewhere)
+BOTTOM_MARGIN = 3.0
+
 
 @dataclass(frozen=True)
 class RenderConfig:
@@ -82,7 +85,8 @@ class RenderConfig:
             grid of screen-space rays through z = 0, displaced by the maps
             and rasterised; smaller = finer waves, slower).
         grid_margin: extra grid around the screen, as a fraction of the
-            larger image side (displaced water may enter from off-screen).
+            larger image side, three times that below the screen (displaced
+            water may enter from off-screen).
         far: m, rays travel at most this far (then horizon colour).
         line_width: m, half width of the path line and the station ring (they
             never get thinner than about a pixel).
@@ -355,7 +359,8 @@ class Renderer:
         cfg = self.config
         self._margin = cfg.grid_margin * max(self.width, self.height)
         gw = int(math.ceil((self.width + 2 * self._margin) / cfg.grid_step)) + 1
-        gh = int(math.ceil((self.height + 2 * self._margin) / cfg.grid_step)) + 1
+        # rows below the screen: a crest near the camera lifts water from there
+        gh = int(math.ceil((self.height + (1 + BOTTOM_MARGIN) * self._margin) / cfg.grid_step)) + 1
         if gw >= 2**15 or gh >= 2**15:
             raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
         self._vbuf = ti.ndarray(real, (gh, gw, 12))

@@ -159,6 +159,37 @@ def _wake(
 
 
 @ti.func
+def _wake_strength(
+    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), nb: ti.i32, x: float, y: float
+) -> float:
+    """Foam source strength of the wake at (x, y), m: the largest over the
+    visible boats' maps of ``|dz| + 0.5 m |grad dz|`` (bilinear texels and
+    central differences; 0 outside every map)."""
+    r = 0.0
+    m = wake.shape[1]
+    for k in range(nb):
+        b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
+        if wmeta[b, 3] > 0.0:
+            cell = wmeta[b, 2]
+            u = (x - wmeta[b, 0]) / cell - 0.5
+            v = (y - wmeta[b, 1]) / cell - 0.5
+            if u >= 1.0 and v >= 1.0 and u < m - 2.0 and v < m - 2.0:
+                i0 = ti.cast(ti.floor(u), ti.i32)
+                j0 = ti.cast(ti.floor(v), ti.i32)
+                au = u - i0
+                av = v - j0
+                z00 = wake[b, i0, j0, 0]
+                z10 = wake[b, i0 + 1, j0, 0]
+                z01 = wake[b, i0, j0 + 1, 0]
+                z11 = wake[b, i0 + 1, j0 + 1, 0]
+                dz = (z00 * (1.0 - au) + z10 * au) * (1.0 - av) + (z01 * (1.0 - au) + z11 * au) * av
+                gx = ((z10 - z00) * (1.0 - av) + (z11 - z01) * av) / cell
+                gy = ((z01 - z00) * (1.0 - au) + (z11 - z10) * au) / cell
+                r = ti.max(r, ti.abs(dz) + 0.5 * ti.sqrt(gx * gx + gy * gy))
+    return r
+
+
+@ti.func
 def _surf(
     amb: ti.template(),
     w: ti.i32,
@@ -325,7 +356,9 @@ def _noise(x: float, y: float) -> float:
 
 
 @ti.func
-def _sky(scene: ti.template(), d: vec3) -> vec3:
+def _sky(scene: ti.template(), d: vec3, disc: ti.template()) -> vec3:
+    """Sky colour along d; ``disc`` 1: with the sun's disc, 0: without (the
+    water reflects the sun through :func:`_sun_specular` instead)."""
     z = ti.max(d.z, 0.0)
     g = 1.0 - (1.0 - z) ** 3
     c = _v3(scene, S_HORIZON) * (1.0 - g) + _v3(scene, S_ZENITH) * g
@@ -333,8 +366,9 @@ def _sky(scene: ti.template(), d: vec3) -> vec3:
     c2 = cs * cs
     c4 = c2 * c2
     glow = c4 * c4 * 0.12
-    if cs > 0.985:
-        glow += ti.exp(900.0 * (cs - 1.0)) * 3.0
+    if ti.static(disc == 1):
+        if cs > 0.985:
+            glow += ti.exp(900.0 * (cs - 1.0)) * 3.0
     return c + _v3(scene, S_SUNCOL) * glow
 
 

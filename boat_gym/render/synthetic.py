@@ -122,3 +122,50 @@ class VWake:
 
     def reset(self, worlds=None) -> None:
         self.maps.fill(0)
+
+
+def reference_scenes() -> dict:
+    """Named synthetic scenes that exercise the renderer's look and its
+    artifacts (the golden images and artifact scans): ``{name: (water,
+    state (B, 13), camera)}``.
+
+    - ``calm``: flat water, looking towards the sun (its reflection in view);
+    - ``rough``: long, steep waves on a coarse map (cells of 4.7 m, far
+      larger than a pixel near the camera) seen from low;
+    - ``wake``: a Kelvin V on a coarse wake map whose arms reach its border;
+    - ``top``: the same V from straight above, on a choppy sea.
+    """
+    from boat_gym.render.camera import Camera
+    from boat_gym.water.water import Water
+
+    def boat(yaw=0.0, z=0.05):
+        s = np.zeros((1, 13))
+        s[0, 2] = z
+        s[0, 3], s[0, 6] = math.cos(yaw / 2), math.sin(yaw / 2)
+        return s
+
+    rough_sea = SinusoidSea(
+        n=64,
+        patch_size=300.0,
+        waves=((1.2, 3, 1, 0.3), (0.6, -2, 5, 2.0), (0.3, 7, 4, 4.1)),
+        choppiness=1.0,
+    )
+    chop = SinusoidSea(n=64, patch_size=64.0, choppiness=0.8)
+    out = {}
+    s = boat(yaw=0.4)
+    out["calm"] = (
+        Water(1),
+        s,
+        Camera(yaw=math.radians(35.0), relative=False, pitch=0.3, distance=14.0),
+    )
+    s = boat(yaw=0.2)
+    out["rough"] = (Water(1, ambient=rough_sea), s, Camera(yaw=2.1, pitch=0.2, distance=16.0))
+    for name, sea, cam in (
+        ("wake", None, Camera(yaw=0.3, pitch=0.45, distance=20.0)),
+        ("top", chop, Camera(mode="top", distance=30.0)),
+    ):
+        s = boat(yaw=0.0)
+        wake = VWake(1, m=64, size=40.0, amplitude=0.25)
+        wake.stamp(s)
+        out[name] = (Water(1, ambient=sea, wake=wake), s, cam)
+    return out

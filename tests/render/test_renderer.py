@@ -1,7 +1,9 @@
 """Tests of the headless renderer (boat_gym.render).
 
-Golden image: ``tests/render/golden/chase_160x120.png``. Regenerate it (after
-an intended change of the look, and look at it) with
+Golden images: ``tests/render/golden/*_160x120.png`` (a chase view with
+markers, and the reference scenes of ``boat_gym.render.synthetic``: calm,
+rough, wake, top). Regenerate them (after an intended change of the look, and
+look at them) with
 
     BOAT_GYM_REGEN_GOLDEN=1 python -m pytest tests/render -k golden
 
@@ -26,10 +28,10 @@ from boat_gym.render import (
     video_frame_count,
     write_video,
 )
-from boat_gym.render.synthetic import SinusoidSea, VWake
+from boat_gym.render.synthetic import SinusoidSea, VWake, reference_scenes
 from boat_gym.water.water import Water
 
-GOLDEN = Path(__file__).parent / "golden" / "chase_160x120.png"
+GOLDEN_DIR = Path(__file__).parent / "golden"
 GOLDEN_MAD = 3.0
 
 
@@ -208,16 +210,26 @@ def golden_scene():
     return Water(1, ambient=sea, wake=wake), state, Camera(yaw=0.5, pitch=0.3), markers
 
 
-def test_golden_image():
-    water, state, cam, markers = golden_scene()
-    img = Renderer(160, 120).render(water, state, cam, markers=markers)
+def _golden_frame(name):
+    if name == "chase":
+        water, state, cam, markers = golden_scene()
+    else:
+        water, state, cam = reference_scenes()[name]
+        markers = None
+    return Renderer(160, 120).render(water, state, cam, markers=markers)
+
+
+@pytest.mark.parametrize("name", ["chase", "calm", "rough", "wake", "top"])
+def test_golden_image(name):
+    img = _golden_frame(name)
+    path = GOLDEN_DIR / f"{name}_160x120.png"
     if os.environ.get("BOAT_GYM_REGEN_GOLDEN"):
-        GOLDEN.parent.mkdir(exist_ok=True)
-        cv2.imwrite(str(GOLDEN), img[:, :, ::-1])
-    assert GOLDEN.exists(), "golden image missing: see this module's docstring"
-    ref = cv2.imread(str(GOLDEN))[:, :, ::-1]
+        GOLDEN_DIR.mkdir(exist_ok=True)
+        cv2.imwrite(str(path), img[:, :, ::-1])
+    assert path.exists(), "golden image missing: see this module's docstring"
+    ref = cv2.imread(str(path))[:, :, ::-1]
     mad = np.abs(img.astype(float) - ref.astype(float)).mean()
-    assert mad < GOLDEN_MAD, f"mean abs difference {mad:.2f} >= {GOLDEN_MAD}"
+    assert mad < GOLDEN_MAD, f"{name}: mean abs difference {mad:.2f} >= {GOLDEN_MAD}"
 
 
 def test_video_writer(tmp_path, small):
