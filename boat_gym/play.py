@@ -9,6 +9,8 @@ Controls (as in the source thesis, table 5.1):
 | mouse motion | orbit the camera around the boat |
 | mouse wheel | zoom in / out |
 | right click | lock / unlock the camera |
+| C | next camera: chase, side, top, orbit (a free camera, world-fixed) |
+| F | frame all boats on / off |
 | Space | pause / resume |
 | Escape | quit |
 
@@ -62,6 +64,7 @@ class PlayApp:
         self.obs, self.info = self.env.reset(seed=seed)
         self.width, self.height = int(width), int(height)
         self.camera = Camera(mode="chase", yaw=0.0, pitch=0.35, distance=14.0)
+        self.camera_modes = ("chase", "side", "top", "orbit")
         self.throttle = 0.0
         self.rudder = 0.0
         self.throttle_rate = float(throttle_rate)
@@ -82,6 +85,10 @@ class PlayApp:
                 self.running = False
             elif event.key == pg.K_SPACE:
                 self.paused = not self.paused
+            elif event.key == pg.K_c:
+                self.next_camera()
+            elif event.key == pg.K_f:
+                self.camera.frame_all = not self.camera.frame_all
             else:
                 self._held.add(event.key)
         elif event.type == pg.KEYUP:
@@ -94,6 +101,21 @@ class PlayApp:
             dx, dy = event.rel
             self.camera.yaw -= 0.005 * dx
             self.camera.pitch = float(np.clip(self.camera.pitch + 0.005 * dy, 0.02, 1.5))
+
+    def next_camera(self) -> None:
+        """Switch to the next camera mode; the orbit camera starts where the
+        chase camera was, world-fixed (the boat drives away under it)."""
+        from boat_gym.render import heading
+
+        modes = self.camera_modes
+        mode = modes[(modes.index(self.camera.mode) + 1) % len(modes)]
+        if mode == "orbit":
+            s = self.env.unwrapped.core.world.state_np[0]
+            self.camera.yaw += heading(s)
+            self.camera.relative = False
+        else:
+            self.camera.relative = True
+        self.camera.mode = mode
 
     def _update_controls(self) -> None:
         pg = self.pg

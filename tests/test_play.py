@@ -63,3 +63,14 @@ def test_mouse_orbits_zooms_and_locks(app):
     yaw = app.camera.yaw
     app.tick([pygame.event.Event(pygame.MOUSEMOTION, rel=(40, 0), pos=(0, 0), buttons=(0, 0, 0))])
     assert app.camera.yaw == yaw
+
+
+def test_c_cycles_the_cameras_and_f_frames_all(app):
+    seen = []
+    for _ in range(4):
+        seen.append(app.camera.mode)
+        frame = app.tick([key(pygame.KEYDOWN, pygame.K_c)])
+        assert frame.shape == (120, 160, 3)
+    assert seen == ["chase", "side", "top", "orbit"] and app.camera.mode == "chase"
+    app.tick([key(pygame.KEYDOWN, pygame.K_f)])
+    assert app.camera.frame_all

@@ -68,7 +68,7 @@ class EnvOptions(_Validated):
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
     pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
-    camera: str = param("chase", "", "render camera", choices=("chase", "top"))
+    camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
     camera_distance: float = param(14.0, "m", "chase camera distance", 1.0, 500.0)
     camera_pitch: float = param(0.35, "rad", "chase camera elevation", 0.0, 1.55)
     camera_yaw: float = param(0.0, "rad", "chase camera azimuth relative to the heading", -7.0, 7.0)
