@@ -28,6 +28,7 @@ Conventions of the maps: ``boat_gym/water/surface.py``.
 import taichi as ti
 
 from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globals)
+    DECK_TINT,
     HEADER,
     INF,
     POSE_STRIDE,
@@ -334,11 +335,13 @@ def render_kernel(
             nrm = -nrm
         cls = ti.cast(tris[t, 12], ti.i32)
         alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
+        b = ti.cast(scene[o + 7], ti.i32)
+        own = _v3(scene, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[S_NCOL], ti.i32)))
         if cls == TRI_TOPSIDES:
-            b = ti.cast(scene[o + 7], ti.i32)
-            alb = _v3(scene, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[S_NCOL], ti.i32)))
+            alb = own
         elif cls == TRI_DECK:
-            alb = _v3(scene, S_DECKCOL)
+            # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
+            alb = _v3(scene, S_DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
         elif cls == TRI_BOTTOM:
             alb = _v3(scene, S_BOTTOMCOL)
         tid = k * ntri + t

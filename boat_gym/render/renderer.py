@@ -99,7 +99,8 @@ class RenderConfig:
             ``bottom_color``; None: 40 % up the mesh's height.
         hull_colors: topside colours, boat ``b`` gets ``hull_colors[b % len]``
             (at most 8).
-        deck_color: albedo of upward-facing faces (deck, cabin roof).
+        deck_color: albedo of upward-facing faces (deck, cabin roof), mixed
+            with ``shading.DECK_TINT`` of the boat's own colour.
         bottom_color: albedo of the underwater body (antifouling).
         hull_specular: hull sun highlight gain (Blinn-Phong).
         hull_shininess: hull highlight exponent (wet hull: 4x).
@@ -119,8 +120,8 @@ class RenderConfig:
     fresnel_f0: float = 0.02
     fog_density: float = 0.003
     sun_roughness: float = 0.01
-    spec_strength: float = 0.6
-    spec_max: float = 0.8
+    spec_strength: float = 0.5
+    spec_max: float = 0.45
     tone_shoulder: float = 0.75
     crest_gain: float = 0.35
     foam_source_start: float = 0.05

@@ -47,6 +47,7 @@ TRI_TOPSIDES, TRI_DECK, TRI_BOTTOM, TRI_FIXED = 0, 1, 2, 3
 ZCLEAR = 0x7FFFFFFFFFFFFFFF
 INF = 1e30
 WASH_LENGTH, WASH_WIDTH = 4.0, 0.7  # m, the prop-wash stripe aft of the transom
+DECK_TINT = 0.3  # share of the boat's own colour in its deck's albedo
 TAPER = 4.0  # texels over which a wake map fades in from its border
 
 
