@@ -201,7 +201,8 @@ def render_kernel(
         for k in range(nb):
             o = HEADER + k * POSE_STRIDE
             thr = scene[o + 8]
-            if thr > 0.02:
+            reach = ti.abs(scene[S_STERNX]) + WASH_LENGTH + 1.0
+            if thr > 0.02 and (x - scene[o]) ** 2 + (y - scene[o + 1]) ** 2 < reach * reach:
                 qw = scene[o + 3]
                 qx = scene[o + 4]
                 qy = scene[o + 5]
@@ -222,7 +223,9 @@ def render_kernel(
                         * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
                         * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
                     )
-        f = f * keep + (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
+        f *= keep
+        if src > 0.0 or wash > 0.0:
+            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
         foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,

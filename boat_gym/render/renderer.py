@@ -128,8 +128,8 @@ class RenderConfig:
     foam_source_full: float = 0.25
     foam_rate: float = 0.8
     foam_decay: float = 20.0
-    foam_map_size: int = 256
-    foam_map_cell: float = 0.4
+    foam_map_size: int = 160
+    foam_map_cell: float = 0.5
     foam_warmup: float = 2.0
     foam_max_dt: float = 2.0
     prop_wash: float = 2.5
@@ -368,6 +368,21 @@ class Renderer:
         self._scratch = None
         self._scene = None
         self.foam = foam_store if foam_store is not None else FoamStore()
+        self._view_key = None
+        self._view_maps = None
+
+    def _wake_view(self, water, state: np.ndarray, time: float | None):
+        """The wake's full maps (``Wake.view``) for this frame; frames of
+        the same wake, boat states and time (the boats of one step, seen one
+        after another) share one build."""
+        view = getattr(water.wake, "view", None)
+        if view is None:
+            return water.wake.maps, water.wake.meta
+        key = (id(water.wake), time, state.tobytes())
+        if time is None or self._view_key != key:
+            self._view_maps = view(state)
+            self._view_key = key
+        return self._view_maps
 
     def reset_foam(self) -> None:
         """Forget the accumulated foam (the next frame starts a new history)."""
@@ -514,10 +529,7 @@ class Renderer:
         scratch = self._ensure("_scratch", 8 + 6 * len(visible) * self.num_triangles)
         cfg = self.config
         img = np.empty((self.height, self.width, 3), dtype=np.uint8)
-        view = getattr(water.wake, "view", None)
-        wake_maps, wake_meta = (
-            view(state) if view is not None else (water.wake.maps, water.wake.meta)
-        )
+        wake_maps, wake_meta = self._wake_view(water, state, time)
         render_kernel(
             water.ambient.maps,
             wake_maps,

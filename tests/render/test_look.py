@@ -49,7 +49,7 @@ def test_foam_grows_decays_and_stays_in_the_world():
     r.render(water, moved, Camera(mode="top"), time=cfg.foam_max_dt + 1.0)
     f2, o2 = r.foam.foam(0)
     shift = np.rint((o2 - o1) / cfg.foam_map_cell).astype(int)
-    assert shift[0] == 25 and shift[1] == 0
+    assert shift[0] == round(10.0 / cfg.foam_map_cell) and shift[1] == 0
     old = f1[shift[0] :, :]
     np.testing.assert_allclose(
         f2[: old.shape[0], :], old * math.exp(-1.0 / cfg.foam_decay), atol=2e-6
