@@ -1,29 +1,35 @@
 """The renderer's Taichi kernel: one launch per frame, five passes.
 
-1. the finite-difference scale (the finest map cell);
+1. the finite-difference scale (the finest map cell); the foam window
+   (:mod:`boat_gym.render.foam`): every texel decays over the frame's ``fdt``
+   and grows where the wake is strong and in the prop wash of a boat whose
+   throttle is on;
 2. the water as a *projected grid* (Johanson 2004): a grid of screen-space
-   rays (every ``gstep`` px, with a margin around the screen) meets the plane
-   z = 0 at undisplaced points q; the surface (ambient + wake) is sampled at q
-   with no inversion needed, the displaced point ``(q + D(q), h(q))`` is
-   projected back, and normals come from the grid neighbours' displaced
-   points (so the normal filter follows the pixel footprint);
+   rays (every ``gstep`` px, with a margin around the screen, three margins
+   below it) meets the plane z = 0 at undisplaced points q; the surface
+   (ambient + wake, Catmull-Rom) is sampled at q with no inversion needed,
+   the displaced point ``(q + D(q), h(q))`` is projected back, and normals
+   come from the grid neighbours' displaced points (so the normal filter
+   follows the pixel footprint; the wake's relief exaggerated); the
+   whitecap cover from the Jacobian of the ambient displacement;
 3. rasterise the water grid and every visible boat's hull triangles into two
    depth buffers (per-triangle bounding box over pixel centres,
    ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
-   id); hull triangles are shaded once (Lambert + ambient);
+   id); each hull triangle gets its albedo (class and boat colour) and normal;
 4. per pixel: analytic waypoint buoys / poles, then compose water (Schlick
-   Fresnel sky reflection, depth tint, sun specular, wake foam, path and
-   station overlays; a submerged hull shows through tinted), hull, markers,
-   sky and fog into the uint8 image, and reset the depth buffers. Pixels the
-   grid leaves uncovered below the horizon are shaded as the plane z = 0.
+   Fresnel sky reflection, depth tint, Beckmann sun glitter, foam and
+   whitecaps, path and station overlays; a submerged hull shows through
+   tinted), hulls (lit per pixel, wet band and waterline against the water
+   beside them), markers, sky and fog, tone-mapped into the uint8 image, and
+   reset the depth buffers. Pixels the grid leaves uncovered below the
+   horizon are shaded as the plane z = 0.
 
 Everything the frame needs besides the maps travels in one float ``scene``
-array (layout: the ``S_*`` offsets below, then per visible boat 8 floats
-``[px, py, pz, qw, qx, qy, qz, boat_index]``, then 8 per waypoint
+array (layout: the ``S_*`` offsets below, then per visible boat 9 floats
+``[px, py, pz, qw, qx, qy, qz, boat_index, throttle]``, then 8 per waypoint
 ``[x, y, z, status, i0, i1, j0, j1]`` with status 0 pending / 1 active /
 2 reached and its screen bounding box in px, then 2 per path point).
-Conventions of the maps: ``boat_gym/water/surface.py``.
-"""
+Conventions of the maps: ``boat_gym/water/surface.py``."""
 
 import taichi as ti
 
@@ -130,8 +136,11 @@ def render_kernel(
     """Render one frame into ``img`` (H, W, 3) uint8.
 
     ``zbuf`` (2, H, W) int64 must hold ``ZCLEAR`` on entry (the pixel pass
-    leaves it so); ``vbuf`` (GH, GW, 8) is the projected water grid, vertex
-    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``.
+    leaves it so); ``vbuf`` (GH, GW, 12) is the projected water grid, vertex
+    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``;
+    ``foam`` (F, F) and ``ftag`` (F, F, 2) int32 are the foam window's
+    toroidal store and the world cell each texel holds; ``fdt`` s of foam
+    growth and decay (0: the foam is only read).
     """
     hh = img.shape[0]
     ww = img.shape[1]
