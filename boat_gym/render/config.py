@@ -130,7 +130,7 @@ class RenderConfig:
     absorption: float = 1.5
     underwater_tint: Colour = (0.25, 0.55, 0.6)
     ambient_light: float = 0.35
-    grid_step: float = 3.0
+    grid_step: float = 4.0
     grid_margin: float = 0.12
     far: float = 3000.0
     line_width: float = 0.2
