@@ -69,7 +69,7 @@ class EnvOptions(_Validated):
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
     pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
-    camera: str = param("chase", "", "render camera", choices=("chase", "top"))
+    camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
     camera_distance: float = param(14.0, "m", "chase camera distance", 1.0, 500.0)
     camera_pitch: float = param(0.35, "rad", "chase camera elevation", 0.0, 1.55)
     camera_yaw: float = param(0.0, "rad", "chase camera azimuth relative to the heading", -7.0, 7.0)
@@ -363,6 +363,7 @@ class BoatCore:
         )
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}
+        self._foam = None  # the renderers' shared foam history
         o = spec.options
         self.action_space = (
             gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
@@ -452,12 +453,16 @@ class BoatCore:
         self, b: int, width: int, height: int, camera=None, hud: bool = False
     ) -> np.ndarray:
         """One uint8 (height, width, 3) frame centred on boat ``b``."""
-        from boat_gym.render import Camera, Renderer
+        from boat_gym.render import Camera, FoamStore, Renderer
 
+        if self._foam is None:
+            self._foam = FoamStore()
         key = (width, height)
         if key not in self._renderers:
             h = self.world.hull
-            self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
+            self._renderers[key] = Renderer(
+                width, height, h.vertices, h.faces, foam_store=self._foam
+            )
         o = self.spec.options
         cam = camera or Camera(
             mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
@@ -466,7 +471,14 @@ class BoatCore:
         w = self.world
         w.advance_ambient(0.0)
         return self._renderers[key].render(
-            w.water, w.state_np, cam, boat_index=b, markers=self.task.markers(b), hud=hud_lines
+            w.water,
+            w.state_np,
+            cam,
+            boat_index=b,
+            markers=self.task.markers(b),
+            hud=hud_lines,
+            throttle=w.controls_applied()[:, 0],
+            time=float(w.time[w.world_of_boat[b]]),
         )
 
     def hud(self, b: int) -> dict:
@@ -482,6 +494,7 @@ class BoatCore:
 
     def close(self) -> None:
         self._renderers.clear()
+        self._foam = None
 
 
 def unbatch(info: dict, b: int = 0) -> dict:

@@ -199,7 +199,7 @@ class MultiCore:
     # ------------------------------------------------------------------ render
     def render_frame(self, m: int, width: int, height: int, camera=None) -> np.ndarray:
         """A frame of world ``m`` showing all its boats (one colour each, see
-        :data:`BOAT_COLOURS`), their wakes and the task's marks."""
+        ``RenderConfig.hull_colors`` by boat index), their wakes and the task's marks."""
         from boat_gym.render import Camera, Renderer
 
         key = (width, height)
@@ -220,8 +220,6 @@ class MultiCore:
             distance=max(25.0, 1.3 * spread + 18.0),
             fov=55.0,
         )
-        tints = np.ones((self.B, 3))
-        tints[idx] = np.asarray(BOAT_COLOURS)[np.arange(self.K) % len(BOAT_COLOURS)]
         self.world.advance_ambient(0.0)
         return self._renderers[key].render(
             self.world.water,
@@ -229,21 +227,7 @@ class MultiCore:
             cam,
             boat_index=follow,
             markers=self.task.goal_markers(m),
-            boat_tints=tints,
         )
 
     def close(self) -> None:
         self._renderers.clear()
-
-
-#: hull tints (linear RGB factors) of boats 0, 1, ... of a world
-BOAT_COLOURS = (
-    (1.0, 0.25, 0.2),
-    (0.25, 0.45, 1.0),
-    (1.0, 0.8, 0.15),
-    (0.3, 0.9, 0.35),
-    (0.85, 0.35, 1.0),
-    (0.2, 0.9, 0.95),
-    (1.0, 0.55, 0.15),
-    (0.6, 0.6, 0.6),
-)

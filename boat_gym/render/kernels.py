@@ -1,76 +1,107 @@
 """The renderer's Taichi kernel: one launch per frame, five passes.
 
-1. the finite-difference scale (the finest map cell);
+1. the finite-difference scale (the finest map cell); the foam window
+   (:mod:`boat_gym.render.foam`): every texel decays over the frame's ``fdt``
+   and grows where the wake is strong and in the prop wash of a boat whose
+   throttle is on;
 2. the water as a *projected grid* (Johanson 2004): a grid of screen-space
-   rays (every ``gstep`` px, with a margin around the screen) meets the plane
-   z = 0 at undisplaced points q; the surface (ambient + wake) is sampled at q
-   with no inversion needed, the displaced point ``(q + D(q), h(q))`` is
-   projected back, and normals come from the grid neighbours' displaced
-   points (so the normal filter follows the pixel footprint);
+   rays (every ``gstep`` px, with a margin around the screen, three margins
+   below it) meets the plane z = 0 at undisplaced points q; the surface
+   (ambient + wake, Catmull-Rom) is sampled at q with no inversion needed,
+   the displaced point ``(q + D(q), h(q))`` is projected back, and normals
+   come from the grid neighbours' displaced points (so the normal filter
+   follows the pixel footprint; the wake's relief exaggerated); the
+   whitecap cover from the Jacobian of the ambient displacement;
 3. rasterise the water grid and every visible boat's hull triangles into two
    depth buffers (per-triangle bounding box over pixel centres,
    ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
-   id); hull triangles are shaded once (Lambert + ambient);
+   id); each hull triangle gets its albedo (class and boat colour) and normal;
 4. per pixel: analytic waypoint buoys / poles, then compose water (Schlick
-   Fresnel sky reflection, depth tint, sun specular, wake foam, path and
-   station overlays; a submerged hull shows through tinted), hull, markers,
-   sky and fog into the uint8 image, and reset the depth buffers. Pixels the
-   grid leaves uncovered below the horizon are shaded as the plane z = 0.
+   Fresnel sky reflection, depth tint, Beckmann sun glitter, foam and
+   whitecaps, path and station overlays; a submerged hull shows through
+   tinted), hulls (lit per pixel, wet band and waterline against the water
+   beside them), markers, sky and fog, tone-mapped into the uint8 image, and
+   reset the depth buffers. Pixels the grid leaves uncovered below the
+   horizon are shaded as the plane z = 0.
 
 Everything the frame needs besides the maps travels in one float ``scene``
-array (layout: the ``S_*`` offsets below, then per visible boat 8 floats
-``[px, py, pz, qw, qx, qy, qz, boat_index]``, then 8 per waypoint
+array (layout: the ``S_*`` offsets below, then per visible boat 9 floats
+``[px, py, pz, qw, qx, qy, qz, boat_index, throttle]``, then 8 per waypoint
 ``[x, y, z, status, i0, i1, j0, j1]`` with status 0 pending / 1 active /
 2 reached and its screen bounding box in px, then 2 per path point).
-Conventions of the maps: ``boat_gym/water/surface.py``.
-"""
+Conventions of the maps: ``boat_gym/water/surface.py``."""
 
 import taichi as ti
 
 from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globals)
+    DECK_TINT,
     HEADER,
     INF,
     POSE_STRIDE,
     S_ABSORB,
     S_AMBIENT,
+    S_BOTTOMCOL,
     S_CREST,
+    S_DECKCOL,
     S_DEEP,
     S_EYE,
     S_F0,
     S_FAR,
-    S_FOAM0,
-    S_FOAM1,
+    S_FOAMCELL,
     S_FOAMCOL,
+    S_FOAMDECAY,
     S_FOAMFREQ,
+    S_FOAMORIG,
+    S_FOAMRATE,
+    S_FOAMSRC0,
+    S_FOAMSRC1,
     S_FOG,
     S_FWD,
     S_HORIZON,
     S_LINEW,
+    S_NCOL,
     S_NEAR,
+    S_PALETTE,
     S_PATHCOL,
     S_PIXANG,
     S_RIGHT,
     S_SCATTER,
-    S_SPEC,
-    S_SPECPOW,
     S_STATION,
     S_STATIONCOL,
+    S_STERNX,
     S_SUN,
     S_SUNCOL,
     S_TANX,
     S_TANY,
     S_UP,
     S_UWTINT,
+    S_WAKECREST,
+    S_WAKEGAIN,
+    S_WASH,
+    S_WCAP0,
+    S_WCAP1,
+    TRI_BOTTOM,
+    TRI_DECK,
+    TRI_TOPSIDES,
+    WASH_LENGTH,
+    WASH_WIDTH,
     WP_STRIDE,
     ZCLEAR,
     _bary,
+    _foam_sample,
+    _hull_shade,
     _markers,
     _noise,
     _raster,
     _seg_dist,
     _sky,
+    _sun_specular,
     _surf,
+    _tonemap,
     _v3,
+    _wake,
+    _wake_strength,
+    _whitecap,
     vec3,
     vec4,
 )
@@ -89,6 +120,9 @@ def render_kernel(
     vbuf: ti.types.ndarray(ndim=3),
     scratch: ti.types.ndarray(ndim=1),
     img: ti.types.ndarray(ndim=3),
+    foam: ti.types.ndarray(ndim=2),
+    ftag: ti.types.ndarray(ndim=3),
+    fdt: float,
     w: ti.i32,
     patch: float,
     nb: ti.i32,
@@ -102,8 +136,11 @@ def render_kernel(
     """Render one frame into ``img`` (H, W, 3) uint8.
 
     ``zbuf`` (2, H, W) int64 must hold ``ZCLEAR`` on entry (the pixel pass
-    leaves it so); ``vbuf`` (GH, GW, 8) is the projected water grid, vertex
-    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``.
+    leaves it so); ``vbuf`` (GH, GW, 12) is the projected water grid, vertex
+    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``;
+    ``foam`` (F, F) and ``ftag`` (F, F, 2) int32 are the foam window's
+    toroidal store and the world cell each texel holds; ``fdt`` s of foam
+    growth and decay (0: the foam is only read).
     """
     hh = img.shape[0]
     ww = img.shape[1]
@@ -125,7 +162,6 @@ def render_kernel(
     far = scene[S_FAR]
     pixang = scene[S_PIXANG]
     sun = _v3(scene, S_SUN)
-    amb_l = scene[S_AMBIENT]
 
     # ---- pass 1: finite-difference step (the finest map cell)
     scratch[0] = 1.0
@@ -135,6 +171,71 @@ def render_kernel(
         b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
         if wmeta[b, 3] > 0.0:
             ti.atomic_min(scratch[0], wmeta[b, 2])
+
+    # ---- pass 1b: the foam window (toroidal store; a texel that newly enters
+    # the window starts clean): decay over fdt s, grow where the wake is
+    # strong and behind a boat whose throttle is on
+    nf = foam.shape[0]
+    fcell = scene[S_FOAMCELL]
+    oi = ti.cast(ti.floor(scene[S_FOAMORIG] / fcell + 0.5), ti.i32)
+    oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
+    keep = ti.exp(-fdt / scene[S_FOAMDECAY])
+    rate = scene[S_FOAMRATE] * fdt
+    src0 = scene[S_FOAMSRC0]
+    src1 = scene[S_FOAMSRC1]
+    nrow = nf
+    if fdt <= 0.0:
+        nrow = 0
+    for a, bq in ti.ndrange(nrow, nf):
+        da = ti.raw_mod(a - oi, nf)
+        db = ti.raw_mod(bq - oj, nf)
+        if da < 0:
+            da += nf
+        if db < 0:
+            db += nf
+        ci = oi + da
+        cj = oj + db
+        f = foam[a, bq]
+        if ftag[a, bq, 0] != ci or ftag[a, bq, 1] != cj:
+            f = 0.0
+            ftag[a, bq, 0] = ci
+            ftag[a, bq, 1] = cj
+        x = (ci + 0.5) * fcell
+        y = (cj + 0.5) * fcell
+        src = 0.0
+        if nb > 0:
+            strength = _wake_strength(wake, wmeta, scene, nb, x, y)
+            src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
+        wash = 0.0
+        for k in range(nb):
+            o = HEADER + k * POSE_STRIDE
+            thr = scene[o + 8]
+            reach = ti.abs(scene[S_STERNX]) + WASH_LENGTH + 1.0
+            if thr > 0.02 and (x - scene[o]) ** 2 + (y - scene[o + 1]) ** 2 < reach * reach:
+                qw = scene[o + 3]
+                qx = scene[o + 4]
+                qy = scene[o + 5]
+                qz = scene[o + 6]
+                hx = 1.0 - 2.0 * (qy * qy + qz * qz)
+                hy = 2.0 * (qx * qy + qw * qz)
+                hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
+                hx /= hn
+                hy /= hn
+                # the wash: a stripe from the transom WASH_LENGTH m aft
+                rx = x - (scene[o] + scene[S_STERNX] * hx)
+                ry = y - (scene[o + 1] + scene[S_STERNX] * hy)
+                aft = -(rx * hx + ry * hy)
+                lat = rx * hy - ry * hx
+                if aft > -0.3 and aft < WASH_LENGTH:
+                    wash += (
+                        thr
+                        * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
+                        * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+                    )
+        f *= keep
+        if src > 0.0 or wash > 0.0:
+            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
+        foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)
@@ -162,8 +263,18 @@ def render_kernel(
             vbuf[gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
         vbuf[gj, gi, 6] = srf[3]
         vbuf[gj, gi, 7] = srf[0] - srf[3]
+        cap = 0.0
+        if calm == 0:
+            jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
+            cap = ti.min(
+                ti.max((scene[S_WCAP0] - jac) / (scene[S_WCAP0] - scene[S_WCAP1]), 0.0), 1.0
+            )
+        vbuf[gj, gi, 11] = cap
         for c in ti.static(range(3)):
             vbuf[gj, gi, 8 + c] = pw[c]
+        # the normals see the wake's relief ``S_WAKEGAIN`` times steeper (its
+        # centimetre crests would not show in the sky's reflection otherwise)
+        vbuf[gj, gi, 10] = pw.z + (scene[S_WAKEGAIN] - 1.0) * srf[3]
     # normals from the grid neighbours' displaced positions (the grid spacing
     # is the pixel footprint, so this also filters distant waves)
     for gj, gi in ti.ndrange(gh, gw):
@@ -234,10 +345,21 @@ def render_kernel(
         nrm = (pw1 - pw0).cross(pw2 - pw0).normalized()
         if nrm.dot(eye - pw0) < 0.0:
             nrm = -nrm
-        lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
+        cls = ti.cast(tris[t, 12], ti.i32)
+        alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
+        b = ti.cast(scene[o + 7], ti.i32)
+        own = _v3(scene, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[S_NCOL], ti.i32)))
+        if cls == TRI_TOPSIDES:
+            alb = own
+        elif cls == TRI_DECK:
+            # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
+            alb = _v3(scene, S_DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
+        elif cls == TRI_BOTTOM:
+            alb = _v3(scene, S_BOTTOMCOL)
         tid = k * ntri + t
         for c in ti.static(range(3)):
-            scratch[8 + 3 * tid + c] = tris[t, 9 + c] * lam * scene[o + 8 + c]
+            scratch[8 + 6 * tid + c] = alb[c]
+            scratch[11 + 6 * tid + c] = nrm[c]
         r0 = pw0 - eye
         r1 = pw1 - eye
         r2 = pw2 - eye
@@ -280,7 +402,11 @@ def render_kernel(
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
             t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            obj = vec3(scratch[8 + 3 * tid], scratch[9 + 3 * tid], scratch[10 + 3 * tid])
+            alb = vec3(scratch[8 + 6 * tid], scratch[9 + 6 * tid], scratch[10 + 6 * tid])
+            hn = vec3(scratch[11 + 6 * tid], scratch[12 + 6 * tid], scratch[13 + 6 * tid])
+            ph = eye + t_obj * d
+            zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, nb, ph.x, ph.y)[0]
+            obj = _hull_shade(scene, alb, hn, ph, d, zs, 1.0)
         if nwp > 0:
             mk = _markers(scene, wp0, nwp, eye, d, pixang, px, py)
             if mk[0] < t_obj:
@@ -291,6 +417,7 @@ def render_kernel(
         nrm = vec3(0.0, 0.0, 1.0)
         wz = 0.0
         ha = 0.0
+        cap = 0.0
         key = zbuf[1, j, i]
         zbuf[1, j, i] = ti.i64(ZCLEAR)
         if key != ti.i64(ZCLEAR):
@@ -329,6 +456,7 @@ def render_kernel(
             nrm = vec3(v[0], v[1], v[2]).normalized()
             wz = v[3]
             ha = bc[0] * vbuf[gj, gi, 7] + bc[1] * vbuf[ja, ia, 7] + bc[2] * vbuf[jb, ib, 7]
+            cap = bc[0] * vbuf[gj, gi, 11] + bc[1] * vbuf[ja, ia, 11] + bc[2] * vbuf[jb, ib, 11]
         elif d.z < -1e-9 and eye.z > 0.0:
             t_w = -eye.z / d.z
             if t_w > far:
@@ -343,9 +471,9 @@ def render_kernel(
             fres = f0s + (1.0 - f0s) * c1 * c1 * c1 * c1 * c1
             r = d - 2.0 * d.dot(nrm) * nrm
             r.z = ti.abs(r.z)
-            refl = _sky(scene, r)
+            refl = _sky(scene, r, 0)
             # depth tint: lighter on crests, scattered light from the sun side
-            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST], 0.0), 1.0)
+            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST] + wz * scene[S_WAKECREST], 0.0), 1.0)
             diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
             body = _v3(scene, S_DEEP) + _v3(scene, S_SCATTER) * (0.25 + 0.75 * crest) * diff
             if t_obj < INF:
@@ -353,20 +481,18 @@ def render_kernel(
                 a = ti.exp(-scene[S_ABSORB] * (t_obj - t_w))
                 body = body * (1.0 - a) + obj * _v3(scene, S_UWTINT) * a
             col = body * (1.0 - fres) + refl * fres
-            rs = r.dot(sun)
-            if rs > 1.0 - 12.0 / scene[S_SPECPOW]:
-                col += _v3(scene, S_SUNCOL) * scene[S_SPEC] * ti.exp(scene[S_SPECPOW] * (rs - 1.0))
+            col += _sun_specular(scene, d, nrm, fres)
             hx = eye.x + t_w * d.x
             hy = eye.y + t_w * d.y
-            # foam grows with the wake height
-            fh = (wz - scene[S_FOAM0]) / (scene[S_FOAM1] - scene[S_FOAM0])
+            # foam: the accumulated wake / prop-wash foam and the whitecaps
+            fh = ti.max(_foam_sample(foam, scene, hx, hy), cap)
             if fh > 0.0:
                 ff = scene[S_FOAMFREQ]
                 tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(hx * ff * 3.1, hy * ff * 3.1)
-                foam = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
+                cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
                 # foam is lit by the sky as well as the sun
                 lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                col = col * (1.0 - foam) + _v3(scene, S_FOAMCOL) * lam * foam
+                col = col * (1.0 - cover) + _v3(scene, S_FOAMCOL) * lam * cover
             # task overlays on the water
             hw = ti.max(scene[S_LINEW], t_w * pixang)
             if has_station == 1:
@@ -393,10 +519,11 @@ def render_kernel(
             col = _v3(scene, S_HORIZON)
             t_fog = 0.0
         else:
-            col = _sky(scene, d)
+            col = _sky(scene, d, 1)
             t_fog = 0.0
         if t_fog > 0.0:
             fog = 1.0 - ti.exp(-scene[S_FOG] * t_fog)
             col = col * (1.0 - fog) + _v3(scene, S_HORIZON) * fog
+        col = _tonemap(scene, col)
         for c in ti.static(range(3)):
             img[j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

@@ -2,169 +2,27 @@
 display), so it runs headless in CI and on any Taichi arch.
 
 One :meth:`Renderer.render` call is one kernel launch (see
-:mod:`boat_gym.render.kernels`) plus one small host upload (camera, poses,
-markers) and one ``to_numpy`` of the image; the optional HUD text is drawn
-afterwards with OpenCV.
+:mod:`boat_gym.render.kernels`; plus the wake's ``view`` build, once for all
+the frames of one step) and one small host upload (camera, poses, markers);
+the image is written in place; the optional HUD text is drawn afterwards
+with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
 
 import numpy as np
 
 from boat_gym import backend
 from boat_gym.render import shading as K
 from boat_gym.render.camera import Camera, camera_frame, project_points
+from boat_gym.render.config import BOTTOM_MARGIN, RenderConfig, scene_header
+from boat_gym.render.foam import FoamStore
 from boat_gym.render.kernels import render_kernel
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
-__all__ = ["RenderConfig", "Renderer"]
-
-Colour = tuple[float, float, float]
-
-
-@dataclass(frozen=True)
-class RenderConfig:
-    """Look and cost of the renderer. Colours are linear RGB in [0, 1].
-
-    Attributes:
-        sky_zenith: sky colour straight up.
-        sky_horizon: sky colour at the horizon; also the fog colour.
-        sun_color: sun light colour (scales the sun disc and the specular).
-        sun_azimuth: deg, direction towards the sun, counter-clockwise from east.
-        sun_elevation: deg above the horizon.
-        water_deep: colour of deep water seen straight down.
-        water_scatter: light scattered back by the water (added, more on crests).
-        fresnel_f0: Schlick reflectance of water at normal incidence (about 0.02).
-        fog_density: 1/m, distance fog ``1 - exp(-fog_density * distance)``.
-        spec_power: sun specular exponent (Phong on the reflected ray).
-        spec_strength: sun specular gain.
-        crest_gain: 1/m, how much wave height above the mean lightens the water.
-        foam_height_start: m, wake height at which foam starts.
-        foam_height_full: m, wake height of full foam coverage.
-        foam_color: albedo of foam.
-        foam_frequency: 1/m, spatial frequency of the foam texture.
-        absorption: 1/m, attenuation of a submerged hull seen through water.
-        underwater_tint: colour filter on submerged objects.
-        ambient_light: fraction of light that is ambient (hull, markers, foam).
-        grid_step: px, spacing of the projected water grid (the water is a
-            grid of screen-space rays through z = 0, displaced by the maps
-            and rasterised; smaller = finer waves, slower).
-        grid_margin: extra grid around the screen, as a fraction of the
-            larger image side (displaced water may enter from off-screen).
-        far: m, rays travel at most this far (then horizon colour).
-        line_width: m, half width of the path line and the station ring (they
-            never get thinner than about a pixel).
-        pole_radius: m, waypoint pole radius.
-        pole_height: m, waypoint pole height above the waypoint.
-        buoy_radius: m, waypoint buoy (sphere) radius.
-        path_color, station_color: overlay colours.
-        waypoint_active, waypoint_pending, waypoint_reached: marker colours.
-        waterline_z: body z (m) below which the hull is painted antifouling
-            red; None: 40 % up the mesh's height.
-        hud_scale: OpenCV font scale of the HUD per 480 px of image height.
-    """
-
-    sky_zenith: Colour = (0.18, 0.38, 0.72)
-    sky_horizon: Colour = (0.74, 0.83, 0.91)
-    sun_color: Colour = (1.0, 0.95, 0.85)
-    sun_azimuth: float = 35.0
-    sun_elevation: float = 30.0
-    water_deep: Colour = (0.01, 0.07, 0.12)
-    water_scatter: Colour = (0.0, 0.20, 0.22)
-    fresnel_f0: float = 0.02
-    fog_density: float = 0.003
-    spec_power: float = 1200.0
-    spec_strength: float = 3.0
-    crest_gain: float = 0.35
-    foam_height_start: float = 0.01
-    foam_height_full: float = 0.12
-    foam_color: Colour = (0.96, 0.98, 1.0)
-    foam_frequency: float = 1.6
-    absorption: float = 1.5
-    underwater_tint: Colour = (0.25, 0.55, 0.6)
-    ambient_light: float = 0.35
-    grid_step: float = 2.0
-    grid_margin: float = 0.12
-    far: float = 3000.0
-    line_width: float = 0.2
-    pole_radius: float = 0.06
-    pole_height: float = 2.0
-    buoy_radius: float = 0.35
-    path_color: Colour = (1.0, 0.85, 0.1)
-    station_color: Colour = (0.2, 1.0, 0.9)
-    waypoint_active: Colour = (0.1, 0.9, 0.2)
-    waypoint_pending: Colour = (1.0, 0.45, 0.05)
-    waypoint_reached: Colour = (0.55, 0.55, 0.55)
-    waterline_z: float | None = None
-    hud_scale: float = 0.55
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.name == "waterline_z" and v is None:
-                continue
-            arr = np.asarray(v, dtype=np.float64)
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"RenderConfig.{f.name} must be finite, got {v!r}")
-            if isinstance(f.default, tuple) and arr.shape != (3,):
-                raise ValueError(f"RenderConfig.{f.name} must be an RGB triple, got {v!r}")
-        if not 0.0 <= self.fresnel_f0 <= 1.0:
-            raise ValueError("RenderConfig.fresnel_f0 must be in [0, 1]")
-        if self.foam_height_full <= self.foam_height_start:
-            raise ValueError("RenderConfig.foam_height_full must exceed foam_height_start")
-        for name in ("grid_step", "far"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"RenderConfig.{name} must be > 0")
-        if self.grid_margin < 0:
-            raise ValueError("RenderConfig.grid_margin must be >= 0")
-
-    @property
-    def sun_direction(self) -> np.ndarray:
-        """Unit vector towards the sun (world frame)."""
-        az, el = math.radians(self.sun_azimuth), math.radians(self.sun_elevation)
-        return np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
-
-
-def _header(cfg: RenderConfig, frame, width: int, height: int, station) -> np.ndarray:
-    h = np.zeros(K.HEADER, dtype=np.float64)
-    tany = math.tan(math.radians(frame.fov) / 2.0)
-    h[K.S_EYE : K.S_EYE + 3] = frame.eye
-    h[K.S_FWD : K.S_FWD + 3] = frame.forward
-    h[K.S_RIGHT : K.S_RIGHT + 3] = frame.right
-    h[K.S_UP : K.S_UP + 3] = frame.up
-    h[K.S_TANX], h[K.S_TANY] = tany * width / height, tany
-    h[K.S_NEAR], h[K.S_FAR] = frame.near, cfg.far
-    h[K.S_SUN : K.S_SUN + 3] = cfg.sun_direction
-    h[K.S_PIXANG] = 2.0 * tany / height
-    for off, name in (
-        (K.S_ZENITH, "sky_zenith"),
-        (K.S_HORIZON, "sky_horizon"),
-        (K.S_SUNCOL, "sun_color"),
-        (K.S_DEEP, "water_deep"),
-        (K.S_SCATTER, "water_scatter"),
-        (K.S_FOAMCOL, "foam_color"),
-        (K.S_PATHCOL, "path_color"),
-        (K.S_STATIONCOL, "station_color"),
-        (K.S_WPACTIVE, "waypoint_active"),
-        (K.S_WPPENDING, "waypoint_pending"),
-        (K.S_WPDONE, "waypoint_reached"),
-        (K.S_UWTINT, "underwater_tint"),
-    ):
-        h[off : off + 3] = getattr(cfg, name)
-    h[K.S_F0], h[K.S_FOG] = cfg.fresnel_f0, cfg.fog_density
-    h[K.S_SPECPOW], h[K.S_SPEC] = cfg.spec_power, cfg.spec_strength
-    h[K.S_FOAM0], h[K.S_FOAM1] = cfg.foam_height_start, cfg.foam_height_full
-    h[K.S_ABSORB], h[K.S_AMBIENT] = cfg.absorption, cfg.ambient_light
-    h[K.S_CREST] = cfg.crest_gain
-    h[K.S_LINEW], h[K.S_POLER] = cfg.line_width, cfg.pole_radius
-    h[K.S_POLEH], h[K.S_BUOYR] = cfg.pole_height, cfg.buoy_radius
-    h[K.S_FOAMFREQ] = cfg.foam_frequency
-    if station is not None:
-        h[K.S_STATION : K.S_STATION + 3] = station
-    return h
+__all__ = ["FoamStore", "RenderConfig", "Renderer"]
 
 
 def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
@@ -217,6 +75,9 @@ class Renderer:
             at the centre of mass); default :func:`default_boat_mesh`.
         mesh_faces: ``(T, 3)`` int vertex indices.
         config: :class:`RenderConfig`.
+        foam_store: a :class:`FoamStore` to share the foam history with
+            other renderers of the same scene (e.g. a pixel-observation and an
+            rgb_array renderer); default: the renderer's own.
     """
 
     def __init__(
@@ -226,6 +87,7 @@ class Renderer:
         mesh_vertices=None,
         mesh_faces=None,
         config: RenderConfig | None = None,
+        foam_store: FoamStore | None = None,
     ) -> None:
         import taichi as ti
 
@@ -238,24 +100,48 @@ class Renderer:
             raise ValueError("give both mesh_vertices and mesh_faces, or neither")
         if mesh_vertices is None:
             mesh_vertices, mesh_faces = default_boat_mesh()
-        tri, col = triangle_soup(mesh_vertices, mesh_faces, self.config.waterline_z)
+        tri, col, cls = triangle_soup(mesh_vertices, mesh_faces, self.config.waterline_z)
         self.num_triangles = len(tri)
+        #: body x of the transom (m): where the prop wash starts
+        self.stern_x = float(np.asarray(mesh_vertices, dtype=np.float64)[:, 0].min())
         real = backend.real()
         self._real_np = backend.real_np()
-        self._tris = ti.ndarray(real, (self.num_triangles, 12))
-        self._tris.from_numpy(np.concatenate([tri, col], axis=1).astype(self._real_np))
+        self._tris = ti.ndarray(real, (self.num_triangles, 13))
+        soup = np.concatenate([tri, col, cls[:, None].astype(np.float64)], axis=1)
+        self._tris.from_numpy(soup.astype(self._real_np))
         self._zbuf = ti.ndarray(ti.i64, (2, self.height, self.width))
         # the kernel leaves the depth buffers cleared after each frame
         self._zbuf.from_numpy(np.full((2, self.height, self.width), K.ZCLEAR, dtype=np.int64))
         cfg = self.config
         self._margin = cfg.grid_margin * max(self.width, self.height)
         gw = int(math.ceil((self.width + 2 * self._margin) / cfg.grid_step)) + 1
-        gh = int(math.ceil((self.height + 2 * self._margin) / cfg.grid_step)) + 1
+        # rows below the screen: a crest near the camera lifts water from there
+        gh = int(math.ceil((self.height + (1 + BOTTOM_MARGIN) * self._margin) / cfg.grid_step)) + 1
         if gw >= 2**15 or gh >= 2**15:
             raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
-        self._vbuf = ti.ndarray(real, (gh, gw, 11))
+        self._vbuf = ti.ndarray(real, (gh, gw, 12))
         self._scratch = None
         self._scene = None
+        self.foam = foam_store if foam_store is not None else FoamStore()
+        self._view_key = None
+        self._view_maps = None
+
+    def _wake_view(self, water, state: np.ndarray, time: float | None):
+        """The wake's full maps (``Wake.view``) for this frame; frames of
+        the same wake, boat states and time (the boats of one step, seen one
+        after another) share one build."""
+        view = getattr(water.wake, "view", None)
+        if view is None:
+            return water.wake.maps, water.wake.meta
+        key = (id(water.wake), time, state.tobytes())
+        if time is None or self._view_key != key:
+            self._view_maps = view(state)
+            self._view_key = key
+        return self._view_maps
+
+    def reset_foam(self) -> None:
+        """Forget the accumulated foam (the next frame starts a new history)."""
+        self.foam.clear()
 
     def _ensure(self, attr: str, size: int):
         import taichi as ti
@@ -305,7 +191,8 @@ class Renderer:
         boat_index: int = 0,
         markers: dict | None = None,
         hud: dict | None = None,
-        boat_tints=None,
+        throttle=None,
+        time: float | None = None,
     ) -> np.ndarray:
         """Render the world seen by ``camera`` around boat ``boat_index``.
 
@@ -324,8 +211,12 @@ class Renderer:
                 ``"station"`` (x, y, radius) ring on the water.
             hud: optional ``{label: value}`` text lines drawn top-left
                 (floats are shown with 2 decimals).
-            boat_tints: optional ``(B, 3)`` factors (linear RGB, >= 0) on
-                each boat's hull colours (default 1: every hull alike).
+            throttle: optional ``(B,)`` throttle in [-1, 1]: a boat with
+                forward throttle leaves prop-wash foam at its transom.
+            time: s, the world time of this frame (default: the ambient
+                model's clock of the boat's world). Foam grows and decays
+                over the time elapsed since the previous frame of this
+                renderer for the same water and boat.
 
         Returns:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
@@ -352,7 +243,7 @@ class Renderer:
         others = [b for b in np.nonzero(same)[0] if b != boat_index]
         visible = np.array([boat_index] + others, dtype=np.int64)
 
-        frame = camera_frame(camera, state[boat_index])
+        frame = camera_frame(camera, state[boat_index], state[visible])
         wps, path, station = _parse_markers(markers)
         wps = self._marker_boxes(frame, wps)
         poses = np.zeros((len(visible), K.POSE_STRIDE))
@@ -360,15 +251,27 @@ class Renderer:
         poses[:, :3] = state[visible, :3]
         poses[:, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
         poses[:, 7] = visible
-        poses[:, 8:11] = 1.0
-        if boat_tints is not None:
-            tints = np.asarray(boat_tints, dtype=np.float64)
-            if tints.shape != (nboats, 3) or not np.all(np.isfinite(tints)) or np.any(tints < 0):
-                raise ValueError(f"boat_tints must be ({nboats}, 3) finite factors >= 0")
-            poses[:, 8:11] = tints[visible]
+        if throttle is not None:
+            thr = np.asarray(throttle, dtype=np.float64).reshape(-1)
+            if thr.shape != (nboats,) or not np.all(np.isfinite(thr)):
+                raise ValueError(f"throttle must be {nboats} finite values in [-1, 1]")
+            poses[:, 8] = np.clip(thr[visible], -1.0, 1.0)
+        if time is None:
+            clock = getattr(water.ambient, "time", None)
+            if clock is not None:
+                time = float(np.asarray(clock).reshape(-1)[int(amb_idx[boat_index])])
+        foam, tags, fdt, forig = self.foam.window(
+            self.config, water, boat_index, time, state[boat_index]
+        )
+        header = scene_header(self.config, frame, self.width, self.height, station)
+        header[K.S_FOAMORIG : K.S_FOAMORIG + 2] = forig
+        header[K.S_STERNX] = self.stern_x
+        header[K.S_WCAP0 : K.S_WCAP1 + 1] = self.foam.whitecap_ramp(
+            water.ambient, int(amb_idx[boat_index]), self.config.whitecap_coverage
+        )
         scene_np = np.concatenate(
             [
-                _header(self.config, frame, self.width, self.height, station),
+                header,
                 poses.ravel(),
                 wps.ravel(),
                 path.ravel(),
@@ -378,13 +281,10 @@ class Renderer:
         buf = np.zeros(scene.shape[0], dtype=self._real_np)
         buf[: len(scene_np)] = scene_np
         scene.from_numpy(buf)
-        scratch = self._ensure("_scratch", 8 + 3 * len(visible) * self.num_triangles)
+        scratch = self._ensure("_scratch", 8 + 6 * len(visible) * self.num_triangles)
         cfg = self.config
         img = np.empty((self.height, self.width, 3), dtype=np.uint8)
-        view = getattr(water.wake, "view", None)
-        wake_maps, wake_meta = (
-            view(state) if view is not None else (water.wake.maps, water.wake.meta)
-        )
+        wake_maps, wake_meta = self._wake_view(water, state, time)
         render_kernel(
             water.ambient.maps,
             wake_maps,
@@ -395,6 +295,9 @@ class Renderer:
             self._vbuf,
             scratch,
             img,
+            foam,
+            tags,
+            fdt,
             int(amb_idx[boat_index]),
             float(water.ambient.patch_size),
             len(visible),

@@ -164,17 +164,11 @@ def test_render_draws_every_boat_in_its_colour():
         env.step({a: np.array([1.0, 0.0], np.float32) for a in env.agents})
     img = env.render().astype(np.int64)
     assert img.shape == (120, 160, 3)
-    # boat 0's hull is red and boat 2's yellow (the sea and sky are blue-grey)
+    # boat 0's hull is red and boat 2's yellow (RenderConfig.hull_colors by boat index)
     r, g, b = img[..., 0], img[..., 1], img[..., 2]
     red = (r > 60) & (r > 1.8 * g) & (r > 1.8 * b)
     yellow = (r > 60) & (g > 0.6 * r) & (r > 1.8 * b) & (g > 1.5 * b)
     assert red.sum() > 3 and yellow.sum() > 3
-    # untinted (the renderer's default), no hull is yellow
-    from boat_gym.render import Camera
-
-    plain = env.core._renderers[(160, 120)].render(env.world.water, env.world.state_np, Camera(), 0)
-    pr, pg, pb = (plain[..., c].astype(np.int64) for c in range(3))
-    assert not np.any((pr > 60) & (pr > 1.8 * pg) & (pr > 1.8 * pb) & (pg > 0.6 * pr))
 
 
 def test_race_rounds_the_buoys_in_order_and_pays_the_rank():
