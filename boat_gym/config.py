@@ -309,7 +309,9 @@ class SeaConfig(_Validated):
     wake: bool = param(True, "", "wave-particle wake on")
     wake_resolution: int = param(64, "", "wake displacement map texels per side", 8, 4096)
     wake_size: float = param(40.0, "m", "wake displacement map width", 4.0, 1000.0)
-    wake_capacity: int = param(8192, "", "wave particles per world (ring buffer)", 16, 2**24)
+    wake_capacity: int = param(
+        8192, "", "wave particles per boat (a world's ring buffer holds this per boat in it)", 16, 2**24
+    )
     wake_damping_time: float = param(
         10.0, "s", "e-folding time of wave-particle amplitudes", 0.1, 1e9
     )

@@ -111,7 +111,8 @@ def build_world(
             B,
             boat_world=world_of_boat,
             config=WakeConfig.rl(
-                capacity=sea.wake_capacity,
+                # the ring is per world: room for every boat of the fullest world
+                capacity=sea.wake_capacity * int(np.bincount(world_of_boat).max()),
                 map_resolution=sea.wake_resolution,
                 map_size=sea.wake_size,
                 damping_time=sea.wake_damping_time,

@@ -24,13 +24,16 @@ from boat_gym.multi.vector import MultiBoatVectorEnv
 __all__ = ["scripted_policy", "evaluate", "load_sb3_policy", "main"]
 
 
-def scripted_policy(obs: np.ndarray, gain: float = 2.0) -> np.ndarray:
-    """The baseline: full ahead, rudder proportional to the bearing of the
-    goal (or next buoy), observation entries 12-13 (body x, y). It ignores
-    the other boats."""
+def scripted_policy(obs: np.ndarray, gain: float = 2.0, damping: float = 0.5) -> np.ndarray:
+    """The baseline: full ahead, rudder ``clip(gain bearing - damping r)``
+    with the bearing (rad) of the goal (or next buoy) from observation entries
+    12-13 (body x, y) and the yaw rate r (rad/s, entry 5), which keeps the
+    lightly damped hull from spinning at full rudder. It ignores the other
+    boats."""
     obs = np.asarray(obs, dtype=np.float64)
     bearing = np.arctan2(obs[:, 13], obs[:, 12])
-    return np.stack([np.ones(len(obs)), np.clip(gain * bearing, -1.0, 1.0)], axis=1)
+    rudder = np.clip(gain * bearing - damping * obs[:, 5], -1.0, 1.0)
+    return np.stack([np.ones(len(obs)), rudder], axis=1)
 
 
 def load_sb3_policy(path: str):

@@ -29,7 +29,7 @@ sea: null  # -; a sea spectrum instead of sea_state / wind_speed, e.g. {spectrum
 wake: true  # -; wave-particle wake on; true or false
 wake_resolution: 64  # -; wake displacement map texels per side; in [8, 4096]
 wake_size: 40.0  # m; wake displacement map width; in [4, 1000] m
-wake_capacity: 8192  # -; wave particles per world (ring buffer); in [16, 1.67772e+07]
+wake_capacity: 8192  # -; wave particles per boat (a world's ring buffer holds this per boat in it); in [16, 1.67772e+07]
 wake_damping_time: 10.0  # s; e-folding time of wave-particle amplitudes; in [0.1, 1e+09] s
 wake_silhouette: 16  # -; hull silhouette texels per side (power of two); in [8, 256]
 wake_min_amplitude: 0.0002  # m; wave particles below this amplitude are dropped; in [0, 1] m
@@ -53,7 +53,7 @@ render_width: 640  # px; rgb_array frame width; in [16, 4096] px
 render_height: 480  # px; rgb_array frame height; in [16, 4096] px
 pixel_width: 96  # px; pixel observation width; in [16, 1024] px
 pixel_height: 96  # px; pixel observation height; in [16, 1024] px
-camera: chase  # -; render camera; one of ['chase', 'top']
+camera: chase  # -; render camera; one of ['chase', 'top', 'side', 'orbit']
 camera_distance: 14.0  # m; chase camera distance; in [1, 500] m
 camera_pitch: 0.35  # rad; chase camera elevation; in [0, 1.55] rad
 camera_yaw: 0.0  # rad; chase camera azimuth relative to the heading; in [-7, 7] rad
