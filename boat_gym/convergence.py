@@ -70,9 +70,10 @@ def _top_speed_and_turn(hull, physics, seconds: float) -> tuple[float, float]:
     for _ in range(n):
         w.set_controls(1.0, 1.0)
         w.step()
-        track.append(w.position()[0, :2].copy())
-    last = np.array(track[n // 2 :])
-    return top, float(np.mean(np.ptp(last, axis=0)))
+        track.append((np.linalg.norm(w.velocity()[0, :2]), abs(w.angular_velocity()[0, 2])))
+    # steady turning diameter 2 U / r over the second half of the turn
+    last = np.array(track[n // 2 :], dtype=np.float64)
+    return top, float(2.0 * last[:, 0].mean() / max(last[:, 1].mean(), 1e-9))
 
 
 def _wave_response(hull, physics, direction: float, seconds: float) -> tuple[float, float]:

@@ -590,7 +590,7 @@ def _turning_circle(seconds_approach: float):
     left = np.array([-heading[1], heading[0]])
     psi_prev, turned = psi0, 0.0
     advance = tactical = float("nan")
-    track = []
+    track = []  # (speed m/s, |yaw rate| rad/s)
     for _ in range(int(120.0 / w.physics.control_dt)):
         w.set_controls(1.0, 1.0)
         w.step()
@@ -598,17 +598,18 @@ def _turning_circle(seconds_approach: float):
         turned += (psi - psi_prev + math.pi) % (2 * math.pi) - math.pi
         psi_prev = psi
         d = w.position()[0, :2] - p0
-        track.append(d)
+        track.append(
+            (float(np.linalg.norm(w.velocity()[0, :2])), abs(float(w.angular_velocity()[0, 2])))
+        )
         if math.isnan(advance) and turned >= math.pi / 2:
             advance = float(np.dot(d, heading))
         if math.isnan(tactical) and turned >= math.pi:
             tactical = float(np.dot(d, left))
         if turned >= 4 * math.pi:
             break
-    track = np.array(track)
-    # steady turning diameter: the extent of the last full turn
-    last = track[len(track) // 2 :]
-    diameter = float(np.mean(np.ptp(last, axis=0)))
+    # steady turning diameter 2 U / r over the last half of the turn
+    last = np.array(track[len(track) // 2 :])
+    diameter = float(2.0 * np.mean(last[:, 0]) / max(np.mean(last[:, 1]), 1e-9))
     return advance, tactical, diameter, w.hull.length
 
 
