@@ -21,6 +21,23 @@ A second call with the same (or no) arguments is a no-op that returns the
 active arch; a second call that asks for a different arch or precision raises
 :class:`RuntimeError` instead of silently re-initialising (which would free
 every array that exists).
+
+Processes. Taichi's runtime does not survive ``fork``: a child forked from a
+process whose runtime has started hangs at its first kernel launch, and
+re-initialising in the child hangs as well. boat_gym therefore records which
+process started the runtime; in a forked child every :func:`init` (which
+every simulator object and every env reset and step calls) raises
+:class:`RuntimeError` at once, naming the fix (start the workers with
+``"spawn"`` or ``"forkserver"``, or make no env in the parent before
+forking). Making an env does not start the runtime (the first ``reset``
+does), so Gymnasium's ``AsyncVectorEnv`` and SB3's ``SubprocVecEnv`` work
+with ``fork`` too as long as the parent has not reset or stepped an env.
+
+CPU threads: Taichi's kernels, the ocean's FFTs and the wake's host maps use
+:func:`cpu_threads` threads. The variable ``BOAT_GYM_CPU_THREADS`` sets it;
+otherwise it is the cores this process may run on, except in a
+``multiprocessing`` child (a subprocess vector env's worker), where it is 1,
+so that N worker processes on C cores do not run N x C threads.
 """
 
 from __future__ import annotations
@@ -28,7 +45,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-__all__ = ["init", "is_initialized", "active", "real", "BackendInfo"]
+__all__ = ["init", "is_initialized", "active", "real", "BackendInfo", "cpu_threads", "cpu_cores"]
 
 _ARCHES = ("cpu", "gpu", "cuda", "vulkan", "metal", "opengl")
 _PRECISIONS = ("f32", "f64")
@@ -57,6 +74,22 @@ class BackendInfo:
 CPU_ARCHES = ("x64", "arm64")
 
 _active: BackendInfo | None = None
+_active_pid: int | None = None  # the process that started the runtime
+
+#: what a forked child of a process with a running Taichi runtime is told
+FORK_MESSAGE = (
+    "boat_gym: this process was forked from a process whose Taichi runtime had already "
+    "started (pid {parent}); Taichi cannot run in a forked copy of its runtime (the kernels "
+    "would hang). Start worker processes with the 'spawn' or 'forkserver' method "
+    "(gymnasium.make_vec(..., vectorization_mode='async', vector_kwargs={{'context': "
+    "'spawn'}}) or SubprocVecEnv(env_fns, start_method='spawn')), or do not reset or step "
+    "a boat_gym env in the parent before the workers are forked."
+)
+
+
+def _check_process() -> None:
+    if _active is not None and _active_pid != os.getpid():
+        raise RuntimeError(FORK_MESSAGE.format(parent=_active_pid))
 
 
 def _normalise(value: str | None, allowed: tuple[str, ...], name: str) -> str | None:
@@ -85,7 +118,8 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
         RuntimeError: Taichi is already initialised with another arch or
             precision.
     """
-    global _active
+    global _active, _active_pid
+    _check_process()
     arch = _normalise(arch, _ARCHES, "arch")
     precision = _normalise(precision, _PRECISIONS, "precision")
     if _active is not None:
@@ -120,6 +154,8 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
     }[arch]
     fp = ti.f32 if precision == "f32" else ti.f64
     kwargs = {"log_level": ti.WARN, "offline_cache": True}
+    if arch == "cpu":
+        kwargs["cpu_max_num_threads"] = cpu_threads()
     kwargs.update(ti_kwargs)
     with contextlib.redirect_stdout(sys.stderr):  # Taichi's "Starting on arch" line
         ti.init(arch=ti_arch, default_fp=fp, default_ip=ti.i32, **kwargs)
@@ -129,6 +165,7 @@ def init(arch: str | None = None, precision: str | None = None, **ti_kwargs) -> 
         ti.reset()
         raise RuntimeError(f"arch={arch!r} was asked for but no such device is available")
     _active = BackendInfo(arch=arch, resolved=resolved, precision=precision)
+    _active_pid = os.getpid()
     return _active
 
 
@@ -139,17 +176,36 @@ def is_initialized() -> bool:
 
 def active() -> BackendInfo:
     """The active backend, initialising the default one if needed."""
+    _check_process()
     return _active if _active is not None else init()
 
 
-def cpu_threads() -> int:
+def cpu_cores() -> int:
     """CPU cores this process may run on."""
-    import os
-
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - not Linux
         return max(1, os.cpu_count() or 1)
+
+
+def cpu_threads() -> int:
+    """Threads this process's CPU work may use: ``BOAT_GYM_CPU_THREADS`` if
+    set (an integer >= 1), else 1 in a ``multiprocessing`` child, else
+    :func:`cpu_cores`."""
+    value = os.environ.get("BOAT_GYM_CPU_THREADS")
+    if value not in (None, ""):
+        try:
+            n = int(value)
+        except ValueError:
+            n = 0
+        if n < 1:
+            raise ValueError(f"BOAT_GYM_CPU_THREADS must be an integer >= 1, got {value!r}")
+        return n
+    import multiprocessing
+
+    if multiprocessing.parent_process() is not None:
+        return 1
+    return cpu_cores()
 
 
 def real():

@@ -50,6 +50,14 @@ __all__ = [
 
 REASONS = ("", "success", "capsized", "out_of_area", "physics_error", "path_end")
 
+#: why an env cannot be pickled or deep-copied
+NO_COPY_MESSAGE = (
+    "boat_gym envs cannot be pickled or copied (copy.deepcopy): their state lives in "
+    "Taichi arrays of this process's runtime. Make another env with gymnasium.make(env_id, "
+    "**kwargs) (seeded resets reproduce a state), and give subprocess vector envs a function "
+    "that makes the env (AsyncVectorEnv(env_fns) / SubprocVecEnv(env_fns))."
+)
+
 
 @dataclass(frozen=True)
 class EnvOptions(_Validated):
@@ -328,20 +336,16 @@ class BoatCore:
     B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
 
     def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
-        from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
+        from boat_gym.hull.mesh import make_hull
 
         self.spec = spec
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
-        self.world = build_world(
-            self.num_boats,
-            spec.sea,
-            spec.boat,
-            spec.physics,
-            shared_water=shared_water,
-            max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
-            max_com_shift=max_com_shift(spec.randomization),
-        )
+        # the hull is checked now (a bad mesh path raises here); the world,
+        # and with it the Taichi runtime, is built at the first reset
+        make_hull(spec.boat.hull, spec.boat.hull_params, spec.boat.mass, spec.boat.com_offset)
+        self._world: World | None = None
+        self.closed = False
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
         self._renderers: dict = {}
         o = spec.options
@@ -357,6 +361,35 @@ class BoatCore:
             "pixels": pix_space,
             "dict": gym.spaces.Dict({"state": state_space, "pixels": pix_space}),
         }[o.obs_type]
+
+    @property
+    def world(self) -> World:
+        """The simulated world, built (and Taichi started) on first use."""
+        if self.closed:
+            raise RuntimeError(
+                "this boat_gym env is closed; make a new one with gymnasium.make(...)"
+            )
+        if self._world is None:
+            from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
+
+            spec = self.spec
+            self._world = build_world(
+                self.num_boats,
+                spec.sea,
+                spec.boat,
+                spec.physics,
+                shared_water=self.shared_water,
+                max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
+                max_com_shift=max_com_shift(spec.randomization),
+            )
+        else:
+            from boat_gym import backend
+
+            backend._check_process()
+        return self._world
+
+    def __getstate__(self):
+        raise TypeError(NO_COPY_MESSAGE)
 
     @property
     def control_dt(self) -> float:
@@ -462,7 +495,11 @@ class BoatCore:
         }
 
     def close(self) -> None:
+        """Free the world and the renderers; later resets and steps raise.
+        Safe to call more than once."""
         self._renderers.clear()
+        self._world = None
+        self.closed = True
 
 
 def unbatch(info: dict, b: int = 0) -> dict:
@@ -496,13 +533,21 @@ class BoatEnv(gym.Env):
         spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
         self.core = BoatCore(self.task_cls, 1, spec)
         self.spec_cfg = spec
-        self.world = self.core.world
         self.task = self.core.task
         self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
         self.action_space = self.core.action_space
         self.observation_space = self.core.observation_space
 
+    @property
+    def world(self) -> World:
+        """The simulated one-boat world (built at the first reset)."""
+        return self.core.world
+
+    def __getstate__(self):
+        raise TypeError(NO_COPY_MESSAGE)
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self.core.world  # noqa: B018  (raises if closed or in a forked child)
         super().reset(seed=seed)
         self.core.reset_boats([0], [self.np_random], options)
         info = unbatch(self.core.infos(self.core.zero_terms(), np.zeros(1, bool), np.zeros(1, int)))

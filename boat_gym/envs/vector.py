@@ -20,7 +20,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from boat_gym.envs.base import BoatCore, resolve_config, validate_actions
+from boat_gym.envs.base import NO_COPY_MESSAGE, BoatCore, resolve_config, validate_actions
 from boat_gym.envs.waypoint import WaypointTask
 
 __all__ = ["BoatVectorEnv", "WaypointVectorEnv", "make_vector"]
@@ -68,7 +68,6 @@ class BoatVectorEnv(VectorEnv):
         spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
         self.spec_cfg = spec
         self.core = BoatCore(self.task_cls, self.num_envs, spec, shared_water=shared_water)
-        self.world = self.core.world
         self.task = self.core.task
         self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
         self.single_action_space = self.core.action_space
@@ -78,6 +77,14 @@ class BoatVectorEnv(VectorEnv):
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
+
+    @property
+    def world(self):
+        """The batched world of the N boats (built at the first reset)."""
+        return self.core.world
+
+    def __getstate__(self):
+        raise TypeError(NO_COPY_MESSAGE)
 
     # ------------------------------------------------------------------ seeding
     def _seed(self, seed) -> None:
@@ -102,6 +109,7 @@ class BoatVectorEnv(VectorEnv):
     # ------------------------------------------------------------------ API
     def reset(self, *, seed=None, options: dict | None = None):
         """Reset every sub-env (``options["reset_mask"]`` (N,) bool resets only those)."""
+        self.core.world  # noqa: B018  (raises if closed or in a forked child)
         self._seed(seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
