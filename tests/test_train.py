@@ -279,16 +279,29 @@ def _shipped(name: str = "waypoint"):
     return json.loads(p.read_text())
 
 
-def _check_reproduces(model_dir, recorded: dict, episodes: int) -> dict:
-    from train.evaluate import evaluate
+#: episodes replayed per shipped policy, and the test's significance level
+SHIPPED_EPISODES = 30
+SHIPPED_ALPHA = 0.01
 
-    res = evaluate(model_dir, episodes=episodes, seed=recorded["seed"], n_envs=episodes)
-    rec = recorded["per_episode"][:episodes]
-    same = sum(a["success"] == b["success"] for a, b in zip(res["per_episode"], rec, strict=True))
-    # the same seeds give the same episodes: outcomes agree (one flip allowed
-    # for float differences between machines)
-    assert same >= episodes - 1, (res["per_episode"], rec)
-    return res
+
+def success_rate_consistent(successes: int, episodes: int, recorded_rate: float,
+                            alpha: float = SHIPPED_ALPHA) -> tuple[bool, float]:
+    """Exact two-sided binomial test of ``successes`` in ``episodes`` against
+    the success probability ``recorded_rate``: (not rejected at ``alpha``, p-value)."""
+    from scipy.stats import binomtest
+
+    p = binomtest(int(successes), int(episodes), float(recorded_rate)).pvalue
+    return p >= alpha, float(p)
+
+
+def test_success_rate_test_rejects_a_broken_policy():
+    """The statistical test has power: 30 episodes tell 0.44 from 0.1 or 0.8,
+    and 0.96 from 0.7, and accept the recorded rates themselves."""
+    assert success_rate_consistent(13, 30, 0.44)[0]
+    assert not success_rate_consistent(3, 30, 0.44)[0]
+    assert not success_rate_consistent(24, 30, 0.44)[0]
+    assert success_rate_consistent(29, 30, 0.96)[0]
+    assert not success_rate_consistent(21, 30, 0.96)[0]
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
@@ -310,9 +323,30 @@ def test_shipped_model_files(name):
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
-def test_shipped_model_reproduces_20_episodes(name):
-    """~15 s each on 2 CPU cores: the first 20 recorded episodes, replayed."""
-    _check_reproduces(DEFAULT_MODEL_DIR.parent / name, _shipped(name), 20)
+def test_shipped_model_success_rate(name):
+    """The shipped policy still succeeds as often as its evaluation recorded.
+
+    Replays the first 30 recorded seeds (models/<name>/eval.json, written by
+    ``train/evaluate.py``: seed + k for episode k) and compares the number of
+    successes with the recorded success rate (over the recorded 100 episodes)
+    by an exact two-sided binomial test at 99% confidence (alpha = 0.01).
+    Episode outcomes are not compared one by one: a 60 s closed-loop episode
+    amplifies the last-bit differences between CPUs (Taichi compiles for the
+    host CPU), so only the rate is a cross-machine promise. ~10-20 s per
+    policy on 2 CPU cores."""
+    from train.evaluate import evaluate
+
+    rec = _shipped(name)
+    res = evaluate(DEFAULT_MODEL_DIR.parent / name, episodes=SHIPPED_EPISODES, seed=rec["seed"],
+                   n_envs=SHIPPED_EPISODES)  # fmt: skip
+    assert [e["seed"] for e in res["per_episode"]] == [
+        e["seed"] for e in rec["per_episode"][:SHIPPED_EPISODES]
+    ]
+    ok, p = success_rate_consistent(res["successes"], SHIPPED_EPISODES, rec["success_rate"])
+    assert ok, (
+        f"{name}: {res['successes']}/{SHIPPED_EPISODES} successes against the recorded rate "
+        f"{rec['success_rate']:.2f} (binomial p = {p:.4f} < {SHIPPED_ALPHA})"
+    )
 
 
 def test_record_shipped_model_out_of_the_box(tmp_path):
