@@ -355,3 +355,27 @@ def test_record_shipped_model_out_of_the_box(tmp_path):
 
     path, n = record(output=tmp_path / "w.mp4", steps=3, width=64, height=48)
     assert n == 4 and video_frame_count(path) == 4
+
+
+def test_model_for_another_env_is_refused(tmp_path):
+    """evaluate and record refuse a model whose config names another env id,
+    before unpickling it."""
+    from train.common import load_policy
+    from train.evaluate import evaluate
+    from train.record import record
+
+    _shipped()
+    model = DEFAULT_MODEL_DIR  # trained on Waypoint-v0
+    msg = "trained on 'boat_gym/Waypoint-v0'.*'boat_gym/Seakeeping-v0'"
+    with pytest.raises(ValueError, match=msg):
+        evaluate(model, episodes=1, env_id="boat_gym/Seakeeping-v0")
+    with pytest.raises(ValueError, match=msg):
+        record(model, tmp_path / "x.mp4", env_id="boat_gym/Seakeeping-v0", steps=1)
+    # refused before the (pickled) model is read: a garbage model.zip is never opened
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "model.zip").write_bytes(b"not a zip")
+    (bad / "config.yaml").write_text((model / "config.yaml").read_text())
+    with pytest.raises(ValueError, match=msg):
+        load_policy(bad, env_id="boat_gym/Seakeeping-v0")
+    assert load_policy(model, env_id="boat_gym/Waypoint-v0").env_id == "boat_gym/Waypoint-v0"

@@ -392,13 +392,29 @@ class TrainedPolicy:
         return action
 
 
-def load_policy(path: str | os.PathLike = DEFAULT_MODEL_DIR) -> TrainedPolicy:
+def check_env_id(model_env_id: str | None, env_id: str | None, where) -> None:
+    """ValueError when a model was trained on another env id than ``env_id``."""
+    if env_id is not None and model_env_id is not None and env_id != model_env_id:
+        raise ValueError(
+            f"the model at {where} was trained on {model_env_id!r} (its config.yaml), not on "
+            f"the env asked for, {env_id!r}; pass --env {model_env_id} or another model"
+        )
+
+
+def load_policy(path: str | os.PathLike = DEFAULT_MODEL_DIR, env_id: str | None = None) -> TrainedPolicy:
     """Load a model folder or ``.zip`` (see :func:`model_files`) for inference:
     VecNormalize statistics frozen (``training=False``), no reward
-    normalisation; the optimiser's schedules are not needed and replaced."""
+    normalisation; the optimiser's schedules are not needed and replaced.
+
+    Model files are pickles (SB3's format): load only files you trust.
+    ``env_id``: refuse (ValueError, before unpickling) a model whose
+    ``config.yaml`` names another env id.
+    """
     from stable_baselines3 import PPO
 
     files = model_files(path)
+    if env_id is not None and files.config is not None:
+        check_env_id(load_config(files.config)[0], env_id, path)
     custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
     model = PPO.load(files.model, device="cpu", custom_objects=custom)
     vn = None

@@ -37,6 +37,7 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
+    check_env_id,
     load_policy,
     set_torch_threads,
     wilson_interval,
@@ -70,7 +71,8 @@ def evaluate(
 
     import boat_gym  # noqa: F401
 
-    policy = model if isinstance(model, TrainedPolicy) else load_policy(model)
+    policy = model if isinstance(model, TrainedPolicy) else load_policy(model, env_id=env_id)
+    check_env_id(policy.env_id, env_id, model)
     env_id = env_id or policy.env_id or DEFAULT_ENV_ID
     env_kwargs = policy.env_kwargs if env_kwargs is None else dict(env_kwargs)
     episodes = int(episodes)

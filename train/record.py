@@ -127,7 +127,7 @@ def record(
     import boat_gym  # noqa: F401
     from boat_gym.render import Camera, write_video
 
-    trained = None if str(policy) in ("random", "scripted") else load_policy(policy)
+    trained = None if str(policy) in ("random", "scripted") else load_policy(policy, env_id=env_id)
     env_id = env_id or (trained.env_id if trained else None) or DEFAULT_ENV_ID
     kwargs = {**(trained.env_kwargs if trained else {}), **(env_kwargs or {})}
     env = gym.make(env_id, **kwargs)
