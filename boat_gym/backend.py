@@ -220,3 +220,14 @@ def real_np():
     import numpy as np
 
     return np.float32 if active().precision == "f32" else np.float64
+
+
+def compiled_kernel_count() -> int:
+    """Kernel instances Taichi has compiled in this process (all kernels,
+    every template specialisation): constant once every code path has run,
+    so a growing count is a recompilation."""
+    if _active is None:
+        return 0
+    from boat_gym._taichi import ti
+
+    return sum(len(k.compiled_kernels) for k in ti.lang.impl.get_runtime().kernels)

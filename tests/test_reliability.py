@@ -1,0 +1,130 @@
+"""Env lifecycle: make/reset/step/close cycles of every id in every
+observation mode, with and without rendering, leak nothing and recompile
+nothing; close() is safe twice; a closed env raises a clear error; envs
+refuse pickling and deep copies with a clear error."""
+
+import copy
+import gc
+import pickle
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import boat_gym  # noqa: F401
+from boat_gym import backend
+from boat_gym.registration import ENV_IDS
+
+# default sea (FFT ocean) and wake: every allocation path of an env
+SEA = {"sea_state": 3, "wake": True}
+SMALL = {"render_width": 64, "render_height": 48, "pixel_width": 32, "pixel_height": 32}
+
+
+def _rss_mb() -> float:
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * 4096 / 2**20
+
+
+def _cycle(env_id, obs_type, render, seed):
+    env = gym.make(env_id, obs_type=obs_type, render_mode="rgb_array" if render else None,
+                   **SEA, **SMALL)  # fmt: skip
+    obs, info = env.reset(seed=seed)
+    assert env.observation_space.contains(obs)
+    obs, r, term, trunc, info = env.step(env.action_space.sample())
+    assert env.observation_space.contains(obs) and np.isfinite(r)
+    if render:
+        frame = env.render()
+        assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
+    env.close()
+    env.close()  # twice is safe
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_lifecycle_every_mode(env_id):
+    """One make/reset/step/(render)/close cycle per observation mode and render
+    setting, then 6 more cycles: no kernel compiles after the first."""
+    combos = [(o, r) for o in ("state", "pixels", "dict") for r in (False, True)]
+    for k, (o, r) in enumerate(combos):
+        _cycle(env_id, o, r, seed=k)
+    compiled = backend.compiled_kernel_count()
+    for k, (o, r) in enumerate(combos):
+        _cycle(env_id, o, r, seed=100 + k)
+    assert backend.compiled_kernel_count() == compiled
+
+
+def test_cycles_do_not_leak():
+    """30 cycles after warm-up: RSS grows < 30 MB (one env's arrays are
+    ~2 MB), no recompilation. (benchmarks/soak.py runs 200 per id and mode.)"""
+    for k in range(5):
+        _cycle("boat_gym/Waypoint-v0", "dict", True, seed=k)
+    gc.collect()
+    rss0, compiled = _rss_mb(), backend.compiled_kernel_count()
+    for k in range(30):
+        _cycle("boat_gym/Waypoint-v0", "dict", True, seed=k)
+    gc.collect()
+    assert backend.compiled_kernel_count() == compiled
+    assert _rss_mb() - rss0 < 30.0
+
+
+@pytest.mark.parametrize("vector", [False, True])
+def test_closed_env_raises(vector):
+    if vector:
+        env = gym.make_vec("boat_gym/Waypoint-v0", num_envs=2,
+                           vectorization_mode="vector_entry_point", sea_state=0, wake=False)  # fmt: skip
+        action = np.zeros((2, 2), np.float32)
+    else:
+        env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=False)
+        action = np.zeros(2, np.float32)
+    env.reset(seed=0)
+    env.step(action)
+    env.close()
+    env.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        env.step(action)
+    with pytest.raises(RuntimeError, match="closed"):
+        env.reset(seed=0)
+
+
+def test_close_before_reset_is_safe():
+    env = gym.make("boat_gym/StationKeeping-v0")
+    env.close()
+    env.close()
+
+
+@pytest.mark.parametrize("vector", [False, True])
+@pytest.mark.parametrize("reset", [False, True])
+def test_pickle_and_deepcopy_raise_clearly(vector, reset):
+    if vector:
+        env = gym.make_vec("boat_gym/Waypoint-v0", num_envs=2,
+                           vectorization_mode="vector_entry_point", sea_state=0, wake=False)  # fmt: skip
+    else:
+        env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=False)
+    if reset:
+        env.reset(seed=0)
+    with pytest.raises(TypeError, match="cannot be pickled or copied.*gymnasium.make"):
+        pickle.dumps(env)
+    with pytest.raises(TypeError, match="cannot be pickled or copied"):
+        copy.deepcopy(env)
+    env.close()
+
+
+def test_make_does_not_start_taichi():
+    """Making an env leaves the runtime unstarted (a fork-safe parent for
+    subprocess vector envs); the first reset starts it."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import gymnasium as gym, boat_gym, boat_gym.backend as b\n"
+        "e = gym.make('boat_gym/Waypoint-v0')\n"
+        "v = gym.make_vec('boat_gym/Waypoint-v0', num_envs=2, vectorization_mode='vector_entry_point')\n"
+        "assert not b.is_initialized()\n"
+        "e.reset(seed=0)\n"
+        "assert b.is_initialized()\n"
+        "print('ok')\n"
+    )
+    root = Path(__file__).resolve().parent.parent
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300, cwd=root, env={**__import__("os").environ, "PYTHONPATH": str(root)})  # fmt: skip
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-3000:]
