@@ -131,11 +131,17 @@ def load_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping with a safe loader."""
     import yaml
 
-    path = os.fspath(path)
+    try:
+        path = os.fspath(path)
+    except TypeError:
+        raise TypeError(f"config must be a YAML file path or a mapping, got {path!r}") from None
     if not os.path.isfile(path):
         raise ValueError(f"config file {path!r} does not exist")
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = yaml.safe_load(fh)
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ValueError(f"config file {path!r} is not valid UTF-8 YAML: {exc}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):

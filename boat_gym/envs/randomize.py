@@ -29,7 +29,7 @@ def _check_options(options: dict) -> dict:
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
         raise ValueError(f"unknown reset option(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
-    out = dict(options)
+    out = {k: v for k, v in options.items() if v is not None}  # None: not given
     checks = {
         "mass_scale": (0.2, 5.0),
         "thrust_scale": (0.0, 5.0),
@@ -48,7 +48,10 @@ def _check_options(options: dict) -> dict:
                 raise ValueError(f"reset option {key} must be in [{lo}, {hi}], got {v!r}")
     for key, n, bound in (("com_shift", 3, 5.0), ("current", 2, 5.0)):
         if key in out and out[key] is not None:
-            v = np.asarray(out[key], dtype=np.float64)
+            try:
+                v = np.asarray(out[key], dtype=np.float64)
+            except (TypeError, ValueError):
+                v = np.full(n + 1, np.nan)  # not numbers: reported below
             if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(np.abs(v) > bound):
                 raise ValueError(
                     f"reset option {key} must be {n} numbers in [-{bound}, {bound}], got {out[key]!r}"
