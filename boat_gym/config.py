@@ -66,7 +66,7 @@ def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"{name} must be a {kind.__name__} {_range_text(meta)}, got {value!r}")
     if kind is int:
-        if float(value) != int(value):
+        if not math.isfinite(value) or float(value) != int(value):
             raise ValueError(f"{name} must be an integer {_range_text(meta)}, got {value!r}")
         value = int(value)
     else:
