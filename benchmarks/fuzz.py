@@ -95,9 +95,7 @@ def _section_keys(task_cls):
 def _nested(cls) -> st.SearchStrategy:
     fields = {f.name: f for f in dataclasses.fields(cls)}
     return st.one_of(
-        st.fixed_dictionaries(
-            {}, optional={k: _field_value(f) for k, f in fields.items()}
-        ),
+        st.fixed_dictionaries({}, optional={k: _field_value(f) for k, f in fields.items()}),
         st.dictionaries(st.sampled_from([*fields, "bogus_key"]), _junk(), max_size=2),
         _junk(),
     )
@@ -109,7 +107,9 @@ def config_kwargs(task_cls) -> st.SearchStrategy:
 
     fields = _section_keys(task_cls)
     opt = {k: _field_value(f) for k, f in fields.items() if k != "hull"}
-    opt["hull"] = st.one_of(st.sampled_from(["box", "wigley", "motorboat", "nope", "/x.obj", ""]), _junk())
+    opt["hull"] = st.one_of(
+        st.sampled_from(["box", "wigley", "motorboat", "nope", "/x.obj", ""]), _junk()
+    )
     opt["physics"] = _nested(PhysicsConfig)
     opt["randomization"] = _nested(RandomizationConfig)
     unknown = st.dictionaries(
@@ -172,12 +172,27 @@ def actions() -> st.SearchStrategy:
         st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)).map(np.array),
         st.lists(floats, max_size=5).map(np.array),
         st.integers(-3, 3).map(lambda n: np.ones((max(n, 0), 2))),
-        st.sampled_from([
-            None, "go", [0.5, "x"], [[0.1, 0.2]], np.zeros((2, 1)), np.array([1, -1], np.int64),
-            np.array([True, False]), np.array([1 + 1j, 0]), np.array([0.1, 0.2], np.float16),
-            np.array(["a", "b"]), {"throttle": 1}, (0.3, 0.4), 0.5, np.array([0.3, np.nan]),
-            np.array([np.inf, 0.0]), [1e300, -1e300], np.array([0.2, 0.1], dtype=object),
-        ]),  # fmt: skip
+        st.sampled_from(
+            [
+                None,
+                "go",
+                [0.5, "x"],
+                [[0.1, 0.2]],
+                np.zeros((2, 1)),
+                np.array([1, -1], np.int64),
+                np.array([True, False]),
+                np.array([1 + 1j, 0]),
+                np.array([0.1, 0.2], np.float16),
+                np.array(["a", "b"]),
+                {"throttle": 1},
+                (0.3, 0.4),
+                0.5,
+                np.array([0.3, np.nan]),
+                np.array([np.inf, 0.0]),
+                [1e300, -1e300],
+                np.array([0.2, 0.1], dtype=object),
+            ]
+        ),  # fmt: skip
     )
 
 

@@ -47,6 +47,7 @@ def test_lifecycle_every_mode(env_id):
     for k, (o, r) in enumerate(combos):
         _cycle(env_id, o, r, seed=k)
     compiled = backend.compiled_kernel_count()
+    assert compiled > 0
     for k, (o, r) in enumerate(combos):
         _cycle(env_id, o, r, seed=100 + k)
     assert backend.compiled_kernel_count() == compiled

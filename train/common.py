@@ -401,7 +401,9 @@ def check_env_id(model_env_id: str | None, env_id: str | None, where) -> None:
         )
 
 
-def load_policy(path: str | os.PathLike = DEFAULT_MODEL_DIR, env_id: str | None = None) -> TrainedPolicy:
+def load_policy(
+    path: str | os.PathLike = DEFAULT_MODEL_DIR, env_id: str | None = None
+) -> TrainedPolicy:
     """Load a model folder or ``.zip`` (see :func:`model_files`) for inference:
     VecNormalize statistics frozen (``training=False``), no reward
     normalisation; the optimiser's schedules are not needed and replaced.

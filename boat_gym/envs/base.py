@@ -314,7 +314,9 @@ def validate_actions(actions, action_type: str, num: int) -> np.ndarray:
             raise ValueError(f"action must be an integer in [0, 14], got {actions!r}")
         return discrete_to_continuous(a)
     if np.iscomplexobj(actions):
-        raise ValueError(f"action must be real numbers [throttle, rudder] in [-1, 1], got {actions!r}")
+        raise ValueError(
+            f"action must be real numbers [throttle, rudder] in [-1, 1], got {actions!r}"
+        )
     try:
         a = np.asarray(actions, dtype=np.float64)
     except (TypeError, ValueError) as exc:
