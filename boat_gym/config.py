@@ -141,7 +141,9 @@ def load_yaml(path: str | os.PathLike) -> dict:
         with open(path, encoding="utf-8") as fh:
             data = yaml.safe_load(fh)
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise ValueError(f"config file {path!r} is not valid UTF-8 YAML: {exc}") from None
+        raise ValueError(
+            f"config file {path!r} is not UTF-8 YAML that the safe loader accepts: {exc}"
+        ) from None
     if data is None:
         return {}
     if not isinstance(data, dict):

@@ -230,10 +230,10 @@ def test_inconsistent_task_configs(kwargs, match):
 def test_yaml_is_read_with_a_safe_loader(tmp_path):
     marker = tmp_path / "pwned"
     text = f'path_length: !!python/object/apply:os.system ["touch {marker}"]\n'
-    with pytest.raises(yaml.YAMLError):
+    with pytest.raises(ValueError, match="safe loader accepts.*python/object/apply"):
         gym.make("boat_gym/PathFollow-v0", config=write(tmp_path, text), **CALM)
     assert not marker.exists()
-    with pytest.raises(yaml.YAMLError):
+    with pytest.raises(ValueError, match="safe loader accepts"):
         gym.make(
             "boat_gym/PathFollow-v0",
             config=write(tmp_path, "x: !!python/object:os.Foo {}\n"),
