@@ -291,7 +291,7 @@ def success_rate_consistent(successes: int, episodes: int, recorded_rate: float,
     from scipy.stats import binomtest
 
     p = binomtest(int(successes), int(episodes), float(recorded_rate)).pvalue
-    return p >= alpha, float(p)
+    return bool(p >= alpha), float(p)
 
 
 def test_success_rate_test_rejects_a_broken_policy():
