@@ -179,7 +179,8 @@ class WaypointEnv(BoatEnv):
     ahead, -1 full astern (``reverse_fraction`` of the thrust); rudder +1
     turns the bow to port (positive yaw, counter-clockwise seen from above).
     Both pass through slew-rate limits (``throttle_rate``, ``rudder_rate``).
-    With ``action_type="discrete"``: ``Discrete(15)``, index
+    Values outside [-1, 1] are clipped to it; a NaN or infinite action raises
+    ``ValueError``. With ``action_type="discrete"``: ``Discrete(15)``, index
     ``3 * i + j`` = throttle ``(-1, -0.5, 0, 0.5, 1)[i]``, rudder ``(-1, 0, 1)[j]``.
 
     ## Observation Space
