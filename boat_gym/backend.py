@@ -25,9 +25,9 @@ every array that exists).
 Processes. Taichi's runtime does not survive ``fork``: a child forked from a
 process whose runtime has started hangs at its first kernel launch, and
 re-initialising in the child hangs as well. boat_gym therefore records which
-process started the runtime; in a forked child every :func:`init` (which
-every simulator object and every env reset and step calls) raises
-:class:`RuntimeError` at once, naming the fix (start the workers with
+process started the runtime; in a forked child :func:`init` and
+:func:`active` (which every simulator object calls) and every env reset and
+step raise :class:`RuntimeError` at once, naming the fix (start the workers with
 ``"spawn"`` or ``"forkserver"``, or make no env in the parent before
 forking). Making an env does not start the runtime (the first ``reset``
 does), so Gymnasium's ``AsyncVectorEnv`` and SB3's ``SubprocVecEnv`` work
