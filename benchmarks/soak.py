@@ -23,7 +23,8 @@ JSON on stdout:
 
 ``--lifecycle N`` instead runs N make/reset/step/close cycles of every id in
 every observation mode, with and without rendering (default sea and wake),
-and reports the RSS growth from the first to the last 10% of the cycles, the
+and reports the RSS growth from the first to the last 10% of the cycles (also
+after ``malloc_trim``: live memory rather than the allocator's free lists), the
 kernels compiled after the first 10%, and that ``close()`` twice is safe and
 a step after ``close()`` raises.
 
@@ -68,6 +69,17 @@ def configs() -> list[dict]:
                         "kwargs": {"sea_state": 3, "wake": wake,
                                    "randomization": {"sea_state": (0, 6)}}})  # fmt: skip
     return out
+
+
+def trim_heap() -> None:
+    """Hand glibc's free heap pages back to the system (so that RSS counts
+    live memory, not the allocator's free lists); a no-op elsewhere."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):  # pragma: no cover - not glibc
+        pass
 
 
 def rss_mb() -> float:
@@ -257,7 +269,7 @@ def lifecycle(cycles: int = 200) -> dict:
     small = {"render_width": 64, "render_height": 48, "pixel_width": 32, "pixel_height": 32}
     combos = [(i, o, r) for i in TASKS for o in ("state", "pixels", "dict") for r in (False, True)]
     t0 = time.perf_counter()
-    rss, compiled = [], []
+    rss, rss_trimmed, compiled = [], [], []
     closed_raises = True
     for c in range(cycles):
         for env_id, obs_type, render in combos:
@@ -277,8 +289,11 @@ def lifecycle(cycles: int = 200) -> dict:
                     pass
         gc.collect()
         rss.append(rss_mb())
+        trim_heap()
+        rss_trimmed.append(rss_mb())
         compiled.append(backend.compiled_kernel_count())
     k = max(1, cycles // 10)
+    first_t, last_t = float(np.mean(rss_trimmed[:k])), float(np.mean(rss_trimmed[-k:]))
     first, last = float(np.mean(rss[:k])), float(np.mean(rss[-k:]))
     report = {
         "cycles_per_combination": cycles,
@@ -286,6 +301,9 @@ def lifecycle(cycles: int = 200) -> dict:
         "rss_mb_first_10pct": round(first, 1),
         "rss_mb_last_10pct": round(last, 1),
         "rss_growth": round((last - first) / first, 4),
+        "rss_mb_trimmed_first_10pct": round(first_t, 1),
+        "rss_mb_trimmed_last_10pct": round(last_t, 1),
+        "rss_growth_trimmed": round((last_t - first_t) / first_t, 4),
         "compiled_after_first_10pct": int(compiled[-1] - compiled[k - 1]),
         "step_after_close_raises": closed_raises,
         "wall_s": round(time.perf_counter() - t0, 1),

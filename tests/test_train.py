@@ -284,8 +284,9 @@ SHIPPED_EPISODES = 30
 SHIPPED_ALPHA = 0.01
 
 
-def success_rate_consistent(successes: int, episodes: int, recorded_rate: float,
-                            alpha: float = SHIPPED_ALPHA) -> tuple[bool, float]:
+def success_rate_consistent(
+    successes: int, episodes: int, recorded_rate: float, alpha: float = SHIPPED_ALPHA
+) -> tuple[bool, float]:
     """Exact two-sided binomial test of ``successes`` in ``episodes`` against
     the success probability ``recorded_rate``: (not rejected at ``alpha``, p-value)."""
     from scipy.stats import binomtest
