@@ -25,9 +25,7 @@ UNITS = {"top_speed": "m/s", "turning_diameter": "m", "heave_rao": "", "roll_rao
 
 
 def table(studies: dict) -> str:
-    head = "| knob | setting | " + " | ".join(
-        f"{k} ({UNITS[k]})" if UNITS[k] else k for k in KEYS
-    )
+    head = "| knob | setting | " + " | ".join(f"{k} ({UNITS[k]})" if UNITS[k] else k for k in KEYS)
     lines = [head + " |", "|---|---|" + "---|" * len(KEYS)]
     for knob, rows in studies.items():
         for r, d in zip(rows["rows"], rows["deviation"], strict=True):

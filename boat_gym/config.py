@@ -68,7 +68,7 @@ def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:
         noun = "an integer" if kind is int else "a number"
         raise ValueError(f"{name} must be {noun} {_range_text(meta)}, got {value!r}")
     if kind is int:
-        if float(value) != int(value):
+        if not math.isfinite(value) or float(value) != int(value):
             raise ValueError(f"{name} must be an integer {_range_text(meta)}, got {value!r}")
         value = int(value)
     else:
@@ -150,11 +150,19 @@ def load_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping with a safe loader."""
     import yaml
 
-    path = os.fspath(path)
+    try:
+        path = os.fspath(path)
+    except TypeError:
+        raise TypeError(f"config must be a YAML file path or a mapping, got {path!r}") from None
     if not os.path.isfile(path):
         raise ValueError(f"config file {path!r} does not exist")
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = yaml.safe_load(fh)
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ValueError(
+            f"config file {path!r} is not UTF-8 YAML that the safe loader accepts: {exc}"
+        ) from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -310,7 +318,11 @@ class SeaConfig(_Validated):
     wake_resolution: int = param(64, "", "wake displacement map texels per side", 8, 4096)
     wake_size: float = param(40.0, "m", "wake displacement map width", 4.0, 1000.0)
     wake_capacity: int = param(
-        8192, "", "wave particles per boat (a world's ring buffer holds this per boat in it)", 16, 2**24
+        8192,
+        "",
+        "wave particles per boat (a world's ring buffer holds this per boat in it)",
+        16,
+        2**24,
     )
     wake_damping_time: float = param(
         10.0, "s", "e-folding time of wave-particle amplitudes", 0.1, 1e9

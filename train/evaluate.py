@@ -49,6 +49,7 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
+    check_env_id,
     load_policy,
     set_torch_threads,
     wilson_interval,
@@ -116,7 +117,8 @@ def evaluate(
     elif isinstance(model, (TrainedPolicy, baselines.Baseline)):
         actor = model
     else:
-        actor = load_policy(model)
+        actor = load_policy(model, env_id=env_id)
+        check_env_id(actor.env_id, env_id, model)
     if actor is not None:
         env_id = env_id or actor.env_id or DEFAULT_ENV_ID
     if env_kwargs is None:

@@ -159,7 +159,7 @@ def record(
     from boat_gym.render import Camera, write_video
 
     named = str(policy) in ("random", "scripted", *_BASELINE_NAMES)
-    trained = None if named else load_policy(policy)
+    trained = None if named else load_policy(policy, env_id=env_id)
     if env_id is None and str(policy) in BASELINES:
         env_id = BASELINES[str(policy)].env_ids[0]
     env_id = env_id or (trained.env_id if trained else None) or DEFAULT_ENV_ID

@@ -208,7 +208,9 @@ def test_race_rounds_the_buoys_in_order_and_pays_the_rank():
 
 
 def test_discrete_actions_are_the_single_agent_discrete_space():
-    env = multi.parallel_env("crossing", num_boats=2, sea_state=0, action_type="discrete", max_cycles=5)
+    env = multi.parallel_env(
+        "crossing", num_boats=2, sea_state=0, action_type="discrete", max_cycles=5
+    )
     assert env.action_space("boat_0") == gym.spaces.Discrete(15)
     env.reset(seed=0)
     # index 3 * 4 + 1: full ahead, rudder 0
