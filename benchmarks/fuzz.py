@@ -148,6 +148,14 @@ def reset_options() -> st.SearchStrategy:
         "sea_state": st.integers(0, 6),
         "wind_speed": st.floats(0.0, 40.0),
         "wind_direction": st.floats(-7.0, 7.0),
+        "sea": st.fixed_dictionaries(
+            {
+                "spectrum": st.sampled_from(["jonswap", "pm"]),
+                "hs": st.floats(0.1, 4.0),
+                "tp": st.floats(3.0, 14.0),
+            },
+            optional={"direction": st.floats(-3.0, 3.0), "spreading": st.floats(1.0, 40.0)},
+        ),
     }
     opt = {k: st.one_of(good[k], good[k], good[k], _junk()) for k in RESET_OPTIONS}
     return st.one_of(
