@@ -261,6 +261,7 @@ class StationKeepingEnv(BoatEnv):
     | sea_state | - | WMO code 0-6 (a new sea) |
     | wind_speed | m/s | wind speed, 0-40 (a new sea) |
     | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
+    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
 
     The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
     only those sub-envs).

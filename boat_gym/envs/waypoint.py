@@ -229,6 +229,7 @@ class WaypointEnv(BoatEnv):
     | sea_state | - | WMO code 0-6 (a new sea) |
     | wind_speed | m/s | wind speed, 0-40 (a new sea) |
     | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
+    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
 
     The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
     only those sub-envs).
@@ -252,6 +253,7 @@ class WaypointEnv(BoatEnv):
     | hull_params | {} | m | e.g. for ``box``: ``length``, ``beam``, ``depth`` |
     | mass | hull default (900 kg for the motorboat) | kg | boat mass |
     | sea_state | 4 (moderate) | - | WMO code 0-6 (0 = calm water exactly) |
+    | sea | None | m, s, rad | a sea spectrum instead of sea_state's: ``{"spectrum": "jonswap" / "pm" / "phillips", "hs", "tp", "gamma", "direction", "spreading", "swell": {...}}``; randomised by ``randomization.sea_hs / sea_tp / sea_direction`` |
     | wind_speed / wind_direction | from sea_state / 0 | m/s, rad | the wind |
     | wake | True | - | wave-particle wake on |
     | num_waypoints, leg_min, leg_max, arrival_radius, ... | see ``WaypointConfig`` | | task |
