@@ -1,5 +1,5 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/waypoint.yaml --output runs/waypoint --log-interval 5
+# command: python train/ppo.py --config configs/ppo/waypoint.yaml --record
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: 500000.0
