@@ -6,7 +6,7 @@ import numpy as np
 
 from boat_gym.envs.sim import redraw_sea
 
-__all__ = ["apply_randomization", "RESET_OPTIONS"]
+__all__ = ["apply_randomization", "RESET_OPTIONS", "RESET_OPTIONS_DOC", "document_reset_options"]
 
 #: keys accepted in ``reset(options=...)``
 RESET_OPTIONS = (
@@ -19,6 +19,35 @@ RESET_OPTIONS = (
     "wind_direction",
     "sea",
 )
+
+
+#: the "Reset Options" section of every task's class docstring
+RESET_OPTIONS_DOC = """    ## Reset Options
+
+    ``reset(seed=None, options=None)``: ``options`` (every key optional) set
+    this episode's values instead of the ``randomization`` draws:
+
+    | key | unit | meaning |
+    |-----|------|---------|
+    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
+    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
+    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
+    | current | m/s | (x, y) water current, world frame, each within 5 |
+    | sea_state | - | WMO code 0-6 (a new sea) |
+    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
+    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
+    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
+
+    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
+    only those sub-envs).
+"""
+
+
+def document_reset_options(cls):
+    """Class decorator: put :data:`RESET_OPTIONS_DOC` where the class docstring
+    says ``{RESET_OPTIONS}``."""
+    cls.__doc__ = cls.__doc__.replace("    {RESET_OPTIONS}\n", RESET_OPTIONS_DOC)
+    return cls
 
 
 def _draw(rng, bounds) -> float:

@@ -10,6 +10,7 @@ import numpy as np
 from boat_gym.config import _Validated, param
 from boat_gym.envs.base import BoatEnv, Task, euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
+from boat_gym.envs.randomize import document_reset_options
 from boat_gym.envs.vector import BoatVectorEnv
 
 __all__ = [
@@ -208,6 +209,7 @@ class SeakeepingTask(Task):
         }
 
 
+@document_reset_options
 class SeakeepingEnv(BoatEnv):
     """
     ## Description
@@ -262,24 +264,7 @@ class SeakeepingEnv(BoatEnv):
     ``initial_heading_error`` rad of the commanded course, moving at the
     commanded speed.
 
-    ## Reset Options
-
-    ``reset(seed=None, options=None)``: ``options`` (every key optional) set
-    this episode's values instead of the ``randomization`` draws:
-
-    | key | unit | meaning |
-    |-----|------|---------|
-    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
-    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
-    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
-    | current | m/s | (x, y) water current, world frame, each within 5 |
-    | sea_state | - | WMO code 0-6 (a new sea) |
-    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
-    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
-    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
-
-    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
-    only those sub-envs).
+    {RESET_OPTIONS}
 
     The commanded course is relative to the waves, so it follows ``wind_direction``.
 

@@ -9,6 +9,7 @@ import numpy as np
 from boat_gym.config import _Validated, param
 from boat_gym.envs.base import BoatEnv, Task, body_frame, euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
+from boat_gym.envs.randomize import document_reset_options
 from boat_gym.envs.vector import BoatVectorEnv
 from boat_gym.hull import forces as F
 
@@ -192,6 +193,7 @@ class StationKeepingTask(Task):
         }
 
 
+@document_reset_options
 class StationKeepingEnv(BoatEnv):
     """
     ## Description
@@ -247,24 +249,7 @@ class StationKeepingEnv(BoatEnv):
     distance of ``initial_distance`` m (0-5) in a random direction, heading
     within ``initial_heading_error`` rad of the target heading.
 
-    ## Reset Options
-
-    ``reset(seed=None, options=None)``: ``options`` (every key optional) set
-    this episode's values instead of the ``randomization`` draws:
-
-    | key | unit | meaning |
-    |-----|------|---------|
-    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
-    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
-    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
-    | current | m/s | (x, y) water current, world frame, each within 5 |
-    | sea_state | - | WMO code 0-6 (a new sea) |
-    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
-    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
-    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
-
-    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
-    only those sub-envs).
+    {RESET_OPTIONS}
 
     A ``current`` option replaces the task's own current draw.
 

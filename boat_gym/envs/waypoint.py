@@ -8,6 +8,7 @@ import numpy as np
 
 from boat_gym.config import _Validated, param
 from boat_gym.envs.base import BoatEnv, Task, body_frame
+from boat_gym.envs.randomize import document_reset_options
 
 __all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv"]
 
@@ -161,6 +162,7 @@ class WaypointTask(Task):
         }
 
 
+@document_reset_options
 class WaypointEnv(BoatEnv):
     """
     ## Description
@@ -215,24 +217,7 @@ class WaypointEnv(BoatEnv):
     The boat floats level at its equilibrium height over the local surface at
     the origin, heading uniformly random, at rest (``initial_speed`` range).
 
-    ## Reset Options
-
-    ``reset(seed=None, options=None)``: ``options`` (every key optional) set
-    this episode's values instead of the ``randomization`` draws:
-
-    | key | unit | meaning |
-    |-----|------|---------|
-    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
-    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
-    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
-    | current | m/s | (x, y) water current, world frame, each within 5 |
-    | sea_state | - | WMO code 0-6 (a new sea) |
-    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
-    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
-    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
-
-    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
-    only those sub-envs).
+    {RESET_OPTIONS}
 
     ## Episode End
 
