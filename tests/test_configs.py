@@ -60,8 +60,8 @@ def _yaml_section(cls, indent: str = "", overrides: dict | None = None) -> list[
         default = (overrides or {}).get(name, default)
         if kind is bool:
             rng = "true or false"
-        elif kind is dict:
-            rng = "a mapping"
+        elif kind is dict or str(kind) == "dict | None":
+            rng = "a mapping" if kind is dict else "a mapping or null"
         elif kind is str and "one of" not in rng:
             rng = "a string"
         lines.append(f"{indent}{name}: {_yaml_value(default)}  # {unit or '-'}; {doc}; {rng}")

@@ -34,7 +34,7 @@ wind_direction: 0.0  # rad; direction the wind blows towards, from +x (east) tow
 ocean_resolution: 64  # -; FFT grid N (power of two); in [16, 1024]
 ocean_patch: null  # m; ocean patch size L (None: chosen from the wind speed); in [1, 10000] m
 choppiness: 1.0  # -; horizontal displacement factor lambda; in [0, 2]
-sea: null  # -; a sea spectrum instead of sea_state / wind_speed, e.g. {spectrum: jonswap, hs: 2.0, tp: 7.5, gamma: 3.3, direction: 0.5, spreading: 10} (m, s, rad; boat_gym.water.spectra.SeaSpectrum.from_dict); None: the Phillips sea of the wind; in [-inf, inf]
+sea: null  # -; a sea spectrum instead of sea_state / wind_speed, e.g. {spectrum: jonswap, hs: 2.0, tp: 7.5, gamma: 3.3, direction: 0.5, spreading: 10} (m, s, rad; boat_gym.water.spectra.SeaSpectrum.from_dict); None: the Phillips sea of the wind; a mapping or null
 wake: true  # -; wave-particle wake on; true or false
 wake_resolution: 64  # -; wake displacement map texels per side; in [8, 4096]
 wake_size: 40.0  # m; wake displacement map width; in [4, 1000] m
