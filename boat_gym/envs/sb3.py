@@ -19,7 +19,25 @@ from boat_gym.envs.vector import BoatVectorEnv
 __all__ = ["SB3VecEnv", "make_sb3_vec_env"]
 
 
-class SB3VecEnv(VecEnv):
+class BatchedVecEnv(VecEnv):
+    """An SB3 ``VecEnv`` over one batched boat_gym env ``self.venv``: every
+    sub-env shares its attributes and methods (one object steps them all)."""
+
+    def get_attr(self, attr_name: str, indices=None):
+        return [getattr(self.venv, attr_name)] * len(self._get_indices(indices))
+
+    def set_attr(self, attr_name: str, value, indices=None) -> None:
+        setattr(self.venv, attr_name, value)
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs):
+        fn = getattr(self.venv, method_name)
+        return [fn(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class, indices=None):
+        return [False] * len(self._get_indices(indices))
+
+
+class SB3VecEnv(BatchedVecEnv):
     """SB3 ``VecEnv`` over a :class:`BoatVectorEnv`."""
 
     def __init__(self, venv: BoatVectorEnv) -> None:
@@ -80,21 +98,6 @@ class SB3VecEnv(VecEnv):
     def seed(self, seed: int | None = None):
         self._seeds = seed
         return [None if seed is None else seed + i for i in range(self.num_envs)]
-
-    def get_attr(self, attr_name: str, indices=None):
-        n = len(self._get_indices(indices))
-        value = getattr(self.venv, attr_name)
-        return [value] * n
-
-    def set_attr(self, attr_name: str, value, indices=None) -> None:
-        setattr(self.venv, attr_name, value)
-
-    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs):
-        fn = getattr(self.venv, method_name)
-        return [fn(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
-
-    def env_is_wrapped(self, wrapper_class, indices=None):
-        return [False] * len(self._get_indices(indices))
 
     def get_images(self):
         frames = self.venv.render()

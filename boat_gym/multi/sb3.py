@@ -15,8 +15,8 @@ episode statistics count real episodes only.
 from __future__ import annotations
 
 import numpy as np
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
+from boat_gym.envs.sb3 import BatchedVecEnv
 from boat_gym.multi.vector import MultiBoatVectorEnv
 
 __all__ = ["MultiSB3VecEnv", "make_multi_sb3_vec_env", "ID_PREFIX"]
@@ -25,7 +25,7 @@ __all__ = ["MultiSB3VecEnv", "make_multi_sb3_vec_env", "ID_PREFIX"]
 ID_PREFIX = "boat_gym/multi/"
 
 
-class MultiSB3VecEnv(VecEnv):
+class MultiSB3VecEnv(BatchedVecEnv):
     """SB3 ``VecEnv`` over a :class:`MultiBoatVectorEnv`."""
 
     def __init__(self, venv: MultiBoatVectorEnv) -> None:
@@ -94,19 +94,6 @@ class MultiSB3VecEnv(VecEnv):
     def seed(self, seed: int | None = None):
         self._seed = seed
         return [None if seed is None else seed + m for m in range(self.venv.M)]
-
-    def get_attr(self, attr_name: str, indices=None):
-        return [getattr(self.venv, attr_name)] * len(self._get_indices(indices))
-
-    def set_attr(self, attr_name: str, value, indices=None) -> None:
-        setattr(self.venv, attr_name, value)
-
-    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs):
-        fn = getattr(self.venv, method_name)
-        return [fn(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
-
-    def env_is_wrapped(self, wrapper_class, indices=None):
-        return [False] * len(self._get_indices(indices))
 
     def get_images(self):
         return [None] * self.num_envs
