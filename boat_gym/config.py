@@ -236,6 +236,14 @@ class PhysicsConfig(_Validated):
     max_speed: float = param(
         200.0, "m/s", "a boat faster than this is reported as a physics blow-up", 1.0, 1e4
     )
+    surface_window_cell: float | None = param(
+        0.7,
+        "m",
+        "largest cell of the surface window sampled once per control step under each hull "
+        "(None: sample the surface at every hull vertex at every step; see boat_gym.hull.window)",
+        0.05,
+        5.0,
+    )
 
     @property
     def control_dt(self) -> float:

@@ -14,8 +14,9 @@ z up, origin at the centre of mass.
 One :meth:`World.step` (a control step of ``dt * substeps`` seconds):
 
 1. the ambient sea advances to the middle of the step (one update of its maps);
-2. one fused kernel launch runs every substep of every boat (surface sampling,
-   clipping, forces, integration; see :mod:`boat_gym.hull.forces`);
+2. one fused kernel launch samples the surface under each boat once (its
+   surface window, :mod:`boat_gym.hull.window`) and runs every substep of
+   every boat (clipping, forces, integration; see :mod:`boat_gym.hull.forces`);
 3. the wake (if any) emits from the last substep's submerged triangles and
    rebuilds its maps;
 4. one copy of the state and of the force/diagnostic rows to the host.
@@ -31,6 +32,7 @@ from boat_gym import backend, hydrostatics
 from boat_gym._taichi import ti
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.hull import forces as F
+from boat_gym.hull import window as SW
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.water.water import Water
 
@@ -144,10 +146,13 @@ class World:
         self.sub = ti.ndarray(real, (B, 2 * T, F.SUB_W))
         self.nsub = ti.ndarray(ti.i32, (B,))
         self.out = ti.ndarray(real, (B, F.NOUT))
+        # the surface under each hull, sampled once per control step (hull.window)
+        self.win = ti.ndarray(real, (B, SW.WINDOW_NODES, SW.WINDOW_NODES, 2))
+        self.winmeta = ti.ndarray(real, (B, SW.WM_SIZE))
         npr = backend.real_np()
         self._host = np.zeros((B, STATE_SIZE + F.NOUT), dtype=npr)  # filled by the kernel
         self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
-        for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out):
+        for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out, self.win, self.winmeta):
             arr.fill(0)
         self._parity = 0
         self._all = ti.ndarray(ti.i32, (B,))
@@ -185,6 +190,8 @@ class World:
         c[F.C_PRESS] = float(p.pressure_drag)
         c[F.C_SLAM] = float(p.slamming)
         c[F.C_SB] = self.hull.area
+        c[F.C_REACH] = self.hull.reach
+        c[F.C_WCELL] = 0.0 if p.surface_window_cell is None else p.surface_window_cell
         if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
             c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
         else:
@@ -314,7 +321,7 @@ class World:
         F.physics_step(
             self.state, self.bp, self._controls, self.cfg, self.verts, self.faces,
             w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
-            self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,
+            self.win, self.winmeta, self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,
             self._all if mask is None else mask, substeps, parity0, tau0, integrate_on,
         )  # fmt: skip
         host = self._host.astype(np.float64)

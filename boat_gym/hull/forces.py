@@ -2,8 +2,11 @@
 
 One call of :func:`boat_substep` advances one boat by one physics step:
 
-1. sample the water surface (ambient + wake, through
-   :func:`boat_gym.water.surface.surface_sample`) under every hull vertex;
+1. read the water surface (ambient + wake) under every hull vertex from the
+   boat's surface window, sampled once per control step by
+   :func:`physics_step` (:mod:`boat_gym.hull.window`; with
+   ``surface_window_cell = None`` every vertex is sampled directly through
+   :func:`boat_gym.water.surface.surface_sample`);
 2. clip every hull triangle against it (:mod:`boat_gym.hull.immersion`),
    storing the submerged triangles, each triangle's submerged area and
    centre velocity (double-buffered), and the slamming force;
@@ -37,7 +40,7 @@ import taichi as ti
 
 from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
 from boat_gym.hull.immersion import clip_triangle, triangle_h_moment
-from boat_gym.water.surface import surface_sample
+from boat_gym.hull.window import fill_window, window_sample
 
 # cfg indices
 (
@@ -63,8 +66,10 @@ from boat_gym.water.surface import surface_sample
     C_SB,
     C_SLAMT,
     C_SLAMA,
-) = range(22)
-NCFG = 22
+    C_REACH,
+    C_WCELL,
+) = range(24)
+NCFG = 24
 
 # per-boat parameter indices
 BP_MASS = 0
@@ -221,6 +226,8 @@ def boat_substep(
     amb_index: ti.template(),
     wake: ti.template(),
     wmeta: ti.template(),
+    win: ti.template(),
+    winmeta: ti.template(),
     scratch: ti.template(),
     tribuf: ti.template(),
     sub: ti.template(),
@@ -249,7 +256,7 @@ def boat_substep(
     for i in range(verts.shape[0]):
         vb = ti.math.vec3(verts[i, 0], verts[i, 1], verts[i, 2]) - dcom
         pw = R @ vb + p
-        s = surface_sample(amb, patch, wi, wake, wmeta, b, pw[0], pw[1], tau)
+        s = window_sample(b, win, winmeta, amb, patch, wi, wake, wmeta, pw[0], pw[1], tau)
         scratch[b, i, 0] = pw[0]
         scratch[b, i, 1] = pw[1]
         scratch[b, i, 2] = pw[2]
@@ -399,7 +406,7 @@ def boat_substep(
 
     # engine thrust at the stern, only while the thrust point is under water
     tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p
-    s_tp = surface_sample(amb, patch, wi, wake, wmeta, b, tp[0], tp[1], tau)
+    s_tp = window_sample(b, win, winmeta, amb, patch, wi, wake, wmeta, tp[0], tp[1], tau)
     f_t = ti.math.vec3(0.0)
     prop = 0.0
     if tp[2] <= s_tp[0]:
@@ -455,6 +462,8 @@ def physics_step(
     amb_index: ti.types.ndarray(ndim=1),
     wake: ti.types.ndarray(ndim=4),
     wmeta: ti.types.ndarray(ndim=2),
+    win: ti.types.ndarray(ndim=4),
+    winmeta: ti.types.ndarray(ndim=2),
     scratch: ti.types.ndarray(ndim=3),
     tribuf: ti.types.ndarray(ndim=4),
     sub: ti.types.ndarray(ndim=3),
@@ -474,7 +483,20 @@ def physics_step(
     is non-zero (blown up) is left untouched until it is reset, and so is a
     boat whose ``mask`` entry is 0. ``controls``
     and ``host`` may be numpy arrays: ``host (B, 13 + NOUT)`` receives the
-    state and the output rows (the one host copy per step)."""
+    state and the output rows (the one host copy per step).
+
+    The surface under each boat is sampled first, once for the whole step,
+    into its window (:mod:`boat_gym.hull.window`), in parallel over the
+    window's nodes; the substeps read it."""
+    horizon = substeps * cfg[C_DT]
+    for b, i, j in ti.ndrange(state.shape[0], win.shape[1], win.shape[2]):
+        if mask[b] != 0 and out[b, D_STATUS] == 0.0:
+            # the hull's reach from the (possibly shifted) centre of mass
+            reach = cfg[C_REACH] + _vec3(bp, b, BP_DCOM).norm()
+            fill_window(
+                b, i, j, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
+                reach, cfg[C_WCELL], horizon, tau0,
+            )  # fmt: skip
     for b in range(state.shape[0]):
         if mask[b] != 0 and out[b, D_STATUS] == 0.0:
             for e in range(24):
@@ -495,6 +517,8 @@ def physics_step(
                         amb_index,
                         wake,
                         wmeta,
+                        win,
+                        winmeta,
                         scratch,
                         tribuf,
                         sub,

@@ -86,6 +86,7 @@ physics:
   slam_time: 0.1  # s; slamming: impact time scale tau, in place of dt in F_stop and the time over which Gamma is smoothed (None: tau = dt, unsmoothed, as the thesis: not convergent in dt); in [0.001, 10] s
   reynolds_min: 10000.0  # -; ITTC-1957 guard: C_f is evaluated at max(Rn, reynolds_min); in [200, 1e+07]
   max_speed: 200.0  # m/s; a boat faster than this is reported as a physics blow-up; in [1, 10000] m/s
+  surface_window_cell: 0.7  # m; largest cell of the surface window sampled once per control step under each hull (None: sample the surface at every hull vertex at every step; see boat_gym.hull.window); in [0.05, 5] m
 
 # --- domain randomisation, drawn uniformly at every reset (RandomizationConfig);
 # equal bounds switch a parameter off, null keeps the sea config's value
