@@ -1,6 +1,7 @@
-"""Hull-mesh convergence: what users see (top speed, steady turning diameter,
-heave and roll response in regular waves) as the hull mesh is subdivided
-(see :mod:`boat_gym.convergence`).
+"""Hull-mesh and substep convergence: what users see (top speed, steady
+turning diameter, heave and roll response in regular waves) as the hull mesh
+is authored coarser or subdivided, and as the 0.1 s control step is split
+into fewer or more physics steps (see :mod:`boat_gym.convergence`).
 
 Prints JSON and, with ``--write-docs``, writes the table into
 ``docs/physics.md`` between ``<!-- convergence:begin -->`` and
@@ -47,7 +48,7 @@ def main(argv=None) -> int:
 
     t0 = time.perf_counter()
     studies = {}
-    for knob, fn in (("hull", C.hull_study),):
+    for knob, fn in (("hull", C.hull_study), ("substeps", C.substep_study)):
         rows = fn(quick=args.quick)
         studies[knob] = {"rows": rows, "deviation": C.relative_to_finest(rows, KEYS)}
         print(f"{knob}: {time.perf_counter() - t0:.0f} s", file=sys.stderr)

@@ -17,7 +17,18 @@ import math
 
 import numpy as np
 
-__all__ = ["refine_hull", "measure", "hull_study", "relative_to_finest"]
+__all__ = [
+    "refine_hull",
+    "authored_hull",
+    "measure",
+    "hull_study",
+    "substep_study",
+    "relative_to_finest",
+]
+
+#: motorboat generator resolutions (stations, bottom_rows, side_rows) of the
+#: coarse physics-mesh candidates, coarsest first; the default is (20, 4, 3)
+MOTORBOAT_RESOLUTIONS = ((8, 2, 1), (10, 2, 2), (14, 3, 2), (20, 4, 3))
 
 
 def refine_hull(hull, levels: int = 1):
@@ -30,6 +41,20 @@ def refine_hull(hull, levels: int = 1):
         v, f = trimesh.remesh.subdivide(v, f)
     return dataclasses.replace(
         hull, vertices=np.asarray(v, np.float64), faces=np.asarray(f, np.int32)
+    )
+
+
+def authored_hull(hull, stations: int, bottom_rows: int, side_rows: int):
+    """The motorboat's surface authored by its generator at another resolution,
+    with ``hull``'s mass properties (mass, inertia, centre of mass, thrust
+    point, reference area) kept: only the physics mesh changes."""
+    from boat_gym.hull import mesh as M
+
+    m = M.motorboat(stations=stations, bottom_rows=bottom_rows, side_rows=side_rows)
+    return dataclasses.replace(
+        hull,
+        vertices=np.asarray(m.vertices, np.float64) - hull.com,
+        faces=np.asarray(m.faces, np.int32),
     )
 
 
@@ -111,16 +136,34 @@ def relative_to_finest(rows: list[dict], keys) -> list[dict]:
     return [{k: abs(r[k] - ref[k]) / max(abs(ref[k]), 1e-12) for k in keys} for r in rows]
 
 
-def hull_study(levels=(0, 1, 2), quick: bool = False) -> list[dict]:
-    """The default motorboat with its mesh subdivided ``levels`` times."""
+def hull_study(levels=(0, 1, 2), quick: bool = False, coarse=MOTORBOAT_RESOLUTIONS[:-1]):
+    """The default motorboat authored coarser by its generator (``coarse``:
+    resolutions, see :data:`MOTORBOAT_RESOLUTIONS`), then its mesh subdivided
+    ``levels`` times; every row keeps the default mesh's mass properties."""
     from boat_gym.config import PhysicsConfig
     from boat_gym.hull.mesh import make_hull
 
     base = make_hull("motorboat")
+    hulls = [(authored_hull(base, *res), "authored %d/%d/%d" % res) for res in coarse]
+    hulls += [(refine_hull(base, lv), "default" if lv == 0 else f"subdivided x{lv}") for lv in levels]
     rows = []
-    for lv in levels:
-        h = refine_hull(base, lv)
+    for h, how in hulls:
         r = measure(h, PhysicsConfig(), quick)
-        r.update(setting=f"{h.num_triangles} triangles", knob="hull", value=h.num_triangles)
+        r.update(setting=f"{h.num_triangles} triangles ({how})", knob="hull", value=h.num_triangles)
+        rows.append(r)
+    return rows
+
+
+def substep_study(substeps=(2, 3, 5, 10), quick: bool = False, hull=None) -> list[dict]:
+    """The default motorboat at a fixed 0.1 s control step split into
+    ``substeps`` physics steps (dt = 0.1 s / substeps, at most 0.05 s), finest last."""
+    from boat_gym.config import PhysicsConfig
+    from boat_gym.hull.mesh import make_hull
+
+    h = hull or make_hull("motorboat")
+    rows = []
+    for n in sorted(substeps):
+        r = measure(h, PhysicsConfig(dt=0.1 / n, substeps=n), quick)
+        r.update(setting=f"{n} substeps (dt {0.1 / n:.4g} s)", knob="substeps", value=n)
         rows.append(r)
     return rows
