@@ -109,7 +109,7 @@ def main() -> None:
                     "boat_steps_per_s": round(B / t, 1),
                     "physics_steps_per_s": round(B * w.physics.substeps / t, 1),
                     "kernel_launches_per_step": c["n"],
-                    "triangles": w.hull.num_triangles,
+                    "physics_triangles": int(w.faces.shape[0]),
                 }
             )
         out["world"] = rows

@@ -278,6 +278,14 @@ class BoatConfig(_Validated):
         50,
         length=3,
     )
+    physics_mesh: str = param(
+        "coarse",
+        "",
+        "mesh the hull-water forces are computed on: coarse (a coarser mesh of the same "
+        "surface where the hull has one, see boat_gym.hull.mesh.PHYSICS_RESOLUTION; mass "
+        "properties and rendering keep the full mesh) or render (the full mesh)",
+        choices=("coarse", "render"),
+    )
     thrust_max: float = param(1500.0, "N", "engine thrust at full throttle", 0.0, 1e7)
     reverse_fraction: float = param(0.5, "", "reverse thrust as a fraction of thrust_max", 0.0, 1.0)
     rudder_max: float = param(0.35, "rad", "largest deflection of the thrust direction", 0.0, 1.3)

@@ -28,7 +28,7 @@ __all__ = [
 
 #: motorboat generator resolutions (stations, bottom_rows, side_rows) of the
 #: coarse physics-mesh candidates, coarsest first; the default is (20, 4, 3)
-MOTORBOAT_RESOLUTIONS = ((8, 2, 1), (10, 2, 2), (14, 3, 2), (20, 4, 3))
+MOTORBOAT_RESOLUTIONS = ((6, 1, 1), (8, 2, 1), (10, 2, 2), (14, 3, 2), (20, 4, 3))
 
 
 def refine_hull(hull, levels: int = 1):
@@ -40,7 +40,11 @@ def refine_hull(hull, levels: int = 1):
     for _ in range(int(levels)):
         v, f = trimesh.remesh.subdivide(v, f)
     return dataclasses.replace(
-        hull, vertices=np.asarray(v, np.float64), faces=np.asarray(f, np.int32)
+        hull,
+        vertices=np.asarray(v, np.float64),
+        faces=np.asarray(f, np.int32),
+        physics_vertices=None,
+        physics_faces=None,
     )
 
 
@@ -55,6 +59,8 @@ def authored_hull(hull, stations: int, bottom_rows: int, side_rows: int):
         hull,
         vertices=np.asarray(m.vertices, np.float64) - hull.com,
         faces=np.asarray(m.faces, np.int32),
+        physics_vertices=None,
+        physics_faces=None,
     )
 
 
@@ -143,9 +149,11 @@ def hull_study(levels=(0, 1, 2), quick: bool = False, coarse=MOTORBOAT_RESOLUTIO
     from boat_gym.config import PhysicsConfig
     from boat_gym.hull.mesh import make_hull
 
-    base = make_hull("motorboat")
-    hulls = [(authored_hull(base, *res), "authored %d/%d/%d" % res) for res in coarse]
-    hulls += [(refine_hull(base, lv), "default" if lv == 0 else f"subdivided x{lv}") for lv in levels]
+    base = make_hull("motorboat", physics_mesh="render")
+    hulls = [(authored_hull(base, *res), "authored {}/{}/{}".format(*res)) for res in coarse]
+    hulls += [
+        (refine_hull(base, lv), "default" if lv == 0 else f"subdivided x{lv}") for lv in levels
+    ]
     rows = []
     for h, how in hulls:
         r = measure(h, PhysicsConfig(), quick)
@@ -160,7 +168,7 @@ def substep_study(substeps=(2, 3, 5, 10), quick: bool = False, hull=None) -> lis
     from boat_gym.config import PhysicsConfig
     from boat_gym.hull.mesh import make_hull
 
-    h = hull or make_hull("motorboat")
+    h = hull or make_hull("motorboat")  # the default physics mesh
     rows = []
     for n in sorted(substeps):
         r = measure(h, PhysicsConfig(dt=0.1 / n, substeps=n), quick)

@@ -33,6 +33,7 @@ from boat_gym._taichi import ti
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.hull import forces as F
 from boat_gym.hull import window as SW
+from boat_gym.hull.launch import Launcher
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.water.water import Water
 
@@ -118,6 +119,7 @@ class World:
                 self.boat.mass,
                 self.boat.com_offset,
                 kg="default" if self.boat.kg is None else self.boat.kg,
+                physics_mesh=self.boat.physics_mesh,
             )
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
@@ -132,12 +134,14 @@ class World:
         self.shared_clock = 0.0  # s, the clock of a shared ambient sea
 
         real = backend.real()
-        h = self.hull
-        T, V = h.num_triangles, len(h.vertices)
+        # the forces act on the physics mesh (maybe coarser than the render mesh)
+        pv, pf = self.hull.physics_mesh
+        T, V = len(pf), len(pv)
         self.verts = ti.ndarray(real, (V, 3))
-        self.verts.from_numpy(h.vertices.astype(backend.real_np()))
+        self.verts.from_numpy(pv.astype(backend.real_np()))
         self.faces = ti.ndarray(ti.i32, (T, 3))
-        self.faces.from_numpy(h.faces.astype(np.int32))
+        self.faces.from_numpy(pf.astype(np.int32))
+        self._reach = max(self.hull.reach, float(np.linalg.norm(pv, axis=1).max()))  # m
         self.state = ti.ndarray(real, (B, STATE_SIZE))
         self.bp = ti.ndarray(real, (B, F.NBP))
         self.cfg = ti.ndarray(real, (F.NCFG,))
@@ -149,10 +153,19 @@ class World:
         # the surface under each hull, sampled once per control step (hull.window)
         self.win = ti.ndarray(real, (B, SW.WINDOW_NODES, SW.WINDOW_NODES, 2))
         self.winmeta = ti.ndarray(real, (B, SW.WM_SIZE))
+        self._physics_step = Launcher(F.physics_step)
         npr = backend.real_np()
         self._host = np.zeros((B, STATE_SIZE + F.NOUT), dtype=npr)  # filled by the kernel
         self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
-        for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out, self.win, self.winmeta):
+        for arr in (
+            self.state,
+            self.scratch,
+            self.tribuf,
+            self.sub,
+            self.out,
+            self.win,
+            self.winmeta,
+        ):
             arr.fill(0)
         self._parity = 0
         self._all = ti.ndarray(ti.i32, (B,))
@@ -190,7 +203,7 @@ class World:
         c[F.C_PRESS] = float(p.pressure_drag)
         c[F.C_SLAM] = float(p.slamming)
         c[F.C_SB] = self.hull.area
-        c[F.C_REACH] = self.hull.reach
+        c[F.C_REACH] = self._reach
         c[F.C_WCELL] = 0.0 if p.surface_window_cell is None else p.surface_window_cell
         if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
             c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
@@ -318,7 +331,7 @@ class World:
 
     def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
         w = water or self.water
-        F.physics_step(
+        self._physics_step(
             self.state, self.bp, self._controls, self.cfg, self.verts, self.faces,
             w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
             self.win, self.winmeta, self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,

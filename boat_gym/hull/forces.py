@@ -486,19 +486,18 @@ def physics_step(
     state and the output rows (the one host copy per step).
 
     The surface under each boat is sampled first, once for the whole step,
-    into its window (:mod:`boat_gym.hull.window`), in parallel over the
-    window's nodes; the substeps read it."""
+    into its window (:mod:`boat_gym.hull.window`); the substeps read it.
+    One parallel loop over the boats: a second one (over the window nodes)
+    would cost a thread-pool dispatch more than its work at small B."""
     horizon = substeps * cfg[C_DT]
-    for b, i, j in ti.ndrange(state.shape[0], win.shape[1], win.shape[2]):
+    for b in range(state.shape[0]):
         if mask[b] != 0 and out[b, D_STATUS] == 0.0:
             # the hull's reach from the (possibly shifted) centre of mass
             reach = cfg[C_REACH] + _vec3(bp, b, BP_DCOM).norm()
             fill_window(
-                b, i, j, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
+                b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
                 reach, cfg[C_WCELL], horizon, tau0,
             )  # fmt: skip
-    for b in range(state.shape[0]):
-        if mask[b] != 0 and out[b, D_STATUS] == 0.0:
             for e in range(24):
                 out[b, e] = 0.0
             weight = 1.0 / substeps

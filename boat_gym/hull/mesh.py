@@ -32,6 +32,7 @@ centre of mass and the mesh frame's axes.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from dataclasses import dataclass, field
@@ -50,9 +51,20 @@ __all__ = [
     "default_kg",
     "HULL_NAMES",
     "DEFAULT_KG",
+    "PHYSICS_RESOLUTION",
 ]
 
 HULL_NAMES = ("box", "wigley", "motorboat")
+
+#: Physics-mesh resolution of the built-in hulls with ``physics_mesh="coarse"``
+#: (the default): the coarsest the generator authors whose top speed, turning
+#: circle and heave / roll response stay within the validation report's
+#: tolerances of the finest (``benchmarks/hull_convergence.py``, table in
+#: docs/physics.md) and whose wake keeps its V (the report's wake half-angle
+#: check; the motorboat's 8/2/1 mesh of 114 triangles fails it at 9.16 m/s).
+#: Hulls not listed use their render mesh for the physics.
+PHYSICS_RESOLUTION = {"motorboat": {"stations": 10, "bottom_rows": 2, "side_rows": 2}}
+PHYSICS_MESHES = ("coarse", "render")
 
 
 def _finish(vertices: np.ndarray, faces: np.ndarray, name: str) -> trimesh.Trimesh:
@@ -288,6 +300,18 @@ class Hull:
     thrust_point: np.ndarray
     area: float
     extents: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    physics_vertices: np.ndarray | None = None
+    physics_faces: np.ndarray | None = None
+
+    @property
+    def physics_mesh(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(vertices (V, 3) body frame m, faces (T, 3))`` of the mesh the
+        hull-water forces are computed on: a coarser closed mesh of the same
+        surface where one was built (``physics_vertices``), else the render
+        mesh. The mass properties are always the render mesh's."""
+        if self.physics_vertices is None:
+            return self.vertices, self.faces
+        return self.physics_vertices, self.physics_faces
 
     @property
     def num_triangles(self) -> int:
@@ -457,6 +481,7 @@ def make_hull(
     com_offset=(0.0, 0.0, 0.0),
     thrust_point=None,
     kg: float | None | str = "default",
+    physics_mesh: str = "coarse",
 ) -> Hull:
     """Build a :class:`Hull` from a name in :data:`HULL_NAMES` or a mesh path.
 
@@ -476,7 +501,13 @@ def make_hull(
             the hull's default loading (:func:`default_kg`: the box and mesh
             files a uniform solid, the Wigley hull KG = 0.5 draft, the
             motorboat KG = 0.4 depth).
+        physics_mesh: ``"coarse"``: the forces are computed on a coarser
+            mesh of the same surface where :data:`PHYSICS_RESOLUTION` lists
+            one for the hull (the render mesh keeps ``hull_params``'
+            resolution); ``"render"``: on the render mesh.
     """
+    if physics_mesh not in PHYSICS_MESHES:
+        raise ValueError(f"physics_mesh must be one of {PHYSICS_MESHES}, got {physics_mesh!r}")
     params = dict(hull_params or {})
     builders = {"box": box, "wigley": wigley, "motorboat": motorboat}
     if hull in builders:
@@ -509,4 +540,15 @@ def make_hull(
         if kg != "default":
             raise ValueError(f"kg must be a number (m), None or 'default', got {kg!r}")
         kg = default_kg(name, params)
-    return Hull.from_mesh(mesh, mass, com_offset, thrust_point, name=name, kg=kg)
+    hull = Hull.from_mesh(mesh, mass, com_offset, thrust_point, name=name, kg=kg)
+    coarse = PHYSICS_RESOLUTION.get(name) if physics_mesh == "coarse" else None
+    if coarse is not None:
+        # the same surface authored coarser (never finer than the render mesh)
+        res = {k: min(int(params.get(k, v)), v) for k, v in coarse.items()}
+        pm = builders[name](**{**params, **res})
+        hull = dataclasses.replace(
+            hull,
+            physics_vertices=np.asarray(pm.vertices, dtype=np.float64) - hull.com,
+            physics_faces=np.asarray(pm.faces, dtype=np.int32),
+        )
+    return hull

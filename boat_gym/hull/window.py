@@ -112,8 +112,6 @@ def _node_wake(wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y
 @ti.func
 def fill_window(
     b: ti.i32,
-    i: ti.i32,
-    j: ti.i32,
     state: ti.template(),
     amb: ti.template(),
     patch: float,
@@ -127,7 +125,7 @@ def fill_window(
     horizon: float,
     tau_ref: float,
 ):
-    """Node (i, j) of boat b's window (and, at node (0, 0), its layout row).
+    """Boat b's window: its layout row and every node it uses.
     ``cell_max <= 0`` switches the window off (every point sampled directly)."""
     g = win.shape[1]
     mode = MODE_DIRECT
@@ -138,18 +136,20 @@ def fill_window(
         else:
             mode = MODE_WINDOW
             lay = window_layout(b, state, wmeta, patch, amb.shape[1], reach, cell_max, horizon, g)
-    if i == 0 and j == 0:
-        for e in ti.static(range(4)):
-            winmeta[b, e] = lay[e]
-        winmeta[b, WM_MODE] = ti.cast(mode, float)
-        winmeta[b, WM_TAU] = tau_ref
-    n = ti.cast(lay[3], ti.i32)
-    if mode == MODE_WINDOW and i < n and j < n:
-        x = lay[0] + i * lay[2]
-        y = lay[1] + j * lay[2]
-        s = ambient_sample(amb, patch, amb_index[b], x, y)
-        win[b, i, j, 0] = s[0] + tau_ref * s[1] + _node_wake(wake, wmeta, b, x, y)
-        win[b, i, j, 1] = s[1]
+    for e in ti.static(range(4)):
+        winmeta[b, e] = lay[e]
+    winmeta[b, WM_MODE] = ti.cast(mode, float)
+    winmeta[b, WM_TAU] = tau_ref
+    if mode == MODE_WINDOW:
+        n = ti.cast(lay[3], ti.i32)
+        w = amb_index[b]
+        for i in range(n):
+            x = lay[0] + i * lay[2]
+            for j in range(n):
+                y = lay[1] + j * lay[2]
+                s = ambient_sample(amb, patch, w, x, y)
+                win[b, i, j, 0] = s[0] + tau_ref * s[1] + _node_wake(wake, wmeta, b, x, y)
+                win[b, i, j, 1] = s[1]
 
 
 @ti.func

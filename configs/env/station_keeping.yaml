@@ -42,6 +42,7 @@ hull_params: {}  # m; keyword arguments of the hull builder; a mapping
 mass: null  # kg; boat mass (None: the hull's default); in [1, 1e+07] kg
 kg: null  # m; centre of gravity above the hull's lowest point, shell-plus-ballast loading (None: the hull's default: box and mesh files a uniform solid, wigley 0.5 draft, motorboat 0.4 depth); in [0.001, 1000] m
 com_offset: [0.0, 0.0, 0.0]  # m; centre-of-mass shift from the loading's centre of mass, mesh frame; in [-50, 50] m
+physics_mesh: coarse  # -; mesh the hull-water forces are computed on: coarse (a coarser mesh of the same surface where the hull has one, see boat_gym.hull.mesh.PHYSICS_RESOLUTION; mass properties and rendering keep the full mesh) or render (the full mesh); one of ['coarse', 'render']
 thrust_max: 1500.0  # N; engine thrust at full throttle; in [0, 1e+07] N
 reverse_fraction: 0.5  # -; reverse thrust as a fraction of thrust_max; in [0, 1]
 rudder_max: 0.35  # rad; largest deflection of the thrust direction; in [0, 1.3] rad

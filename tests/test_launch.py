@@ -1,0 +1,65 @@
+"""boat_gym.hull.launch.Launcher: the same results as the ordinary kernel call."""
+
+import numpy as np
+import pytest
+
+from boat_gym import backend
+from boat_gym._taichi import ti
+from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
+from boat_gym.envs.sim import build_world
+from boat_gym.hull.launch import Launcher
+
+
+@pytest.fixture(scope="module")
+def axpy():
+    backend.init()
+
+    @ti.kernel
+    def axpy(x: ti.types.ndarray(ndim=1), y: ti.types.ndarray(ndim=1), a: float, k: ti.i32):
+        for i in range(x.shape[0]):
+            y[i] += a * x[i] + k
+
+    return axpy
+
+
+def test_launcher_sets_scalars_and_arrays_every_call(axpy):
+    fast = Launcher(axpy)
+    x = np.arange(4, dtype=np.float32)
+    y = ti.ndarray(ti.f32, (4,))
+    y.fill(0)
+    fast(x, y, 2.0, 1)
+    fast(x, y, 0.5, 3)
+    np.testing.assert_allclose(y.to_numpy(), 2.5 * x + 4, rtol=0, atol=1e-6)
+    assert fast.fast
+    # new array objects: a new plan, the new arrays are used
+    x2 = np.ones(4, dtype=np.float32)
+    y2 = ti.ndarray(ti.f32, (4,))
+    y2.fill(1)
+    fast(x2, y2, 1.0, 0)
+    np.testing.assert_allclose(y2.to_numpy(), 2.0, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(y.to_numpy(), 2.5 * x + 4, rtol=0, atol=1e-6)
+
+
+def test_launcher_falls_back_for_arguments_it_does_not_handle(axpy):
+    fast = Launcher(axpy)
+    x = np.arange(8, dtype=np.float32)[::2]  # not contiguous: the ordinary call raises
+    y = ti.ndarray(ti.f32, (4,))
+    with pytest.raises(ValueError, match="contiguous"):
+        fast(x, y, 1.0, 0)
+
+
+def test_world_steps_the_same_with_and_without_the_launcher():
+    sea = SeaConfig(sea_state=4, wake=True)
+    worlds = [build_world(2, sea, BoatConfig(), PhysicsConfig()) for _ in range(2)]
+    worlds[1]._physics_step.fast = False
+    tracks = []
+    for w in worlds:
+        z, q = w.equilibrium_pose()
+        w.set_state([0, 1], np.c_[[0.0, 5.0], [0.0, 0.0], z], q)
+        for _ in range(20):
+            w.set_controls([1.0, 0.5], [0.3, -0.2])
+            w.step()
+        tracks.append(w.state_np.copy())
+    assert worlds[0]._physics_step.fast
+    np.testing.assert_allclose(tracks[0], tracks[1], rtol=0, atol=1e-5)
+    assert np.linalg.norm(tracks[0][:, :2], axis=1).min() > 1.0  # they moved
