@@ -195,8 +195,15 @@ class _Validated:
 class PhysicsConfig(_Validated):
     """Hull-water force model and integrator (spec sections 2-4)."""
 
-    dt: float = param(0.02, "s", "physics step", 1e-4, 0.05)
-    substeps: int = param(5, "", "physics steps per control step", 1, 50)
+    dt: float = param(
+        0.025,
+        "s",
+        "physics step (default: 0.1 s control steps of 4 steps, the fewest whose results stay "
+        "within the validation report's tolerances; see docs/physics.md)",
+        1e-4,
+        0.05,
+    )
+    substeps: int = param(4, "", "physics steps per control step", 1, 50)
     rho: float = param(1000.0, "kg/m^3", "water density", 500.0, 1100.0)
     gravity: float = param(9.81, "m/s^2", "gravitational acceleration", 0.0, 20.0)
     nu: float = param(1.0533e-6, "m^2/s", "kinematic viscosity of water", 1e-7, 1e-4)

@@ -162,7 +162,7 @@ def hull_study(levels=(0, 1, 2), quick: bool = False, coarse=MOTORBOAT_RESOLUTIO
     return rows
 
 
-def substep_study(substeps=(2, 3, 5, 10), quick: bool = False, hull=None) -> list[dict]:
+def substep_study(substeps=(2, 3, 4, 5, 10), quick: bool = False, hull=None) -> list[dict]:
     """The default motorboat at a fixed 0.1 s control step split into
     ``substeps`` physics steps (dt = 0.1 s / substeps, at most 0.05 s), finest last."""
     from boat_gym.config import PhysicsConfig
