@@ -66,22 +66,24 @@ def _roll(s):
     return np.degrees(np.arctan2(2 * (qw * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy)))
 
 
-def test_window_motions_match_per_vertex_sampling_on_the_default_sea():
-    """20 s turning at half rudder on the envs' default sea (sea state 4, wake
-    on), statistics over the last 10 s: mean speed within 8% (a 0.1 mm shift
-    of the start moves it by 6%: the turn in waves is sensitive), heave and
-    roll standard deviations within 10%."""
-    win, direct = _pair(SeaConfig(sea_state=4, wake=True))
-    n = int(round(20.0 / win.physics.control_dt))
+@pytest.mark.parametrize("sea_state", [4, 6])
+def test_window_motions_match_per_vertex_sampling(sea_state):
+    """5 s of driving at half rudder, four boats, on the envs' default sea
+    (sea state 4) and a rough one (6), wake on: the tracks agree within 2% of
+    the distance run, heave within 5 cm and roll within 3 deg at every step
+    (measured: 0.9% / 2.3 cm / 1.9 deg at worst). Further on, the steep-sea
+    motions are sensitive enough that a 0.1 mm shift of the start parts the
+    tracks, so only the first seconds can be compared step by step."""
+    win, direct = _pair(SeaConfig(sea_state=sea_state, wake=True), boats=4)
+    n = int(round(5.0 / win.physics.control_dt))
     a, b = _drive(win, n), _drive(direct, n)
-    tail = slice(n // 2, None)
-    speed = [np.linalg.norm(s[tail, :, 7:9], axis=2).mean(0) for s in (a, b)]
-    heave = [s[tail, :, 2].std(0) for s in (a, b)]
-    roll = [_roll(s[tail]).std(0) for s in (a, b)]
-    assert np.all(speed[1] > 0.5) and np.all(heave[1] > 0.05) and np.all(roll[1] > 1.0)
-    np.testing.assert_allclose(speed[0], speed[1], rtol=0.08)
-    np.testing.assert_allclose(heave[0], heave[1], rtol=0.10)
-    np.testing.assert_allclose(roll[0], roll[1], rtol=0.10)
+    run = np.linalg.norm(a[-1, :, :2] - a[0, :, :2], axis=1)
+    assert np.all(run > 5.0)
+    assert np.all(np.linalg.norm(a[:, :, :2] - b[:, :, :2], axis=2) <= 0.02 * run)
+    assert np.abs(a[:, :, 2] - b[:, :, 2]).max() <= 0.05
+    assert np.abs(_roll(a) - _roll(b)).max() <= 3.0
+    # the sea moves the boats: the comparison is not one of flat-water runs
+    assert a[:, :, 2].std(0).min() > 0.05 and _roll(a).std(0).min() > 1.0
 
 
 def test_window_is_exact_in_calm_water():

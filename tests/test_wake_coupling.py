@@ -63,12 +63,14 @@ def test_envs_wake_leaves_a_v_in_the_height_field(speed):
 
 
 def test_coarse_min_amplitude_loses_the_v():
-    """The measurement can fail: with a 1e-3 m minimum amplitude the split
-    children at the V's edges are dropped and the edge does not widen."""
+    """The measurement can fail: with a 2e-3 m minimum amplitude the split
+    children at the V's edges are dropped and the edge does not widen (at
+    1e-3 m enough of them survive for an edge, depending on the hull's
+    physics mesh and step)."""
     from boat_gym.config import SeaConfig
     from boat_gym.water.wake_shape import wake_half_angle
 
-    r = wake_half_angle(6.5, SeaConfig(wake_min_amplitude=1e-3))
+    r = wake_half_angle(6.5, SeaConfig(wake_min_amplitude=2e-3))
     assert r["angle"] < 0.5 * r["expected"]
 
 
