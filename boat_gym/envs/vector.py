@@ -20,13 +20,10 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from boat_gym.envs.base import (
-    NO_COPY_MESSAGE,
-    BoatCore,
-    _warn_no_render_mode,
-    resolve_config,
-    validate_actions,
-)
+from boat_gym.envs.actions import validate_actions
+from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
+from boat_gym.envs.env import _warn_no_render_mode
+from boat_gym.envs.spec import resolve_config
 from boat_gym.envs.waypoint import WaypointTask
 
 __all__ = ["BoatVectorEnv", "WaypointVectorEnv", "make_vector"]

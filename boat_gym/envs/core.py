@@ -1,0 +1,236 @@
+"""The batched env core: a world, a task, per-boat resets, observations, infos.
+
+:class:`BoatCore` is everything an env does for B boats;
+:class:`boat_gym.envs.env.BoatEnv` wraps it with B = 1 and
+:class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+
+from boat_gym.envs.geometry import euler_from_quat
+from boat_gym.envs.spec import EnvSpec
+from boat_gym.envs.task import REASONS
+from boat_gym.world import World
+
+__all__ = ["NO_COPY_MESSAGE", "BoatCore", "unbatch"]
+
+#: why an env cannot be pickled or deep-copied
+NO_COPY_MESSAGE = (
+    "boat_gym envs cannot be pickled or copied (copy.deepcopy): their state lives in "
+    "Taichi arrays of this process's runtime. Make another env with gymnasium.make(env_id, "
+    "**kwargs) (seeded resets reproduce a state), and give subprocess vector envs a function "
+    "that makes the env (AsyncVectorEnv(env_fns) / SubprocVecEnv(env_fns))."
+)
+
+
+class BoatCore:
+    """Everything an env does, batched over B boats: the world, the task, the
+    per-boat resets, observations and infos. :class:`BoatEnv` wraps it with
+    B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
+
+    def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
+        from boat_gym.hull.mesh import make_hull
+
+        self.spec = spec
+        self.num_boats = int(num_boats)
+        self.shared_water = bool(shared_water)
+        # the hull is checked now (a bad mesh path raises here); the world,
+        # and with it the Taichi runtime, is built at the first reset
+        make_hull(
+            spec.boat.hull,
+            spec.boat.hull_params,
+            spec.boat.mass,
+            spec.boat.com_offset,
+            kg="default" if spec.boat.kg is None else spec.boat.kg,
+        )
+        self._world: World | None = None
+        self.closed = False
+        self.task = task_cls(spec.task, self.num_boats, spec.physics)
+        self._renderers: dict = {}
+        self._foam = None  # the renderers' shared foam history
+        o = spec.options
+        self.action_space = (
+            gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+            if o.action_type == "continuous"
+            else gym.spaces.Discrete(15)
+        )
+        state_space = gym.spaces.Box(-np.inf, np.inf, (self.task.obs_dim,), np.float32)
+        pix_space = gym.spaces.Box(0, 255, (o.pixel_height, o.pixel_width, 3), np.uint8)
+        self.observation_space = {
+            "state": state_space,
+            "pixels": pix_space,
+            "dict": gym.spaces.Dict({"state": state_space, "pixels": pix_space}),
+        }[o.obs_type]
+
+    @property
+    def world(self) -> World:
+        """The simulated world, built (and Taichi started) on first use."""
+        if self.closed:
+            raise RuntimeError(
+                "this boat_gym env is closed; make a new one with gymnasium.make(...)"
+            )
+        if self._world is None:
+            from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
+
+            spec = self.spec
+            self._world = build_world(
+                self.num_boats,
+                spec.sea,
+                spec.boat,
+                spec.physics,
+                shared_water=self.shared_water,
+                max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
+                max_peak_period=spec.randomization.sea_tp[1] if spec.randomization.sea_tp else None,
+                max_com_shift=max_com_shift(spec.randomization),
+            )
+        else:
+            from boat_gym import backend
+
+            backend._check_process()
+        return self._world
+
+    def __getstate__(self):
+        raise TypeError(NO_COPY_MESSAGE)
+
+    @property
+    def control_dt(self) -> float:
+        return self.spec.physics.control_dt
+
+    def reset_boats(self, idx, rngs, options: dict | None = None) -> None:
+        """Randomise, restart the clocks of and place boats ``idx``."""
+        from boat_gym.envs.randomize import apply_randomization
+
+        idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
+        apply_randomization(self.world, idx, rngs, self.spec, options, redraw=not self.shared_water)
+        worlds = np.unique(self.world.world_of_boat[idx])
+        if not self.shared_water:
+            self.world.reset_worlds(worlds)
+        self.task.reset(idx, rngs, self.world)
+
+    def step(self, actions: np.ndarray):
+        """One control step of every boat with ``(B, 2)`` [throttle, rudder]."""
+        self.world.set_controls(actions[:, 0], actions[:, 1])
+        self.world.step()
+        return self.task.evaluate(self.world, actions)
+
+    def observations(self, boats=None):
+        """Batched observations in the configured mode."""
+        t = self.spec.options.obs_type
+        state = None
+        if t in ("state", "dict"):
+            state = self.task.observe(self.world)
+            state = np.nan_to_num(state, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+            if t == "state":
+                return state
+        o = self.spec.options
+        pixels = np.stack(
+            [self.render_frame(b, o.pixel_width, o.pixel_height) for b in range(self.num_boats)]
+        )
+        return pixels if t == "pixels" else {"state": state, "pixels": pixels}
+
+    def infos(self, terms: dict, success: np.ndarray, reason: np.ndarray) -> dict:
+        """Batched info: every entry has a leading boat dimension."""
+        w = self.world
+        f = w.forces()
+        info = {
+            "position": w.position().copy(),
+            "velocity": w.velocity().copy(),
+            "orientation": w.orientation().copy(),
+            "angular_velocity": w.angular_velocity().copy(),
+            "submerged_volume": w.submerged_volume().copy(),
+            "forces": {
+                k: f[k].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")
+            },
+            "is_success": np.asarray(success, dtype=bool).copy(),
+            "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
+            "time": w.time[w.world_of_boat].copy(),
+            "num_wave_particles": self.wave_particles(),
+        }
+        info.update(
+            {f"reward_{k}": np.asarray(v, dtype=np.float64).copy() for k, v in terms.items()}
+        )
+        info.update(self.task.task_info())
+        return info
+
+    def zero_terms(self) -> dict:
+        return {k: np.zeros(self.num_boats) for k in self.task.reward_terms}
+
+    def wave_particles(self) -> np.ndarray:
+        """Live wave particles of each boat's world, ``(B,)`` int."""
+        wake = self.world.water.wake
+        n = np.asarray(getattr(wake, "num_particles", np.zeros(1)), dtype=np.int64).ravel()
+        if n.size == 1:
+            return np.full(self.num_boats, int(n[0]))
+        return n[self.world.world_of_boat]
+
+    def render_frame(
+        self, b: int, width: int, height: int, camera=None, hud: bool = False
+    ) -> np.ndarray:
+        """One uint8 (height, width, 3) frame centred on boat ``b``."""
+        from boat_gym.render import Camera, FoamStore, Renderer
+
+        if self._foam is None:
+            self._foam = FoamStore()
+        key = (width, height)
+        if key not in self._renderers:
+            h = self.world.hull
+            self._renderers[key] = Renderer(
+                width, height, h.vertices, h.faces, foam_store=self._foam
+            )
+        o = self.spec.options
+        cam = camera or Camera(
+            mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
+        )
+        hud_lines = self.hud(b) if hud else None
+        w = self.world
+        w.advance_ambient(0.0)
+        return self._renderers[key].render(
+            w.water,
+            w.state_np,
+            cam,
+            boat_index=b,
+            markers=self.task.markers(b),
+            hud=hud_lines,
+            throttle=w.controls_applied()[:, 0],
+            time=float(w.time[w.world_of_boat[b]]),
+        )
+
+    def hud(self, b: int) -> dict:
+        s = self.world.state_np[b]
+        e = euler_from_quat(s[3:7])
+        thr, rud = self.world.controls_applied()[b]
+        return {
+            "speed": f"{np.linalg.norm(s[7:9]):5.2f} m/s",
+            "heading": f"{math.degrees(e[2]) % 360:5.1f} deg",
+            "throttle": f"{thr:+.2f}",
+            "rudder": f"{rud:+.2f}",
+        }
+
+    def close(self) -> None:
+        """Free the world and the renderers; later resets and steps raise.
+        Safe to call more than once."""
+        self._renderers.clear()
+        self._foam = None
+        self._world = None
+        self.closed = True
+
+
+def unbatch(info: dict, b: int = 0) -> dict:
+    """Entry ``b`` of a batched info dict, with Python scalars."""
+    out = {}
+    for k, v in info.items():
+        if isinstance(v, dict):
+            out[k] = unbatch(v, b)
+        else:
+            x = v[b]
+            if isinstance(x, np.generic):
+                x = x.item()
+            elif isinstance(x, np.ndarray):
+                x = x.copy()
+            out[k] = x
+    return out

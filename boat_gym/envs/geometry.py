@@ -1,0 +1,21 @@
+"""Attitude and frame helpers the tasks build observations from (numpy only)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["euler_from_quat", "body_frame"]
+
+
+def euler_from_quat(q: np.ndarray) -> np.ndarray:
+    """(roll, pitch, yaw) in rad of (..., 4) quaternions, R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    w, x, y, z = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return np.stack([roll, pitch, yaw], axis=-1)
+
+
+def body_frame(R: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """World vectors (B, ..., 3) expressed in the body frames R (B, 3, 3)."""
+    return np.einsum("bji,b...j->b...i", R, vectors)

@@ -1,0 +1,159 @@
+"""An env's configuration: its sections and how keywords and YAML resolve into them.
+
+Every env keyword belongs to one of the sections
+:class:`~boat_gym.config.SeaConfig` (sea state, wind, wake),
+:class:`~boat_gym.config.BoatConfig` (hull, mass, engine),
+:class:`~boat_gym.config.PhysicsConfig` (given as ``physics={...}``),
+:class:`RandomizationConfig` (``randomization={...}``), :class:`EnvOptions`
+(observation / action modes, rendering) or the task's own config. A YAML file
+(``config="configs/env/waypoint.yaml"``) gives the same keys; keywords
+override it (:func:`resolve_config`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from boat_gym.config import (
+    BoatConfig,
+    PhysicsConfig,
+    SeaConfig,
+    _Validated,
+    from_dict,
+    load_yaml,
+    param,
+    suggest,
+)
+
+__all__ = ["EnvOptions", "RandomizationConfig", "EnvSpec", "resolve_config"]
+
+
+@dataclass(frozen=True)
+class EnvOptions(_Validated):
+    """Observation and action modes, rendering."""
+
+    obs_type: str = param(
+        "state",
+        "",
+        "observation: state vector, pixels, or both",
+        choices=("state", "pixels", "dict"),
+    )
+    action_type: str = param(
+        "continuous", "", "continuous Box(2) or Discrete(15)", choices=("continuous", "discrete")
+    )
+    render_width: int = param(640, "px", "rgb_array frame width", 16, 4096)
+    render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
+    pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
+    pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
+    camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
+    camera_distance: float = param(14.0, "m", "chase camera distance", 1.0, 500.0)
+    camera_pitch: float = param(0.35, "rad", "chase camera elevation", 0.0, 1.55)
+    camera_yaw: float = param(0.0, "rad", "chase camera azimuth relative to the heading", -7.0, 7.0)
+
+
+@dataclass(frozen=True)
+class RandomizationConfig(_Validated):
+    """Ranges drawn uniformly at every reset (domain randomisation); equal
+    bounds switch a parameter's randomisation off."""
+
+    mass_scale: tuple = param(
+        (1.0, 1.0), "", "factor on the hull's mass and inertia", 0.2, 5.0, length=2
+    )
+    com_shift_x: tuple = param((0.0, 0.0), "m", "centre-of-mass shift forward", -5.0, 5.0, length=2)
+    com_shift_y: tuple = param((0.0, 0.0), "m", "centre-of-mass shift to port", -5.0, 5.0, length=2)
+    com_shift_z: tuple = param((0.0, 0.0), "m", "centre-of-mass shift upward", -5.0, 5.0, length=2)
+    thrust_scale: tuple = param((1.0, 1.0), "", "factor on thrust_max", 0.0, 5.0, length=2)
+    current_speed: tuple = param(
+        (0.0, 0.0), "m/s", "water current speed (random direction)", 0.0, 5.0, length=2
+    )
+    wind_speed: tuple | None = param(
+        None, "m/s", "wind speed range (None: the sea config's)", 0.0, 40.0, length=2
+    )
+    wind_direction: tuple | None = param(
+        None, "rad", "wind direction range (None: fixed)", -7.0, 7.0, length=2
+    )
+    sea_state: tuple | None = param(None, "", "sea-state code range (None: fixed)", 0, 6, length=2)
+    sea_hs: tuple | None = param(
+        None,
+        "m",
+        "significant wave height range of the sea= spectrum (None: fixed)",
+        0.01,
+        30.0,
+        length=2,
+    )
+    sea_tp: tuple | None = param(
+        None, "s", "peak period range of the sea= spectrum (None: fixed)", 0.5, 60.0, length=2
+    )
+    sea_direction: tuple | None = param(
+        None, "rad", "wave direction range of the sea= spectrum (None: fixed)", -7.0, 7.0, length=2
+    )
+
+
+@dataclass(frozen=True)
+class EnvSpec:
+    """All the validated sections of one env's configuration."""
+
+    sea: SeaConfig
+    boat: BoatConfig
+    physics: PhysicsConfig
+    randomization: RandomizationConfig
+    options: EnvOptions
+    task: object
+
+    def to_dict(self) -> dict:
+        return {
+            k: dataclasses.asdict(getattr(self, k))
+            for k in ("sea", "boat", "physics", "randomization", "options", "task")
+        }
+
+
+_FLAT_SECTIONS = (("sea", SeaConfig), ("boat", BoatConfig), ("options", EnvOptions))
+
+
+def resolve_config(task_config_cls, config=None, **kwargs) -> EnvSpec:
+    """Merge a YAML file (or mapping) and keyword overrides into an :class:`EnvSpec`.
+
+    Flat keys go to the section that declares them; ``physics`` and
+    ``randomization`` take mappings. Unknown keys raise ValueError naming them.
+    A task's own defaults of env keys (the config class's ``env_defaults``,
+    e.g. a rougher sea) sit below the file and the keywords.
+    """
+    data: dict = dict(getattr(task_config_cls, "env_defaults", {}))
+    if config is not None:
+        data.update(load_yaml(config) if not isinstance(config, dict) else dict(config))
+    for k in ("physics", "randomization"):
+        if k in kwargs and k in data and isinstance(data[k], dict) and isinstance(kwargs[k], dict):
+            kwargs[k] = {**data[k], **kwargs[k]}
+    data.update(kwargs)
+    sections: dict[str, dict] = {"sea": {}, "boat": {}, "options": {}, "task": {}}
+    task_fields = {f.name for f in dataclasses.fields(task_config_cls)}
+    owners = {f.name: name for name, cls in _FLAT_SECTIONS for f in dataclasses.fields(cls)}
+    physics = data.pop("physics", None) or {}
+    rand = data.pop("randomization", None) or {}
+    if not isinstance(physics, dict):
+        raise ValueError(f"physics must be a mapping of PhysicsConfig keys, got {physics!r}")
+    if not isinstance(rand, dict):
+        raise ValueError(f"randomization must be a mapping, got {rand!r}")
+    unknown = []
+    for key, value in data.items():
+        if key in task_fields:
+            sections["task"][key] = value
+        elif key in owners:
+            sections[owners[key]][key] = value
+        else:
+            unknown.append(key)
+    if unknown:
+        allowed = sorted(set(owners) | task_fields | {"physics", "randomization", "config"})
+        raise ValueError(
+            f"unknown env key(s) {sorted(unknown)}{suggest(sorted(unknown), allowed)}; "
+            f"allowed keys: {allowed}"
+        )
+    return EnvSpec(
+        sea=from_dict(SeaConfig, sections["sea"]),
+        boat=from_dict(BoatConfig, sections["boat"]),
+        physics=from_dict(PhysicsConfig, physics),
+        randomization=from_dict(RandomizationConfig, rand),
+        options=from_dict(EnvOptions, sections["options"]),
+        task=from_dict(task_config_cls, sections["task"]),
+    )

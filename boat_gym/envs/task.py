@@ -1,0 +1,119 @@
+"""The task interface: one kind of mission for a batch of B boats.
+
+A :class:`Task` holds the logic of a mission, vectorised in numpy over the B
+boats of a :class:`boat_gym.world.World`: initial states, observations,
+rewards, termination. The single env and the vector env run the same task code.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from boat_gym.config import PhysicsConfig
+from boat_gym.envs.geometry import body_frame, euler_from_quat
+from boat_gym.world import World, quat_to_matrix
+
+__all__ = ["REASONS", "Task"]
+
+REASONS = ("", "success", "capsized", "out_of_area", "physics_error", "path_end")
+
+
+class Task:
+    """Vectorised task logic for B boats. Subclasses define the config class,
+    the observation layout and the reward."""
+
+    config_cls: type = None
+    #: names of the state-observation entries (with units), in order
+    obs_names: tuple[str, ...] = ()
+    reward_terms: tuple[str, ...] = ()
+
+    def __init__(self, config, num_boats: int, physics: PhysicsConfig) -> None:
+        self.config = config
+        self.num_boats = num_boats
+        self.physics = physics
+        self.prev_velocity = np.zeros((num_boats, 3))
+        self.vertical_accel = np.zeros(num_boats)
+
+    @property
+    def obs_dim(self) -> int:
+        return len(self.obs_names)
+
+    # subclasses -----------------------------------------------------------
+    def reset(self, idx: np.ndarray, rngs: list, world: World) -> None:
+        """Choose initial states (and goals) for boats ``idx``; place them."""
+        raise NotImplementedError
+
+    def observe(self, world: World) -> np.ndarray:
+        raise NotImplementedError
+
+    def evaluate(self, world: World, actions: np.ndarray):
+        """Returns (reward (B,), terms {name: (B,)}, success (B,) bool,
+        done (B,) bool, reason (B,) int index into REASONS)."""
+        raise NotImplementedError
+
+    def markers(self, b: int) -> dict:
+        return {}
+
+    def task_info(self) -> dict:
+        """Batched task-specific info entries ((B, ...) arrays)."""
+        return {}
+
+    # shared helpers -------------------------------------------------------
+    def base_observation(self, world: World) -> tuple[np.ndarray, np.ndarray]:
+        """Body-frame velocities and rates, attitude sin/cos: (B, 12) and R."""
+        s = world.state_np
+        R = quat_to_matrix(s[:, 3:7])
+        v_b = body_frame(R, s[:, 7:10])
+        w_b = body_frame(R, s[:, 10:13])
+        e = euler_from_quat(s[:, 3:7])
+        att = np.stack(
+            [
+                np.sin(e[:, 0]),
+                np.cos(e[:, 0]),
+                np.sin(e[:, 1]),
+                np.cos(e[:, 1]),
+                np.sin(e[:, 2]),
+                np.cos(e[:, 2]),
+            ],
+            axis=1,
+        )
+        return np.concatenate([v_b, w_b, att], axis=1), R
+
+    def place_level(
+        self,
+        world: World,
+        idx: np.ndarray,
+        xy: np.ndarray,
+        yaw: np.ndarray,
+        speed: np.ndarray | None = None,
+    ) -> None:
+        """Put boats level at their floating height over the local surface."""
+        z_eq, a_wp = world.equilibrium_height()
+        ms = world.bp_np[idx, 0] / world.hull.mass
+        # heavier boats sit deeper: linear waterplane correction
+        z = z_eq - (ms - 1.0) * world.hull.mass / (world.physics.rho * max(a_wp, 1e-6))
+        pts = np.zeros((world.num_boats, 1, 2))
+        pts[idx, 0] = xy
+        h = world.surface_height(pts)[idx, 0]
+        q = np.stack(
+            [np.cos(yaw / 2), np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2)], axis=1
+        )
+        vel = None
+        if speed is not None:
+            vel = np.stack([speed * np.cos(yaw), speed * np.sin(yaw), np.zeros_like(yaw)], axis=1)
+        world.set_state(idx, np.column_stack([xy, z + h]), q, vel)
+        self.prev_velocity[idx] = 0.0 if vel is None else vel
+        self.vertical_accel[idx] = 0.0
+
+    def update_motion(self, world: World) -> None:
+        v = world.velocity()
+        self.vertical_accel = (v[:, 2] - self.prev_velocity[:, 2]) / self.physics.control_dt
+        self.prev_velocity = v.copy()
+
+    @staticmethod
+    def capsized(world: World, limit_deg: float) -> np.ndarray:
+        """Boats whose body z axis is tilted more than ``limit_deg`` from vertical."""
+        R = quat_to_matrix(world.orientation())
+        return R[:, 2, 2] < math.cos(math.radians(limit_deg))
