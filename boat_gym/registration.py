@@ -6,7 +6,7 @@ import gymnasium as gym
 
 #: (id, entry point, vector entry point, max_episode_steps)
 _ENVS = (
-    ("boat_gym/Waypoint-v0", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.vector:WaypointVectorEnv", 600),
+    ("boat_gym/Waypoint-v0", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.waypoint:WaypointVectorEnv", 600),
     ("boat_gym/PathFollow-v0", "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600),
     ("boat_gym/StationKeeping-v0", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),

@@ -278,6 +278,17 @@ def validate_hyperparams(hp: dict, source: str = "config") -> dict:
     return out
 
 
+def parse_overrides(items: list[str] | None, what: str = "--hyperparams") -> dict:
+    """``["key:value", ...]`` (values as YAML: ``0.01``, ``true``, ``[64, 64]``) -> dict."""
+    out = {}
+    for item in items or []:
+        key, sep, value = item.partition(":")
+        if not sep or not key:
+            raise ValueError(f"{what}: expected key:value, got {item!r}")
+        out[key.strip()] = yaml.safe_load(value) if value.strip() else None
+    return out
+
+
 def load_config(path: str | os.PathLike, env_id: str | None = None) -> tuple[str, dict]:
     """Read a zoo-style YAML file; returns ``(env_id, hyperparameters)``.
 

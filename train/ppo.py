@@ -36,13 +36,13 @@ if __package__ in (None, ""):  # run as a script: make `train` importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np
-import yaml
 
 from train.common import (
     REPO_ROOT,
     load_config,
     model_files,
     normalize_kwargs,
+    parse_overrides,
     ppo_kwargs,
     save_config,
     set_torch_threads,
@@ -291,17 +291,6 @@ def _versions() -> dict:
         "gymnasium": gymnasium.__version__,
         "numpy": np.__version__,
     }
-
-
-def parse_overrides(items: list[str] | None, what: str = "--hyperparams") -> dict:
-    """``["key:value", ...]`` (values as YAML: ``0.01``, ``true``, ``[64, 64]``) -> dict."""
-    out = {}
-    for item in items or []:
-        key, sep, value = item.partition(":")
-        if not sep or not key:
-            raise ValueError(f"{what}: expected key:value, got {item!r}")
-        out[key.strip()] = yaml.safe_load(value) if value.strip() else None
-    return out
 
 
 def main(argv: list[str] | None = None) -> Path:

@@ -38,7 +38,13 @@ if __package__ in (None, ""):  # run as a script: make `train` importable
 
 import numpy as np
 
-from train.common import DEFAULT_ENV_ID, DEFAULT_MODEL_DIR, REPO_ROOT, load_policy
+from train.common import (
+    DEFAULT_ENV_ID,
+    DEFAULT_MODEL_DIR,
+    REPO_ROOT,
+    load_policy,
+    parse_overrides,
+)
 
 __all__ = ["POLICIES", "scripted_action", "make_actor", "rollout_frames", "record", "main"]
 
@@ -207,8 +213,6 @@ class _Counter:
 
 
 def main(argv: list[str] | None = None) -> tuple[str, int]:
-    from train.ppo import parse_overrides
-
     ap = argparse.ArgumentParser(
         description="Record a video (H.264 mp4, or a GIF) of a boat_gym rollout (chase camera, HUD).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,

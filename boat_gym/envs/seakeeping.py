@@ -8,9 +8,11 @@ from typing import ClassVar
 import numpy as np
 
 from boat_gym.config import _Validated, param
-from boat_gym.envs.base import BoatEnv, Task, euler_from_quat
+from boat_gym.envs.env import BoatEnv
+from boat_gym.envs.geometry import euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.randomize import document_reset_options
+from boat_gym.envs.task import Task
 from boat_gym.envs.vector import BoatVectorEnv
 
 __all__ = [

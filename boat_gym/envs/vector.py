@@ -10,6 +10,10 @@ or one sea shared by every boat with ``shared_water=True``.
 Sub-env ``i`` seeded with ``seed + i`` reproduces a single env seeded with
 ``seed + i`` (same initial state, same sea, same rollout under the same
 actions) within float tolerance.
+
+Each task's vector env is a subclass naming its task, kept in the task's
+module next to the single env (``boat_gym.envs.waypoint.WaypointVectorEnv``,
+...), as Gymnasium keeps ``CartPoleVectorEnv`` in ``cartpole.py``.
 """
 
 from __future__ import annotations
@@ -24,9 +28,8 @@ from boat_gym.envs.actions import validate_actions
 from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
 from boat_gym.envs.env import _warn_no_render_mode
 from boat_gym.envs.spec import resolve_config
-from boat_gym.envs.waypoint import WaypointTask
 
-__all__ = ["BoatVectorEnv", "WaypointVectorEnv", "make_vector"]
+__all__ = ["BoatVectorEnv", "make_vector"]
 
 
 class BoatVectorEnv(VectorEnv):
@@ -221,14 +224,18 @@ class BoatVectorEnv(VectorEnv):
         return out
 
 
-class WaypointVectorEnv(BoatVectorEnv):
-    """Native vector env of ``boat_gym/Waypoint-v0`` (see :class:`boat_gym.envs.waypoint.WaypointEnv`)."""
-
-    task_cls = WaypointTask
-
-
 def make_vector(env_id: str, num_envs: int, **kwargs) -> BoatVectorEnv:
     """Shorthand for ``gymnasium.make_vec(env_id, num_envs, vectorization_mode="vector_entry_point")``."""
     return gym.make_vec(
         env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs
     )
+
+
+def __getattr__(name: str):
+    # each task's vector env lives in the task's module; this name stays
+    # importable from here for code written before the move
+    if name == "WaypointVectorEnv":
+        from boat_gym.envs.waypoint import WaypointVectorEnv
+
+        return WaypointVectorEnv
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

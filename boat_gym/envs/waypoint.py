@@ -7,10 +7,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from boat_gym.config import _Validated, param
-from boat_gym.envs.base import BoatEnv, Task, body_frame
+from boat_gym.envs.env import BoatEnv
+from boat_gym.envs.geometry import body_frame
 from boat_gym.envs.randomize import document_reset_options
+from boat_gym.envs.task import Task
+from boat_gym.envs.vector import BoatVectorEnv
 
-__all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv"]
+__all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv", "WaypointVectorEnv"]
 
 
 @dataclass(frozen=True)
@@ -250,5 +253,11 @@ class WaypointEnv(BoatEnv):
 
     * v0: initial release.
     """
+
+    task_cls = WaypointTask
+
+
+class WaypointVectorEnv(BoatVectorEnv):
+    """Native vector env of ``boat_gym/Waypoint-v0`` (see :class:`WaypointEnv`)."""
 
     task_cls = WaypointTask
