@@ -81,6 +81,7 @@ def main() -> None:
     info = backend.init(arch=args.arch)
     from boat_gym.water import fft as tfft
     from boat_gym.water import ocean as oc
+    from boat_gym.water import ocean_fft
     from boat_gym.water import ocean_kernels as ok
 
     try:
@@ -99,7 +100,7 @@ def main() -> None:
         "worlds": w,
         "reps": args.reps,
         "mallopt": args.mallopt,
-        "default_backend": oc._resolve_backend("auto"),
+        "default_backend": ocean_fft.resolve_backend("auto"),
         "sizes": {},
     }
     for n in args.sizes:
@@ -146,19 +147,23 @@ def main() -> None:
                 key = f"update_{be}{'_normals' if normals else ''}_ms"
                 row[key] = _median_ms(step, reps)
                 if be != "taichi" and not normals:
-                    resf = sea._res_c.view(real).reshape(-1)
+                    tr = sea._transform
+                    resf = tr.res_c.view(real).reshape(-1)
                     ev_args = (2 * np.pi / sea.patch_size, sea.gravity, sea.choppiness, sea._lg)
                     row[f"{be}_evolve_ms"] = _median_ms(
-                        lambda sea=sea, ev_args=ev_args: (sea._evolve_host(ev_args), ti.sync()),
+                        lambda sea=sea, tr=tr, ev_args=ev_args: (
+                            tr.evolve(sea._h0, sea._times, ev_args),
+                            ti.sync(),
+                        ),
                         reps,
                     )
-                    if sea._in_place:
+                    if tr.in_place:
                         # the FFT transforms the maps in place: nothing to hand off
                         row[f"{be}_handoff_kernel_ms"] = 0.0
                     else:
                         row[f"{be}_handoff_kernel_ms"] = _median_ms(
-                            lambda sea=sea, resf=resf: (
-                                ok.unpack(resf, sea.maps, sea._lg, sea._planar, sea._serial),
+                            lambda sea=sea, tr=tr, resf=resf: (
+                                ok.unpack(resf, sea.maps, sea._lg, tr.planar, tr.serial),
                                 ti.sync(),
                             ),
                             reps,

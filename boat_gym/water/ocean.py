@@ -29,21 +29,8 @@ flattens troughs. (Tessendorf's ``-i`` with ``x + lambda D`` does the
 opposite for lambda > 0.) ``dh/dt`` is spectral:
 ``d/dt h(k, t) = -i w (h0(k) e^{-i w t} - conj(h0(-k)) e^{i w t})``.
 
-**Per update** (``advance``), with the default ``fft_backend`` on the CPU:
-numpy's SIMD float32 trig computes the phasors ``e^{-i w t}`` (one per
-Hermitian pair of modes), one evolution kernel writes the spectra of ``h + i dh/dt`` and ``Dx + i Dy``
-(two real fields packed in each complex transform) into ``maps`` itself
-(on the CPU the maps are a numpy array, a zero-copy kernel argument, and
-their ``[h, dh/dt, Dx, Dy]`` layout is exactly the two packed complex
-fields), and scipy's pocketfft transforms them in place (two ``ifft2`` per
-world): no hand-off copy. numpy's pocketfft (``fft_backend="numpy"``, faster
-on planar fields and unable to transform in place) works on a planar host
-array, and one kernel interleaves its result into ``maps`` (the hand-off).
-With ``normals=True`` one more kernel computes the normal map: 1-3 launches,
-whatever W. Below ``SERIAL_MAX_POINTS`` grid points these kernels run on one
-thread (waking the thread pool costs more than the work). With ``fft_backend="taichi"`` it is one launch (evolution, all Stockham
-stages of :mod:`boat_gym.water.fft`, the last stage writing ``maps``), plus
-the normals.
+**Per update** (``advance``): the FFT backend (:mod:`boat_gym.water.ocean_fft`)
+fills ``maps``; with ``normals=True`` one more kernel computes the normal map.
 
 **Time precision.** Phases ``w t`` are formed in the simulator precision: in
 f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
@@ -58,115 +45,18 @@ from boat_gym.water import fft as _fft
 from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
 from boat_gym.water import surface
+from boat_gym.water.ocean_fft import FFT_BACKENDS, make_fft, resolve_backend
+from boat_gym.water.per_world import own_stream, per_world, per_world_spectra, world_rngs
 from boat_gym.water.spectrum import check_real
 
 __all__ = ["Ocean", "FFT_BACKENDS", "DEFAULT_RESOLUTION"]
 
-#: accepted ``fft_backend`` values
-FFT_BACKENDS = ("auto", "taichi", "numpy", "scipy")
 #: default grid size N
 DEFAULT_RESOLUTION = 256
 #: on the CPU, the per-update kernels of an ocean with at most this many grid
 #: points in all (W N^2) run on one thread: waking the thread pool costs
 #: ~0.1 ms, more than these loops take at that size
 SERIAL_MAX_POINTS = 1 << 16
-#: from this many grid points in all (W N^2), scipy's FFT runs on every core
-PARALLEL_FFT_POINTS = 1 << 16
-
-
-# --------------------------------------------------------------------------- helpers
-
-
-def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
-    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64, checked."""
-    if np.ndim(value) == 0:
-        return np.full(num, check_real(name, value, lo, hi))
-    vals = list(np.asarray(value, dtype=object).reshape(-1))
-    if len(vals) != num:
-        raise ValueError(f"{name} must be a scalar or have {num} entries (one per world)")
-    return np.array([check_real(name, v, lo, hi) for v in vals], dtype=np.float64)
-
-
-def _per_world_spectra(spectrum, num: int) -> list:
-    """``spectrum`` (None, a SeaSpectrum, or a sequence of ``num`` of them and
-    Nones) as a list of ``num`` entries."""
-    from boat_gym.water.spectra import SeaSpectrum
-
-    if spectrum is None or isinstance(spectrum, SeaSpectrum):
-        return [spectrum] * num
-    items = list(spectrum)
-    if len(items) != num:
-        raise ValueError(
-            f"spectrum must be one SeaSpectrum or {num} (one per world), got {len(items)}"
-        )
-    for sp in items:
-        if sp is not None and not isinstance(sp, SeaSpectrum):
-            raise ValueError(
-                f"spectrum entries must be SeaSpectrum or None, got {type(sp).__name__}"
-            )
-    return items
-
-
-def _own_stream(seed) -> np.random.Generator:
-    """The ocean's own stream for ``reset(seed=None)``: reproducible from an int
-    seed (distinct from the per-world streams), the caller's Generator itself,
-    or fresh OS entropy."""
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0:
-        return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(0xB0A7,)))
-    return np.random.default_rng()
-
-
-def _world_rngs(seed, count: int, fallback: np.random.Generator) -> list:
-    """One numpy Generator per world being drawn.
-
-    ``seed``: None (draw from ``fallback``), an int / SeedSequence (used as is
-    for one world, spawned into ``count`` independent streams for several), a
-    Generator (shared: worlds draw from it in order), or a sequence of
-    ``count`` of these.
-    """
-    if seed is None:
-        return [fallback] * count
-    if isinstance(seed, np.random.Generator):
-        return [seed] * count
-    if isinstance(seed, (int, np.integer, np.random.SeedSequence)) and not isinstance(seed, bool):
-        if isinstance(seed, (int, np.integer)) and seed < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {seed}")
-        if count == 1:
-            return [np.random.default_rng(seed)]
-        ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(int(seed))
-        return [np.random.default_rng(s) for s in ss.spawn(count)]
-    try:
-        seeds = list(seed)
-    except TypeError:
-        raise ValueError(
-            "seed must be None, a non-negative int, a numpy Generator or SeedSequence, "
-            f"or a sequence of {count} of these, got {seed!r}"
-        ) from None
-    if len(seeds) != count:
-        raise ValueError(f"seed must have {count} entries (one per world), got {len(seeds)}")
-    return [_world_rngs(s, 1, fallback)[0] for s in seeds]
-
-
-def _resolve_backend(choice: str) -> str:
-    if choice not in FFT_BACKENDS:
-        raise ValueError(f"fft_backend must be one of {FFT_BACKENDS}, got {choice!r}")
-    if choice == "scipy":
-        try:
-            import scipy.fft  # noqa: F401
-        except ImportError:
-            raise ValueError("fft_backend='scipy' needs scipy, which is not installed") from None
-    if choice != "auto":
-        return choice
-    if not backend.active().on_cpu:
-        return "taichi"  # a GPU: the host FFT would add two device-host copies
-    try:
-        import scipy.fft  # noqa: F401
-
-        return "scipy"
-    except ImportError:
-        return "numpy"
 
 
 # --------------------------------------------------------------------------- the ocean
@@ -273,9 +163,9 @@ class Ocean:
             raise ValueError(f"interpolation_gain must be a bool, got {interpolation_gain!r}")
         self.interpolation_gain = bool(interpolation_gain)
         self._gain = _spec.bilinear_gain(self.resolution)
-        self.wind_speed = _per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
-        self.wind_direction = _per_world("wind_direction", wind_direction, self.num_worlds)
-        self.spectra = _per_world_spectra(spectrum, self.num_worlds)
+        self.wind_speed = per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
+        self.wind_direction = per_world("wind_direction", wind_direction, self.num_worlds)
+        self.spectra = per_world_spectra(spectrum, self.num_worlds)
         if patch_size is None:
             patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
             if any(sp is not None for sp in self.spectra):
@@ -289,16 +179,13 @@ class Ocean:
                     ]
                 )
         self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
-        self.fft_backend = _resolve_backend(fft_backend)
+        self.fft_backend = resolve_backend(fft_backend)
         self._real = backend.real_np()
         # small batches: one thread (waking the CPU thread pool costs more than the loop)
         self._serial = bool(
             backend.active().on_cpu and self.num_worlds * self.resolution**2 <= SERIAL_MAX_POINTS
         )
-        self._cplx = np.complex64 if self._real == np.float32 else np.complex128
-        # numpy >= 2 can write the FFT into a preallocated array
-        self._np_out = {}
-        self._rng = _own_stream(seed)
+        self._rng = own_stream(seed)
         self._allocate(bool(normals))
         self.time = np.zeros(self.num_worlds)
         self._h0_c = np.zeros((self.num_worlds, self.resolution, self.resolution), np.complex128)
@@ -380,51 +267,9 @@ class Ocean:
         self._h0_host = np.zeros((w, n, n, 4), self._real)
         self._times = np.zeros(w, self._real)
         self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None
-        if self.fft_backend == "taichi":
-            self._tw = ti.ndarray(real, (2 * n,))
-            self._tw.from_numpy(_fft.twiddle_table(n, self._real).reshape(-1))
-            self._buf_a = ti.ndarray(real, (size,))
-            self._buf_b = ti.ndarray(real, (size,))
-        else:
-            # numpy.fft is faster on planar fields, scipy.fft on the interleaved maps layout
-            self._planar = self.fft_backend == "numpy"
-            shape = (w, 2, n, n) if self._planar else (w, n, n, 2)
-            # scipy on host maps: the spectra are written into maps and transformed
-            # in place (the maps layout is the two packed complex fields), no hand-off
-            self._in_place = not self._planar and isinstance(self.maps, np.ndarray)
-            if self._in_place:
-                self._spec_c = self.maps.view(self._cplx)
-            else:
-                self._spec_c = np.zeros(shape, self._cplx)
-            self._spec_f = self._spec_c.view(self._real).reshape(-1)
-            self._res_c = np.zeros(shape, self._cplx)
-            if self._planar and int(np.__version__.split(".")[0]) >= 2:
-                self._np_out = {"out": self._res_c}
-            if self.fft_backend == "scipy":
-                import scipy.fft
-
-                self._scipy_fft = scipy.fft
-                # threads pay from ~2^16 grid points in all (e.g. 256^2, or 16 x 64^2)
-                self._fft_workers = backend.cpu_threads() if w * n * n >= PARALLEL_FFT_POINTS else 1
-            # phasors by numpy's SIMD float32 trig (its float64 trig is scalar: f64
-            # runs keep the in-kernel trig); w(k) of each Hermitian pair, kernel order
-            self._host_trig = self._real == np.float32
-            if self._host_trig:
-                kx, ky = _spec.wave_vectors(n, self.patch_size)
-                k = np.hypot(kx, ky)[: n // 2].reshape(-1)
-                pairs = k.size
-                self._omega_pairs = np.sqrt(self.gravity * k).astype(self._real)
-                self._phase = np.zeros((w, pairs), self._real)
-                inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
-                self._cs_flat = np.zeros(2 * w * pairs + 3 * pairs, self._real)
-                self._cs = self._cs_flat[: 2 * w * pairs].reshape(2, w, pairs)
-                self._cs_flat[2 * w * pairs :] = np.concatenate(
-                    [
-                        self._omega_pairs,
-                        kx[: n // 2].reshape(-1) * inv_k,
-                        ky[: n // 2].reshape(-1) * inv_k,
-                    ]
-                )
+        self._transform = make_fft(
+            self.fft_backend, self.maps, w, n, self.patch_size, self.gravity, self._serial
+        )
 
     def _set_amplitudes(self, worlds: np.ndarray, h0: np.ndarray) -> None:
         """Store h0 of ``worlds`` (host copy + device upload); zero k = 0 and Nyquist."""
@@ -441,7 +286,7 @@ class Ocean:
         self._design_hs[worlds] = 4.0 * np.sqrt(var)
 
     def _draw(self, worlds: np.ndarray, seed) -> None:
-        rngs = _world_rngs(seed, len(worlds), self._rng)
+        rngs = world_rngs(seed, len(worlds), self._rng)
         h0 = np.empty((len(worlds), self.resolution, self.resolution), np.complex128)
         hs = np.empty(len(worlds))
         for a, (w, rng) in enumerate(zip(worlds, rngs, strict=True)):
@@ -531,14 +376,14 @@ class Ocean:
             ]
             wind_speed = winds if np.ndim(sea_state) > 0 else winds[0]
         # validate everything before changing any state
-        speed = None if wind_speed is None else _per_world("wind_speed", wind_speed, idx.size, 0.0)
+        speed = None if wind_speed is None else per_world("wind_speed", wind_speed, idx.size, 0.0)
         direction = (
             None
             if wind_direction is None
-            else _per_world("wind_direction", wind_direction, idx.size)
+            else per_world("wind_direction", wind_direction, idx.size)
         )
-        new_spectra = None if spectrum is None else _per_world_spectra(spectrum, idx.size)
-        _world_rngs(seed, idx.size, self._rng)  # raises on a bad seed
+        new_spectra = None if spectrum is None else per_world_spectra(spectrum, idx.size)
+        world_rngs(seed, idx.size, self._rng)  # raises on a bad seed
         if speed is not None:
             self.wind_speed[idx] = speed
             for w in idx:
@@ -569,48 +414,9 @@ class Ocean:
         self._times[:] = tt
         dk = 2.0 * np.pi / self.patch_size
         args = (dk, self.gravity, self.choppiness, self._lg)
-        if self.fft_backend == "taichi":
-            K.advance_taichi(
-                self._h0, self._times, self._tw, self._buf_a, self._buf_b, self.maps, *args
-            )
-        else:
-            self._evolve_host(args)
-            if self._planar:
-                res = np.fft.ifft2(self._spec_c, norm="forward", **self._np_out)
-                if res.dtype != self._cplx:  # numpy < 2 computes in complex128
-                    res = res.astype(self._cplx)
-            else:
-                # in place (no new array, so no page faults for large batches)
-                res = self._scipy_fft.ifft2(
-                    self._spec_c,
-                    axes=(1, 2),
-                    norm="forward",
-                    overwrite_x=True,
-                    workers=self._fft_workers,
-                )
-                if self._in_place:
-                    if not np.shares_memory(res, self.maps):
-                        self._spec_c[...] = res  # a scipy that did not transform in place
-                    res = None
-            if res is not None:
-                K.unpack(
-                    res.view(self._real).reshape(-1),
-                    self.maps,
-                    self._lg,
-                    self._planar,
-                    self._serial,
-                )
+        self._transform.advance(self._h0, self._times, self.maps, args)
         if self.normal_maps is not None:
             K.normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
-
-    def _evolve_host(self, args) -> None:
-        """Host backends: the packed spectra at ``self._times`` into ``_spec_c``."""
-        if self._host_trig:
-            np.multiply(self._times[:, None], self._omega_pairs[None, :], out=self._phase)
-            np.cos(self._phase, out=self._cs[0])
-            np.sin(self._phase, out=self._cs[1])
-        phase = self._cs_flat if self._host_trig else self._times
-        K.evolve(self._h0, phase, self._spec_f, *args, self._planar, self._host_trig, self._serial)
 
     # ------------------------------------------------------------------ maps
 
