@@ -25,7 +25,8 @@ import sys
 
 import numpy as np
 
-from boat_gym.config import BoatConfig, PhysicsConfig
+from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
+from boat_gym.simulator import SimConfig
 from boat_gym.world import World
 
 DTS = (0.04, 0.02, 0.01, 0.005, 0.0025)
@@ -34,7 +35,12 @@ BOX = BoatConfig(hull="box", hull_params=dict(length=4, beam=2, depth=1), mass=2
 
 def _world(dt, boat=None, substeps=None, **physics):
     sub = substeps or max(1, round(0.1 / dt))
-    w = World(1, boat or BoatConfig(), PhysicsConfig(dt=dt, substeps=sub, **physics))
+    sim = SimConfig(
+        sea=SeaConfig(sea_state=0, wake=False),
+        boat=boat or BoatConfig(),
+        physics=PhysicsConfig(dt=dt, substeps=sub, **physics),
+    )
+    w = World.build(1, sim)
     z, q = w.equilibrium_pose()
     return w, z[0], q
 

@@ -30,6 +30,8 @@ def main() -> None:
 
     import boat_gym  # noqa: F401
     from boat_gym import backend
+    from boat_gym.config import SeaConfig
+    from boat_gym.simulator import SimConfig
     from boat_gym.world import World
 
     info = backend.init()
@@ -49,7 +51,7 @@ def main() -> None:
 
     rows = []
     for B in args.sizes:
-        w = World(B)
+        w = World.build(B, SimConfig(sea=SeaConfig(sea_state=0, wake=False)))
         z, _ = w.equilibrium_height()
         w.set_state(np.arange(B), np.tile([0.0, 0.0, z], (B, 1)))
         w.set_controls(np.full(B, 0.7), np.full(B, 0.2))

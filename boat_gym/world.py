@@ -90,6 +90,11 @@ class World:
         water: a :class:`Water` for B boats (default: calm water).
         world_of_boat: ``(B,)`` int, the world (clock, wake particles) each
             boat belongs to; default: one world per boat.
+        hull: the :class:`Hull` of ``boat`` (a :class:`BoatConfig`) when it
+            is built already; default: built from ``boat``.
+
+    :meth:`build` assembles a world, its sea and its wake from one
+    :class:`boat_gym.simulator.SimConfig`.
     """
 
     def __init__(
@@ -99,6 +104,7 @@ class World:
         physics: PhysicsConfig | None = None,
         water: Water | None = None,
         world_of_boat=None,
+        hull: Hull | None = None,
     ) -> None:
         backend.init()
         self.num_boats = B = int(num_boats)
@@ -108,6 +114,9 @@ class World:
         if isinstance(boat, Hull):
             self.boat = BoatConfig(hull=boat.name, mass=boat.mass)
             self.hull = boat
+        elif hull is not None:
+            self.boat = boat or BoatConfig()
+            self.hull = hull
         else:
             self.boat = boat or BoatConfig()
             self.hull = make_hull(
@@ -120,7 +129,8 @@ class World:
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
             raise ValueError(f"water is for {self.water.num_boats} boats, the world has {B}")
-        self.max_com_shift = self._wake_window_slack()
+        # hull-window wake maps bound the centre-of-mass shift (set_boat_params)
+        self.max_com_shift = self.water.wake.max_com_shift(self.hull.reach)
         wob = np.arange(B) if world_of_boat is None else np.asarray(world_of_boat, dtype=np.int64)
         if wob.shape != (B,) or wob.min() < 0:
             raise ValueError(f"world_of_boat must have shape ({B},) with values >= 0")
@@ -165,6 +175,17 @@ class World:
         self._state_np = s0
         self._out_np = np.zeros((B, F.NOUT))
         self._draft_cache: dict[float, tuple[float, float]] = {}
+
+    @classmethod
+    def build(cls, num_boats: int = 1, sim=None, **layout) -> World:
+        """A world of ``num_boats`` boats with its hull, sea and wake, as the
+        :class:`boat_gym.simulator.SimConfig` ``sim`` describes them (default:
+        sea state 4 with a wake); ``layout``: ``shared_water``,
+        ``world_of_boat``, ``seeds``, ``hull`` of
+        :func:`boat_gym.simulator.build_world`."""
+        from boat_gym.simulator import build_world
+
+        return build_world(num_boats, sim, **layout)
 
     # ------------------------------------------------------------------ set-up
     def _write_cfg(self) -> None:
@@ -287,8 +308,7 @@ class World:
         """Restart the clocks (and wakes) of some worlds."""
         worlds = np.atleast_1d(np.asarray(worlds, dtype=np.int64))
         self.time[worlds] = 0.0
-        if hasattr(self.water.wake, "reset"):
-            self.water.wake.reset(worlds)
+        self.water.wake.reset(worlds)
 
     def _ambient_times(self, offset: float) -> np.ndarray:
         amb = self.water.ambient
@@ -305,8 +325,8 @@ class World:
         reset refreshes its maps itself)."""
         amb = self.water.ambient
         t = self._ambient_times(offset)
-        held = getattr(amb, "time", None)
-        if held is None or np.shape(held) != t.shape or not np.array_equal(held, t):
+        held = amb.time
+        if np.shape(held) != t.shape or not np.array_equal(held, t):
             amb.advance(t)
 
     def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
@@ -372,8 +392,7 @@ class World:
         self._parity = (self._parity + p.substeps) % 2
         self.time += T
         self.shared_clock += T
-        if hasattr(self.water.wake, "step"):
-            self.water.wake.step(self.time.copy(), T, self.state, self.sub, self.nsub)
+        self.water.wake.step(self.time.copy(), T, self.state, self.sub, self.nsub)
 
     # ------------------------------------------------------------------ hydrostatics
     def equilibrium_height(self, mass_scale: float = 1.0) -> tuple[float, float]:
@@ -526,27 +545,8 @@ class World:
         n = int(self._out_np[boat, F.D_NSUB])
         return self.sub.to_numpy()[boat, :n].astype(np.float64)
 
-    def _wake_window_slack(self) -> float | None:
-        """With hull-window wake maps: how far (m) the centre of mass may be
-        shifted (``set_boat_params``) with every hull point still inside the
-        window; None when the wake maps are not hull windows."""
-        cfg = getattr(self.water.wake, "config", None)
-        if cfg is None or getattr(cfg, "hull_window", None) is None:
-            return None
-        reach = self.hull.reach
-        # the window is centred on the texel of the CoM: (M / 2 - 1) texels are
-        # covered (bilinear stencil included) on every side
-        half = (cfg.step_resolution / 2 - 1) * cfg.map_cell
-        if half < reach:
-            raise ValueError(
-                f"the wake's hull_window ({cfg.hull_window:.3g} m) does not cover the "
-                f"hull: it must be at least {2 * (reach + cfg.map_cell):.3g} m"
-            )
-        return half - reach
-
     def surface_height(self, points) -> np.ndarray:
         """Total surface height z (m) at world (x, y) points, ``(B, K)``
         (the wake from its full map around each boat, see ``Wake.view``)."""
         self.advance_ambient(0.0)
-        view = getattr(self.water.wake, "view", None)
-        return self.water.height(points, wake_maps=view(self.state) if view else None)
+        return self.water.height(points, wake_maps=self.water.wake.view(self.state))

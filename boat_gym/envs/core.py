@@ -34,20 +34,14 @@ class BoatCore:
     B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
 
     def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
-        from boat_gym.hull.mesh import make_hull
+        from boat_gym.simulator import boat_hull
 
         self.spec = spec
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
-        # the hull is checked now (a bad mesh path raises here); the world,
-        # and with it the Taichi runtime, is built at the first reset
-        make_hull(
-            spec.boat.hull,
-            spec.boat.hull_params,
-            spec.boat.mass,
-            spec.boat.com_offset,
-            kg="default" if spec.boat.kg is None else spec.boat.kg,
-        )
+        # the hull is built now (a bad mesh path raises here) and handed to the
+        # world, which (and with it the Taichi runtime) is built at the first reset
+        self._hull = boat_hull(spec.boat)
         self._world: World | None = None
         self.closed = False
         self.task = task_cls(spec.task, self.num_boats, spec.physics)
@@ -75,18 +69,11 @@ class BoatCore:
                 "this boat_gym env is closed; make a new one with gymnasium.make(...)"
             )
         if self._world is None:
-            from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
-
-            spec = self.spec
-            self._world = build_world(
+            self._world = World.build(
                 self.num_boats,
-                spec.sea,
-                spec.boat,
-                spec.physics,
+                self.spec.sim_config(),
                 shared_water=self.shared_water,
-                max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
-                max_peak_period=spec.randomization.sea_tp[1] if spec.randomization.sea_tp else None,
-                max_com_shift=max_com_shift(spec.randomization),
+                hull=self._hull,
             )
         else:
             from boat_gym import backend
@@ -162,8 +149,7 @@ class BoatCore:
 
     def wave_particles(self) -> np.ndarray:
         """Live wave particles of each boat's world, ``(B,)`` int."""
-        wake = self.world.water.wake
-        n = np.asarray(getattr(wake, "num_particles", np.zeros(1)), dtype=np.int64).ravel()
+        n = np.asarray(self.world.water.wake.num_particles, dtype=np.int64).ravel()
         if n.size == 1:
             return np.full(self.num_boats, int(n[0]))
         return n[self.world.world_of_boat]

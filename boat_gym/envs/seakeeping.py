@@ -110,10 +110,7 @@ class SeakeepingTask(Task):
     @staticmethod
     def _wave_directions(world) -> np.ndarray:
         """Direction (rad) each boat's ambient waves travel towards (the wind's; 0 on calm water)."""
-        amb = world.water.ambient
-        wd = getattr(amb, "wind_direction", None)
-        if wd is None:
-            return np.zeros(world.num_boats)
+        wd = world.water.ambient.wind_direction
         return np.asarray(wd, dtype=np.float64)[world.water.ambient_index_np]
 
     def reset(self, idx, rngs, world) -> None:

@@ -1,8 +1,10 @@
-"""Building a simulated world (boats + water) from the env configuration.
+"""The envs' side of the sea: wind speeds of sea configs, the strongest sea
+and the longest centre-of-mass shift a randomisation can ask for, and new
+seas drawn at reset.
 
-This is the one place where the environments turn a :class:`SeaConfig`,
-:class:`BoatConfig` and :class:`PhysicsConfig` into a
-:class:`boat_gym.world.World` with its :class:`boat_gym.water.water.Water`.
+The world itself (hull, ocean, wake) is assembled by ``World.build``
+(:mod:`boat_gym.simulator`); :func:`build_world` here is that with the
+description given field by field.
 """
 
 from __future__ import annotations
@@ -42,87 +44,22 @@ def build_world(
     max_com_shift: float = 0.0,
     max_peak_period: float | None = None,
 ) -> World:
-    """A :class:`World` of ``num_boats`` boats on the configured sea.
+    """``World.build`` with the description given field by field: a
+    :class:`boat_gym.simulator.SimConfig` of ``sea``, ``boat``, ``physics``
+    and the ``max_*`` bounds (see :func:`boat_gym.simulator.build_world`)."""
+    from boat_gym.simulator import SimConfig
 
-    Args:
-        shared_water: one ocean (and one wake world) for every boat instead
-            of one per boat.
-        max_wind_speed: the strongest wind (m/s) the sea will be reset to
-            (domain randomisation): the default patch is sized for it.
-        max_peak_period: the longest peak period (s) a spectrum sea will be
-            reset to (randomisation of ``sea_tp``): the patch holds 4 of its
-            wavelengths.
-        max_com_shift: the longest centre-of-mass shift (m) randomisation
-            will ask for: the wake's hull windows are sized for the hull
-            plus this.
-        seeds: per-ambient-world ocean seeds (ints).
-        world_of_boat: boats -> worlds (default: one world per boat, or all
-            on world 0 when ``shared_water``).
-    """
-    from boat_gym.water.water import Water
-
-    B = int(num_boats)
-    if world_of_boat is None:
-        world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
-    world_of_boat = np.asarray(world_of_boat, dtype=np.int64)
-    num_worlds = int(world_of_boat.max()) + 1
-    ambient = None
-    ambient_index = None
-    u = sea_wind_speed(sea)
-    spectrum = sea.spectrum
-    if u > 0.0 or (max_wind_speed or 0.0) > 0.0 or spectrum is not None:
-        from boat_gym.water.ocean import Ocean
-        from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
-
-        patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0))
-        if spectrum is not None and sea.ocean_patch is None:
-            patch = max(patch, PATCH_WAVELENGTHS * spectrum.peak_wavelength)
-            if max_peak_period:
-                longest = spectrum.gravity * max_peak_period**2 / (2.0 * np.pi)
-                patch = max(patch, PATCH_WAVELENGTHS * longest)
-        ambient = Ocean(
-            num_worlds=num_worlds,
-            resolution=sea.ocean_resolution,
-            patch_size=patch,
-            wind_speed=u,
-            wind_direction=sea.wind_direction,
-            choppiness=sea.choppiness,
-            seed=list(seeds) if seeds is not None else list(range(num_worlds)),
-            spectrum=spectrum,
-        )
-        ambient_index = world_of_boat
-    wake = None
-    if sea.wake:
-        from boat_gym.hull.mesh import make_hull
-        from boat_gym.water.wake import Wake, WakeConfig
-
-        # the hull reads the wake only under itself: rebuild just that window
-        # every step (the full map is built for renders and surface queries)
-        h = make_hull(
-            boat.hull,
-            boat.hull_params,
-            boat.mass,
-            boat.com_offset,
-            kg="default" if boat.kg is None else boat.kg,
-        )
-        cell = sea.wake_size / sea.wake_resolution
-        window = min(sea.wake_size, 2.0 * (h.reach + float(max_com_shift) + cell))
-        wake = Wake(
-            B,
-            boat_world=world_of_boat,
-            config=WakeConfig.rl(
-                # the ring is per world: room for every boat of the fullest world
-                capacity=sea.wake_capacity * int(np.bincount(world_of_boat).max()),
-                map_resolution=sea.wake_resolution,
-                map_size=sea.wake_size,
-                damping_time=sea.wake_damping_time,
-                silhouette_resolution=sea.wake_silhouette,
-                min_amplitude=sea.wake_min_amplitude,
-                hull_window=window,
-            ),
-        )
-    water = Water(B, ambient=ambient, wake=wake, ambient_index=ambient_index)
-    return World(B, boat=boat, physics=physics, water=water, world_of_boat=world_of_boat)
+    sim = SimConfig(
+        sea=sea,
+        boat=boat,
+        physics=physics,
+        max_wind_speed=max_wind_speed,
+        max_peak_period=max_peak_period,
+        max_com_shift=max_com_shift,
+    )
+    return World.build(
+        num_boats, sim, shared_water=shared_water, world_of_boat=world_of_boat, seeds=seeds
+    )
 
 
 #: centre-of-mass shift (m) every env allows in reset options, beyond its
@@ -158,7 +95,7 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     amb = world.water.ambient
     winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
     spectra = [_world_spectrum(sea, o) for o in options]
-    if world.water.calm or not hasattr(amb, "reset"):
+    if world.water.calm:
         if max(winds, default=0.0) > 0.0 or any(sp is not None for sp in spectra):
             raise ValueError(
                 "this env was made with calm water (sea_state=0): make it with sea_state in "

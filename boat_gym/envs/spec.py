@@ -107,6 +107,23 @@ class EnvSpec:
             for k in ("sea", "boat", "physics", "randomization", "options", "task")
         }
 
+    def sim_config(self):
+        """The :class:`boat_gym.simulator.SimConfig` of this env's world: its
+        sea, boat and physics, with the ocean patch and the wake's hull
+        windows sized for the randomisation ranges' extremes."""
+        from boat_gym.envs.sim import max_com_shift, max_wind_speed
+        from boat_gym.simulator import SimConfig
+
+        r = self.randomization
+        return SimConfig(
+            sea=self.sea,
+            boat=self.boat,
+            physics=self.physics,
+            max_wind_speed=max_wind_speed(self.sea, r),
+            max_peak_period=r.sea_tp[1] if r.sea_tp else None,
+            max_com_shift=max_com_shift(r),
+        )
+
 
 _FLAT_SECTIONS = (("sea", SeaConfig), ("boat", BoatConfig), ("options", EnvOptions))
 

@@ -22,6 +22,7 @@ from boat_gym.multi.collision import HullBox
 from boat_gym.multi.crossing import CrossingTask
 from boat_gym.multi.race import RaceTask
 from boat_gym.multi.tasks import REASONS
+from boat_gym.world import World
 
 #: task name -> task class
 TASKS = {"crossing": CrossingTask, "race": RaceTask}
@@ -63,8 +64,6 @@ class MultiCore:
     """
 
     def __init__(self, task: str, num_worlds: int, num_boats: int, spec: EnvSpec) -> None:
-        from boat_gym.envs.sim import build_world, max_com_shift, max_wind_speed
-
         if int(num_worlds) < 1:
             raise ValueError(f"num_worlds must be >= 1, got {num_worlds}")
         if spec.options.obs_type != "state":
@@ -77,15 +76,10 @@ class MultiCore:
         self.B = self.M * self.K
         self.task = TASKS[task](spec.task, self.M, self.K, spec.physics)  # validates K
         self.world_of_boat = np.repeat(np.arange(self.M), self.K)
-        self.world = build_world(
-            self.B,
-            spec.sea,
-            spec.boat,
-            spec.physics,
-            world_of_boat=self.world_of_boat,
-            max_wind_speed=max_wind_speed(spec.sea, spec.randomization),
-            max_com_shift=max_com_shift(spec.randomization),
-        )
+        # the patch is sized for the strongest randomised wind, not for the
+        # longest randomised peak period (the single-boat envs size it for both)
+        sim = spec.sim_config().replace(max_peak_period=None)
+        self.world = World.build(self.B, sim, world_of_boat=self.world_of_boat)
         self.task.box = HullBox(self.world.hull.vertices, spec.task.collision_margin)
         self.alive = np.zeros(self.B, dtype=bool)
         self.reason = np.zeros(self.B, dtype=np.int64)

@@ -12,6 +12,7 @@ import numpy as np
 
 from boat_gym import backend
 from boat_gym.water import surface
+from boat_gym.water.water import NoWake
 
 __all__ = ["SinusoidSea", "VWake"]
 
@@ -41,6 +42,8 @@ class SinusoidSea:
         self.choppiness = float(choppiness)
         self.maps = surface.ambient_zeros((self.num_worlds, self.n, self.n, 4))
         self.time = np.zeros(self.num_worlds)
+        # waves in several directions: no one direction, reported as 0 rad
+        self.wind_direction = np.zeros(self.num_worlds)
         self.advance(0.0)
 
     def host_maps(self, t: float) -> np.ndarray:
@@ -69,9 +72,10 @@ class SinusoidSea:
         self.advance(0.0)
 
 
-class VWake:
+class VWake(NoWake):
     """Wake model: a V of crests at the Kelvin half-angle (19.47 deg) behind
-    each boat plus a turbulent centre stripe, on a map centred on the boat.
+    each boat plus a turbulent centre stripe, on a map centred on the boat,
+    drawn by :meth:`stamp` (stepping and resetting it do nothing).
 
     Args:
         num_boats: B.

@@ -490,6 +490,24 @@ class Wake:
         self._build(state, v["acc"], v["tiles"], v["maps"], v["meta"], v["par"])
         return v["maps"], v["meta"]
 
+    def max_com_shift(self, reach: float) -> float | None:
+        """With hull-window maps: how far (m) the centre of mass may be shifted
+        with every hull point within ``reach`` m of it still inside the
+        window; None when the per-step maps are not hull windows. ValueError
+        when the window does not cover such a hull."""
+        cfg = self.config
+        if cfg.hull_window is None:
+            return None
+        # the window is centred on the texel of the CoM: (M / 2 - 1) texels are
+        # covered (bilinear stencil included) on every side
+        half = (cfg.step_resolution / 2 - 1) * cfg.map_cell
+        if half < reach:
+            raise ValueError(
+                f"the wake's hull_window ({cfg.hull_window:.3g} m) does not cover the "
+                f"hull: it must be at least {2 * (reach + cfg.map_cell):.3g} m"
+            )
+        return half - reach
+
     def reset(self, worlds=None) -> None:
         """Free the particles of ``worlds`` (default all) and restart their time
         at 0; the maps of their boats read zero until the next step."""

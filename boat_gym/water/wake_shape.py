@@ -1,8 +1,7 @@
 """The V of a boat's wake, measured from the height field the envs read.
 
 :func:`wake_half_angle` builds a one-boat world exactly as the envs do
-(:func:`boat_gym.envs.sim.build_world` from a :class:`SeaConfig`, calm
-water), tows the default boat straight along +x at a constant speed U,
+(``World.build`` from a :class:`SeaConfig`, calm water), tows the default boat straight along +x at a constant speed U,
 samples :meth:`World.surface_height` (ambient + the wake's full map, the
 ``water_height`` path) on a grid behind it, finds the wake's edge at stations 4-19 m
 behind the boat (on each side, the outermost point where the surface is above
@@ -27,11 +26,14 @@ def tow(speed: float, sea=None, steps: int = 60, boat=None, physics=None):
     control steps in calm water (speed, heading, y and attitude held each
     step; heave free). Returns the :class:`World`."""
     from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
-    from boat_gym.envs.sim import build_world
+    from boat_gym.simulator import SimConfig
+    from boat_gym.world import World
 
     sea = SeaConfig() if sea is None else sea
     sea = dataclasses.replace(sea, sea_state=0, wind_speed=None)
-    w = build_world(1, sea, boat or BoatConfig(), physics or PhysicsConfig())
+    w = World.build(
+        1, SimConfig(sea=sea, boat=boat or BoatConfig(), physics=physics or PhysicsConfig())
+    )
     z, _ = w.equilibrium_height()
     w.set_state([0], (0.0, 0.0, z), velocity=(speed, 0.0, 0.0))
     _hold(w, speed, steps)

@@ -1,11 +1,11 @@
 """The composite water surface (ambient sea + wake) that a world hands its hulls.
 
 :class:`Water` owns no physics of its own: it holds an *ambient* model
-(:class:`CalmSea`, or :class:`boat_gym.water.ocean.Ocean`) and optionally a
-*wake* model, and exposes their maps in the layout that
-:mod:`boat_gym.water.surface` documents. Any object with the attributes of
-:class:`CalmSea` (``maps``, ``patch_size``, ``num_worlds``, ``advance``) is an
-ambient model; any object with ``maps``, ``meta`` is a wake model.
+(an :class:`~boat_gym.water.models.AmbientSea`: :class:`CalmSea`, or
+:class:`boat_gym.water.ocean.Ocean`) and a *wake* model (a
+:class:`~boat_gym.water.models.WakeModel`: :class:`NoWake`, or
+:class:`boat_gym.water.wake.Wake`), and exposes their maps in the layout that
+:mod:`boat_gym.water.surface` documents.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import numpy as np
 
 from boat_gym import backend
 from boat_gym.water import surface
+from boat_gym.water.models import AmbientSea, WakeModel
 
 __all__ = ["CalmSea", "NoWake", "Water"]
 
@@ -25,6 +26,8 @@ class CalmSea:
         maps: ``(1, 1, 1, 4)`` zero ambient map.
         patch_size: 0.0 (m); a non-positive patch tells the samplers the sea is calm.
         num_worlds: 1.
+        time: ``(1,)`` s, the last time given to :meth:`advance`.
+        wind_direction: ``(1,)`` 0 rad (no waves).
     """
 
     def __init__(self) -> None:
@@ -33,6 +36,7 @@ class CalmSea:
         self.patch_size = 0.0
         self.num_worlds = 1
         self.time = np.zeros(1)
+        self.wind_direction = np.zeros(1)
 
     def advance(self, t) -> None:
         """Calm water does not change; ``t`` (s) is recorded only."""
@@ -43,7 +47,8 @@ class CalmSea:
 
 
 class NoWake:
-    """No wake: every boat's wake map is switched off."""
+    """No wake: every boat's wake map is switched off, and stepping, resetting
+    and viewing it do nothing."""
 
     def __init__(self, num_boats: int) -> None:
         backend.init()
@@ -51,14 +56,28 @@ class NoWake:
         self.meta = surface.zeros((num_boats, 4))
         self.num_particles = np.zeros(1, dtype=np.int64)
 
+    def step(self, t, dt: float, state, sub, nsub) -> None:
+        """Nothing to emit or advance."""
+
+    def reset(self, worlds=None) -> None:
+        """Nothing to clear."""
+
+    def view(self, state) -> tuple:
+        """The (switched-off) maps themselves."""
+        return self.maps, self.meta
+
+    def max_com_shift(self, reach: float) -> float | None:
+        """No per-step window: no limit."""
+        return None
+
 
 class Water:
     """Ambient sea plus wake, as seen by ``num_boats`` boats.
 
     Args:
         num_boats: B, boats that read this water.
-        ambient: an ambient model (default :class:`CalmSea`).
-        wake: a wake model (default :class:`NoWake`).
+        ambient: an :class:`~boat_gym.water.models.AmbientSea` (default :class:`CalmSea`).
+        wake: a :class:`~boat_gym.water.models.WakeModel` (default :class:`NoWake`).
         ambient_index: ``(B,)`` int, the ambient world each boat floats on
             (default: boat b on world ``b`` when the ambient model has B worlds,
             else world 0 for every boat).
@@ -70,12 +89,22 @@ class Water:
         backend.init()
         self.num_boats = int(num_boats)
         self.ambient = ambient if ambient is not None else CalmSea()
+        if not isinstance(self.ambient, AmbientSea):
+            raise TypeError(
+                "ambient must be an AmbientSea (maps, patch_size, num_worlds, time, "
+                f"wind_direction, advance, reset), got {type(self.ambient).__name__}"
+            )
         n = int(self.ambient.maps.shape[1])
         if n & (n - 1) != 0 or self.ambient.maps.shape[1] != self.ambient.maps.shape[2]:
             raise ValueError(
                 f"ambient maps must be N x N with N a power of two, got {self.ambient.maps.shape}"
             )
         self.wake = wake if wake is not None else NoWake(self.num_boats)
+        if not isinstance(self.wake, WakeModel):
+            raise TypeError(
+                "wake must be a WakeModel (maps, meta, num_particles, step, reset, view, "
+                f"max_com_shift), got {type(self.wake).__name__}"
+            )
         if ambient_index is None:
             nw = self.ambient.num_worlds
             ambient_index = (

@@ -1,0 +1,189 @@
+"""Assembling a simulated world from one description.
+
+:class:`SimConfig` describes a world: the sea (ambient waves and wake), the
+boat, the physics constants, and the most the sea and the boats will be
+changed to at later resets (domain randomisation), which sizes the ocean
+patch and the wake's hull windows. :func:`build_world` (``World.build``)
+turns it into a :class:`boat_gym.world.World`: it builds the hull once, sizes
+the wake window once, creates the ambient sea (an
+:class:`~boat_gym.water.ocean.Ocean`, or :class:`~boat_gym.water.water.CalmSea`
+for sea state 0) and the wake (a :class:`~boat_gym.water.wake.Wake`, or
+:class:`~boat_gym.water.water.NoWake`), and hands them to the world.
+
+Nothing here knows of Gymnasium; the envs, the benchmarks and ``play`` go
+through here (the envs by :meth:`boat_gym.envs.spec.EnvSpec.sim_config`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
+from boat_gym.hull.mesh import Hull, make_hull
+from boat_gym.world import World
+
+__all__ = ["SimConfig", "build_world", "boat_hull", "ocean_patch_size", "wake_hull_window"]
+
+
+def _section(cls, doc: str):
+    return dataclasses.field(default_factory=cls, metadata={"unit": "", "doc": doc})
+
+
+@dataclass(frozen=True)
+class SimConfig(_Validated):
+    """What a :class:`~boat_gym.world.World` is built from."""
+
+    sea: SeaConfig = _section(SeaConfig, "the sea: ambient waves and the wake")
+    boat: BoatConfig = _section(BoatConfig, "hull, mass, engine")
+    physics: PhysicsConfig = _section(PhysicsConfig, "time step and force model")
+    max_wind_speed: float | None = param(
+        None,
+        "m/s",
+        "strongest wind the sea will be reset to: the default patch is sized for it "
+        "(None: the sea's own)",
+        0.0,
+        None,
+    )
+    max_peak_period: float | None = param(
+        None,
+        "s",
+        "longest peak period a spectrum sea will be reset to: the patch holds 4 of its "
+        "wavelengths (None: the sea's own)",
+        0.0,
+        None,
+    )
+    max_com_shift: float = param(
+        0.0,
+        "m",
+        "longest centre-of-mass shift the boats will be given: the wake's hull windows "
+        "are sized for the hull plus this",
+        0.0,
+        None,
+    )
+
+    def __post_init__(self):
+        for name, cls in (("sea", SeaConfig), ("boat", BoatConfig), ("physics", PhysicsConfig)):
+            if not isinstance(getattr(self, name), cls):
+                raise TypeError(
+                    f"{name} must be a {cls.__name__}, got {type(getattr(self, name)).__name__}"
+                )
+        super().__post_init__()
+
+
+def boat_hull(boat: BoatConfig) -> Hull:
+    """The hull of a boat config (ValueError for a bad mesh or hull_params)."""
+    return make_hull(
+        boat.hull,
+        boat.hull_params,
+        boat.mass,
+        boat.com_offset,
+        kg="default" if boat.kg is None else boat.kg,
+    )
+
+
+def ocean_patch_size(sea: SeaConfig, wind_speed: float, max_wind_speed=None, max_peak_period=None):
+    """The ocean patch L (m): the sea config's, else sized for the strongest
+    wind and, for a spectrum sea, 4 wavelengths of its (or the longest reset) peak period."""
+    from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
+
+    spectrum = sea.spectrum
+    patch = sea.ocean_patch or default_patch_size(max(wind_speed, max_wind_speed or 0.0))
+    if spectrum is not None and sea.ocean_patch is None:
+        patch = max(patch, PATCH_WAVELENGTHS * spectrum.peak_wavelength)
+        if max_peak_period:
+            longest = spectrum.gravity * max_peak_period**2 / (2.0 * np.pi)
+            patch = max(patch, PATCH_WAVELENGTHS * longest)
+    return patch
+
+
+def wake_hull_window(sea: SeaConfig, hull: Hull, max_com_shift: float = 0.0) -> float:
+    """Width (m) of the wake map rebuilt under each hull every step: the hull's
+    reach plus the centre-of-mass shift allowance plus a texel, each side
+    (at most the full map)."""
+    cell = sea.wake_size / sea.wake_resolution
+    return min(sea.wake_size, 2.0 * (hull.reach + float(max_com_shift) + cell))
+
+
+def build_world(
+    num_boats: int,
+    sim: SimConfig | None = None,
+    *,
+    shared_water: bool = False,
+    world_of_boat=None,
+    seeds=None,
+    hull: Hull | None = None,
+) -> World:
+    """A :class:`World` of ``num_boats`` boats as ``sim`` describes it.
+
+    Args:
+        num_boats: B.
+        sim: the description (default ``SimConfig()``: sea state 4 with a wake).
+        shared_water: one ocean (and one wake world) for every boat instead
+            of one per boat.
+        world_of_boat: boats -> worlds (default: one world per boat, or all
+            on world 0 when ``shared_water``).
+        seeds: per-ambient-world ocean seeds (ints; default 0, 1, ...).
+        hull: the hull of ``sim.boat`` when the caller has built it already.
+    """
+    from boat_gym.envs.sim import sea_wind_speed
+    from boat_gym.water.water import Water
+
+    sim = SimConfig() if sim is None else sim
+    if not isinstance(sim, SimConfig):
+        raise TypeError(f"sim must be a SimConfig, got {type(sim).__name__}")
+    sea = sim.sea
+    B = int(num_boats)
+    if world_of_boat is None:
+        world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
+    world_of_boat = np.asarray(world_of_boat, dtype=np.int64)
+    num_worlds = int(world_of_boat.max()) + 1
+    hull = boat_hull(sim.boat) if hull is None else hull
+    ambient = None
+    ambient_index = None
+    u = sea_wind_speed(sea)
+    if u > 0.0 or (sim.max_wind_speed or 0.0) > 0.0 or sea.spectrum is not None:
+        from boat_gym.water.ocean import Ocean
+
+        ambient = Ocean(
+            num_worlds=num_worlds,
+            resolution=sea.ocean_resolution,
+            patch_size=ocean_patch_size(sea, u, sim.max_wind_speed, sim.max_peak_period),
+            wind_speed=u,
+            wind_direction=sea.wind_direction,
+            choppiness=sea.choppiness,
+            seed=list(seeds) if seeds is not None else list(range(num_worlds)),
+            spectrum=sea.spectrum,
+        )
+        ambient_index = world_of_boat
+    wake = None
+    if sea.wake:
+        from boat_gym.water.wake import Wake, WakeConfig
+
+        # the hull reads the wake only under itself: rebuild just that window
+        # every step (the full map is built for renders and surface queries)
+        wake = Wake(
+            B,
+            boat_world=world_of_boat,
+            config=WakeConfig.rl(
+                # the ring is per world: room for every boat of the fullest world
+                capacity=sea.wake_capacity * int(np.bincount(world_of_boat).max()),
+                map_resolution=sea.wake_resolution,
+                map_size=sea.wake_size,
+                damping_time=sea.wake_damping_time,
+                silhouette_resolution=sea.wake_silhouette,
+                min_amplitude=sea.wake_min_amplitude,
+                hull_window=wake_hull_window(sea, hull, sim.max_com_shift),
+            ),
+        )
+    water = Water(B, ambient=ambient, wake=wake, ambient_index=ambient_index)
+    return World(
+        B,
+        boat=sim.boat,
+        physics=sim.physics,
+        water=water,
+        world_of_boat=world_of_boat,
+        hull=hull,
+    )
