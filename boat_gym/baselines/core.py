@@ -29,7 +29,7 @@ def wrap_angle(a):
 
 
 def task_class(env_id: str):
-    """The :class:`~boat_gym.envs.base.Task` subclass behind a registered id."""
+    """The :class:`~boat_gym.envs.task.Task` subclass behind a registered id."""
     import gymnasium as gym
 
     import boat_gym  # noqa: F401  (registers the ids)

@@ -1,6 +1,6 @@
 """Multi-boat tasks: K boats per world, M worlds, vectorised over all M K boats.
 
-A :class:`MultiTask` is a :class:`boat_gym.envs.base.Task` over ``B = M K``
+A :class:`MultiTask` is a :class:`boat_gym.envs.task.Task` over ``B = M K``
 boats (boat ``b`` is boat ``b % K`` of world ``b // K``) that also sees the
 other boats of its world: observations carry the nearest neighbours, rewards
 the collisions and closest approaches. The env (:mod:`boat_gym.multi.core`)
