@@ -55,3 +55,17 @@ def test_physics_mesh_is_validated():
     # hulls without a coarse version use their render mesh
     b = make_hull("box")
     assert b.physics_mesh[1] is b.faces
+
+
+def test_boat_config_chooses_the_physics_mesh_through_world_build():
+    from boat_gym.config import BoatConfig, SeaConfig
+    from boat_gym.simulator import SimConfig
+    from boat_gym.world import World
+
+    calm = SeaConfig(sea_state=0, wake=False)
+    coarse = World.build(1, SimConfig(sea=calm))
+    render = World.build(1, SimConfig(sea=calm, boat=BoatConfig(physics_mesh="render")))
+    assert render.faces.shape[0] == render.hull.num_triangles == 606
+    assert coarse.faces.shape[0] < 606
+    with pytest.raises(ValueError, match="physics_mesh"):
+        BoatConfig(physics_mesh="fine")
