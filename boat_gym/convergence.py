@@ -147,12 +147,17 @@ def hull_study(levels=(0, 1, 2), quick: bool = False, coarse=MOTORBOAT_RESOLUTIO
     resolutions, see :data:`MOTORBOAT_RESOLUTIONS`), then its mesh subdivided
     ``levels`` times; every row keeps the default mesh's mass properties."""
     from boat_gym.config import PhysicsConfig
-    from boat_gym.hull.mesh import make_hull
+    from boat_gym.hull.mesh import PHYSICS_RESOLUTION, make_hull
 
     base = make_hull("motorboat", physics_mesh="render")
-    hulls = [(authored_hull(base, *res), "authored {}/{}/{}".format(*res)) for res in coarse]
+    physics = tuple(PHYSICS_RESOLUTION["motorboat"].values())
+
+    def label(res):
+        return "authored {}/{}/{}".format(*res) + (": the physics mesh" if res == physics else "")
+
+    hulls = [(authored_hull(base, *res), label(res)) for res in coarse]
     hulls += [
-        (refine_hull(base, lv), "default" if lv == 0 else f"subdivided x{lv}") for lv in levels
+        (refine_hull(base, lv), "render mesh" if lv == 0 else f"subdivided x{lv}") for lv in levels
     ]
     rows = []
     for h, how in hulls:
