@@ -30,9 +30,11 @@ sys.path.insert(0, os.path.dirname(__file__))
 from _common import count_kernel_launches, median_time  # noqa: E402
 
 
-def physics_kernel_ms(num_envs: int, steps: int, repeats: int, **env_kwargs) -> float:
-    """Median wall time (ms) of ``World._run`` per control step in the default
-    Waypoint vector env of ``num_envs`` boats (driving with a fixed action)."""
+def physics_kernel_ms(num_envs: int, steps: int, repeats: int, **env_kwargs) -> tuple:
+    """Wall time (ms) of ``World._run`` per control step in the default
+    Waypoint vector env of ``num_envs`` boats (driving with a fixed action):
+    the median of the repeats' medians, and the fastest step (on a shared
+    machine the median carries the other processes' load)."""
     import gymnasium as gym
 
     env = gym.make_vec(
@@ -53,15 +55,16 @@ def physics_kernel_ms(num_envs: int, steps: int, repeats: int, **env_kwargs) -> 
 
     world._run = timed
     action = np.tile(np.array([0.8, 0.3], np.float32), (num_envs, 1))
-    samples = []
+    samples, fastest = [], float("inf")
     for _ in range(repeats):
         times.clear()
         for _ in range(steps):
             env.step(action)
         samples.append(statistics.median(times))
+        fastest = min(fastest, min(times))
     world._run = original
     env.close()
-    return 1e3 * statistics.median(samples)
+    return 1e3 * statistics.median(samples), 1e3 * fastest
 
 
 def main() -> None:
@@ -118,8 +121,15 @@ def main() -> None:
 
     rows = []
     for B in args.sizes:
-        ms = physics_kernel_ms(B, max(10, 400 // B), args.repeats)
-        rows.append({"boats": B, "ms_per_step": round(ms, 4), "ms_per_boat": round(ms / B, 4)})
+        ms, fastest = physics_kernel_ms(B, max(10, 400 // B), args.repeats)
+        rows.append(
+            {
+                "boats": B,
+                "ms_per_step": round(ms, 4),
+                "ms_per_boat": round(ms / B, 4),
+                "ms_fastest_step": round(fastest, 4),
+            }
+        )
     out["physics_kernel"] = rows
     print(json.dumps(out, indent=1))
 
