@@ -33,6 +33,14 @@ def count_kernel_launches():
 
     kernel_impl.Kernel.__call__ = counting
     try:
+        from boat_gym.hull.launch import Launcher
+    except ImportError:  # an older boat_gym
+        Launcher = None
+    fast0 = Launcher.launches if Launcher is not None else 0
+    try:
         yield counter
     finally:
         kernel_impl.Kernel.__call__ = original
+        # launches of boat_gym.hull.launch.Launcher bypass Kernel.__call__
+        if Launcher is not None:
+            counter["n"] += Launcher.launches - fast0

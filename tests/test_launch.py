@@ -63,3 +63,17 @@ def test_world_steps_the_same_with_and_without_the_launcher():
     assert worlds[0]._physics_step.fast
     np.testing.assert_allclose(tracks[0], tracks[1], rtol=0, atol=1e-5)
     assert np.linalg.norm(tracks[0][:, :2], axis=1).min() > 1.0  # they moved
+
+
+def test_launch_counts_include_the_launcher():
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "benchmarks"))
+    from _common import count_kernel_launches
+
+    w = build_world(1, SeaConfig(sea_state=0, wake=False), BoatConfig(), PhysicsConfig())
+    w.step()
+    with count_kernel_launches() as c:
+        w.step()
+    assert c["n"] == 1  # calm water, no wake: the physics step alone

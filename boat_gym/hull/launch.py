@@ -29,7 +29,10 @@ _MAX_CACHED = 8
 
 class Launcher:
     """``Launcher(kernel)(*args)`` is ``kernel(*args)``, launched faster when
-    the same array objects come again."""
+    the same array objects come again. ``Launcher.launches`` counts the
+    launches that bypassed ``Kernel.__call__`` (for launch counts)."""
+
+    launches = 0
 
     def __init__(self, kernel) -> None:
         self.kernel = kernel
@@ -67,6 +70,7 @@ class Launcher:
         for i in ints:
             ctx.set_arg_int((i,), int(args[i]))
         prog.launch_kernel(compiled, ctx)
+        Launcher.launches += 1
 
     def _plan(self, prog, args):
         """(compiled kernel, its compiled data, array setters, float and int
