@@ -38,6 +38,13 @@ CPU threads: Taichi's kernels, the ocean's FFTs and the wake's host maps use
 otherwise it is the cores this process may run on, except in a
 ``multiprocessing`` child (a subprocess vector env's worker), where it is 1,
 so that N worker processes on C cores do not run N x C threads.
+
+Device buffers: every simulator array comes from :func:`ndarray`, which
+reuses the buffer of a dropped array of the same dtype and shape (zeroed)
+before it asks Taichi for a new one. Taichi 1.7's CPU device keeps a record
+of every allocation it ever made (``CpuDevice::allocations_`` only grows,
+about 50 bytes per ``ti.ndarray``), so an env made and closed again and again
+would grow the process by ~3 KB per env without the reuse.
 """
 
 from __future__ import annotations
@@ -45,7 +52,18 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-__all__ = ["init", "is_initialized", "active", "real", "BackendInfo", "cpu_threads", "cpu_cores"]
+__all__ = [
+    "init",
+    "is_initialized",
+    "active",
+    "real",
+    "BackendInfo",
+    "cpu_threads",
+    "cpu_cores",
+    "ndarray",
+    "buffer_stats",
+    "free_idle_buffers",
+]
 
 _ARCHES = ("cpu", "gpu", "cuda", "vulkan", "metal", "opengl")
 _PRECISIONS = ("f32", "f64")
@@ -231,3 +249,117 @@ def compiled_kernel_count() -> int:
     from boat_gym._taichi import ti
 
     return sum(len(k.compiled_kernels) for k in ti.lang.impl.get_runtime().kernels)
+
+
+# --- device buffers ------------------------------------------------------
+
+#: bytes of idle buffers kept for reuse; a dropped buffer beyond it is freed
+IDLE_BUFFER_BYTES = 256 * 2**20
+#: arches whose ``fill_uint`` zeroes a whole buffer of any dtype (Taichi's LLVM backends)
+_POOL_ARCHES = CPU_ARCHES + ("cuda",)
+
+_idle: dict[tuple, list] = {}  # (dtype name, shape) -> idle C++ Ndarray handles
+_stats = {"allocated": 0, "reused": 0, "freed": 0, "idle_bytes": 0}
+_pooled_cls = None
+
+
+def _give_back(arr, key: tuple, nbytes: int, prog) -> None:
+    """Keep a dropped array's buffer for reuse (called by its ``__del__``)."""
+    from taichi.lang import impl
+
+    if impl.get_runtime().prog is not prog:  # the runtime was reset: the buffer is gone
+        return
+    if _stats["idle_bytes"] + nbytes > IDLE_BUFFER_BYTES:
+        prog.delete_ndarray(arr)
+        _stats["freed"] += 1
+        return
+    _idle.setdefault(key, []).append(arr)  # list.append: atomic under the GIL
+    _stats["idle_bytes"] += nbytes
+
+
+def _pooled_class():
+    global _pooled_cls
+    if _pooled_cls is None:
+        from taichi.lang._ndarray import Ndarray, ScalarNdarray
+
+        class PooledNdarray(ScalarNdarray):
+            """A ``ti.ndarray`` (scalar elements) whose buffer goes back to
+            boat_gym's pool, not to Taichi, when the array is dropped."""
+
+            def __init__(self, dtype, arr, key, nbytes, prog):
+                Ndarray.__init__(self)
+                self.dtype = dtype
+                self.element_type = dtype
+                self.arr = arr
+                self.shape = tuple(arr.shape)
+                self._pool_entry = (key, nbytes, prog)
+
+            def __del__(self):
+                try:
+                    key, nbytes, prog = self._pool_entry
+                    _give_back(self.arr, key, nbytes, prog)
+                except Exception:  # interpreter shutdown: modules half torn down
+                    pass
+
+        _pooled_cls = PooledNdarray
+    return _pooled_cls
+
+
+def ndarray(dtype, shape):
+    """A zero-filled ``ti.ndarray`` of scalar ``dtype`` and ``shape`` (an int
+    or a tuple of ints), on a reused buffer when a dropped array of the same
+    dtype and shape left one (see the module doc). It is a ``ti.ndarray`` in
+    every respect (kernels, ``fill``, ``to_numpy``, ``from_numpy``). On
+    Taichi's Vulkan, Metal and OpenGL backends it is a plain ``ti.ndarray``."""
+    import numpy as np
+    from taichi.lang import impl
+    from taichi.lang.enums import Layout
+    from taichi.lang.util import cook_dtype, to_numpy_type
+
+    from boat_gym._taichi import ti
+
+    info = active()
+    dt = cook_dtype(dtype)
+    shape = (int(shape),) if np.ndim(shape) == 0 else tuple(int(s) for s in shape)
+    if info.resolved not in _POOL_ARCHES:
+        _stats["allocated"] += 1
+        return ti.ndarray(dt, shape)
+    prog = impl.get_runtime().prog
+    key = (str(dt), shape)
+    nbytes = int(np.prod(shape)) * np.dtype(to_numpy_type(dt)).itemsize
+    try:
+        arr = _idle.get(key, []).pop()
+    except IndexError:
+        arr = None
+    if arr is None:
+        arr = prog.create_ndarray(dt, list(shape), layout=Layout.NULL, zero_fill=True)
+        _stats["allocated"] += 1
+    else:
+        _stats["idle_bytes"] -= nbytes
+        _stats["reused"] += 1
+        prog.fill_uint(arr, 0)  # zeroes every byte, whatever the dtype
+    return _pooled_class()(dt, arr, key, nbytes, prog)
+
+
+def buffer_stats() -> dict:
+    """Counts of :func:`ndarray`'s buffers in this process: ``allocated``
+    (new Taichi allocations), ``reused``, ``freed`` (dropped beyond
+    :data:`IDLE_BUFFER_BYTES`), ``idle`` buffers and ``idle_bytes`` held."""
+    return {**_stats, "idle": sum(len(v) for v in _idle.values())}
+
+
+def free_idle_buffers() -> int:
+    """Hand every idle buffer back to Taichi; returns how many."""
+    from taichi.lang import impl
+
+    prog = impl.get_runtime().prog
+    n = 0
+    for key in list(_idle):
+        lst = _idle.pop(key, [])
+        for arr in lst:
+            if prog is not None:
+                prog.delete_ndarray(arr)
+            n += 1
+    _stats["idle_bytes"] = 0
+    _stats["freed"] += n
+    return n

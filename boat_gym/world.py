@@ -132,27 +132,27 @@ class World:
         real = backend.real()
         h = self.hull
         T, V = h.num_triangles, len(h.vertices)
-        self.verts = ti.ndarray(real, (V, 3))
+        self.verts = backend.ndarray(real, (V, 3))
         self.verts.from_numpy(h.vertices.astype(backend.real_np()))
-        self.faces = ti.ndarray(ti.i32, (T, 3))
+        self.faces = backend.ndarray(ti.i32, (T, 3))
         self.faces.from_numpy(h.faces.astype(np.int32))
-        self.state = ti.ndarray(real, (B, STATE_SIZE))
-        self.bp = ti.ndarray(real, (B, F.NBP))
-        self.cfg = ti.ndarray(real, (F.NCFG,))
-        self.scratch = ti.ndarray(real, (B, V, 4))
-        self.tribuf = ti.ndarray(real, (B, 2, T, 4))
-        self.sub = ti.ndarray(real, (B, 2 * T, F.SUB_W))
-        self.nsub = ti.ndarray(ti.i32, (B,))
-        self.out = ti.ndarray(real, (B, F.NOUT))
+        self.state = backend.ndarray(real, (B, STATE_SIZE))
+        self.bp = backend.ndarray(real, (B, F.NBP))
+        self.cfg = backend.ndarray(real, (F.NCFG,))
+        self.scratch = backend.ndarray(real, (B, V, 4))
+        self.tribuf = backend.ndarray(real, (B, 2, T, 4))
+        self.sub = backend.ndarray(real, (B, 2 * T, F.SUB_W))
+        self.nsub = backend.ndarray(ti.i32, (B,))
+        self.out = backend.ndarray(real, (B, F.NOUT))
         npr = backend.real_np()
         self._host = np.zeros((B, STATE_SIZE + F.NOUT), dtype=npr)  # filled by the kernel
         self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
         for arr in (self.state, self.scratch, self.tribuf, self.sub, self.out):
             arr.fill(0)
         self._parity = 0
-        self._all = ti.ndarray(ti.i32, (B,))
+        self._all = backend.ndarray(ti.i32, (B,))
         self._all.fill(1)
-        self._some = ti.ndarray(ti.i32, (B,))
+        self._some = backend.ndarray(ti.i32, (B,))
         self._calm = Water(B)  # flat water for hydrostatic queries
         self._controls_np = np.zeros((B, 2))
         self._write_cfg()
@@ -514,7 +514,7 @@ class World:
     def triangle_forces(self) -> np.ndarray:
         """``(B, 2T, 6)`` viscous and pressure-drag force (N, world) on each
         submerged triangle of the last substep (rows past the count are zero)."""
-        out = ti.ndarray(backend.real(), (self.num_boats, self.sub.shape[1], 6))
+        out = backend.ndarray(backend.real(), (self.num_boats, self.sub.shape[1], 6))
         out.fill(0)
         cf = np.ascontiguousarray(self._out_np[:, F.D_CF], dtype=backend.real_np())
         F.triangle_forces_kernel(self.sub, self.nsub, self.state, self.bp, self.cfg, cf, out)

@@ -68,9 +68,9 @@ class FoamStore:
         f = int(cfg.foam_map_size)
         st = self._windows.get(boat_index)
         if st is None or st[0].shape[0] != f:
-            foam = ti.ndarray(backend.real(), (f, f))
+            foam = backend.ndarray(backend.real(), (f, f))
             foam.fill(0)
-            tags = ti.ndarray(ti.i32, (f, f, 2))
+            tags = backend.ndarray(ti.i32, (f, f, 2))
             tags.fill(NO_CELL)
             st = self._windows[boat_index] = [foam, tags, None, np.zeros(2), 1.0]
         last = st[2]

@@ -106,10 +106,10 @@ class Renderer:
         self.stern_x = float(np.asarray(mesh_vertices, dtype=np.float64)[:, 0].min())
         real = backend.real()
         self._real_np = backend.real_np()
-        self._tris = ti.ndarray(real, (self.num_triangles, 13))
+        self._tris = backend.ndarray(real, (self.num_triangles, 13))
         soup = np.concatenate([tri, col, cls[:, None].astype(np.float64)], axis=1)
         self._tris.from_numpy(soup.astype(self._real_np))
-        self._zbuf = ti.ndarray(ti.i64, (2, self.height, self.width))
+        self._zbuf = backend.ndarray(ti.i64, (2, self.height, self.width))
         # the kernel leaves the depth buffers cleared after each frame
         self._zbuf.from_numpy(np.full((2, self.height, self.width), K.ZCLEAR, dtype=np.int64))
         cfg = self.config
@@ -119,7 +119,7 @@ class Renderer:
         gh = int(math.ceil((self.height + (1 + BOTTOM_MARGIN) * self._margin) / cfg.grid_step)) + 1
         if gw >= 2**15 or gh >= 2**15:
             raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
-        self._vbuf = ti.ndarray(real, (gh, gw, 12))
+        self._vbuf = backend.ndarray(real, (gh, gw, 12))
         self._scratch = None
         self._scene = None
         self.foam = foam_store if foam_store is not None else FoamStore()
@@ -144,11 +144,10 @@ class Renderer:
         self.foam.clear()
 
     def _ensure(self, attr: str, size: int):
-        import taichi as ti
 
         arr = getattr(self, attr)
         if arr is None or arr.shape[0] < size:
-            arr = ti.ndarray(
+            arr = backend.ndarray(
                 backend.real(), (max(size, 2 * (arr.shape[0] if arr is not None else 0)),)
             )
             arr.fill(0)

@@ -81,13 +81,12 @@ class VWake:
     """
 
     def __init__(self, num_boats: int, m: int = 128, size: float = 40.0, amplitude=0.3) -> None:
-        import taichi as ti
 
         backend.init()
         self.num_boats, self.m, self.size = int(num_boats), int(m), float(size)
         self.amplitude = float(amplitude)
-        self.maps = ti.ndarray(backend.real(), (self.num_boats, self.m, self.m, 4))
-        self.meta = ti.ndarray(backend.real(), (self.num_boats, 4))
+        self.maps = backend.ndarray(backend.real(), (self.num_boats, self.m, self.m, 4))
+        self.meta = backend.ndarray(backend.real(), (self.num_boats, 4))
         self.num_particles = np.zeros(1, dtype=np.int64)
         self.maps.fill(0)
         self.meta.fill(0)

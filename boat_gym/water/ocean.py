@@ -51,7 +51,6 @@ f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
 """
 
 import numpy as np
-import taichi as ti
 
 from boat_gym import backend
 from boat_gym.water import fft as _fft
@@ -376,15 +375,15 @@ class Ocean:
         size = w * n * n * 4
         self.maps = surface.ambient_zeros((w, n, n, 4))
         # private buffers are flat: 1D indexing is ~3x cheaper than 4D in Taichi's CPU code
-        self._h0 = ti.ndarray(real, (size,))
+        self._h0 = backend.ndarray(real, (size,))
         self._h0_host = np.zeros((w, n, n, 4), self._real)
         self._times = np.zeros(w, self._real)
         self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None
         if self.fft_backend == "taichi":
-            self._tw = ti.ndarray(real, (2 * n,))
+            self._tw = backend.ndarray(real, (2 * n,))
             self._tw.from_numpy(_fft.twiddle_table(n, self._real).reshape(-1))
-            self._buf_a = ti.ndarray(real, (size,))
-            self._buf_b = ti.ndarray(real, (size,))
+            self._buf_a = backend.ndarray(real, (size,))
+            self._buf_b = backend.ndarray(real, (size,))
         else:
             # numpy.fft is faster on planar fields, scipy.fft on the interleaved maps layout
             self._planar = self.fft_backend == "numpy"

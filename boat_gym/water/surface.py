@@ -198,7 +198,7 @@ def zeros(shape, dtype=None):
     """A zero-filled float ndarray of the simulator precision."""
     from boat_gym import backend
 
-    arr = ti.ndarray(dtype or backend.real(), shape)
+    arr = backend.ndarray(dtype or backend.real(), shape)
     arr.fill(0)
     return arr
 

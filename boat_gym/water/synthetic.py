@@ -17,7 +17,7 @@ __all__ = ["nd", "boat_state", "box_rows", "Source", "empty_source"]
 def nd(a, dtype=None):
     """A ti.ndarray copy of ``a`` (simulator float, or int32 for ``dtype=ti.i32``)."""
     a = np.asarray(a)
-    arr = ti.ndarray(dtype or backend.real(), a.shape)
+    arr = backend.ndarray(dtype or backend.real(), a.shape)
     arr.from_numpy(a.astype(np.int32 if dtype == ti.i32 else backend.real_np()))
     return arr
 

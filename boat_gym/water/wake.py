@@ -304,36 +304,36 @@ class Wake:
         emit0 = cfg.split_slots
         self._exact = cfg.filter == "exact"
 
-        self.maps = ti.ndarray(real, (nb, m, m, 4))
-        self.meta = ti.ndarray(real, (nb, 4))
-        self._P = ti.ndarray(real, (nw, cap, wp.NP))
-        self._tev = ti.ndarray(real, (nw, cap))
-        self._stage = ti.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
-        self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
-        self._bfl = ti.ndarray(real, (nb, wg.NF))
-        self._bint = ti.ndarray(ti.i32, (nb, 4))
+        self.maps = backend.ndarray(real, (nb, m, m, 4))
+        self.meta = backend.ndarray(real, (nb, 4))
+        self._P = backend.ndarray(real, (nw, cap, wp.NP))
+        self._tev = backend.ndarray(real, (nw, cap))
+        self._stage = backend.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
+        self._pyr = backend.ndarray(real, (nb, 2, s, s, wg.NC))
+        self._bfl = backend.ndarray(real, (nb, wg.NF))
+        self._bint = backend.ndarray(ti.i32, (nb, 4))
         # per-world counters (head, live, ...): a numpy array on the CPU, which
         # the kernels update in place, so reading the live counts costs no copy
         wshape = (nw, wp.W_CHUNK0 + 2 * nch)
         if surface.host_arrays():
             self._wint = np.zeros(wshape, dtype=np.int32)
         else:
-            self._wint = ti.ndarray(ti.i32, wshape)
+            self._wint = backend.ndarray(ti.i32, wshape)
             self._wint.from_numpy(np.zeros(wshape, dtype=np.int32))
-        self._wtime = ti.ndarray(ti.f64, (nw,))
-        self._par = ti.ndarray(real, (wg.NPAR,))
-        self._X = ti.ndarray(real, (nw, cap, 3))
-        self._xn = ti.ndarray(ti.i32, (nw,))
+        self._wtime = backend.ndarray(ti.f64, (nw,))
+        self._par = backend.ndarray(real, (wg.NPAR,))
+        self._X = backend.ndarray(real, (nw, cap, 3))
+        self._xn = backend.ndarray(ti.i32, (nw,))
         # the boat of each one-boat world (-1: a world of several boats)
         counts = np.bincount(self.boat_world, minlength=nw)
         wboat = np.full(nw, -1, dtype=np.int32)
         single = np.flatnonzero(counts[self.boat_world] == 1)
         wboat[self.boat_world[single]] = single
-        self._wboat = ti.ndarray(ti.i32, (nw,))
+        self._wboat = backend.ndarray(ti.i32, (nw,))
         self._wboat.from_numpy(wboat)
         self._acc, self._tiles = self._filter_buffers(m)
-        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
-        self._mask = ti.ndarray(ti.i32, (nw,))
+        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
+        self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
         bint[:, wp.B_WORLD] = self.boat_world
@@ -371,7 +371,7 @@ class Wake:
         halo = self.config.halo
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        return ti.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), ti.ndarray(
+        return backend.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), backend.ndarray(
             ti.i32, (self.num_boats, mt, mt)
         )
 
@@ -473,10 +473,10 @@ class Wake:
         if self._view is None:
             m = cfg.map_resolution
             acc, tiles = self._filter_buffers(m)
-            par = ti.ndarray(backend.real(), (wg.NPAR,))
+            par = backend.ndarray(backend.real(), (wg.NPAR,))
             self._view = {
-                "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
-                "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
+                "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
+                "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
                 "acc": acc,
                 "tiles": tiles,
                 "par": par,
@@ -583,7 +583,7 @@ class Wake:
                 time, amplitude at birth, dispersion (2 pi: circular).
         """
         rows = np.asarray(rows, dtype=np.float64).reshape(-1, 8)
-        src = ti.ndarray(backend.real(), rows.shape)
+        src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
         wp.load_kernel(

@@ -94,7 +94,7 @@ class Water:
                 f"[0, {self.ambient.num_worlds - 1}]"
             )
         self.ambient_index_np = ambient_index
-        self.ambient_index = ti.ndarray(ti.i32, (self.num_boats,))
+        self.ambient_index = backend.ndarray(ti.i32, (self.num_boats,))
         self.ambient_index.from_numpy(ambient_index)
         self._query_cache: dict[int, tuple] = {}
 
@@ -118,7 +118,6 @@ class Water:
             ``(B, K, 2)`` array of (height z in m, dh/dt in m/s); the wake
             contributes to the height only.
         """
-        import taichi as ti
 
         p = surface.as_points(points, self.num_boats)
         k = p.shape[1]
@@ -127,8 +126,8 @@ class Water:
                 self._query_cache.clear()
             real = backend.real()
             self._query_cache[k] = (
-                ti.ndarray(real, (self.num_boats, k, 2)),
-                ti.ndarray(real, (self.num_boats, k, 2)),
+                backend.ndarray(real, (self.num_boats, k, 2)),
+                backend.ndarray(real, (self.num_boats, k, 2)),
             )
         pts, out = self._query_cache[k]
         pts.from_numpy(np.ascontiguousarray(p, dtype=backend.real_np()))
