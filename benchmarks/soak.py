@@ -21,12 +21,8 @@ JSON on stdout:
   (constant after the first round: no recompilation);
 - throughput.
 
-``--lifecycle N`` instead runs N make/reset/step/close cycles of every id in
-every observation mode, with and without rendering (default sea and wake),
-and reports the RSS growth from the first to the last 10% of the cycles (also
-after ``malloc_trim``: live memory rather than the allocator's free lists), the
-kernels compiled after the first 10%, and that ``close()`` twice is safe and
-a step after ``close()`` raises.
+The env lifecycle (make/close cycles, leaks, the closed-env contract) is
+``benchmarks/lifecycle.py``.
 
 Exit status 1 when a check fails. ``tests/test_soak.py`` runs a short version.
 """
@@ -69,17 +65,6 @@ def configs() -> list[dict]:
                         "kwargs": {"sea_state": 3, "wake": wake,
                                    "randomization": {"sea_state": (0, 6)}}})  # fmt: skip
     return out
-
-
-def trim_heap() -> None:
-    """Hand glibc's free heap pages back to the system (so that RSS counts
-    live memory, not the allocator's free lists); a no-op elsewhere."""
-    try:
-        import ctypes
-
-        ctypes.CDLL("libc.so.6").malloc_trim(0)
-    except (OSError, AttributeError):  # pragma: no cover - not glibc
-        pass
 
 
 def rss_mb() -> float:
@@ -258,62 +243,6 @@ def soak(
     return report
 
 
-def lifecycle(cycles: int = 200) -> dict:
-    """``cycles`` make/reset/step/(render)/close cycles of every id, observation
-    mode and render setting; returns the report (see the module doc)."""
-    import gymnasium as gym
-
-    import boat_gym  # noqa: F401
-    from boat_gym import backend
-
-    small = {"render_width": 64, "render_height": 48, "pixel_width": 32, "pixel_height": 32}
-    combos = [(i, o, r) for i in TASKS for o in ("state", "pixels", "dict") for r in (False, True)]
-    t0 = time.perf_counter()
-    rss, rss_trimmed, compiled = [], [], []
-    closed_raises = True
-    for c in range(cycles):
-        for env_id, obs_type, render in combos:
-            env = gym.make(env_id, obs_type=obs_type, render_mode="rgb_array" if render else None,
-                           sea_state=3, wake=True, **small)  # fmt: skip
-            env.reset(seed=c)
-            env.step(env.action_space.sample())
-            if render:
-                env.render()
-            env.close()
-            env.close()
-            if c == cycles - 1:
-                try:
-                    env.step(env.action_space.sample())
-                    closed_raises = False
-                except RuntimeError:
-                    pass
-        gc.collect()
-        rss.append(rss_mb())
-        trim_heap()
-        rss_trimmed.append(rss_mb())
-        compiled.append(backend.compiled_kernel_count())
-    k = max(1, cycles // 10)
-    first_t, last_t = float(np.mean(rss_trimmed[:k])), float(np.mean(rss_trimmed[-k:]))
-    first, last = float(np.mean(rss[:k])), float(np.mean(rss[-k:]))
-    report = {
-        "cycles_per_combination": cycles,
-        "combinations": len(combos),
-        "rss_mb_first_10pct": round(first, 1),
-        "rss_mb_last_10pct": round(last, 1),
-        "rss_growth": round((last - first) / first, 4),
-        "rss_mb_trimmed_first_10pct": round(first_t, 1),
-        "rss_mb_trimmed_last_10pct": round(last_t, 1),
-        "rss_growth_trimmed": round((last_t - first_t) / first_t, 4),
-        "compiled_after_first_10pct": int(compiled[-1] - compiled[k - 1]),
-        "step_after_close_raises": closed_raises,
-        "wall_s": round(time.perf_counter() - t0, 1),
-    }
-    report["ok"] = (
-        report["rss_growth"] < 0.05 and report["compiled_after_first_10pct"] == 0 and closed_raises
-    )
-    return report
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=1_000_000, help="boat-steps in all")
@@ -322,13 +251,7 @@ def main(argv=None) -> int:
     ap.add_argument("--single-fraction", type=float, default=0.1,
                     help="share of the boat-steps run in single envs")  # fmt: skip
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--lifecycle", type=int, default=0, metavar="N",
-                    help="run N lifecycle cycles per id, mode and render setting instead")  # fmt: skip
     args = ap.parse_args(argv)
-    if args.lifecycle:
-        rep = lifecycle(args.lifecycle)
-        print(json.dumps(rep, indent=1))
-        return 0 if rep["ok"] else 1
     rep = soak(args.steps, args.rounds, args.num_envs, args.single_fraction, args.seed)
     print(json.dumps(rep, indent=1))
     return 0 if rep["ok"] else 1

@@ -1,7 +1,9 @@
 """Env lifecycle: make/reset/step/close cycles of every id in every
 observation mode, with and without rendering, leak nothing and recompile
 nothing; close() is safe twice; a closed env raises a clear error; envs
-refuse pickling and deep copies with a clear error."""
+refuse pickling and deep copies with a clear error; simulator buffers are
+reused, zeroed, from closed envs. (benchmarks/lifecycle.py runs 200 cycles
+of every id, mode and render setting.)"""
 
 import copy
 import gc
@@ -54,17 +56,94 @@ def test_lifecycle_every_mode(env_id):
 
 
 def test_cycles_do_not_leak():
-    """30 cycles after warm-up: RSS grows < 30 MB (one env's arrays are
-    ~2 MB), no recompilation. (benchmarks/soak.py runs 200 per id and mode.)"""
-    for k in range(5):
+    """After warm-up, make/close cycles allocate no Taichi buffer (dropped
+    ones are reused: Taichi 1.7 keeps ~50 B for every allocation it ever
+    made), compile no kernel and keep RSS within 20 MB over 30 cycles (one
+    env's arrays are ~2 MB, so a leaked env would show)."""
+    for k in range(3):
         _cycle("boat_gym/Waypoint-v0", "dict", True, seed=k)
-    gc.collect()
+        gc.collect()
     rss0, compiled = _rss_mb(), backend.compiled_kernel_count()
+    allocated = backend.buffer_stats()["allocated"]
     for k in range(30):
         _cycle("boat_gym/Waypoint-v0", "dict", True, seed=k)
-    gc.collect()
+        gc.collect()
+    assert backend.buffer_stats()["allocated"] == allocated
     assert backend.compiled_kernel_count() == compiled
-    assert _rss_mb() - rss0 < 30.0
+    assert _rss_mb() - rss0 < 20.0
+
+
+@pytest.mark.parametrize("dtype", ["f32", "f64", "i32", "i64"])
+def test_reused_buffer_is_zeroed(dtype):
+    """backend.ndarray hands out a dropped buffer of the same dtype and shape,
+    zeroed in every byte; another shape gets a new one."""
+    from boat_gym._taichi import ti
+
+    dt = getattr(ti, dtype)
+    shape = (3, 5, 7)
+    # Taichi keeps the arguments of a kernel's compiling call alive: compile
+    # fill(7) (a template in the value) / to_numpy / from_numpy for this dtype
+    # and ndim on another array
+    w = backend.ndarray(dt, (1, 1, 1))
+    w.fill(7)
+    w.from_numpy(w.to_numpy())
+    a = backend.ndarray(dt, shape)
+    assert isinstance(a, ti.lang._ndarray.Ndarray) and a.shape == shape and a.dtype == dt
+    a.fill(7)
+    assert np.all(a.to_numpy() == 7)
+    a = None  # back to the pool
+    before = backend.buffer_stats()
+    b = backend.ndarray(dt, shape)
+    after = backend.buffer_stats()
+    assert after["reused"] == before["reused"] + 1 and after["allocated"] == before["allocated"]
+    out = b.to_numpy()
+    assert out.shape == shape and np.all(out == 0)
+    c = backend.ndarray(dt, (3, 5, 8))
+    assert backend.buffer_stats()["allocated"] == after["allocated"] + 1
+    assert np.all(c.to_numpy() == 0)
+    b.from_numpy(np.arange(105).reshape(shape).astype(out.dtype))
+    assert b.to_numpy()[2, 4, 6] == 104
+
+
+def test_idle_buffers_beyond_the_cap_are_freed(monkeypatch):
+    a = backend.ndarray(backend.real(), (1000,))
+    monkeypatch.setattr(backend, "IDLE_BUFFER_BYTES", 0)
+    freed = backend.buffer_stats()["freed"]
+    a = None  # noqa: F841 - dropped: too big for a pool of 0 bytes
+    assert backend.buffer_stats()["freed"] == freed + 1
+    monkeypatch.undo()
+    b = backend.ndarray(backend.real(), (1000,))  # pooled again
+    b = None  # noqa: F841
+    assert backend.buffer_stats()["idle"] >= 1
+    n = backend.buffer_stats()["idle"]
+    assert backend.free_idle_buffers() == n and backend.buffer_stats()["idle"] == 0
+
+
+def test_env_on_reused_buffers_is_bit_identical():
+    """An env made on the buffers of a closed one runs exactly as the first
+    did with the same seed (same machine; no state leaks through a buffer)."""
+
+    def run():
+        env = gym.make("boat_gym/Waypoint-v0", obs_type="dict", render_mode="rgb_array",
+                       **SEA, **SMALL)  # fmt: skip
+        env.action_space.seed(5)
+        obs, _ = env.reset(seed=5)
+        rows = [np.concatenate([np.ravel(v) for v in obs.values()]).astype(np.float64)]
+        for _ in range(15):
+            obs, r, *_ = env.step(env.action_space.sample())
+            rows.append(np.concatenate([np.ravel(v) for v in obs.values()] + [[r]]))
+        frame = env.render()
+        env.close()
+        return rows, frame
+
+    rows_a, frame_a = run()
+    gc.collect()
+    reused = backend.buffer_stats()["reused"]
+    rows_b, frame_b = run()
+    assert backend.buffer_stats()["reused"] > reused + 40
+    for a, b in zip(rows_a, rows_b, strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(frame_a, frame_b)
 
 
 @pytest.mark.parametrize("vector", [False, True])
