@@ -18,15 +18,21 @@ prints JSON on stdout:
   which compiles the kernels.
 - ``rss_kb_per_env``: least-squares slope of RSS over the second half of the
   cycles, per env made (a leak shows as a steady positive slope).
-- ``taichi_allocations_first_cycle`` / ``_last_cycle``: Taichi ndarray
-  allocations ``boat_gym.backend.ndarray`` made in the first and in the last
-  cycle (Taichi 1.7 keeps a record of every allocation for good, so
-  allocations after warm-up are a leak; dropped buffers are reused instead).
+- ``taichi_allocations_first_cycle`` / ``_after_first_cycle``: Taichi
+  ndarray allocations ``boat_gym.backend.ndarray`` made in the first cycle
+  and in all later ones (Taichi 1.7 keeps a record of every allocation for
+  good, so allocations after warm-up are a leak; dropped buffers are reused
+  instead).
 - ``compiled_kernels_after_first_cycle`` / ``_at_end``: Taichi's compiled
   kernel count (a difference is a recompilation).
 - the closed-env contract: ``close()`` twice is safe, ``step`` and ``reset``
   after ``close()`` raise ``RuntimeError``, ``pickle`` and ``copy.deepcopy``
   raise ``TypeError`` naming what to do.
+
+``--taichi-baseline N`` instead measures the cause the buffer reuse works
+around: it allocates and drops N plain ``ti.ndarray`` s (64 floats) and
+reports the RSS added per allocation in each quarter of the run (it stays
+~50 bytes: the growth is linear, it does not level off).
 
 Exit status 1 when a check fails. ``tests/test_reliability.py`` runs a short
 version.
@@ -157,7 +163,7 @@ def lifecycle(cycles: int = 200, ids=None, obs_types=OBS_TYPES, renders=(False, 
         "rss_kb_per_env": round(slope * 1024 / len(combos), 3),
         "warm_up_excluded": False,
         "taichi_allocations_first_cycle": int(allocated[1] - allocated[0]),
-        "taichi_allocations_last_cycle": int(allocated[-1] - allocated[-2]),
+        "taichi_allocations_after_first_cycle": int(allocated[-1] - allocated[1]),
         "buffers": backend.buffer_stats(),
         "compiled_kernels_after_first_cycle": int(compiled[0]),
         "compiled_kernels_at_end": int(compiled[-1]),
@@ -167,10 +173,39 @@ def lifecycle(cycles: int = 200, ids=None, obs_types=OBS_TYPES, renders=(False, 
         "backend": {"arch": backend.active().resolved, "cpu_threads": backend.cpu_threads()},
     }
     report["ok"] = bool(
-        pct < 5.0 and report["recompiles"] == 0 and report["taichi_allocations_last_cycle"] == 0
+        pct < 5.0 and report["recompiles"] == 0 and report["taichi_allocations_after_first_cycle"] == 0
         and all(contract.values())
     )  # fmt: skip
     return report
+
+
+def taichi_baseline(n: int = 40_000) -> dict:
+    """RSS added per plain ``ti.ndarray`` allocation (made and dropped), per
+    quarter of ``n`` allocations."""
+    from boat_gym import backend
+    from boat_gym._taichi import ti
+
+    backend.init()
+    for _ in range(1000):  # warm-up
+        ti.ndarray(ti.f32, (64,))
+    q = max(1, n // 4)
+    points = []
+    for _ in range(5):
+        gc.collect()
+        trim_heap()
+        points.append(rss_mb())
+        for _ in range(q):
+            ti.ndarray(ti.f32, (64,))
+    per = [round(float(d) * 2**20 / q, 1) for d in np.diff(points)]
+    return {
+        "allocations": 4 * q,
+        "rss_mb": [round(p, 2) for p in points],
+        "bytes_per_allocation_by_quarter": per,
+        "backend": {
+            "arch": backend.active().resolved,
+            "taichi": ".".join(map(str, ti.__version__)),
+        },
+    }
 
 
 def main(argv=None) -> int:
@@ -179,7 +214,12 @@ def main(argv=None) -> int:
     ap.add_argument("--ids", nargs="+", default=None, help="env ids (default: every id)")
     ap.add_argument("--obs-types", nargs="+", default=list(OBS_TYPES), choices=OBS_TYPES)
     ap.add_argument("--render", choices=("both", "on", "off"), default="both")
+    ap.add_argument("--taichi-baseline", type=int, default=0, metavar="N",
+                    help="measure RSS per plain ti.ndarray allocation over N of them instead")  # fmt: skip
     args = ap.parse_args(argv)
+    if args.taichi_baseline:
+        print(json.dumps(taichi_baseline(args.taichi_baseline), indent=1))
+        return 0
     if args.cycles < 1:
         ap.error("--cycles must be >= 1")
     renders = {"both": (False, True), "on": (True,), "off": (False,)}[args.render]
