@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
+from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig
 from boat_gym.world import World
 
 __all__ = ["build_world", "sea_wind_speed", "redraw_sea"]
@@ -17,17 +17,15 @@ __all__ = ["build_world", "sea_wind_speed", "redraw_sea"]
 
 def sea_wind_speed(sea: SeaConfig, sea_state: int | None = None, wind_speed=None) -> float:
     """Wind speed (m/s) for a sea: an explicit ``wind_speed`` wins, else the
-    sea-state code's (0 for calm)."""
+    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`, 0
+    for calm). Values come checked (config fields, reset options)."""
     if wind_speed is not None:
         return float(wind_speed)
     if sea.wind_speed is not None and sea_state is None:
         return float(sea.wind_speed)
-    code = sea.sea_state if sea_state is None else int(sea_state)
-    if code == 0:
-        return 0.0
-    from boat_gym.water.spectrum import sea_state_wind_speed
+    from boat_gym.water.spectra import sea_state_wind_speed
 
-    return float(sea_state_wind_speed(code))
+    return float(sea_state_wind_speed(sea.sea_state if sea_state is None else sea_state))
 
 
 def build_world(
@@ -69,16 +67,17 @@ def build_world(
     ambient = None
     ambient_index = None
     u = sea_wind_speed(sea)
-    spectrum = sea.spectrum
+    g = physics.gravity
+    spectrum = _world_spectrum(sea, {}, g)
     if u > 0.0 or (max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
         from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
 
-        patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0))
+        patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0), g)
         if spectrum is not None and sea.ocean_patch is None:
-            patch = max(patch, PATCH_WAVELENGTHS * spectrum.peak_wavelength)
+            patch = max(patch, PATCH_WAVELENGTHS * spectrum.design_wavelength)
             if max_peak_period:
-                longest = spectrum.gravity * max_peak_period**2 / (2.0 * np.pi)
+                longest = g * max_peak_period**2 / (2.0 * np.pi)
                 patch = max(patch, PATCH_WAVELENGTHS * longest)
         ambient = Ocean(
             num_worlds=num_worlds,
@@ -88,36 +87,35 @@ def build_world(
             wind_direction=sea.wind_direction,
             choppiness=sea.choppiness,
             seed=list(seeds) if seeds is not None else list(range(num_worlds)),
+            gravity=g,
             spectrum=spectrum,
         )
         ambient_index = world_of_boat
     wake = None
-    if sea.wake:
+    if sea.wake.active:
         from boat_gym.hull.mesh import make_hull
-        from boat_gym.water.wake import Wake, WakeConfig
+        from boat_gym.water.wake import Wake
 
-        # the hull reads the wake only under itself: rebuild just that window
-        # every step (the full map is built for renders and surface queries)
-        h = make_hull(
-            boat.hull,
-            boat.hull_params,
-            boat.mass,
-            boat.com_offset,
-            kg="default" if boat.kg is None else boat.kg,
-        )
-        cell = sea.wake_size / sea.wake_resolution
-        window = min(sea.wake_size, 2.0 * (h.reach + float(max_com_shift) + cell))
+        cfg = sea.wake
+        window = cfg.hull_window
+        if window is None:
+            # the hull reads the wake only under itself: rebuild just that window
+            # every step (the full map is built for renders and surface queries)
+            h = make_hull(
+                boat.hull,
+                boat.hull_params,
+                boat.mass,
+                boat.com_offset,
+                kg="default" if boat.kg is None else boat.kg,
+            )
+            window = min(cfg.map_size, 2.0 * (h.reach + float(max_com_shift) + cfg.map_cell))
         wake = Wake(
             B,
             boat_world=world_of_boat,
-            config=WakeConfig.rl(
+            config=cfg.replace(
                 # the ring is per world: room for every boat of the fullest world
-                capacity=sea.wake_capacity * int(np.bincount(world_of_boat).max()),
-                map_resolution=sea.wake_resolution,
-                map_size=sea.wake_size,
-                damping_time=sea.wake_damping_time,
-                silhouette_resolution=sea.wake_silhouette,
-                min_amplitude=sea.wake_min_amplitude,
+                capacity=cfg.capacity * int(np.bincount(world_of_boat).max()),
+                speed=cfg.deep_water_speed(g) if cfg.speed is None else cfg.speed,
                 hull_window=window,
             ),
         )
@@ -142,7 +140,7 @@ def max_wind_speed(sea: SeaConfig, randomization) -> float:
     """The strongest wind (m/s) a sea config and its randomisation ranges can ask for."""
     u = sea_wind_speed(sea)
     if randomization.sea_state is not None:
-        u = max(u, sea_wind_speed(sea, sea_state=int(randomization.sea_state[1])))
+        u = max(u, sea_wind_speed(sea, sea_state=randomization.sea_state[1]))
     if randomization.wind_speed is not None:
         u = max(u, float(randomization.wind_speed[1]))
     return u
@@ -157,7 +155,7 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
         options = [options or {}] * len(worlds)
     amb = world.water.ambient
     winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
-    spectra = [_world_spectrum(sea, o) for o in options]
+    spectra = [_world_spectrum(sea, o, world.physics.gravity) for o in options]
     if world.water.calm or not hasattr(amb, "reset"):
         if max(winds, default=0.0) > 0.0 or any(sp is not None for sp in spectra):
             raise ValueError(
@@ -178,15 +176,22 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     )
 
 
-def _world_spectrum(sea: SeaConfig, options: dict):
-    """The SeaSpectrum of one world at reset: the ``sea`` option (a mapping),
-    else none when the options pose a sea state or wind, else the config's
-    spectrum with the randomised ``hs`` / ``tp`` / ``direction`` of the options."""
+def _world_spectrum(sea: SeaConfig, options: dict, gravity: float = GRAVITY):
+    """The SeaSpectrum of one world at reset (None: calm, or the Phillips sea
+    of an explicit wind speed): the ``sea`` option (a mapping); else, when the
+    options or the config pose a sea state, that code's spectrum
+    (:meth:`SeaSpectrum.from_sea_state`, the one sea-state table); else the
+    config's spectrum with the randomised ``hs`` / ``tp`` / ``direction`` of
+    the options."""
     from boat_gym.water.spectra import SeaSpectrum
 
     if options.get("sea") is not None:
-        return SeaSpectrum.from_dict(options["sea"])
-    if sea.sea is None or "sea_state" in options or "wind_speed" in options:
+        return SeaSpectrum.from_dict(options["sea"], gravity)
+    if "wind_speed" in options or (sea.wind_speed is not None and "sea_state" not in options):
         return None
+    if sea.sea is None or "sea_state" in options:
+        code = options.get("sea_state", sea.sea_state)
+        direction = options.get("wind_direction", sea.wind_direction)
+        return SeaSpectrum.from_sea_state(code, direction, gravity=gravity)
     drawn = {k: options[f"sea_{k}"] for k in ("hs", "tp", "direction") if f"sea_{k}" in options}
-    return SeaSpectrum.from_dict({**sea.sea, **drawn}) if drawn else sea.spectrum
+    return SeaSpectrum.from_dict({**sea.sea, **drawn}, gravity)

@@ -54,6 +54,7 @@ import numpy as np
 import taichi as ti
 
 from boat_gym import backend
+from boat_gym.config import WIND_DIRECTION, WIND_SPEED
 from boat_gym.water import fft as _fft
 from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
@@ -77,14 +78,15 @@ PARALLEL_FFT_POINTS = 1 << 16
 # --------------------------------------------------------------------------- helpers
 
 
-def _per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
-    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64, checked."""
+def _per_world(quantity, value, num: int) -> np.ndarray:
+    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64,
+    each checked against ``quantity`` (a :class:`boat_gym.config.Quantity`)."""
     if np.ndim(value) == 0:
-        return np.full(num, check_real(name, value, lo, hi))
+        return np.full(num, quantity.check(value))
     vals = list(np.asarray(value, dtype=object).reshape(-1))
     if len(vals) != num:
-        raise ValueError(f"{name} must be a scalar or have {num} entries (one per world)")
-    return np.array([check_real(name, v, lo, hi) for v in vals], dtype=np.float64)
+        raise ValueError(f"{quantity.name} must be a scalar or have {num} entries (one per world)")
+    return np.array([quantity.check(v) for v in vals], dtype=np.float64)
 
 
 def _per_world_spectra(spectrum, num: int) -> list:
@@ -105,6 +107,25 @@ def _per_world_spectra(spectrum, num: int) -> list:
                 f"spectrum entries must be SeaSpectrum or None, got {type(sp).__name__}"
             )
     return items
+
+
+def _sea_state_seas(sea_state, wind_direction, num: int, against_wind: float, gravity: float):
+    """Per-world (wind speeds, spectra) of WMO sea-state code(s) (scalar or
+    one per world), by :meth:`SeaSpectrum.from_sea_state` (None: calm)."""
+    from boat_gym.water.spectra import SeaSpectrum, sea_state_wind_speed
+
+    codes = np.atleast_1d(np.asarray(sea_state, dtype=object)).reshape(-1)
+    if codes.size == 1:
+        codes = np.repeat(codes, num)
+    if codes.size != num:
+        raise ValueError(f"sea_state must be a scalar or have {num} entries (one per world)")
+    dirs = _per_world(WIND_DIRECTION, wind_direction, num)
+    seas = [
+        SeaSpectrum.from_sea_state(c, float(d), against_wind, gravity)
+        for c, d in zip(codes, dirs, strict=True)
+    ]
+    winds = [sea_state_wind_speed(c, gravity) for c in codes]
+    return winds, seas
 
 
 def _own_stream(seed) -> np.random.Generator:
@@ -273,15 +294,15 @@ class Ocean:
             raise ValueError(f"interpolation_gain must be a bool, got {interpolation_gain!r}")
         self.interpolation_gain = bool(interpolation_gain)
         self._gain = _spec.bilinear_gain(self.resolution)
-        self.wind_speed = _per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
-        self.wind_direction = _per_world("wind_direction", wind_direction, self.num_worlds)
+        self.wind_speed = _per_world(WIND_SPEED, wind_speed, self.num_worlds)
+        self.wind_direction = _per_world(WIND_DIRECTION, wind_direction, self.num_worlds)
         self.spectra = _per_world_spectra(spectrum, self.num_worlds)
         if patch_size is None:
             patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
             if any(sp is not None for sp in self.spectra):
                 patch_size = max(
                     [_spec.MIN_PATCH_SIZE]
-                    + [_spec.PATCH_WAVELENGTHS * sp.peak_wavelength for sp in self.spectra if sp]
+                    + [_spec.PATCH_WAVELENGTHS * sp.design_wavelength for sp in self.spectra if sp]
                     + [
                         _spec.default_patch_size(float(u), self.gravity)
                         for u, sp in zip(self.wind_speed, self.spectra, strict=True)
@@ -310,25 +331,26 @@ class Ocean:
 
     @classmethod
     def from_sea_state(cls, sea_state, wind_direction=0.0, **kwargs) -> "Ocean":
-        """An ocean whose worlds are fully developed PM seas of WMO sea states.
+        """An ocean whose worlds are the seas of WMO sea states.
 
         ``sea_state``: int 0-6, or one per world (then ``num_worlds`` defaults
-        to their number). Each world's wind speed is
-        ``spectrum.sea_state_wind_speed(code)`` (Hs at the middle of the
-        band, PM relation inverted). Code 0 is exactly calm: all-zero maps
-        (``patch_size`` stays > 0). Other kwargs as for :class:`Ocean`.
+        to their number). Each world's sea is
+        :meth:`SeaSpectrum.from_sea_state <boat_gym.water.spectra.SeaSpectrum.from_sea_state>`
+        (the Phillips sea holding the Hs at the middle of the code's band, of
+        the wind whose fully developed PM sea has that Hs). Code 0 is exactly
+        calm: all-zero maps (``patch_size`` stays > 0). Other kwargs as for
+        :class:`Ocean`.
         """
-        codes = np.atleast_1d(np.asarray(sea_state, dtype=object))
-        codes = [_spec.check_sea_state(c) for c in codes.reshape(-1)]
         if np.ndim(sea_state) > 0:
-            kwargs.setdefault("num_worlds", len(codes))
-        g = kwargs.get("gravity", _spec.GRAVITY)
-        winds = [_spec.sea_state_wind_speed(c, g) for c in codes]
-        return cls(
-            wind_speed=winds if np.ndim(sea_state) > 0 else winds[0],
-            wind_direction=wind_direction,
-            **kwargs,
+            kwargs.setdefault("num_worlds", int(np.size(sea_state)))
+        winds, seas = _sea_state_seas(
+            sea_state,
+            wind_direction,
+            kwargs.get("num_worlds", 1),
+            kwargs.get("against_wind", 0.0),
+            kwargs.get("gravity", _spec.GRAVITY),
         )
+        return cls(wind_speed=winds, wind_direction=wind_direction, spectrum=seas, **kwargs)
 
     @classmethod
     def from_spectrum(
@@ -446,7 +468,7 @@ class Ocean:
         hs = np.empty(len(worlds))
         for a, (w, rng) in enumerate(zip(worlds, rngs, strict=True)):
             sea = self.spectra[w]
-            if sea is not None:
+            if sea is not None and sea.kind != "phillips":
                 p = sea.grid_variance(self.resolution, self.patch_size)
                 total = float(np.sum(p + _spec.mirror(p)))
                 p = p * ((sea.hs / 4.0) ** 2 / total) if total > 0.0 else p
@@ -455,14 +477,24 @@ class Ocean:
                     p = p * self._gain
                 h0[a] = _spec.draw_amplitudes(p, rng)
                 continue
+            # the Phillips sea of the world's wind, or of a Phillips spectrum
+            # (with its own Hs): Tessendorf's discretisation, calibrated to Hs
+            if sea is None:
+                wind, heading, against, target = (
+                    float(self.wind_speed[w]), float(self.wind_direction[w]), self.against_wind, None
+                )  # fmt: skip
+            else:
+                wind, heading = sea.params["wind_speed"], sea.spreading.direction
+                against, target = sea.params["against_wind"], sea.hs
             p = _spec.calibrated_spectrum(
                 self.resolution,
                 self.patch_size,
-                float(self.wind_speed[w]),
-                float(self.wind_direction[w]),
-                self.against_wind,
+                wind,
+                heading,
+                against,
                 self.small_wave_length,
                 self.gravity,
+                hs=target,
             )
             hs[a] = 4.0 * np.sqrt(np.sum(p + _spec.mirror(p)))
             if self.interpolation_gain:
@@ -523,19 +555,16 @@ class Ocean:
         if idx.size == 0:
             return
         if sea_state is not None:
-            if wind_speed is not None:
-                raise ValueError("give wind_speed or sea_state, not both")
-            codes = np.atleast_1d(np.asarray(sea_state, dtype=object)).reshape(-1)
-            winds = [
-                _spec.sea_state_wind_speed(_spec.check_sea_state(c), self.gravity) for c in codes
-            ]
-            wind_speed = winds if np.ndim(sea_state) > 0 else winds[0]
+            if wind_speed is not None or spectrum is not None:
+                raise ValueError("give sea_state, or wind_speed / spectrum, not both")
+            direction = self.wind_direction[idx] if wind_direction is None else wind_direction
+            wind_speed, spectrum = _sea_state_seas(
+                sea_state, direction, idx.size, self.against_wind, self.gravity
+            )
         # validate everything before changing any state
-        speed = None if wind_speed is None else _per_world("wind_speed", wind_speed, idx.size, 0.0)
+        speed = None if wind_speed is None else _per_world(WIND_SPEED, wind_speed, idx.size)
         direction = (
-            None
-            if wind_direction is None
-            else _per_world("wind_direction", wind_direction, idx.size)
+            None if wind_direction is None else _per_world(WIND_DIRECTION, wind_direction, idx.size)
         )
         new_spectra = None if spectrum is None else _per_world_spectra(spectrum, idx.size)
         _world_rngs(seed, idx.size, self._rng)  # raises on a bad seed

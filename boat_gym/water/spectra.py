@@ -45,18 +45,78 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.special import gammaln
 
-from boat_gym.water.spectrum import (
+from boat_gym.config import (
     GRAVITY,
-    PM_COEFFICIENT,
-    U195_PER_U10,
-    check_real,
-    wave_vectors,
+    PEAK_PERIOD,
+    SEA_STATE,
+    WAVE_HEIGHT,
+    WIND_DIRECTION,
+    WIND_SPEED,
+    check_number,
 )
+from boat_gym.water.spectrum import (
+    U195_PER_U10,
+    pm_significant_wave_height,
+    wave_vectors,
+    wind_speed_for_hs,
+)
+from boat_gym.water.spectrum import peak_wavelength as phillips_peak_wavelength
 
-__all__ = ["SeaSpectrum", "Spreading", "PM_PEAK_COEFFICIENT"]
+__all__ = [
+    "SeaSpectrum",
+    "Spreading",
+    "PM_PEAK_COEFFICIENT",
+    "SEA_STATE_NAMES",
+    "SEA_STATE_HS_BANDS",
+    "check_sea_state",
+    "sea_state_hs",
+    "sea_state_wind_speed",
+]
 
 #: Pierson-Moskowitz peak frequency: wp = PM_PEAK_COEFFICIENT g / U19.5
 PM_PEAK_COEFFICIENT = 0.877
+
+# ---------------------------------------------------------------- the sea-state table
+#: WMO sea-state code -> name
+SEA_STATE_NAMES = ("calm", "rippled", "smooth", "slight", "moderate", "rough", "very rough")
+#: WMO sea-state code -> (lowest, highest) significant wave height, m
+SEA_STATE_HS_BANDS = (
+    (0.0, 0.0),
+    (0.0, 0.1),
+    (0.1, 0.5),
+    (0.5, 1.25),
+    (1.25, 2.5),
+    (2.5, 4.0),
+    (4.0, 6.0),
+)
+
+
+def check_sea_state(code) -> int:
+    """A WMO sea-state code, an int from 0 to 6 (``boat_gym.config.SEA_STATE``).
+
+    Raises:
+        ValueError: naming ``sea_state`` and the allowed range.
+    """
+    return SEA_STATE.check(code)
+
+
+def sea_state_hs(code) -> float:
+    """Significant wave height (m) at the middle of a WMO sea state's band.
+
+    0 calm 0, 1 rippled 0.05, 2 smooth 0.3, 3 slight 0.875, 4 moderate 1.875,
+    5 rough 3.25, 6 very rough 5.0.
+    """
+    lo, hi = SEA_STATE_HS_BANDS[check_sea_state(code)]
+    return 0.5 * (lo + hi)
+
+
+def sea_state_wind_speed(code, gravity: float = GRAVITY) -> float:
+    """U10 (m/s) whose fully developed PM sea has the Hs of :func:`sea_state_hs`.
+
+    0: 0, 1: 1.49, 2: 3.65, 3: 6.23, 4: 9.12, 5: 12.0, 6: 14.9 m/s.
+    """
+    return wind_speed_for_hs(sea_state_hs(code), gravity)
+
 
 _SPREADINGS = ("cos2s", "cos2", "none")
 
@@ -85,8 +145,10 @@ class Spreading:
     def __post_init__(self):
         if self.kind not in _SPREADINGS:
             raise ValueError(f"spreading must be one of {list(_SPREADINGS)}, got {self.kind!r}")
-        object.__setattr__(self, "s", check_real("spreading exponent s", self.s, 0.0, 1e4, True))
-        object.__setattr__(self, "direction", check_real("direction", self.direction, -10.0, 10.0))
+        object.__setattr__(
+            self, "s", check_number("spreading exponent s", self.s, 0.0, 1e4, lo_open=True)
+        )
+        object.__setattr__(self, "direction", WIND_DIRECTION.check(self.direction, "direction"))
 
     def density(self, theta) -> np.ndarray:
         """D(theta), 1/rad (integrates to 1 over a turn; ``"none"`` is
@@ -142,21 +204,22 @@ class SeaSpectrum:
     ) -> SeaSpectrum:
         """A Pierson-Moskowitz sea: by ``hs`` (m) and ``tp`` (s), or fully
         developed by ``wind_speed`` (U10, m/s), which sets both."""
-        g = check_real("gravity", gravity, 0.0, 100.0, True)
+        g = check_number("gravity", gravity, 0.0, 100.0, "m/s^2", lo_open=True)
         if wind_speed is not None:
             if hs is not None or tp is not None:
                 raise ValueError("give either wind_speed or hs and tp, not both")
-            u = check_real("wind_speed", wind_speed, 0.0, 100.0, True)
-            u195 = U195_PER_U10 * u
-            hs = PM_COEFFICIENT * u195**2 / g
-            tp = 2.0 * math.pi / (PM_PEAK_COEFFICIENT * g / u195)
+            u = WIND_SPEED.check(wind_speed)
+            if u == 0.0:
+                raise ValueError("wind_speed of a Pierson-Moskowitz sea must be > 0 m/s, got 0")
+            hs = pm_significant_wave_height(u, g)
+            tp = 2.0 * math.pi / (PM_PEAK_COEFFICIENT * g / (U195_PER_U10 * u))
         if hs is None or tp is None:
             raise ValueError("a Pierson-Moskowitz spectrum needs hs and tp (or wind_speed)")
         return cls(
             "pm",
             {
-                "hs": check_real("hs", hs, 0.0, 30.0, True),
-                "tp": check_real("tp", tp, 0.0, 60.0, True),
+                "hs": WAVE_HEIGHT.check(hs),
+                "tp": PEAK_PERIOD.check(tp),
             },
             Spreading(spreading, s, direction),
             gravity=g,
@@ -178,12 +241,12 @@ class SeaSpectrum:
         return cls(
             "jonswap",
             {
-                "hs": check_real("hs", hs, 0.0, 30.0, True),
-                "tp": check_real("tp", tp, 0.0, 60.0, True),
-                "gamma": check_real("gamma", gamma, 1.0, 7.0),
+                "hs": WAVE_HEIGHT.check(hs),
+                "tp": PEAK_PERIOD.check(tp),
+                "gamma": check_number("gamma", gamma, 1.0, 7.0),
             },
             Spreading(spreading, s, direction),
-            gravity=check_real("gravity", gravity, 0.0, 100.0, True),
+            gravity=check_number("gravity", gravity, 0.0, 100.0, "m/s^2", lo_open=True),
         )
 
     @classmethod
@@ -199,19 +262,41 @@ class SeaSpectrum:
         m/s) blowing towards ``direction`` (rad), scaled to the PM ``hs`` of
         that wind unless ``hs`` (m) is given; ``against_wind`` (0 .. 1) is
         the fraction of energy kept by waves running upwind."""
-        g = check_real("gravity", gravity, 0.0, 100.0, True)
-        u = check_real("wind_speed", wind_speed, 0.0, 100.0, True)
+        g = check_number("gravity", gravity, 0.0, 100.0, "m/s^2", lo_open=True)
+        u = WIND_SPEED.check(wind_speed)
+        if u == 0.0:
+            raise ValueError("wind_speed of a Phillips sea must be > 0 m/s, got 0")
         if hs is None:
-            hs = PM_COEFFICIENT * (U195_PER_U10 * u) ** 2 / g
+            hs = pm_significant_wave_height(u, g)
         return cls(
             "phillips",
             {
                 "wind_speed": u,
-                "hs": check_real("hs", hs, 0.0, 30.0, True),
-                "against_wind": check_real("against_wind", against_wind, 0.0, 1.0),
+                "hs": WAVE_HEIGHT.check(hs),
+                "against_wind": check_number("against_wind", against_wind, 0.0, 1.0),
             },
             Spreading("cos2", 1.0, direction),
             gravity=g,
+        )
+
+    @classmethod
+    def from_sea_state(
+        cls,
+        sea_state: int,
+        direction: float = 0.0,
+        against_wind: float = 0.0,
+        gravity: float = GRAVITY,
+    ) -> SeaSpectrum | None:
+        """The sea of a WMO sea-state code (the one place a code becomes
+        waves): the Phillips spectrum of the wind whose fully developed PM sea
+        has the middle Hs of the code's band (:func:`sea_state_wind_speed`),
+        holding exactly that Hs (:func:`sea_state_hs`). None for code 0, calm
+        water."""
+        hs = sea_state_hs(sea_state)
+        if hs == 0.0:
+            return None
+        return cls.phillips(
+            wind_speed_for_hs(hs, gravity), direction, against_wind, hs=hs, gravity=gravity
         )
 
     @classmethod
@@ -368,6 +453,18 @@ class SeaSpectrum:
     def peak_wavelength(self) -> float:
         """Deep-water wavelength at the peak period, g Tp^2 / (2 pi), m."""
         return self.gravity * self.tp**2 / (2.0 * math.pi)
+
+    @property
+    def design_wavelength(self) -> float:
+        """The wavelength (m) a default ocean patch holds
+        ``spectrum.PATCH_WAVELENGTHS`` of: :attr:`peak_wavelength`; for a
+        Phillips sea the peak of P(k), ``2 pi sqrt(2) U^2 / g``
+        (:func:`boat_gym.water.spectrum.peak_wavelength`); the longest of a sum's."""
+        if self.kind == "sum":
+            return max(p.design_wavelength for p in self.parts)
+        if self.kind == "phillips":
+            return phillips_peak_wavelength(self.params["wind_speed"], self.gravity)
+        return self.peak_wavelength
 
     @property
     def mean_direction(self) -> float:

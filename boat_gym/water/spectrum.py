@@ -1,5 +1,7 @@
-"""Wave spectra of the FFT ocean: sea-state tables, Pierson-Moskowitz
-calibration of the Phillips spectrum, random initial amplitudes.
+"""Wave spectra of the FFT ocean: the Pierson-Moskowitz relations, the
+calibration of the Phillips spectrum on the grid, random initial amplitudes.
+(The WMO sea-state table and the sea spectra as value objects are in
+:mod:`boat_gym.water.spectra`.)
 
 Pure numpy (float64), run on the host when an ocean is built or reset; the
 per-step work lives in :mod:`boat_gym.water.ocean`'s kernels.
@@ -42,20 +44,17 @@ wavelengths: a 4 % standard deviation).
 """
 
 import math
-from numbers import Integral, Real
 
 import numpy as np
+
+from boat_gym.config import GRAVITY, WAVE_HEIGHT, WIND_SPEED, check_number
 
 __all__ = [
     "GRAVITY",
     "PM_COEFFICIENT",
     "U195_PER_U10",
-    "SEA_STATE_NAMES",
-    "SEA_STATE_HS_BANDS",
     "PATCH_WAVELENGTHS",
     "MIN_PATCH_SIZE",
-    "sea_state_hs",
-    "sea_state_wind_speed",
     "pm_significant_wave_height",
     "wind_speed_for_hs",
     "peak_wavelength",
@@ -67,28 +66,13 @@ __all__ = [
     "draw_amplitudes",
     "height_spectrum",
     "check_real",
-    "check_sea_state",
 ]
 
-#: standard gravity, m/s^2
-GRAVITY = 9.81
 #: Pierson-Moskowitz: Hs = PM_COEFFICIENT * U19.5^2 / g
 PM_COEFFICIENT = 0.21
 #: wind speed at 19.5 m over wind speed at 10 m
 U195_PER_U10 = 1.026
 
-#: WMO sea-state code -> name
-SEA_STATE_NAMES = ("calm", "rippled", "smooth", "slight", "moderate", "rough", "very rough")
-#: WMO sea-state code -> (lowest, highest) significant wave height, m
-SEA_STATE_HS_BANDS = (
-    (0.0, 0.0),
-    (0.0, 0.1),
-    (0.1, 0.5),
-    (0.5, 1.25),
-    (1.25, 2.5),
-    (2.5, 4.0),
-    (4.0, 6.0),
-)
 #: default patch = this many peak wavelengths
 PATCH_WAVELENGTHS = 4.0
 #: smallest default patch, m
@@ -96,52 +80,13 @@ MIN_PATCH_SIZE = 50.0
 
 
 def check_real(name: str, value, lo=None, hi=None, lo_open: bool = False) -> float:
-    """A finite real scalar in ``[lo, hi]`` (``(lo, hi]`` with ``lo_open``).
+    """A finite real scalar in ``[lo, hi]`` (``(lo, hi]`` with ``lo_open``):
+    :func:`boat_gym.config.check_number`, the package's one number check.
 
     Raises:
         ValueError: naming ``name`` and the allowed range.
     """
-    lo_s = "-inf" if lo is None else f"{lo:g}"
-    hi_s = "inf" if hi is None else f"{hi:g}"
-    rng = f"{'(' if lo_open or lo is None else '['}{lo_s}, {hi_s}{']' if hi is not None else ')'}"
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}")
-    v = float(value)
-    ok = math.isfinite(v)
-    if ok and lo is not None:
-        ok = v > lo if lo_open else v >= lo
-    if ok and hi is not None:
-        ok = v <= hi
-    if not ok:
-        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}")
-    return v
-
-
-def check_sea_state(code) -> int:
-    """A WMO sea-state code: an int from 0 to 6.
-
-    Raises:
-        ValueError: naming ``sea_state`` and the allowed range.
-    """
-    if isinstance(code, bool) or not isinstance(code, Integral):
-        if isinstance(code, (Real, np.floating)) and float(code).is_integer():
-            code = int(code)
-        else:
-            raise ValueError(f"sea_state must be an integer WMO code in [0, 6], got {code!r}")
-    code = int(code)
-    if not 0 <= code <= 6:
-        raise ValueError(f"sea_state must be an integer WMO code in [0, 6], got {code}")
-    return code
-
-
-def sea_state_hs(code) -> float:
-    """Significant wave height (m) at the middle of a WMO sea state's band.
-
-    0 calm 0, 1 rippled 0.05, 2 smooth 0.3, 3 slight 0.875, 4 moderate 1.875,
-    5 rough 3.25, 6 very rough 5.0.
-    """
-    lo, hi = SEA_STATE_HS_BANDS[check_sea_state(code)]
-    return 0.5 * (lo + hi)
+    return check_number(name, value, lo, hi, lo_open=lo_open)
 
 
 def pm_significant_wave_height(wind_speed, gravity: float = GRAVITY) -> float:
@@ -149,28 +94,20 @@ def pm_significant_wave_height(wind_speed, gravity: float = GRAVITY) -> float:
 
     ``wind_speed``: U10, m/s (>= 0).
     """
-    u = check_real("wind_speed", wind_speed, 0.0)
+    u = WIND_SPEED.check(wind_speed)
     return PM_COEFFICIENT * (U195_PER_U10 * u) ** 2 / gravity
 
 
 def wind_speed_for_hs(hs, gravity: float = GRAVITY) -> float:
     """U10 (m/s) whose fully developed PM sea has significant wave height ``hs`` (m)."""
-    hs = check_real("hs", hs, 0.0)
+    hs = WAVE_HEIGHT.check(hs)
     return math.sqrt(hs * gravity / PM_COEFFICIENT) / U195_PER_U10
-
-
-def sea_state_wind_speed(code, gravity: float = GRAVITY) -> float:
-    """U10 (m/s) of the PM sea at the middle of a WMO sea state's Hs band.
-
-    0: 0, 1: 1.49, 2: 3.65, 3: 6.23, 4: 9.12, 5: 12.0, 6: 14.9 m/s.
-    """
-    return wind_speed_for_hs(sea_state_hs(code), gravity)
 
 
 def peak_wavelength(wind_speed, gravity: float = GRAVITY) -> float:
     """Wavelength (m) at the Phillips spectrum's peak, ``2 pi sqrt(2) U^2 / g``
     (90.6 m at U = 10 m/s)."""
-    u = check_real("wind_speed", wind_speed, 0.0)
+    u = WIND_SPEED.check(wind_speed)
     return 2.0 * math.pi * math.sqrt(2.0) * u * u / gravity
 
 
