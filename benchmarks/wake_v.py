@@ -33,14 +33,14 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     kw = {}
     if args.silhouette is not None:
-        kw["wake_silhouette"] = args.silhouette
+        kw["silhouette_resolution"] = args.silhouette
     if args.min_amplitude is not None:
-        kw["wake_min_amplitude"] = args.min_amplitude
+        kw["min_amplitude"] = args.min_amplitude
     if args.resolution is not None:
-        kw["wake_resolution"] = args.resolution
+        kw["map_resolution"] = args.resolution
     if args.capacity is not None:
-        kw["wake_capacity"] = args.capacity
-    sea = SeaConfig(**kw)
+        kw["capacity"] = args.capacity
+    sea = SeaConfig(wake=kw)
     res = []
     for u in args.speeds:
         r = wake_half_angle(u, sea)

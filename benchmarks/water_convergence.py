@@ -18,7 +18,6 @@ envs' defaults, and the particles alive.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 import sys
@@ -106,14 +105,19 @@ def _wake_part(quick: bool) -> dict:
     if quick:
         sweeps["wake_min_amplitude"] = (1e-3, 2e-4, 1e-5)
         sweeps["wake_capacity"] = (8192, 65536)
-    out = {"defaults": {k: getattr(base, k) for k in sweeps}, "sweeps": {}}
+    field = {old: key for old, (_, key) in SeaConfig.deprecated_keys.items()}
+
+    def with_wake(sea, **changes):
+        return sea.replace(wake=sea.wake.replace(**{field[k]: v for k, v in changes.items()}))
+
+    out = {"defaults": {k: getattr(base.wake, field[k]) for k in sweeps}, "sweeps": {}}
     for name, values in sweeps.items():
         rows = []
         for v in values:
-            sea = dataclasses.replace(base, **{name: v})
+            sea = with_wake(base, **{name: v})
             if name == "wake_min_amplitude" and v < 1e-4:
-                sea = dataclasses.replace(sea, wake_capacity=65536)
-            row = {"value": v, "wake_capacity": sea.wake_capacity}
+                sea = with_wake(sea, wake_capacity=65536)
+            row = {"value": v, "wake_capacity": sea.wake.capacity}
             for u in (6.5, 9.16):
                 r = wake_half_angle(u, sea)
                 row[f"ratio_{u}"] = round(r["ratio"], 3)

@@ -34,6 +34,10 @@ __all__ = [
     "WIND_DIRECTION",
     "WAVE_HEIGHT",
     "PEAK_PERIOD",
+    "MASS_SCALE",
+    "THRUST_SCALE",
+    "COM_SHIFT",
+    "CURRENT",
     "PhysicsConfig",
     "BoatConfig",
     "WakeConfig",
@@ -56,6 +60,8 @@ def param(
     length: int | None = None,
     lo_open: bool = False,
     power_of_two: bool = False,
+    hi_open: bool = False,
+    item_length: int | None = None,
 ):
     """A config field with its unit, documentation and allowed range.
 
@@ -67,8 +73,10 @@ def param(
             ``hi = math.inf`` admits infinity itself.
         choices: allowed values for strings.
         length: required length for tuple fields.
-        lo_open: ``lo`` itself is excluded (``(lo, hi]``).
+        lo_open, hi_open: ``lo`` (``hi``) itself is excluded.
         power_of_two: integers must be powers of two.
+        item_length: tuple fields of tuples (e.g. a palette of RGB triples),
+            each of this many numbers in ``[lo, hi]``.
     """
     meta = {
         "unit": unit,
@@ -79,6 +87,8 @@ def param(
         "length": length,
         "lo_open": lo_open,
         "power_of_two": power_of_two,
+        "hi_open": hi_open,
+        "item_length": item_length,
     }
     if isinstance(default, (list, dict)):
         raise TypeError("use tuples (immutable) as defaults")
@@ -93,7 +103,7 @@ def _range_text(meta: dict) -> str:
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"
     left = "(" if meta.get("lo_open") or lo is None else "["
-    right = "]" if hi is not None else ")"
+    right = "]" if hi is not None and not meta.get("hi_open") else ")"
     text = f"in {left}{lo_s}, {hi_s}{right}{unit}"
     return f"a power of two {text}" if meta.get("power_of_two") else text
 
@@ -114,10 +124,11 @@ def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:
         if not math.isfinite(value) and not (value == math.inf and hi == math.inf):
             raise ValueError(f"{name} must be finite and {_range_text(meta)}, got {value!r}")
     below = lo is not None and (value <= lo if meta.get("lo_open") else value < lo)
-    if below or (hi is not None and value > hi):
-        raise ValueError(f"{name} must be {_range_text(meta)}, got {value!r}")
-    if meta.get("power_of_two") and value & (value - 1):
-        raise ValueError(f"{name} must be {_range_text(meta)}, got {value!r}")
+    above = hi is not None and (value >= hi if meta.get("hi_open") else value > hi)
+    pow2 = meta.get("power_of_two") and value & (value - 1)
+    if below or above or pow2:
+        noun = "an integer " if kind is int and not meta.get("power_of_two") else ""
+        raise ValueError(f"{name} must be {noun}{_range_text(meta)}, got {value!r}")
     return value
 
 
@@ -159,7 +170,13 @@ class Quantity:
         """A config field of this quantity (``length``: a tuple of that many,
         e.g. 2 for a randomisation range)."""
         return param(
-            default, self.unit, doc or self.doc, self.lo, self.hi, length=length, lo_open=self.lo_open
+            default,
+            self.unit,
+            doc or self.doc,
+            self.lo,
+            self.hi,
+            length=length,
+            lo_open=self.lo_open,
         )
 
     def check(self, value: Any, name: str | None = None):
@@ -181,10 +198,27 @@ WIND_DIRECTION = Quantity(
     "wind_direction", "rad", "direction the wind blows towards, from +x (east) towards +y (north)",
     -7.0, 7.0,
 )  # fmt: skip
+#: factor on the hull's mass and inertia
+MASS_SCALE = Quantity("mass_scale", "", "factor on the hull's mass and inertia", 0.2, 5.0)
+#: factor on the engine's thrust_max
+THRUST_SCALE = Quantity("thrust_scale", "", "factor on thrust_max", 0.0, 5.0)
+#: one component of a centre-of-mass shift from the hull's loading, body frame
+COM_SHIFT = Quantity("com_shift", "m", "centre-of-mass shift, body frame", -5.0, 5.0)
+#: one component of the water current, world frame
+CURRENT = Quantity("current", "m/s", "water current, world frame", -5.0, 5.0)
 #: significant wave height of a sea spectrum
 WAVE_HEIGHT = Quantity("hs", "m", "significant wave height", 0.0, 30.0)
 #: peak period of a sea spectrum
 PEAK_PERIOD = Quantity("tp", "s", "peak period", 0.0, 60.0, lo_open=True)
+
+
+def _check_items(name: str, value, n: int, meta: dict) -> tuple:
+    """One entry of a tuple-of-tuples field: ``n`` numbers in range."""
+    if isinstance(value, np.ndarray) and value.ndim == 1:
+        value = value.tolist()
+    if not isinstance(value, (tuple, list)) or len(value) != n:
+        raise ValueError(f"{name} must be {n} numbers {_range_text(meta)}, got {value!r}")
+    return tuple(_check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value))
 
 
 def _nested_cls(hint):
@@ -247,9 +281,13 @@ def validate(obj) -> None:
             n = meta.get("length")
             if n is not None and len(value) != n:
                 raise ValueError(f"{name} must have {n} elements, got {len(value)}")
-            value = tuple(
-                _check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value)
-            )
+            m = meta.get("item_length")
+            if m is not None:
+                value = tuple(_check_items(f"{name}[{i}]", v, m, meta) for i, v in enumerate(value))
+            else:
+                value = tuple(
+                    _check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value)
+                )
         elif hint is dict or hint_s.startswith("dict"):
             if not isinstance(value, dict):
                 raise ValueError(f"{name} must be a mapping, got {value!r}")
@@ -281,7 +319,7 @@ def _map_deprecated(cls, merged: dict) -> None:
             f"{cls.__name__} key {old!r} is deprecated: give {field}={{{key!r}: ...}} "
             f"(a mapping of the {field} config's keys)",
             DeprecationWarning,
-            stacklevel=4,
+            stacklevel=3,
         )
         value = merged.pop(old)
         nested = merged.get(field, {})
@@ -473,7 +511,9 @@ class WakeConfig(_Validated):
         16,
         2**24,
     )
-    radius: float = param(2.0, "m", "particle radius r (the crest is 2r wide)", 0.0, 50.0, lo_open=True)
+    radius: float = param(
+        2.0, "m", "particle radius r (the crest is 2r wide)", 0.0, 50.0, lo_open=True
+    )
     speed: float | None = param(
         None,
         "m/s",
@@ -483,7 +523,11 @@ class WakeConfig(_Validated):
         lo_open=True,
     )
     min_amplitude: float = param(
-        1e-4, "m", "wave particles (new, damped or split) below this amplitude are dropped", 0.0, 1.0
+        1e-4,
+        "m",
+        "wave particles (new, damped or split) below this amplitude are dropped",
+        0.0,
+        1.0,
     )
     weak_splits: str = param(
         "drop",
@@ -492,7 +536,12 @@ class WakeConfig(_Validated):
         choices=("keep", "drop"),
     )
     damping_time: float = param(
-        math.inf, "s", "e-folding time of particle amplitudes (inf: none)", 0.0, math.inf, lo_open=True
+        math.inf,
+        "s",
+        "e-folding time of particle amplitudes (inf: none)",
+        0.0,
+        math.inf,
+        lo_open=True,
     )
     silhouette_resolution: int = param(
         32, "", "hull silhouette texels per side", 8, 256, power_of_two=True
@@ -501,7 +550,9 @@ class WakeConfig(_Validated):
         0.05, "m", "an upward triangle this close to its texel's top is direct", 0.0, 10.0
     )
     map_resolution: int = param(512, "", "displacement map texels per side (per boat)", 8, 4096)
-    map_size: float = param(100.0, "m", "displacement map width (per boat)", 0.0, 10000.0, lo_open=True)
+    map_size: float = param(
+        100.0, "m", "displacement map width (per boat)", 0.0, 10000.0, lo_open=True
+    )
     filter: str = param(
         "footprint",
         "",
@@ -624,9 +675,7 @@ class SeaConfig(_Validated):
     }
 
     sea_state: int = SEA_STATE.param(4)
-    wind_speed: float | None = WIND_SPEED.param(
-        None, "wind speed at 10 m (overrides sea_state's)"
-    )
+    wind_speed: float | None = WIND_SPEED.param(None, "wind speed at 10 m (overrides sea_state's)")
     wind_direction: float = WIND_DIRECTION.param(0.0)
     ocean_resolution: int = param(64, "", "FFT grid N", 16, 1024, power_of_two=True)
     ocean_patch: float | None = param(

@@ -58,6 +58,11 @@ def _yaml_section(cls, indent: str = "", overrides: dict | None = None) -> list[
         if default is dataclasses.MISSING:  # default_factory fields (hull_params)
             default = next(f for f in dataclasses.fields(cls) if f.name == name).default_factory()
         default = (overrides or {}).get(name, default)
+        if dataclasses.is_dataclass(kind):  # a nested config (wake): its keys, indented
+            values = {f.name: getattr(default, f.name) for f in dataclasses.fields(kind)}
+            lines.append(f"{indent}{name}:  # {doc}")
+            lines += _yaml_section(kind, indent + "  ", values)
+            continue
         if kind is bool:
             rng = "true or false"
         elif kind is dict or str(kind) == "dict | None":

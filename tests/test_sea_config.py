@@ -62,7 +62,9 @@ def test_sea_reset_option_and_randomisation_ranges():
     assert _amb(env).spectra[0].kind == "pm"
     assert _amb(env).significant_wave_height[0] == pytest.approx(0.8)
     env.reset(seed=9, options={"sea_state": 3})  # back to the Phillips sea of a sea state
-    assert _amb(env).spectra[0] is None
+    assert _amb(env).spectra[0].kind == "phillips"
+    assert _amb(env).spectra[0].hs == 0.875  # the middle of WMO 3's band, exactly
+    assert _amb(env).significant_wave_height[0] == pytest.approx(0.875, rel=1e-12)
     with pytest.raises(ValueError, match="gama"):
         env.reset(options={"sea": {"spectrum": "jonswap", "hs": 1.0, "tp": 6.0, "gama": 2.0}})
     with pytest.raises(ValueError, match="not both"):

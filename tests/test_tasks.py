@@ -423,7 +423,7 @@ def test_seakeeping_p_controller_holds_course_and_speed():
 def test_default_sea(env_id):
     env = gym.make(env_id)
     spec = env.unwrapped.spec_cfg
-    assert spec.sea.wake
+    assert spec.sea.wake.active
     assert spec.sea.sea_state == (5 if env_id == "boat_gym/Seakeeping-v0" else 4)
     obs, info = env.reset(seed=0)
     z0 = info["position"][2]

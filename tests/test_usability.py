@@ -75,8 +75,8 @@ def test_unknown_keys_suggest_the_closest():
 def test_number_messages_use_the_right_article():
     with pytest.raises(ValueError, match=r"sea_state must be an integer in \[0, 6\]"):
         from_dict(SeaConfig, {"sea_state": "rough"})
-    with pytest.raises(ValueError, match=r"wake_size must be a number in \[4, 1000\] m"):
-        from_dict(SeaConfig, {"wake_size": "big"})
+    with pytest.raises(ValueError, match=r"wake: map_size must be a number in \(0, 10000\] m"):
+        from_dict(SeaConfig, {"wake": {"map_size": "big"}})
 
 
 @pytest.mark.parametrize("env_id", boat_gym.registration.ENV_IDS)

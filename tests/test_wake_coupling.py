@@ -68,7 +68,7 @@ def test_coarse_min_amplitude_loses_the_v():
     from boat_gym.config import SeaConfig
     from boat_gym.water.wake_shape import wake_half_angle
 
-    r = wake_half_angle(6.5, SeaConfig(wake_min_amplitude=1e-3))
+    r = wake_half_angle(6.5, SeaConfig(wake={"min_amplitude": 1e-3}))
     assert r["angle"] < 0.5 * r["expected"]
 
 

@@ -26,6 +26,14 @@ import gymnasium as gym
 import numpy as np
 
 from boat_gym.config import (
+    COM_SHIFT,
+    MASS_SCALE,
+    PEAK_PERIOD,
+    SEA_STATE,
+    THRUST_SCALE,
+    WAVE_HEIGHT,
+    WIND_DIRECTION,
+    WIND_SPEED,
     BoatConfig,
     PhysicsConfig,
     SeaConfig,
@@ -88,36 +96,29 @@ class RandomizationConfig(_Validated):
     """Ranges drawn uniformly at every reset (domain randomisation); equal
     bounds switch a parameter's randomisation off."""
 
-    mass_scale: tuple = param(
-        (1.0, 1.0), "", "factor on the hull's mass and inertia", 0.2, 5.0, length=2
-    )
-    com_shift_x: tuple = param((0.0, 0.0), "m", "centre-of-mass shift forward", -5.0, 5.0, length=2)
-    com_shift_y: tuple = param((0.0, 0.0), "m", "centre-of-mass shift to port", -5.0, 5.0, length=2)
-    com_shift_z: tuple = param((0.0, 0.0), "m", "centre-of-mass shift upward", -5.0, 5.0, length=2)
-    thrust_scale: tuple = param((1.0, 1.0), "", "factor on thrust_max", 0.0, 5.0, length=2)
+    mass_scale: tuple = MASS_SCALE.param((1.0, 1.0), length=2)
+    com_shift_x: tuple = COM_SHIFT.param((0.0, 0.0), "centre-of-mass shift forward", 2)
+    com_shift_y: tuple = COM_SHIFT.param((0.0, 0.0), "centre-of-mass shift to port", 2)
+    com_shift_z: tuple = COM_SHIFT.param((0.0, 0.0), "centre-of-mass shift upward", 2)
+    thrust_scale: tuple = THRUST_SCALE.param((1.0, 1.0), length=2)
     current_speed: tuple = param(
         (0.0, 0.0), "m/s", "water current speed (random direction)", 0.0, 5.0, length=2
     )
-    wind_speed: tuple | None = param(
-        None, "m/s", "wind speed range (None: the sea config's)", 0.0, 40.0, length=2
+    wind_speed: tuple | None = WIND_SPEED.param(
+        None, "wind speed range (None: the sea config's)", 2
     )
-    wind_direction: tuple | None = param(
-        None, "rad", "wind direction range (None: fixed)", -7.0, 7.0, length=2
+    wind_direction: tuple | None = WIND_DIRECTION.param(
+        None, "wind direction range (None: fixed)", 2
     )
-    sea_state: tuple | None = param(None, "", "sea-state code range (None: fixed)", 0, 6, length=2)
-    sea_hs: tuple | None = param(
-        None,
-        "m",
-        "significant wave height range of the sea= spectrum (None: fixed)",
-        0.01,
-        30.0,
-        length=2,
+    sea_state: tuple | None = SEA_STATE.param(None, "sea-state code range (None: fixed)", 2)
+    sea_hs: tuple | None = WAVE_HEIGHT.param(
+        None, "significant wave height range of the sea= spectrum (None: fixed)", 2
     )
-    sea_tp: tuple | None = param(
-        None, "s", "peak period range of the sea= spectrum (None: fixed)", 0.5, 60.0, length=2
+    sea_tp: tuple | None = PEAK_PERIOD.param(
+        None, "peak period range of the sea= spectrum (None: fixed)", 2
     )
-    sea_direction: tuple | None = param(
-        None, "rad", "wave direction range of the sea= spectrum (None: fixed)", -7.0, 7.0, length=2
+    sea_direction: tuple | None = WIND_DIRECTION.param(
+        None, "wave direction range of the sea= spectrum (None: fixed)", 2
     )
 
 
@@ -153,13 +154,14 @@ def resolve_config(task_config_cls, config=None, **kwargs) -> EnvSpec:
     data: dict = dict(getattr(task_config_cls, "env_defaults", {}))
     if config is not None:
         data.update(load_yaml(config) if not isinstance(config, dict) else dict(config))
-    for k in ("physics", "randomization"):
+    for k in ("physics", "randomization", "wake"):
         if k in kwargs and k in data and isinstance(data[k], dict) and isinstance(kwargs[k], dict):
             kwargs[k] = {**data[k], **kwargs[k]}
     data.update(kwargs)
     sections: dict[str, dict] = {"sea": {}, "boat": {}, "options": {}, "task": {}}
     task_fields = {f.name for f in dataclasses.fields(task_config_cls)}
     owners = {f.name: name for name, cls in _FLAT_SECTIONS for f in dataclasses.fields(cls)}
+    owners.update({k: n for n, cls in _FLAT_SECTIONS for k in getattr(cls, "deprecated_keys", {})})
     physics = data.pop("physics", None) or {}
     rand = data.pop("randomization", None) or {}
     if not isinstance(physics, dict):

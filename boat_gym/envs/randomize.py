@@ -2,44 +2,94 @@
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 
+from boat_gym.config import (
+    COM_SHIFT,
+    CURRENT,
+    MASS_SCALE,
+    SEA_STATE,
+    THRUST_SCALE,
+    WIND_DIRECTION,
+    WIND_SPEED,
+    _Validated,
+    describe,
+    from_dict,
+    suggest,
+)
 from boat_gym.envs.sim import redraw_sea
 
-__all__ = ["apply_randomization", "RESET_OPTIONS", "RESET_OPTIONS_DOC", "document_reset_options"]
+__all__ = [
+    "ResetOptions",
+    "apply_randomization",
+    "RESET_OPTIONS",
+    "RESET_OPTIONS_DOC",
+    "document_reset_options",
+]
+
+
+@dataclass(frozen=True)
+class ResetOptions(_Validated):
+    """The keys of ``reset(options=...)``, each optional (None: not given),
+    validated like every config: this episode's values instead of the
+    ``randomization`` draws."""
+
+    mass_scale: float | None = MASS_SCALE.param(None)
+    com_shift: tuple | None = COM_SHIFT.param(None, "(x, y, z) centre-of-mass shift, body frame", 3)
+    thrust_scale: float | None = THRUST_SCALE.param(None)
+    current: tuple | None = CURRENT.param(None, "(x, y) water current, world frame", 2)
+    sea_state: int | None = SEA_STATE.param(None, "WMO sea-state code (a new sea)")
+    wind_speed: float | None = WIND_SPEED.param(None, "wind speed at 10 m (a new sea)")
+    wind_direction: float | None = WIND_DIRECTION.param(
+        None, "direction the wind blows towards, from +x (a new sea)"
+    )
+    sea: dict | None = dataclasses.field(
+        default=None,
+        metadata={
+            "unit": "m, s, rad",
+            "doc": 'a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` '
+            "(a new sea; see the ``sea`` argument)",
+        },
+    )
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.sea is not None:
+            from boat_gym.water.spectra import SeaSpectrum
+
+            SeaSpectrum.from_dict(self.sea)  # ValueError naming the key
+            if self.sea_state is not None or self.wind_speed is not None:
+                raise ValueError("reset options: give sea or sea_state / wind_speed, not both")
+
 
 #: keys accepted in ``reset(options=...)``
-RESET_OPTIONS = (
-    "mass_scale",
-    "com_shift",
-    "thrust_scale",
-    "current",
-    "sea_state",
-    "wind_speed",
-    "wind_direction",
-    "sea",
-)
+RESET_OPTIONS = tuple(f.name for f in dataclasses.fields(ResetOptions))
+
+
+def _doc_table() -> str:
+    rows = []
+    for name, _default, unit, rng, doc in describe(ResetOptions):
+        allowed = "" if rng.startswith("in (-inf") else f", {rng}"
+        rows.append(f"    | {name} | {unit or '-'} | {doc}{allowed} |")
+    return "\n".join(rows)
 
 
 #: the "Reset Options" section of every task's class docstring
-RESET_OPTIONS_DOC = """    ## Reset Options
+RESET_OPTIONS_DOC = f"""    ## Reset Options
 
     ``reset(seed=None, options=None)``: ``options`` (every key optional) set
     this episode's values instead of the ``randomization`` draws:
 
     | key | unit | meaning |
     |-----|------|---------|
-    | mass_scale | - | factor on the hull's mass and inertia, 0.2-5 |
-    | com_shift | m | (x, y, z) centre-of-mass shift, body frame, each within 5 |
-    | thrust_scale | - | factor on ``thrust_max``, 0-5 |
-    | current | m/s | (x, y) water current, world frame, each within 5 |
-    | sea_state | - | WMO code 0-6 (a new sea) |
-    | wind_speed | m/s | wind speed, 0-40 (a new sea) |
-    | wind_direction | rad | direction the wind blows towards, from +x (a new sea) |
-    | sea | m, s, rad | a sea spectrum, e.g. ``{"spectrum": "jonswap", "hs": 2.0, "tp": 7.5}`` (a new sea; see the ``sea`` argument) |
+{_doc_table()}
 
-    The vector env's ``reset`` also takes ``reset_mask`` ((N,) bool: reset
-    only those sub-envs).
+    A ``com_shift`` may be at most as long as the ``com_shift_x/y/z``
+    randomisation ranges allow, and at least 1 m. The vector env's ``reset``
+    also takes ``reset_mask`` ((N,) bool: reset only those sub-envs).
 """
 
 
@@ -55,44 +105,24 @@ def _draw(rng, bounds) -> float:
     return float(lo) if lo == hi else float(rng.uniform(lo, hi))
 
 
-def _check_options(options: dict) -> dict:
-    unknown = sorted(set(options) - set(RESET_OPTIONS))
+def _check_options(options) -> dict:
+    """The given (not None) reset options, validated from :class:`ResetOptions`'
+    field metadata (ValueError naming the option and its range)."""
+    if not isinstance(options, dict):
+        raise ValueError(
+            f"reset options must be a mapping of {list(RESET_OPTIONS)}, got {options!r}"
+        )
+    unknown = sorted(set(options) - set(RESET_OPTIONS), key=str)
     if unknown:
-        raise ValueError(f"unknown reset option(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
-    out = {k: v for k, v in options.items() if v is not None}  # None: not given
-    checks = {
-        "mass_scale": (0.2, 5.0),
-        "thrust_scale": (0.0, 5.0),
-        "sea_state": (0, 6),
-        "wind_speed": (0.0, 40.0),
-        "wind_direction": (-7.0, 7.0),
-    }
-    for key, (lo, hi) in checks.items():
-        if key in out and out[key] is not None:
-            v = out[key]
-            if (
-                isinstance(v, bool)
-                or not isinstance(v, (int, float, np.number))
-                or not lo <= v <= hi
-            ):
-                raise ValueError(f"reset option {key} must be in [{lo}, {hi}], got {v!r}")
-    if out.get("sea") is not None:
-        from boat_gym.water.spectra import SeaSpectrum
-
-        SeaSpectrum.from_dict(out["sea"])  # ValueError naming the key
-        if "sea_state" in out or "wind_speed" in out:
-            raise ValueError("reset options: give sea or sea_state / wind_speed, not both")
-    for key, n, bound in (("com_shift", 3, 5.0), ("current", 2, 5.0)):
-        if key in out and out[key] is not None:
-            try:
-                v = np.asarray(out[key], dtype=np.float64)
-            except (TypeError, ValueError):
-                v = np.full(n + 1, np.nan)  # not numbers: reported below
-            if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(np.abs(v) > bound):
-                raise ValueError(
-                    f"reset option {key} must be {n} numbers in [-{bound}, {bound}], got {out[key]!r}"
-                )
-    return out
+        raise ValueError(
+            f"unknown reset option(s) {unknown}{suggest(unknown, RESET_OPTIONS)}; "
+            f"allowed: {list(RESET_OPTIONS)}"
+        )
+    try:
+        checked = from_dict(ResetOptions, options)
+    except ValueError as exc:
+        raise ValueError(f"reset option {exc}") from None
+    return {k: v for k, v in dataclasses.asdict(checked).items() if v is not None}
 
 
 def apply_randomization(

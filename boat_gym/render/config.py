@@ -4,10 +4,11 @@ header (the ``S_*`` slots of :mod:`boat_gym.render.shading`) it fills."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
+from boat_gym.config import _Validated, param
 from boat_gym.render import shading as K
 
 __all__ = ["BOTTOM_MARGIN", "RenderConfig", "scene_header"]
@@ -18,187 +19,230 @@ Colour = tuple[float, float, float]
 BOTTOM_MARGIN = 3.0
 
 
+def _colour(default: Colour, doc: str, hi: float = 1.0):
+    return param(default, "", doc, 0.0, hi, length=3)
+
+
 @dataclass(frozen=True)
-class RenderConfig:
+class RenderConfig(_Validated):
     """Look and cost of the renderer. Colours are linear RGB in [0, 1].
 
-    Attributes:
-        sky_zenith: sky colour straight up.
-        sky_horizon: sky colour at the horizon; also the fog colour.
-        sun_color: sun light colour (scales the sun disc and the specular).
-        sun_azimuth: deg, direction towards the sun, counter-clockwise from east.
-        sun_elevation: deg above the horizon.
-        water_deep: colour of deep water seen straight down.
-        water_scatter: light scattered back by the water (added, more on crests).
-        fresnel_f0: Schlick reflectance of water at normal incidence (about 0.02).
-        fog_density: 1/m, distance fog ``1 - exp(-fog_density * distance)``.
-        sun_roughness: slope variance of the water's unresolved ripples (a
-            Beckmann lobe; Cox and Munk measured 0.003 + 0.00512 U for wind U
-            in m/s, part of which the maps resolve): spreads the sun's
-            reflection into glitter instead of a mirror disc.
-        spec_strength: sun specular gain.
-        spec_max: cap of the sun's specular radiance (in sky-colour units).
-        tone_shoulder: linear output up to this level, then a smooth roll-off
-            below white (no clipped highlights).
-        crest_gain: 1/m, how much wave height above the mean lightens the water.
-        foam_source_start: m, wake strength (``|dz| + 0.5 m |grad dz|``) at
-            which foam starts to form.
-        foam_source_full: m, wake strength of the fastest foam growth.
-        foam_rate: 1/s, foam growth rate at full source.
-        foam_decay: s, e-folding time of foam once the source is gone.
-        foam_map_size: texels per side of the foam window around the
-            followed boat (world-fixed texels: the trail stays where it formed).
-        foam_map_cell: m, foam texel size.
-        foam_warmup: s, foam growth time credited to the first frame of a
-            scene (no history yet); later frames use the world time elapsed
-            since the previous frame, at most ``foam_max_dt``.
-        foam_max_dt: s, longest interval credited between two frames.
-        prop_wash: 1/s per unit throttle, foam growth rate in the prop wash (a
-            stripe ``shading.WASH_LENGTH`` m long aft of the transom).
-        whitecap_coverage: multiplier on the whitecap fraction of Monahan and
-            O'Muircheartaigh (1980), ``W = 3.84e-6 U^3.41`` (U wind speed at
-            10 m, m/s, from the ambient model's ``wind_speed``; none below
-            ``W = 1e-4``, about 3.3 m/s): the crests whose Jacobian of the
-            choppy displacement (Tessendorf) is in the lowest fraction W of
-            the map's Jacobian distribution carry foam.
-        wake_relief: the wake's height is exaggerated this many times in the
-            water's normals (not in its geometry) so that its centimetre
-            crests, the V, show in the shading.
-        wake_crest_gain: 1/m, how much wake height lightens the water.
-        foam_color: albedo of foam.
-        foam_frequency: 1/m, spatial frequency of the foam texture.
-        absorption: 1/m, attenuation of a submerged hull seen through water.
-        underwater_tint: colour filter on submerged objects.
-        ambient_light: fraction of light that is ambient (hull, markers, foam).
-        grid_step: px, spacing of the projected water grid (the water is a
-            grid of screen-space rays through z = 0, displaced by the maps
-            and rasterised; smaller = finer waves, slower).
-        grid_margin: extra grid around the screen, as a fraction of the
-            larger image side, three times that below the screen (displaced
-            water may enter from off-screen).
-        far: m, rays travel at most this far (then horizon colour).
-        line_width: m, half width of the path line and the station ring (they
-            never get thinner than about a pixel).
-        pole_radius: m, waypoint pole radius.
-        pole_height: m, waypoint pole height above the waypoint.
-        buoy_radius: m, waypoint buoy (sphere) radius.
-        path_color, station_color: overlay colours.
-        waypoint_active, waypoint_pending, waypoint_reached: marker colours.
-        waterline_z: body z (m) below which the hull is painted with
-            ``bottom_color``; None: 40 % up the mesh's height.
-        hull_colors: topside colours, boat ``b`` gets ``hull_colors[b % len]``
-            (at most 8).
-        deck_color: albedo of upward-facing faces (deck, cabin roof), mixed
-            with ``shading.DECK_TINT`` of the boat's own colour.
-        bottom_color: albedo of the underwater body (antifouling).
-        hull_specular: hull sun highlight gain (Blinn-Phong).
-        hull_shininess: hull highlight exponent (wet hull: 4x).
-        wet_band: m, height above the water up to which the hull looks wet.
-        wet_darkening: albedo factor of the wet hull.
-        waterline_width: m, half width of the light line where hull meets water.
-        hud_scale: OpenCV font scale of the HUD per 480 px of image height.
+    Every field is declared with :func:`boat_gym.config.param` (unit, range,
+    meaning: ``boat_gym.config.describe(RenderConfig)`` lists them) and
+    validated on construction like the simulation configs.
     """
 
-    sky_zenith: Colour = (0.18, 0.38, 0.72)
-    sky_horizon: Colour = (0.74, 0.83, 0.91)
-    sun_color: Colour = (1.0, 0.95, 0.85)
-    sun_azimuth: float = 35.0
-    sun_elevation: float = 30.0
-    water_deep: Colour = (0.01, 0.07, 0.12)
-    water_scatter: Colour = (0.0, 0.20, 0.22)
-    fresnel_f0: float = 0.02
-    fog_density: float = 0.003
-    sun_roughness: float = 0.01
-    spec_strength: float = 0.5
-    spec_max: float = 0.45
-    tone_shoulder: float = 0.75
-    crest_gain: float = 0.35
-    foam_source_start: float = 0.05
-    foam_source_full: float = 0.25
-    foam_rate: float = 0.8
-    foam_decay: float = 20.0
-    foam_map_size: int = 160
-    foam_map_cell: float = 0.5
-    foam_warmup: float = 2.0
-    foam_max_dt: float = 2.0
-    prop_wash: float = 2.5
-    whitecap_coverage: float = 1.0
-    wake_relief: float = 4.0
-    wake_crest_gain: float = 4.0
-    foam_color: Colour = (0.96, 0.98, 1.0)
-    foam_frequency: float = 2.5
-    absorption: float = 1.5
-    underwater_tint: Colour = (0.25, 0.55, 0.6)
-    ambient_light: float = 0.35
-    grid_step: float = 4.0
-    grid_margin: float = 0.12
-    far: float = 3000.0
-    line_width: float = 0.2
-    pole_radius: float = 0.06
-    pole_height: float = 2.0
-    buoy_radius: float = 0.35
-    path_color: Colour = (1.0, 0.85, 0.1)
-    station_color: Colour = (0.2, 1.0, 0.9)
-    waypoint_active: Colour = (0.1, 0.9, 0.2)
-    waypoint_pending: Colour = (1.0, 0.45, 0.05)
-    waypoint_reached: Colour = (0.55, 0.55, 0.55)
-    waterline_z: float | None = None
-    hull_colors: tuple[Colour, ...] = (
-        (0.80, 0.22, 0.08),
-        (0.92, 0.92, 0.90),
-        (0.95, 0.72, 0.08),
-        (0.10, 0.22, 0.55),
-        (0.12, 0.55, 0.25),
-        (0.55, 0.18, 0.60),
+    sky_zenith: Colour = _colour((0.18, 0.38, 0.72), "sky colour straight up")
+    sky_horizon: Colour = _colour(
+        (0.74, 0.83, 0.91), "sky colour at the horizon; also the fog colour"
     )
-    deck_color: Colour = (0.85, 0.80, 0.70)
-    bottom_color: Colour = (0.35, 0.08, 0.07)
-    hull_specular: float = 0.35
-    hull_shininess: float = 40.0
-    wet_band: float = 0.12
-    wet_darkening: float = 0.6
-    waterline_width: float = 0.02
-    hud_scale: float = 0.55
+    sun_color: Colour = _colour(
+        (1.0, 0.95, 0.85), "sun light colour (scales the sun disc and the specular)", hi=10.0
+    )
+    sun_azimuth: float = param(
+        35.0, "deg", "direction towards the sun, counter-clockwise from east", -360.0, 360.0
+    )
+    sun_elevation: float = param(30.0, "deg", "sun elevation above the horizon", -90.0, 90.0)
+    water_deep: Colour = _colour((0.01, 0.07, 0.12), "colour of deep water seen straight down")
+    water_scatter: Colour = _colour(
+        (0.0, 0.20, 0.22), "light scattered back by the water (added, more on crests)"
+    )
+    fresnel_f0: float = param(
+        0.02, "", "Schlick reflectance of water at normal incidence (about 0.02)", 0.0, 1.0
+    )
+    fog_density: float = param(
+        0.003, "1/m", "distance fog 1 - exp(-fog_density * distance)", 0.0, 1.0
+    )
+    sun_roughness: float = param(
+        0.01,
+        "",
+        "slope variance of the water's unresolved ripples (a Beckmann lobe; Cox and Munk measured "
+        "0.003 + 0.00512 U for wind U in m/s, part of which the maps resolve): spreads the sun's "
+        "reflection into glitter instead of a mirror disc",
+        0.0,
+        1.0,
+        lo_open=True,
+    )
+    spec_strength: float = param(0.5, "", "sun specular gain", 0.0, 100.0)
+    spec_max: float = param(
+        0.45, "", "cap of the sun's specular radiance (in sky-colour units)", 0.0, 100.0
+    )
+    tone_shoulder: float = param(
+        0.75,
+        "",
+        "linear output up to this level, then a smooth roll-off below white (no clipped highlights)",
+        0.0,
+        0.97,
+        lo_open=True,
+        hi_open=True,
+    )
+    crest_gain: float = param(
+        0.35, "1/m", "how much wave height above the mean lightens the water", 0.0, 100.0
+    )
+    foam_source_start: float = param(
+        0.05, "m", "wake strength (|dz| + 0.5 m |grad dz|) at which foam starts to form", 0.0, 10.0
+    )
+    foam_source_full: float = param(
+        0.25, "m", "wake strength of the fastest foam growth (above foam_source_start)", 0.0, 10.0
+    )
+    foam_rate: float = param(0.8, "1/s", "foam growth rate at full source", 0.0, 100.0)
+    foam_decay: float = param(
+        20.0, "s", "e-folding time of foam once the source is gone", 0.0, 1e4, lo_open=True
+    )
+    foam_map_size: int = param(
+        160,
+        "",
+        "texels per side of the foam window around the followed boat (world-fixed texels: the "
+        "trail stays where it formed)",
+        4,
+        4096,
+    )
+    foam_map_cell: float = param(0.5, "m", "foam texel size", 0.0, 100.0, lo_open=True)
+    foam_warmup: float = param(
+        2.0,
+        "s",
+        "foam growth time credited to the first frame of a scene (no history yet); later frames "
+        "use the world time elapsed since the previous frame, at most foam_max_dt",
+        0.0,
+        1e3,
+    )
+    foam_max_dt: float = param(
+        2.0, "s", "longest interval credited between two frames", 0.0, 1e3, lo_open=True
+    )
+    prop_wash: float = param(
+        2.5,
+        "1/s",
+        "foam growth rate per unit throttle in the prop wash (a stripe shading.WASH_LENGTH m long "
+        "aft of the transom)",
+        0.0,
+        100.0,
+    )
+    whitecap_coverage: float = param(
+        1.0,
+        "",
+        "multiplier on the whitecap fraction of Monahan and O'Muircheartaigh (1980), W = 3.84e-6 "
+        "U^3.41 (U the ambient model's wind speed at 10 m, m/s; none below W = 1e-4, about "
+        "3.3 m/s): the crests whose Jacobian of the choppy displacement is in the lowest "
+        "fraction W of the map's carry foam",
+        0.0,
+        100.0,
+    )
+    wake_relief: float = param(
+        4.0,
+        "",
+        "the wake's height is exaggerated this many times in the water's normals (not in its "
+        "geometry) so that its centimetre crests, the V, show in the shading",
+        0.0,
+        100.0,
+    )
+    wake_crest_gain: float = param(
+        4.0, "1/m", "how much wake height lightens the water", 0.0, 100.0
+    )
+    foam_color: Colour = _colour((0.96, 0.98, 1.0), "albedo of foam")
+    foam_frequency: float = param(
+        2.5, "1/m", "spatial frequency of the foam texture", 0.0, 100.0, lo_open=True
+    )
+    absorption: float = param(
+        1.5, "1/m", "attenuation of a submerged hull seen through water", 0.0, 100.0
+    )
+    underwater_tint: Colour = _colour((0.25, 0.55, 0.6), "colour filter on submerged objects")
+    ambient_light: float = param(
+        0.35, "", "fraction of light that is ambient (hull, markers, foam)", 0.0, 1.0
+    )
+    grid_step: float = param(
+        4.0,
+        "px",
+        "spacing of the projected water grid (screen-space rays through z = 0, displaced by the "
+        "maps and rasterised; smaller = finer waves, slower)",
+        0.0,
+        100.0,
+        lo_open=True,
+    )
+    grid_margin: float = param(
+        0.12,
+        "",
+        "extra grid around the screen, as a fraction of the larger image side, three times that "
+        "below the screen (displaced water may enter from off-screen)",
+        0.0,
+        10.0,
+    )
+    far: float = param(
+        3000.0, "m", "rays travel at most this far (then horizon colour)", 0.0, 1e6, lo_open=True
+    )
+    line_width: float = param(
+        0.2,
+        "m",
+        "half width of the path line and the station ring (never thinner than about a pixel)",
+        0.0,
+        100.0,
+        lo_open=True,
+    )
+    pole_radius: float = param(0.06, "m", "waypoint pole radius", 0.0, 100.0, lo_open=True)
+    pole_height: float = param(
+        2.0, "m", "waypoint pole height above the waypoint", 0.0, 1000.0, lo_open=True
+    )
+    buoy_radius: float = param(0.35, "m", "waypoint buoy (sphere) radius", 0.0, 100.0, lo_open=True)
+    path_color: Colour = _colour((1.0, 0.85, 0.1), "path overlay colour")
+    station_color: Colour = _colour((0.2, 1.0, 0.9), "station overlay colour")
+    waypoint_active: Colour = _colour((0.1, 0.9, 0.2), "marker colour of the active waypoint")
+    waypoint_pending: Colour = _colour((1.0, 0.45, 0.05), "marker colour of later waypoints")
+    waypoint_reached: Colour = _colour((0.55, 0.55, 0.55), "marker colour of reached waypoints")
+    waterline_z: float | None = param(
+        None,
+        "m",
+        "body z below which the hull is painted with bottom_color (None: 40 % up the mesh's height)",
+        -100.0,
+        100.0,
+    )
+    hull_colors: tuple[Colour, ...] = param(
+        (
+            (0.80, 0.22, 0.08),
+            (0.92, 0.92, 0.90),
+            (0.95, 0.72, 0.08),
+            (0.10, 0.22, 0.55),
+            (0.12, 0.55, 0.25),
+            (0.55, 0.18, 0.60),
+        ),
+        "",
+        f"topside colours, boat b gets hull_colors[b % len] (1 to {K.MAX_COLOURS} RGB triples)",
+        0.0,
+        1.0,
+        item_length=3,
+    )
+    deck_color: Colour = _colour(
+        (0.85, 0.80, 0.70),
+        "albedo of upward-facing faces (deck, cabin roof), mixed with shading.DECK_TINT of the "
+        "boat's own colour",
+    )
+    bottom_color: Colour = _colour(
+        (0.35, 0.08, 0.07), "albedo of the underwater body (antifouling)"
+    )
+    hull_specular: float = param(0.35, "", "hull sun highlight gain (Blinn-Phong)", 0.0, 100.0)
+    hull_shininess: float = param(
+        40.0, "", "hull highlight exponent (wet hull: 4x)", 0.0, 1e4, lo_open=True
+    )
+    wet_band: float = param(
+        0.12, "m", "height above the water up to which the hull looks wet", 0.0, 100.0, lo_open=True
+    )
+    wet_darkening: float = param(0.6, "", "albedo factor of the wet hull", 0.0, 1.0)
+    waterline_width: float = param(
+        0.02, "m", "half width of the light line where hull meets water", 0.0, 10.0
+    )
+    hud_scale: float = param(
+        0.55, "", "OpenCV font scale of the HUD per 480 px of image height", 0.0, 10.0, lo_open=True
+    )
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.name == "waterline_z" and v is None:
-                continue
-            arr = np.asarray(v, dtype=np.float64)
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"RenderConfig.{f.name} must be finite, got {v!r}")
-            if f.name == "hull_colors":
-                if arr.ndim != 2 or arr.shape[1] != 3 or not 1 <= len(arr) <= K.MAX_COLOURS:
-                    raise ValueError(
-                        f"RenderConfig.hull_colors must be 1 to {K.MAX_COLOURS} RGB triples, "
-                        f"got {v!r}"
-                    )
-            elif isinstance(f.default, tuple) and arr.shape != (3,):
-                raise ValueError(f"RenderConfig.{f.name} must be an RGB triple, got {v!r}")
-        if not 0.0 <= self.fresnel_f0 <= 1.0:
-            raise ValueError("RenderConfig.fresnel_f0 must be in [0, 1]")
+        super().__post_init__()
+        if not 1 <= len(self.hull_colors) <= K.MAX_COLOURS:
+            raise ValueError(
+                f"hull_colors must be 1 to {K.MAX_COLOURS} RGB triples, got {self.hull_colors!r}"
+            )
         if self.foam_source_full <= self.foam_source_start:
-            raise ValueError("RenderConfig.foam_source_full must exceed foam_source_start")
-        if self.whitecap_coverage < 0 or self.wake_relief < 0:
-            raise ValueError("RenderConfig.whitecap_coverage and wake_relief must be >= 0")
-        if not 0.0 < self.tone_shoulder < 0.97:
-            raise ValueError("RenderConfig.tone_shoulder must be in (0, 0.97)")
-        if not 4 <= int(self.foam_map_size) <= 4096:
-            raise ValueError("RenderConfig.foam_map_size must be in [4, 4096] texels")
-        for name in (
-            "grid_step",
-            "far",
-            "sun_roughness",
-            "foam_decay",
-            "foam_map_cell",
-            "foam_max_dt",
-            "wet_band",
-        ):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"RenderConfig.{name} must be > 0")
-        if self.grid_margin < 0:
-            raise ValueError("RenderConfig.grid_margin must be >= 0")
+            raise ValueError(
+                f"foam_source_full must exceed foam_source_start = {self.foam_source_start:g} m, "
+                f"got {self.foam_source_full!r}"
+            )
 
     @property
     def sun_direction(self) -> np.ndarray:

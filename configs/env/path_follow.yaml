@@ -31,17 +31,25 @@ failure_penalty: 10.0  # -; penalty for capsizing, leaving the path or a blow-up
 sea_state: 4  # -; WMO sea-state code (0 calm, 3 slight, 4 moderate .. 6 very rough); in [0, 6]
 wind_speed: null  # m/s; wind speed at 10 m (overrides sea_state's); in [0, 40] m/s
 wind_direction: 0.0  # rad; direction the wind blows towards, from +x (east) towards +y (north); in [-7, 7] rad
-ocean_resolution: 64  # -; FFT grid N (power of two); in [16, 1024]
+ocean_resolution: 64  # -; FFT grid N; a power of two in [16, 1024]
 ocean_patch: null  # m; ocean patch size L (None: chosen from the wind speed); in [1, 10000] m
 choppiness: 1.0  # -; horizontal displacement factor lambda; in [0, 2]
 sea: null  # -; a sea spectrum instead of sea_state / wind_speed, e.g. {spectrum: jonswap, hs: 2.0, tp: 7.5, gamma: 3.3, direction: 0.5, spreading: 10} (m, s, rad; boat_gym.water.spectra.SeaSpectrum.from_dict); None: the Phillips sea of the wind; a mapping or null
-wake: true  # -; wave-particle wake on; true or false
-wake_resolution: 64  # -; wake displacement map texels per side; in [8, 4096]
-wake_size: 40.0  # m; wake displacement map width; in [4, 1000] m
-wake_capacity: 8192  # -; wave particles per boat (a world's ring buffer holds this per boat in it); in [16, 1.67772e+07]
-wake_damping_time: 10.0  # s; e-folding time of wave-particle amplitudes; in [0.1, 1e+09] s
-wake_silhouette: 16  # -; hull silhouette texels per side (power of two); in [8, 256]
-wake_min_amplitude: 0.0002  # m; wave particles below this amplitude are dropped; in [0, 1] m
+wake:  # the wave-particle wake: a mapping of WakeConfig keys over WakeConfig.rl(), or true / false (on / off)
+  capacity: 8192  # -; wave particles per wake world (ring buffer; the oldest are overwritten); the envs give each boat this many; in [16, 1.67772e+07]
+  radius: 2.0  # m; particle radius r (the crest is 2r wide); in (0, 50] m
+  speed: null  # m/s; particle speed c (None: the deep-water phase speed of wavelength 2r, sqrt(g r / pi)); in (0, 100] m/s
+  min_amplitude: 0.0002  # m; wave particles (new, damped or split) below this amplitude are dropped; in [0, 1] m
+  weak_splits: drop  # -; split children below min_amplitude: dropped (spec 5.2) or the parent runs on unsplit; one of ['keep', 'drop']
+  damping_time: 10.0  # s; e-folding time of particle amplitudes (inf: none); in (0, inf] s
+  silhouette_resolution: 16  # -; hull silhouette texels per side; a power of two in [8, 256]
+  direct_depth_tolerance: 0.05  # m; an upward triangle this close to its texel's top is direct; in [0, 10] m
+  map_resolution: 64  # -; displacement map texels per side (per boat); in [8, 4096]
+  map_size: 40.0  # m; displacement map width (per boat); in (0, 10000] m
+  filter: footprint  # -; per-particle exact splatting, or point splat + windowed convolution (thesis 4.3.3); one of ['footprint', 'exact']
+  split_capacity: null  # -; split children staged per world per step (None: max(1024, capacity // 4)); in [1, 1.67772e+07]
+  active: true  # -; wave-particle wake on (False: zero maps, no particles); true or false
+  hull_window: null  # m; side of the window rebuilt every step around each boat, at most map_size (None: the whole map; the envs: the hull's reach); in (0, 10000] m
 
 # --- boat (BoatConfig)
 hull: motorboat  # -; hull name (box, wigley, motorboat) or .obj/.stl/.ply path; a string
@@ -103,6 +111,6 @@ randomization:
   wind_speed: null  # m/s; wind speed range (None: the sea config's); in [0, 40] m/s
   wind_direction: null  # rad; wind direction range (None: fixed); in [-7, 7] rad
   sea_state: null  # -; sea-state code range (None: fixed); in [0, 6]
-  sea_hs: null  # m; significant wave height range of the sea= spectrum (None: fixed); in [0.01, 30] m
-  sea_tp: null  # s; peak period range of the sea= spectrum (None: fixed); in [0.5, 60] s
+  sea_hs: null  # m; significant wave height range of the sea= spectrum (None: fixed); in [0, 30] m
+  sea_tp: null  # s; peak period range of the sea= spectrum (None: fixed); in (0, 60] s
   sea_direction: null  # rad; wave direction range of the sea= spectrum (None: fixed); in [-7, 7] rad

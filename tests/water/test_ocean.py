@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from boat_gym.water import spectra as table
 from boat_gym.water import spectrum as sp
 from boat_gym.water.ocean import Ocean
 
@@ -342,10 +343,14 @@ def test_ambient_model_interface_with_water():
 
 
 def test_sea_states():
-    assert [sp.sea_state_hs(c) for c in range(7)] == [0.0, 0.05, 0.3, 0.875, 1.875, 3.25, 5.0]
+    assert [table.sea_state_hs(c) for c in range(7)] == [0.0, 0.05, 0.3, 0.875, 1.875, 3.25, 5.0]
     for c in range(1, 7):
-        u = sp.sea_state_wind_speed(c)
-        assert sp.pm_significant_wave_height(u) == pytest.approx(sp.sea_state_hs(c), rel=1e-12)
+        u = table.sea_state_wind_speed(c)
+        assert sp.pm_significant_wave_height(u) == pytest.approx(table.sea_state_hs(c), rel=1e-12)
+        # the ocean holds the band's Hs itself, not the PM Hs of the wind it was turned into
+        sea = Ocean.from_sea_state(c, resolution=N, seed=0)
+        assert sea.spectra[0].kind == "phillips" and sea.spectra[0].hs == table.sea_state_hs(c)
+        assert sea.wind_speed[0] == u
     calm = Ocean.from_sea_state(0, resolution=N)
     assert calm.patch_size > 0 and np.all(calm.map_array() == 0.0)
     assert np.all(calm.height([[1.0, 2.0]]) == 0.0)
@@ -388,10 +393,10 @@ def test_bad_input_raises(kwargs, name):
 def test_bad_input_messages_name_the_range():
     with pytest.raises(ValueError, match=r"power of two from 16 to 1024"):
         Ocean(resolution=48)
-    with pytest.raises(ValueError, match=r"wind_speed must be a finite number in \[0, inf\)"):
+    with pytest.raises(ValueError, match=r"wind_speed must be in \[0, 40\] m/s"):
         Ocean(N, wind_speed=-2.0)
     for code in (-1, 7, 2.5, "3", None):
-        with pytest.raises(ValueError, match=r"sea_state must be an integer WMO code in \[0, 6\]"):
+        with pytest.raises(ValueError, match=r"sea_state must be an integer in \[0, 6\]"):
             Ocean.from_sea_state(code, resolution=N)
     sea = Ocean(N, wind_speed=5.0, seed=0)
     with pytest.raises(ValueError, match="t must be finite"):
