@@ -206,8 +206,9 @@ THRUST_SCALE = Quantity("thrust_scale", "", "factor on thrust_max", 0.0, 5.0)
 COM_SHIFT = Quantity("com_shift", "m", "centre-of-mass shift, body frame", -5.0, 5.0)
 #: one component of the water current, world frame
 CURRENT = Quantity("current", "m/s", "water current, world frame", -5.0, 5.0)
-#: significant wave height of a sea spectrum
-WAVE_HEIGHT = Quantity("hs", "m", "significant wave height", 0.0, 30.0)
+#: significant wave height of a sea spectrum (up to 40 m: the PM sea of a
+#: 40 m/s wind, the strongest WIND_SPEED, is 36 m high)
+WAVE_HEIGHT = Quantity("hs", "m", "significant wave height", 0.0, 40.0)
 #: peak period of a sea spectrum
 PEAK_PERIOD = Quantity("tp", "s", "peak period", 0.0, 60.0, lo_open=True)
 

@@ -15,17 +15,21 @@ from boat_gym.world import World
 __all__ = ["build_world", "sea_wind_speed", "redraw_sea"]
 
 
-def sea_wind_speed(sea: SeaConfig, sea_state: int | None = None, wind_speed=None) -> float:
+def sea_wind_speed(
+    sea: SeaConfig, sea_state: int | None = None, wind_speed=None, gravity: float = GRAVITY
+) -> float:
     """Wind speed (m/s) for a sea: an explicit ``wind_speed`` wins, else the
-    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`, 0
-    for calm). Values come checked (config fields, reset options)."""
+    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`
+    under ``gravity``, 0 for calm). Values come checked (config fields, reset
+    options)."""
     if wind_speed is not None:
         return float(wind_speed)
     if sea.wind_speed is not None and sea_state is None:
         return float(sea.wind_speed)
     from boat_gym.water.spectra import sea_state_wind_speed
 
-    return float(sea_state_wind_speed(sea.sea_state if sea_state is None else sea_state))
+    code = sea.sea_state if sea_state is None else sea_state
+    return float(sea_state_wind_speed(code, gravity))
 
 
 def build_world(
@@ -66,8 +70,8 @@ def build_world(
     num_worlds = int(world_of_boat.max()) + 1
     ambient = None
     ambient_index = None
-    u = sea_wind_speed(sea)
     g = physics.gravity
+    u = sea_wind_speed(sea, gravity=g)
     spectrum = _world_spectrum(sea, {}, g)
     if u > 0.0 or (max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
@@ -136,11 +140,12 @@ def max_com_shift(randomization) -> float:
     return max(COM_SHIFT_ALLOWANCE, float(np.linalg.norm(corner)))
 
 
-def max_wind_speed(sea: SeaConfig, randomization) -> float:
-    """The strongest wind (m/s) a sea config and its randomisation ranges can ask for."""
-    u = sea_wind_speed(sea)
+def max_wind_speed(sea: SeaConfig, randomization, gravity: float = GRAVITY) -> float:
+    """The strongest wind (m/s) a sea config and its randomisation ranges can
+    ask for (sea states under ``gravity``)."""
+    u = sea_wind_speed(sea, gravity=gravity)
     if randomization.sea_state is not None:
-        u = max(u, sea_wind_speed(sea, sea_state=randomization.sea_state[1]))
+        u = max(u, sea_wind_speed(sea, randomization.sea_state[1], gravity=gravity))
     if randomization.wind_speed is not None:
         u = max(u, float(randomization.wind_speed[1]))
     return u
@@ -154,8 +159,9 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     if options is None or isinstance(options, dict):
         options = [options or {}] * len(worlds)
     amb = world.water.ambient
-    winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
-    spectra = [_world_spectrum(sea, o, world.physics.gravity) for o in options]
+    g = world.physics.gravity
+    winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed"), g) for o in options]
+    spectra = [_world_spectrum(sea, o, g) for o in options]
     if world.water.calm or not hasattr(amb, "reset"):
         if max(winds, default=0.0) > 0.0 or any(sp is not None for sp in spectra):
             raise ValueError(

@@ -193,3 +193,87 @@ def test_wind_sea_plus_swell_and_reset():
     assert sea.spectra[0] is None
     with pytest.raises(ValueError, match="spectrum"):
         sea.reset(worlds=[0, 1], spectrum=[sea_only])
+
+
+# ------------------------------------------------------------------ the sea-state table
+def test_sea_state_table_gives_the_band_middle_hs_exactly():
+    from boat_gym.water import spectra
+
+    assert len(spectra.SEA_STATE_HS_BANDS) == len(spectra.SEA_STATE_NAMES) == 7
+    for code, (lo, hi) in enumerate(spectra.SEA_STATE_HS_BANDS):
+        sea = SeaSpectrum.from_sea_state(code, direction=0.3)
+        if code == 0:
+            assert sea is None  # calm water
+            continue
+        # the spectrum holds the table's Hs itself (no Hs -> wind -> Hs round trip) ...
+        assert sea.kind == "phillips" and sea.hs == 0.5 * (lo + hi)
+        assert sea.spreading.direction == 0.3
+        # ... and its shape is the Phillips sea of the wind whose PM Hs that is
+        u = sea.params["wind_speed"]
+        assert 0.21 * (1.026 * u) ** 2 / G == pytest.approx(sea.hs, rel=1e-12)
+        assert u == spectra.sea_state_wind_speed(code)
+    for bad in (-1, 7, 2.5, "3", None, True):
+        with pytest.raises(ValueError, match=r"sea_state must be an integer in \[0, 6\]"):
+            SeaSpectrum.from_sea_state(bad)
+
+
+def test_sea_state_of_another_gravity():
+    sea = SeaSpectrum.from_sea_state(4, gravity=9.0)
+    assert sea.gravity == 9.0 and sea.hs == 1.875
+    assert 0.21 * (1.026 * sea.params["wind_speed"]) ** 2 / 9.0 == pytest.approx(1.875, rel=1e-12)
+
+
+def test_phillips_spectrum_on_the_ocean_grid_is_the_calibrated_phillips_sea():
+    """A world with a Phillips SeaSpectrum is drawn by the same discretisation
+    (spectrum.calibrated_spectrum) as a world of that wind: the same sea for
+    the same seed when the Hs is the wind's PM Hs, and the spectrum's own Hs
+    otherwise."""
+    from boat_gym.water.ocean import Ocean
+
+    by_wind = Ocean(64, wind_speed=8.0, wind_direction=0.4, seed=3)
+    sea = SeaSpectrum.phillips(8.0, direction=0.4)
+    by_spectrum = Ocean(64, patch_size=by_wind.patch_size, spectrum=sea, wind_speed=8.0, seed=3)
+    np.testing.assert_array_equal(by_spectrum.map_array(), by_wind.map_array())
+    # the same (up to rounding) as the spectrum's own grid variance
+    p = sea.grid_variance(64, by_wind.patch_size)
+    from boat_gym.water.spectrum import calibrated_spectrum
+
+    q = calibrated_spectrum(64, by_wind.patch_size, 8.0, 0.4)
+    np.testing.assert_allclose(p * (np.sum(q + mirror(q)) / np.sum(p + mirror(p))), q, atol=1e-15)
+    higher = Ocean(64, spectrum=SeaSpectrum.phillips(8.0, 0.4, hs=2.0), seed=3)
+    assert higher.significant_wave_height[0] == pytest.approx(2.0, rel=1e-12)
+    # the default patch of a Phillips spectrum is the wind's: 4 peak wavelengths of P(k)
+    assert higher.patch_size == pytest.approx(by_wind.patch_size, rel=1e-15)
+    assert sea.design_wavelength == pytest.approx(2 * math.pi * math.sqrt(2) * 64 / G)
+
+
+def test_wind_speed_and_direction_have_one_range_everywhere():
+    """wind_speed is declared once (boat_gym.config.WIND_SPEED): the sea
+    config, the randomisation ranges, the reset options, the ocean and the
+    spectra reject the same values with the same range."""
+    from boat_gym.config import WIND_SPEED, SeaConfig, from_dict
+    from boat_gym.envs.base import RandomizationConfig
+    from boat_gym.envs.randomize import ResetOptions
+    from boat_gym.water.ocean import Ocean
+
+    assert (WIND_SPEED.lo, WIND_SPEED.hi) == (0.0, 40.0)
+    checks = [
+        lambda v: from_dict(SeaConfig, {"wind_speed": v}),
+        lambda v: from_dict(RandomizationConfig, {"wind_speed": (0.0, v)}),
+        lambda v: from_dict(ResetOptions, {"wind_speed": v}),
+        lambda v: Ocean(16, wind_speed=v),
+        lambda v: SeaSpectrum.phillips(v),
+        lambda v: SeaSpectrum.pierson_moskowitz(wind_speed=v),
+    ]
+    for check in checks:
+        check(39.5)  # in range everywhere
+        for bad in (40.5, -1.0, float("nan")):
+            with pytest.raises(ValueError, match=r"wind_speed(\[1\])? must be .*\[0, 40\] m/s"):
+                check(bad)
+    for check in (
+        lambda v: from_dict(SeaConfig, {"wind_direction": v}),
+        lambda v: Ocean(16, wind_direction=v),
+        lambda v: SeaSpectrum.jonswap(1.0, 6.0, direction=v),
+    ):
+        with pytest.raises(ValueError, match=r"direction must be in \[-7, 7\] rad"):
+            check(7.5)
