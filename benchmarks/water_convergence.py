@@ -40,28 +40,22 @@ def hs_ratios(
     times=(0.0, 7.3, 19.1),
     seed: int = 100,
 ) -> dict:
-    """4 std(h) / Hs_PM of ``worlds`` seas of a sea state at the default
+    """4 std(h) / Hs of ``worlds`` seas of a sea state at the default
     patch, sampled at ``points`` random points and as many grid points per
     world at each of ``times`` (s). Returns ``{"random", "nodes", "patch",
     "cell"}`` (ratios; m)."""
     from boat_gym.water.ocean import Ocean
-    from boat_gym.water.spectrum import (
-        default_patch_size,
-        pm_significant_wave_height,
-        sea_state_wind_speed,
-    )
+    from boat_gym.water.spectra import sea_state_hs
 
-    u = sea_state_wind_speed(sea_state)
-    patch = default_patch_size(u)
-    sea = Ocean(
-        resolution,
-        patch_size=patch,
-        wind_speed=u,
+    sea = Ocean.from_sea_state(
+        sea_state,
+        resolution=resolution,
         choppiness=choppiness,
         num_worlds=worlds,
         seed=list(range(seed, seed + worlds)),
         interpolation_gain=interpolation_gain,
     )
+    patch = sea.patch_size
     rng = np.random.default_rng(0)
     rand, nodes = [], []
     for t in times:
@@ -69,7 +63,7 @@ def hs_ratios(
         rand.append(sea.height(rng.uniform(0.0, patch, size=(worlds, points, 2))))
         grid = rng.integers(0, resolution, size=(worlds, points, 2)) * (patch / resolution)
         nodes.append(sea.height(grid))
-    hs = pm_significant_wave_height(u)
+    hs = sea_state_hs(sea_state)
     return {
         "random": float(4.0 * np.std(rand) / hs),
         "nodes": float(4.0 * np.std(nodes) / hs),

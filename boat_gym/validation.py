@@ -514,19 +514,18 @@ def check_hs(quick: bool) -> list[Check]:
     through the same interpolation and choppy inversion) at the envs' default
     ocean settings, against the sea-state code's Hs."""
     from boat_gym.config import SeaConfig
-    from boat_gym.water import spectrum as sp
     from boat_gym.water.ocean import Ocean
+    from boat_gym.water.spectra import sea_state_hs
 
     sea_cfg = SeaConfig()
     worlds = 16 if quick else 64
     rows = []
     for code in (3, 4, 5, 6):
-        u = sp.sea_state_wind_speed(code)
-        sea = Ocean(
+        sea = Ocean.from_sea_state(
+            code,
             num_worlds=worlds,
             resolution=sea_cfg.ocean_resolution,
-            patch_size=sea_cfg.ocean_patch or sp.default_patch_size(u),
-            wind_speed=u,
+            patch_size=sea_cfg.ocean_patch,
             wind_direction=sea_cfg.wind_direction,
             choppiness=sea_cfg.choppiness,
             seed=list(range(100 + 10 * code, 100 + 10 * code + worlds)),
@@ -543,7 +542,7 @@ def check_hs(quick: bool) -> list[Check]:
             Check(
                 f"hs_ss{code}",
                 f"Hs at random points, sea state {code}, m",
-                sp.sea_state_hs(code),
+                sea_state_hs(code),
                 hs,
                 0.05,
             )

@@ -96,7 +96,7 @@ def test_hs_where_the_hulls_sample_the_sea(sea_state):
     worlds at 3 times hold the realisations' ~4 % scatter to ~1 %."""
     from boat_gym.config import SeaConfig
     from boat_gym.envs.sim import build_world
-    from boat_gym.water.spectrum import pm_significant_wave_height, sea_state_wind_speed
+    from boat_gym.water.spectra import sea_state_hs
 
     b = 16
     sea = SeaConfig(sea_state=sea_state, wake=False)
@@ -109,6 +109,6 @@ def test_hs_where_the_hulls_sample_the_sea(sea_state):
         w.time[:] = t
         rand.append(w.surface_height(rng.uniform(0.0, patch, size=(b, 1000, 2))))
         nodes.append(w.surface_height(rng.integers(0, n, size=(b, 1000, 2)) * (patch / n)))
-    hs = pm_significant_wave_height(sea_state_wind_speed(sea_state))
+    hs = sea_state_hs(sea_state)
     assert 4.0 * np.std(rand) == pytest.approx(hs, rel=0.05)
     assert 4.0 * np.std(nodes) == pytest.approx(hs, rel=0.05)

@@ -75,14 +75,12 @@ def build_world(
     spectrum = _world_spectrum(sea, {}, g)
     if u > 0.0 or (max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
-        from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
+        from boat_gym.water.spectra import patch_size_for
 
-        patch = sea.ocean_patch or default_patch_size(max(u, max_wind_speed or 0.0), g)
-        if spectrum is not None and sea.ocean_patch is None:
-            patch = max(patch, PATCH_WAVELENGTHS * spectrum.design_wavelength)
-            if max_peak_period:
-                longest = g * max_peak_period**2 / (2.0 * np.pi)
-                patch = max(patch, PATCH_WAVELENGTHS * longest)
+        periods = [max_peak_period] if max_peak_period and spectrum is not None else []
+        patch = sea.ocean_patch or patch_size_for(
+            [spectrum], [max(u, max_wind_speed or 0.0)], periods, g
+        )
         ambient = Ocean(
             num_worlds=num_worlds,
             resolution=sea.ocean_resolution,

@@ -298,17 +298,10 @@ class Ocean:
         self.wind_direction = _per_world(WIND_DIRECTION, wind_direction, self.num_worlds)
         self.spectra = _per_world_spectra(spectrum, self.num_worlds)
         if patch_size is None:
-            patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
-            if any(sp is not None for sp in self.spectra):
-                patch_size = max(
-                    [_spec.MIN_PATCH_SIZE]
-                    + [_spec.PATCH_WAVELENGTHS * sp.design_wavelength for sp in self.spectra if sp]
-                    + [
-                        _spec.default_patch_size(float(u), self.gravity)
-                        for u, sp in zip(self.wind_speed, self.spectra, strict=True)
-                        if sp is None and u > 0.0
-                    ]
-                )
+            from boat_gym.water.spectra import patch_size_for
+
+            winds = [u for u, sp in zip(self.wind_speed, self.spectra, strict=True) if sp is None]
+            patch_size = patch_size_for(self.spectra, winds, gravity=self.gravity)
         self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
         self.fft_backend = _resolve_backend(fft_backend)
         self._real = backend.real_np()

@@ -55,6 +55,8 @@ from boat_gym.config import (
     check_number,
 )
 from boat_gym.water.spectrum import (
+    MIN_PATCH_SIZE,
+    PATCH_WAVELENGTHS,
     U195_PER_U10,
     pm_significant_wave_height,
     wave_vectors,
@@ -71,10 +73,24 @@ __all__ = [
     "check_sea_state",
     "sea_state_hs",
     "sea_state_wind_speed",
+    "patch_size_for",
 ]
 
 #: Pierson-Moskowitz peak frequency: wp = PM_PEAK_COEFFICIENT g / U19.5
 PM_PEAK_COEFFICIENT = 0.877
+
+
+def patch_size_for(spectra=(), wind_speeds=(), peak_periods=(), gravity: float = GRAVITY) -> float:
+    """The default ocean patch L (m) for seas of these spectra (None entries
+    ignored), Phillips seas of these wind speeds (m/s) and spectra of these
+    peak periods (s): ``max(MIN_PATCH_SIZE, PATCH_WAVELENGTHS * the longest
+    design wavelength)`` (:attr:`SeaSpectrum.design_wavelength`; a wind's is
+    its Phillips peak, a period's ``g Tp^2 / (2 pi)``)."""
+    lengths = [sp.design_wavelength for sp in spectra if sp is not None]
+    lengths += [phillips_peak_wavelength(u, gravity) for u in wind_speeds]
+    lengths += [gravity * tp**2 / (2.0 * math.pi) for tp in peak_periods]
+    return max([MIN_PATCH_SIZE] + [PATCH_WAVELENGTHS * w for w in lengths])
+
 
 # ---------------------------------------------------------------- the sea-state table
 #: WMO sea-state code -> name
