@@ -240,7 +240,7 @@ class WaypointEnv(BoatEnv):
     | sea_state | 4 (moderate) | - | WMO code 0-6 (0 = calm water exactly) |
     | sea | None | m, s, rad | a sea spectrum instead of sea_state's: ``{"spectrum": "jonswap" / "pm" / "phillips", "hs", "tp", "gamma", "direction", "spreading", "swell": {...}}``; randomised by ``randomization.sea_hs / sea_tp / sea_direction`` |
     | wind_speed / wind_direction | from sea_state / 0 | m/s, rad | the wind |
-    | wake | True | - | wave-particle wake on |
+    | wake | True | - | wave-particle wake on / off, or a mapping of ``WakeConfig`` keys over ``WakeConfig.rl()`` (e.g. ``{"map_size": 30.0}``) |
     | num_waypoints, leg_min, leg_max, arrival_radius, ... | see ``WaypointConfig`` | | task |
     | physics | {} | | ``PhysicsConfig`` keys (``dt``, ``substeps``, coefficients) |
     | randomization | {} | | ``RandomizationConfig`` ranges |
