@@ -111,6 +111,6 @@ randomization:
   wind_speed: null  # m/s; wind speed range (None: the sea config's); in [0, 40] m/s
   wind_direction: null  # rad; wind direction range (None: fixed); in [-7, 7] rad
   sea_state: null  # -; sea-state code range (None: fixed); in [0, 6]
-  sea_hs: null  # m; significant wave height range of the sea= spectrum (None: fixed); in [0, 30] m
+  sea_hs: null  # m; significant wave height range of the sea= spectrum (None: fixed); in [0, 40] m
   sea_tp: null  # s; peak period range of the sea= spectrum (None: fixed); in (0, 60] s
   sea_direction: null  # rad; wave direction range of the sea= spectrum (None: fixed); in [-7, 7] rad
