@@ -24,9 +24,11 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from boat_gym.config import GRAVITY, PhysicsConfig
+
 __all__ = ["Check", "CHECKS", "run", "markdown_table"]
 
-RHO, G = 1000.0, 9.81
+RHO, G = PhysicsConfig().rho, GRAVITY
 BOX = dict(length=4.0, beam=2.0, depth=1.0)
 BOX_MASS = 2000.0
 

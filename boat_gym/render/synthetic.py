@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.config import GRAVITY
 from boat_gym.water import surface
 from boat_gym.water.water import NoWake
 
@@ -54,7 +55,7 @@ class SinusoidSea:
         for amp, cx, cy, phase in self.waves:
             kx, ky = 2 * math.pi * cx / self.patch_size, 2 * math.pi * cy / self.patch_size
             k = math.hypot(kx, ky)
-            om = math.sqrt(9.81 * k)
+            om = math.sqrt(GRAVITY * k)
             ph = kx * gx + ky * gy - om * t + phase
             out[..., 0] += amp * np.cos(ph)
             out[..., 1] += amp * om * np.sin(ph)
