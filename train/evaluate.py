@@ -55,7 +55,17 @@ from train.common import (
     wilson_interval,
 )
 
-__all__ = ["EVAL_SEED", "TASK_SCORES", "POLICIES", "evaluate", "main"]
+__all__ = [
+    "EVAL_SEED",
+    "TASK_SCORES",
+    "POLICIES",
+    "evaluate",
+    "evaluate_multi",
+    "multi_trajectories",
+    "comparison_line",
+    "summary_line",
+    "main",
+]
 
 #: default seed of episode 0 (episode k uses EVAL_SEED + k)
 EVAL_SEED = 10_000
@@ -85,6 +95,7 @@ def evaluate(
     env_kwargs: dict | None = None,
     deterministic: bool = True,
     policy: str = "model",
+    trace: int = 0,
 ) -> dict:
     """Run ``episodes`` episodes and return the summary (see the module doc).
 
@@ -99,6 +110,9 @@ def evaluate(
             given here replace the config's entirely.
         policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
             with the env's control step.
+        trace: record the boat's track (world x, y, m, after the reset and
+            every step) and the task's marks (waypoints, path, station) of
+            episodes ``0 .. trace-1``, returned under ``"trajectories"``.
     """
     import gymnasium as gym
 
@@ -145,11 +159,25 @@ def evaluate(
         results: dict[int, dict] = {}
         if reset_memory is not None:
             reset_memory()
+        tracks: dict[int, dict] = {}
+
+        def start_track(i: int, ep: int) -> None:
+            if ep < trace:
+                tracks[ep] = {
+                    "xy": [venv.world.position()[i, :2].tolist()],
+                    "markers": _plain(venv.task.markers(int(i))),
+                }
+
+        for i in range(n):
+            start_track(i, i)
         while len(results) < episodes:
             action = actor.act(obs, deterministic=deterministic)
             obs, reward, term, trunc, info, _ = venv.step_same_step(action)
             ret += reward
             length += 1
+            for i, ep in enumerate(slot_ep):
+                if ep in tracks and ep not in results:
+                    tracks[ep]["xy"].append(info["position"][i, :2].tolist())
             for k, v in info.items():
                 if k.startswith("reward_"):
                     terms.setdefault(k, np.zeros(n))
@@ -187,6 +215,8 @@ def evaluate(
             if any(s is not None for s in reseed):
                 mask = np.array([s is not None for s in reseed])
                 obs, _ = venv.reset(seed=reseed, options={"reset_mask": mask})
+                for i in np.flatnonzero(mask):
+                    start_track(int(i), slot_ep[i])
             if reset_memory is not None and len(ended):
                 reset_memory(ended)  # these boats start new episodes
     finally:
@@ -202,7 +232,7 @@ def evaluate(
         reasons[e["reason"]] = reasons.get(e["reason"], 0) + 1
     term_names = sorted(eps[0]["terms"])
     succ_lengths = [e["length"] for e in eps if e["success"]]
-    return {
+    out = {
         "env_id": env_id,
         "env_kwargs": env_kwargs,
         "policy": policy if policy != "model" else getattr(actor, "name", None) or "model",
@@ -244,6 +274,173 @@ def evaluate(
             for e in eps
         ],
     }
+    if trace:
+        out["trajectories"] = [
+            {
+                "episode": ep,
+                "seed": seed + ep,
+                "success": results[ep]["success"],
+                "reason": results[ep]["reason"],
+                "tracks": [tracks[ep]["xy"]],
+                "markers": tracks[ep]["markers"],
+            }
+            for ep in sorted(tracks)
+        ]
+    return out
+
+
+def _plain(x):
+    """``x`` with numpy arrays and scalars as lists and Python numbers (for JSON)."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+# ------------------------------------------------------------------ several boats
+def evaluate_multi(
+    policy,
+    env_id: str = "boat_gym/multi/crossing",
+    episodes: int = 100,
+    seed: int = EVAL_SEED,
+    num_worlds: int = 25,
+    env_kwargs: dict | None = None,
+    trace: int = 0,
+    name: str | None = None,
+) -> dict:
+    """Evaluate a policy on a multi-boat task with
+    :func:`boat_gym.multi.evaluate.evaluate` (``episodes`` world episodes,
+    ``num_worlds`` at a time, world ``m`` seeded ``seed + m``), adding the success rate over
+    boat episodes with its Wilson 95% interval and the mean episode time.
+
+    Args:
+        policy: ``"scripted"`` (the task's scripted baseline), a
+            :class:`TrainedPolicy` or ``act(obs (N, D)) -> actions (N, 2)``.
+        env_id: ``"boat_gym/multi/<task>"`` (or the task name).
+        env_kwargs: the env's keywords, ``num_boats`` among them (default 4).
+        trace: the tracks of every boat of the first ``trace`` world
+            episodes (see :func:`multi_trajectories`), under ``"trajectories"``.
+    """
+    from boat_gym.multi import evaluate as multi_eval
+    from boat_gym.multi.core import make_spec
+    from boat_gym.multi.sb3 import ID_PREFIX
+
+    task = env_id[len(ID_PREFIX) :] if env_id.startswith(ID_PREFIX) else env_id
+    kw = dict(env_kwargs or {})
+    num_boats = int(kw.pop("num_boats", 4))
+    if isinstance(policy, str):
+        if policy != "scripted":
+            raise ValueError(f"policy: expected 'scripted' or a policy, got {policy!r}")
+        act, name = multi_eval.scripted_policy, name or "scripted"
+    elif isinstance(policy, TrainedPolicy):
+        act, name = (lambda obs: policy.act(obs, deterministic=True)), name or "model"
+    else:
+        act, name = policy, name or getattr(policy, "__name__", "policy")
+    t0 = time.perf_counter()
+    res = multi_eval.evaluate(act, task, num_boats, int(episodes), int(num_worlds), int(seed), **kw)
+    dt = float(make_spec(task, None, **kw).physics.control_dt)
+    boat_eps = int(episodes) * int(res["num_boats"])
+    succ = int(round(res["success_without_collision"] * boat_eps))
+    lo, hi = wilson_interval(succ, boat_eps)
+    res.update(
+        env_id=ID_PREFIX + task,
+        env_kwargs={"num_boats": num_boats, **kw},
+        policy=name,
+        seeding=(
+            f"world m of the {min(int(num_worlds), int(episodes))} run together is seeded "
+            f"{seed} + m; its later episodes continue its generator"
+        ),
+        boat_episodes=boat_eps,
+        successes=succ,
+        success_rate=res["success_without_collision"],
+        success_ci95=[lo, hi],
+        success_ci_method="Wilson score, z = 1.96, over boat episodes taken as independent",
+        return_mean=None,
+        control_dt=dt,
+        episode_time_mean_s=res["mean_episode_steps"] * dt,
+        wall_time_s=round(time.perf_counter() - t0, 2),
+    )
+    if trace:
+        res["trajectories"] = multi_trajectories(act, task, num_boats, seed, trace, kw)
+    return res
+
+
+def multi_trajectories(act, task: str, num_boats: int, seed: int, worlds: int, env_kwargs=None):
+    """Every boat's track (world x, y, m) over one episode of each of
+    ``worlds`` worlds (world ``m`` seeded ``seed + m``), with the marks
+    (crossing: ``"goals"``, one per boat; race: the buoys as ``"waypoints"``)
+    and each boat's termination reason."""
+    from boat_gym.multi.vector import MultiBoatVectorEnv
+
+    env = MultiBoatVectorEnv(task, num_worlds=int(worlds), num_boats=num_boats,
+                             **(env_kwargs or {}))  # fmt: skip
+    M, K = env.M, env.K
+    try:
+        obs, info = env.reset(seed=seed)
+        markers = [_plain(env.core.task.goal_markers(m)) for m in range(M)]
+        if task == "crossing":  # one goal per boat
+            markers = [{"goals": [p[:2] for p in mk["waypoints"]]} for mk in markers]
+        tracks = [[[info["position"][m * K + k, :2].tolist()] for k in range(K)] for m in range(M)]
+        reasons = [["time_limit"] * K for _ in range(M)]
+        over = np.zeros(M, dtype=bool)
+        while not over.all():
+            obs, _, term, trunc, info, _, world_reset = env.step(act(obs))
+            for m in np.flatnonzero(~over):
+                for k in range(K):
+                    i = m * K + k
+                    if info["alive"][i] and not term[i]:  # ended boats are parked afar
+                        tracks[m][k].append(info["position"][i, :2].tolist())
+                    if term[i]:
+                        reasons[m][k] = str(info["termination_reason"][i])
+            over |= world_reset
+    finally:
+        env.close()
+    out = []
+    for m in range(M):
+        r = reasons[m]
+        ok = sum(x == "success" for x in r)
+        hits = sum(x == "collision" for x in r)
+        out.append(
+            {
+                "episode": m,
+                "seed": seed + m,
+                "reasons": r,
+                "outcome": f"{ok}/{K} reached, {hits} collided",
+                "tracks": tracks[m],
+                "markers": markers[m],
+            }
+        )
+    return out
+
+
+def comparison_line(res: dict, base: dict | None) -> str:
+    """One line: the policy's success with its 95% interval, mean return and
+    mean episode time, and the baseline's beside them."""
+
+    def figures(r: dict) -> str:
+        lo, hi = r["success_ci95"]
+        parts = [f"success {r['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]"]
+        if r.get("return_mean") is not None:
+            parts.append(f"return {r['return_mean']:.1f}")
+        else:
+            parts.append(f"collisions/episode {r['collisions_per_episode']:.2f}")
+        parts.append(f"mean time {r['episode_time_mean_s']:.1f} s")
+        return ", ".join(parts)
+
+    if "boat_episodes" in res:  # several boats
+        what = (f"{res['episodes']} world episodes x {res['num_boats']} boats "
+                f"(worlds seeded {res['seed']}+m)")  # fmt: skip
+    else:
+        what = f"{res['episodes']} episodes (seeds {res['seed']}+k)"
+    line = f"{res['env_id']}, {what}: PPO {figures(res)}"
+    if base is not None:
+        line += f" | baseline {base.get('policy', '')}: {figures(base)}"
+    return line
 
 
 def summary_line(res: dict) -> str:

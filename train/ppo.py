@@ -1,24 +1,46 @@
 """Train Stable-Baselines3 PPO on a boat_gym task from an rl-zoo style config.
 
     python train/ppo.py --config configs/ppo/waypoint.yaml                  # -> runs/waypoint
-    python train/ppo.py --config configs/ppo/waypoint.yaml --quick          # smoke run, 4096 steps
+    python train/ppo.py --config configs/ppo/waypoint.yaml --quick          # -> runs/waypoint_quick
     python train/ppo.py --config configs/ppo/waypoint.yaml --output runs/wp --seed 3 --record
     python train/ppo.py --config runs/wp/config.yaml --resume runs/wp/checkpoints/ppo_200000_steps.zip
     python train/ppo.py --config configs/ppo/waypoint.yaml --hyperparams n_envs:8 ent_coef:0.01 \\
         --env-kwargs sea_state:0 wake:false
+    python train/ppo.py --config configs/ppo/multi_crossing.yaml --quick    # several boats, one policy
 
 The N boats of ``n_envs`` are stepped together in one batched world
-(:func:`boat_gym.envs.sb3.make_sb3_vec_env`). The output folder receives
-``model.zip``, ``vecnormalize.pkl``, the resolved ``config.yaml`` (the config
-as run: overrides applied, seed and ``n_timesteps`` filled in; it trains the
-same run again), ``train_stats.json`` (wall time, steps/s, versions),
-``checkpoints/`` (model + VecNormalize statistics every ``--save-freq``
-steps), ``tb/`` (TensorBoard: ``tensorboard --logdir runs``) and, with
-``--record``, ``video.mp4``.
+(:func:`boat_gym.envs.sb3.make_sb3_vec_env`). The multi-boat ids
+``boat_gym/multi/<task>`` train one policy shared by every boat: ``n_envs``
+agents are ``n_envs / num_boats`` worlds of ``num_boats`` boats
+(:func:`boat_gym.multi.sb3.make_multi_sb3_vec_env`).
+
+The run reports itself. The console shows a progress bar over the steps PPO
+will run (the total rounded up to whole rollouts of ``n_steps x n_envs``)
+and one line per log dump (about 50 per run: steps, mean return, success
+rate, episode length, ends, steps/s, time left); ``--verbose`` shows SB3's
+tables instead. At the end the policy is evaluated over ``--eval-episodes``
+seeded episodes (default 100; episode k reset with seed 10000 + k, in the
+native vector env, :func:`train.evaluate.evaluate`; multi-boat tasks with
+:func:`boat_gym.multi.evaluate.evaluate`), the task's baseline controller
+over the same seeds, and one line compares them.
+
+The output folder receives ``model.zip``, ``vecnormalize.pkl``, the resolved
+``config.yaml`` (the config as run: overrides applied, seed and
+``n_timesteps`` filled in; it trains the same run again), ``train_stats.json``
+(wall time, steps/s, versions), ``learning_curve.csv`` (one row per training
+episode), ``eval.json`` (the evaluation, with the baseline's figures under
+``"baseline"``; ``eval_baseline.json`` holds the baseline's in full),
+``trajectories.json``, the PNGs ``learning_curve.png`` and
+``trajectories.png`` (:mod:`train.report`; skipped with a notice without
+matplotlib), ``checkpoints/`` (model + VecNormalize statistics every
+``--save-freq`` steps), ``tb/`` (TensorBoard: ``tensorboard --logdir runs``)
+and, with ``--record``, ``video.mp4``. ``--quick`` runs go to
+``runs/<task>_quick`` and refuse to write into a folder holding a full run.
 
 Seeds: PPO (torch, numpy, action sampling) gets ``--seed``; sub-env ``i``'s
-first reset is seeded with ``seed + i`` (on resume: ``seed + num_timesteps + i``),
-later episodes continue each sub-env's generator.
+first reset is seeded with ``seed + i`` (multi-boat: world ``m`` with
+``seed + m``; on resume: ``seed + num_timesteps + i``), later episodes
+continue each sub-env's generator.
 """
 
 from __future__ import annotations
@@ -41,6 +63,7 @@ import yaml
 from train.common import (
     REPO_ROOT,
     load_config,
+    load_policy,
     model_files,
     normalize_kwargs,
     ppo_kwargs,
@@ -49,23 +72,58 @@ from train.common import (
     validate_hyperparams,
 )
 
-__all__ = ["QUICK_TIMESTEPS", "make_training_env", "train", "parse_overrides", "main"]
+__all__ = [
+    "QUICK_TIMESTEPS",
+    "QUICK_EVAL_EPISODES",
+    "EVAL_EPISODES",
+    "is_multi",
+    "make_training_env",
+    "planned_timesteps",
+    "evaluate_run",
+    "train",
+    "parse_overrides",
+    "main",
+]
 
 #: --quick trains this many steps (rounded up to whole rollouts by PPO)
 QUICK_TIMESTEPS = 4096
+#: evaluation episodes at the end of a run, and of a --quick run
+EVAL_EPISODES = 100
+QUICK_EVAL_EPISODES = 10
+#: --quick evaluation of a multi-boat task: world episodes (of num_boats boat episodes each)
+QUICK_EVAL_WORLDS = 4
+#: evaluation episodes (multi-boat: worlds) drawn in trajectories.png
+TRACE_EPISODES = 4
+MULTI_TRACE_WORLDS = 2
+#: console lines per run (the log interval is chosen to give about this many)
+LOG_LINES = 50
+#: the prefix of the multi-boat config ids (boat_gym.multi.sb3.ID_PREFIX)
+MULTI_PREFIX = "boat_gym/multi/"
+
+
+def is_multi(env_id: str) -> bool:
+    """Whether ``env_id`` names a multi-boat task (``boat_gym/multi/<task>``)."""
+    return str(env_id).startswith(MULTI_PREFIX)
 
 
 def make_training_env(env_id: str, hp: dict, seed: int | None, vecnormalize_path=None):
-    """The SB3 VecEnv of ``hp["n_envs"]`` boats, wrapped in VecNormalize when
-    ``normalize`` is set (statistics loaded from ``vecnormalize_path``)."""
+    """The SB3 VecEnv of ``hp["n_envs"]`` boats (multi-boat ids: agents),
+    wrapped in VecNormalize when ``normalize`` is set (statistics loaded from
+    ``vecnormalize_path``)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
     import boat_gym  # noqa: F401  (registers the ids)
-    from boat_gym.envs.sb3 import make_sb3_vec_env
 
-    env = make_sb3_vec_env(
-        env_id, int(hp.get("n_envs", 1)), seed=seed, **(hp.get("env_kwargs") or {})
-    )
+    n_envs = int(hp.get("n_envs", 1))
+    kwargs = hp.get("env_kwargs") or {}
+    if is_multi(env_id):
+        from boat_gym.multi.sb3 import make_multi_sb3_vec_env
+
+        env = make_multi_sb3_vec_env(env_id, n_envs, seed=seed, **kwargs)
+    else:
+        from boat_gym.envs.sb3 import make_sb3_vec_env
+
+        env = make_sb3_vec_env(env_id, n_envs, seed=seed, **kwargs)
     norm = normalize_kwargs(hp.get("normalize"), hp.get("gamma", 0.99))
     if norm is None:
         return env
@@ -78,16 +136,28 @@ def make_training_env(env_id: str, hp: dict, seed: int | None, vecnormalize_path
     return VecNormalize(env, **norm)
 
 
+def planned_timesteps(remaining: int, n_envs: int, n_steps: int) -> int:
+    """The steps PPO runs for ``remaining`` requested: whole rollouts of
+    ``n_steps x n_envs`` (it stops at the first rollout end past the total)."""
+    rollout = int(n_envs) * int(n_steps)
+    return -(-max(int(remaining), 0) // rollout) * rollout
+
+
 def _episode_stats_callback():
     from stable_baselines3.common.callbacks import BaseCallback
 
     class EpisodeStatsCallback(BaseCallback):
         """Logs, per rollout, the mean per-episode sum of every ``reward_<term>``
-        and the fraction of episodes ending for each reason (``episode/...``)."""
+        and the fraction of episodes ending for each reason (``episode/...``),
+        and keeps one row per finished episode (``self.rows``: steps at its
+        end, return, length, success, reason) for the learning curve.
+        Multi-boat padding (an agent out before its world ends) is no episode."""
 
         def _on_training_start(self) -> None:
             self._sums: dict[str, np.ndarray] = {}
             self._ended: list[tuple[dict, str]] = []
+            if not hasattr(self, "rows"):
+                self.rows: list[dict] = []
 
         def _on_step(self) -> bool:
             infos, dones = self.locals["infos"], self.locals["dones"]
@@ -99,12 +169,22 @@ def _episode_stats_callback():
                 for k in self._sums:
                     self._sums[k][i] += info.get(k, 0.0)
                 if dones[i]:
-                    reason = (
-                        "time_limit"
-                        if info.get("TimeLimit.truncated")
-                        else info.get("termination_reason", "")
-                    )
-                    self._ended.append(({k: s[i] for k, s in self._sums.items()}, str(reason)))
+                    if "episode" in info:
+                        reason = (
+                            "time_limit"
+                            if info.get("TimeLimit.truncated")
+                            else str(info.get("termination_reason", ""))
+                        )
+                        self._ended.append(({k: s[i] for k, s in self._sums.items()}, reason))
+                        self.rows.append(
+                            {
+                                "timesteps": int(self.num_timesteps),
+                                "return": float(info["episode"]["r"]),
+                                "length": int(info["episode"]["l"]),
+                                "success": int(bool(info.get("is_success"))),
+                                "reason": reason,
+                            }
+                        )
                     for s in self._sums.values():
                         s[i] = 0.0
             return True
@@ -122,9 +202,139 @@ def _episode_stats_callback():
     return EpisodeStatsCallback()
 
 
-def _default_output(env_id: str) -> Path:
+def _progress_bar(total: int):
+    from stable_baselines3.common.callbacks import ProgressBarCallback
+
+    class ProgressBar(ProgressBarCallback):
+        """SB3's bar with the total PPO will run (whole rollouts)."""
+
+        def _on_training_start(self) -> None:
+            from tqdm.rich import tqdm
+
+            self.pbar = tqdm(total=int(total), unit="steps")
+
+    return ProgressBar()
+
+
+def _clock(seconds: float) -> str:
+    s = int(max(seconds, 0))
+    return (
+        f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+    )
+
+
+def _one_line_output(end: int, episodes):
+    """An SB3 logger output writing one console line per dump (steps of
+    ``end``, the last 100 episodes of ``episodes.rows``, steps/s, time left)."""
+    from stable_baselines3.common.logger import KVWriter
+
+    class OneLine(KVWriter):
+        def write(self, key_values, key_excluded, step=0) -> None:
+            steps = int(key_values.get("time/total_timesteps", step))
+            fps = float(key_values.get("time/fps", 0.0))
+            elapsed = float(key_values.get("time/time_elapsed", 0.0))
+            parts = [f"{steps:>10,d}/{end:,d} steps ({100.0 * steps / max(end, 1):3.0f}%)"]
+            rows = episodes.rows[-100:]
+            if rows:
+                parts.append(f"return {np.mean([r['return'] for r in rows]):8.2f}")
+                parts.append(f"success {np.mean([r['success'] for r in rows]):4.2f}")
+                parts.append(f"length {np.mean([r['length'] for r in rows]):4.0f}")
+            else:
+                parts.append("no episode ended yet")
+            ends = {k[len("episode/end_") :]: v for k, v in key_values.items()
+                    if k.startswith("episode/end_")}  # fmt: skip
+            if ends:
+                parts.append("ends " + " ".join(f"{k} {v:.2f}" for k, v in sorted(ends.items())))
+            left = (end - steps) / fps if fps > 0 else float("nan")
+            parts.append(f"{fps:4.0f} steps/s, {_clock(elapsed)} elapsed, ~{_clock(left)} left"
+                         if fps > 0 else f"{_clock(elapsed)} elapsed")  # fmt: skip
+            print(" | ".join(parts), flush=True)
+
+        def close(self) -> None:
+            pass
+
+    return OneLine()
+
+
+def _default_output(env_id: str, quick: bool = False) -> Path:
     name = env_id.split("/")[-1].split("-v")[0].lower()
-    return Path("runs") / name
+    if is_multi(env_id):
+        name = f"multi_{name}"
+    return Path("runs") / (f"{name}_quick" if quick else name)
+
+
+def _refuse_full_run(out: Path) -> None:
+    """ValueError when ``out`` holds a model that no --quick run wrote."""
+    if not (out / "model.zip").exists():
+        return
+    stats = out / "train_stats.json"
+    prev = json.loads(stats.read_text(encoding="utf-8")) if stats.is_file() else {}
+    if not prev.get("quick"):
+        raise ValueError(
+            f"--output {out} holds a full run (its model.zip was not written by --quick); "
+            "a --quick run never overwrites one: pass another --output"
+        )
+
+
+def _baseline_summary(base: dict) -> dict:
+    return {k: v for k, v in base.items() if k not in ("per_episode", "trajectories")}
+
+
+def evaluate_run(
+    out: str | os.PathLike,
+    env_id: str,
+    hp: dict,
+    episodes: int = EVAL_EPISODES,
+    seed: int | None = None,
+    n_envs: int = 32,
+    baseline: bool = True,
+) -> tuple[dict, dict | None]:
+    """Evaluate the model in the run folder ``out`` and the task's baseline
+    over the same seeded episodes; write ``eval.json`` (the baseline's
+    figures under ``"baseline"``), ``eval_baseline.json`` and
+    ``trajectories.json``. Returns ``(policy result, baseline result or None)``.
+
+    Single-boat tasks: :func:`train.evaluate.evaluate` (``n_envs`` boats at a
+    time), baseline :data:`boat_gym.baselines.TASK_BASELINES`; multi-boat
+    tasks: :func:`train.evaluate.evaluate_multi` (``n_envs / num_boats``
+    worlds at a time), the scripted baseline."""
+    from train.evaluate import EVAL_SEED, evaluate, evaluate_multi
+
+    out = Path(out)
+    seed = EVAL_SEED if seed is None else int(seed)
+    env_kwargs = dict(hp.get("env_kwargs") or {})
+    policy = load_policy(out, env_id=env_id)
+    if is_multi(env_id):
+        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
+        trace = min(MULTI_TRACE_WORLDS, episodes)
+        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
+        res["model"] = str(out)
+        base = (
+            evaluate_multi("scripted", env_id, episodes, seed, worlds, env_kwargs, trace)
+            if baseline
+            else None
+        )
+    else:
+        from boat_gym.baselines import TASK_BASELINES
+
+        trace = min(TRACE_EPISODES, episodes)
+        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
+        res["model"] = str(out)
+        base = None
+        if baseline and env_id in TASK_BASELINES:
+            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
+                            trace=trace)  # fmt: skip
+            base["policy"] = TASK_BASELINES[env_id]
+    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
+    if base is not None:
+        traj["names"]["baseline"] = f"baseline ({base['policy']})"
+        traj["baseline"] = base.pop("trajectories", [])
+        res["baseline"] = _baseline_summary(base)
+        res["baseline"]["file"] = "eval_baseline.json"
+        (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
+    (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
+    (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")
+    return res, base
 
 
 def train(
@@ -141,17 +351,23 @@ def train(
     threads: int = 1,
     progress_bar: bool = True,
     verbose: int = 1,
-    log_interval: int = 5,
+    log_interval: int | None = None,
     record: bool = False,
     command: str | None = None,
+    eval_episodes: int | None = None,
+    eval_seed: int | None = None,
+    eval_n_envs: int = 32,
+    baseline: bool = True,
+    plots: bool = True,
 ) -> Path:
-    """Train PPO; returns the output folder.
+    """Train PPO, evaluate the result and draw its plots; returns the output folder.
 
     Args:
         config: zoo-style YAML (keyed by env id). With ``resume`` and no
             config, the ``config.yaml`` next to the checkpoint's run is used.
         env_id: the entry of ``config`` (needed when it holds several).
-        output: the run folder (default ``runs/<task>``).
+        output: the run folder (default ``runs/<task>``, ``runs/<task>_quick``
+            with ``quick``; a quick run refuses a folder holding a full run).
         seed: overrides the config's ``seed`` (default 0).
         n_timesteps: overrides the config's total; ``quick`` sets it to
             :data:`QUICK_TIMESTEPS`.
@@ -161,10 +377,24 @@ def train(
         env_kwargs: overrides merged into the config's ``env_kwargs``.
         save_freq: checkpoint period in environment steps (all boats).
         threads: torch threads.
-        record: write ``video.mp4`` of one episode of the final policy.
+        verbose: 0 silent, 1 one line per log dump, 2 SB3's tables.
+        log_interval: rollouts between log dumps (default: about
+            :data:`LOG_LINES` dumps per run).
+        record: write ``video.mp4`` of one episode of the final policy
+            (single-boat tasks).
+        eval_episodes: evaluation episodes at the end (default
+            :data:`EVAL_EPISODES`; with ``quick`` :data:`QUICK_EVAL_EPISODES`,
+            multi-boat :data:`QUICK_EVAL_WORLDS`; multi-boat tasks count world
+            episodes; 0 skips the evaluation and the trajectory plot).
+        eval_seed: episode k of the evaluation is reset with ``eval_seed + k``
+            (default :data:`train.evaluate.EVAL_SEED`).
+        eval_n_envs: boats evaluated together (speed only).
+        baseline: evaluate the task's baseline over the same seeds too.
+        plots: draw ``learning_curve.png`` and ``trajectories.png``.
     """
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+    from stable_baselines3.common.utils import configure_logger
 
     t_start = time.perf_counter()
     if config is None:
@@ -190,23 +420,37 @@ def train(
     hp = validate_hyperparams(hp, f"{config} [{env_id}] with overrides")
     total = int(hp["n_timesteps"])
     seed = int(hp["seed"])
+    if eval_episodes is None:
+        eval_episodes = EVAL_EPISODES
+        if quick:
+            eval_episodes = QUICK_EVAL_WORLDS if is_multi(env_id) else QUICK_EVAL_EPISODES
+    if int(eval_episodes) < 0:
+        raise ValueError(f"eval_episodes must be >= 0, got {eval_episodes}")
+    if record and is_multi(env_id):
+        raise ValueError(
+            f"--record films single-boat tasks; for {env_id} use "
+            "python benchmarks/make_multi_frames.py --video <file.mp4>"
+        )
 
-    out = Path(output) if output is not None else _default_output(env_id)
+    out = Path(output) if output is not None else _default_output(env_id, quick)
+    if quick:
+        _refuse_full_run(out)
     out.mkdir(parents=True, exist_ok=True)
     set_torch_threads(threads)
 
     kwargs = ppo_kwargs(hp)
     tb = str(out / "tb")
+    sb3_verbose = 1 if verbose >= 2 else 0
     if resume is not None:
         files = model_files(resume)
-        model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=verbose)
+        model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=sb3_verbose)
         env = make_training_env(env_id, hp, seed + int(model.num_timesteps), files.vecnormalize)
         model.set_env(env)
         remaining = max(total - int(model.num_timesteps), 0)
         reset = False
     else:
         env = make_training_env(env_id, hp, seed)
-        model = PPO(env=env, tensorboard_log=tb, verbose=verbose, device="cpu", **kwargs)
+        model = PPO(env=env, tensorboard_log=tb, verbose=sb3_verbose, device="cpu", **kwargs)
         remaining = total
         reset = True
 
@@ -215,7 +459,17 @@ def train(
         f"command: {command or 'train.ppo.train()'}"
     )
     save_config(out / "config.yaml", env_id, hp, header)
-    n_envs = int(hp.get("n_envs", 1))
+    n_envs = int(model.n_envs)
+    planned = planned_timesteps(remaining, n_envs, model.n_steps)
+    updates = planned // (n_envs * model.n_steps)
+    if log_interval is None:
+        log_interval = max(1, -(-updates // LOG_LINES))
+    steps_before = int(model.num_timesteps)
+    episodes = _episode_stats_callback()
+    logger = configure_logger(sb3_verbose, tb, "PPO", reset)
+    if verbose == 1:
+        logger.output_formats.append(_one_line_output(steps_before + planned, episodes))
+    model.set_logger(logger)
     callbacks = [
         CheckpointCallback(
             save_freq=max(int(save_freq) // n_envs, 1),
@@ -223,9 +477,18 @@ def train(
             name_prefix="ppo",
             save_vecnormalize=True,
         ),
-        _episode_stats_callback(),
+        episodes,
     ]
-    steps_before = int(model.num_timesteps)
+    if progress_bar:
+        callbacks.append(_progress_bar(planned))
+    if verbose:
+        what = "agents" if is_multi(env_id) else "boats"
+        print(
+            f"PPO on {env_id}: {n_envs} {what}, {planned:,d} steps "
+            f"({updates} update{'s' if updates != 1 else ''} of {n_envs} x {model.n_steps}), "
+            f"seed {seed} -> {out}",
+            flush=True,
+        )
     t_learn = time.perf_counter()
     model.learn(
         total_timesteps=remaining,
@@ -233,7 +496,7 @@ def train(
         log_interval=log_interval,
         tb_log_name="PPO",
         reset_num_timesteps=reset,
-        progress_bar=progress_bar,
+        progress_bar=False,
     )
     learn_s = time.perf_counter() - t_learn
     model.save(out / "model.zip")
@@ -241,19 +504,26 @@ def train(
 
     if isinstance(env, VecNormalize):
         env.save(str(out / "vecnormalize.pkl"))
+    env.close()
+    from train.report import CURVE_FILE, write_curve, write_report
+
+    write_curve(out / CURVE_FILE, episodes.rows)
     stepped = int(model.num_timesteps) - steps_before
-    success = [float(x) for x in model.ep_success_buffer]
+    recent = episodes.rows[-100:]
     stats = {
         "env_id": env_id,
         "seed": seed,
+        "quick": bool(quick),
         "num_timesteps": int(model.num_timesteps),
         "timesteps_this_run": stepped,
         "learn_wall_time_s": round(learn_s, 2),
-        "total_wall_time_s": round(time.perf_counter() - t_start, 2),
         "steps_per_s": round(stepped / max(learn_s, 1e-9), 1),
-        "final_train_success_rate": float(np.mean(success)) if success else None,
+        "episodes_this_run": len(episodes.rows),
+        "final_train_success_rate": (
+            float(np.mean([r["success"] for r in recent])) if recent else None
+        ),
         "final_train_return_mean": (
-            float(np.mean([e["r"] for e in model.ep_info_buffer])) if model.ep_info_buffer else None
+            float(np.mean([r["return"] for r in recent])) if recent else None
         ),
         "torch_threads": int(threads),
         "resumed_from": None if resume is None else str(resume),
@@ -261,18 +531,35 @@ def train(
         "versions": _versions(),
         "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},
     }
-    (out / "train_stats.json").write_text(json.dumps(stats, indent=2) + "\n", encoding="utf-8")
-    env.close()
+    stats_path = out / "train_stats.json"
+    stats_path.write_text(json.dumps(stats, indent=2) + "\n", encoding="utf-8")
     if verbose:
         print(
-            f"trained {stepped} steps in {learn_s:.1f} s ({stats['steps_per_s']:.0f} steps/s); "
-            f"saved {out / 'model.zip'}"
+            f"trained {stepped:,d} steps in {learn_s:.1f} s ({stats['steps_per_s']:.0f} steps/s); "
+            f"saved {out / 'model.zip'}",
+            flush=True,
         )
+    if eval_episodes:
+        from train.evaluate import comparison_line
+
+        t_eval = time.perf_counter()
+        res, base = evaluate_run(out, env_id, hp, int(eval_episodes), eval_seed, eval_n_envs,
+                                 baseline)  # fmt: skip
+        stats["eval_wall_time_s"] = round(time.perf_counter() - t_eval, 2)
+        if verbose:
+            print(comparison_line(res, base), flush=True)
+    if plots:
+        pngs = write_report(out, title=f"{env_id} ({out.name})")
+        if verbose and pngs:
+            print("plots: " + ", ".join(str(p) for p in pngs), flush=True)
+    stats["total_wall_time_s"] = round(time.perf_counter() - t_start, 2)
+    stats_path.write_text(json.dumps(stats, indent=2) + "\n", encoding="utf-8")
     if record:
         from train.record import record as record_video
 
         path, frames = record_video(out, out / "video.mp4")
-        print(f"video: {path} ({frames} frames)")
+        if verbose:
+            print(f"video: {path} ({frames} frames)")
     return out
 
 
@@ -316,7 +603,12 @@ def main(argv: list[str] | None = None) -> Path:
     ap.add_argument(
         "--n-timesteps", type=float, default=None, help="override the config's n_timesteps"
     )
-    ap.add_argument("--quick", action="store_true", help=f"smoke run of {QUICK_TIMESTEPS} steps")
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output "
+        "runs/<task>_quick (never a folder holding a full run)",
+    )
     ap.add_argument("--resume", default=None, help="checkpoint or model .zip to continue from")
     ap.add_argument(
         "--hyperparams", nargs="*", default=None, metavar="KEY:VALUE", help="config overrides"
@@ -328,10 +620,41 @@ def main(argv: list[str] | None = None) -> Path:
         "--save-freq", type=int, default=100_000, help="checkpoint every this many steps"
     )
     ap.add_argument("--threads", type=int, default=1, help="torch threads")
-    ap.add_argument("--log-interval", type=int, default=5, help="rollouts between log dumps")
+    ap.add_argument(
+        "--log-interval",
+        type=int,
+        default=None,
+        help=f"rollouts between log dumps (default: about {LOG_LINES} per run)",
+    )
     ap.add_argument("--no-progress-bar", action="store_true")
     ap.add_argument("--record", action="store_true", help="write video.mp4 of the final policy")
-    ap.add_argument("-v", "--verbose", type=int, default=1)
+    ap.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=None,
+        help=f"seeded evaluation episodes at the end (default {EVAL_EPISODES}, "
+        f"{QUICK_EVAL_EPISODES} with --quick, multi-boat {QUICK_EVAL_WORLDS}; multi-boat tasks "
+        "count world episodes; 0: none)",
+    )
+    ap.add_argument(
+        "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
+    )
+    ap.add_argument(
+        "--eval-n-envs", type=int, default=32, help="boats evaluated together (speed only)"
+    )
+    ap.add_argument(
+        "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"
+    )
+    ap.add_argument("--no-plots", action="store_true", help="do not draw the PNGs")
+    ap.add_argument(
+        "-v",
+        "--verbose",
+        type=int,
+        nargs="?",
+        const=2,
+        default=1,
+        help="0 quiet, 1 one line per log dump, 2 (--verbose alone) SB3's tables",
+    )
     args = ap.parse_args(argv)
     if args.config is None and args.resume is None:
         args.config = str(REPO_ROOT / "configs" / "ppo" / "waypoint.yaml")
@@ -355,6 +678,11 @@ def main(argv: list[str] | None = None) -> Path:
         log_interval=args.log_interval,
         record=args.record,
         command=cmd,
+        eval_episodes=args.eval_episodes,
+        eval_seed=args.eval_seed,
+        eval_n_envs=args.eval_n_envs,
+        baseline=not args.no_baseline,
+        plots=not args.no_plots,
     )
 
 

@@ -1,0 +1,300 @@
+"""Plots of a training run: the learning curve and top-down trajectories.
+
+    python train/report.py runs/waypoint        # (re)draw the PNGs of a run folder
+
+``train/ppo.py`` calls :func:`write_report` at the end of a run; it reads
+nothing but the files the run wrote beside its model:
+
+* ``learning_curve.csv``: one row per training episode (``timesteps`` at
+  its end, ``return``, ``length`` in control steps, ``success`` 0/1 and the
+  termination ``reason``), drawn as ``learning_curve.png`` (success rate and
+  mean return per bin of training steps, with the final evaluation of the
+  policy and of the task's baseline as horizontal lines);
+* ``trajectories.json``: the first evaluation episodes' tracks (world x
+  east, y north, m) with the task's marks (waypoints, path, station or
+  goals), the baseline's tracks over the same seeds beside them, drawn as
+  ``trajectories.png``.
+
+Plotting needs matplotlib (the ``train`` extra); without it the PNGs are
+skipped with a one-line notice and the CSV and JSON files are still written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+__all__ = [
+    "CURVE_FILE",
+    "TRAJECTORY_FILE",
+    "CURVE_COLUMNS",
+    "have_matplotlib",
+    "write_curve",
+    "read_curve",
+    "binned_curve",
+    "plot_learning_curve",
+    "plot_trajectories",
+    "write_report",
+    "main",
+]
+
+CURVE_FILE = "learning_curve.csv"
+TRAJECTORY_FILE = "trajectories.json"
+#: columns of ``learning_curve.csv``
+CURVE_COLUMNS = ("timesteps", "return", "length", "success", "reason")
+
+
+def have_matplotlib() -> bool:
+    """Whether matplotlib can be imported (the ``train`` extra installs it)."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, no display
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+# ------------------------------------------------------------------ the curve
+def write_curve(path: str | os.PathLike, rows: list[dict]) -> None:
+    """``rows`` (dicts with :data:`CURVE_COLUMNS`) as CSV."""
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=CURVE_COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r[k] for k in CURVE_COLUMNS})
+
+
+def read_curve(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """``learning_curve.csv`` as columns (numbers as arrays, reasons as strings)."""
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    return {
+        "timesteps": np.array([int(r["timesteps"]) for r in rows], dtype=np.int64),
+        "return": np.array([float(r["return"]) for r in rows]),
+        "length": np.array([int(r["length"]) for r in rows], dtype=np.int64),
+        "success": np.array([int(r["success"]) for r in rows], dtype=np.int64),
+        "reason": np.array([r["reason"] for r in rows], dtype=object),
+    }
+
+
+def binned_curve(curve: dict[str, np.ndarray], bins: int = 40) -> dict[str, np.ndarray]:
+    """Episode means per bin of training steps: ``steps`` (bin centres),
+    ``success``, ``return``, ``episodes`` (count); empty bins are dropped.
+
+    ``bins``: at most this many equal bins between 0 and the last episode's
+    end (fewer when there are fewer episodes)."""
+    t = np.asarray(curve["timesteps"], dtype=np.float64)
+    if len(t) == 0:
+        empty = np.zeros(0)
+        return {"steps": empty, "success": empty, "return": empty, "episodes": empty}
+    bins = max(1, min(int(bins), len(t)))
+    edges = np.linspace(0.0, float(t.max()), bins + 1)
+    which = np.clip(np.searchsorted(edges, t, side="left") - 1, 0, bins - 1)
+    count = np.bincount(which, minlength=bins)
+    keep = count > 0
+    succ = np.bincount(which, weights=curve["success"], minlength=bins)
+    ret = np.bincount(which, weights=curve["return"], minlength=bins)
+    centres = 0.5 * (edges[:-1] + edges[1:])
+    return {
+        "steps": centres[keep],
+        "success": succ[keep] / count[keep],
+        "return": ret[keep] / count[keep],
+        "episodes": count[keep].astype(np.float64),
+    }
+
+
+def plot_learning_curve(
+    curve: dict[str, np.ndarray],
+    path: str | os.PathLike,
+    title: str = "",
+    evaluation: dict | None = None,
+    baseline: dict | None = None,
+    total_steps: int | None = None,
+) -> Path:
+    """Success rate and mean return over training steps, with the final
+    evaluation (``success_rate``, ``success_ci95``, ``return_mean``) of the
+    policy and of the baseline as horizontal lines; the x axis ends at
+    ``total_steps`` (default: the last episode's end)."""
+    plt = _pyplot()
+    b = binned_curve(curve)
+    fig, (ax_s, ax_r) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax_r.scatter(curve["timesteps"], curve["return"], s=3, alpha=0.2, color="tab:blue")
+    ax_s.plot(b["steps"], b["success"], "o-", ms=3, color="tab:blue", label="training episodes")
+    ax_r.plot(b["steps"], b["return"], "o-", ms=3, color="tab:blue", label="training episodes")
+    base_name = f"baseline ({baseline.get('policy', '')})" if baseline else "baseline"
+    for res, color, name in (
+        (evaluation, "tab:green", "final PPO policy"),
+        (baseline, "tab:red", base_name),
+    ):
+        if not res:
+            continue
+        label = f"{name}, {res['episodes']} evaluation episodes"
+        ax_s.axhline(res["success_rate"], color=color, ls="--", label=label)
+        lo, hi = res.get("success_ci95", (None, None))
+        if lo is not None:
+            ax_s.axhspan(lo, hi, color=color, alpha=0.1)
+        if res.get("return_mean") is not None:
+            ax_r.axhline(res["return_mean"], color=color, ls="--", label=label)
+    if len(curve["timesteps"]) == 0:
+        ax_s.text(0.5, 0.5, "no training episode ended", ha="center", va="center",
+                  transform=ax_s.transAxes, color="0.4")  # fmt: skip
+    end = total_steps or (int(curve["timesteps"].max()) if len(curve["timesteps"]) else 1)
+    ax_r.set_xlim(0, end)
+    ax_s.set_ylim(-0.02, 1.02)
+    ax_s.set_ylabel("success rate")
+    ax_r.set_ylabel("episode return")
+    ax_r.set_xlabel("environment steps (all boats)")
+    ax_s.legend(loc="best", fontsize=8)
+    ax_s.grid(alpha=0.3)
+    ax_r.grid(alpha=0.3)
+    ax_s.set_title(title or "learning curve")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
+# ------------------------------------------------------------------ trajectories
+def _draw_markers(ax, markers: dict, colors: list) -> None:
+    for k, (x, y) in enumerate(markers.get("goals") or []):  # one per boat, in its colour
+        c = colors[k % len(colors)]
+        ax.plot([x], [y], "*", color=c, ms=12, mec="k", label="goals" if k == 0 else None)
+    wp = markers.get("waypoints")
+    if wp is not None and len(wp):
+        wp = np.asarray(wp, dtype=np.float64)
+        ax.plot(wp[:, 0], wp[:, 1], "x", color="k", ms=8, mew=2, label="waypoints")
+        for i, (x, y) in enumerate(wp[:, :2]):
+            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    path = markers.get("path")
+    if path is not None and len(path):
+        path = np.asarray(path, dtype=np.float64)
+        ax.plot(path[:, 0], path[:, 1], "-", color="0.5", lw=1.5, label="path")
+    station = markers.get("station")
+    if station is not None:
+        x, y, r = (float(v) for v in station)
+        from matplotlib.patches import Circle
+
+        ax.add_patch(Circle((x, y), r, fill=False, color="k", ls=":", label="station"))
+        ax.plot([x], [y], "+", color="k", ms=10)
+
+
+def plot_trajectories(
+    trajectories: dict, path: str | os.PathLike, title: str = "", max_panels: int = 6
+) -> Path:
+    """One top-down panel per evaluation episode of ``trajectories`` (the
+    ``trajectories.json`` layout: ``{"policy": [...], "baseline": [...]}``,
+    each episode ``{"seed", "success", "reason", "tracks": [[[x, y], ...],
+    ...], "markers": {...}}``): the policy's tracks solid, the baseline's
+    over the same seed dashed; circles mark the starts, squares the ends."""
+    plt = _pyplot()
+    eps = list(trajectories.get("policy") or [])[:max_panels]
+    base = {e["seed"]: e for e in trajectories.get("baseline") or []}
+    n = max(1, len(eps))
+    cols = 2 if n == 4 else min(3, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows), squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax in axes.ravel()[len(eps) :]:
+        ax.axis("off")
+    names = trajectories.get("names", {})
+    for ax, ep in zip(axes.ravel(), eps, strict=False):
+        _draw_markers(ax, ep.get("markers") or {}, colors)
+        other = base.get(ep["seed"])
+        single = len(ep["tracks"]) == 1  # one boat: policy blue, baseline red
+        for k, tr in enumerate(ep["tracks"]):
+            tr = np.asarray(tr, dtype=np.float64).reshape(-1, 2)
+            c = colors[k % len(colors)]
+            ax.plot(tr[:, 0], tr[:, 1], "-", color=c, lw=1.6,
+                    label=names.get("policy", "policy") if k == 0 else None)  # fmt: skip
+            ax.plot(tr[:1, 0], tr[:1, 1], "o", color=c, ms=5)
+            ax.plot(tr[-1:, 0], tr[-1:, 1], "s", color=c, ms=4)
+            if other is not None and k < len(other["tracks"]):
+                tb = np.asarray(other["tracks"][k], dtype=np.float64).reshape(-1, 2)
+                cb = "tab:red" if single else c
+                ax.plot(tb[:, 0], tb[:, 1], "--", color=cb, lw=1.0, alpha=0.7,
+                        label=names.get("baseline", "baseline") if k == 0 else None)  # fmt: skip
+                ax.plot(tb[-1:, 0], tb[-1:, 1], "s", color=cb, ms=3, alpha=0.7)
+        outcome = ep.get("outcome") or ("success" if ep.get("success") else ep.get("reason", ""))
+        if other is not None:
+            b_out = other.get("outcome") or (
+                "success" if other.get("success") else other.get("reason", "")
+            )
+            outcome = f"{outcome}\nbaseline: {b_out}"
+        ax.set_title(f"seed {ep['seed']}: {outcome}", fontsize=9)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x east (m)")
+        ax.set_ylabel("y north (m)")
+        ax.grid(alpha=0.3)
+    if eps:
+        axes.ravel()[0].legend(loc="best", fontsize=7)
+    fig.suptitle(title or "evaluation episodes, top-down")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
+# ------------------------------------------------------------------ a run folder
+def _read_json(path: Path) -> dict | None:
+    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+
+
+def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]:
+    """Draw ``learning_curve.png`` and ``trajectories.png`` from the files of
+    the run folder ``run`` (those present); returns the PNGs written. Without
+    matplotlib, prints a one-line notice and returns ``[]``."""
+    run = Path(run)
+    if not have_matplotlib():
+        print("plots skipped: matplotlib is not installed (pip install 'boat_gym[train]')")
+        return []
+    evaluation = _read_json(run / "eval.json")
+    baseline = (evaluation or {}).get("baseline")
+    title = title or (evaluation or {}).get("env_id") or run.name
+    stats = _read_json(run / "train_stats.json") or {}
+    written = []
+    if (run / CURVE_FILE).is_file():
+        curve = read_curve(run / CURVE_FILE)
+        written.append(
+            plot_learning_curve(
+                curve,
+                run / "learning_curve.png",
+                title,
+                evaluation,
+                baseline,
+                stats.get("num_timesteps"),
+            )  # fmt: skip
+        )
+    traj = _read_json(run / TRAJECTORY_FILE)
+    if traj and traj.get("policy"):
+        written.append(plot_trajectories(traj, run / "trajectories.png", title))
+    return written
+
+
+def main(argv: list[str] | None = None) -> list[Path]:
+    ap = argparse.ArgumentParser(description="Draw the PNGs of a train/ppo.py run folder.")
+    ap.add_argument("run", help="run folder (holds learning_curve.csv, trajectories.json)")
+    args = ap.parse_args(argv)
+    paths = write_report(args.run)
+    for p in paths:
+        print(f"wrote {p}")
+    return paths
+
+
+if __name__ == "__main__":
+    if __package__ in (None, ""):
+        sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+    main()
