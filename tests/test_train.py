@@ -25,6 +25,8 @@ from train.common import (
     validate_hyperparams,
     wilson_interval,
 )
+from train.ppo import planned_timesteps
+from train.report import read_curve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # `train` without -m
 
@@ -155,7 +157,9 @@ def test_shipped_configs_load():
 
 
 # ------------------------------------------------------------------ the pipeline
-TINY = """
+#: episodes of the toy runs end after at most this many steps (40 s of sim time at 0.1 s)
+TINY_STEPS = 40
+TINY = f"""
 boat_gym/Waypoint-v0:
   n_envs: 2
   n_timesteps: 256
@@ -166,14 +170,17 @@ boat_gym/Waypoint-v0:
   batch_size: 64
   n_epochs: 2
   learning_rate: lin_3e-4
-  env_kwargs: {sea_state: 0, wake: false}
+  env_kwargs: {{sea_state: 0, wake: false, max_episode_steps: {TINY_STEPS}}}
 """
+TINY_KWARGS = {"sea_state": 0, "wake": False, "max_episode_steps": TINY_STEPS}
+REASONS = {"success", "capsized", "out_of_area", "physics_error", "path_end", "time_limit"}
 
 
-def test_train_save_load_resume_evaluate_record(tmp_path):
-    """The whole pipeline at toy size (a few hundred steps): the CLI trains and
-    saves, the saved config reloads, a checkpoint resumes, evaluation and
-    recording read the folder."""
+def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
+    """The whole pipeline at toy size (a few hundred steps): the CLI trains,
+    saves, evaluates the policy and the baseline and draws the plots; the
+    saved config reloads, a checkpoint resumes, evaluation and recording read
+    the folder."""
     from train.evaluate import evaluate
     from train.ppo import main
     from train.record import record
@@ -181,9 +188,19 @@ def test_train_save_load_resume_evaluate_record(tmp_path):
     cfg = write(tmp_path, TINY)
     out = tmp_path / "run"
     main(["--config", str(cfg), "--output", str(out), "--seed", "3", "--save-freq", "128",
-          "--no-progress-bar", "-v", "0"])  # fmt: skip
-    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "train_stats.json"):
+          "--no-progress-bar", "--eval-episodes", "2"])  # fmt: skip
+    console = capsys.readouterr().out
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "train_stats.json",
+                 "eval.json", "eval_baseline.json", "learning_curve.csv", "trajectories.json",
+                 "learning_curve.png", "trajectories.png"):  # fmt: skip
         assert (out / name).is_file(), name
+    # one line per log dump (2 updates: 2 dumps), no SB3 table; the comparison line
+    assert "rollout/" not in console and "---" not in console
+    lines = console.strip().splitlines()
+    assert sum("/256 steps (" in x for x in lines) == 2, console
+    (line,) = [x for x in lines if "PPO success" in x]
+    assert "2 episodes (seeds 10000+k)" in line and "| baseline los: success" in line
+    assert len(lines) <= 6, console
     assert (out / "checkpoints" / "ppo_128_steps.zip").is_file()
     assert (out / "checkpoints" / "ppo_vecnormalize_128_steps.pkl").is_file()
     assert any((out / "tb").rglob("events.out.tfevents*"))
@@ -191,9 +208,41 @@ def test_train_save_load_resume_evaluate_record(tmp_path):
     assert env_id == "boat_gym/Waypoint-v0" and hp["seed"] == 3 and hp["n_timesteps"] == 256
     stats = json.loads((out / "train_stats.json").read_text())
     assert stats["num_timesteps"] == 256 and stats["steps_per_s"] > 0
+    assert stats["quick"] is False and stats["eval_wall_time_s"] > 0
+
+    # the learning curve: every boat ran 128 steps in episodes of at most 40 steps,
+    # so at least 3 ended per boat; rows in time order, within the run
+    curve = read_curve(out / "learning_curve.csv")
+    assert len(curve["timesteps"]) >= 6 == 2 * (128 // TINY_STEPS)
+    assert np.all(np.diff(curve["timesteps"]) >= 0) and curve["timesteps"].max() <= 256
+    assert np.all((curve["length"] >= 1) & (curve["length"] <= TINY_STEPS))
+    assert set(curve["reason"]) <= REASONS and set(curve["success"]) <= {0, 1}
+    assert stats["episodes_this_run"] == len(curve["timesteps"])
+
+    # eval.json: the policy over 2 seeded episodes, the baseline's figures beside it
+    ev = json.loads((out / "eval.json").read_text())
+    base = json.loads((out / "eval_baseline.json").read_text())
+    assert ev["episodes"] == 2 and ev["seed"] == 10_000 and ev["env_kwargs"] == TINY_KWARGS
+    for r in (ev, base):
+        lo, hi = r["success_ci95"]
+        assert 0.0 <= lo <= r["success_rate"] <= hi <= 1.0
+        assert r["episode_time_mean_s"] == pytest.approx(r["length_mean"] * 0.1)
+        assert 0.0 < r["episode_time_mean_s"] <= TINY_STEPS * 0.1 + 1e-9
+    assert base["policy"] == "los" and ev["baseline"]["policy"] == "los"
+    assert ev["baseline"]["success_rate"] == base["success_rate"]
+    assert [e["seed"] for e in base["per_episode"]] == [e["seed"] for e in ev["per_episode"]]
+    # trajectories: the reset position then one per step, with the episode's waypoints
+    traj = json.loads((out / "trajectories.json").read_text())
+    assert [e["seed"] for e in traj["policy"]] == [10_000, 10_001]
+    for which, res in (("policy", ev), ("baseline", base)):
+        for e, rec in zip(traj[which], res["per_episode"], strict=True):
+            (track,) = e["tracks"]
+            assert len(track) == rec["length"] + 1 and e["success"] == rec["success"]
+            assert np.array(e["markers"]["waypoints"]).shape == (3, 3)
+    assert traj["baseline"][0]["markers"] == traj["policy"][0]["markers"]  # same seed, same task
 
     policy = load_policy(out)
-    assert policy.env_kwargs == {"sea_state": 0, "wake": False}
+    assert policy.env_kwargs == TINY_KWARGS
     assert policy.vecnormalize is not None and not policy.vecnormalize.training
     obs = np.zeros((3, 19), np.float32)
     a = policy.act(obs)
@@ -207,8 +256,9 @@ def test_train_save_load_resume_evaluate_record(tmp_path):
     assert files.config == out / "config.yaml"
     out2 = tmp_path / "resumed"
     main(["--resume", str(files.model), "--n-timesteps", "384", "--output", str(out2),
-          "--no-progress-bar", "-v", "0"])  # fmt: skip
+          "--no-progress-bar", "-v", "0", "--eval-episodes", "0"])  # fmt: skip
     assert json.loads((out2 / "train_stats.json").read_text())["num_timesteps"] == 384
+    assert not (out2 / "eval.json").exists() and (out2 / "learning_curve.png").is_file()
 
     res = evaluate(out, episodes=3, n_envs=2, seed=5)
     assert res["episodes"] == 3 and len(res["per_episode"]) == 3
@@ -231,12 +281,138 @@ def test_evaluation_is_reproducible_and_batch_independent(tmp_path):
     from train.ppo import train
 
     out = train(write(tmp_path, TINY), output=tmp_path / "r", progress_bar=False, verbose=0,
-                n_timesteps=128)  # fmt: skip
+                n_timesteps=100, eval_episodes=0, plots=False)  # fmt: skip
+    # PPO runs whole rollouts: 100 steps asked, one rollout of 2 x 64
+    stats = json.loads((out / "train_stats.json").read_text())
+    assert stats["num_timesteps"] == planned_timesteps(100, 2, 64) == 128
     a = evaluate(out, episodes=3, n_envs=3, seed=11)
     b = evaluate(out, episodes=3, n_envs=2, seed=11)
     for x, y in zip(a["per_episode"], b["per_episode"], strict=True):
         assert x["seed"] == y["seed"] and x["length"] == y["length"] and x["reason"] == y["reason"]
         assert x["return"] == pytest.approx(y["return"], rel=1e-3, abs=1e-3)
+
+
+def test_planned_timesteps_are_whole_rollouts():
+    assert planned_timesteps(5e5, 32, 64) == 245 * 2048 == 501_760
+    assert planned_timesteps(4096, 32, 64) == 4096
+    assert planned_timesteps(4097, 32, 64) == 6144
+    assert planned_timesteps(0, 32, 64) == 0
+
+
+def test_quick_runs_go_to_their_own_folder_and_never_over_a_full_run(tmp_path):
+    from train.ppo import _default_output, main
+
+    assert _default_output("boat_gym/Waypoint-v0", quick=True) == Path("runs/waypoint_quick")
+    assert _default_output("boat_gym/Waypoint-v0") == Path("runs/waypoint")
+    assert _default_output("boat_gym/multi/crossing", True) == Path("runs/multi_crossing_quick")
+    full = tmp_path / "full"
+    full.mkdir()
+    (full / "model.zip").write_bytes(b"a full run")
+    (full / "train_stats.json").write_text(json.dumps({"quick": False}))
+    with pytest.raises(ValueError, match="full run"):
+        main(["--config", str(write(tmp_path, TINY)), "--quick", "--output", str(full)])
+    assert (full / "model.zip").read_bytes() == b"a full run"
+    (full / "train_stats.json").unlink()  # a model of unknown origin counts as a full run
+    with pytest.raises(ValueError, match="full run"):
+        main(["--config", str(write(tmp_path, TINY)), "--quick", "--output", str(full)])
+
+
+def test_binned_curve_means():
+    from train.report import binned_curve
+
+    curve = {
+        "timesteps": np.array([10, 20, 30, 90, 100]),
+        "return": np.array([1.0, 2.0, 3.0, 10.0, 20.0]),
+        "success": np.array([0, 0, 1, 1, 1]),
+    }
+    b = binned_curve(curve, bins=2)  # edges 0, 50, 100
+    np.testing.assert_allclose(b["steps"], [25.0, 75.0])
+    np.testing.assert_allclose(b["return"], [2.0, 15.0])
+    np.testing.assert_allclose(b["success"], [1 / 3, 1.0])
+    np.testing.assert_allclose(b["episodes"], [3, 2])
+    assert len(binned_curve({**curve, "timesteps": np.zeros(0, int)})["steps"]) == 0
+
+
+def test_report_without_matplotlib_skips_the_pngs(tmp_path, monkeypatch, capsys):
+    import train.report as report
+
+    report.write_curve(tmp_path / report.CURVE_FILE, [
+        {"timesteps": 5, "return": 1.5, "length": 5, "success": 1, "reason": "success"}])  # fmt: skip
+    monkeypatch.setattr(report, "have_matplotlib", lambda: False)
+    assert report.write_report(tmp_path) == []
+    assert "matplotlib is not installed" in capsys.readouterr().out
+    assert not list(tmp_path.glob("*.png"))
+    monkeypatch.undo()
+    assert report.write_report(tmp_path) == [tmp_path / "learning_curve.png"]
+
+
+TINY_MULTI = f"""
+boat_gym/multi/crossing:
+  n_envs: 4
+  n_timesteps: 256
+  policy: MlpPolicy
+  policy_kwargs: "dict(net_arch=[16])"
+  normalize: true
+  n_steps: 32
+  batch_size: 64
+  n_epochs: 1
+  env_kwargs: {{num_boats: 2, sea_state: 0, wake: false, max_cycles: {TINY_STEPS}}}
+"""
+
+
+def test_multi_boat_run_trains_a_shared_policy_and_evaluates_it(tmp_path, capsys):
+    """A multi-boat id routes to the multi-boat adapter (4 agents = 2 worlds of
+    2 boats, one policy); the run is evaluated with boat_gym.multi.evaluate
+    against the scripted baseline over the same worlds."""
+    from train.ppo import main
+
+    out = tmp_path / "multi"
+    main(["--config", str(write(tmp_path, TINY_MULTI)), "--output", str(out),
+          "--no-progress-bar", "--eval-episodes", "2", "--eval-n-envs", "4"])  # fmt: skip
+    line = [x for x in capsys.readouterr().out.splitlines() if "PPO success" in x]
+    assert len(line) == 1 and "2 world episodes x 2 boats" in line[0]
+    assert "baseline scripted" in line[0]
+    for name in ("model.zip", "vecnormalize.pkl", "eval.json", "eval_baseline.json",
+                 "learning_curve.csv", "learning_curve.png", "trajectories.png"):  # fmt: skip
+        assert (out / name).is_file(), name
+    stats = json.loads((out / "train_stats.json").read_text())
+    assert stats["num_timesteps"] == 256 and stats["env_id"] == "boat_gym/multi/crossing"
+    policy = load_policy(out)  # one policy for every boat
+    (dim,) = policy.model.observation_space.shape
+    a = policy.act(np.zeros((3, dim), np.float32))
+    assert a.shape == (3, 2) and np.all(np.abs(a) <= 1)
+    ev = json.loads((out / "eval.json").read_text())
+    base = json.loads((out / "eval_baseline.json").read_text())
+    for r in (ev, base):
+        assert r["env_id"] == "boat_gym/multi/crossing" and r["episodes"] == 2
+        assert r["num_boats"] == 2 and r["boat_episodes"] == 4 and r["seed"] == 10_000
+        lo, hi = r["success_ci95"]
+        assert 0.0 <= lo <= r["success_rate"] <= hi <= 1.0
+        assert r["successes"] == round(4 * r["success_rate"])
+        assert 1 <= r["mean_episode_steps"] <= TINY_STEPS
+        assert r["episode_time_mean_s"] == pytest.approx(0.1 * r["mean_episode_steps"])
+        assert 0.0 <= r["collisions_per_episode"] <= 1.0  # 2 boats: at most one contact
+    assert ev["policy"] == "model" and base["policy"] == "scripted"
+    assert ev["baseline"]["success_rate"] == base["success_rate"]
+    # episodes of the curve are real ones (padding is none), each within the world's
+    # 40 cycles: each of the 4 agents ran 64 steps, so ended at least one
+    curve = read_curve(out / "learning_curve.csv")
+    assert len(curve["timesteps"]) >= 4 and curve["length"].max() <= TINY_STEPS
+    traj = json.loads((out / "trajectories.json").read_text())
+    assert [e["seed"] for e in traj["policy"]] == [10_000, 10_001]
+    for e in traj["policy"] + traj["baseline"]:
+        assert len(e["tracks"]) == 2 and len(e["markers"]["goals"]) == 2
+        assert all(1 <= len(t) <= TINY_STEPS + 1 for t in e["tracks"])
+        assert all(r in REASONS | {"collision"} for r in e["reasons"])
+
+
+def test_multi_boat_record_is_refused_before_training(tmp_path):
+    from train.ppo import main
+
+    with pytest.raises(ValueError, match="make_multi_frames"):
+        main(["--config", str(write(tmp_path, TINY_MULTI)), "--output", str(tmp_path / "m"),
+              "--record"])  # fmt: skip
+    assert not (tmp_path / "m").exists()
 
 
 @pytest.mark.parametrize("policy", ["scripted", "random"])

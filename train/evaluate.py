@@ -343,7 +343,8 @@ def evaluate_multi(
         act, name = policy, name or getattr(policy, "__name__", "policy")
     t0 = time.perf_counter()
     res = multi_eval.evaluate(act, task, num_boats, int(episodes), int(num_worlds), int(seed), **kw)
-    dt = float(make_spec(task, None, **kw).physics.control_dt)
+    spec_kw = {k: v for k, v in kw.items() if k != "max_cycles"}  # the vector env's own
+    dt = float(make_spec(task, None, **spec_kw).physics.control_dt)
     boat_eps = int(episodes) * int(res["num_boats"])
     succ = int(round(res["success_without_collision"] * boat_eps))
     lo, hi = wilson_interval(succ, boat_eps)
