@@ -54,11 +54,15 @@ __all__ = [
     "load_policy",
     "set_torch_threads",
     "wilson_interval",
+    "MULTI_PREFIX",
+    "is_multi",
 ]
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_MODEL_DIR = REPO_ROOT / "models" / "waypoint"
 DEFAULT_ENV_ID = "boat_gym/Waypoint-v0"
+#: the prefix of the multi-boat config ids (``boat_gym.multi.sb3.ID_PREFIX``)
+MULTI_PREFIX = "boat_gym/multi/"
 
 #: rl-baselines3-zoo keys this loader understands (besides PPO's own)
 ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize", "env_kwargs")
@@ -447,3 +451,8 @@ def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float,
     centre = (p + z * z / (2 * n)) / denom
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
     return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def is_multi(env_id: str | None) -> bool:
+    """Whether ``env_id`` names a multi-boat task (``boat_gym/multi/<task>``)."""
+    return str(env_id or "").startswith(MULTI_PREFIX)

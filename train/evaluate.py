@@ -50,6 +50,7 @@ from train.common import (
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
     check_env_id,
+    is_multi,
     load_policy,
     set_torch_threads,
     wilson_interval,
@@ -60,8 +61,7 @@ __all__ = [
     "TASK_SCORES",
     "POLICIES",
     "evaluate",
-    "evaluate_multi",
-    "multi_trajectories",
+    "evaluate_run",
     "comparison_line",
     "summary_line",
     "main",
@@ -84,6 +84,9 @@ TASK_SCORES = (
 )
 #: ``--policy`` choices: a trained model, a named baseline, the task's baseline
 POLICIES = ("model", "los", "ilos", "dp", "autopilot", "baseline")
+#: episodes (multi-boat: worlds) of a run's evaluation whose tracks are kept
+TRACE_EPISODES = 4
+MULTI_TRACE_WORLDS = 2
 
 
 def evaluate(
@@ -135,6 +138,11 @@ def evaluate(
         check_env_id(actor.env_id, env_id, model)
     if actor is not None:
         env_id = env_id or actor.env_id or DEFAULT_ENV_ID
+    if is_multi(env_id):
+        raise ValueError(
+            f"env_id {env_id!r} is a multi-boat task: evaluate it with "
+            "train.evaluate_multi.evaluate_multi or python -m boat_gym.multi.evaluate --model <run>"
+        )
     if env_kwargs is None:
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
     env_kwargs = dict(env_kwargs)
@@ -302,121 +310,67 @@ def _plain(x):
     return x
 
 
-# ------------------------------------------------------------------ several boats
-def evaluate_multi(
-    policy,
-    env_id: str = "boat_gym/multi/crossing",
+def _baseline_summary(base: dict) -> dict:
+    return {k: v for k, v in base.items() if k not in ("per_episode", "trajectories")}
+
+
+def evaluate_run(
+    out: str | os.PathLike,
+    env_id: str,
+    hp: dict,
     episodes: int = 100,
-    seed: int = EVAL_SEED,
-    num_worlds: int = 25,
-    env_kwargs: dict | None = None,
-    trace: int = 0,
-    name: str | None = None,
-) -> dict:
-    """Evaluate a policy on a multi-boat task with
-    :func:`boat_gym.multi.evaluate.evaluate` (``episodes`` world episodes,
-    ``num_worlds`` at a time, world ``m`` seeded ``seed + m``), adding the success rate over
-    boat episodes with its Wilson 95% interval and the mean episode time.
+    seed: int | None = None,
+    n_envs: int = 32,
+    baseline: bool = True,
+) -> tuple[dict, dict | None]:
+    """Evaluate the model in the run folder ``out`` and the task's baseline
+    over the same seeded episodes; write ``eval.json`` (the baseline's
+    figures under ``"baseline"``), ``eval_baseline.json`` and
+    ``trajectories.json``. Returns ``(policy result, baseline result or None)``.
 
-    Args:
-        policy: ``"scripted"`` (the task's scripted baseline), a
-            :class:`TrainedPolicy` or ``act(obs (N, D)) -> actions (N, 2)``.
-        env_id: ``"boat_gym/multi/<task>"`` (or the task name).
-        env_kwargs: the env's keywords, ``num_boats`` among them (default 4).
-        trace: the tracks of every boat of the first ``trace`` world
-            episodes (see :func:`multi_trajectories`), under ``"trajectories"``.
-    """
-    from boat_gym.multi import evaluate as multi_eval
-    from boat_gym.multi.core import make_spec
-    from boat_gym.multi.sb3 import ID_PREFIX
+    Single-boat tasks: :func:`train.evaluate.evaluate` (``n_envs`` boats at a
+    time), baseline :data:`boat_gym.baselines.TASK_BASELINES`; multi-boat
+    tasks: :func:`train.evaluate_multi.evaluate_multi` (``n_envs / num_boats``
+    worlds at a time; ``episodes`` world episodes), the scripted baseline.
+    The first :data:`TRACE_EPISODES` episodes (multi-boat:
+    :data:`MULTI_TRACE_WORLDS` worlds) are traced."""
+    from train.evaluate_multi import evaluate_multi
 
-    task = env_id[len(ID_PREFIX) :] if env_id.startswith(ID_PREFIX) else env_id
-    kw = dict(env_kwargs or {})
-    num_boats = int(kw.pop("num_boats", 4))
-    if isinstance(policy, str):
-        if policy != "scripted":
-            raise ValueError(f"policy: expected 'scripted' or a policy, got {policy!r}")
-        act, name = multi_eval.scripted_policy, name or "scripted"
-    elif isinstance(policy, TrainedPolicy):
-        act, name = (lambda obs: policy.act(obs, deterministic=True)), name or "model"
-    else:
-        act, name = policy, name or getattr(policy, "__name__", "policy")
-    t0 = time.perf_counter()
-    res = multi_eval.evaluate(act, task, num_boats, int(episodes), int(num_worlds), int(seed), **kw)
-    spec_kw = {k: v for k, v in kw.items() if k != "max_cycles"}  # the vector env's own
-    dt = float(make_spec(task, None, **spec_kw).physics.control_dt)
-    boat_eps = int(episodes) * int(res["num_boats"])
-    succ = int(round(res["success_without_collision"] * boat_eps))
-    lo, hi = wilson_interval(succ, boat_eps)
-    res.update(
-        env_id=ID_PREFIX + task,
-        env_kwargs={"num_boats": num_boats, **kw},
-        policy=name,
-        seeding=(
-            f"world m of the {min(int(num_worlds), int(episodes))} run together is seeded "
-            f"{seed} + m; its later episodes continue its generator"
-        ),
-        boat_episodes=boat_eps,
-        successes=succ,
-        success_rate=res["success_without_collision"],
-        success_ci95=[lo, hi],
-        success_ci_method="Wilson score, z = 1.96, over boat episodes taken as independent",
-        return_mean=None,
-        control_dt=dt,
-        episode_time_mean_s=res["mean_episode_steps"] * dt,
-        wall_time_s=round(time.perf_counter() - t0, 2),
-    )
-    if trace:
-        res["trajectories"] = multi_trajectories(act, task, num_boats, seed, trace, kw)
-    return res
-
-
-def multi_trajectories(act, task: str, num_boats: int, seed: int, worlds: int, env_kwargs=None):
-    """Every boat's track (world x, y, m) over one episode of each of
-    ``worlds`` worlds (world ``m`` seeded ``seed + m``), with the marks
-    (crossing: ``"goals"``, one per boat; race: the buoys as ``"waypoints"``)
-    and each boat's termination reason."""
-    from boat_gym.multi.vector import MultiBoatVectorEnv
-
-    env = MultiBoatVectorEnv(task, num_worlds=int(worlds), num_boats=num_boats,
-                             **(env_kwargs or {}))  # fmt: skip
-    M, K = env.M, env.K
-    try:
-        obs, info = env.reset(seed=seed)
-        markers = [_plain(env.core.task.goal_markers(m)) for m in range(M)]
-        if task == "crossing":  # one goal per boat
-            markers = [{"goals": [p[:2] for p in mk["waypoints"]]} for mk in markers]
-        tracks = [[[info["position"][m * K + k, :2].tolist()] for k in range(K)] for m in range(M)]
-        reasons = [["time_limit"] * K for _ in range(M)]
-        over = np.zeros(M, dtype=bool)
-        while not over.all():
-            obs, _, term, trunc, info, _, world_reset = env.step(act(obs))
-            for m in np.flatnonzero(~over):
-                for k in range(K):
-                    i = m * K + k
-                    if info["alive"][i] and not term[i]:  # ended boats are parked afar
-                        tracks[m][k].append(info["position"][i, :2].tolist())
-                    if term[i]:
-                        reasons[m][k] = str(info["termination_reason"][i])
-            over |= world_reset
-    finally:
-        env.close()
-    out = []
-    for m in range(M):
-        r = reasons[m]
-        ok = sum(x == "success" for x in r)
-        hits = sum(x == "collision" for x in r)
-        out.append(
-            {
-                "episode": m,
-                "seed": seed + m,
-                "reasons": r,
-                "outcome": f"{ok}/{K} reached, {hits} collided",
-                "tracks": tracks[m],
-                "markers": markers[m],
-            }
+    out = Path(out)
+    seed = EVAL_SEED if seed is None else int(seed)
+    env_kwargs = dict(hp.get("env_kwargs") or {})
+    policy = load_policy(out, env_id=env_id)
+    if is_multi(env_id):
+        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
+        trace = min(MULTI_TRACE_WORLDS, episodes)
+        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
+        res["model"] = str(out)
+        base = (
+            evaluate_multi("scripted", env_id, episodes, seed, worlds, env_kwargs, trace)
+            if baseline
+            else None
         )
-    return out
+    else:
+        from boat_gym.baselines import TASK_BASELINES
+
+        trace = min(TRACE_EPISODES, episodes)
+        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
+        res["model"] = str(out)
+        base = None
+        if baseline and env_id in TASK_BASELINES:
+            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
+                            trace=trace)  # fmt: skip
+            base["policy"] = TASK_BASELINES[env_id]
+    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
+    if base is not None:
+        traj["names"]["baseline"] = f"baseline ({base['policy']})"
+        traj["baseline"] = base.pop("trajectories", [])
+        res["baseline"] = _baseline_summary(base)
+        res["baseline"]["file"] = "eval_baseline.json"
+        (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
+    (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
+    (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")
+    return res, base
 
 
 def comparison_line(res: dict, base: dict | None) -> str:

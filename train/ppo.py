@@ -62,14 +62,20 @@ import yaml
 
 from train.common import (
     REPO_ROOT,
+    is_multi,
     load_config,
-    load_policy,
     model_files,
     normalize_kwargs,
     ppo_kwargs,
     save_config,
     set_torch_threads,
     validate_hyperparams,
+)
+from train.progress import (
+    episode_stats_callback,
+    one_line_output,
+    planned_timesteps,
+    progress_bar_callback,
 )
 
 __all__ = [
@@ -79,7 +85,6 @@ __all__ = [
     "is_multi",
     "make_training_env",
     "planned_timesteps",
-    "evaluate_run",
     "train",
     "parse_overrides",
     "main",
@@ -92,18 +97,8 @@ EVAL_EPISODES = 100
 QUICK_EVAL_EPISODES = 10
 #: --quick evaluation of a multi-boat task: world episodes (of num_boats boat episodes each)
 QUICK_EVAL_WORLDS = 4
-#: evaluation episodes (multi-boat: worlds) drawn in trajectories.png
-TRACE_EPISODES = 4
-MULTI_TRACE_WORLDS = 2
 #: console lines per run (the log interval is chosen to give about this many)
 LOG_LINES = 50
-#: the prefix of the multi-boat config ids (boat_gym.multi.sb3.ID_PREFIX)
-MULTI_PREFIX = "boat_gym/multi/"
-
-
-def is_multi(env_id: str) -> bool:
-    """Whether ``env_id`` names a multi-boat task (``boat_gym/multi/<task>``)."""
-    return str(env_id).startswith(MULTI_PREFIX)
 
 
 def make_training_env(env_id: str, hp: dict, seed: int | None, vecnormalize_path=None):
@@ -136,126 +131,6 @@ def make_training_env(env_id: str, hp: dict, seed: int | None, vecnormalize_path
     return VecNormalize(env, **norm)
 
 
-def planned_timesteps(remaining: int, n_envs: int, n_steps: int) -> int:
-    """The steps PPO runs for ``remaining`` requested: whole rollouts of
-    ``n_steps x n_envs`` (it stops at the first rollout end past the total)."""
-    rollout = int(n_envs) * int(n_steps)
-    return -(-max(int(remaining), 0) // rollout) * rollout
-
-
-def _episode_stats_callback():
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class EpisodeStatsCallback(BaseCallback):
-        """Logs, per rollout, the mean per-episode sum of every ``reward_<term>``
-        and the fraction of episodes ending for each reason (``episode/...``),
-        and keeps one row per finished episode (``self.rows``: steps at its
-        end, return, length, success, reason) for the learning curve.
-        Multi-boat padding (an agent out before its world ends) is no episode."""
-
-        def _on_training_start(self) -> None:
-            self._sums: dict[str, np.ndarray] = {}
-            self._ended: list[tuple[dict, str]] = []
-            if not hasattr(self, "rows"):
-                self.rows: list[dict] = []
-
-        def _on_step(self) -> bool:
-            infos, dones = self.locals["infos"], self.locals["dones"]
-            n = len(infos)
-            for k in infos[0]:
-                if k.startswith("reward_") and k not in self._sums:
-                    self._sums[k] = np.zeros(n)
-            for i, info in enumerate(infos):
-                for k in self._sums:
-                    self._sums[k][i] += info.get(k, 0.0)
-                if dones[i]:
-                    if "episode" in info:
-                        reason = (
-                            "time_limit"
-                            if info.get("TimeLimit.truncated")
-                            else str(info.get("termination_reason", ""))
-                        )
-                        self._ended.append(({k: s[i] for k, s in self._sums.items()}, reason))
-                        self.rows.append(
-                            {
-                                "timesteps": int(self.num_timesteps),
-                                "return": float(info["episode"]["r"]),
-                                "length": int(info["episode"]["l"]),
-                                "success": int(bool(info.get("is_success"))),
-                                "reason": reason,
-                            }
-                        )
-                    for s in self._sums.values():
-                        s[i] = 0.0
-            return True
-
-        def _on_rollout_end(self) -> None:
-            if not self._ended:
-                return
-            for k in self._ended[0][0]:
-                self.logger.record(f"episode/{k}", float(np.mean([e[0][k] for e in self._ended])))
-            reasons = [e[1] for e in self._ended]
-            for r in sorted(set(reasons)):
-                self.logger.record(f"episode/end_{r}", reasons.count(r) / len(reasons))
-            self._ended = []
-
-    return EpisodeStatsCallback()
-
-
-def _progress_bar(total: int):
-    from stable_baselines3.common.callbacks import ProgressBarCallback
-
-    class ProgressBar(ProgressBarCallback):
-        """SB3's bar with the total PPO will run (whole rollouts)."""
-
-        def _on_training_start(self) -> None:
-            from tqdm.rich import tqdm
-
-            self.pbar = tqdm(total=int(total), unit="steps")
-
-    return ProgressBar()
-
-
-def _clock(seconds: float) -> str:
-    s = int(max(seconds, 0))
-    return (
-        f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
-    )
-
-
-def _one_line_output(end: int, episodes):
-    """An SB3 logger output writing one console line per dump (steps of
-    ``end``, the last 100 episodes of ``episodes.rows``, steps/s, time left)."""
-    from stable_baselines3.common.logger import KVWriter
-
-    class OneLine(KVWriter):
-        def write(self, key_values, key_excluded, step=0) -> None:
-            steps = int(key_values.get("time/total_timesteps", step))
-            fps = float(key_values.get("time/fps", 0.0))
-            elapsed = float(key_values.get("time/time_elapsed", 0.0))
-            parts = [f"{steps:>10,d}/{end:,d} steps ({100.0 * steps / max(end, 1):3.0f}%)"]
-            rows = episodes.rows[-100:]
-            if rows:
-                parts.append(f"return {np.mean([r['return'] for r in rows]):8.2f}")
-                parts.append(f"success {np.mean([r['success'] for r in rows]):4.2f}")
-                parts.append(f"length {np.mean([r['length'] for r in rows]):4.0f}")
-            else:
-                parts.append("no episode ended yet")
-            ends = {k[len("episode/end_") :]: v for k, v in key_values.items()
-                    if k.startswith("episode/end_")}  # fmt: skip
-            if ends:
-                parts.append("ends " + " ".join(f"{k} {v:.2f}" for k, v in sorted(ends.items())))
-            left = (end - steps) / fps if fps > 0 else float("nan")
-            parts.append(f"{fps:4.0f} steps/s, {_clock(elapsed)} elapsed, ~{_clock(left)} left"
-                         if fps > 0 else f"{_clock(elapsed)} elapsed")  # fmt: skip
-            print(" | ".join(parts), flush=True)
-
-        def close(self) -> None:
-            pass
-
-    return OneLine()
-
-
 def _default_output(env_id: str, quick: bool = False) -> Path:
     name = env_id.split("/")[-1].split("-v")[0].lower()
     if is_multi(env_id):
@@ -274,67 +149,6 @@ def _refuse_full_run(out: Path) -> None:
             f"--output {out} holds a full run (its model.zip was not written by --quick); "
             "a --quick run never overwrites one: pass another --output"
         )
-
-
-def _baseline_summary(base: dict) -> dict:
-    return {k: v for k, v in base.items() if k not in ("per_episode", "trajectories")}
-
-
-def evaluate_run(
-    out: str | os.PathLike,
-    env_id: str,
-    hp: dict,
-    episodes: int = EVAL_EPISODES,
-    seed: int | None = None,
-    n_envs: int = 32,
-    baseline: bool = True,
-) -> tuple[dict, dict | None]:
-    """Evaluate the model in the run folder ``out`` and the task's baseline
-    over the same seeded episodes; write ``eval.json`` (the baseline's
-    figures under ``"baseline"``), ``eval_baseline.json`` and
-    ``trajectories.json``. Returns ``(policy result, baseline result or None)``.
-
-    Single-boat tasks: :func:`train.evaluate.evaluate` (``n_envs`` boats at a
-    time), baseline :data:`boat_gym.baselines.TASK_BASELINES`; multi-boat
-    tasks: :func:`train.evaluate.evaluate_multi` (``n_envs / num_boats``
-    worlds at a time), the scripted baseline."""
-    from train.evaluate import EVAL_SEED, evaluate, evaluate_multi
-
-    out = Path(out)
-    seed = EVAL_SEED if seed is None else int(seed)
-    env_kwargs = dict(hp.get("env_kwargs") or {})
-    policy = load_policy(out, env_id=env_id)
-    if is_multi(env_id):
-        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
-        trace = min(MULTI_TRACE_WORLDS, episodes)
-        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
-        res["model"] = str(out)
-        base = (
-            evaluate_multi("scripted", env_id, episodes, seed, worlds, env_kwargs, trace)
-            if baseline
-            else None
-        )
-    else:
-        from boat_gym.baselines import TASK_BASELINES
-
-        trace = min(TRACE_EPISODES, episodes)
-        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
-        res["model"] = str(out)
-        base = None
-        if baseline and env_id in TASK_BASELINES:
-            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
-                            trace=trace)  # fmt: skip
-            base["policy"] = TASK_BASELINES[env_id]
-    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
-    if base is not None:
-        traj["names"]["baseline"] = f"baseline ({base['policy']})"
-        traj["baseline"] = base.pop("trajectories", [])
-        res["baseline"] = _baseline_summary(base)
-        res["baseline"]["file"] = "eval_baseline.json"
-        (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
-    (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
-    (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")
-    return res, base
 
 
 def train(
@@ -465,10 +279,10 @@ def train(
     if log_interval is None:
         log_interval = max(1, -(-updates // LOG_LINES))
     steps_before = int(model.num_timesteps)
-    episodes = _episode_stats_callback()
+    episodes = episode_stats_callback()
     logger = configure_logger(sb3_verbose, tb, "PPO", reset)
     if verbose == 1:
-        logger.output_formats.append(_one_line_output(steps_before + planned, episodes))
+        logger.output_formats.append(one_line_output(steps_before + planned, episodes))
     model.set_logger(logger)
     callbacks = [
         CheckpointCallback(
@@ -480,7 +294,7 @@ def train(
         episodes,
     ]
     if progress_bar:
-        callbacks.append(_progress_bar(planned))
+        callbacks.append(progress_bar_callback(planned))
     if verbose:
         what = "agents" if is_multi(env_id) else "boats"
         print(
@@ -540,7 +354,7 @@ def train(
             flush=True,
         )
     if eval_episodes:
-        from train.evaluate import comparison_line
+        from train.evaluate import comparison_line, evaluate_run
 
         t_eval = time.perf_counter()
         res, base = evaluate_run(out, env_id, hp, int(eval_episodes), eval_seed, eval_n_envs,

@@ -3,9 +3,11 @@
 # driven by one policy. n_envs agents = n_envs / num_boats worlds of
 # num_boats boats, stepped in one batched World
 # (boat_gym.multi.sb3.make_multi_sb3_vec_env("crossing", n_envs, num_boats=...)).
-# Not trained yet. Evaluate a run with
+# Not trained yet. Train with
+#   python train/ppo.py --config configs/ppo/multi_crossing.yaml       # -> runs/multi_crossing
+# which ends by evaluating the policy and the scripted baseline on the same
+# worlds (boat_gym.multi.evaluate); again later with
 #   python -m boat_gym.multi.evaluate --task crossing --num-boats 4 --model runs/multi_crossing
-# against the scripted baseline (python -m boat_gym.multi.evaluate --task crossing).
 # Episodes are at most 400 steps (40 s); 8 worlds x 4 boats give 32 agents,
 # n_steps 128 gives 4096 agent-steps per update.
 boat_gym/multi/crossing:
