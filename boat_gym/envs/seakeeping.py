@@ -8,9 +8,11 @@ from typing import ClassVar
 import numpy as np
 
 from boat_gym.config import _Validated, param
-from boat_gym.envs.base import BoatEnv, Task, euler_from_quat
+from boat_gym.envs.env import BoatEnv
+from boat_gym.envs.geometry import euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.randomize import document_reset_options
+from boat_gym.envs.task import Task
 from boat_gym.envs.vector import BoatVectorEnv
 
 __all__ = [
@@ -108,10 +110,7 @@ class SeakeepingTask(Task):
     @staticmethod
     def _wave_directions(world) -> np.ndarray:
         """Direction (rad) each boat's ambient waves travel towards (the wind's; 0 on calm water)."""
-        amb = world.water.ambient
-        wd = getattr(amb, "wind_direction", None)
-        if wd is None:
-            return np.zeros(world.num_boats)
+        wd = world.water.ambient.wind_direction
         return np.asarray(wd, dtype=np.float64)[world.water.ambient_index_np]
 
     def reset(self, idx, rngs, world) -> None:

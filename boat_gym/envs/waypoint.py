@@ -7,10 +7,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from boat_gym.config import _Validated, param
-from boat_gym.envs.base import BoatEnv, Task, body_frame
+from boat_gym.envs.env import BoatEnv
+from boat_gym.envs.geometry import body_frame
 from boat_gym.envs.randomize import document_reset_options
+from boat_gym.envs.task import Task
+from boat_gym.envs.vector import BoatVectorEnv
 
-__all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv"]
+__all__ = ["WaypointConfig", "WaypointTask", "WaypointEnv", "WaypointVectorEnv"]
 
 
 @dataclass(frozen=True)
@@ -240,7 +243,7 @@ class WaypointEnv(BoatEnv):
     | sea_state | 4 (moderate) | - | WMO code 0-6 (0 = calm water exactly) |
     | sea | None | m, s, rad | a sea spectrum instead of sea_state's: ``{"spectrum": "jonswap" / "pm" / "phillips", "hs", "tp", "gamma", "direction", "spreading", "swell": {...}}``; randomised by ``randomization.sea_hs / sea_tp / sea_direction`` |
     | wind_speed / wind_direction | from sea_state / 0 | m/s, rad | the wind |
-    | wake | True | - | wave-particle wake on |
+    | wake | True | - | wave-particle wake on / off, or a mapping of ``WakeConfig`` keys over ``WakeConfig.rl()`` (e.g. ``{"map_size": 30.0}``) |
     | num_waypoints, leg_min, leg_max, arrival_radius, ... | see ``WaypointConfig`` | | task |
     | physics | {} | | ``PhysicsConfig`` keys (``dt``, ``substeps``, coefficients) |
     | randomization | {} | | ``RandomizationConfig`` ranges |
@@ -250,5 +253,11 @@ class WaypointEnv(BoatEnv):
 
     * v0: initial release.
     """
+
+    task_cls = WaypointTask
+
+
+class WaypointVectorEnv(BoatVectorEnv):
+    """Native vector env of ``boat_gym/Waypoint-v0`` (see :class:`WaypointEnv`)."""
 
     task_cls = WaypointTask

@@ -11,7 +11,9 @@ import math
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.config import GRAVITY
 from boat_gym.water import surface
+from boat_gym.water.water import NoWake
 
 __all__ = ["SinusoidSea", "VWake"]
 
@@ -41,6 +43,8 @@ class SinusoidSea:
         self.choppiness = float(choppiness)
         self.maps = surface.ambient_zeros((self.num_worlds, self.n, self.n, 4))
         self.time = np.zeros(self.num_worlds)
+        # waves in several directions: no one direction, reported as 0 rad
+        self.wind_direction = np.zeros(self.num_worlds)
         self.advance(0.0)
 
     def host_maps(self, t: float) -> np.ndarray:
@@ -51,7 +55,7 @@ class SinusoidSea:
         for amp, cx, cy, phase in self.waves:
             kx, ky = 2 * math.pi * cx / self.patch_size, 2 * math.pi * cy / self.patch_size
             k = math.hypot(kx, ky)
-            om = math.sqrt(9.81 * k)
+            om = math.sqrt(GRAVITY * k)
             ph = kx * gx + ky * gy - om * t + phase
             out[..., 0] += amp * np.cos(ph)
             out[..., 1] += amp * om * np.sin(ph)
@@ -69,9 +73,10 @@ class SinusoidSea:
         self.advance(0.0)
 
 
-class VWake:
+class VWake(NoWake):
     """Wake model: a V of crests at the Kelvin half-angle (19.47 deg) behind
-    each boat plus a turbulent centre stripe, on a map centred on the boat.
+    each boat plus a turbulent centre stripe, on a map centred on the boat,
+    drawn by :meth:`stamp` (stepping and resetting it do nothing).
 
     Args:
         num_boats: B.
