@@ -189,7 +189,10 @@ def run() -> dict:
     def ratio(key):
         if not rates["halfcheetah"]:
             return None
-        return round(statistics.median(r / c for r, c in zip(rates[key], rates["halfcheetah"], strict=True)), 4)
+        return round(
+            statistics.median(r / c for r, c in zip(rates[key], rates["halfcheetah"], strict=True)),
+            4,
+        )
 
     out = {
         "benchmark": "speed_vs_halfcheetah",

@@ -102,7 +102,11 @@ def main() -> None:
     dh = float(np.max(np.abs(got["height"] - ref["height"])))
     dp = float(np.max(np.abs(got["position"] - ref["position"])))
     dv = float(
-        np.max(np.abs(np.linalg.norm(got["velocity"], axis=1) - np.linalg.norm(ref["velocity"], axis=1)))
+        np.max(
+            np.abs(
+                np.linalg.norm(got["velocity"], axis=1) - np.linalg.norm(ref["velocity"], axis=1)
+            )
+        )
     )
     checks = {
         "ocean_height_max_abs_m": [dh, args.tol_height],
@@ -110,11 +114,19 @@ def main() -> None:
         "speed_max_abs_m_s": [dv, args.tol_speed],
     }
     out["correctness"] = {
-        k: {"measured": round(v, 7), "tolerance": tol, "pass": v <= tol} for k, (v, tol) in checks.items()
+        k: {"measured": round(v, 7), "tolerance": tol, "pass": v <= tol}
+        for k, (v, tol) in checks.items()
     }
     out["correct"] = all(c["pass"] for c in out["correctness"].values())
     if not args.no_throughput:
-        cmd = [sys.executable, os.path.join(HERE, "bench_speed.py"), "--arch", args.arch, "--rounds", "3"]
+        cmd = [
+            sys.executable,
+            os.path.join(HERE, "bench_speed.py"),
+            "--arch",
+            args.arch,
+            "--rounds",
+            "3",
+        ]
         cmd += ["--sizes", *map(str, args.sizes)]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
         if proc.returncode == 0:
