@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
+from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.world import World
 
@@ -85,27 +85,34 @@ def boat_hull(boat: BoatConfig) -> Hull:
     )
 
 
-def ocean_patch_size(sea: SeaConfig, wind_speed: float, max_wind_speed=None, max_peak_period=None):
-    """The ocean patch L (m): the sea config's, else sized for the strongest
-    wind and, for a spectrum sea, 4 wavelengths of its (or the longest reset) peak period."""
-    from boat_gym.water.spectrum import PATCH_WAVELENGTHS, default_patch_size
+def ocean_patch_size(
+    sea: SeaConfig,
+    wind_speed: float,
+    max_wind_speed=None,
+    max_peak_period=None,
+    spectrum=None,
+    gravity: float = GRAVITY,
+):
+    """The ocean patch L (m): the sea config's, else
+    :func:`boat_gym.water.spectra.patch_size_for` the strongest wind and, for
+    a sea of a ``spectrum``, its design wavelength and the longest reset peak
+    period."""
+    from boat_gym.water.spectra import patch_size_for
 
-    spectrum = sea.spectrum
-    patch = sea.ocean_patch or default_patch_size(max(wind_speed, max_wind_speed or 0.0))
-    if spectrum is not None and sea.ocean_patch is None:
-        patch = max(patch, PATCH_WAVELENGTHS * spectrum.peak_wavelength)
-        if max_peak_period:
-            longest = spectrum.gravity * max_peak_period**2 / (2.0 * np.pi)
-            patch = max(patch, PATCH_WAVELENGTHS * longest)
-    return patch
+    if sea.ocean_patch:
+        return sea.ocean_patch
+    periods = [max_peak_period] if max_peak_period and spectrum is not None else []
+    return patch_size_for([spectrum], [max(wind_speed, max_wind_speed or 0.0)], periods, gravity)
 
 
 def wake_hull_window(sea: SeaConfig, hull: Hull, max_com_shift: float = 0.0) -> float:
-    """Width (m) of the wake map rebuilt under each hull every step: the hull's
-    reach plus the centre-of-mass shift allowance plus a texel, each side
-    (at most the full map)."""
-    cell = sea.wake_size / sea.wake_resolution
-    return min(sea.wake_size, 2.0 * (hull.reach + float(max_com_shift) + cell))
+    """Width (m) of the wake map rebuilt under each hull every step: the wake
+    config's ``hull_window``, else the hull's reach plus the centre-of-mass
+    shift allowance plus a texel, each side (at most the full map)."""
+    cfg = sea.wake
+    if cfg.hull_window is not None:
+        return cfg.hull_window
+    return min(cfg.map_size, 2.0 * (hull.reach + float(max_com_shift) + cfg.map_cell))
 
 
 def build_world(
@@ -129,13 +136,14 @@ def build_world(
         seeds: per-ambient-world ocean seeds (ints; default 0, 1, ...).
         hull: the hull of ``sim.boat`` when the caller has built it already.
     """
-    from boat_gym.envs.sim import sea_wind_speed
+    from boat_gym.envs.sim import sea_wind_speed, world_spectrum
     from boat_gym.water.water import Water
 
     sim = SimConfig() if sim is None else sim
     if not isinstance(sim, SimConfig):
         raise TypeError(f"sim must be a SimConfig, got {type(sim).__name__}")
     sea = sim.sea
+    g = sim.physics.gravity
     B = int(num_boats)
     if world_of_boat is None:
         world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
@@ -144,38 +152,39 @@ def build_world(
     hull = boat_hull(sim.boat) if hull is None else hull
     ambient = None
     ambient_index = None
-    u = sea_wind_speed(sea)
-    if u > 0.0 or (sim.max_wind_speed or 0.0) > 0.0 or sea.spectrum is not None:
+    u = sea_wind_speed(sea, gravity=g)
+    spectrum = world_spectrum(sea, None, g)
+    if u > 0.0 or (sim.max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
 
         ambient = Ocean(
             num_worlds=num_worlds,
             resolution=sea.ocean_resolution,
-            patch_size=ocean_patch_size(sea, u, sim.max_wind_speed, sim.max_peak_period),
+            patch_size=ocean_patch_size(
+                sea, u, sim.max_wind_speed, sim.max_peak_period, spectrum, g
+            ),
             wind_speed=u,
             wind_direction=sea.wind_direction,
             choppiness=sea.choppiness,
             seed=list(seeds) if seeds is not None else list(range(num_worlds)),
-            spectrum=sea.spectrum,
+            gravity=g,
+            spectrum=spectrum,
         )
         ambient_index = world_of_boat
     wake = None
-    if sea.wake:
-        from boat_gym.water.wake import Wake, WakeConfig
+    if sea.wake.active:
+        from boat_gym.water.wake import Wake
 
+        cfg = sea.wake
         # the hull reads the wake only under itself: rebuild just that window
         # every step (the full map is built for renders and surface queries)
         wake = Wake(
             B,
             boat_world=world_of_boat,
-            config=WakeConfig.rl(
+            config=cfg.replace(
                 # the ring is per world: room for every boat of the fullest world
-                capacity=sea.wake_capacity * int(np.bincount(world_of_boat).max()),
-                map_resolution=sea.wake_resolution,
-                map_size=sea.wake_size,
-                damping_time=sea.wake_damping_time,
-                silhouette_resolution=sea.wake_silhouette,
-                min_amplitude=sea.wake_min_amplitude,
+                capacity=cfg.capacity * int(np.bincount(world_of_boat).max()),
+                speed=cfg.deep_water_speed(g) if cfg.speed is None else cfg.speed,
                 hull_window=wake_hull_window(sea, hull, sim.max_com_shift),
             ),
         )

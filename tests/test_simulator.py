@@ -13,7 +13,7 @@ from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
 from boat_gym.simulator import SimConfig, boat_hull
 from boat_gym.water.models import AmbientSea, WakeModel
 from boat_gym.water.ocean import Ocean
-from boat_gym.water.spectrum import sea_state_wind_speed
+from boat_gym.water.spectra import SeaSpectrum, sea_state_wind_speed
 from boat_gym.water.wake import Wake, WakeConfig
 from boat_gym.water.water import CalmSea, NoWake, Water
 from boat_gym.world import World
@@ -36,7 +36,7 @@ def test_default_build_is_the_sea_state_4_ocean_and_the_hull_window_wake():
     # the hull window: the hull's reach plus one 40 m / 64 texel, each side
     window = 2.0 * (w.hull.reach + 40.0 / 64)
     assert wake.config.hull_window == pytest.approx(window, rel=1e-12)
-    assert wake.config.capacity == SeaConfig().wake_capacity
+    assert wake.config.capacity == SeaConfig().wake.capacity
     assert w.max_com_shift == pytest.approx(wake.max_com_shift(w.hull.reach), rel=1e-12)
 
 
@@ -45,7 +45,7 @@ def test_shared_water_puts_every_boat_on_one_ocean_and_one_wake_world():
     assert w.water.ambient.num_worlds == 1
     np.testing.assert_array_equal(w.water.ambient_index_np, np.zeros(4))
     assert w.water.wake.num_worlds == 1
-    assert w.water.wake.config.capacity == 4 * SeaConfig().wake_capacity
+    assert w.water.wake.config.capacity == 4 * SeaConfig().wake.capacity
     np.testing.assert_array_equal(w.world_of_boat, np.zeros(4))
 
 
@@ -108,14 +108,10 @@ def test_build_equals_assembling_the_parts_by_hand_bit_for_bit():
         wind_direction=sea.wind_direction,
         choppiness=sea.choppiness,
         seed=[0, 1],
+        spectrum=SeaSpectrum.from_sea_state(3),  # the table's sea of WMO 3
     )
     cfg = WakeConfig.rl(
-        capacity=sea.wake_capacity,
-        map_resolution=sea.wake_resolution,
-        map_size=sea.wake_size,
-        damping_time=sea.wake_damping_time,
-        silhouette_resolution=sea.wake_silhouette,
-        min_amplitude=sea.wake_min_amplitude,
+        speed=math.sqrt(G * 2.0 / math.pi),  # the deep-water speed of r = 2 m under g
         hull_window=simulator.wake_hull_window(sea, hull),
     )
     wob = np.arange(2)

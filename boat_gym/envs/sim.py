@@ -11,25 +11,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
+from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig
 from boat_gym.world import World
 
-__all__ = ["build_world", "sea_wind_speed", "redraw_sea"]
+__all__ = ["build_world", "sea_wind_speed", "world_spectrum", "redraw_sea"]
 
 
-def sea_wind_speed(sea: SeaConfig, sea_state: int | None = None, wind_speed=None) -> float:
+def sea_wind_speed(
+    sea: SeaConfig, sea_state: int | None = None, wind_speed=None, gravity: float = GRAVITY
+) -> float:
     """Wind speed (m/s) for a sea: an explicit ``wind_speed`` wins, else the
-    sea-state code's (0 for calm)."""
+    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`
+    under ``gravity``, 0 for calm). Values come checked (config fields, reset
+    options)."""
     if wind_speed is not None:
         return float(wind_speed)
     if sea.wind_speed is not None and sea_state is None:
         return float(sea.wind_speed)
-    code = sea.sea_state if sea_state is None else int(sea_state)
-    if code == 0:
-        return 0.0
-    from boat_gym.water.spectrum import sea_state_wind_speed
+    from boat_gym.water.spectra import sea_state_wind_speed
 
-    return float(sea_state_wind_speed(code))
+    code = sea.sea_state if sea_state is None else sea_state
+    return float(sea_state_wind_speed(code, gravity))
 
 
 def build_world(
@@ -75,11 +77,12 @@ def max_com_shift(randomization) -> float:
     return max(COM_SHIFT_ALLOWANCE, float(np.linalg.norm(corner)))
 
 
-def max_wind_speed(sea: SeaConfig, randomization) -> float:
-    """The strongest wind (m/s) a sea config and its randomisation ranges can ask for."""
-    u = sea_wind_speed(sea)
+def max_wind_speed(sea: SeaConfig, randomization, gravity: float = GRAVITY) -> float:
+    """The strongest wind (m/s) a sea config and its randomisation ranges can
+    ask for (sea states under ``gravity``)."""
+    u = sea_wind_speed(sea, gravity=gravity)
     if randomization.sea_state is not None:
-        u = max(u, sea_wind_speed(sea, sea_state=int(randomization.sea_state[1])))
+        u = max(u, sea_wind_speed(sea, randomization.sea_state[1], gravity=gravity))
     if randomization.wind_speed is not None:
         u = max(u, float(randomization.wind_speed[1]))
     return u
@@ -93,8 +96,9 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     if options is None or isinstance(options, dict):
         options = [options or {}] * len(worlds)
     amb = world.water.ambient
-    winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed")) for o in options]
-    spectra = [_world_spectrum(sea, o) for o in options]
+    g = world.physics.gravity
+    winds = [sea_wind_speed(sea, o.get("sea_state"), o.get("wind_speed"), g) for o in options]
+    spectra = [world_spectrum(sea, o, g) for o in options]
     if world.water.calm:
         if max(winds, default=0.0) > 0.0 or any(sp is not None for sp in spectra):
             raise ValueError(
@@ -115,15 +119,23 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     )
 
 
-def _world_spectrum(sea: SeaConfig, options: dict):
-    """The SeaSpectrum of one world at reset: the ``sea`` option (a mapping),
-    else none when the options pose a sea state or wind, else the config's
-    spectrum with the randomised ``hs`` / ``tp`` / ``direction`` of the options."""
+def world_spectrum(sea: SeaConfig, options: dict | None = None, gravity: float = GRAVITY):
+    """The SeaSpectrum of one world (None: calm, or the Phillips sea of an
+    explicit wind speed), at build (no ``options``) or at reset: the ``sea``
+    option (a mapping); else, when the options or the config pose a sea
+    state, that code's spectrum (:meth:`SeaSpectrum.from_sea_state`, the one
+    sea-state table); else the config's spectrum with the randomised ``hs`` /
+    ``tp`` / ``direction`` of the options."""
     from boat_gym.water.spectra import SeaSpectrum
 
+    options = options or {}
     if options.get("sea") is not None:
-        return SeaSpectrum.from_dict(options["sea"])
-    if sea.sea is None or "sea_state" in options or "wind_speed" in options:
+        return SeaSpectrum.from_dict(options["sea"], gravity)
+    if "wind_speed" in options or (sea.wind_speed is not None and "sea_state" not in options):
         return None
+    if sea.sea is None or "sea_state" in options:
+        code = options.get("sea_state", sea.sea_state)
+        direction = options.get("wind_direction", sea.wind_direction)
+        return SeaSpectrum.from_sea_state(code, direction, gravity=gravity)
     drawn = {k: options[f"sea_{k}"] for k in ("hs", "tp", "direction") if f"sea_{k}" in options}
-    return SeaSpectrum.from_dict({**sea.sea, **drawn}) if drawn else sea.spectrum
+    return SeaSpectrum.from_dict({**sea.sea, **drawn}, gravity)

@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.config import GRAVITY
 from boat_gym.water import surface
 from boat_gym.water.water import NoWake
 
@@ -54,7 +55,7 @@ class SinusoidSea:
         for amp, cx, cy, phase in self.waves:
             kx, ky = 2 * math.pi * cx / self.patch_size, 2 * math.pi * cy / self.patch_size
             k = math.hypot(kx, ky)
-            om = math.sqrt(9.81 * k)
+            om = math.sqrt(GRAVITY * k)
             ph = kx * gx + ky * gy - om * t + phase
             out[..., 0] += amp * np.cos(ph)
             out[..., 1] += amp * om * np.sin(ph)
@@ -85,13 +86,12 @@ class VWake(NoWake):
     """
 
     def __init__(self, num_boats: int, m: int = 128, size: float = 40.0, amplitude=0.3) -> None:
-        import taichi as ti
 
         backend.init()
         self.num_boats, self.m, self.size = int(num_boats), int(m), float(size)
         self.amplitude = float(amplitude)
-        self.maps = ti.ndarray(backend.real(), (self.num_boats, self.m, self.m, 4))
-        self.meta = ti.ndarray(backend.real(), (self.num_boats, 4))
+        self.maps = backend.ndarray(backend.real(), (self.num_boats, self.m, self.m, 4))
+        self.meta = backend.ndarray(backend.real(), (self.num_boats, 4))
         self.num_particles = np.zeros(1, dtype=np.int64)
         self.maps.fill(0)
         self.meta.fill(0)

@@ -38,9 +38,9 @@ f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
 """
 
 import numpy as np
-import taichi as ti
 
 from boat_gym import backend
+from boat_gym.config import WIND_DIRECTION, WIND_SPEED
 from boat_gym.water import fft as _fft
 from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
@@ -57,6 +57,25 @@ DEFAULT_RESOLUTION = 256
 #: points in all (W N^2) run on one thread: waking the thread pool costs
 #: ~0.1 ms, more than these loops take at that size
 SERIAL_MAX_POINTS = 1 << 16
+
+
+def _sea_state_seas(sea_state, wind_direction, num: int, against_wind: float, gravity: float):
+    """Per-world (wind speeds, spectra) of WMO sea-state code(s) (scalar or
+    one per world), by :meth:`SeaSpectrum.from_sea_state` (None: calm)."""
+    from boat_gym.water.spectra import SeaSpectrum, sea_state_wind_speed
+
+    codes = np.atleast_1d(np.asarray(sea_state, dtype=object)).reshape(-1)
+    if codes.size == 1:
+        codes = np.repeat(codes, num)
+    if codes.size != num:
+        raise ValueError(f"sea_state must be a scalar or have {num} entries (one per world)")
+    dirs = per_world(WIND_DIRECTION, wind_direction, num)
+    seas = [
+        SeaSpectrum.from_sea_state(c, float(d), against_wind, gravity)
+        for c, d in zip(codes, dirs, strict=True)
+    ]
+    winds = [sea_state_wind_speed(c, gravity) for c in codes]
+    return winds, seas
 
 
 # --------------------------------------------------------------------------- the ocean
@@ -163,21 +182,14 @@ class Ocean:
             raise ValueError(f"interpolation_gain must be a bool, got {interpolation_gain!r}")
         self.interpolation_gain = bool(interpolation_gain)
         self._gain = _spec.bilinear_gain(self.resolution)
-        self.wind_speed = per_world("wind_speed", wind_speed, self.num_worlds, 0.0)
-        self.wind_direction = per_world("wind_direction", wind_direction, self.num_worlds)
+        self.wind_speed = per_world(WIND_SPEED, wind_speed, self.num_worlds)
+        self.wind_direction = per_world(WIND_DIRECTION, wind_direction, self.num_worlds)
         self.spectra = per_world_spectra(spectrum, self.num_worlds)
         if patch_size is None:
-            patch_size = _spec.default_patch_size(float(np.max(self.wind_speed)), self.gravity)
-            if any(sp is not None for sp in self.spectra):
-                patch_size = max(
-                    [_spec.MIN_PATCH_SIZE]
-                    + [_spec.PATCH_WAVELENGTHS * sp.peak_wavelength for sp in self.spectra if sp]
-                    + [
-                        _spec.default_patch_size(float(u), self.gravity)
-                        for u, sp in zip(self.wind_speed, self.spectra, strict=True)
-                        if sp is None and u > 0.0
-                    ]
-                )
+            from boat_gym.water.spectra import patch_size_for
+
+            winds = [u for u, sp in zip(self.wind_speed, self.spectra, strict=True) if sp is None]
+            patch_size = patch_size_for(self.spectra, winds, gravity=self.gravity)
         self.patch_size = check_real("patch_size", patch_size, 0.0, None, lo_open=True)
         self.fft_backend = resolve_backend(fft_backend)
         self._real = backend.real_np()
@@ -197,25 +209,26 @@ class Ocean:
 
     @classmethod
     def from_sea_state(cls, sea_state, wind_direction=0.0, **kwargs) -> "Ocean":
-        """An ocean whose worlds are fully developed PM seas of WMO sea states.
+        """An ocean whose worlds are the seas of WMO sea states.
 
         ``sea_state``: int 0-6, or one per world (then ``num_worlds`` defaults
-        to their number). Each world's wind speed is
-        ``spectrum.sea_state_wind_speed(code)`` (Hs at the middle of the
-        band, PM relation inverted). Code 0 is exactly calm: all-zero maps
-        (``patch_size`` stays > 0). Other kwargs as for :class:`Ocean`.
+        to their number). Each world's sea is
+        :meth:`SeaSpectrum.from_sea_state <boat_gym.water.spectra.SeaSpectrum.from_sea_state>`
+        (the Phillips sea holding the Hs at the middle of the code's band, of
+        the wind whose fully developed PM sea has that Hs). Code 0 is exactly
+        calm: all-zero maps (``patch_size`` stays > 0). Other kwargs as for
+        :class:`Ocean`.
         """
-        codes = np.atleast_1d(np.asarray(sea_state, dtype=object))
-        codes = [_spec.check_sea_state(c) for c in codes.reshape(-1)]
         if np.ndim(sea_state) > 0:
-            kwargs.setdefault("num_worlds", len(codes))
-        g = kwargs.get("gravity", _spec.GRAVITY)
-        winds = [_spec.sea_state_wind_speed(c, g) for c in codes]
-        return cls(
-            wind_speed=winds if np.ndim(sea_state) > 0 else winds[0],
-            wind_direction=wind_direction,
-            **kwargs,
+            kwargs.setdefault("num_worlds", int(np.size(sea_state)))
+        winds, seas = _sea_state_seas(
+            sea_state,
+            wind_direction,
+            kwargs.get("num_worlds", 1),
+            kwargs.get("against_wind", 0.0),
+            kwargs.get("gravity", _spec.GRAVITY),
         )
+        return cls(wind_speed=winds, wind_direction=wind_direction, spectrum=seas, **kwargs)
 
     @classmethod
     def from_spectrum(
@@ -263,7 +276,7 @@ class Ocean:
         size = w * n * n * 4
         self.maps = surface.ambient_zeros((w, n, n, 4))
         # private buffers are flat: 1D indexing is ~3x cheaper than 4D in Taichi's CPU code
-        self._h0 = ti.ndarray(real, (size,))
+        self._h0 = backend.ndarray(real, (size,))
         self._h0_host = np.zeros((w, n, n, 4), self._real)
         self._times = np.zeros(w, self._real)
         self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None
@@ -291,7 +304,7 @@ class Ocean:
         hs = np.empty(len(worlds))
         for a, (w, rng) in enumerate(zip(worlds, rngs, strict=True)):
             sea = self.spectra[w]
-            if sea is not None:
+            if sea is not None and sea.kind != "phillips":
                 p = sea.grid_variance(self.resolution, self.patch_size)
                 total = float(np.sum(p + _spec.mirror(p)))
                 p = p * ((sea.hs / 4.0) ** 2 / total) if total > 0.0 else p
@@ -300,14 +313,24 @@ class Ocean:
                     p = p * self._gain
                 h0[a] = _spec.draw_amplitudes(p, rng)
                 continue
+            # the Phillips sea of the world's wind, or of a Phillips spectrum
+            # (with its own Hs): Tessendorf's discretisation, calibrated to Hs
+            if sea is None:
+                wind, heading, against, target = (
+                    float(self.wind_speed[w]), float(self.wind_direction[w]), self.against_wind, None
+                )  # fmt: skip
+            else:
+                wind, heading = sea.params["wind_speed"], sea.spreading.direction
+                against, target = sea.params["against_wind"], sea.hs
             p = _spec.calibrated_spectrum(
                 self.resolution,
                 self.patch_size,
-                float(self.wind_speed[w]),
-                float(self.wind_direction[w]),
-                self.against_wind,
+                wind,
+                heading,
+                against,
                 self.small_wave_length,
                 self.gravity,
+                hs=target,
             )
             hs[a] = 4.0 * np.sqrt(np.sum(p + _spec.mirror(p)))
             if self.interpolation_gain:
@@ -368,19 +391,16 @@ class Ocean:
         if idx.size == 0:
             return
         if sea_state is not None:
-            if wind_speed is not None:
-                raise ValueError("give wind_speed or sea_state, not both")
-            codes = np.atleast_1d(np.asarray(sea_state, dtype=object)).reshape(-1)
-            winds = [
-                _spec.sea_state_wind_speed(_spec.check_sea_state(c), self.gravity) for c in codes
-            ]
-            wind_speed = winds if np.ndim(sea_state) > 0 else winds[0]
+            if wind_speed is not None or spectrum is not None:
+                raise ValueError("give sea_state, or wind_speed / spectrum, not both")
+            direction = self.wind_direction[idx] if wind_direction is None else wind_direction
+            wind_speed, spectrum = _sea_state_seas(
+                sea_state, direction, idx.size, self.against_wind, self.gravity
+            )
         # validate everything before changing any state
-        speed = None if wind_speed is None else per_world("wind_speed", wind_speed, idx.size, 0.0)
+        speed = None if wind_speed is None else per_world(WIND_SPEED, wind_speed, idx.size)
         direction = (
-            None
-            if wind_direction is None
-            else per_world("wind_direction", wind_direction, idx.size)
+            None if wind_direction is None else per_world(WIND_DIRECTION, wind_direction, idx.size)
         )
         new_spectra = None if spectrum is None else per_world_spectra(spectrum, idx.size)
         world_rngs(seed, idx.size, self._rng)  # raises on a bad seed

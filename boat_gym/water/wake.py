@@ -28,12 +28,12 @@ reached at U = 3 c (7.5 m/s = 14.6 kn for r = 2 m).
 """
 
 import math
-from dataclasses import dataclass, fields
 
 import numpy as np
 import taichi as ti
 
 from boat_gym import backend
+from boat_gym.config import GRAVITY, WAKE_MAX_HALO, WakeConfig
 from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_map as wm
@@ -42,214 +42,8 @@ from boat_gym.water.wake_particles import particle_displacement
 
 __all__ = ["WakeConfig", "Wake", "particle_displacement", "GRAVITY"]
 
-#: gravitational acceleration, m/s^2
-GRAVITY = 9.81
-
-_FILTERS = ("footprint", "exact")
-_WEAK_SPLITS = ("keep", "drop")
 #: most texels of the filter radius r / cell
-MAX_HALO = 64
-
-
-@dataclass(frozen=True)
-class WakeConfig:
-    """Wave-particle wake parameters (validated on construction).
-
-    capacity: particles per wake world (ring buffer size), in [16, 2**24];
-        when full the oldest are overwritten. Default 100,000 (thesis).
-    radius: particle radius r, m, in (0, 50]; the wave crest is 2r wide.
-        Default 2.0 (reference).
-    speed: particle speed c, m/s, in (0, 100], or None for the deep-water
-        phase speed of wavelength 2r, ``sqrt(g r / pi)`` (default; 2.50 m/s
-        at r = 2 m). See :attr:`particle_speed`.
-    min_amplitude: a_min, m, in [0, 1]. Default 1e-4. New particles and
-        damped ones below it are dropped; what happens to split children
-        below it is ``weak_splits``'.
-    weak_splits: ``"drop"`` (default): split children below
-        ``min_amplitude`` are dropped (spec 5.2, the thesis). ``"keep"``: a
-        particle splits only through the generations whose children stay at
-        or above ``min_amplitude``, and one whose children would all be
-        weaker stops splitting and runs on as it is (its volume stays in the
-        wake, carried by fewer, stronger particles; the front then breaks
-        into beads along the particles' directions).
-    damping_time: e-folding time tau of the amplitude, s, in (0, inf];
-        inf (default) = no damping.
-    silhouette_resolution: S, texels per side of the hull silhouette, a power
-        of two in [8, 256]. Default 32 (thesis).
-    direct_depth_tolerance: an upward-facing triangle whose depth is within
-        this of its silhouette texel's top is "direct", m, in [0, 10].
-        Default 0.05.
-    map_resolution: M, texels per side of each boat's map, in [8, 4096].
-        Default 512 (thesis).
-    map_size: side of each boat's map, m, in (0, 10000]. Default 100.0
-        (reference); r / (map_size / M) must not exceed 64 texels.
-    filter: ``"footprint"`` (per-particle exact splatting, default) or
-        ``"exact"`` (point splat + windowed convolution, thesis 4.3.3).
-    split_capacity: most split children staged per world per step, in
-        [1, 2**24], or None for ``max(1024, capacity // 4)``; a parent whose
-        children do not fit splits the next step.
-    active: False switches the wake off: maps are zero and marked inactive
-        (``meta[:, 3] = 0``), :meth:`Wake.step` does nothing.
-    hull_window: None (default: every step rebuilds the whole
-        ``map_size`` map), or a side in m, in (0, map_size]: every step
-        rebuilds only a window of that side (rounded up to whole texels of the
-        same grid) around each boat, which is all the hull reads; the texels
-        are bit-identical to the full map's, and the cost (~ particles within
-        r of the window) falls with its area. The full map is then built on
-        request (:meth:`Wake.view`, which the renderer calls).
-    """
-
-    capacity: int = 100_000
-    radius: float = 2.0
-    speed: float | None = None
-    min_amplitude: float = 1e-4
-    weak_splits: str = "drop"
-    damping_time: float = math.inf
-    silhouette_resolution: int = 32
-    direct_depth_tolerance: float = 0.05
-    map_resolution: int = 512
-    map_size: float = 100.0
-    filter: str = "footprint"
-    split_capacity: int | None = None
-    active: bool = True
-    hull_window: float | None = None
-
-    def __post_init__(self) -> None:
-        def check(name, ok, allowed):
-            if not ok:
-                raise ValueError(
-                    f"WakeConfig.{name} must be {allowed}, got {getattr(self, name)!r}"
-                )
-
-        def is_int(v):
-            return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
-
-        def is_num(v):
-            return (
-                isinstance(v, (int, float, np.number))
-                and not isinstance(v, bool)
-                and not (isinstance(v, float) and math.isnan(v))
-            )
-
-        check(
-            "capacity",
-            is_int(self.capacity) and 16 <= self.capacity <= 2**24,
-            "an int in [16, 2**24]",
-        )
-        check("radius", is_num(self.radius) and 0 < self.radius <= 50, "in (0, 50] m")
-        check(
-            "speed",
-            self.speed is None or (is_num(self.speed) and 0 < self.speed <= 100),
-            "None or in (0, 100] m/s",
-        )
-        check(
-            "min_amplitude",
-            is_num(self.min_amplitude) and 0 <= self.min_amplitude <= 1,
-            "in [0, 1] m",
-        )
-        check("weak_splits", self.weak_splits in _WEAK_SPLITS, f"one of {_WEAK_SPLITS}")
-        check("damping_time", is_num(self.damping_time) and self.damping_time > 0, "in (0, inf] s")
-        s = self.silhouette_resolution
-        check(
-            "silhouette_resolution",
-            is_int(s) and 8 <= s <= 256 and (s & (s - 1)) == 0,
-            "a power of two in [8, 256]",
-        )
-        check(
-            "direct_depth_tolerance",
-            is_num(self.direct_depth_tolerance) and 0 <= self.direct_depth_tolerance <= 10,
-            "in [0, 10] m",
-        )
-        check(
-            "map_resolution",
-            is_int(self.map_resolution) and 8 <= self.map_resolution <= 4096,
-            "an int in [8, 4096]",
-        )
-        check("map_size", is_num(self.map_size) and 0 < self.map_size <= 10000, "in (0, 10000] m")
-        check("filter", self.filter in _FILTERS, f"one of {_FILTERS}")
-        check(
-            "split_capacity",
-            self.split_capacity is None
-            or (is_int(self.split_capacity) and 1 <= self.split_capacity <= 2**24),
-            "None or an int in [1, 2**24]",
-        )
-        check("active", isinstance(self.active, (bool, np.bool_)), "a bool")
-        check(
-            "hull_window",
-            self.hull_window is None
-            or (is_num(self.hull_window) and 0 < self.hull_window <= self.map_size),
-            f"None or in (0, map_size = {self.map_size}] m",
-        )
-        if self.halo > MAX_HALO:
-            raise ValueError(
-                f"WakeConfig.radius / (map_size / map_resolution) must be <= {MAX_HALO} texels, "
-                f"got radius={self.radius} m over cells of {self.map_cell:.4g} m "
-                f"({self.halo} texels): lower map_resolution or radius"
-            )
-
-    @property
-    def particle_speed(self) -> float:
-        """c, m/s: ``speed`` or, if None, ``sqrt(g r / pi)``."""
-        if self.speed is not None:
-            return float(self.speed)
-        return math.sqrt(GRAVITY * self.radius / math.pi)
-
-    @property
-    def map_cell(self) -> float:
-        """Texel size of the maps, m."""
-        return self.map_size / self.map_resolution
-
-    @property
-    def step_resolution(self) -> int:
-        """Texels per side of the maps rebuilt every step: ``map_resolution``,
-        or the hull window's (at least ``hull_window`` m, at least 4, at most
-        ``map_resolution``, of the same parity so that it lies on its grid)."""
-        if self.hull_window is None:
-            return int(self.map_resolution)
-        par = self.map_resolution % 2
-        m = 2 * int(math.ceil(0.5 * (self.hull_window / self.map_cell - par) - 1e-9)) + par
-        return int(min(self.map_resolution, max(4 + par, m)))
-
-    @property
-    def halo(self) -> int:
-        """Filter radius in texels, ceil(r / cell)."""
-        return int(math.ceil(self.radius / self.map_cell - 1e-9))
-
-    @property
-    def split_slots(self) -> int:
-        """Split children staged per world per step."""
-        if self.split_capacity is not None:
-            return int(self.split_capacity)
-        return max(1024, self.capacity // 4)
-
-    @classmethod
-    def thesis(cls, **overrides) -> "WakeConfig":
-        """The thesis's sizes: 100,000 particles, 32^2 silhouette, 512^2 map over
-        100 m, r = 2 m (with the physical speed c = 2.5 m/s)."""
-        return cls(**overrides)
-
-    @classmethod
-    def rl(cls, **overrides) -> "WakeConfig":
-        """Cheap settings for RL envs with many worlds: 8192 particles per
-        world, 16^2 silhouette, 64^2 map over 40 m (0.625 m texels), r = 2 m,
-        10 s damping, min amplitude 2e-4 m (the weakest that still keeps the
-        edges of the V: at 5e-4 m they are dropped, see docs/physics.md)."""
-        kw = dict(
-            capacity=8192,
-            silhouette_resolution=16,
-            map_resolution=64,
-            map_size=40.0,
-            damping_time=10.0,
-            min_amplitude=2e-4,
-        )
-        kw.update(overrides)
-        return cls(**kw)
-
-    def replace(self, **changes) -> "WakeConfig":
-        """A copy with some fields changed (validated)."""
-        kw = {f.name: getattr(self, f.name) for f in fields(self)}
-        kw.update(changes)
-        return WakeConfig(**kw)
+MAX_HALO = WAKE_MAX_HALO
 
 
 # ---------------------------------------------------------------------------
@@ -304,36 +98,36 @@ class Wake:
         emit0 = cfg.split_slots
         self._exact = cfg.filter == "exact"
 
-        self.maps = ti.ndarray(real, (nb, m, m, 4))
-        self.meta = ti.ndarray(real, (nb, 4))
-        self._P = ti.ndarray(real, (nw, cap, wp.NP))
-        self._tev = ti.ndarray(real, (nw, cap))
-        self._stage = ti.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
-        self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
-        self._bfl = ti.ndarray(real, (nb, wg.NF))
-        self._bint = ti.ndarray(ti.i32, (nb, 4))
+        self.maps = backend.ndarray(real, (nb, m, m, 4))
+        self.meta = backend.ndarray(real, (nb, 4))
+        self._P = backend.ndarray(real, (nw, cap, wp.NP))
+        self._tev = backend.ndarray(real, (nw, cap))
+        self._stage = backend.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
+        self._pyr = backend.ndarray(real, (nb, 2, s, s, wg.NC))
+        self._bfl = backend.ndarray(real, (nb, wg.NF))
+        self._bint = backend.ndarray(ti.i32, (nb, 4))
         # per-world counters (head, live, ...): a numpy array on the CPU, which
         # the kernels update in place, so reading the live counts costs no copy
         wshape = (nw, wp.W_CHUNK0 + 2 * nch)
         if surface.host_arrays():
             self._wint = np.zeros(wshape, dtype=np.int32)
         else:
-            self._wint = ti.ndarray(ti.i32, wshape)
+            self._wint = backend.ndarray(ti.i32, wshape)
             self._wint.from_numpy(np.zeros(wshape, dtype=np.int32))
-        self._wtime = ti.ndarray(ti.f64, (nw,))
-        self._par = ti.ndarray(real, (wg.NPAR,))
-        self._X = ti.ndarray(real, (nw, cap, 3))
-        self._xn = ti.ndarray(ti.i32, (nw,))
+        self._wtime = backend.ndarray(ti.f64, (nw,))
+        self._par = backend.ndarray(real, (wg.NPAR,))
+        self._X = backend.ndarray(real, (nw, cap, 3))
+        self._xn = backend.ndarray(ti.i32, (nw,))
         # the boat of each one-boat world (-1: a world of several boats)
         counts = np.bincount(self.boat_world, minlength=nw)
         wboat = np.full(nw, -1, dtype=np.int32)
         single = np.flatnonzero(counts[self.boat_world] == 1)
         wboat[self.boat_world[single]] = single
-        self._wboat = ti.ndarray(ti.i32, (nw,))
+        self._wboat = backend.ndarray(ti.i32, (nw,))
         self._wboat.from_numpy(wboat)
         self._acc, self._tiles = self._filter_buffers(m)
-        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
-        self._mask = ti.ndarray(ti.i32, (nw,))
+        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
+        self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
         bint[:, wp.B_WORLD] = self.boat_world
@@ -371,7 +165,7 @@ class Wake:
         halo = self.config.halo
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        return ti.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), ti.ndarray(
+        return backend.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), backend.ndarray(
             ti.i32, (self.num_boats, mt, mt)
         )
 
@@ -473,10 +267,10 @@ class Wake:
         if self._view is None:
             m = cfg.map_resolution
             acc, tiles = self._filter_buffers(m)
-            par = ti.ndarray(backend.real(), (wg.NPAR,))
+            par = backend.ndarray(backend.real(), (wg.NPAR,))
             self._view = {
-                "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
-                "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
+                "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
+                "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
                 "acc": acc,
                 "tiles": tiles,
                 "par": par,
@@ -601,7 +395,7 @@ class Wake:
                 time, amplitude at birth, dispersion (2 pi: circular).
         """
         rows = np.asarray(rows, dtype=np.float64).reshape(-1, 8)
-        src = ti.ndarray(backend.real(), rows.shape)
+        src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
         wp.load_kernel(
