@@ -49,6 +49,10 @@ _FILTERS = ("footprint", "exact")
 _WEAK_SPLITS = ("keep", "drop")
 #: most texels of the filter radius r / cell
 MAX_HALO = 64
+#: map texels (all boats) up to which the map passes run on one thread
+SERIAL_MAP_TEXELS = 4096
+#: silhouette texels (all boats) up to which the step kernel runs on one thread
+SERIAL_STEP_TEXELS = 4096
 
 
 @dataclass(frozen=True)
@@ -312,27 +316,26 @@ class Wake:
         self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
         self._bfl = ti.ndarray(real, (nb, wg.NF))
         self._bint = ti.ndarray(ti.i32, (nb, 4))
-        # per-world counters (head, live, ...): a numpy array on the CPU, which
-        # the kernels update in place, so reading the live counts costs no copy
-        wshape = (nw, wp.W_CHUNK0 + 2 * nch)
+        # per-world integers (head, live, ..., the boat of a one-boat world: -1
+        # for a world of several boats): a numpy array on the CPU, which the
+        # kernels update in place, so reading the live counts costs no copy
+        counts = np.bincount(self.boat_world, minlength=nw)
+        wint = np.zeros((nw, wp.W_CHUNK0 + 2 * nch), dtype=np.int32)
+        wint[:, wp.W_BOAT] = -1
+        single = np.flatnonzero(counts[self.boat_world] == 1)
+        wint[self.boat_world[single], wp.W_BOAT] = single
         if surface.host_arrays():
-            self._wint = np.zeros(wshape, dtype=np.int32)
+            self._wint = wint
         else:
-            self._wint = ti.ndarray(ti.i32, wshape)
-            self._wint.from_numpy(np.zeros(wshape, dtype=np.int32))
+            self._wint = ti.ndarray(ti.i32, wint.shape)
+            self._wint.from_numpy(wint)
         self._wtime = ti.ndarray(ti.f64, (nw,))
         self._par = ti.ndarray(real, (wg.NPAR,))
-        self._X = ti.ndarray(real, (nw, cap, 3))
-        self._xn = ti.ndarray(ti.i32, (nw,))
-        # the boat of each one-boat world (-1: a world of several boats)
-        counts = np.bincount(self.boat_world, minlength=nw)
-        wboat = np.full(nw, -1, dtype=np.int32)
-        single = np.flatnonzero(counts[self.boat_world] == 1)
-        wboat[self.boat_world[single]] = single
-        self._wboat = ti.ndarray(ti.i32, (nw,))
-        self._wboat.from_numpy(wboat)
-        self._acc, self._tiles = self._filter_buffers(m)
-        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
+        self._X = ti.ndarray(real, (nw, 3, cap))
+        self._buffers = self._filter_buffers(m)
+        # the step kernel's passes on one thread for small batches (CPU)
+        self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS
+        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._mask = ti.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
@@ -366,14 +369,31 @@ class Wake:
         self._view = None  # full-size maps for the renderer (hull_window only)
         self.reset()
 
-    def _filter_buffers(self, m: int):
-        """The exact filter's accumulation and tile buffers for M = m maps."""
+    def _filter_buffers(self, m: int) -> dict:
+        """The map kernel's scratch buffers for M = m maps: the exact filter's
+        accumulation and tile buffers, the footprint filter's particle bins
+        (starts, bin of each particle, cursors) and sorted particles."""
         halo = self.config.halo
+        nb = self.num_boats
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        return ti.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), ti.ndarray(
-            ti.i32, (self.num_boats, mt, mt)
-        )
+        ng = m + 2 * (halo + 1)
+        rows = 1 if self._exact else max(ng * ng + 1, self.config.capacity)
+        srt = 1 if self._exact else self.config.capacity
+        return {
+            "acc": ti.ndarray(ti.i64, (nb, pad, pad, 1)),
+            "tiles": ti.ndarray(ti.i32, (nb, mt, mt)),
+            "bins": ti.ndarray(ti.i32, (nb, rows, 3)),
+            "sorted": ti.ndarray(backend.real(), (nb, 3, srt)),
+            "serial": self._serial_maps(m),
+        }
+
+    def _serial_maps(self, m: int) -> bool:
+        """Run the map passes on the calling thread: on the CPU, for batches
+        small enough that waking the thread pool costs more than it saves."""
+        if not backend.active().on_cpu:
+            return False
+        return self.num_boats * m * m <= SERIAL_MAP_TEXELS
 
     def _bands(self, m: int) -> int:
         """Footprint filter: (boat, band) threads, each scanning all the world's
@@ -393,8 +413,9 @@ class Wake:
     def active(self) -> bool:
         return self._active
 
-    def step(self, t, dt: float, state, sub, nsub) -> None:
-        """Emit, split / cull, and rebuild the maps; once per control step.
+    def step(self, t, dt: float, state, sub, nsub, maps: bool = True) -> None:
+        """Emit, split / cull, and rebuild the maps; once per control step
+        (one kernel launch).
 
         Args:
             t: world time after the step, s: float or ``(W,)``.
@@ -402,6 +423,8 @@ class Wake:
             state: ``ti.ndarray`` ``(B, 13)`` boat states.
             sub: ``ti.ndarray`` ``(B, 2T, 12)`` submerged triangles.
             nsub: ``ti.ndarray`` ``(B,)`` int32 rows used in ``sub``.
+            maps: False: advance the particles only (the maps keep their
+                last values until :meth:`rebuild_maps`).
         """
         t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,))
         dt = float(dt)
@@ -415,46 +438,55 @@ class Wake:
         self._t_host = expected if advance else t.copy()
         if not self._active:
             return
-        wg.step_kernel(
-            state,
-            sub,
-            nsub,
-            self._P,
-            self._tev,
-            self._stage,
-            self._pyr,
-            self._bfl,
-            self._bint,
-            self._wint,
-            self._wtime,
-            self._par,
+        particles = (
+            state, sub, nsub, self._P, self._tev, self._stage, self._pyr, self._bfl,
+            self._bint, self._wint, self._wtime, self._par,
+        )  # fmt: skip
+        if not maps:
+            wg.step_kernel(*particles, dt, advance, self._levels, self._serial_step)
+            return
+        buf = self._buffers
+        wm.step_map_kernel(
+            *particles,
+            self._X,
+            buf["acc"],
+            buf["tiles"],
+            buf["bins"],
+            buf["sorted"],
+            self._lut,
+            self.maps,
+            self.meta,
             dt,
             advance,
             self._levels,
+            self._exact,
+            self._serial_step,
+            buf["serial"],
         )
-        self.rebuild_maps(state)
 
     def rebuild_maps(self, state) -> None:
         """Rebuild every boat's map around ``state`` at the current world times."""
-        self._build(state, self._acc, self._tiles, self.maps, self.meta, self._par)
+        self._build(state, self._buffers, self.maps, self.meta, self._par)
 
-    def _build(self, state, acc, tiles, maps, meta, par) -> None:
+    def _build(self, state, buf, maps, meta, par) -> None:
         """One map-kernel launch into ``maps`` / ``meta`` (M = their size)."""
         wm.map_kernel(
             state,
             self._P,
             self._X,
-            self._xn,
-            self._wboat,
+            self._wint,
             self._wtime,
             self._bint,
-            acc,
-            tiles,
+            buf["acc"],
+            buf["tiles"],
+            buf["bins"],
+            buf["sorted"],
             self._lut,
             maps,
             meta,
             par,
             self._exact,
+            buf["serial"],
         )
 
     def view(self, state):
@@ -472,14 +504,11 @@ class Wake:
             return self.maps, self.meta
         if self._view is None:
             m = cfg.map_resolution
-            acc, tiles = self._filter_buffers(m)
-            par = ti.ndarray(backend.real(), (wg.NPAR,))
             self._view = {
                 "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
-                "acc": acc,
-                "tiles": tiles,
-                "par": par,
+                "buf": self._filter_buffers(m),
+                "par": ti.ndarray(backend.real(), (wg.NPAR,)),
             }
         v = self._view
         par = self._par_np.copy()
@@ -487,7 +516,7 @@ class Wake:
         v["par"].from_numpy(par.astype(backend.real_np()))
         if isinstance(state, np.ndarray):
             state = np.ascontiguousarray(state, dtype=backend.real_np())
-        self._build(state, v["acc"], v["tiles"], v["maps"], v["meta"], v["par"])
+        self._build(state, v["buf"], v["maps"], v["meta"], v["par"])
         return v["maps"], v["meta"]
 
     def reset(self, worlds=None) -> None:

@@ -46,7 +46,7 @@ import taichi as ti
 
 from boat_gym.water import wake_particles as wp
 
-__all__ = ["NC", "generate", "step_kernel"]
+__all__ = ["NC", "generate", "step_passes", "step_kernel"]
 
 # pyramid channels
 C_E, C_N, C_NB, C_DX, C_DY, C_U, C_SX, C_SY, C_DEPTH, C_DIRECT, C_COV = range(11)
@@ -121,8 +121,10 @@ def generate(
     par: ti.template(),
     dt: float,
     levels: ti.template(),
+    serial: ti.template(),
 ):
-    """All generator passes (silhouette .. emission) for every boat."""
+    """All generator passes (silhouette .. emission) for every boat
+    (``serial``: every pass on the calling thread)."""
     nb = pyr.shape[0]
     s = pyr.shape[2]
     r = par[PAR_R]
@@ -133,12 +135,13 @@ def generate(
     emit0 = ti.cast(par[PAR_EMIT0], ti.i32)
     emax = ti.cast(par[PAR_EMAX], ti.i32)
     # --- clear level 0
+    ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
         for ch in ti.static(range(NC)):
             pyr[b, 0, i, j, ch] = 0.0
         pyr[b, 0, i, j, C_DEPTH] = wp.T_INF
     # --- frame, silhouette and wave effects (serial per boat: deterministic sums)
-    ti.loop_config(block_dim=1)
+    ti.loop_config(serialize=serial, block_dim=1)
     for b in range(nb):
         qw = state[b, 3]
         qx = state[b, 4]
@@ -198,6 +201,7 @@ def generate(
             else:
                 pyr[b, 0, ic, jc, C_E] += e
     # --- closing: a gap texel between two covered opposite neighbours is inside
+    ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
         inside = pyr[b, 0, i, j, C_COV]
         if inside == 0.0 and 0 < i < s - 1 and 0 < j < s - 1:
@@ -209,6 +213,7 @@ def generate(
                     inside = 1.0
         pyr[b, 0, i, j, C_U] = inside
     # --- boundary and its directions
+    ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
         if pyr[b, 0, i, j, C_U] == 0.0:
             d = ti.math.vec2(0.0)
@@ -231,6 +236,7 @@ def generate(
                 pyr[b, 0, i, j, C_DY] = d[1]
     # --- pyramid down: level k from level k - 1
     for k in ti.static(range(1, levels + 1)):
+        ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, s >> k, s >> k):
             e = 0.0
             nbd = 0.0
@@ -254,6 +260,7 @@ def generate(
             pyr[b, dst[0], dst[1], j, C_DX] = dsum[0]
             pyr[b, dst[0], dst[1], j, C_DY] = dsum[1]
     # --- pyramid up: the top keeps its total, then level k from level k + 1
+    ti.loop_config(serialize=serial)
     for b in range(nb):
         top = _level_index(levels, 0, s)
         nbt = pyr[b, top[0], top[1], 0, C_NB]
@@ -267,6 +274,7 @@ def generate(
         pyr[b, top[0], top[1], 0, C_SY] = sy
     for kk in ti.static(range(levels)):
         k = levels - 1 - kk
+        ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, s >> k, s >> k):
             me = _level_index(k, i, s)
             nbp = pyr[b, me[0], me[1], j, C_NB]
@@ -290,6 +298,7 @@ def generate(
             pyr[b, me[0], me[1], j, C_SX] = sx
             pyr[b, me[0], me[1], j, C_SY] = sy
     # --- final (smoothed, unit) boundary directions, local frame
+    ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
         if pyr[b, 0, i, j, C_NB] > 0.0:
             sm = ti.math.vec2(pyr[b, 0, i, j, C_SX], pyr[b, 0, i, j, C_SY])
@@ -298,7 +307,7 @@ def generate(
                 pyr[b, 0, i, j, C_DX] = sm[0]
                 pyr[b, 0, i, j, C_DY] = sm[1]
     # --- emission (serial per boat: deterministic order and count)
-    ti.loop_config(block_dim=1)
+    ti.loop_config(serialize=serial, block_dim=1)
     for b in range(nb):
         w = bint[b, wp.B_WORLD]
         t = ti.cast(wtime[w], ti.f32)
@@ -366,6 +375,61 @@ def generate(
         bint[b, wp.B_NEMIT] = cnt
 
 
+@ti.func
+def step_passes(
+    state: ti.template(),
+    sub: ti.template(),
+    nsub: ti.template(),
+    P: ti.template(),
+    tev: ti.template(),
+    stage: ti.template(),
+    pyr: ti.template(),
+    bfl: ti.template(),
+    bint: ti.template(),
+    wint: ti.template(),
+    wtime: ti.template(),
+    par: ti.template(),
+    dt: ti.f64,
+    advance: ti.i32,
+    levels: ti.template(),
+    serial: ti.template(),
+):
+    """One wake step for every world and boat: advance the world times (when
+    ``advance``), split / cull, generate, commit (levels = log2 S; ``serial``:
+    every pass on the calling thread, for small batches on the CPU)."""
+    ti.loop_config(serialize=serial)
+    for w in range(wtime.shape[0]):
+        if advance != 0:
+            wtime[w] += dt
+    wp.split_passes(
+        P,
+        tev,
+        stage,
+        wint,
+        wtime,
+        ti.cast(par[PAR_SPLITCAP], ti.i32),
+        par[PAR_R],
+        par[PAR_C],
+        par[PAR_AMIN],
+        par[PAR_INVTAU],
+        ti.cast(par[PAR_KEEPWEAK], ti.i32),
+        serial,
+    )
+    generate(
+        state, sub, nsub, pyr, bfl, stage, bint, wtime, par, ti.cast(dt, ti.f32), levels, serial
+    )
+    wp.commit(
+        P,
+        tev,
+        stage,
+        wint,
+        bint,
+        ti.cast(par[PAR_EMIT0], ti.i32),
+        ti.cast(par[PAR_EMAX], ti.i32),
+        serial,
+    )
+
+
 @ti.kernel
 def step_kernel(
     state: ti.types.ndarray(ndim=2),
@@ -383,32 +447,10 @@ def step_kernel(
     dt: ti.f64,
     advance: ti.i32,
     levels: ti.template(),
+    serial: ti.template(),
 ):
-    """One wake step for every world and boat: advance the world times (when
-    ``advance``), split / cull, generate, commit (levels = log2 S)."""
-    for w in range(wtime.shape[0]):
-        if advance != 0:
-            wtime[w] += dt
-    wp.split_passes(
-        P,
-        tev,
-        stage,
-        wint,
-        wtime,
-        ti.cast(par[PAR_SPLITCAP], ti.i32),
-        par[PAR_R],
-        par[PAR_C],
-        par[PAR_AMIN],
-        par[PAR_INVTAU],
-        ti.cast(par[PAR_KEEPWEAK], ti.i32),
-    )
-    generate(state, sub, nsub, pyr, bfl, stage, bint, wtime, par, ti.cast(dt, ti.f32), levels)
-    wp.commit(
-        P,
-        tev,
-        stage,
-        wint,
-        bint,
-        ti.cast(par[PAR_EMIT0], ti.i32),
-        ti.cast(par[PAR_EMAX], ti.i32),
+    """:func:`step_passes` alone (the particles, no maps)."""
+    step_passes(
+        state, sub, nsub, P, tev, stage, pyr, bfl, bint, wint, wtime, par, dt, advance, levels,
+        serial,
     )

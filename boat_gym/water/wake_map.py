@@ -36,7 +36,7 @@ import taichi as ti
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_particles as wp
 
-__all__ = ["NQ", "TILE", "FIX", "build_lut", "build_maps", "map_kernel"]
+__all__ = ["NQ", "TILE", "FIX", "build_lut", "build_maps", "map_kernel", "step_map_kernel"]
 
 #: radial table entries (q = |p|^2 / r^2 in [0, 1])
 NQ = 1024
@@ -47,12 +47,16 @@ FIX = float(2**32)
 
 
 def build_lut(radius: float, cell: float, halo: int) -> np.ndarray:
-    """Tables for the map kernel, ``(NQ + 1 + (2 halo + 1)^2, 3)`` float64.
+    """Tables for the map kernel, ``(NQ + 1 + (2 halo + 1)^2, 4)`` float64.
 
-    Rows ``0..NQ``: ``[D, G, 0]`` per unit amplitude at q = k / NQ, with
-    D = (cos(pi sqrt q) + 1) / 2 and G = h / |p| (so H = G p, in 1/m).
-    Rows ``NQ + 1 + (di + halo) (2 halo + 1) + (dj + halo)``: eqs. 3.5 / 3.6
-    ``[D, Hx, Hy]`` per unit amplitude at the offset ``(di, dj) cell``.
+    Rows ``0..NQ`` (footprint filter): ``[D_k, D_{k+1} - D_k, G_k, G_{k+1} -
+    G_k]`` per unit amplitude at q = k / NQ, with D = (cos(pi sqrt q) + 1) / 2
+    and G = h / |p| (so H = G p, in 1/m); linear interpolation at
+    q = (k + f) / NQ is ``D_k + f dD_k``, and the last row (q = 1, the
+    kernel's edge) is all zero.
+    Rows ``NQ + 1 + (di + halo) (2 halo + 1) + (dj + halo)`` (exact filter):
+    eqs. 3.5 / 3.6 ``[D, Hx, Hy, 0]`` per unit amplitude at the offset
+    ``(di, dj) cell``.
     """
     q = np.arange(NQ + 1) / NQ
     sq = np.sqrt(q)
@@ -63,42 +67,22 @@ def build_lut(radius: float, cell: float, halo: int) -> np.ndarray:
             -math.sqrt(2.0) / 2.0 * np.sin(np.pi * sq) * (np.cos(np.pi * sq) + 1.0) / (radius * sq),
             -math.sqrt(2.0) * np.pi / radius,
         )
-    radial = np.stack([d, g, np.zeros_like(d)], axis=1)
+    radial = np.zeros((NQ + 1, 4))
+    radial[:, 0] = d
+    radial[:, 2] = g
+    radial[:-1, 1] = np.diff(d)
+    radial[:-1, 3] = np.diff(g)
+    radial[-1] = 0.0
     k = np.arange(-halo, halo + 1)
     off = np.stack(np.meshgrid(k, k, indexing="ij"), axis=-1).reshape(-1, 2) * cell
-    window = wp.particle_displacement(off, 1.0, radius)
+    window = np.zeros((off.shape[0], 4))
+    window[:, :3] = wp.particle_displacement(off, 1.0, radius)
     return np.concatenate([radial, window], axis=0)
 
 
 @ti.func
 def _fix(x: float) -> ti.i64:
     return ti.cast(ti.round(x * FIX), ti.i64)
-
-
-@ti.func
-def _tap(
-    maps: ti.template(),
-    lut: ti.template(),
-    b: ti.i32,
-    i: ti.i32,
-    j: ti.i32,
-    px: float,
-    py: float,
-    a: float,
-    inv_r2: float,
-):
-    """Add one particle's eqs. 3.5 / 3.6 at offset (px, py) m to texel (i, j)
-    (plain read-modify-write: the caller owns the texel)."""
-    q = (px * px + py * py) * inv_r2
-    if q < 1.0:
-        f = q * NQ
-        k = ti.cast(f, ti.i32)
-        fr = f - k
-        dd = lut[k, 0] + fr * (lut[k + 1, 0] - lut[k, 0])
-        gg = a * (lut[k, 1] + fr * (lut[k + 1, 1] - lut[k, 1]))
-        maps[b, i, j, 0] = maps[b, i, j, 0] + a * dd
-        maps[b, i, j, 1] = maps[b, i, j, 1] + gg * px
-        maps[b, i, j, 2] = maps[b, i, j, 2] + gg * py
 
 
 @ti.func
@@ -109,23 +93,32 @@ def _anchor(state: ti.template(), b: ti.i32, cell: float):
 
 
 @ti.func
+def _bin_grid(m: ti.i32, halo: ti.i32) -> ti.i32:
+    """Bins per side of the footprint filter's particle grid for M = m maps."""
+    return m + 2 * (halo + 1)
+
+
+@ti.func
 def build_maps(
     state: ti.template(),
     P: ti.template(),
     X: ti.template(),
-    xn: ti.template(),
-    wboat: ti.template(),
+    wint: ti.template(),
     wtime: ti.template(),
     bint: ti.template(),
     acc: ti.template(),
     tiles: ti.template(),
+    bins: ti.template(),
+    sorted_: ti.template(),
     lut: ti.template(),
     maps: ti.template(),
     meta: ti.template(),
     par: ti.template(),
     exact: ti.template(),
+    serial: ti.template(),
 ):
-    """Rebuild every boat's map at its world's time."""
+    """Rebuild every boat's map at its world's time (``serial``: every pass on
+    the calling thread, for small batches)."""
     nb = maps.shape[0]
     m = maps.shape[1]
     cell = par[wg.PAR_CELL]
@@ -133,13 +126,13 @@ def build_maps(
     c = par[wg.PAR_C]
     inv_tau = par[wg.PAR_INVTAU]
     active = par[wg.PAR_ACTIVE]
-    nband = ti.cast(par[wg.PAR_BANDS], ti.i32)
     rr = r / cell
     inv_r2 = 1.0 / (r * r)
     cap = P.shape[1]
     # texel i's centre is the anchor + (i - cen) cell
     mh = m // 2
     cen = 0.5 * m - 0.5
+    ti.loop_config(serialize=serial)
     for b in range(nb):
         meta[b, 0] = (ti.floor(state[b, 0] / cell) - 0.5 * m) * cell
         meta[b, 1] = (ti.floor(state[b, 1] / cell) - 0.5 * m) * cell
@@ -150,11 +143,12 @@ def build_maps(
     # world of one boat keeps only the particles that reach its map (the
     # others add nothing to any of its texels)
     reach = (0.5 * m + 1.0) * cell + r
+    ti.loop_config(serialize=serial, block_dim=1)
     for w in range(P.shape[0]):
         nlive = 0
         if active > 0.0:
             t = ti.cast(wtime[w], ti.f32)
-            wb = wboat[w]
+            wb = wint[w, wp.W_BOAT]
             cx = 0.0
             cy = 0.0
             if wb >= 0:
@@ -163,47 +157,92 @@ def build_maps(
                 if P[w, s, wp.P_A] != 0.0:
                     x = wp.position(P, w, s, t, c)
                     if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
-                        X[w, nlive, 0] = x[0]
-                        X[w, nlive, 1] = x[1]
-                        X[w, nlive, 2] = wp.amplitude(P, w, s, t, inv_tau)
+                        X[w, 0, nlive] = x[0]
+                        X[w, 1, nlive] = x[1]
+                        X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
                         nlive += 1
-        xn[w] = nlive
-    for b, i, j in ti.ndrange(nb, m, m):
-        for ch in ti.static(range(4)):
-            maps[b, i, j, ch] = 0.0
+        wint[w, wp.W_XN] = nlive
     if ti.static(not exact):
-        # each (boat, band of rows) is one thread that owns its texels: no
-        # atomics, and every texel sums its particles in slot order
-        bh = (m + nband - 1) // nband
-        ti.loop_config(block_dim=1)
-        for b, band in ti.ndrange(nb, nband):
+        # footprint filter, gathered: each boat sorts the particles that reach
+        # its map into a grid of texel-sized bins (bin (bi, bj) holds the
+        # particles nearest texel (bi - g, bj - g), g = halo + 1; counting
+        # sort, stable: slot order within a bin), then every texel sums the
+        # particles of the bins that can lie within r of its centre, row of
+        # bins by row of bins (each row's bins are contiguous in the sorted
+        # list). Every texel sums its particles in the same order in every
+        # map of this grid (window or full map), and each (particle, texel)
+        # term is the scatter form's: px = (i - cen) cell - rx.
+        halo = ti.cast(ti.ceil(rr - 1e-6), ti.i32)
+        g = halo + 1
+        ng = _bin_grid(m, halo)
+        nbins = ng * ng
+        ti.loop_config(serialize=serial, block_dim=1)
+        for b in range(nb):
             w = bint[b, wp.B_WORLD]
-            r0 = band * bh
-            r1 = ti.min(r0 + bh, m) - 1
             ax, ay = _anchor(state, b, cell)
-            for s in range(xn[w]):
-                a = X[w, s, 2]
-                if a != 0.0:
-                    # offsets from the boat's anchor texel, the same in every
-                    # map of this grid (the hull windows' texels equal the full
-                    # map's bit for bit); the texel set is decided by q < 1
-                    # alone, the index ranges only bound it (one texel wider)
-                    rx = X[w, s, 0] - ax
-                    ry = X[w, s, 1] - ay
-                    u = rx / cell + cen
-                    v = ry / cell + cen
-                    if u + rr >= r0 and u - rr <= r1 and v + rr >= 0.0 and v - rr <= m - 1:
-                        i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32) - 1, r0)
-                        i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32) + 1, r1)
-                        for i in range(i0, i1 + 1):
-                            px = (i - cen) * cell - rx
-                            du = px / cell
-                            half = ti.sqrt(ti.max(rr * rr - du * du, 0.0))
-                            j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
-                            j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
-                            for j in range(j0, j1 + 1):
-                                _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
+            for k in range(nbins + 1):
+                bins[b, k, 0] = 0
+            n = wint[w, wp.W_XN]
+            # pass 1: bin of each particle (-1: reaches no texel), counts
+            for s in range(n):
+                bu = ti.cast(ti.floor((X[w, 0, s] - ax) / cell + cen + 0.5), ti.i32) + g
+                bv = ti.cast(ti.floor((X[w, 1, s] - ay) / cell + cen + 0.5), ti.i32) + g
+                k = -1
+                if 0 <= bu < ng and 0 <= bv < ng and X[w, 2, s] != 0.0:
+                    k = bu * ng + bv
+                    bins[b, k + 1, 0] += 1
+                bins[b, s, 1] = k
+            # pass 2: bin starts (bins[b, k, 0] = first entry of bin k)
+            for k in range(nbins):
+                bins[b, k + 1, 0] += bins[b, k, 0]
+            for k in range(nbins):
+                bins[b, k, 2] = bins[b, k, 0]
+            # pass 3: scatter (rx, ry, a) in slot order
+            for s in range(n):
+                k = bins[b, s, 1]
+                if k >= 0:
+                    d = bins[b, k, 2]
+                    bins[b, k, 2] = d + 1
+                    sorted_[b, 0, d] = X[w, 0, s] - ax
+                    sorted_[b, 1, d] = X[w, 1, s] - ay
+                    sorted_[b, 2, d] = X[w, 2, s]
+        ti.loop_config(serialize=serial)
+        for b, i, j in ti.ndrange(nb, m, m):
+            dz = 0.0
+            dx = 0.0
+            dy = 0.0
+            xi = (i - cen) * cell
+            yj = (j - cen) * cell
+            for di in range(-g, g + 1):
+                # nearest distance (texels) from texel i's centre to bin row i + di
+                du = ti.max(ti.abs(di) - 0.5, 0.0)
+                if du < rr + 1e-3:
+                    hw = ti.cast(ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32)
+                    row = (i + di + g) * ng
+                    k0 = bins[b, row + ti.max(j - hw + g, 0), 0]
+                    k1 = bins[b, row + ti.min(j + hw + g, ng - 1) + 1, 0]
+                    for k in range(k0, k1):
+                        px = xi - sorted_[b, 0, k]
+                        py = yj - sorted_[b, 1, k]
+                        # branch-free: q >= 1 reads the table's last row,
+                        # D = G = 0 (the kernel's edge), and adds exactly 0
+                        f = ti.min((px * px + py * py) * inv_r2, 1.0) * NQ
+                        kq = ti.cast(f, ti.i32)
+                        fr = f - kq
+                        a = sorted_[b, 2, k]
+                        dd = lut[kq, 0] + fr * lut[kq, 1]
+                        gg = a * (lut[kq, 2] + fr * lut[kq, 3])
+                        dz += a * dd
+                        dx += gg * px
+                        dy += gg * py
+            maps[b, i, j, 0] = dz
+            maps[b, i, j, 1] = dx
+            maps[b, i, j, 2] = dy
+            maps[b, i, j, 3] = 0.0
     else:
+        for b, i, j in ti.ndrange(nb, m, m):
+            for ch in ti.static(range(4)):
+                maps[b, i, j, ch] = 0.0
         halo = (acc.shape[1] - m) // 2
         mt = tiles.shape[1]
         for b, i, j in ti.ndrange(nb, acc.shape[1], acc.shape[2]):
@@ -213,14 +252,14 @@ def build_maps(
         for b, s in ti.ndrange(nb, cap):
             w = bint[b, wp.B_WORLD]
             a = 0.0
-            if s < xn[w]:
-                a = X[w, s, 2]
+            if s < wint[w, wp.W_XN]:
+                a = X[w, 2, s]
             if a != 0.0:
                 ax, ay = _anchor(state, b, cell)
                 # split into the whole texels and the fraction from the anchor,
                 # so the fraction is the same in every map of this grid
-                bu = (X[w, s, 0] - ax) / cell + (cen - mh)
-                bv = (X[w, s, 1] - ay) / cell + (cen - mh)
+                bu = (X[w, 0, s] - ax) / cell + (cen - mh)
+                bv = (X[w, 1, s] - ay) / cell + (cen - mh)
                 fbu = ti.floor(bu)
                 fbv = ti.floor(bv)
                 u = bu + mh
@@ -269,17 +308,64 @@ def map_kernel(
     state: ti.types.ndarray(ndim=2),
     P: ti.types.ndarray(ndim=3),
     X: ti.types.ndarray(ndim=3),
-    xn: ti.types.ndarray(dtype=ti.i32, ndim=1),
-    wboat: ti.types.ndarray(dtype=ti.i32, ndim=1),
+    wint: ti.types.ndarray(dtype=ti.i32, ndim=2),
     wtime: ti.types.ndarray(ndim=1),
     bint: ti.types.ndarray(ndim=2),
     acc: ti.types.ndarray(dtype=ti.i64, ndim=4),
     tiles: ti.types.ndarray(dtype=ti.i32, ndim=3),
+    bins: ti.types.ndarray(dtype=ti.i32, ndim=3),
+    sorted_: ti.types.ndarray(ndim=3),
     lut: ti.types.ndarray(ndim=2),
     maps: ti.types.ndarray(ndim=4),
     meta: ti.types.ndarray(ndim=2),
     par: ti.types.ndarray(ndim=1),
     exact: ti.template(),
+    serial: ti.template(),
 ):
-    """Rebuild every boat's map (``exact``: the windowed-convolution filter)."""
-    build_maps(state, P, X, xn, wboat, wtime, bint, acc, tiles, lut, maps, meta, par, exact)
+    """Rebuild every boat's map (``exact``: the windowed-convolution filter;
+    ``serial``: on the calling thread)."""
+    build_maps(
+        state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
+        exact, serial,
+    )
+
+
+@ti.kernel
+def step_map_kernel(
+    state: ti.types.ndarray(ndim=2),
+    sub: ti.types.ndarray(ndim=3),
+    nsub: ti.types.ndarray(ndim=1),
+    P: ti.types.ndarray(ndim=3),
+    tev: ti.types.ndarray(ndim=2),
+    stage: ti.types.ndarray(ndim=3),
+    pyr: ti.types.ndarray(ndim=5),
+    bfl: ti.types.ndarray(ndim=2),
+    bint: ti.types.ndarray(ndim=2),
+    wint: ti.types.ndarray(dtype=ti.i32, ndim=2),
+    wtime: ti.types.ndarray(ndim=1),
+    par: ti.types.ndarray(ndim=1),
+    X: ti.types.ndarray(ndim=3),
+    acc: ti.types.ndarray(dtype=ti.i64, ndim=4),
+    tiles: ti.types.ndarray(dtype=ti.i32, ndim=3),
+    bins: ti.types.ndarray(dtype=ti.i32, ndim=3),
+    sorted_: ti.types.ndarray(ndim=3),
+    lut: ti.types.ndarray(ndim=2),
+    maps: ti.types.ndarray(ndim=4),
+    meta: ti.types.ndarray(ndim=2),
+    dt: ti.f64,
+    advance: ti.i32,
+    levels: ti.template(),
+    exact: ti.template(),
+    serial_step: ti.template(),
+    serial_map: ti.template(),
+):
+    """A whole wake step in one launch: :func:`wake_generator.step_passes`
+    (particles), then :func:`build_maps` (maps)."""
+    wg.step_passes(
+        state, sub, nsub, P, tev, stage, pyr, bfl, bint, wint, wtime, par, dt, advance, levels,
+        serial_step,
+    )
+    build_maps(
+        state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
+        exact, serial_map,
+    )

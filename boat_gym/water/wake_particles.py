@@ -82,10 +82,12 @@ ISOTROPIC = 2.0 * math.pi - 1e-3
 #: stands for +inf in f32 kernels (times, s)
 T_INF = 1e30
 
-# per-world integer counters: wint[w, :]
-W_HEAD, W_LIVE, W_NSPLIT, W_NEW = range(4)
+# per-world integers: wint[w, :]: ring head, live particles, split children and
+# new particles this step, particles kept for the map, the boat of a one-boat
+# world (-1: several boats; set once)
+W_HEAD, W_LIVE, W_NSPLIT, W_NEW, W_XN, W_BOAT = range(6)
 #: first column of wint's per-chunk children counts (then nch due counts)
-W_CHUNK0 = 4
+W_CHUNK0 = 6
 # per-boat integer rows: bint[b, :]
 B_WORLD, B_RANK, B_NEMIT, B_OFFSET = range(4)
 
@@ -323,6 +325,7 @@ def split_passes(
     a_min: float,
     inv_tau: float,
     keep: ti.i32,
+    serial: ti.template(),
 ):
     """Find the particles due at each world's time, write their children to the
     split region S[w, 0 : nsplit] and free their slots (3 passes; pass 3 visits
@@ -331,7 +334,7 @@ def split_passes(
     cap = P.shape[1]
     nch = (cap + CHUNK - 1) // CHUNK
     # pass 1: children per chunk (serial inside a chunk: deterministic order)
-    ti.loop_config(block_dim=1)
+    ti.loop_config(serialize=serial, block_dim=1)
     for w, ch in ti.ndrange(nw, nch):
         t = ti.cast(wtime[w], ti.f32)
         cnt = 0
@@ -343,6 +346,7 @@ def split_passes(
         wint[w, W_CHUNK0 + ch] = cnt
         wint[w, W_CHUNK0 + nch + ch] = due
     # pass 2: exclusive prefix sums over the chunks of each world
+    ti.loop_config(serialize=serial)
     for w in range(nw):
         acc = 0
         for ch in range(nch):
@@ -351,7 +355,7 @@ def split_passes(
             acc += n
         wint[w, W_NSPLIT] = 0
     # pass 3: write children (a parent whose children do not fit waits)
-    ti.loop_config(block_dim=1)
+    ti.loop_config(serialize=serial, block_dim=1)
     for w, ch in ti.ndrange(nw, nch):
         t = ti.cast(wtime[w], ti.f32)
         k = wint[w, W_CHUNK0 + ch]
@@ -405,6 +409,7 @@ def commit(
     bint: ti.template(),
     emit0: ti.i32,
     emax: ti.i32,
+    serial: ti.template(),
 ):
     """Copy this step's new particles from the staging buffer S into the rings.
 
@@ -416,6 +421,7 @@ def commit(
     cap = P.shape[1]
     nb = bint.shape[0]
     # offsets of each boat's emission within its world's batch (boat order)
+    ti.loop_config(serialize=serial)
     for w in range(nw):
         acc = wint[w, W_NSPLIT]
         for b in range(nb):
@@ -423,13 +429,16 @@ def commit(
                 bint[b, B_OFFSET] = acc
                 acc += bint[b, B_NEMIT]
         wint[w, W_NEW] = acc
+    ti.loop_config(serialize=serial)
     for w, k in ti.ndrange(nw, emit0):
         if k < wint[w, W_NSPLIT]:
             store(P, tev, S, wint, w, k, k)
+    ti.loop_config(serialize=serial)
     for b, j in ti.ndrange(nb, emax):
         if j < bint[b, B_NEMIT]:
             w = bint[b, B_WORLD]
             store(P, tev, S, wint, w, emit0 + bint[b, B_RANK] * emax + j, bint[b, B_OFFSET] + j)
+    ti.loop_config(serialize=serial)
     for w in range(nw):
         wint[w, W_HEAD] = (wint[w, W_HEAD] + wint[w, W_NEW]) % cap
 
