@@ -12,7 +12,13 @@ Figures:
   schedule (bucket per step, as in the thesis) at 100k live particles;
 - ``rl``: 64 worlds x 1 boat with ``WakeConfig.rl()`` after a warm-up run of
   boxes moving at 5 m/s; ``rl_hull_window``: the same with the per-step maps
-  cut to a 9 m hull window, as the envs do.
+  cut to a 9 m hull window, as the envs do;
+- ``phases``: per control step at N = 1, 16, 64, 256 worlds of one boat each
+  (``WakeConfig.rl(hull_window=9.0)``, as the envs use, after 100 warm-up
+  steps of boxes at 5 m/s): ``emission_split_ms`` (``Wake.step(...,
+  maps=False)``: split / cull, generation, commit), ``maps_ms``
+  (``Wake.rebuild_maps``) and ``step_ms`` (``Wake.step``: both in one launch),
+  medians, with the per-boat figures and the live particles per world.
 """
 
 import argparse
@@ -260,7 +266,61 @@ def main():
             "step_ms": median_ms(rl_step, runs),
             "map_ms": median_ms(lambda wk=wk, src=src: wk.rebuild_maps(src.state), runs),
         }
+    res["phases"] = bench_phases(runs, sizes=(1, 16, 64) if args.quick else (1, 16, 64, 256))
     print(json.dumps(res, indent=2))
+
+
+def bench_phases(runs, sizes=(1, 16, 64, 256), warmup=100):
+    """Per-phase medians of one control step (ms) at N one-boat worlds."""
+    from boat_gym.water.wake import Wake, WakeConfig
+
+    out = {}
+    for nw in sizes:
+        cfg = WakeConfig.rl(hull_window=9.0)
+        wk = Wake(nw, config=cfg)
+        src = Source([_BOX] * nw, boat_state(n=nw))
+        clock = {"t": 0.0}
+
+        def advance(maps=True, wk=wk, src=src, clock=clock):
+            clock["t"] += 0.1
+            wk.step(clock["t"], 0.1, src.state, src.sub, src.nsub, maps=maps)
+
+        for _ in range(warmup):
+            src.move((0.5, 0.0))
+            advance()
+        ti.sync()
+        reps = max(5, runs if nw <= 64 else runs // 2)
+        emit, maps, fused = [], [], []
+        for _ in range(reps):
+            src.move((0.5, 0.0))
+            ti.sync()
+            t0 = time.perf_counter()
+            advance(maps=False)
+            ti.sync()
+            t1 = time.perf_counter()
+            wk.rebuild_maps(src.state)
+            ti.sync()
+            t2 = time.perf_counter()
+            emit.append((t1 - t0) * 1e3)
+            maps.append((t2 - t1) * 1e3)
+            src.move((0.5, 0.0))
+            ti.sync()
+            t2 = time.perf_counter()
+            advance()
+            ti.sync()
+            fused.append((time.perf_counter() - t2) * 1e3)
+        e, m, f = (float(np.median(v)) for v in (emit, maps, fused))
+        out[f"N{nw}"] = {
+            "worlds": nw,
+            "live_per_world_mean": float(wk.num_particles.mean()),
+            "emission_split_ms": e,
+            "maps_ms": m,
+            "step_ms": f,
+            "step_per_boat_ms": f / nw,
+            "serial_step": bool(wk._serial_step),
+            "serial_maps": bool(wk._buffers["serial"]),
+        }
+    return out
 
 
 if __name__ == "__main__":

@@ -311,7 +311,7 @@ class Wake:
         self.maps = ti.ndarray(real, (nb, m, m, 4))
         self.meta = ti.ndarray(real, (nb, 4))
         self._P = ti.ndarray(real, (nw, cap, wp.NP))
-        self._tev = ti.ndarray(real, (nw, cap))
+        self._tev = ti.ndarray(real, (nw, cap + (cap + wp.BLOCK - 1) // wp.BLOCK))
         self._stage = ti.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
         self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
         self._bfl = ti.ndarray(real, (nb, wg.NF))
@@ -320,7 +320,7 @@ class Wake:
         # for a world of several boats): a numpy array on the CPU, which the
         # kernels update in place, so reading the live counts costs no copy
         counts = np.bincount(self.boat_world, minlength=nw)
-        wint = np.zeros((nw, wp.W_CHUNK0 + 2 * nch), dtype=np.int32)
+        wint = np.zeros((nw, wp.W_CHUNK0 + 2 * nch + 2 * nch * wp.CHUNK), dtype=np.int32)
         wint[:, wp.W_BOAT] = -1
         single = np.flatnonzero(counts[self.boat_world] == 1)
         wint[self.boat_world[single], wp.W_BOAT] = single

@@ -14,8 +14,11 @@ one row of ``P[w, s, :]`` (``NP`` floats):
     8     t_s    subdivision time, s (known at birth, spec 5.2)
     9     t_d    time its damped amplitude falls below the cull threshold, s
 
-and ``tev[w, s] = min(t_s, t_d)`` (+inf for a free slot), so that finding the
-particles due this step reads one float per slot. Radius r and speed c are
+and ``tev[w, s] = min(t_s, t_d)`` (+inf for a free slot); after the ``cap``
+slots, ``tev[w, cap + k]`` is a lower bound of the event times of the block of
+slots ``k BLOCK .. (k + 1) BLOCK - 1``, so that finding the particles due this
+step reads one float per block and one per slot only in the blocks with an
+event due. Radius r and speed c are
 the same for every particle of a :class:`~boat_gym.water.wake.Wake` (they are
 config values, passed to the kernels as scalars).
 
@@ -72,6 +75,8 @@ MAX_GENERATIONS = 4
 
 #: ring slots per chunk of the deterministic split scan
 CHUNK = 2048
+#: ring slots per block of the split scan's event-time bound (divides CHUNK)
+BLOCK = 64
 
 #: smallest dispersion angle of a directed particle, rad (a straight front)
 MIN_DISPERSION = 1e-3
@@ -86,7 +91,8 @@ T_INF = 1e30
 # new particles this step, particles kept for the map, the boat of a one-boat
 # world (-1: several boats; set once)
 W_HEAD, W_LIVE, W_NSPLIT, W_NEW, W_XN, W_BOAT = range(6)
-#: first column of wint's per-chunk children counts (then nch due counts)
+#: first column of wint's per-chunk children counts (then nch due counts, then
+#: the split scan's due list: (slot, children count) pairs, CHUNK per chunk)
 W_CHUNK0 = 6
 # per-boat integer rows: bint[b, :]
 B_WORLD, B_RANK, B_NEMIT, B_OFFSET = range(4)
@@ -328,21 +334,38 @@ def split_passes(
     serial: ti.template(),
 ):
     """Find the particles due at each world's time, write their children to the
-    split region S[w, 0 : nsplit] and free their slots (3 passes; pass 3 visits
-    only the chunks with particles due)."""
+    split region S[w, 0 : nsplit] and free their slots (3 passes).
+
+    Pass 1 reads only the blocks of ``BLOCK`` slots whose lower bound on the
+    event time (``tev[w, cap + block]``) is due, and lists each chunk's due
+    slots and their children counts in ``wint``; pass 3 visits only those."""
     nw = P.shape[0]
     cap = P.shape[1]
     nch = (cap + CHUNK - 1) // CHUNK
+    due0 = W_CHUNK0 + 2 * nch
     # pass 1: children per chunk (serial inside a chunk: deterministic order)
     ti.loop_config(serialize=serial, block_dim=1)
     for w, ch in ti.ndrange(nw, nch):
         t = ti.cast(wtime[w], ti.f32)
         cnt = 0
         due = 0
-        for s in range(ch * CHUNK, ti.min(cap, (ch + 1) * CHUNK)):
-            if tev[w, s] <= t:
-                cnt += ti.max(children_count(P, w, s, t, r, c, a_min, inv_tau, keep), 0)
-                due += 1
+        nblk = (cap + BLOCK - 1) // BLOCK
+        for blk in range(ch * (CHUNK // BLOCK), ti.min(nblk, (ch + 1) * (CHUNK // BLOCK))):
+            if tev[w, cap + blk] <= t:
+                # the block's next event time: its slots not due now (a due one
+                # that stays lowers it again in pass 3)
+                nxt = T_INF
+                for s in range(blk * BLOCK, ti.min(cap, (blk + 1) * BLOCK)):
+                    te = tev[w, s]
+                    if te <= t:
+                        n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
+                        wint[w, due0 + 2 * (ch * CHUNK + due)] = s
+                        wint[w, due0 + 2 * (ch * CHUNK + due) + 1] = n
+                        cnt += ti.max(n, 0)
+                        due += 1
+                    else:
+                        nxt = ti.min(nxt, te)
+                tev[w, cap + blk] = nxt
         wint[w, W_CHUNK0 + ch] = cnt
         wint[w, W_CHUNK0 + nch + ch] = due
     # pass 2: exclusive prefix sums over the chunks of each world
@@ -357,25 +380,30 @@ def split_passes(
     # pass 3: write children (a parent whose children do not fit waits)
     ti.loop_config(serialize=serial, block_dim=1)
     for w, ch in ti.ndrange(nw, nch):
-        t = ti.cast(wtime[w], ti.f32)
         k = wint[w, W_CHUNK0 + ch]
-        last = ti.min(cap, (ch + 1) * CHUNK)
-        if wint[w, W_CHUNK0 + nch + ch] == 0:
-            last = 0  # nothing due in this chunk
-        for s in range(ch * CHUNK, last):
-            if tev[w, s] <= t:
-                n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
-                if n < 0:
-                    # too weak to split: it stays, and splits no more
-                    P[w, s, P_TS] = T_INF
-                    tev[w, s] = P[w, s, P_TD]
-                elif k + n <= split_cap:
-                    if n > 0:
-                        write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
-                        ti.atomic_max(wint[w, W_NSPLIT], k + n)
-                    kill(P, tev, w, s)
-                    ti.atomic_sub(wint[w, W_LIVE], 1)
-                k += ti.max(n, 0)
+        for j in range(wint[w, W_CHUNK0 + nch + ch]):
+            s = wint[w, due0 + 2 * (ch * CHUNK + j)]
+            n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
+            if n < 0:
+                # too weak to split: it stays, and splits no more
+                P[w, s, P_TS] = T_INF
+                tev[w, s] = P[w, s, P_TD]
+                _lower_block(tev, w, s, cap)
+            elif k + n <= split_cap:
+                if n > 0:
+                    write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
+                    ti.atomic_max(wint[w, W_NSPLIT], k + n)
+                kill(P, tev, w, s)
+                ti.atomic_sub(wint[w, W_LIVE], 1)
+            else:
+                _lower_block(tev, w, s, cap)  # waits: due again next step
+            k += ti.max(n, 0)
+
+
+@ti.func
+def _lower_block(tev: ti.template(), w: ti.i32, s: ti.i32, cap: ti.i32):
+    """Keep slot s's event time within its block's lower bound."""
+    ti.atomic_min(tev[w, cap + s // BLOCK], tev[w, s])
 
 
 @ti.func
@@ -397,6 +425,7 @@ def store(
         for q in ti.static(range(NP)):
             P[w, slot, q] = S[w, src, q]
         tev[w, slot] = ti.min(S[w, src, P_TS], S[w, src, P_TD])
+        _lower_block(tev, w, slot, cap)
         ti.atomic_add(wint[w, W_LIVE], 1)
 
 
@@ -455,9 +484,10 @@ def reset_kernel(
 ):
     """Free every slot of the worlds w with mask[w] != 0; their time restarts
     at 0 and the maps of their boats read zero."""
-    for w, s in ti.ndrange(P.shape[0], P.shape[1]):
+    for w, s in ti.ndrange(P.shape[0], tev.shape[1]):
         if mask[w] != 0:
-            P[w, s, P_A] = 0.0
+            if s < P.shape[1]:
+                P[w, s, P_A] = 0.0
             tev[w, s] = T_INF
     for w in range(P.shape[0]):
         if mask[w] != 0:
@@ -496,5 +526,6 @@ def load_kernel(
             P, w, slot, o, d, src[k, 4], src[k, 5], src[k, 6], src[k, 7], r, c, a_min, inv_tau
         )
         tev[w, slot] = ti.min(P[w, slot, P_TS], P[w, slot, P_TD])
+        _lower_block(tev, w, slot, cap)
         wint[w, W_LIVE] += 1
     wint[w, W_HEAD] = (wint[w, W_HEAD] + n) % cap
