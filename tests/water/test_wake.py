@@ -371,3 +371,72 @@ def test_hull_window_maps_are_the_full_maps_texels(filt):
     np.testing.assert_array_equal(vmeta.to_numpy(), full.meta.to_numpy())
     # and without a window, view is the per-step map itself
     assert full.view(st)[0] is full.maps
+
+
+def _hull_wake(boat_world, steps, **cfg):
+    """Boxes at 5 m/s (one per boat) stepped through ``steps`` control steps;
+    boat 1 of a shared world runs 6 m abeam of boat 0."""
+    nb = len(boat_world)
+    wk = Wake(nb, boat_world=boat_world, config=WakeConfig.rl(**cfg))
+    states = boat_state(n=nb)
+    states[:, 0] = 10.0 * np.arange(nb)
+    states[1::2, 1] = 6.0
+    rows = [box_rows(states[b, 0], states[b, 1], 8.0, 3.0, 0.6, (5.0, 0, 0)) for b in range(nb)]
+    src = Source(rows, states)
+    for k in range(steps):
+        src.move((0.5, 0.0))
+        wk.step(0.1 * (k + 1), 0.1, src.state, src.sub, src.nsub)
+    return wk, src
+
+
+@pytest.mark.parametrize("window", [9.0, None])
+def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(window):
+    """After 40 steps of hull emission and splitting (hundreds to thousands of particles,
+    worlds of one and of two boats), every texel of every boat's map is eqs.
+    3.5 / 3.6 summed over all its world's particles at the texel centre (the
+    numpy reference ``Wake.displacement``), within the radial table's
+    interpolation error (relative 1e-5 per particle, well below f32 sums)."""
+    boat_world = [0, 0, 1]
+    wk, src = _hull_wake(boat_world, 40, hull_window=window)
+    maps, meta = wk.map_numpy()
+    m = wk.config.step_resolution
+    assert wk.num_particles.min() > 500
+    for b, w in enumerate(boat_world):
+        xy = texel_centres(meta[b], m).reshape(-1, 2)
+        want = wk.displacement(xy, world=w).reshape(m, m, 3)
+        scale = np.abs(want).max()
+        assert scale > 1e-3  # the boat's window holds wake
+        # the sum of |a| of the particles within r of a texel bounds the
+        # table's error; 2e-5 of the largest texel keeps a margin
+        np.testing.assert_allclose(maps[b, ..., :3], want, rtol=0, atol=2e-5 * scale + 1e-7)
+        assert np.all(maps[b, ..., 3] == 0.0)
+
+
+def test_split_scan_finds_every_due_particle_whatever_its_block():
+    """Particles whose split times are shuffled over the ring's blocks each
+    split into 3 exactly in the step that passes their split time (none is
+    skipped by the per-block event-time bound), and the blocks' bounds follow
+    the children written into the ring."""
+    rng = np.random.default_rng(7)
+    n = 600
+    r = 2.0
+    phi = 0.4
+    c = WakeConfig(radius=r).particle_speed
+    ts = 0.05 + 0.1 * rng.permutation(np.arange(n) % 10)  # mid-step split times, s
+    rows = np.zeros((n, 8))
+    ang = rng.uniform(0, 2 * np.pi, n)
+    rows[:, 0:2] = rng.uniform(-100, 100, (n, 2))
+    rows[:, 2], rows[:, 3] = np.cos(ang), np.sin(ang)
+    rows[:, 4] = r / (2 * phi) - c * ts  # l0 so that t_s = ts (t_b = 0)
+    rows[:, 6] = 0.05
+    rows[:, 7] = phi
+    wk = Wake(1, config=WakeConfig(capacity=4096, map_resolution=8, map_size=8.0, radius=r))
+    wk.add_particles(0, rows)
+    src = empty_source()
+    assert wk.num_particles[0] == n
+    for k in range(1, 11):
+        wk.step(0.1 * k, 0.1, src.state, src.sub, src.nsub)
+        # each split parent gives 3 children (the next generation is 2 s away)
+        assert wk.num_particles[0] == n + 2 * int(np.sum(ts <= 0.1 * k)), k
+    p = wk.particles()
+    assert np.allclose(p["dispersion"], phi / 3)
