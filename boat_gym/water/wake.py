@@ -6,14 +6,20 @@ their particles and see each other's wakes), emits particles from the
 submerged-triangle buffer the hull writes, advances / splits / culls them, and
 rebuilds one displacement map per boat, centred on the boat.
 
-One :meth:`Wake.step` = two kernel launches whatever the number of boats and
-worlds, with no host copy (the world times are kept on the device and only
-uploaded when they do not continue by ``dt``, e.g. after a reset):
+One :meth:`Wake.step` = one kernel launch (``wake_map.step_map_kernel``)
+whatever the number of boats and worlds, with no host copy (the world times
+are kept on the device and only uploaded when they do not continue by ``dt``,
+e.g. after a reset). Its passes:
 
-1. ``wake_generator.step_kernel``: split / cull the particles due (:mod:`wake_particles`),
-   generate this step's particles from the hulls (:mod:`wake_generator`),
-   commit both into the rings;
-2. ``wake_map.map_kernel``: rebuild the maps (:mod:`wake_map`).
+1. ``wake_generator.step_passes``: split / cull the particles due
+   (:mod:`wake_particles`), generate this step's particles from the hulls
+   (:mod:`wake_generator`), commit both into the rings;
+2. ``wake_map.build_maps``: rebuild the maps (:mod:`wake_map`).
+
+On the CPU, small batches run every pass on the calling thread (waking
+Taichi's thread pool for each of the ~40 passes costs more than it saves):
+the particle passes up to ``SERIAL_STEP_TEXELS`` silhouette texels in all,
+the map passes up to ``SERIAL_MAP_TEXELS`` map texels in all.
 
 Everything is deterministic: the same inputs give bit-identical particles and
 maps however the threads are scheduled.
@@ -50,9 +56,9 @@ _WEAK_SPLITS = ("keep", "drop")
 #: most texels of the filter radius r / cell
 MAX_HALO = 64
 #: map texels (all boats) up to which the map passes run on one thread
-SERIAL_MAP_TEXELS = 4096
+SERIAL_MAP_TEXELS = 2048
 #: silhouette texels (all boats) up to which the step kernel runs on one thread
-SERIAL_STEP_TEXELS = 4096
+SERIAL_STEP_TEXELS = 16384
 
 
 @dataclass(frozen=True)
@@ -355,10 +361,6 @@ class Wake:
         par[wg.PAR_CELL] = cfg.map_cell
         par[wg.PAR_KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
         par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
-        # footprint filter: (boat, band) threads, each scanning all the world's
-        # particles for its rows: as many as the CPU has cores (more would
-        # only repeat the scan), 16 on a GPU
-        par[wg.PAR_BANDS] = self._bands(m)
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
@@ -394,13 +396,6 @@ class Wake:
         if not backend.active().on_cpu:
             return False
         return self.num_boats * m * m <= SERIAL_MAP_TEXELS
-
-    def _bands(self, m: int) -> int:
-        """Footprint filter: (boat, band) threads, each scanning all the world's
-        particles for its rows: as many as the CPU has cores (more would only
-        repeat the scan), 16 on a GPU."""
-        threads = backend.cpu_threads() if backend.active().on_cpu else 16
-        return max(1, min(m // 8, -(-threads // self.num_boats)))
 
     # -- the contract ----------------------------------------------------------
 
@@ -466,9 +461,9 @@ class Wake:
 
     def rebuild_maps(self, state) -> None:
         """Rebuild every boat's map around ``state`` at the current world times."""
-        self._build(state, self._buffers, self.maps, self.meta, self._par)
+        self._build(state, self._buffers, self.maps, self.meta)
 
-    def _build(self, state, buf, maps, meta, par) -> None:
+    def _build(self, state, buf, maps, meta) -> None:
         """One map-kernel launch into ``maps`` / ``meta`` (M = their size)."""
         wm.map_kernel(
             state,
@@ -484,7 +479,7 @@ class Wake:
             self._lut,
             maps,
             meta,
-            par,
+            self._par,
             self._exact,
             buf["serial"],
         )
@@ -508,15 +503,11 @@ class Wake:
                 "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
                 "buf": self._filter_buffers(m),
-                "par": ti.ndarray(backend.real(), (wg.NPAR,)),
             }
         v = self._view
-        par = self._par_np.copy()
-        par[wg.PAR_BANDS] = self._bands(cfg.map_resolution)
-        v["par"].from_numpy(par.astype(backend.real_np()))
         if isinstance(state, np.ndarray):
             state = np.ascontiguousarray(state, dtype=backend.real_np())
-        self._build(state, v["buf"], v["maps"], v["meta"], v["par"])
+        self._build(state, v["buf"], v["maps"], v["meta"])
         return v["maps"], v["meta"]
 
     def reset(self, worlds=None) -> None:

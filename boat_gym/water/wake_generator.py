@@ -67,9 +67,8 @@ NF = 8
     PAR_EMAX,
     PAR_CELL,
     PAR_ACTIVE,
-    PAR_BANDS,
     PAR_KEEPWEAK,
-) = range(12)
+) = range(11)
 NPAR = 16
 
 #: half side of a triangle's silhouette footprint per sqrt(projected area):

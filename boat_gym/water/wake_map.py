@@ -7,15 +7,22 @@ same texels while the boat moves: no sampling jitter), channels
 (layout: ``boat_gym.water.surface``). Boat b's map holds every particle of
 its wake world, its own wake and other boats'.
 
-Two filters, both in one kernel:
+First, one pass per world evaluates each live particle's position and damped
+amplitude once, keeping (for a world of one boat) only those that can reach
+its map. Then one of two filters:
 
-* ``"footprint"`` (default): every particle adds eqs. 3.5 / 3.6 evaluated at
-  its exact position to the texels within r of it, so each texel holds the
-  exact analytic sum at its centre (up to a 1025-entry radial table in
-  q = |p|^2 / r^2 with linear interpolation, relative error < 1e-5).
-  Cost ~ particles in the map x pi (r / cell)^2. The map is cut into bands
-  of rows, one thread per (boat, band), each owning its texels: no atomics,
-  and each texel sums its particles in slot order (deterministic).
+* ``"footprint"`` (default): each texel holds eqs. 3.5 / 3.6 of every
+  particle within r of its centre, evaluated at the particle's exact position:
+  the exact analytic sum (up to a 1025-entry radial table in q = |p|^2 / r^2
+  with linear interpolation, relative error < 1e-5). Each boat sorts the
+  particles that reach its map into texel-sized bins (a stable counting
+  sort), and each texel gathers the particles of the bins that can lie within
+  r of it, one contiguous run of the sorted list per row of bins: the cost is
+  ~ 1.3 x the (particle, texel) pairs within r, whatever the number of
+  particles elsewhere in the world. One thread per texel, no atomics; a texel
+  sums its particles in a fixed order (bin rows, bins, slot order), the same
+  in every map of the grid (deterministic; windows equal the full map's
+  texels bit for bit).
 * ``"exact"``: the thesis's filter. Particles are splatted as points, their
   amplitude shared bilinearly by the 4 nearest texels (this keeps their
   centroid, cutting the position error from O(cell) to O(cell^2)); every texel
