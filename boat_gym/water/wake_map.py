@@ -183,6 +183,9 @@ def build_maps(
         g = halo + 1
         ng = _bin_grid(m, halo)
         nbins = ng * ng
+        # bin rows i + di with |di| - 1/2 < r / cell hold all the particles
+        # within r of texel row i
+        dmax = ti.cast(ti.floor(rr + 0.5 + 1e-3), ti.i32)
         ti.loop_config(serialize=serial, block_dim=1)
         for b in range(nb):
             w = bint[b, wp.B_WORLD]
@@ -213,6 +216,12 @@ def build_maps(
                     sorted_[b, 0, d] = X[w, 0, s] - ax
                     sorted_[b, 1, d] = X[w, 1, s] - ay
                     sorted_[b, 2, d] = X[w, 2, s]
+            # the half width (bins) of bin row i + di that can hold particles
+            # within r of texel i's centre: nearest distance |di| - 1/2 texels
+            for di in range(-g, g + 1):
+                du = ti.max(ti.abs(di) - 0.5, 0.0)
+                hw = ti.cast(ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32)
+                bins[b, di + g, 2] = hw
         ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, m, m):
             dz = 0.0
@@ -220,28 +229,25 @@ def build_maps(
             dy = 0.0
             xi = (i - cen) * cell
             yj = (j - cen) * cell
-            for di in range(-g, g + 1):
-                # nearest distance (texels) from texel i's centre to bin row i + di
-                du = ti.max(ti.abs(di) - 0.5, 0.0)
-                if du < rr + 1e-3:
-                    hw = ti.cast(ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32)
-                    row = (i + di + g) * ng
-                    k0 = bins[b, row + ti.max(j - hw + g, 0), 0]
-                    k1 = bins[b, row + ti.min(j + hw + g, ng - 1) + 1, 0]
-                    for k in range(k0, k1):
-                        px = xi - sorted_[b, 0, k]
-                        py = yj - sorted_[b, 1, k]
-                        # branch-free: q >= 1 reads the table's last row,
-                        # D = G = 0 (the kernel's edge), and adds exactly 0
-                        f = ti.min((px * px + py * py) * inv_r2, 1.0) * NQ
-                        kq = ti.cast(f, ti.i32)
-                        fr = f - kq
-                        a = sorted_[b, 2, k]
-                        dd = lut[kq, 0] + fr * lut[kq, 1]
-                        gg = a * (lut[kq, 2] + fr * lut[kq, 3])
-                        dz += a * dd
-                        dx += gg * px
-                        dy += gg * py
+            for di in range(-dmax, dmax + 1):
+                hw = bins[b, di + g, 2]
+                row = (i + di + g) * ng
+                k0 = bins[b, row + ti.max(j - hw + g, 0), 0]
+                k1 = bins[b, row + ti.min(j + hw + g, ng - 1) + 1, 0]
+                for k in range(k0, k1):
+                    px = xi - sorted_[b, 0, k]
+                    py = yj - sorted_[b, 1, k]
+                    # branch-free: q >= 1 reads the table's last row,
+                    # D = G = 0 (the kernel's edge), and adds exactly 0
+                    f = ti.min((px * px + py * py) * inv_r2, 1.0) * NQ
+                    kq = ti.cast(f, ti.i32)
+                    fr = f - kq
+                    a = sorted_[b, 2, k]
+                    dd = lut[kq, 0] + fr * lut[kq, 1]
+                    gg = a * (lut[kq, 2] + fr * lut[kq, 3])
+                    dz += a * dd
+                    dx += gg * px
+                    dy += gg * py
             maps[b, i, j, 0] = dz
             maps[b, i, j, 1] = dx
             maps[b, i, j, 2] = dy
