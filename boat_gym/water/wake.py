@@ -55,6 +55,9 @@ _FILTERS = ("footprint", "exact")
 _WEAK_SPLITS = ("keep", "drop")
 #: most texels of the filter radius r / cell
 MAX_HALO = 64
+#: filter radius (texels) above which the footprint filter scatters each
+#: particle to its texels instead of gathering each texel's particles
+SCATTER_HALO = 6
 #: map texels (all boats) up to which the map passes run on one thread
 SERIAL_MAP_TEXELS = 2048
 #: silhouette texels (all boats) up to which the step kernel runs on one thread
@@ -313,6 +316,9 @@ class Wake:
         emax = 2 * s * s
         emit0 = cfg.split_slots
         self._exact = cfg.filter == "exact"
+        # footprint filter: gathered per texel from texel bins, or scattered
+        # per particle when r spans many texels (few particles per texel)
+        self._scatter = cfg.filter == "footprint" and cfg.halo > SCATTER_HALO
 
         self.maps = ti.ndarray(real, (nb, m, m, 4))
         self.meta = ti.ndarray(real, (nb, 4))
@@ -361,6 +367,9 @@ class Wake:
         par[wg.PAR_CELL] = cfg.map_cell
         par[wg.PAR_KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
         par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
+        # the scattered footprint filter's (boat, band) threads: as many as
+        # the CPU has cores (more would only repeat the scan), 16 on a GPU
+        par[wg.PAR_THREADS] = backend.cpu_threads() if backend.active().on_cpu else 16
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
@@ -380,8 +389,9 @@ class Wake:
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
         ng = m + 2 * (halo + 1)
-        rows = 1 if self._exact else max(ng * ng + 1, self.config.capacity)
-        srt = 1 if self._exact else self.config.capacity
+        gather = not (self._exact or self._scatter)
+        rows = max(ng * ng + 1, self.config.capacity) if gather else 1
+        srt = self.config.capacity if gather else 1
         return {
             "acc": ti.ndarray(ti.i64, (nb, pad, pad, 1)),
             "tiles": ti.ndarray(ti.i32, (nb, mt, mt)),
@@ -455,6 +465,7 @@ class Wake:
             advance,
             self._levels,
             self._exact,
+            self._scatter,
             self._serial_step,
             buf["serial"],
         )
@@ -481,6 +492,7 @@ class Wake:
             meta,
             self._par,
             self._exact,
+            self._scatter,
             buf["serial"],
         )
 

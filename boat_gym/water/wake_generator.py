@@ -68,7 +68,8 @@ NF = 8
     PAR_CELL,
     PAR_ACTIVE,
     PAR_KEEPWEAK,
-) = range(11)
+    PAR_THREADS,
+) = range(12)
 NPAR = 16
 
 #: half side of a triangle's silhouette footprint per sqrt(projected area):

@@ -22,7 +22,12 @@ its map. Then one of two filters:
   particles elsewhere in the world. One thread per texel, no atomics; a texel
   sums its particles in a fixed order (bin rows, bins, slot order), the same
   in every map of the grid (deterministic; windows equal the full map's
-  texels bit for bit).
+  texels bit for bit). When r spans many texels (``Wake``'s
+  ``SCATTER_HALO``, e.g. the thesis's 0.2 m texels), texels hold few
+  particles each and visiting the bin rows would cost more than the sum:
+  then each particle is scattered to the texels within r of it instead, the
+  map cut into bands of rows, one thread per (boat, band), each owning its
+  texels and summing its particles in slot order.
 * ``"exact"``: the thesis's filter. Particles are splatted as points, their
   amplitude shared bilinearly by the 4 nearest texels (this keeps their
   centroid, cutting the position error from O(cell) to O(cell^2)); every texel
@@ -93,6 +98,34 @@ def _fix(x: float) -> ti.i64:
 
 
 @ti.func
+def _tap(
+    maps: ti.template(),
+    lut: ti.template(),
+    b: ti.i32,
+    i: ti.i32,
+    j: ti.i32,
+    px: float,
+    py: float,
+    a: float,
+    inv_r2: float,
+):
+    """Add one particle's eqs. 3.5 / 3.6 at offset (px, py) m to texel (i, j)
+    (plain read-modify-write: the caller owns the texel)."""
+    q = (px * px + py * py) * inv_r2
+    if q < 1.0:
+        f = q * NQ
+        k = ti.cast(f, ti.i32)
+        fr = f - k
+        dd = lut[k, 0] + fr * (lut[k + 1, 0] - lut[k, 0])
+        gg = a * (lut[k, 2] + fr * (lut[k + 1, 2] - lut[k, 2]))
+        maps[b, i, j, 0] = maps[b, i, j, 0] + a * dd
+        maps[b, i, j, 1] = maps[b, i, j, 1] + gg * px
+        maps[b, i, j, 2] = maps[b, i, j, 2] + gg * py
+
+
+
+
+@ti.func
 def _anchor(state: ti.template(), b: ti.i32, cell: float):
     """Boat b's anchor: the corner of the grid cell under its centre of mass,
     m; every map of boat b (whatever M) is centred on it."""
@@ -122,6 +155,7 @@ def build_maps(
     meta: ti.template(),
     par: ti.template(),
     exact: ti.template(),
+    scatter: ti.template(),
     serial: ti.template(),
 ):
     """Rebuild every boat's map at its world's time (``serial``: every pass on
@@ -169,7 +203,7 @@ def build_maps(
                         X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
                         nlive += 1
         wint[w, wp.W_XN] = nlive
-    if ti.static(not exact):
+    if ti.static(not exact and not scatter):
         # footprint filter, gathered: each boat sorts the particles that reach
         # its map into a grid of texel-sized bins (bin (bi, bj) holds the
         # particles nearest texel (bi - g, bj - g), g = halo + 1; counting
@@ -252,6 +286,44 @@ def build_maps(
             maps[b, i, j, 1] = dx
             maps[b, i, j, 2] = dy
             maps[b, i, j, 3] = 0.0
+    elif ti.static(not exact):
+        # footprint filter, scattered (few particles per texel: r spans many
+        # texels): each (boat, band of rows) is one thread that owns its
+        # texels: no atomics, and every texel sums its particles in slot order
+        ti.loop_config(serialize=serial)
+        for b, i, j in ti.ndrange(nb, m, m):
+            for ch in ti.static(range(4)):
+                maps[b, i, j, ch] = 0.0
+        nband = ti.max(1, ti.min(m // 8, (ti.cast(par[wg.PAR_THREADS], ti.i32) + nb - 1) // nb))
+        bh = (m + nband - 1) // nband
+        ti.loop_config(serialize=serial, block_dim=1)
+        for b, band in ti.ndrange(nb, nband):
+            w = bint[b, wp.B_WORLD]
+            r0 = band * bh
+            r1 = ti.min(r0 + bh, m) - 1
+            ax, ay = _anchor(state, b, cell)
+            for s in range(wint[w, wp.W_XN]):
+                a = X[w, 2, s]
+                if a != 0.0:
+                    # offsets from the boat's anchor texel, the same in every
+                    # map of this grid (the hull windows' texels equal the full
+                    # map's bit for bit); the texel set is decided by q < 1
+                    # alone, the index ranges only bound it (one texel wider)
+                    rx = X[w, 0, s] - ax
+                    ry = X[w, 1, s] - ay
+                    u = rx / cell + cen
+                    v = ry / cell + cen
+                    if u + rr >= r0 and u - rr <= r1 and v + rr >= 0.0 and v - rr <= m - 1:
+                        i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32) - 1, r0)
+                        i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32) + 1, r1)
+                        for i in range(i0, i1 + 1):
+                            px = (i - cen) * cell - rx
+                            du = px / cell
+                            half = ti.sqrt(ti.max(rr * rr - du * du, 0.0))
+                            j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
+                            j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
+                            for j in range(j0, j1 + 1):
+                                _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
     else:
         for b, i, j in ti.ndrange(nb, m, m):
             for ch in ti.static(range(4)):
@@ -333,13 +405,14 @@ def map_kernel(
     meta: ti.types.ndarray(ndim=2),
     par: ti.types.ndarray(ndim=1),
     exact: ti.template(),
+    scatter: ti.template(),
     serial: ti.template(),
 ):
     """Rebuild every boat's map (``exact``: the windowed-convolution filter;
     ``serial``: on the calling thread)."""
     build_maps(
         state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
-        exact, serial,
+        exact, scatter, serial,
     )
 
 
@@ -369,6 +442,7 @@ def step_map_kernel(
     advance: ti.i32,
     levels: ti.template(),
     exact: ti.template(),
+    scatter: ti.template(),
     serial_step: ti.template(),
     serial_map: ti.template(),
 ):
@@ -380,5 +454,5 @@ def step_map_kernel(
     )
     build_maps(
         state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
-        exact, serial_map,
+        exact, scatter, serial_map,
     )

@@ -389,15 +389,22 @@ def _hull_wake(boat_world, steps, **cfg):
     return wk, src
 
 
-@pytest.mark.parametrize("window", [9.0, None])
-def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(window):
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        {"hull_window": 9.0},  # the envs' window: gathered from texel bins
+        {},  # the full 64^2 map, gathered
+        {"map_resolution": 128, "map_size": 20.0},  # r = 12.8 texels: scattered
+    ],
+)
+def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(cfg):
     """After 40 steps of hull emission and splitting (hundreds to thousands of particles,
     worlds of one and of two boats), every texel of every boat's map is eqs.
     3.5 / 3.6 summed over all its world's particles at the texel centre (the
     numpy reference ``Wake.displacement``), within the radial table's
     interpolation error (relative 1e-5 per particle, well below f32 sums)."""
     boat_world = [0, 0, 1]
-    wk, src = _hull_wake(boat_world, 40, hull_window=window)
+    wk, src = _hull_wake(boat_world, 40, **cfg)
     maps, meta = wk.map_numpy()
     m = wk.config.step_resolution
     assert wk.num_particles.min() > 500
