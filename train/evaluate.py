@@ -50,12 +50,22 @@ from train.common import (
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
     check_env_id,
+    is_multi,
     load_policy,
     set_torch_threads,
     wilson_interval,
 )
 
-__all__ = ["EVAL_SEED", "TASK_SCORES", "POLICIES", "evaluate", "main"]
+__all__ = [
+    "EVAL_SEED",
+    "TASK_SCORES",
+    "POLICIES",
+    "evaluate",
+    "evaluate_run",
+    "comparison_line",
+    "summary_line",
+    "main",
+]
 
 #: default seed of episode 0 (episode k uses EVAL_SEED + k)
 EVAL_SEED = 10_000
@@ -74,6 +84,9 @@ TASK_SCORES = (
 )
 #: ``--policy`` choices: a trained model, a named baseline, the task's baseline
 POLICIES = ("model", "los", "ilos", "dp", "autopilot", "baseline")
+#: episodes (multi-boat: worlds) of a run's evaluation whose tracks are kept
+TRACE_EPISODES = 4
+MULTI_TRACE_WORLDS = 2
 
 
 def evaluate(
@@ -85,6 +98,7 @@ def evaluate(
     env_kwargs: dict | None = None,
     deterministic: bool = True,
     policy: str = "model",
+    trace: int = 0,
 ) -> dict:
     """Run ``episodes`` episodes and return the summary (see the module doc).
 
@@ -99,6 +113,9 @@ def evaluate(
             given here replace the config's entirely.
         policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
             with the env's control step.
+        trace: record the boat's track (world x, y, m, after the reset and
+            every step) and the task's marks (waypoints, path, station) of
+            episodes ``0 .. trace-1``, returned under ``"trajectories"``.
     """
     import gymnasium as gym
 
@@ -121,6 +138,11 @@ def evaluate(
         check_env_id(actor.env_id, env_id, model)
     if actor is not None:
         env_id = env_id or actor.env_id or DEFAULT_ENV_ID
+    if is_multi(env_id):
+        raise ValueError(
+            f"env_id {env_id!r} is a multi-boat task: evaluate it with "
+            "train.evaluate_multi.evaluate_multi or python -m boat_gym.multi.evaluate --model <run>"
+        )
     if env_kwargs is None:
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
     env_kwargs = dict(env_kwargs)
@@ -145,11 +167,25 @@ def evaluate(
         results: dict[int, dict] = {}
         if reset_memory is not None:
             reset_memory()
+        tracks: dict[int, dict] = {}
+
+        def start_track(i: int, ep: int) -> None:
+            if ep < trace:
+                tracks[ep] = {
+                    "xy": [venv.world.position()[i, :2].tolist()],
+                    "markers": _plain(venv.task.markers(int(i))),
+                }
+
+        for i in range(n):
+            start_track(i, i)
         while len(results) < episodes:
             action = actor.act(obs, deterministic=deterministic)
             obs, reward, term, trunc, info, _ = venv.step_same_step(action)
             ret += reward
             length += 1
+            for i, ep in enumerate(slot_ep):
+                if ep in tracks and ep not in results:
+                    tracks[ep]["xy"].append(info["position"][i, :2].tolist())
             for k, v in info.items():
                 if k.startswith("reward_"):
                     terms.setdefault(k, np.zeros(n))
@@ -187,6 +223,8 @@ def evaluate(
             if any(s is not None for s in reseed):
                 mask = np.array([s is not None for s in reseed])
                 obs, _ = venv.reset(seed=reseed, options={"reset_mask": mask})
+                for i in np.flatnonzero(mask):
+                    start_track(int(i), slot_ep[i])
             if reset_memory is not None and len(ended):
                 reset_memory(ended)  # these boats start new episodes
     finally:
@@ -202,7 +240,7 @@ def evaluate(
         reasons[e["reason"]] = reasons.get(e["reason"], 0) + 1
     term_names = sorted(eps[0]["terms"])
     succ_lengths = [e["length"] for e in eps if e["success"]]
-    return {
+    out = {
         "env_id": env_id,
         "env_kwargs": env_kwargs,
         "policy": policy if policy != "model" else getattr(actor, "name", None) or "model",
@@ -244,6 +282,120 @@ def evaluate(
             for e in eps
         ],
     }
+    if trace:
+        out["trajectories"] = [
+            {
+                "episode": ep,
+                "seed": seed + ep,
+                "success": results[ep]["success"],
+                "reason": results[ep]["reason"],
+                "tracks": [tracks[ep]["xy"]],
+                "markers": tracks[ep]["markers"],
+            }
+            for ep in sorted(tracks)
+        ]
+    return out
+
+
+def _plain(x):
+    """``x`` with numpy arrays and scalars as lists and Python numbers (for JSON)."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+def _baseline_summary(base: dict) -> dict:
+    return {k: v for k, v in base.items() if k not in ("per_episode", "trajectories")}
+
+
+def evaluate_run(
+    out: str | os.PathLike,
+    env_id: str,
+    hp: dict,
+    episodes: int = 100,
+    seed: int | None = None,
+    n_envs: int = 32,
+    baseline: bool = True,
+) -> tuple[dict, dict | None]:
+    """Evaluate the model in the run folder ``out`` and the task's baseline
+    over the same seeded episodes; write ``eval.json`` (the baseline's
+    figures under ``"baseline"``), ``eval_baseline.json`` and
+    ``trajectories.json``. Returns ``(policy result, baseline result or None)``.
+
+    Single-boat tasks: :func:`train.evaluate.evaluate` (``n_envs`` boats at a
+    time), baseline :data:`boat_gym.baselines.TASK_BASELINES`; multi-boat
+    tasks: :func:`train.evaluate_multi.evaluate_multi` (``n_envs / num_boats``
+    worlds at a time; ``episodes`` world episodes), the scripted baseline.
+    The first :data:`TRACE_EPISODES` episodes (multi-boat:
+    :data:`MULTI_TRACE_WORLDS` worlds) are traced."""
+    from train.evaluate_multi import evaluate_multi
+
+    out = Path(out)
+    seed = EVAL_SEED if seed is None else int(seed)
+    env_kwargs = dict(hp.get("env_kwargs") or {})
+    policy = load_policy(out, env_id=env_id)
+    if is_multi(env_id):
+        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
+        trace = min(MULTI_TRACE_WORLDS, episodes)
+        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
+        res["model"] = str(out)
+        base = (
+            evaluate_multi("scripted", env_id, episodes, seed, worlds, env_kwargs, trace)
+            if baseline
+            else None
+        )
+    else:
+        from boat_gym.baselines import TASK_BASELINES
+
+        trace = min(TRACE_EPISODES, episodes)
+        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
+        res["model"] = str(out)
+        base = None
+        if baseline and env_id in TASK_BASELINES:
+            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
+                            trace=trace)  # fmt: skip
+            base["policy"] = TASK_BASELINES[env_id]
+    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
+    if base is not None:
+        traj["names"]["baseline"] = f"baseline ({base['policy']})"
+        traj["baseline"] = base.pop("trajectories", [])
+        res["baseline"] = _baseline_summary(base)
+        res["baseline"]["file"] = "eval_baseline.json"
+        (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
+    (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
+    (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")
+    return res, base
+
+
+def comparison_line(res: dict, base: dict | None) -> str:
+    """One line: the policy's success with its 95% interval, mean return and
+    mean episode time, and the baseline's beside them."""
+
+    def figures(r: dict) -> str:
+        lo, hi = r["success_ci95"]
+        parts = [f"success {r['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]"]
+        if r.get("return_mean") is not None:
+            parts.append(f"return {r['return_mean']:.1f}")
+        else:
+            parts.append(f"collisions/episode {r['collisions_per_episode']:.2f}")
+        parts.append(f"mean time {r['episode_time_mean_s']:.1f} s")
+        return ", ".join(parts)
+
+    if "boat_episodes" in res:  # several boats
+        what = (f"{res['episodes']} world episodes x {res['num_boats']} boats "
+                f"(worlds seeded {res['seed']}+m)")  # fmt: skip
+    else:
+        what = f"{res['episodes']} episodes (seeds {res['seed']}+k)"
+    line = f"{res['env_id']}, {what}: PPO {figures(res)}"
+    if base is not None:
+        line += f" | baseline {base.get('policy', '')}: {figures(base)}"
+    return line
 
 
 def summary_line(res: dict) -> str:

@@ -451,6 +451,20 @@ def step_kernel(
 ):
     """:func:`step_passes` alone (the particles, no maps)."""
     step_passes(
-        state, sub, nsub, P, tev, stage, pyr, bfl, bint, wint, wtime, par, dt, advance, levels,
+        state,
+        sub,
+        nsub,
+        P,
+        tev,
+        stage,
+        pyr,
+        bfl,
+        bint,
+        wint,
+        wtime,
+        par,
+        dt,
+        advance,
+        levels,
         serial,
     )

@@ -123,8 +123,6 @@ def _tap(
         maps[b, i, j, 2] = maps[b, i, j, 2] + gg * py
 
 
-
-
 @ti.func
 def _anchor(state: ti.template(), b: ti.i32, cell: float):
     """Boat b's anchor: the corner of the grid cell under its centre of mass,
@@ -411,8 +409,23 @@ def map_kernel(
     """Rebuild every boat's map (``exact``: the windowed-convolution filter;
     ``serial``: on the calling thread)."""
     build_maps(
-        state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
-        exact, scatter, serial,
+        state,
+        P,
+        X,
+        wint,
+        wtime,
+        bint,
+        acc,
+        tiles,
+        bins,
+        sorted_,
+        lut,
+        maps,
+        meta,
+        par,
+        exact,
+        scatter,
+        serial,
     )
 
 
@@ -449,10 +462,39 @@ def step_map_kernel(
     """A whole wake step in one launch: :func:`wake_generator.step_passes`
     (particles), then :func:`build_maps` (maps)."""
     wg.step_passes(
-        state, sub, nsub, P, tev, stage, pyr, bfl, bint, wint, wtime, par, dt, advance, levels,
+        state,
+        sub,
+        nsub,
+        P,
+        tev,
+        stage,
+        pyr,
+        bfl,
+        bint,
+        wint,
+        wtime,
+        par,
+        dt,
+        advance,
+        levels,
         serial_step,
     )
     build_maps(
-        state, P, X, wint, wtime, bint, acc, tiles, bins, sorted_, lut, maps, meta, par,
-        exact, scatter, serial_map,
+        state,
+        P,
+        X,
+        wint,
+        wtime,
+        bint,
+        acc,
+        tiles,
+        bins,
+        sorted_,
+        lut,
+        maps,
+        meta,
+        par,
+        exact,
+        scatter,
+        serial_map,
     )
