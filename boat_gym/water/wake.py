@@ -114,14 +114,14 @@ class Wake:
         # per particle when r spans many texels (few particles per texel)
         self._scatter = cfg.filter == "footprint" and cfg.halo > SCATTER_HALO
 
-        self.maps = ti.ndarray(real, (nb, m, m, 4))
-        self.meta = ti.ndarray(real, (nb, 4))
-        self._P = ti.ndarray(real, (nw, cap, wp.NP))
-        self._tev = ti.ndarray(real, (nw, cap + (cap + wp.BLOCK - 1) // wp.BLOCK))
-        self._stage = ti.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
-        self._pyr = ti.ndarray(real, (nb, 2, s, s, wg.NC))
-        self._bfl = ti.ndarray(real, (nb, wg.NF))
-        self._bint = ti.ndarray(ti.i32, (nb, 4))
+        self.maps = backend.ndarray(real, (nb, m, m, 4))
+        self.meta = backend.ndarray(real, (nb, 4))
+        self._P = backend.ndarray(real, (nw, cap, wp.NP))
+        self._tev = backend.ndarray(real, (nw, cap + (cap + wp.BLOCK - 1) // wp.BLOCK))
+        self._stage = backend.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
+        self._pyr = backend.ndarray(real, (nb, 2, s, s, wg.NC))
+        self._bfl = backend.ndarray(real, (nb, wg.NF))
+        self._bint = backend.ndarray(ti.i32, (nb, 4))
         # per-world integers (head, live, ..., the boat of a one-boat world: -1
         # for a world of several boats): a numpy array on the CPU, which the
         # kernels update in place, so reading the live counts costs no copy
@@ -133,16 +133,16 @@ class Wake:
         if surface.host_arrays():
             self._wint = wint
         else:
-            self._wint = ti.ndarray(ti.i32, wint.shape)
+            self._wint = backend.ndarray(ti.i32, wint.shape)
             self._wint.from_numpy(wint)
-        self._wtime = ti.ndarray(ti.f64, (nw,))
-        self._par = ti.ndarray(real, (wg.NPAR,))
-        self._X = ti.ndarray(real, (nw, 3, cap))
+        self._wtime = backend.ndarray(ti.f64, (nw,))
+        self._par = backend.ndarray(real, (wg.NPAR,))
+        self._X = backend.ndarray(real, (nw, 3, cap))
         self._buffers = self._filter_buffers(m)
         # the step kernel's passes on one thread for small batches (CPU)
         self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS
-        self._lut = ti.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
-        self._mask = ti.ndarray(ti.i32, (nw,))
+        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
+        self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
         bint[:, wp.B_WORLD] = self.boat_world
@@ -187,10 +187,10 @@ class Wake:
         rows = max(ng * ng + 1, self.config.capacity) if gather else 1
         srt = self.config.capacity if gather else 1
         return {
-            "acc": ti.ndarray(ti.i64, (nb, pad, pad, 1)),
-            "tiles": ti.ndarray(ti.i32, (nb, mt, mt)),
-            "bins": ti.ndarray(ti.i32, (nb, rows, 3)),
-            "sorted": ti.ndarray(backend.real(), (nb, 3, srt)),
+            "acc": backend.ndarray(ti.i64, (nb, pad, pad, 1)),
+            "tiles": backend.ndarray(ti.i32, (nb, mt, mt)),
+            "bins": backend.ndarray(ti.i32, (nb, rows, 3)),
+            "sorted": backend.ndarray(backend.real(), (nb, 3, srt)),
             "serial": self._serial_maps(m),
         }
 
@@ -306,8 +306,8 @@ class Wake:
         if self._view is None:
             m = cfg.map_resolution
             self._view = {
-                "maps": ti.ndarray(backend.real(), (self.num_boats, m, m, 4)),
-                "meta": ti.ndarray(backend.real(), (self.num_boats, 4)),
+                "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
+                "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
                 "buf": self._filter_buffers(m),
             }
         v = self._view
@@ -427,7 +427,7 @@ class Wake:
                 time, amplitude at birth, dispersion (2 pi: circular).
         """
         rows = np.asarray(rows, dtype=np.float64).reshape(-1, 8)
-        src = ti.ndarray(backend.real(), rows.shape)
+        src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
         wp.load_kernel(
