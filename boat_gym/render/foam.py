@@ -17,11 +17,9 @@ import weakref
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.render.kernels import NO_CELL, clear_foam_slot
 
 __all__ = ["FoamStore", "monahan_whitecap_fraction"]
-
-#: the tag of a texel that holds no foam cell yet
-NO_CELL = -(2**31)
 
 
 def monahan_whitecap_fraction(wind_speed: float) -> float:
@@ -32,13 +30,18 @@ def monahan_whitecap_fraction(wind_speed: float) -> float:
 
 class FoamStore:
     """Foam windows keyed by the followed boat, for one scene (one
-    :class:`boat_gym.water.water.Water`; a different one clears the store)."""
+    :class:`boat_gym.water.water.Water`; a different one clears the store).
+    The windows live in one ``(S, F, F)`` array (a slot per followed boat),
+    so that one kernel launch can advance and read the windows of a batch
+    of boats."""
 
     def __init__(self) -> None:
-        # boat -> [foam (F, F), tags (F, F, 2) i32, last time s, origin m, cell m]
+        # boat -> [slot, last time s, origin m, cell m]
         self._windows: dict = {}
         self._owner = None
         self._jacobian_sd: dict = {}
+        self._foam = None  # (S, F, F) foam in [0, 1]
+        self._tags = None  # (S, F, F, 2) i32: the world cell of each texel
 
     def clear(self) -> None:
         """Forget all foam (the next frame of each boat starts a new history)."""
@@ -51,41 +54,73 @@ class FoamStore:
         st = self._windows.get(int(boat_index))
         if st is None:
             return None
-        f = st[0].to_numpy()
-        shift = np.rint(st[3] / st[4]).astype(np.int64)
-        return np.roll(f, (-shift[0], -shift[1]), axis=(0, 1)), st[3].copy()
+        f = self._foam.to_numpy()[st[0]]
+        shift = np.rint(st[2] / st[3]).astype(np.int64)
+        return np.roll(f, (-shift[0], -shift[1]), axis=(0, 1)), st[2].copy()
 
-    def window(self, cfg, water, boat_index: int, time: float | None, centre) -> tuple:
-        """``(foam, tags, dt s, origin (2,) m)`` of a frame of ``boat_index`` at
-        world ``time`` (s): dt is the growth time this frame credits
-        (``cfg.foam_warmup`` for a first frame, an unknown time or a clock
-        that went back, which also clears the window)."""
+    def _slots(self, size: int, count: int) -> None:
+        """Room for ``count`` windows of ``size`` texels a side (a new size
+        forgets all foam; growing keeps it)."""
         import taichi as ti
 
+        if self._foam is not None and self._foam.shape[1] != size:
+            self._foam = self._tags = None
+            self._windows.clear()
+        have = 0 if self._foam is None else self._foam.shape[0]
+        if count <= have:
+            return
+        cap = max(count, 2 * have, 1)
+        foam = ti.ndarray(backend.real(), (cap, size, size))
+        tags = ti.ndarray(ti.i32, (cap, size, size, 2))
+        if self._foam is None:
+            foam.fill(0)
+            tags.fill(NO_CELL)
+        else:
+            f = np.zeros((cap, size, size), dtype=backend.real_np())
+            t = np.full((cap, size, size, 2), NO_CELL, dtype=np.int32)
+            f[:have] = self._foam.to_numpy()
+            t[:have] = self._tags.to_numpy()
+            foam.from_numpy(f)
+            tags.from_numpy(t)
+        self._foam, self._tags = foam, tags
+
+    def arrays(self) -> tuple:
+        """``(foam (S, F, F), tags (S, F, F, 2))``: every window's store."""
+        return self._foam, self._tags
+
+    def reserve(self, cfg, count: int) -> None:
+        """Make room for the windows of ``count`` followed boats at once (a
+        batch of frames; otherwise the store grows as boats come)."""
+        self._slots(int(cfg.foam_map_size), int(count))
+
+    def window(self, cfg, water, boat_index: int, time: float | None, centre) -> tuple:
+        """``(foam (S, F, F), tags (S, F, F, 2), slot, dt s, origin (2,) m)``
+        of a frame of ``boat_index`` at world ``time`` (s): its window is
+        ``foam[slot]``; dt is the growth time this frame credits
+        (``cfg.foam_warmup`` for a first frame, an unknown time or a clock
+        that went back, which also clears the window)."""
         if self._owner is None or self._owner() is not water:
             self.clear()
             self._owner = weakref.ref(water)
         f = int(cfg.foam_map_size)
+        self._slots(f, len(self._windows) + 1)
         st = self._windows.get(boat_index)
-        if st is None or st[0].shape[0] != f:
-            foam = ti.ndarray(backend.real(), (f, f))
-            foam.fill(0)
-            tags = ti.ndarray(ti.i32, (f, f, 2))
-            tags.fill(NO_CELL)
-            st = self._windows[boat_index] = [foam, tags, None, np.zeros(2), 1.0]
-        last = st[2]
+        if st is None:
+            slot = len(self._windows)
+            clear_foam_slot(self._foam, self._tags, slot)
+            st = self._windows[boat_index] = [slot, None, np.zeros(2), 1.0]
+        last = st[1]
         if time is None or last is None or time < last:
             if last is not None:
-                st[0].fill(0)
-                st[1].fill(NO_CELL)
+                clear_foam_slot(self._foam, self._tags, st[0])
             dt = cfg.foam_warmup
         else:
             dt = min(time - last, cfg.foam_max_dt)
-        st[2] = time
+        st[1] = time
         cell = cfg.foam_map_cell
         origin = (np.floor(np.asarray(centre[:2], dtype=np.float64) / cell) - f // 2) * cell
-        st[3], st[4] = origin, cell
-        return st[0], st[1], float(dt), origin
+        st[2], st[3] = origin, cell
+        return self._foam, self._tags, st[0], float(dt), origin
 
     def whitecap_ramp(self, ambient, world: int, coverage: float = 1.0) -> tuple[float, float]:
         """Jacobians (no foam, full foam) of the whitecap ramp of one ambient

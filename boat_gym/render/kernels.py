@@ -1,6 +1,8 @@
-"""The renderer's Taichi kernel: one launch per frame, five passes.
+"""The renderer's Taichi kernel: one launch per batch of frames (one frame
+per followed boat, each with its own camera; every pass is parallel over
+frames x items), four passes.
 
-1. the finite-difference scale (the finest map cell); the foam window
+1. the foam window
    (:mod:`boat_gym.render.foam`): every texel decays over the frame's ``fdt``
    and grows where the wake is strong and in the prop wash of a boat whose
    throttle is on;
@@ -47,6 +49,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     S_EYE,
     S_F0,
     S_FAR,
+    S_FDT,
     S_FOAMCELL,
     S_FOAMCOL,
     S_FOAMDECAY,
@@ -56,11 +59,16 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     S_FOAMSRC0,
     S_FOAMSRC1,
     S_FOG,
+    S_FSLOT,
     S_FWD,
+    S_HASSTATION,
     S_HORIZON,
     S_LINEW,
+    S_NB,
     S_NCOL,
     S_NEAR,
+    S_NPATH,
+    S_NWP,
     S_PALETTE,
     S_PATHCOL,
     S_PIXANG,
@@ -80,6 +88,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     S_WASH,
     S_WCAP0,
     S_WCAP1,
+    S_WORLD,
     TRI_BOTTOM,
     TRI_DECK,
     TRI_TOPSIDES,
@@ -106,7 +115,19 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     vec4,
 )
 
-__all__ = ["render_kernel", "HEADER", "POSE_STRIDE", "WP_STRIDE", "ZCLEAR"]
+__all__ = ["NO_CELL", "clear_foam_slot", "render_kernel", "HEADER", "POSE_STRIDE", "WP_STRIDE", "ZCLEAR"]
+
+#: the tag of a foam texel that holds no foam cell yet
+NO_CELL = -(2**31)
+
+
+@ti.kernel
+def clear_foam_slot(foam: ti.types.ndarray(ndim=3), tags: ti.types.ndarray(ndim=4), slot: ti.i32):
+    """Empty foam window ``slot`` of a foam store (no foam, no cells)."""
+    for a, b in ti.ndrange(foam.shape[1], foam.shape[2]):
+        foam[slot, a, b] = 0.0
+        tags[slot, a, b, 0] = NO_CELL
+        tags[slot, a, b, 1] = NO_CELL
 
 
 @ti.kernel
@@ -114,79 +135,63 @@ def render_kernel(
     amb: ti.types.ndarray(ndim=4),
     wake: ti.types.ndarray(ndim=4),
     wmeta: ti.types.ndarray(ndim=2),
-    scene: ti.types.ndarray(ndim=1),
+    scene: ti.types.ndarray(ndim=2),
     tris: ti.types.ndarray(ndim=2),
-    zbuf: ti.types.ndarray(ndim=3),
-    vbuf: ti.types.ndarray(ndim=3),
-    scratch: ti.types.ndarray(ndim=1),
-    img: ti.types.ndarray(ndim=3),
-    foam: ti.types.ndarray(ndim=2),
-    ftag: ti.types.ndarray(ndim=3),
-    fdt: float,
-    w: ti.i32,
+    zbuf: ti.types.ndarray(ndim=4),
+    vbuf: ti.types.ndarray(ndim=4),
+    scratch: ti.types.ndarray(ndim=2),
+    img: ti.types.ndarray(ndim=4),
+    foam: ti.types.ndarray(ndim=3),
+    ftag: ti.types.ndarray(ndim=4),
     patch: float,
-    nb: ti.i32,
+    nbmax: ti.i32,
     ntri: ti.i32,
-    nwp: ti.i32,
-    npath: ti.i32,
-    has_station: ti.i32,
     gstep: float,
     margin: float,
 ):
-    """Render one frame into ``img`` (H, W, 3) uint8.
+    """Render a batch of frames into ``img`` (N, H, W, 3) uint8, frame ``sb``
+    as described by row ``sb`` of ``scene`` (N, L) (its camera, ambient
+    world, foam slot and growth time, visible boats, markers), every pass
+    parallel over frames x grid points / triangles / pixels.
 
-    ``zbuf`` (2, H, W) int64 must hold ``ZCLEAR`` on entry (the pixel pass
-    leaves it so); ``vbuf`` (GH, GW, 12) is the projected water grid, vertex
-    (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep - margin)``;
-    ``foam`` (F, F) and ``ftag`` (F, F, 2) int32 are the foam window's
-    toroidal store and the world cell each texel holds; ``fdt`` s of foam
-    growth and decay (0: the foam is only read).
+    ``zbuf`` (>= N, 2, H, W) int64 must hold ``ZCLEAR`` on entry (the pixel
+    pass leaves it so); ``vbuf`` (>= N, GH, GW, 12) is the projected water
+    grid, vertex (gj, gi) at pixel ``(gi * gstep - margin, gj * gstep -
+    margin)``; ``scratch`` (>= N, 8 + 6 nbmax ntri) the hull triangles'
+    albedo and normal; ``foam`` (S, F, F) and ``ftag`` (S, F, F, 2) int32
+    are the foam windows' toroidal stores (one slot per followed boat; no
+    two frames of a batch share one) and the world cell each texel holds;
+    a frame's growth time ``S_FDT`` s (0: the foam is only read).
     """
-    hh = img.shape[0]
-    ww = img.shape[1]
-    gh = vbuf.shape[0]
-    gw = vbuf.shape[1]
+    nbat = img.shape[0]
+    hh = img.shape[1]
+    ww = img.shape[2]
+    gh = vbuf.shape[1]
+    gw = vbuf.shape[2]
     n = amb.shape[1]
     calm = 1
     scale = 0.0
     if patch > 0.0:
         calm = 0
         scale = n / patch
-    eye = _v3(scene, S_EYE)
-    fwd = _v3(scene, S_FWD)
-    right = _v3(scene, S_RIGHT)
-    up = _v3(scene, S_UP)
-    tanx = scene[S_TANX]
-    tany = scene[S_TANY]
-    near = scene[S_NEAR]
-    far = scene[S_FAR]
-    pixang = scene[S_PIXANG]
-    sun = _v3(scene, S_SUN)
 
-    # ---- pass 1: finite-difference step (the finest map cell)
-    scratch[0] = 1.0
-    if calm == 0:
-        scratch[0] = patch / n
-    for k in range(nb):
-        b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
-        if wmeta[b, 3] > 0.0:
-            ti.atomic_min(scratch[0], wmeta[b, 2])
-
-    # ---- pass 1b: the foam window (toroidal store; a texel that newly enters
+    # ---- pass 1: the foam window (toroidal store; a texel that newly enters
     # the window starts clean): decay over fdt s, grow where the wake is
     # strong and behind a boat whose throttle is on
-    nf = foam.shape[0]
-    fcell = scene[S_FOAMCELL]
-    oi = ti.cast(ti.floor(scene[S_FOAMORIG] / fcell + 0.5), ti.i32)
-    oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
-    keep = ti.exp(-fdt / scene[S_FOAMDECAY])
-    rate = scene[S_FOAMRATE] * fdt
-    src0 = scene[S_FOAMSRC0]
-    src1 = scene[S_FOAMSRC1]
-    nrow = nf
-    if fdt <= 0.0:
-        nrow = 0
-    for a, bq in ti.ndrange(nrow, nf):
+    nf = foam.shape[1]
+    for sb, a, bq in ti.ndrange(nbat, nf, nf):
+        fdt = scene[sb, S_FDT]
+        if fdt <= 0.0:
+            continue
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        fs = ti.cast(scene[sb, S_FSLOT], ti.i32)
+        fcell = scene[sb, S_FOAMCELL]
+        oi = ti.cast(ti.floor(scene[sb, S_FOAMORIG] / fcell + 0.5), ti.i32)
+        oj = ti.cast(ti.floor(scene[sb, S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
+        keep = ti.exp(-fdt / scene[sb, S_FOAMDECAY])
+        rate = scene[sb, S_FOAMRATE] * fdt
+        src0 = scene[sb, S_FOAMSRC0]
+        src1 = scene[sb, S_FOAMSRC1]
         da = ti.raw_mod(a - oi, nf)
         db = ti.raw_mod(bq - oj, nf)
         if da < 0:
@@ -195,35 +200,35 @@ def render_kernel(
             db += nf
         ci = oi + da
         cj = oj + db
-        f = foam[a, bq]
-        if ftag[a, bq, 0] != ci or ftag[a, bq, 1] != cj:
+        f = foam[fs, a, bq]
+        if ftag[fs, a, bq, 0] != ci or ftag[fs, a, bq, 1] != cj:
             f = 0.0
-            ftag[a, bq, 0] = ci
-            ftag[a, bq, 1] = cj
+            ftag[fs, a, bq, 0] = ci
+            ftag[fs, a, bq, 1] = cj
         x = (ci + 0.5) * fcell
         y = (cj + 0.5) * fcell
         src = 0.0
         if nb > 0:
-            strength = _wake_strength(wake, wmeta, scene, nb, x, y)
+            strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
             src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
         wash = 0.0
         for k in range(nb):
             o = HEADER + k * POSE_STRIDE
-            thr = scene[o + 8]
-            reach = ti.abs(scene[S_STERNX]) + WASH_LENGTH + 1.0
-            if thr > 0.02 and (x - scene[o]) ** 2 + (y - scene[o + 1]) ** 2 < reach * reach:
-                qw = scene[o + 3]
-                qx = scene[o + 4]
-                qy = scene[o + 5]
-                qz = scene[o + 6]
+            thr = scene[sb, o + 8]
+            reach = ti.abs(scene[sb, S_STERNX]) + WASH_LENGTH + 1.0
+            if thr > 0.02 and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach:
+                qw = scene[sb, o + 3]
+                qx = scene[sb, o + 4]
+                qy = scene[sb, o + 5]
+                qz = scene[sb, o + 6]
                 hx = 1.0 - 2.0 * (qy * qy + qz * qz)
                 hy = 2.0 * (qx * qy + qw * qz)
                 hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
                 hx /= hn
                 hy /= hn
                 # the wash: a stripe from the transom WASH_LENGTH m aft
-                rx = x - (scene[o] + scene[S_STERNX] * hx)
-                ry = y - (scene[o + 1] + scene[S_STERNX] * hy)
+                rx = x - (scene[sb, o] + scene[sb, S_STERNX] * hx)
+                ry = y - (scene[sb, o + 1] + scene[sb, S_STERNX] * hy)
                 aft = -(rx * hx + ry * hy)
                 lat = rx * hy - ry * hx
                 if aft > -0.3 and aft < WASH_LENGTH:
@@ -234,12 +239,24 @@ def render_kernel(
                     )
         f *= keep
         if src > 0.0 or wash > 0.0:
-            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[S_WASH] * fdt * wash))
-        foam[a, bq] = ti.min(ti.max(f, 0.0), 1.0)
+            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[sb, S_WASH] * fdt * wash))
+        foam[fs, a, bq] = ti.min(ti.max(f, 0.0), 1.0)
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)
-    for gj, gi in ti.ndrange(gh, gw):
+    for sb, gj, gi in ti.ndrange(nbat, gh, gw):
+        w = ti.cast(scene[sb, S_WORLD], ti.i32)
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        eye = _v3(scene, sb, S_EYE)
+        fwd = _v3(scene, sb, S_FWD)
+        right = _v3(scene, sb, S_RIGHT)
+        up = _v3(scene, sb, S_UP)
+        tanx = scene[sb, S_TANX]
+        tany = scene[sb, S_TANY]
+        near = scene[sb, S_NEAR]
+        far = scene[sb, S_FAR]
+        pixang = scene[sb, S_PIXANG]
+        sun = _v3(scene, sb, S_SUN)
         sx = ((gi * gstep - margin) / ww * 2.0 - 1.0) * tanx
         sy = (1.0 - (gj * gstep - margin) / hh * 2.0) * tany
         d = (fwd + sx * right + sy * up).normalized()
@@ -253,44 +270,56 @@ def render_kernel(
         if t >= far:
             qx = eye.x + d.x / hx * far
             qy = eye.y + d.y / hx * far
-        srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, nb, qx, qy)
+        srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy)
         pw = vec3(qx + srf[1], qy + srf[2], srf[0])
         rel = pw - eye
         zc = rel.dot(fwd)
-        vbuf[gj, gi, 2] = zc
+        vbuf[sb, gj, gi, 2] = zc
         if zc > near:
-            vbuf[gj, gi, 0] = (rel.dot(right) / zc / tanx + 1.0) * 0.5 * ww
-            vbuf[gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
-        vbuf[gj, gi, 6] = srf[3]
-        vbuf[gj, gi, 7] = srf[0] - srf[3]
+            vbuf[sb, gj, gi, 0] = (rel.dot(right) / zc / tanx + 1.0) * 0.5 * ww
+            vbuf[sb, gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
+        vbuf[sb, gj, gi, 6] = srf[3]
+        vbuf[sb, gj, gi, 7] = srf[0] - srf[3]
         cap = 0.0
         if calm == 0:
             jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
             cap = ti.min(
-                ti.max((scene[S_WCAP0] - jac) / (scene[S_WCAP0] - scene[S_WCAP1]), 0.0), 1.0
+                ti.max((scene[sb, S_WCAP0] - jac) / (scene[sb, S_WCAP0] - scene[sb, S_WCAP1]), 0.0), 1.0
             )
-        vbuf[gj, gi, 11] = cap
+        vbuf[sb, gj, gi, 11] = cap
         for c in ti.static(range(3)):
-            vbuf[gj, gi, 8 + c] = pw[c]
+            vbuf[sb, gj, gi, 8 + c] = pw[c]
         # the normals see the wake's relief ``S_WAKEGAIN`` times steeper (its
         # centimetre crests would not show in the sky's reflection otherwise)
-        vbuf[gj, gi, 10] = pw.z + (scene[S_WAKEGAIN] - 1.0) * srf[3]
+        vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, S_WAKEGAIN] - 1.0) * srf[3]
     # normals from the grid neighbours' displaced positions (the grid spacing
     # is the pixel footprint, so this also filters distant waves)
-    for gj, gi in ti.ndrange(gh, gw):
+    for sb, gj, gi in ti.ndrange(nbat, gh, gw):
+        w = ti.cast(scene[sb, S_WORLD], ti.i32)
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        eye = _v3(scene, sb, S_EYE)
+        fwd = _v3(scene, sb, S_FWD)
+        right = _v3(scene, sb, S_RIGHT)
+        up = _v3(scene, sb, S_UP)
+        tanx = scene[sb, S_TANX]
+        tany = scene[sb, S_TANY]
+        near = scene[sb, S_NEAR]
+        far = scene[sb, S_FAR]
+        pixang = scene[sb, S_PIXANG]
+        sun = _v3(scene, sb, S_SUN)
         il = ti.max(gi - 1, 0)
         ir = ti.min(gi + 1, gw - 1)
         jd = ti.max(gj - 1, 0)
         ju = ti.min(gj + 1, gh - 1)
         du = vec3(
-            vbuf[gj, ir, 8] - vbuf[gj, il, 8],
-            vbuf[gj, ir, 9] - vbuf[gj, il, 9],
-            vbuf[gj, ir, 10] - vbuf[gj, il, 10],
+            vbuf[sb, gj, ir, 8] - vbuf[sb, gj, il, 8],
+            vbuf[sb, gj, ir, 9] - vbuf[sb, gj, il, 9],
+            vbuf[sb, gj, ir, 10] - vbuf[sb, gj, il, 10],
         )
         dv = vec3(
-            vbuf[ju, gi, 8] - vbuf[jd, gi, 8],
-            vbuf[ju, gi, 9] - vbuf[jd, gi, 9],
-            vbuf[ju, gi, 10] - vbuf[jd, gi, 10],
+            vbuf[sb, ju, gi, 8] - vbuf[sb, jd, gi, 8],
+            vbuf[sb, ju, gi, 9] - vbuf[sb, jd, gi, 9],
+            vbuf[sb, ju, gi, 10] - vbuf[sb, jd, gi, 10],
         )
         nrm = du.cross(dv)
         ln = nrm.norm()
@@ -302,36 +331,62 @@ def render_kernel(
             nrm = vec3(0.0, 0.0, 1.0)
         if calm == 1 and nb == 0:
             nrm = vec3(0.0, 0.0, 1.0)
-        vbuf[gj, gi, 3] = nrm.x
-        vbuf[gj, gi, 4] = nrm.y
-        vbuf[gj, gi, 5] = nrm.z
+        vbuf[sb, gj, gi, 3] = nrm.x
+        vbuf[sb, gj, gi, 4] = nrm.y
+        vbuf[sb, gj, gi, 5] = nrm.z
 
     # ---- pass 3: rasterise the water grid and the hulls
-    for gj, gi in ti.ndrange(gh - 1, gw - 1):
-        z00 = vbuf[gj, gi, 2]
-        z10 = vbuf[gj, gi + 1, 2]
-        z01 = vbuf[gj + 1, gi, 2]
-        z11 = vbuf[gj + 1, gi + 1, 2]
-        x00 = vbuf[gj, gi, 0]
-        y00 = vbuf[gj, gi, 1]
-        x10 = vbuf[gj, gi + 1, 0]
-        y10 = vbuf[gj, gi + 1, 1]
-        x01 = vbuf[gj + 1, gi, 0]
-        y01 = vbuf[gj + 1, gi, 1]
-        x11 = vbuf[gj + 1, gi + 1, 0]
-        y11 = vbuf[gj + 1, gi + 1, 1]
+    for sb, gj, gi in ti.ndrange(nbat, gh - 1, gw - 1):
+        w = ti.cast(scene[sb, S_WORLD], ti.i32)
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        eye = _v3(scene, sb, S_EYE)
+        fwd = _v3(scene, sb, S_FWD)
+        right = _v3(scene, sb, S_RIGHT)
+        up = _v3(scene, sb, S_UP)
+        tanx = scene[sb, S_TANX]
+        tany = scene[sb, S_TANY]
+        near = scene[sb, S_NEAR]
+        far = scene[sb, S_FAR]
+        pixang = scene[sb, S_PIXANG]
+        sun = _v3(scene, sb, S_SUN)
+        z00 = vbuf[sb, gj, gi, 2]
+        z10 = vbuf[sb, gj, gi + 1, 2]
+        z01 = vbuf[sb, gj + 1, gi, 2]
+        z11 = vbuf[sb, gj + 1, gi + 1, 2]
+        x00 = vbuf[sb, gj, gi, 0]
+        y00 = vbuf[sb, gj, gi, 1]
+        x10 = vbuf[sb, gj, gi + 1, 0]
+        y10 = vbuf[sb, gj, gi + 1, 1]
+        x01 = vbuf[sb, gj + 1, gi, 0]
+        y01 = vbuf[sb, gj + 1, gi, 1]
+        x11 = vbuf[sb, gj + 1, gi + 1, 0]
+        y11 = vbuf[sb, gj + 1, gi + 1, 1]
         cell = ((gj << 15) | gi) << 1
         if z00 > near and z10 > near and z11 > near:
-            _raster(zbuf, 1, ww, hh, x00, y00, z00, x10, y10, z10, x11, y11, z11, cell)
+            _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x10, y10, z10, x11, y11, z11, cell)
         if z00 > near and z11 > near and z01 > near:
-            _raster(zbuf, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1)
-    for k, t in ti.ndrange(nb, ntri):
+            _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1)
+    for sb, k, t in ti.ndrange(nbat, nbmax, ntri):
+        w = ti.cast(scene[sb, S_WORLD], ti.i32)
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        eye = _v3(scene, sb, S_EYE)
+        fwd = _v3(scene, sb, S_FWD)
+        right = _v3(scene, sb, S_RIGHT)
+        up = _v3(scene, sb, S_UP)
+        tanx = scene[sb, S_TANX]
+        tany = scene[sb, S_TANY]
+        near = scene[sb, S_NEAR]
+        far = scene[sb, S_FAR]
+        pixang = scene[sb, S_PIXANG]
+        sun = _v3(scene, sb, S_SUN)
+        if k >= nb:
+            continue
         o = HEADER + k * POSE_STRIDE
-        pos = vec3(scene[o], scene[o + 1], scene[o + 2])
-        qw = scene[o + 3]
-        qx = scene[o + 4]
-        qy = scene[o + 5]
-        qz = scene[o + 6]
+        pos = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
+        qw = scene[sb, o + 3]
+        qx = scene[sb, o + 4]
+        qy = scene[sb, o + 5]
+        qz = scene[sb, o + 6]
         rot = ti.Matrix(
             [
                 [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
@@ -347,19 +402,19 @@ def render_kernel(
             nrm = -nrm
         cls = ti.cast(tris[t, 12], ti.i32)
         alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
-        b = ti.cast(scene[o + 7], ti.i32)
-        own = _v3(scene, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[S_NCOL], ti.i32)))
+        b = ti.cast(scene[sb, o + 7], ti.i32)
+        own = _v3(scene, sb, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, S_NCOL], ti.i32)))
         if cls == TRI_TOPSIDES:
             alb = own
         elif cls == TRI_DECK:
             # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
-            alb = _v3(scene, S_DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
+            alb = _v3(scene, sb, S_DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
         elif cls == TRI_BOTTOM:
-            alb = _v3(scene, S_BOTTOMCOL)
+            alb = _v3(scene, sb, S_BOTTOMCOL)
         tid = k * ntri + t
         for c in ti.static(range(3)):
-            scratch[8 + 6 * tid + c] = alb[c]
-            scratch[11 + 6 * tid + c] = nrm[c]
+            scratch[sb, 8 + 6 * tid + c] = alb[c]
+            scratch[sb, 11 + 6 * tid + c] = nrm[c]
         r0 = pw0 - eye
         r1 = pw1 - eye
         r2 = pw2 - eye
@@ -369,6 +424,7 @@ def render_kernel(
         if z0 > near and z1 > near and z2 > near:
             _raster(
                 zbuf,
+                sb,
                 0,
                 ww,
                 hh,
@@ -385,9 +441,24 @@ def render_kernel(
             )
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
-    wp0 = HEADER + nb * POSE_STRIDE
-    path0 = wp0 + WP_STRIDE * nwp
-    for j, i in ti.ndrange(hh, ww):
+    for sb, j, i in ti.ndrange(nbat, hh, ww):
+        w = ti.cast(scene[sb, S_WORLD], ti.i32)
+        nb = ti.cast(scene[sb, S_NB], ti.i32)
+        eye = _v3(scene, sb, S_EYE)
+        fwd = _v3(scene, sb, S_FWD)
+        right = _v3(scene, sb, S_RIGHT)
+        up = _v3(scene, sb, S_UP)
+        tanx = scene[sb, S_TANX]
+        tany = scene[sb, S_TANY]
+        near = scene[sb, S_NEAR]
+        far = scene[sb, S_FAR]
+        pixang = scene[sb, S_PIXANG]
+        sun = _v3(scene, sb, S_SUN)
+        nwp = ti.cast(scene[sb, S_NWP], ti.i32)
+        npath = ti.cast(scene[sb, S_NPATH], ti.i32)
+        has_station = ti.cast(scene[sb, S_HASSTATION], ti.i32)
+        wp0 = HEADER + nb * POSE_STRIDE
+        path0 = wp0 + WP_STRIDE * nwp
         px = i + 0.5
         py = j + 0.5
         sx = (px / ww * 2.0 - 1.0) * tanx
@@ -397,18 +468,18 @@ def render_kernel(
         # nearest opaque object: hull or marker
         t_obj = INF
         obj = vec3(0.0)
-        key = zbuf[0, j, i]
-        zbuf[0, j, i] = ti.i64(ZCLEAR)
+        key = zbuf[sb, 0, j, i]
+        zbuf[sb, 0, j, i] = ti.i64(ZCLEAR)
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
             t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            alb = vec3(scratch[8 + 6 * tid], scratch[9 + 6 * tid], scratch[10 + 6 * tid])
-            hn = vec3(scratch[11 + 6 * tid], scratch[12 + 6 * tid], scratch[13 + 6 * tid])
+            alb = vec3(scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid])
+            hn = vec3(scratch[sb, 11 + 6 * tid], scratch[sb, 12 + 6 * tid], scratch[sb, 13 + 6 * tid])
             ph = eye + t_obj * d
-            zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, nb, ph.x, ph.y)[0]
-            obj = _hull_shade(scene, alb, hn, ph, d, zs, 1.0)
+            zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y)[0]
+            obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
         if nwp > 0:
-            mk = _markers(scene, wp0, nwp, eye, d, pixang, px, py)
+            mk = _markers(scene, sb, wp0, nwp, eye, d, pixang, px, py)
             if mk[0] < t_obj:
                 t_obj = mk[0]
                 obj = vec3(mk[1], mk[2], mk[3])
@@ -418,8 +489,8 @@ def render_kernel(
         wz = 0.0
         ha = 0.0
         cap = 0.0
-        key = zbuf[1, j, i]
-        zbuf[1, j, i] = ti.i64(ZCLEAR)
+        key = zbuf[sb, 1, j, i]
+        zbuf[sb, 1, j, i] = ti.i64(ZCLEAR)
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
             t_w = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
@@ -437,26 +508,26 @@ def render_kernel(
             bc = _bary(
                 px,
                 py,
-                vbuf[gj, gi, 0],
-                vbuf[gj, gi, 1],
-                vbuf[ja, ia, 0],
-                vbuf[ja, ia, 1],
-                vbuf[jb, ib, 0],
-                vbuf[jb, ib, 1],
+                vbuf[sb, gj, gi, 0],
+                vbuf[sb, gj, gi, 1],
+                vbuf[sb, ja, ia, 0],
+                vbuf[sb, ja, ia, 1],
+                vbuf[sb, jb, ib, 0],
+                vbuf[sb, jb, ib, 1],
             )
-            bc = vec3(bc[0] / vbuf[gj, gi, 2], bc[1] / vbuf[ja, ia, 2], bc[2] / vbuf[jb, ib, 2])
+            bc = vec3(bc[0] / vbuf[sb, gj, gi, 2], bc[1] / vbuf[sb, ja, ia, 2], bc[2] / vbuf[sb, jb, ib, 2])
             bc /= bc.sum()
             v = vec4(0.0)
             for c in ti.static(range(4)):
                 v[c] = (
-                    bc[0] * vbuf[gj, gi, 3 + c]
-                    + bc[1] * vbuf[ja, ia, 3 + c]
-                    + bc[2] * vbuf[jb, ib, 3 + c]
+                    bc[0] * vbuf[sb, gj, gi, 3 + c]
+                    + bc[1] * vbuf[sb, ja, ia, 3 + c]
+                    + bc[2] * vbuf[sb, jb, ib, 3 + c]
                 )
             nrm = vec3(v[0], v[1], v[2]).normalized()
             wz = v[3]
-            ha = bc[0] * vbuf[gj, gi, 7] + bc[1] * vbuf[ja, ia, 7] + bc[2] * vbuf[jb, ib, 7]
-            cap = bc[0] * vbuf[gj, gi, 11] + bc[1] * vbuf[ja, ia, 11] + bc[2] * vbuf[jb, ib, 11]
+            ha = bc[0] * vbuf[sb, gj, gi, 7] + bc[1] * vbuf[sb, ja, ia, 7] + bc[2] * vbuf[sb, jb, ib, 7]
+            cap = bc[0] * vbuf[sb, gj, gi, 11] + bc[1] * vbuf[sb, ja, ia, 11] + bc[2] * vbuf[sb, jb, ib, 11]
         elif d.z < -1e-9 and eye.z > 0.0:
             t_w = -eye.z / d.z
             if t_w > far:
@@ -466,44 +537,44 @@ def render_kernel(
         if t_w < t_obj:
             t_fog = t_w
             cosv = ti.max(-d.dot(nrm), 0.0)
-            f0s = scene[S_F0]
+            f0s = scene[sb, S_F0]
             c1 = 1.0 - cosv
             fres = f0s + (1.0 - f0s) * c1 * c1 * c1 * c1 * c1
             r = d - 2.0 * d.dot(nrm) * nrm
             r.z = ti.abs(r.z)
-            refl = _sky(scene, r, 0)
+            refl = _sky(scene, sb, r, 0)
             # depth tint: lighter on crests, scattered light from the sun side
-            crest = ti.min(ti.max(0.5 + ha * scene[S_CREST] + wz * scene[S_WAKECREST], 0.0), 1.0)
+            crest = ti.min(ti.max(0.5 + ha * scene[sb, S_CREST] + wz * scene[sb, S_WAKECREST], 0.0), 1.0)
             diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
-            body = _v3(scene, S_DEEP) + _v3(scene, S_SCATTER) * (0.25 + 0.75 * crest) * diff
+            body = _v3(scene, sb, S_DEEP) + _v3(scene, sb, S_SCATTER) * (0.25 + 0.75 * crest) * diff
             if t_obj < INF:
                 # a submerged hull / pole seen through the water
-                a = ti.exp(-scene[S_ABSORB] * (t_obj - t_w))
-                body = body * (1.0 - a) + obj * _v3(scene, S_UWTINT) * a
+                a = ti.exp(-scene[sb, S_ABSORB] * (t_obj - t_w))
+                body = body * (1.0 - a) + obj * _v3(scene, sb, S_UWTINT) * a
             col = body * (1.0 - fres) + refl * fres
-            col += _sun_specular(scene, d, nrm, fres)
+            col += _sun_specular(scene, sb, d, nrm, fres)
             hx = eye.x + t_w * d.x
             hy = eye.y + t_w * d.y
             # foam: the accumulated wake / prop-wash foam and the whitecaps
-            fh = ti.max(_foam_sample(foam, scene, hx, hy), cap)
+            fh = ti.max(_foam_sample(foam, scene, sb, hx, hy), cap)
             if fh > 0.0:
-                ff = scene[S_FOAMFREQ]
+                ff = scene[sb, S_FOAMFREQ]
                 tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(hx * ff * 3.1, hy * ff * 3.1)
                 cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
                 # foam is lit by the sky as well as the sun
                 lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                col = col * (1.0 - cover) + _v3(scene, S_FOAMCOL) * lam * cover
+                col = col * (1.0 - cover) + _v3(scene, sb, S_FOAMCOL) * lam * cover
             # task overlays on the water
-            hw = ti.max(scene[S_LINEW], t_w * pixang)
+            hw = ti.max(scene[sb, S_LINEW], t_w * pixang)
             if has_station == 1:
-                dc = ti.sqrt((hx - scene[S_STATION]) ** 2 + (hy - scene[S_STATION + 1]) ** 2)
-                if ti.abs(dc - scene[S_STATION + 2]) < hw:
-                    col = col * 0.3 + _v3(scene, S_STATIONCOL) * 0.7
+                dc = ti.sqrt((hx - scene[sb, S_STATION]) ** 2 + (hy - scene[sb, S_STATION + 1]) ** 2)
+                if ti.abs(dc - scene[sb, S_STATION + 2]) < hw:
+                    col = col * 0.3 + _v3(scene, sb, S_STATIONCOL) * 0.7
             for s in range(npath - 1):
-                ax = scene[path0 + 2 * s]
-                ay = scene[path0 + 2 * s + 1]
-                bx = scene[path0 + 2 * s + 2]
-                by = scene[path0 + 2 * s + 3]
+                ax = scene[sb, path0 + 2 * s]
+                ay = scene[sb, path0 + 2 * s + 1]
+                bx = scene[sb, path0 + 2 * s + 2]
+                by = scene[sb, path0 + 2 * s + 3]
                 if (
                     hx > ti.min(ax, bx) - hw
                     and hx < ti.max(ax, bx) + hw
@@ -511,19 +582,19 @@ def render_kernel(
                     and hy < ti.max(ay, by) + hw
                 ):
                     if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
-                        col = col * 0.3 + _v3(scene, S_PATHCOL) * 0.7
+                        col = col * 0.3 + _v3(scene, sb, S_PATHCOL) * 0.7
                         break
         elif t_obj < INF:
             col = obj
         elif d.z < 0.0:
-            col = _v3(scene, S_HORIZON)
+            col = _v3(scene, sb, S_HORIZON)
             t_fog = 0.0
         else:
-            col = _sky(scene, d, 1)
+            col = _sky(scene, sb, d, 1)
             t_fog = 0.0
         if t_fog > 0.0:
-            fog = 1.0 - ti.exp(-scene[S_FOG] * t_fog)
-            col = col * (1.0 - fog) + _v3(scene, S_HORIZON) * fog
-        col = _tonemap(scene, col)
+            fog = 1.0 - ti.exp(-scene[sb, S_FOG] * t_fog)
+            col = col * (1.0 - fog) + _v3(scene, sb, S_HORIZON) * fog
+        col = _tonemap(scene, sb, col)
         for c in ti.static(range(3)):
-            img[j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)
+            img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

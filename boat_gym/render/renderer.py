@@ -109,9 +109,6 @@ class Renderer:
         self._tris = ti.ndarray(real, (self.num_triangles, 13))
         soup = np.concatenate([tri, col, cls[:, None].astype(np.float64)], axis=1)
         self._tris.from_numpy(soup.astype(self._real_np))
-        self._zbuf = ti.ndarray(ti.i64, (2, self.height, self.width))
-        # the kernel leaves the depth buffers cleared after each frame
-        self._zbuf.from_numpy(np.full((2, self.height, self.width), K.ZCLEAR, dtype=np.int64))
         cfg = self.config
         self._margin = cfg.grid_margin * max(self.width, self.height)
         gw = int(math.ceil((self.width + 2 * self._margin) / cfg.grid_step)) + 1
@@ -119,17 +116,19 @@ class Renderer:
         gh = int(math.ceil((self.height + (1 + BOTTOM_MARGIN) * self._margin) / cfg.grid_step)) + 1
         if gw >= 2**15 or gh >= 2**15:
             raise ValueError("image too large for the water grid; raise RenderConfig.grid_step")
-        self._vbuf = ti.ndarray(real, (gh, gw, 12))
-        self._scratch = None
-        self._scene = None
+        self._grid = (gh, gw)
+        # per frame of a batch (grown as needed): depth buffers (the kernel
+        # leaves them cleared), the projected grid, the hull triangles' shading
+        self._zbuf = self._vbuf = self._scratch = None
+        self._buffers(1, 8)
         self.foam = foam_store if foam_store is not None else FoamStore()
         self._view_key = None
         self._view_maps = None
 
-    def _wake_view(self, water, state: np.ndarray, time: float | None):
-        """The wake's full maps (``Wake.view``) for this frame; frames of
-        the same wake, boat states and time (the boats of one step, seen one
-        after another) share one build."""
+    def _wake_view(self, water, state: np.ndarray, time):
+        """The wake's full maps (``Wake.view``) for these frames; frames of
+        the same wake, boat states and times (the boats of one step, seen one
+        after another) share one build (``time`` None: always built)."""
         view = getattr(water.wake, "view", None)
         if view is None:
             return water.wake.maps, water.wake.meta
@@ -143,17 +142,22 @@ class Renderer:
         """Forget the accumulated foam (the next frame starts a new history)."""
         self.foam.clear()
 
-    def _ensure(self, attr: str, size: int):
+    def _buffers(self, frames: int, scratch: int) -> None:
+        """Room for a batch of ``frames`` frames, ``scratch`` floats each."""
         import taichi as ti
 
-        arr = getattr(self, attr)
-        if arr is None or arr.shape[0] < size:
-            arr = ti.ndarray(
-                backend.real(), (max(size, 2 * (arr.shape[0] if arr is not None else 0)),)
-            )
-            arr.fill(0)
-            setattr(self, attr, arr)
-        return arr
+        have = 0 if self._zbuf is None else self._zbuf.shape[0]
+        if frames > have:
+            cap = max(frames, 2 * have)
+            zb = np.full((cap, 2, self.height, self.width), K.ZCLEAR, dtype=np.int64)
+            self._zbuf = ti.ndarray(ti.i64, zb.shape)
+            self._zbuf.from_numpy(zb)
+            self._vbuf = ti.ndarray(backend.real(), (cap, *self._grid, 12))
+        cap = self._zbuf.shape[0]
+        if self._scratch is None or self._scratch.shape != (cap, max(scratch, self._scratch.shape[1])):
+            width = scratch if self._scratch is None else max(scratch, self._scratch.shape[1])
+            self._scratch = ti.ndarray(backend.real(), (cap, width))
+            self._scratch.fill(0)
 
     def _marker_boxes(self, frame, wps: np.ndarray) -> np.ndarray:
         """Append each waypoint's screen bounding box [i0, i1, j0, j1] (px)."""
@@ -221,18 +225,71 @@ class Renderer:
         Returns:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
         """
-        camera = camera if camera is not None else Camera()
+        state = self._check_state(water, state_np)
+        if not 0 <= int(boat_index) < state.shape[0]:
+            raise ValueError(f"boat_index {boat_index} out of range [0, {state.shape[0]})")
+        img = self._render_frames(
+            water, state, camera, [int(boat_index)], [markers], throttle, [time]
+        )[0]
+        if hud:
+            draw_hud(img, hud, self.config.hud_scale)
+        return img
+
+    def render_batch(
+        self,
+        water,
+        state_np,
+        camera: Camera | None = None,
+        boats=None,
+        markers=None,
+        throttle=None,
+        times=None,
+    ) -> np.ndarray:
+        """Render one frame per boat of ``boats`` in one kernel launch: frame
+        ``k`` is what :meth:`render` draws for ``boat_index=boats[k]``
+        (each with its own camera pose, markers, time and foam history).
+
+        Args:
+            water, state_np, camera, throttle: as for :meth:`render`.
+            boats: distinct boat indices (default: every boat).
+            markers: one marker dict (or None) per frame, or None.
+            times: one world time (s, or None) per frame, or None.
+
+        Returns:
+            ``uint8 (N, height, width, 3)`` RGB images (a fresh array).
+        """
+        state = self._check_state(water, state_np)
+        nboats = state.shape[0]
+        boats = np.arange(nboats) if boats is None else np.asarray(boats).reshape(-1)
+        if boats.size == 0:
+            return np.zeros((0, self.height, self.width, 3), dtype=np.uint8)
+        if not np.issubdtype(boats.dtype, np.integer):
+            raise TypeError(f"boats must be integer boat indices, got dtype {boats.dtype}")
+        if boats.min() < 0 or boats.max() >= nboats or len(np.unique(boats)) != len(boats):
+            raise ValueError(f"boats must be distinct indices in [0, {nboats}), got {boats}")
+        n = len(boats)
+        markers = [None] * n if markers is None else list(markers)
+        times = [None] * n if times is None else list(times)
+        if len(markers) != n or len(times) != n:
+            raise ValueError(f"markers and times must have one entry per frame ({n})")
+        return self._render_frames(
+            water, state, camera, [int(b) for b in boats], markers, throttle, times
+        )
+
+    @staticmethod
+    def _check_state(water, state_np) -> np.ndarray:
         state = np.asarray(state_np, dtype=np.float64)
         if state.ndim != 2 or state.shape[1] != 13:
             raise ValueError(f"state_np must have shape (B, 13), got {state.shape}")
-        nboats = state.shape[0]
-        if nboats != water.num_boats:
-            raise ValueError(f"state has {nboats} boats, the water {water.num_boats}")
-        if not 0 <= int(boat_index) < nboats:
-            raise ValueError(f"boat_index {boat_index} out of range [0, {nboats})")
-        boat_index = int(boat_index)
+        if state.shape[0] != water.num_boats:
+            raise ValueError(f"state has {state.shape[0]} boats, the water {water.num_boats}")
         if not np.all(np.isfinite(state[:, :7])):
             raise ValueError("state_np positions and quaternions must be finite")
+        return state
+
+    def _frame_row(self, water, state, camera, boat_index, markers, thr, time, slot_time):
+        """The kernel's scene row of one frame (and its visible-boat count)."""
+        nboats = state.shape[0]
         amb_idx = water.ambient_index_np
         same = amb_idx == amb_idx[boat_index]
         wake_world = getattr(water.wake, "boat_world", None)
@@ -251,16 +308,14 @@ class Renderer:
         poses[:, :3] = state[visible, :3]
         poses[:, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
         poses[:, 7] = visible
-        if throttle is not None:
-            thr = np.asarray(throttle, dtype=np.float64).reshape(-1)
-            if thr.shape != (nboats,) or not np.all(np.isfinite(thr)):
-                raise ValueError(f"throttle must be {nboats} finite values in [-1, 1]")
+        if thr is not None:
             poses[:, 8] = np.clip(thr[visible], -1.0, 1.0)
         if time is None:
             clock = getattr(water.ambient, "time", None)
             if clock is not None:
                 time = float(np.asarray(clock).reshape(-1)[int(amb_idx[boat_index])])
-        foam, tags, fdt, forig = self.foam.window(
+        slot_time.append(time)
+        _, _, slot, fdt, forig = self.foam.window(
             self.config, water, boat_index, time, state[boat_index]
         )
         header = scene_header(self.config, frame, self.width, self.height, station)
@@ -269,22 +324,39 @@ class Renderer:
         header[K.S_WCAP0 : K.S_WCAP1 + 1] = self.foam.whitecap_ramp(
             water.ambient, int(amb_idx[boat_index]), self.config.whitecap_coverage
         )
-        scene_np = np.concatenate(
-            [
-                header,
-                poses.ravel(),
-                wps.ravel(),
-                path.ravel(),
-            ]
-        )
-        scene = self._ensure("_scene", len(scene_np))
-        buf = np.zeros(scene.shape[0], dtype=self._real_np)
-        buf[: len(scene_np)] = scene_np
-        scene.from_numpy(buf)
-        scratch = self._ensure("_scratch", 8 + 6 * len(visible) * self.num_triangles)
-        cfg = self.config
-        img = np.empty((self.height, self.width, 3), dtype=np.uint8)
-        wake_maps, wake_meta = self._wake_view(water, state, time)
+        header[K.S_WORLD] = int(amb_idx[boat_index])
+        header[K.S_FDT] = fdt
+        header[K.S_NB] = len(visible)
+        header[K.S_NWP] = len(wps)
+        header[K.S_NPATH] = len(path)
+        header[K.S_HASSTATION] = 0 if station is None else 1
+        header[K.S_FSLOT] = slot
+        return np.concatenate([header, poses.ravel(), wps.ravel(), path.ravel()]), len(visible)
+
+    def _render_frames(self, water, state, camera, boats, markers, throttle, times):
+        camera = camera if camera is not None else Camera()
+        nboats = state.shape[0]
+        thr = None
+        if throttle is not None:
+            thr = np.asarray(throttle, dtype=np.float64).reshape(-1)
+            if thr.shape != (nboats,) or not np.all(np.isfinite(thr)):
+                raise ValueError(f"throttle must be {nboats} finite values in [-1, 1]")
+        self.foam.reserve(self.config, len(boats))
+        used_times: list = []
+        rows, nvis = [], []
+        for b, mk, t in zip(boats, markers, times, strict=True):
+            row, nv = self._frame_row(water, state, camera, b, mk, thr, t, used_times)
+            rows.append(row)
+            nvis.append(nv)
+        scene = np.zeros((len(rows), max(len(r) for r in rows)), dtype=self._real_np)
+        for k, r in enumerate(rows):
+            scene[k, : len(r)] = r
+        nbmax = max(nvis)
+        self._buffers(len(rows), 8 + 6 * nbmax * self.num_triangles)
+        img = np.empty((len(rows), self.height, self.width, 3), dtype=np.uint8)
+        key = None if any(t is None for t in used_times) else tuple(used_times)
+        wake_maps, wake_meta = self._wake_view(water, state, key)
+        foam, tags = self.foam.arrays()
         render_kernel(
             water.ambient.maps,
             wake_maps,
@@ -293,23 +365,16 @@ class Renderer:
             self._tris,
             self._zbuf,
             self._vbuf,
-            scratch,
+            self._scratch,
             img,
             foam,
             tags,
-            fdt,
-            int(amb_idx[boat_index]),
             float(water.ambient.patch_size),
-            len(visible),
+            nbmax,
             self.num_triangles,
-            len(wps),
-            len(path),
-            0 if station is None else 1,
-            float(cfg.grid_step),
+            float(self.config.grid_step),
             float(self._margin),
         )
-        if hud:
-            draw_hud(img, hud, cfg.hud_scale)
         return img
 
 

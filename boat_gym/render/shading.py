@@ -38,7 +38,12 @@ S_SHOULDER = 98  # tone-map shoulder start (0..1)
 S_NCOL = 99  # hull colours in the palette
 S_PALETTE = 100  # up to MAX_COLOURS RGB triples
 MAX_COLOURS = 8
-HEADER = S_PALETTE + 3 * MAX_COLOURS
+# per frame of a batch: the ambient world, the foam growth time (s), the
+# counts of visible boats, waypoints, path points, the station flag and the
+# foam store's slot
+S_WORLD = S_PALETTE + 3 * MAX_COLOURS
+S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT = (S_WORLD + k for k in range(1, 7))
+HEADER = S_WORLD + 7
 POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
 WP_STRIDE = 8
 #: triangle classes of the hull soup (column 12 of the triangle array)
@@ -52,8 +57,8 @@ TAPER = 4.0  # texels over which a wake map fades in from its border
 
 
 @ti.func
-def _v3(s: ti.template(), o: ti.template()) -> vec3:
-    return vec3(s[o], s[o + 1], s[o + 2])
+def _v3(s: ti.template(), sb: ti.i32, o: ti.template()) -> vec3:
+    return vec3(s[sb, o], s[sb, o + 1], s[sb, o + 2])
 
 
 @ti.func
@@ -121,7 +126,7 @@ def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> 
 
 @ti.func
 def _wake(
-    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), nb: ti.i32, x: float, y: float
+    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), sb: ti.i32, nb: ti.i32, x: float, y: float
 ) -> vec3:
     """(dz, dx, dy) of the visible boats' wake maps at (x, y), Catmull-Rom
     (continuous slopes: the wake's crests shade without facets). Each map
@@ -131,7 +136,7 @@ def _wake(
     wsum = 0.0
     m = wake.shape[1]
     for k in range(nb):
-        b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
+        b = ti.cast(scene[sb, HEADER + k * POSE_STRIDE + 7], ti.i32)
         if wmeta[b, 3] > 0.0:
             cell = wmeta[b, 2]
             u = (x - wmeta[b, 0]) / cell - 0.5
@@ -161,7 +166,7 @@ def _wake(
 
 @ti.func
 def _wake_strength(
-    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), nb: ti.i32, x: float, y: float
+    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), sb: ti.i32, nb: ti.i32, x: float, y: float
 ) -> float:
     """Foam source strength of the wake at (x, y), m: the largest over the
     visible boats' maps of ``|dz| + 0.5 m |grad dz|`` (bilinear texels and
@@ -169,7 +174,7 @@ def _wake_strength(
     r = 0.0
     m = wake.shape[1]
     for k in range(nb):
-        b = ti.cast(scene[HEADER + k * POSE_STRIDE + 7], ti.i32)
+        b = ti.cast(scene[sb, HEADER + k * POSE_STRIDE + 7], ti.i32)
         if wmeta[b, 3] > 0.0:
             cell = wmeta[b, 2]
             u = (x - wmeta[b, 0]) / cell - 0.5
@@ -199,7 +204,7 @@ def _surf(
     calm: ti.i32,
     wake: ti.template(),
     wmeta: ti.template(),
-    scene: ti.template(),
+    scene: ti.template(), sb: ti.i32,
     nb: ti.i32,
     x: float,
     y: float,
@@ -210,7 +215,7 @@ def _surf(
         a = _amb_cubic(amb, w, n, x * scale, y * scale)
         r = vec4(a[0], a[1], a[2], 0.0)
     if nb > 0:
-        wk = _wake(wake, wmeta, scene, nb, x, y)
+        wk = _wake(wake, wmeta, scene, sb, nb, x, y)
         r += vec4(wk[0], wk[1], wk[2], wk[0])
     return r
 
@@ -237,10 +242,10 @@ def _whitecap(
 
 
 @ti.func
-def _tonemap(scene: ti.template(), c: vec3) -> vec3:
+def _tonemap(scene: ti.template(), sb: ti.i32, c: vec3) -> vec3:
     """Linear below the shoulder, then an exponential roll-off that never
     reaches 1 (no clipped, blown-out highlights)."""
-    s0 = scene[S_SHOULDER]
+    s0 = scene[sb, S_SHOULDER]
     r = vec3(0.0)
     for k in ti.static(range(3)):
         x = ti.max(c[k], 0.0)
@@ -251,59 +256,60 @@ def _tonemap(scene: ti.template(), c: vec3) -> vec3:
 
 
 @ti.func
-def _sun_specular(scene: ti.template(), d: vec3, nrm: vec3, fres: float) -> vec3:
+def _sun_specular(scene: ti.template(), sb: ti.i32, d: vec3, nrm: vec3, fres: float) -> vec3:
     """Sun glitter: a Beckmann lobe of slope variance ``S_ROUGH`` (the
     sub-pixel roughness no map resolves) around the half vector, weighted by
     the Fresnel term and capped at ``S_SPECMAX``."""
-    sun = _v3(scene, S_SUN)
+    sun = _v3(scene, sb, S_SUN)
     h = (sun - d).normalized()
     c = ti.max(nrm.dot(h), 1e-3)
     c2 = c * c
-    s2 = scene[S_ROUGH]
+    s2 = scene[sb, S_ROUGH]
     tan2 = (1.0 - c2) / c2
     dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
     cosv = ti.max(-d.dot(nrm), 0.05)
     spec = 0.0
     if nrm.dot(sun) > 0.0:
-        spec = ti.min(scene[S_SPEC] * fres * dist / (4.0 * cosv), scene[S_SPECMAX])
-    return _v3(scene, S_SUNCOL) * spec
+        spec = ti.min(scene[sb, S_SPEC] * fres * dist / (4.0 * cosv), scene[sb, S_SPECMAX])
+    return _v3(scene, sb, S_SUNCOL) * spec
 
 
 @ti.func
 def _hull_shade(
-    scene: ti.template(), alb: vec3, nrm: vec3, p: vec3, d: vec3, zs: float, wet: float
+    scene: ti.template(), sb: ti.i32, alb: vec3, nrm: vec3, p: vec3, d: vec3, zs: float, wet: float
 ) -> vec3:
     """A hull point ``p`` with albedo ``alb`` and normal ``nrm`` (facing the
     eye along ``d``), the water surface at ``zs`` (m) beside it: Lambert +
     ambient + a Blinn-Phong sun highlight; wet (darker, glossier) below
     ``zs + S_WETBAND`` scaled by ``wet``, a light line where it meets the water."""
-    sun = _v3(scene, S_SUN)
-    amb_l = scene[S_AMBIENT]
+    sun = _v3(scene, sb, S_SUN)
+    amb_l = scene[sb, S_AMBIENT]
     dz = p.z - zs
-    band = scene[S_WETBAND]
+    band = scene[sb, S_WETBAND]
     wetness = 0.0
     if dz < 0.0:
         wetness = 1.0
     elif dz < band:
         wetness = (1.0 - dz / band) * wet
-    a = alb * (1.0 - (1.0 - scene[S_WETDARK]) * wetness)
+    a = alb * (1.0 - (1.0 - scene[sb, S_WETDARK]) * wetness)
     lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
     h = (sun - d).normalized()
-    shine = scene[S_HULLSHINE] * (1.0 + 3.0 * wetness)
-    spec = scene[S_HULLSPEC] * (1.0 + wetness) * ti.pow(ti.max(nrm.dot(h), 0.0), shine)
-    c = a * lam + _v3(scene, S_SUNCOL) * spec
-    if ti.abs(dz) < scene[S_WLWIDTH]:
-        c = c * 0.35 + _v3(scene, S_FOAMCOL) * 0.65 * lam
+    shine = scene[sb, S_HULLSHINE] * (1.0 + 3.0 * wetness)
+    spec = scene[sb, S_HULLSPEC] * (1.0 + wetness) * ti.pow(ti.max(nrm.dot(h), 0.0), shine)
+    c = a * lam + _v3(scene, sb, S_SUNCOL) * spec
+    if ti.abs(dz) < scene[sb, S_WLWIDTH]:
+        c = c * 0.35 + _v3(scene, sb, S_FOAMCOL) * 0.65 * lam
     return c
 
 
 @ti.func
-def _foam_sample(foam: ti.template(), scene: ti.template(), x: float, y: float) -> float:
+def _foam_sample(foam: ti.template(), scene: ti.template(), sb: ti.i32, x: float, y: float) -> float:
     """Bilinear sample of the foam window at world (x, y) (0 outside it)."""
-    f = foam.shape[0]
-    cell = scene[S_FOAMCELL]
-    u = (x - scene[S_FOAMORIG]) / cell - 0.5
-    v = (y - scene[S_FOAMORIG + 1]) / cell - 0.5
+    f = foam.shape[1]
+    fs = ti.cast(scene[sb, S_FSLOT], ti.i32)
+    cell = scene[sb, S_FOAMCELL]
+    u = (x - scene[sb, S_FOAMORIG]) / cell - 0.5
+    v = (y - scene[sb, S_FOAMORIG + 1]) / cell - 0.5
     r = 0.0
     if u >= 0.0 and v >= 0.0 and u < f - 1.0 and v < f - 1.0:
         i0 = ti.cast(ti.floor(u), ti.i32)
@@ -311,8 +317,8 @@ def _foam_sample(foam: ti.template(), scene: ti.template(), x: float, y: float) 
         au = u - i0
         av = v - j0
         # texel (i, j) of the window lives at (i + o) mod f in the toroidal store
-        oi = ti.cast(ti.floor(scene[S_FOAMORIG] / cell + 0.5), ti.i32)
-        oj = ti.cast(ti.floor(scene[S_FOAMORIG + 1] / cell + 0.5), ti.i32)
+        oi = ti.cast(ti.floor(scene[sb, S_FOAMORIG] / cell + 0.5), ti.i32)
+        oj = ti.cast(ti.floor(scene[sb, S_FOAMORIG + 1] / cell + 0.5), ti.i32)
         a0 = ti.raw_mod(i0 + oi, f)
         b0 = ti.raw_mod(j0 + oj, f)
         if a0 < 0:
@@ -325,8 +331,8 @@ def _foam_sample(foam: ti.template(), scene: ti.template(), x: float, y: float) 
             a1 = 0
         if b1 == f:
             b1 = 0
-        r = (foam[a0, b0] * (1.0 - au) + foam[a1, b0] * au) * (1.0 - av) + (
-            foam[a0, b1] * (1.0 - au) + foam[a1, b1] * au
+        r = (foam[fs, a0, b0] * (1.0 - au) + foam[fs, a1, b0] * au) * (1.0 - av) + (
+            foam[fs, a0, b1] * (1.0 - au) + foam[fs, a1, b1] * au
         ) * av
     return r
 
@@ -357,20 +363,20 @@ def _noise(x: float, y: float) -> float:
 
 
 @ti.func
-def _sky(scene: ti.template(), d: vec3, disc: ti.template()) -> vec3:
+def _sky(scene: ti.template(), sb: ti.i32, d: vec3, disc: ti.template()) -> vec3:
     """Sky colour along d; ``disc`` 1: with the sun's disc, 0: without (the
     water reflects the sun through :func:`_sun_specular` instead)."""
     z = ti.max(d.z, 0.0)
     g = 1.0 - (1.0 - z) ** 3
-    c = _v3(scene, S_HORIZON) * (1.0 - g) + _v3(scene, S_ZENITH) * g
-    cs = ti.max(d.dot(_v3(scene, S_SUN)), 0.0)
+    c = _v3(scene, sb, S_HORIZON) * (1.0 - g) + _v3(scene, sb, S_ZENITH) * g
+    cs = ti.max(d.dot(_v3(scene, sb, S_SUN)), 0.0)
     c2 = cs * cs
     c4 = c2 * c2
     glow = c4 * c4 * 0.12
     if ti.static(disc == 1):
         if cs > 0.985:
             glow += ti.exp(900.0 * (cs - 1.0)) * 3.0
-    return c + _v3(scene, S_SUNCOL) * glow
+    return c + _v3(scene, sb, S_SUNCOL) * glow
 
 
 @ti.func
@@ -388,7 +394,7 @@ def _seg_dist(px: float, py: float, ax: float, ay: float, bx: float, by: float) 
 
 @ti.func
 def _markers(
-    scene: ti.template(),
+    scene: ti.template(), sb: ti.i32,
     wp0: ti.i32,
     nwp: ti.i32,
     e: vec3,
@@ -399,24 +405,24 @@ def _markers(
 ) -> vec4:
     """Nearest waypoint buoy / pole hit along the ray: (t, r, g, b) (t = INF: none)."""
     best = vec4(INF, 0.0, 0.0, 0.0)
-    sun = _v3(scene, S_SUN)
-    amb_l = scene[S_AMBIENT]
+    sun = _v3(scene, sb, S_SUN)
+    amb_l = scene[sb, S_AMBIENT]
     for k in range(nwp):
         o = wp0 + WP_STRIDE * k
-        if px < scene[o + 4] or px > scene[o + 5] or py < scene[o + 6] or py > scene[o + 7]:
+        if px < scene[sb, o + 4] or px > scene[sb, o + 5] or py < scene[sb, o + 6] or py > scene[sb, o + 7]:
             continue
-        c = vec3(scene[o], scene[o + 1], scene[o + 2])
-        st = ti.cast(scene[o + 3], ti.i32)
+        c = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
+        st = ti.cast(scene[sb, o + 3], ti.i32)
         dist = (c - e).norm()
         grow = dist * pixang * 0.8  # keep markers at least ~1.5 px wide
-        rb = ti.max(scene[S_BUOYR], grow)
-        rp = ti.max(scene[S_POLER], grow)
-        top = c.z + scene[S_POLEH]
-        alb = _v3(scene, S_WPPENDING)
+        rb = ti.max(scene[sb, S_BUOYR], grow)
+        rp = ti.max(scene[sb, S_POLER], grow)
+        top = c.z + scene[sb, S_POLEH]
+        alb = _v3(scene, sb, S_WPPENDING)
         if st == 1:
-            alb = _v3(scene, S_WPACTIVE)
+            alb = _v3(scene, sb, S_WPACTIVE)
         elif st == 2:
-            alb = _v3(scene, S_WPDONE)
+            alb = _v3(scene, sb, S_WPDONE)
         t_hit = INF
         nrm = vec3(0.0, 0.0, 1.0)
         # buoy: a sphere at the waypoint
@@ -458,6 +464,7 @@ def _markers(
 @ti.func
 def _raster(
     zbuf: ti.template(),
+    sb: ti.i32,
     layer: ti.i32,
     ww: ti.i32,
     hh: ti.i32,
@@ -473,7 +480,7 @@ def _raster(
     tid: ti.i32,
 ):
     """Depth-test one screen-space triangle into ``zbuf[layer]`` (pixel centres,
-    perspective-correct depth, 64-bit key = depth bits << 32 | tid)."""
+    perspective-correct depth, 64-bit key; ``sb``: the frame of the batch = depth bits << 32 | tid)."""
     area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
     if ti.abs(area) > 1e-12:
         ia = 1.0 / area
@@ -492,7 +499,7 @@ def _raster(
                     zc = 1.0 / (b0 / z0 + b1 / z1 + b2 / z2)
                     bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
                     key = (ti.cast(bits, ti.i64) << 32) | ti.cast(tid, ti.i64)
-                    ti.atomic_min(zbuf[layer, j, i], key)
+                    ti.atomic_min(zbuf[sb, layer, j, i], key)
 
 
 @ti.func
