@@ -135,3 +135,28 @@ def test_rollout_video_and_record_video_wrapper(tmp_path):
     rec.close()
     videos = list((tmp_path / "rv").glob("*.mp4"))
     assert videos and video_frame_count(str(videos[0])) >= 10
+
+
+def test_vector_pixel_observations_match_frames_rendered_boat_by_boat():
+    """The vector env renders all boats' pixel observations in one launch;
+    a twin env (state observations) renders the same frames one boat at a
+    time, step after step (foam histories advance alike)."""
+    kw = dict(num_envs=3, vectorization_mode="vector_entry_point")
+    pix = gym.make_vec("boat_gym/Waypoint-v0", obs_type="pixels", **kw)
+    twin = gym.make_vec("boat_gym/Waypoint-v0", obs_type="state", **kw)
+    obs, _ = pix.reset(seed=3)
+    twin.reset(seed=3)
+    acts = np.array([[0.9, 0.1], [0.5, -0.3], [0.0, 0.0]], np.float32)
+    worst = 0.0, 0
+    for step in range(4):
+        if step:
+            obs = pix.step(acts)[0]
+            twin.step(acts)
+        core = twin.unwrapped.core
+        one = np.stack([core.render_frame(b, 96, 96) for b in range(3)])
+        assert obs.shape == one.shape == (3, 96, 96, 3)
+        d = np.abs(obs.astype(np.int16) - one.astype(np.int16))
+        worst = max(worst[0], float(d.mean())), max(worst[1], int(d.max()))
+    # the same kernel and arithmetic: only rounding may differ (0-255 scale)
+    assert worst[0] <= 0.05 and worst[1] <= 8, worst
+    assert np.abs(obs[0].astype(int) - obs[1].astype(int)).mean() > 2.0

@@ -114,10 +114,7 @@ class BoatCore:
             state = np.nan_to_num(state, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
             if t == "state":
                 return state
-        o = self.spec.options
-        pixels = np.stack(
-            [self.render_frame(b, o.pixel_width, o.pixel_height) for b in range(self.num_boats)]
-        )
+        pixels = self.render_frames()
         return pixels if t == "pixels" else {"state": state, "pixels": pixels}
 
     def infos(self, terms: dict, success: np.ndarray, reason: np.ndarray) -> dict:
@@ -154,11 +151,8 @@ class BoatCore:
             return np.full(self.num_boats, int(n[0]))
         return n[self.world.world_of_boat]
 
-    def render_frame(
-        self, b: int, width: int, height: int, camera=None, hud: bool = False
-    ) -> np.ndarray:
-        """One uint8 (height, width, 3) frame centred on boat ``b``."""
-        from boat_gym.render import Camera, FoamStore, Renderer
+    def _renderer(self, width: int, height: int):
+        from boat_gym.render import FoamStore, Renderer
 
         if self._foam is None:
             self._foam = FoamStore()
@@ -168,14 +162,42 @@ class BoatCore:
             self._renderers[key] = Renderer(
                 width, height, h.vertices, h.faces, foam_store=self._foam
             )
+        return self._renderers[key]
+
+    def _camera(self, camera=None):
+        from boat_gym.render import Camera
+
         o = self.spec.options
-        cam = camera or Camera(
+        return camera or Camera(
             mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
         )
+
+    def render_frames(self) -> np.ndarray:
+        """The pixel observations: ``uint8 (B, pixel_height, pixel_width, 3)``,
+        one chase frame per boat, all rendered in one kernel launch (the
+        same images as :meth:`render_frame` of each boat)."""
+        o = self.spec.options
+        w = self.world
+        w.advance_ambient(0.0)
+        times = w.time[w.world_of_boat]
+        return self._renderer(o.pixel_width, o.pixel_height).render_batch(
+            w.water,
+            w.state_np,
+            self._camera(),
+            markers=[self.task.markers(b) for b in range(self.num_boats)],
+            throttle=w.controls_applied()[:, 0],
+            times=[float(t) for t in times],
+        )
+
+    def render_frame(
+        self, b: int, width: int, height: int, camera=None, hud: bool = False
+    ) -> np.ndarray:
+        """One uint8 (height, width, 3) frame centred on boat ``b``."""
+        cam = self._camera(camera)
         hud_lines = self.hud(b) if hud else None
         w = self.world
         w.advance_ambient(0.0)
-        return self._renderers[key].render(
+        return self._renderer(width, height).render(
             w.water,
             w.state_np,
             cam,

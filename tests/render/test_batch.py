@@ -1,0 +1,91 @@
+"""A batch of frames in one launch (Renderer.render_batch) draws what the
+one-frame path (Renderer.render) draws, boat by boat, foam history included."""
+
+import numpy as np
+import pytest
+
+from boat_gym.render import Camera, Renderer
+from boat_gym.render.synthetic import SinusoidSea, VWake
+from boat_gym.water.water import Water
+
+#: the batch against one frame at a time, 0-255 scale (the same kernel and
+#: arithmetic: any difference is a bug, these only absorb rounding)
+BATCH_MAD = 0.05
+BATCH_MAX = 8
+
+
+def _scene(num=3):
+    s = np.zeros((num, 13))
+    s[:, 0] = np.arange(num) * 6.0
+    s[:, 1] = np.arange(num) * 2.0
+    yaw = 0.2 * np.arange(num)
+    s[:, 3], s[:, 6] = np.cos(yaw / 2), np.sin(yaw / 2)
+    wake = VWake(num, m=64, size=30.0, amplitude=0.3)
+    wake.stamp(s)
+    water = Water(num, ambient=SinusoidSea(n=64, patch_size=32.0), wake=wake)
+    s[:, 2] = water.height(s[:, :2])[:, 0]
+    markers = [
+        {"waypoints": np.array([[12.0 + k, 6.0, 0.0], [25.0, -4.0 + k, 0.0]]),
+         "active_waypoint": k % 2, "path": np.array([[0.0, 0.0], [12.0, 6.0]]),
+         "station": (5.0 + k, -5.0, 3.0)}
+        for k in range(num)
+    ]
+    return water, s, markers
+
+
+def test_batch_matches_one_frame_at_a_time_over_frames():
+    water, state, markers = _scene(3)
+    batch, single = Renderer(96, 72), Renderer(96, 72)
+    cam = Camera(pitch=0.35, distance=10.0)
+    throttle = np.array([0.9, 0.0, 0.6])
+    diffs = []
+    for k, t in enumerate((0.0, 0.2, 0.4)):
+        imgs = batch.render_batch(
+            water, state, cam, boats=[0, 1, 2], markers=markers, throttle=throttle,
+            times=[t] * 3,
+        )
+        assert imgs.shape == (3, 72, 96, 3) and imgs.dtype == np.uint8
+        for b in range(3):
+            one = single.render(
+                water, state, cam, boat_index=b, markers=markers[b], throttle=throttle, time=t
+            )
+            d = np.abs(imgs[b].astype(np.int16) - one.astype(np.int16))
+            diffs.append((d.mean(), d.max()))
+        # the frames are of different boats: they must differ from each other
+        assert np.abs(imgs[0].astype(int) - imgs[1].astype(int)).mean() > 5.0
+        state[:, 0] += 0.5 * k
+    mad = max(m for m, _ in diffs)
+    mx = max(x for _, x in diffs)
+    assert mad <= BATCH_MAD and mx <= BATCH_MAX, (mad, mx)
+    # the foam histories advanced alike (boat 0 has its throttle on)
+    fb, ob = batch.foam.foam(0)
+    fs, os_ = single.foam.foam(0)
+    assert fb.max() > 0.01
+    np.testing.assert_allclose(fb, fs, atol=1e-5)
+    np.testing.assert_array_equal(ob, os_)
+
+
+def test_batch_of_a_subset_in_any_order():
+    water, state, markers = _scene(3)
+    r = Renderer(64, 48)
+    full = r.render_batch(water, state, boats=[2, 0], markers=[markers[2], markers[0]])
+    one = Renderer(64, 48).render(water, state, boat_index=0, markers=markers[0])
+    d = np.abs(full[1].astype(np.int16) - one.astype(np.int16))
+    assert d.mean() <= BATCH_MAD and d.max() <= BATCH_MAX
+
+
+@pytest.mark.parametrize(
+    "boats, err",
+    [([0, 0], ValueError), ([3], ValueError), ([-1], ValueError), ([0.5], TypeError)],
+)
+def test_batch_rejects_bad_boats(boats, err):
+    water, state, _ = _scene(3)
+    with pytest.raises(err, match="boats"):
+        Renderer(32, 24).render_batch(water, state, boats=boats)
+
+
+def test_batch_needs_one_marker_entry_per_frame():
+    water, state, markers = _scene(3)
+    with pytest.raises(ValueError, match="one entry per frame"):
+        Renderer(32, 24).render_batch(water, state, boats=[0, 1], markers=markers)
+    assert Renderer(32, 24).render_batch(water, state, boats=[]).shape == (0, 24, 32, 3)
