@@ -10,6 +10,14 @@ ambient map 256^2 over 100 m, wake map 256^2 over 50 m; ``thesis``: 512^2 and
 512^2 over 100 m (the thesis's sizes; its 115 frames/s were on an RTX 2080
 Super at 2560 x 1440). Figures are medians over ``--reps`` frames after a
 warm-up frame (the first one compiles the kernel).
+
+``pixel_obs`` (unless ``--no-pixel-obs`` or one ``--width``): the 96 x 96
+pixel observations of the native vector env (``gymnasium.make_vec(
+"boat_gym/Waypoint-v0", num_envs=N, vectorization_mode="vector_entry_point",
+obs_type="pixels")``, default sea and wake; all N frames in one kernel launch)
+for each N of ``--num-envs``: frames/s of the rendering alone
+(``observations()`` after a step) and of step + render (``step``), medians
+over ``--obs-reps`` calls after three warm-up steps.
 """
 
 from __future__ import annotations
@@ -32,6 +40,9 @@ def main() -> None:
     ap.add_argument("--width", type=int, default=None, help="one size instead of 640x480 + 96x96")
     ap.add_argument("--height", type=int, default=None)
     ap.add_argument("--reps", type=int, default=30)
+    ap.add_argument("--num-envs", default="1,16,64,256", help="pixel-obs batch sizes")
+    ap.add_argument("--obs-reps", type=int, default=5)
+    ap.add_argument("--no-pixel-obs", action="store_true")
     args = ap.parse_args()
 
     from boat_gym import backend
@@ -77,6 +88,10 @@ def main() -> None:
                 "ms_p90": round(1000 * float(np.percentile(ts, 90)), 2),
             }
         )
+    pixel_obs = []
+    if not args.no_pixel_obs and not args.width:
+        for num in (int(v) for v in args.num_envs.split(",")):
+            pixel_obs.append(_pixel_obs(num, args.obs_reps))
     print(
         json.dumps(
             {
@@ -89,10 +104,49 @@ def main() -> None:
                 "reps": args.reps,
                 "machine": platform.processor() or platform.machine(),
                 "results": results,
+                "pixel_obs": pixel_obs,
             },
             indent=1,
         )
     )
+
+
+def _pixel_obs(num: int, reps: int) -> dict:
+    """Frames/s of the vector env's 96 x 96 pixel observations, N boats."""
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+
+    env = gym.make_vec(
+        "boat_gym/Waypoint-v0",
+        num_envs=num,
+        vectorization_mode="vector_entry_point",
+        obs_type="pixels",
+    )
+    env.reset(seed=0)
+    acts = np.tile(np.array([0.8, 0.1], np.float32), (num, 1))
+    for _ in range(3):
+        env.step(acts)
+    core = env.unwrapped.core
+    render, step = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        env.step(acts)
+        t1 = time.perf_counter()
+        core.observations()
+        t2 = time.perf_counter()
+        step.append(t1 - t0)
+        render.append(t2 - t1)
+    env.close()
+    r, s = float(np.median(render)), float(np.median(step))
+    return {
+        "num_envs": num,
+        "size": [96, 96],
+        "render_ms_median": round(1e3 * r, 2),
+        "render_frames_per_s": round(num / r, 1),
+        "step_render_ms_median": round(1e3 * s, 2),
+        "step_render_frames_per_s": round(num / s, 1),
+    }
 
 
 if __name__ == "__main__":

@@ -108,14 +108,21 @@ def heading(state_row) -> float:
     return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross's arithmetic, without its overhead)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
 def _basis(forward: np.ndarray, up_hint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    right = np.cross(forward, up_hint)
+    right = _cross(forward, up_hint)
     n = np.linalg.norm(right)
     if n < 1e-9:  # looking straight along up_hint: pick any perpendicular
-        right = np.cross(forward, np.array([1.0, 0.0, 0.0]))
+        right = _cross(forward, np.array([1.0, 0.0, 0.0]))
         n = np.linalg.norm(right)
     right = right / n
-    up = np.cross(right, forward)
+    up = _cross(right, forward)
     return right, up / np.linalg.norm(up)
 
 
@@ -151,7 +158,7 @@ def camera_frame(camera: Camera, state_row, group=None) -> CameraFrame:
         # image-up direction: heading (relative) or north (world), turned by yaw
         a = float(camera.yaw) + (psi if camera.relative else math.pi / 2.0)
         up = np.array([math.cos(a), math.sin(a), 0.0])
-        right = np.cross(forward, up)
+        right = _cross(forward, up)
     return CameraFrame(
         eye=eye, forward=forward, right=right, up=up, fov=float(camera.fov), near=float(camera.near)
     )

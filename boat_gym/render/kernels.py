@@ -52,8 +52,8 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     S_FDT,
     S_FOAMCELL,
     S_FOAMCOL,
-    S_FOAMDECAY,
     S_FOAMFREQ,
+    S_FOAMKEEP,
     S_FOAMORIG,
     S_FOAMRATE,
     S_FOAMSRC0,
@@ -188,7 +188,7 @@ def render_kernel(
         fcell = scene[sb, S_FOAMCELL]
         oi = ti.cast(ti.floor(scene[sb, S_FOAMORIG] / fcell + 0.5), ti.i32)
         oj = ti.cast(ti.floor(scene[sb, S_FOAMORIG + 1] / fcell + 0.5), ti.i32)
-        keep = ti.exp(-fdt / scene[sb, S_FOAMDECAY])
+        keep = scene[sb, S_FOAMKEEP]
         rate = scene[sb, S_FOAMRATE] * fdt
         src0 = scene[sb, S_FOAMSRC0]
         src1 = scene[sb, S_FOAMSRC1]

@@ -164,27 +164,33 @@ class Renderer:
         out = np.zeros((len(wps), K.WP_STRIDE))
         out[:, :4] = wps
         out[:, 4:] = [-1e9, 1e9, -1e9, 1e9]
+        if len(wps) == 0:
+            return out
         cfg = self.config
         pixang = 2.0 * math.tan(math.radians(frame.fov) / 2.0) / self.height
-        for k, (x, y, z, _) in enumerate(wps):
-            dist = float(np.linalg.norm(np.array([x, y, z]) - frame.eye))
-            r = max(cfg.buoy_radius, cfg.pole_radius, (dist + cfg.pole_height) * pixang) * 1.2
-            corners = np.array(
-                [
-                    [x + sx * r, y + sy * r, zz]
-                    for sx in (-1, 1)
-                    for sy in (-1, 1)
-                    for zz in (z - r, z + cfg.pole_height + r)
-                ]
-            )
-            uv, depth = project_points(frame, self.width, self.height, corners)
-            if np.all(depth > frame.near):
-                out[k, 4:] = [
-                    uv[:, 0].min() - 2,
-                    uv[:, 0].max() + 2,
-                    uv[:, 1].min() - 2,
-                    uv[:, 1].max() + 2,
-                ]
+        dist = np.linalg.norm(wps[:, :3] - frame.eye, axis=1)
+        r = np.maximum(max(cfg.buoy_radius, cfg.pole_radius), (dist + cfg.pole_height) * pixang)
+        r = r[:, None] * 1.2
+        # the 8 corners of a box around buoy and pole
+        sx = np.repeat([-1.0, 1.0], 4)
+        sy = np.tile(np.repeat([-1.0, 1.0], 2), 2)
+        top = np.tile([0.0, 1.0], 4)
+        z = wps[:, 2:3]
+        corners = np.stack(
+            [
+                wps[:, 0:1] + sx * r,
+                wps[:, 1:2] + sy * r,
+                np.where(top > 0.0, z + cfg.pole_height + r, z - r),
+            ],
+            axis=-1,
+        )
+        uv, depth = project_points(frame, self.width, self.height, corners.reshape(-1, 3))
+        uv = uv.reshape(len(wps), 8, 2)
+        ok = np.all(depth.reshape(len(wps), 8) > frame.near, axis=1)
+        out[ok, 4] = uv[ok, :, 0].min(axis=1) - 2
+        out[ok, 5] = uv[ok, :, 0].max(axis=1) + 2
+        out[ok, 6] = uv[ok, :, 1].min(axis=1) - 2
+        out[ok, 7] = uv[ok, :, 1].max(axis=1) + 2
         return out
 
     def render(
@@ -331,6 +337,9 @@ class Renderer:
         header[K.S_NPATH] = len(path)
         header[K.S_HASSTATION] = 0 if station is None else 1
         header[K.S_FSLOT] = slot
+        # in the kernel's precision, once per frame rather than per texel
+        real = self._real_np
+        header[K.S_FOAMKEEP] = np.exp(-real(fdt) / real(header[K.S_FOAMDECAY]))
         return np.concatenate([header, poses.ravel(), wps.ravel(), path.ravel()]), len(visible)
 
     def _render_frames(self, water, state, camera, boats, markers, throttle, times):

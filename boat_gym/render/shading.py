@@ -39,11 +39,13 @@ S_NCOL = 99  # hull colours in the palette
 S_PALETTE = 100  # up to MAX_COLOURS RGB triples
 MAX_COLOURS = 8
 # per frame of a batch: the ambient world, the foam growth time (s), the
-# counts of visible boats, waypoints, path points, the station flag and the
-# foam store's slot
+# counts of visible boats, waypoints, path points, the station flag, the
+# foam store's slot and the foam kept over the growth time (exp(-fdt / decay))
 S_WORLD = S_PALETTE + 3 * MAX_COLOURS
-S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT = (S_WORLD + k for k in range(1, 7))
-HEADER = S_WORLD + 7
+S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT, S_FOAMKEEP = (
+    S_WORLD + k for k in range(1, 8)
+)
+HEADER = S_WORLD + 8
 POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
 WP_STRIDE = 8
 #: triangle classes of the hull soup (column 12 of the triangle array)
