@@ -15,14 +15,23 @@ from boat_gym.water.spectrum import check_real
 __all__ = ["per_world", "per_world_spectra", "own_stream", "world_rngs"]
 
 
-def per_world(name: str, value, num: int, lo=None, hi=None) -> np.ndarray:
-    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64, checked."""
+def per_world(name, value, num: int, lo=None, hi=None) -> np.ndarray:
+    """Broadcast a scalar or a length-``num`` sequence to ``(num,)`` float64,
+    each checked to lie in ``[lo, hi]``; ``name`` may instead be a
+    :class:`boat_gym.config.Quantity`, whose declared range (and unit) is used."""
+    if isinstance(name, str):
+        label = name
+
+        def check(v):
+            return check_real(name, v, lo, hi)
+    else:
+        label, check = name.name, name.check
     if np.ndim(value) == 0:
-        return np.full(num, check_real(name, value, lo, hi))
+        return np.full(num, check(value))
     vals = list(np.asarray(value, dtype=object).reshape(-1))
     if len(vals) != num:
-        raise ValueError(f"{name} must be a scalar or have {num} entries (one per world)")
-    return np.array([check_real(name, v, lo, hi) for v in vals], dtype=np.float64)
+        raise ValueError(f"{label} must be a scalar or have {num} entries (one per world)")
+    return np.array([check(v) for v in vals], dtype=np.float64)
 
 
 def per_world_spectra(spectrum, num: int) -> list:
