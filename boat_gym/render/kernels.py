@@ -26,8 +26,9 @@ frames x items), four passes.
    reset the depth buffers. Pixels the grid leaves uncovered below the
    horizon are shaded as the plane z = 0.
 
-Everything the frame needs besides the maps travels in one float ``scene``
-array (layout: the ``S_*`` offsets below, then per visible boat 9 floats
+Everything a frame needs besides the maps travels in its row of the float
+``scene`` array (frames x L; layout: the ``S_*`` offsets of
+:mod:`boat_gym.render.shading`, then per visible boat 9 floats
 ``[px, py, pz, qw, qx, qy, qz, boat_index, throttle]``, then 8 per waypoint
 ``[x, y, z, status, i0, i1, j0, j1]`` with status 0 pending / 1 active /
 2 reached and its screen bounding box in px, then 2 per path point).
@@ -115,7 +116,15 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     vec4,
 )
 
-__all__ = ["NO_CELL", "clear_foam_slot", "render_kernel", "HEADER", "POSE_STRIDE", "WP_STRIDE", "ZCLEAR"]
+__all__ = [
+    "NO_CELL",
+    "clear_foam_slot",
+    "render_kernel",
+    "HEADER",
+    "POSE_STRIDE",
+    "WP_STRIDE",
+    "ZCLEAR",
+]
 
 #: the tag of a foam texel that holds no foam cell yet
 NO_CELL = -(2**31)
@@ -284,7 +293,8 @@ def render_kernel(
         if calm == 0:
             jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
             cap = ti.min(
-                ti.max((scene[sb, S_WCAP0] - jac) / (scene[sb, S_WCAP0] - scene[sb, S_WCAP1]), 0.0), 1.0
+                ti.max((scene[sb, S_WCAP0] - jac) / (scene[sb, S_WCAP0] - scene[sb, S_WCAP1]), 0.0),
+                1.0,
             )
         vbuf[sb, gj, gi, 11] = cap
         for c in ti.static(range(3)):
@@ -473,8 +483,12 @@ def render_kernel(
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
             t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            alb = vec3(scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid])
-            hn = vec3(scratch[sb, 11 + 6 * tid], scratch[sb, 12 + 6 * tid], scratch[sb, 13 + 6 * tid])
+            alb = vec3(
+                scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid]
+            )
+            hn = vec3(
+                scratch[sb, 11 + 6 * tid], scratch[sb, 12 + 6 * tid], scratch[sb, 13 + 6 * tid]
+            )
             ph = eye + t_obj * d
             zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y)[0]
             obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
@@ -515,7 +529,11 @@ def render_kernel(
                 vbuf[sb, jb, ib, 0],
                 vbuf[sb, jb, ib, 1],
             )
-            bc = vec3(bc[0] / vbuf[sb, gj, gi, 2], bc[1] / vbuf[sb, ja, ia, 2], bc[2] / vbuf[sb, jb, ib, 2])
+            bc = vec3(
+                bc[0] / vbuf[sb, gj, gi, 2],
+                bc[1] / vbuf[sb, ja, ia, 2],
+                bc[2] / vbuf[sb, jb, ib, 2],
+            )
             bc /= bc.sum()
             v = vec4(0.0)
             for c in ti.static(range(4)):
@@ -526,8 +544,16 @@ def render_kernel(
                 )
             nrm = vec3(v[0], v[1], v[2]).normalized()
             wz = v[3]
-            ha = bc[0] * vbuf[sb, gj, gi, 7] + bc[1] * vbuf[sb, ja, ia, 7] + bc[2] * vbuf[sb, jb, ib, 7]
-            cap = bc[0] * vbuf[sb, gj, gi, 11] + bc[1] * vbuf[sb, ja, ia, 11] + bc[2] * vbuf[sb, jb, ib, 11]
+            ha = (
+                bc[0] * vbuf[sb, gj, gi, 7]
+                + bc[1] * vbuf[sb, ja, ia, 7]
+                + bc[2] * vbuf[sb, jb, ib, 7]
+            )
+            cap = (
+                bc[0] * vbuf[sb, gj, gi, 11]
+                + bc[1] * vbuf[sb, ja, ia, 11]
+                + bc[2] * vbuf[sb, jb, ib, 11]
+            )
         elif d.z < -1e-9 and eye.z > 0.0:
             t_w = -eye.z / d.z
             if t_w > far:
@@ -544,7 +570,9 @@ def render_kernel(
             r.z = ti.abs(r.z)
             refl = _sky(scene, sb, r, 0)
             # depth tint: lighter on crests, scattered light from the sun side
-            crest = ti.min(ti.max(0.5 + ha * scene[sb, S_CREST] + wz * scene[sb, S_WAKECREST], 0.0), 1.0)
+            crest = ti.min(
+                ti.max(0.5 + ha * scene[sb, S_CREST] + wz * scene[sb, S_WAKECREST], 0.0), 1.0
+            )
             diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
             body = _v3(scene, sb, S_DEEP) + _v3(scene, sb, S_SCATTER) * (0.25 + 0.75 * crest) * diff
             if t_obj < INF:
@@ -567,7 +595,9 @@ def render_kernel(
             # task overlays on the water
             hw = ti.max(scene[sb, S_LINEW], t_w * pixang)
             if has_station == 1:
-                dc = ti.sqrt((hx - scene[sb, S_STATION]) ** 2 + (hy - scene[sb, S_STATION + 1]) ** 2)
+                dc = ti.sqrt(
+                    (hx - scene[sb, S_STATION]) ** 2 + (hy - scene[sb, S_STATION + 1]) ** 2
+                )
                 if ti.abs(dc - scene[sb, S_STATION + 2]) < hw:
                     col = col * 0.3 + _v3(scene, sb, S_STATIONCOL) * 0.7
             for s in range(npath - 1):

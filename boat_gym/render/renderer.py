@@ -3,9 +3,11 @@ display), so it runs headless in CI and on any Taichi arch.
 
 One :meth:`Renderer.render` call is one kernel launch (see
 :mod:`boat_gym.render.kernels`; plus the wake's ``view`` build, once for all
-the frames of one step) and one small host upload (camera, poses, markers);
-the image is written in place; the optional HUD text is drawn afterwards
-with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
+the frames of one step), and so is one :meth:`Renderer.render_batch` call,
+which draws one frame per followed boat (pixel observations of a vector
+env); the scene rows (camera, poses, markers) are read by the kernel in
+place and the images written in place; the optional HUD text is drawn
+afterwards with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
 """
 
 from __future__ import annotations
@@ -154,7 +156,10 @@ class Renderer:
             self._zbuf.from_numpy(zb)
             self._vbuf = ti.ndarray(backend.real(), (cap, *self._grid, 12))
         cap = self._zbuf.shape[0]
-        if self._scratch is None or self._scratch.shape != (cap, max(scratch, self._scratch.shape[1])):
+        if self._scratch is None or self._scratch.shape != (
+            cap,
+            max(scratch, self._scratch.shape[1]),
+        ):
             width = scratch if self._scratch is None else max(scratch, self._scratch.shape[1])
             self._scratch = ti.ndarray(backend.real(), (cap, width))
             self._scratch.fill(0)

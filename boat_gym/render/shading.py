@@ -42,9 +42,7 @@ MAX_COLOURS = 8
 # counts of visible boats, waypoints, path points, the station flag, the
 # foam store's slot and the foam kept over the growth time (exp(-fdt / decay))
 S_WORLD = S_PALETTE + 3 * MAX_COLOURS
-S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT, S_FOAMKEEP = (
-    S_WORLD + k for k in range(1, 8)
-)
+S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT, S_FOAMKEEP = (S_WORLD + k for k in range(1, 8))
 HEADER = S_WORLD + 8
 POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
 WP_STRIDE = 8
@@ -128,7 +126,13 @@ def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> 
 
 @ti.func
 def _wake(
-    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), sb: ti.i32, nb: ti.i32, x: float, y: float
+    wake: ti.template(),
+    wmeta: ti.template(),
+    scene: ti.template(),
+    sb: ti.i32,
+    nb: ti.i32,
+    x: float,
+    y: float,
 ) -> vec3:
     """(dz, dx, dy) of the visible boats' wake maps at (x, y), Catmull-Rom
     (continuous slopes: the wake's crests shade without facets). Each map
@@ -168,7 +172,13 @@ def _wake(
 
 @ti.func
 def _wake_strength(
-    wake: ti.template(), wmeta: ti.template(), scene: ti.template(), sb: ti.i32, nb: ti.i32, x: float, y: float
+    wake: ti.template(),
+    wmeta: ti.template(),
+    scene: ti.template(),
+    sb: ti.i32,
+    nb: ti.i32,
+    x: float,
+    y: float,
 ) -> float:
     """Foam source strength of the wake at (x, y), m: the largest over the
     visible boats' maps of ``|dz| + 0.5 m |grad dz|`` (bilinear texels and
@@ -206,7 +216,8 @@ def _surf(
     calm: ti.i32,
     wake: ti.template(),
     wmeta: ti.template(),
-    scene: ti.template(), sb: ti.i32,
+    scene: ti.template(),
+    sb: ti.i32,
     nb: ti.i32,
     x: float,
     y: float,
@@ -305,7 +316,9 @@ def _hull_shade(
 
 
 @ti.func
-def _foam_sample(foam: ti.template(), scene: ti.template(), sb: ti.i32, x: float, y: float) -> float:
+def _foam_sample(
+    foam: ti.template(), scene: ti.template(), sb: ti.i32, x: float, y: float
+) -> float:
     """Bilinear sample of the foam window at world (x, y) (0 outside it)."""
     f = foam.shape[1]
     fs = ti.cast(scene[sb, S_FSLOT], ti.i32)
@@ -396,7 +409,8 @@ def _seg_dist(px: float, py: float, ax: float, ay: float, bx: float, by: float) 
 
 @ti.func
 def _markers(
-    scene: ti.template(), sb: ti.i32,
+    scene: ti.template(),
+    sb: ti.i32,
     wp0: ti.i32,
     nwp: ti.i32,
     e: vec3,
@@ -411,7 +425,12 @@ def _markers(
     amb_l = scene[sb, S_AMBIENT]
     for k in range(nwp):
         o = wp0 + WP_STRIDE * k
-        if px < scene[sb, o + 4] or px > scene[sb, o + 5] or py < scene[sb, o + 6] or py > scene[sb, o + 7]:
+        if (
+            px < scene[sb, o + 4]
+            or px > scene[sb, o + 5]
+            or py < scene[sb, o + 6]
+            or py > scene[sb, o + 7]
+        ):
             continue
         c = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
         st = ti.cast(scene[sb, o + 3], ti.i32)

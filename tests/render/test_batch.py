@@ -25,9 +25,12 @@ def _scene(num=3):
     water = Water(num, ambient=SinusoidSea(n=64, patch_size=32.0), wake=wake)
     s[:, 2] = water.height(s[:, :2])[:, 0]
     markers = [
-        {"waypoints": np.array([[12.0 + k, 6.0, 0.0], [25.0, -4.0 + k, 0.0]]),
-         "active_waypoint": k % 2, "path": np.array([[0.0, 0.0], [12.0, 6.0]]),
-         "station": (5.0 + k, -5.0, 3.0)}
+        {
+            "waypoints": np.array([[12.0 + k, 6.0, 0.0], [25.0, -4.0 + k, 0.0]]),
+            "active_waypoint": k % 2,
+            "path": np.array([[0.0, 0.0], [12.0, 6.0]]),
+            "station": (5.0 + k, -5.0, 3.0),
+        }
         for k in range(num)
     ]
     return water, s, markers
@@ -41,7 +44,12 @@ def test_batch_matches_one_frame_at_a_time_over_frames():
     diffs = []
     for k, t in enumerate((0.0, 0.2, 0.4)):
         imgs = batch.render_batch(
-            water, state, cam, boats=[0, 1, 2], markers=markers, throttle=throttle,
+            water,
+            state,
+            cam,
+            boats=[0, 1, 2],
+            markers=markers,
+            throttle=throttle,
             times=[t] * 3,
         )
         assert imgs.shape == (3, 72, 96, 3) and imgs.dtype == np.uint8
