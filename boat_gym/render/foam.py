@@ -70,8 +70,8 @@ class FoamStore:
         if count <= have:
             return
         cap = max(count, 2 * have, 1)
-        foam = ti.ndarray(backend.real(), (cap, size, size))
-        tags = ti.ndarray(ti.i32, (cap, size, size, 2))
+        foam = backend.ndarray(backend.real(), (cap, size, size))
+        tags = backend.ndarray(ti.i32, (cap, size, size, 2))
         if self._foam is None:
             foam.fill(0)
             tags.fill(NO_CELL)

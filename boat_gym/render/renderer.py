@@ -91,7 +91,6 @@ class Renderer:
         config: RenderConfig | None = None,
         foam_store: FoamStore | None = None,
     ) -> None:
-        import taichi as ti
 
         backend.init()
         self.width, self.height = int(width), int(height)
@@ -108,7 +107,7 @@ class Renderer:
         self.stern_x = float(np.asarray(mesh_vertices, dtype=np.float64)[:, 0].min())
         real = backend.real()
         self._real_np = backend.real_np()
-        self._tris = ti.ndarray(real, (self.num_triangles, 13))
+        self._tris = backend.ndarray(real, (self.num_triangles, 13))
         soup = np.concatenate([tri, col, cls[:, None].astype(np.float64)], axis=1)
         self._tris.from_numpy(soup.astype(self._real_np))
         cfg = self.config
@@ -152,16 +151,16 @@ class Renderer:
         if frames > have:
             cap = max(frames, 2 * have)
             zb = np.full((cap, 2, self.height, self.width), K.ZCLEAR, dtype=np.int64)
-            self._zbuf = ti.ndarray(ti.i64, zb.shape)
+            self._zbuf = backend.ndarray(ti.i64, zb.shape)
             self._zbuf.from_numpy(zb)
-            self._vbuf = ti.ndarray(backend.real(), (cap, *self._grid, 12))
+            self._vbuf = backend.ndarray(backend.real(), (cap, *self._grid, 12))
         cap = self._zbuf.shape[0]
         if self._scratch is None or self._scratch.shape != (
             cap,
             max(scratch, self._scratch.shape[1]),
         ):
             width = scratch if self._scratch is None else max(scratch, self._scratch.shape[1])
-            self._scratch = ti.ndarray(backend.real(), (cap, width))
+            self._scratch = backend.ndarray(backend.real(), (cap, width))
             self._scratch.fill(0)
 
     def _marker_boxes(self, frame, wps: np.ndarray) -> np.ndarray:

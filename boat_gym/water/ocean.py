@@ -38,7 +38,6 @@ f32 the phase error at t = 1 h is about 2e-3 rad for the shortest waves of a
 """
 
 import numpy as np
-import taichi as ti
 
 from boat_gym import backend
 from boat_gym.config import WIND_DIRECTION, WIND_SPEED
@@ -277,7 +276,7 @@ class Ocean:
         size = w * n * n * 4
         self.maps = surface.ambient_zeros((w, n, n, 4))
         # private buffers are flat: 1D indexing is ~3x cheaper than 4D in Taichi's CPU code
-        self._h0 = ti.ndarray(real, (size,))
+        self._h0 = backend.ndarray(real, (size,))
         self._h0_host = np.zeros((w, n, n, 4), self._real)
         self._times = np.zeros(w, self._real)
         self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None

@@ -27,7 +27,6 @@ copies): one launch, the evolution and every Stockham stage of
 from __future__ import annotations
 
 import numpy as np
-import taichi as ti
 
 from boat_gym import backend
 from boat_gym.water import fft as _fft
@@ -80,10 +79,10 @@ class TaichiFFT:
         real = backend.real()
         n = resolution
         size = num_worlds * n * n * 4
-        self._tw = ti.ndarray(real, (2 * n,))
+        self._tw = backend.ndarray(real, (2 * n,))
         self._tw.from_numpy(_fft.twiddle_table(n, backend.real_np()).reshape(-1))
-        self._buf_a = ti.ndarray(real, (size,))
-        self._buf_b = ti.ndarray(real, (size,))
+        self._buf_a = backend.ndarray(real, (size,))
+        self._buf_b = backend.ndarray(real, (size,))
 
     def advance(self, h0, times: np.ndarray, maps, args: tuple) -> None:
         """``maps`` at ``times``; ``args`` = (dk, gravity, choppiness, log2 N)."""
