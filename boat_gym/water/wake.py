@@ -6,14 +6,20 @@ their particles and see each other's wakes), emits particles from the
 submerged-triangle buffer the hull writes, advances / splits / culls them, and
 rebuilds one displacement map per boat, centred on the boat.
 
-One :meth:`Wake.step` = two kernel launches whatever the number of boats and
-worlds, with no host copy (the world times are kept on the device and only
-uploaded when they do not continue by ``dt``, e.g. after a reset):
+One :meth:`Wake.step` = one kernel launch (``wake_map.step_map_kernel``)
+whatever the number of boats and worlds, with no host copy (the world times
+are kept on the device and only uploaded when they do not continue by ``dt``,
+e.g. after a reset). Its passes:
 
-1. ``wake_generator.step_kernel``: split / cull the particles due (:mod:`wake_particles`),
-   generate this step's particles from the hulls (:mod:`wake_generator`),
-   commit both into the rings;
-2. ``wake_map.map_kernel``: rebuild the maps (:mod:`wake_map`).
+1. ``wake_generator.step_passes``: split / cull the particles due
+   (:mod:`wake_particles`), generate this step's particles from the hulls
+   (:mod:`wake_generator`), commit both into the rings;
+2. ``wake_map.build_maps``: rebuild the maps (:mod:`wake_map`).
+
+On the CPU, small batches run every pass on the calling thread (waking
+Taichi's thread pool for each of the ~40 passes costs more than it saves):
+the particle passes up to ``SERIAL_STEP_TEXELS`` silhouette texels in all,
+the map passes up to ``SERIAL_MAP_TEXELS`` map texels in all.
 
 Everything is deterministic: the same inputs give bit-identical particles and
 maps however the threads are scheduled.
@@ -44,6 +50,13 @@ __all__ = ["WakeConfig", "Wake", "particle_displacement", "GRAVITY"]
 
 #: most texels of the filter radius r / cell
 MAX_HALO = WAKE_MAX_HALO
+#: filter radius (texels) above which the footprint filter scatters each
+#: particle to its texels instead of gathering each texel's particles
+SCATTER_HALO = 6
+#: map texels (all boats) up to which the map passes run on one thread
+SERIAL_MAP_TEXELS = 2048
+#: silhouette texels (all boats) up to which the step kernel runs on one thread
+SERIAL_STEP_TEXELS = 16384
 
 
 # ---------------------------------------------------------------------------
@@ -97,36 +110,38 @@ class Wake:
         emax = 2 * s * s
         emit0 = cfg.split_slots
         self._exact = cfg.filter == "exact"
+        # footprint filter: gathered per texel from texel bins, or scattered
+        # per particle when r spans many texels (few particles per texel)
+        self._scatter = cfg.filter == "footprint" and cfg.halo > SCATTER_HALO
 
         self.maps = backend.ndarray(real, (nb, m, m, 4))
         self.meta = backend.ndarray(real, (nb, 4))
         self._P = backend.ndarray(real, (nw, cap, wp.NP))
-        self._tev = backend.ndarray(real, (nw, cap))
+        self._tev = backend.ndarray(real, (nw, cap + (cap + wp.BLOCK - 1) // wp.BLOCK))
         self._stage = backend.ndarray(real, (nw, emit0 + per_world * emax, wp.NP))
         self._pyr = backend.ndarray(real, (nb, 2, s, s, wg.NC))
         self._bfl = backend.ndarray(real, (nb, wg.NF))
         self._bint = backend.ndarray(ti.i32, (nb, 4))
-        # per-world counters (head, live, ...): a numpy array on the CPU, which
-        # the kernels update in place, so reading the live counts costs no copy
-        wshape = (nw, wp.W_CHUNK0 + 2 * nch)
+        # per-world integers (head, live, ..., the boat of a one-boat world: -1
+        # for a world of several boats): a numpy array on the CPU, which the
+        # kernels update in place, so reading the live counts costs no copy
+        counts = np.bincount(self.boat_world, minlength=nw)
+        wint = np.zeros((nw, wp.W_CHUNK0 + 2 * nch + 2 * nch * wp.CHUNK), dtype=np.int32)
+        wint[:, wp.W_BOAT] = -1
+        single = np.flatnonzero(counts[self.boat_world] == 1)
+        wint[self.boat_world[single], wp.W_BOAT] = single
         if surface.host_arrays():
-            self._wint = np.zeros(wshape, dtype=np.int32)
+            self._wint = wint
         else:
-            self._wint = backend.ndarray(ti.i32, wshape)
-            self._wint.from_numpy(np.zeros(wshape, dtype=np.int32))
+            self._wint = backend.ndarray(ti.i32, wint.shape)
+            self._wint.from_numpy(wint)
         self._wtime = backend.ndarray(ti.f64, (nw,))
         self._par = backend.ndarray(real, (wg.NPAR,))
-        self._X = backend.ndarray(real, (nw, cap, 3))
-        self._xn = backend.ndarray(ti.i32, (nw,))
-        # the boat of each one-boat world (-1: a world of several boats)
-        counts = np.bincount(self.boat_world, minlength=nw)
-        wboat = np.full(nw, -1, dtype=np.int32)
-        single = np.flatnonzero(counts[self.boat_world] == 1)
-        wboat[self.boat_world[single]] = single
-        self._wboat = backend.ndarray(ti.i32, (nw,))
-        self._wboat.from_numpy(wboat)
-        self._acc, self._tiles = self._filter_buffers(m)
-        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 3))
+        self._X = backend.ndarray(real, (nw, 3, cap))
+        self._buffers = self._filter_buffers(m)
+        # the step kernel's passes on one thread for small batches (CPU)
+        self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS
+        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
@@ -146,10 +161,9 @@ class Wake:
         par[wg.PAR_CELL] = cfg.map_cell
         par[wg.PAR_KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
         par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
-        # footprint filter: (boat, band) threads, each scanning all the world's
-        # particles for its rows: as many as the CPU has cores (more would
-        # only repeat the scan), 16 on a GPU
-        par[wg.PAR_BANDS] = self._bands(m)
+        # the scattered footprint filter's (boat, band) threads: as many as
+        # the CPU has cores (more would only repeat the scan), 16 on a GPU
+        par[wg.PAR_THREADS] = backend.cpu_threads() if backend.active().on_cpu else 16
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
@@ -160,21 +174,32 @@ class Wake:
         self._view = None  # full-size maps for the renderer (hull_window only)
         self.reset()
 
-    def _filter_buffers(self, m: int):
-        """The exact filter's accumulation and tile buffers for M = m maps."""
+    def _filter_buffers(self, m: int) -> dict:
+        """The map kernel's scratch buffers for M = m maps: the exact filter's
+        accumulation and tile buffers, the footprint filter's particle bins
+        (starts, bin of each particle, cursors) and sorted particles."""
         halo = self.config.halo
+        nb = self.num_boats
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        return backend.ndarray(ti.i64, (self.num_boats, pad, pad, 1)), backend.ndarray(
-            ti.i32, (self.num_boats, mt, mt)
-        )
+        ng = m + 2 * (halo + 1)
+        gather = not (self._exact or self._scatter)
+        rows = max(ng * ng + 1, self.config.capacity) if gather else 1
+        srt = self.config.capacity if gather else 1
+        return {
+            "acc": backend.ndarray(ti.i64, (nb, pad, pad, 1)),
+            "tiles": backend.ndarray(ti.i32, (nb, mt, mt)),
+            "bins": backend.ndarray(ti.i32, (nb, rows, 3)),
+            "sorted": backend.ndarray(backend.real(), (nb, 3, srt)),
+            "serial": self._serial_maps(m),
+        }
 
-    def _bands(self, m: int) -> int:
-        """Footprint filter: (boat, band) threads, each scanning all the world's
-        particles for its rows: as many as the CPU has cores (more would only
-        repeat the scan), 16 on a GPU."""
-        threads = backend.cpu_threads() if backend.active().on_cpu else 16
-        return max(1, min(m // 8, -(-threads // self.num_boats)))
+    def _serial_maps(self, m: int) -> bool:
+        """Run the map passes on the calling thread: on the CPU, for batches
+        small enough that waking the thread pool costs more than it saves."""
+        if not backend.active().on_cpu:
+            return False
+        return self.num_boats * m * m <= SERIAL_MAP_TEXELS
 
     # -- the contract ----------------------------------------------------------
 
@@ -187,8 +212,9 @@ class Wake:
     def active(self) -> bool:
         return self._active
 
-    def step(self, t, dt: float, state, sub, nsub) -> None:
-        """Emit, split / cull, and rebuild the maps; once per control step.
+    def step(self, t, dt: float, state, sub, nsub, maps: bool = True) -> None:
+        """Emit, split / cull, and rebuild the maps; once per control step
+        (one kernel launch).
 
         Args:
             t: world time after the step, s: float or ``(W,)``.
@@ -196,6 +222,8 @@ class Wake:
             state: ``ti.ndarray`` ``(B, 13)`` boat states.
             sub: ``ti.ndarray`` ``(B, 2T, 12)`` submerged triangles.
             nsub: ``ti.ndarray`` ``(B,)`` int32 rows used in ``sub``.
+            maps: False: advance the particles only (the maps keep their
+                last values until :meth:`rebuild_maps`).
         """
         t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,))
         dt = float(dt)
@@ -209,46 +237,57 @@ class Wake:
         self._t_host = expected if advance else t.copy()
         if not self._active:
             return
-        wg.step_kernel(
-            state,
-            sub,
-            nsub,
-            self._P,
-            self._tev,
-            self._stage,
-            self._pyr,
-            self._bfl,
-            self._bint,
-            self._wint,
-            self._wtime,
-            self._par,
+        particles = (
+            state, sub, nsub, self._P, self._tev, self._stage, self._pyr, self._bfl,
+            self._bint, self._wint, self._wtime, self._par,
+        )  # fmt: skip
+        if not maps:
+            wg.step_kernel(*particles, dt, advance, self._levels, self._serial_step)
+            return
+        buf = self._buffers
+        wm.step_map_kernel(
+            *particles,
+            self._X,
+            buf["acc"],
+            buf["tiles"],
+            buf["bins"],
+            buf["sorted"],
+            self._lut,
+            self.maps,
+            self.meta,
             dt,
             advance,
             self._levels,
+            self._exact,
+            self._scatter,
+            self._serial_step,
+            buf["serial"],
         )
-        self.rebuild_maps(state)
 
     def rebuild_maps(self, state) -> None:
         """Rebuild every boat's map around ``state`` at the current world times."""
-        self._build(state, self._acc, self._tiles, self.maps, self.meta, self._par)
+        self._build(state, self._buffers, self.maps, self.meta)
 
-    def _build(self, state, acc, tiles, maps, meta, par) -> None:
+    def _build(self, state, buf, maps, meta) -> None:
         """One map-kernel launch into ``maps`` / ``meta`` (M = their size)."""
         wm.map_kernel(
             state,
             self._P,
             self._X,
-            self._xn,
-            self._wboat,
+            self._wint,
             self._wtime,
             self._bint,
-            acc,
-            tiles,
+            buf["acc"],
+            buf["tiles"],
+            buf["bins"],
+            buf["sorted"],
             self._lut,
             maps,
             meta,
-            par,
+            self._par,
             self._exact,
+            self._scatter,
+            buf["serial"],
         )
 
     def view(self, state):
@@ -266,22 +305,15 @@ class Wake:
             return self.maps, self.meta
         if self._view is None:
             m = cfg.map_resolution
-            acc, tiles = self._filter_buffers(m)
-            par = backend.ndarray(backend.real(), (wg.NPAR,))
             self._view = {
                 "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
-                "acc": acc,
-                "tiles": tiles,
-                "par": par,
+                "buf": self._filter_buffers(m),
             }
         v = self._view
-        par = self._par_np.copy()
-        par[wg.PAR_BANDS] = self._bands(cfg.map_resolution)
-        v["par"].from_numpy(par.astype(backend.real_np()))
         if isinstance(state, np.ndarray):
             state = np.ascontiguousarray(state, dtype=backend.real_np())
-        self._build(state, v["acc"], v["tiles"], v["maps"], v["meta"], v["par"])
+        self._build(state, v["buf"], v["maps"], v["meta"])
         return v["maps"], v["meta"]
 
     def max_com_shift(self, reach: float) -> float | None:
