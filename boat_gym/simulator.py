@@ -25,7 +25,15 @@ from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig, _Vali
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.world import World
 
-__all__ = ["SimConfig", "build_world", "boat_hull", "ocean_patch_size", "wake_hull_window"]
+__all__ = [
+    "SimConfig",
+    "build_world",
+    "boat_hull",
+    "ocean_patch_size",
+    "wake_hull_window",
+    "sea_wind_speed",
+    "world_spectrum",
+]
 
 
 def _section(cls, doc: str):
@@ -136,7 +144,6 @@ def build_world(
         seeds: per-ambient-world ocean seeds (ints; default 0, 1, ...).
         hull: the hull of ``sim.boat`` when the caller has built it already.
     """
-    from boat_gym.envs.sim import sea_wind_speed, world_spectrum
     from boat_gym.water.water import Water
 
     sim = SimConfig() if sim is None else sim
@@ -197,3 +204,42 @@ def build_world(
         world_of_boat=world_of_boat,
         hull=hull,
     )
+
+
+def sea_wind_speed(
+    sea: SeaConfig, sea_state: int | None = None, wind_speed=None, gravity: float = GRAVITY
+) -> float:
+    """Wind speed (m/s) for a sea: an explicit ``wind_speed`` wins, else the
+    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`
+    under ``gravity``, 0 for calm). Values come checked (config fields, reset
+    options)."""
+    if wind_speed is not None:
+        return float(wind_speed)
+    if sea.wind_speed is not None and sea_state is None:
+        return float(sea.wind_speed)
+    from boat_gym.water.spectra import sea_state_wind_speed
+
+    code = sea.sea_state if sea_state is None else sea_state
+    return float(sea_state_wind_speed(code, gravity))
+
+
+def world_spectrum(sea: SeaConfig, options: dict | None = None, gravity: float = GRAVITY):
+    """The SeaSpectrum of one world (None: calm, or the Phillips sea of an
+    explicit wind speed), at build (no ``options``) or at reset: the ``sea``
+    option (a mapping); else, when the options or the config pose a sea
+    state, that code's spectrum (:meth:`SeaSpectrum.from_sea_state`, the one
+    sea-state table); else the config's spectrum with the randomised ``hs`` /
+    ``tp`` / ``direction`` of the options."""
+    from boat_gym.water.spectra import SeaSpectrum
+
+    options = options or {}
+    if options.get("sea") is not None:
+        return SeaSpectrum.from_dict(options["sea"], gravity)
+    if "wind_speed" in options or (sea.wind_speed is not None and "sea_state" not in options):
+        return None
+    if sea.sea is None or "sea_state" in options:
+        code = options.get("sea_state", sea.sea_state)
+        direction = options.get("wind_direction", sea.wind_direction)
+        return SeaSpectrum.from_sea_state(code, direction, gravity=gravity)
+    drawn = {k: options[f"sea_{k}"] for k in ("hs", "tp", "direction") if f"sea_{k}" in options}
+    return SeaSpectrum.from_dict({**sea.sea, **drawn}, gravity)

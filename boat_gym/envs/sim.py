@@ -1,8 +1,9 @@
-"""The envs' side of the sea: wind speeds of sea configs, the strongest sea
+"""The envs' side of the sea: the strongest sea
 and the longest centre-of-mass shift a randomisation can ask for, and new
 seas drawn at reset.
 
-The world itself (hull, ocean, wake) is assembled by ``World.build``
+The world itself (hull, ocean, wake) and the sea of a config (its wind speed
+and spectrum) are made in the simulator layer: ``World.build``
 (:mod:`boat_gym.simulator`); :func:`build_world` here is that with the
 description given field by field.
 """
@@ -12,26 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig
+from boat_gym.simulator import sea_wind_speed, world_spectrum
 from boat_gym.world import World
 
 __all__ = ["build_world", "sea_wind_speed", "world_spectrum", "redraw_sea"]
-
-
-def sea_wind_speed(
-    sea: SeaConfig, sea_state: int | None = None, wind_speed=None, gravity: float = GRAVITY
-) -> float:
-    """Wind speed (m/s) for a sea: an explicit ``wind_speed`` wins, else the
-    sea-state code's (:func:`boat_gym.water.spectra.sea_state_wind_speed`
-    under ``gravity``, 0 for calm). Values come checked (config fields, reset
-    options)."""
-    if wind_speed is not None:
-        return float(wind_speed)
-    if sea.wind_speed is not None and sea_state is None:
-        return float(sea.wind_speed)
-    from boat_gym.water.spectra import sea_state_wind_speed
-
-    code = sea.sea_state if sea_state is None else sea_state
-    return float(sea_state_wind_speed(code, gravity))
 
 
 def build_world(
@@ -117,25 +102,3 @@ def redraw_sea(world: World, worlds, rngs, sea: SeaConfig, options=None) -> None
     amb.reset(
         worlds=worlds, seed=seeds, wind_speed=winds, wind_direction=directions, spectrum=spectra
     )
-
-
-def world_spectrum(sea: SeaConfig, options: dict | None = None, gravity: float = GRAVITY):
-    """The SeaSpectrum of one world (None: calm, or the Phillips sea of an
-    explicit wind speed), at build (no ``options``) or at reset: the ``sea``
-    option (a mapping); else, when the options or the config pose a sea
-    state, that code's spectrum (:meth:`SeaSpectrum.from_sea_state`, the one
-    sea-state table); else the config's spectrum with the randomised ``hs`` /
-    ``tp`` / ``direction`` of the options."""
-    from boat_gym.water.spectra import SeaSpectrum
-
-    options = options or {}
-    if options.get("sea") is not None:
-        return SeaSpectrum.from_dict(options["sea"], gravity)
-    if "wind_speed" in options or (sea.wind_speed is not None and "sea_state" not in options):
-        return None
-    if sea.sea is None or "sea_state" in options:
-        code = options.get("sea_state", sea.sea_state)
-        direction = options.get("wind_direction", sea.wind_direction)
-        return SeaSpectrum.from_sea_state(code, direction, gravity=gravity)
-    drawn = {k: options[f"sea_{k}"] for k in ("hs", "tp", "direction") if f"sea_{k}" in options}
-    return SeaSpectrum.from_dict({**sea.sea, **drawn}, gravity)
