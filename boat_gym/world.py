@@ -287,6 +287,34 @@ class World:
         self.bp_np[idx] = rows
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
 
+    def boat_params(self, boats=None) -> dict[str, np.ndarray]:
+        """The per-boat parameters of :meth:`set_boat_params`, by name: ``mass``
+        (kg), ``mass_scale``, ``com_shift`` (m, body axes, ``(n, 3)``),
+        ``thrust_scale`` and ``current`` (m/s, world, ``(n, 2)``), for
+        ``boats`` (default all); copies."""
+        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        bp = self.bp_np[idx]
+        tmax = self.boat.thrust_max
+        return {
+            "mass": bp[:, F.BP_MASS].copy(),
+            "mass_scale": bp[:, F.BP_MASS] / self.hull.mass,
+            "com_shift": bp[:, F.BP_DCOM : F.BP_DCOM + 3].copy(),
+            "thrust_scale": bp[:, F.BP_TMAX] / tmax if tmax > 0 else np.ones(len(idx)),
+            "current": bp[:, F.BP_CUR : F.BP_CUR + 2].copy(),
+        }
+
+    def update_boat_params(self, boats=None, **changes) -> None:
+        """:meth:`set_boat_params` for ``boats`` with only the named
+        parameters changed (``mass_scale``, ``com_shift``, ``thrust_scale``,
+        ``current``); the others keep their present values."""
+        allowed = ("mass_scale", "com_shift", "thrust_scale", "current")
+        unknown = sorted(set(changes) - set(allowed))
+        if unknown:
+            raise TypeError(f"update_boat_params got {unknown}; allowed: {list(allowed)}")
+        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        now = self.boat_params(idx)
+        self.set_boat_params(idx, **{k: changes.get(k, now[k]) for k in allowed})
+
     # ------------------------------------------------------------------ state
     def set_state(
         self, boats, position, orientation=None, velocity=None, angular_velocity=None, evaluate=True

@@ -231,3 +231,27 @@ def test_the_moved_env_names_stay_importable_from_envs_base():
 def test_train_record_does_not_import_train_ppo():
     code = "import sys, train.record; sys.exit('train.ppo' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", code], cwd=".", timeout=120).returncode == 0
+
+
+def test_boat_params_by_name_and_partial_update():
+    """World's named per-boat parameters read back what was set, and an
+    update of one of them keeps the others (no layout constants needed)."""
+    world = World.build(3, SimConfig(sea=SeaConfig(sea_state=0, wake=False)))
+    world.set_boat_params(
+        [1], mass_scale=1.2, com_shift=(0.1, -0.05, 0.0), thrust_scale=0.8, current=(0.3, 0.0)
+    )
+    p = world.boat_params([1])
+    assert p["mass"][0] == pytest.approx(1.2 * world.hull.mass)
+    assert p["mass_scale"][0] == pytest.approx(1.2)
+    np.testing.assert_allclose(p["com_shift"][0], [0.1, -0.05, 0.0])
+    assert p["thrust_scale"][0] == pytest.approx(0.8)
+    np.testing.assert_allclose(p["current"][0], [0.3, 0.0])
+    world.update_boat_params([1], current=(0.0, -0.5))
+    q = world.boat_params([1])
+    np.testing.assert_allclose(q["current"][0], [0.0, -0.5])
+    for key in ("mass", "mass_scale", "com_shift", "thrust_scale"):
+        np.testing.assert_array_equal(q[key], p[key])
+    # the other boats keep the defaults
+    np.testing.assert_allclose(world.boat_params([0, 2])["mass_scale"], 1.0)
+    with pytest.raises(TypeError, match="allowed"):
+        world.update_boat_params([0], mass=3.0)

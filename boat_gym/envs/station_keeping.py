@@ -13,7 +13,6 @@ from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.randomize import document_reset_options
 from boat_gym.envs.task import Task
 from boat_gym.envs.vector import BoatVectorEnv
-from boat_gym.hull import forces as F
 
 __all__ = [
     "StationKeepingConfig",
@@ -103,7 +102,7 @@ class StationKeepingTask(Task):
         n = len(idx)
         xy, yaw = np.zeros((n, 2)), np.zeros(n)
         for j, (b, rng) in enumerate(zip(idx, rngs, strict=True)):
-            cur = world.bp_np[b, F.BP_CUR : F.BP_CUR + 2].copy()
+            cur = world.boat_params([b])["current"][0]
             ang = float(rng.uniform(-np.pi, np.pi))
             speed = float(rng.uniform(*c.current_speed))
             if not np.any(cur):
@@ -128,15 +127,7 @@ class StationKeepingTask(Task):
     @staticmethod
     def _set_current(world, b: int, current: np.ndarray) -> None:
         """Change boat ``b``'s current, keeping its other (randomised) parameters."""
-        bp = world.bp_np[b]
-        tmax = world.boat.thrust_max
-        world.set_boat_params(
-            [b],
-            mass_scale=bp[F.BP_MASS] / world.hull.mass,
-            com_shift=bp[F.BP_DCOM : F.BP_DCOM + 3].copy(),
-            thrust_scale=bp[F.BP_TMAX] / tmax if tmax > 0 else 1.0,
-            current=current,
-        )
+        world.update_boat_params([b], current=current)
 
     def _errors(self, world) -> None:
         d = self.station - world.position()[:, :2]

@@ -91,7 +91,7 @@ class Task:
     ) -> None:
         """Put boats level at their floating height over the local surface."""
         z_eq, a_wp = world.equilibrium_height()
-        ms = world.bp_np[idx, 0] / world.hull.mass
+        ms = world.boat_params(idx)["mass_scale"]
         # heavier boats sit deeper: linear waterplane correction
         z = z_eq - (ms - 1.0) * world.hull.mass / (world.physics.rho * max(a_wp, 1e-6))
         pts = np.zeros((world.num_boats, 1, 2))

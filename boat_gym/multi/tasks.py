@@ -16,7 +16,6 @@ import numpy as np
 
 from boat_gym.config import _Validated, param
 from boat_gym.envs.base import Task, euler_from_quat
-from boat_gym.hull import forces as F
 from boat_gym.multi.colregs import cpa
 
 __all__ = ["MultiTask", "REASONS", "NEIGHBOR_FIELDS", "scale_thrust"]
@@ -227,11 +226,5 @@ def scale_thrust(world, idx, factor) -> None:
     factor = np.asarray(factor, dtype=np.float64)
     if np.all(factor == 1.0) or world.boat.thrust_max <= 0:
         return
-    bp = world.bp_np[idx]
-    world.set_boat_params(
-        idx,
-        mass_scale=bp[:, F.BP_MASS] / world.hull.mass,
-        com_shift=bp[:, F.BP_DCOM : F.BP_DCOM + 3],
-        thrust_scale=bp[:, F.BP_TMAX] / world.boat.thrust_max * factor,
-        current=bp[:, F.BP_CUR : F.BP_CUR + 2],
-    )
+    scale = world.boat_params(idx)["thrust_scale"]
+    world.update_boat_params(idx, thrust_scale=scale * factor)
