@@ -142,7 +142,7 @@ def run_vector(cfg: dict, steps: int, num_envs: int, seed: int, tally: Tally) ->
     try:
         obs, info = venv.reset(seed=seed, options=random_options(rng))
         tally.check(obs, 0.0, info)
-        n = max(1, steps // num_envs)
+        n = max(1, -(-steps // num_envs))  # rounded up: at least ``steps`` boat-steps
         for t in range(n):
             obs, reward, term, trunc, info = venv.step(venv.action_space.sample())
             tally.check(obs, reward, info)

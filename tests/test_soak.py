@@ -7,7 +7,7 @@ from benchmarks.soak import soak
 
 def test_soak_20k_steps():
     rep = soak(steps=20_000, rounds=2, num_envs=16, single_fraction=0.1, seed=1)
-    assert rep["boat_steps"] >= 19_000
+    assert rep["boat_steps"] >= 20_000  # the vector share is rounded up to whole steps
     assert rep["boat_steps_by_env"]["single"] >= 1_500
     assert rep["nonfinite"] == {"obs": 0, "reward": 0, "info": 0}
     assert rep["physics_errors"] == [], rep["physics_errors"][:3]
