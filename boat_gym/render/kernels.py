@@ -130,6 +130,26 @@ __all__ = [
 NO_CELL = -(2**31)
 
 
+@ti.func
+def _frame(scene: ti.template(), sb: ti.i32):
+    """Frame ``sb``'s scene row: (world, boats, eye, forward, right, up,
+    tan half-angles x / y, near, far, pixel angle, sun direction)."""
+    return (
+        ti.cast(scene[sb, S_WORLD], ti.i32),
+        ti.cast(scene[sb, S_NB], ti.i32),
+        _v3(scene, sb, S_EYE),
+        _v3(scene, sb, S_FWD),
+        _v3(scene, sb, S_RIGHT),
+        _v3(scene, sb, S_UP),
+        scene[sb, S_TANX],
+        scene[sb, S_TANY],
+        scene[sb, S_NEAR],
+        scene[sb, S_FAR],
+        scene[sb, S_PIXANG],
+        _v3(scene, sb, S_SUN),
+    )
+
+
 @ti.kernel
 def clear_foam_slot(foam: ti.types.ndarray(ndim=3), tags: ti.types.ndarray(ndim=4), slot: ti.i32):
     """Empty foam window ``slot`` of a foam store (no foam, no cells)."""
@@ -254,18 +274,7 @@ def render_kernel(
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)
     for sb, gj, gi in ti.ndrange(nbat, gh, gw):
-        w = ti.cast(scene[sb, S_WORLD], ti.i32)
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        eye = _v3(scene, sb, S_EYE)
-        fwd = _v3(scene, sb, S_FWD)
-        right = _v3(scene, sb, S_RIGHT)
-        up = _v3(scene, sb, S_UP)
-        tanx = scene[sb, S_TANX]
-        tany = scene[sb, S_TANY]
-        near = scene[sb, S_NEAR]
-        far = scene[sb, S_FAR]
-        pixang = scene[sb, S_PIXANG]
-        sun = _v3(scene, sb, S_SUN)
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         sx = ((gi * gstep - margin) / ww * 2.0 - 1.0) * tanx
         sy = (1.0 - (gj * gstep - margin) / hh * 2.0) * tany
         d = (fwd + sx * right + sy * up).normalized()
@@ -305,18 +314,7 @@ def render_kernel(
     # normals from the grid neighbours' displaced positions (the grid spacing
     # is the pixel footprint, so this also filters distant waves)
     for sb, gj, gi in ti.ndrange(nbat, gh, gw):
-        w = ti.cast(scene[sb, S_WORLD], ti.i32)
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        eye = _v3(scene, sb, S_EYE)
-        fwd = _v3(scene, sb, S_FWD)
-        right = _v3(scene, sb, S_RIGHT)
-        up = _v3(scene, sb, S_UP)
-        tanx = scene[sb, S_TANX]
-        tany = scene[sb, S_TANY]
-        near = scene[sb, S_NEAR]
-        far = scene[sb, S_FAR]
-        pixang = scene[sb, S_PIXANG]
-        sun = _v3(scene, sb, S_SUN)
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         il = ti.max(gi - 1, 0)
         ir = ti.min(gi + 1, gw - 1)
         jd = ti.max(gj - 1, 0)
@@ -347,18 +345,7 @@ def render_kernel(
 
     # ---- pass 3: rasterise the water grid and the hulls
     for sb, gj, gi in ti.ndrange(nbat, gh - 1, gw - 1):
-        w = ti.cast(scene[sb, S_WORLD], ti.i32)
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        eye = _v3(scene, sb, S_EYE)
-        fwd = _v3(scene, sb, S_FWD)
-        right = _v3(scene, sb, S_RIGHT)
-        up = _v3(scene, sb, S_UP)
-        tanx = scene[sb, S_TANX]
-        tany = scene[sb, S_TANY]
-        near = scene[sb, S_NEAR]
-        far = scene[sb, S_FAR]
-        pixang = scene[sb, S_PIXANG]
-        sun = _v3(scene, sb, S_SUN)
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         z00 = vbuf[sb, gj, gi, 2]
         z10 = vbuf[sb, gj, gi + 1, 2]
         z01 = vbuf[sb, gj + 1, gi, 2]
@@ -377,18 +364,7 @@ def render_kernel(
         if z00 > near and z11 > near and z01 > near:
             _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1)
     for sb, k, t in ti.ndrange(nbat, nbmax, ntri):
-        w = ti.cast(scene[sb, S_WORLD], ti.i32)
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        eye = _v3(scene, sb, S_EYE)
-        fwd = _v3(scene, sb, S_FWD)
-        right = _v3(scene, sb, S_RIGHT)
-        up = _v3(scene, sb, S_UP)
-        tanx = scene[sb, S_TANX]
-        tany = scene[sb, S_TANY]
-        near = scene[sb, S_NEAR]
-        far = scene[sb, S_FAR]
-        pixang = scene[sb, S_PIXANG]
-        sun = _v3(scene, sb, S_SUN)
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         if k >= nb:
             continue
         o = HEADER + k * POSE_STRIDE
@@ -452,18 +428,7 @@ def render_kernel(
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
     for sb, j, i in ti.ndrange(nbat, hh, ww):
-        w = ti.cast(scene[sb, S_WORLD], ti.i32)
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        eye = _v3(scene, sb, S_EYE)
-        fwd = _v3(scene, sb, S_FWD)
-        right = _v3(scene, sb, S_RIGHT)
-        up = _v3(scene, sb, S_UP)
-        tanx = scene[sb, S_TANX]
-        tany = scene[sb, S_TANY]
-        near = scene[sb, S_NEAR]
-        far = scene[sb, S_FAR]
-        pixang = scene[sb, S_PIXANG]
-        sun = _v3(scene, sb, S_SUN)
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         nwp = ti.cast(scene[sb, S_NWP], ti.i32)
         npath = ti.cast(scene[sb, S_NPATH], ti.i32)
         has_station = ti.cast(scene[sb, S_HASSTATION], ti.i32)
