@@ -104,10 +104,7 @@ def _vector(n: int):
 
 def _world_of(env):
     """The World behind a single env or a native vector env."""
-    core = getattr(env.unwrapped, "core", None) or getattr(env, "core", None)
-    if core is None:
-        core = getattr(env.unwrapped, "_core", None)
-    return core.world
+    return env.unwrapped.core.world
 
 
 @contextlib.contextmanager

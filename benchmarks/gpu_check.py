@@ -60,7 +60,7 @@ def scenario(arch: str, path: str) -> None:
     actions[::2, 1] = -0.3
     for _ in range(25):
         venv.step(actions)
-    world = venv.core.world if hasattr(venv, "core") else venv.unwrapped.core.world
+    world = venv.unwrapped.core.world
     np.savez(
         path,
         height=height,
