@@ -287,6 +287,10 @@ class World:
         self.bp_np[idx] = rows
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
 
+    def boat_mass(self) -> np.ndarray:
+        """``(B,)`` mass of each boat, kg (its ``mass_scale`` applied)."""
+        return self.bp_np[:, F.BP_MASS].copy()
+
     def boat_params(self, boats=None) -> dict[str, np.ndarray]:
         """The per-boat parameters of :meth:`set_boat_params`, by name: ``mass``
         (kg), ``mass_scale``, ``com_shift`` (m, body axes, ``(n, 3)``),

@@ -242,6 +242,7 @@ def test_boat_params_by_name_and_partial_update():
     )
     p = world.boat_params([1])
     assert p["mass"][0] == pytest.approx(1.2 * world.hull.mass)
+    np.testing.assert_array_equal(world.boat_mass()[[1]], p["mass"])
     assert p["mass_scale"][0] == pytest.approx(1.2)
     np.testing.assert_allclose(p["com_shift"][0], [0.1, -0.05, 0.0])
     assert p["thrust_scale"][0] == pytest.approx(0.8)

@@ -138,7 +138,7 @@ class SeakeepingTask(Task):
         yaw = euler_from_quat(world.orientation())[:, 2]
         self.course_error = wrap_angle(self.course - yaw)
         self.speed_error = self.command_speed - np.linalg.norm(world.velocity()[:, :2], axis=1)
-        mg = world.boat_params()["mass"] * world.physics.gravity
+        mg = world.boat_mass() * world.physics.gravity
         self.slamming = np.linalg.norm(world.forces()["slamming"], axis=1) / np.maximum(mg, 1e-9)
 
     def observe(self, world) -> np.ndarray:
