@@ -12,6 +12,7 @@ WAYPOINT_V1 = {
     "time_cost": 0.1,
     "energy_cost": 0.1,
     "slamming_weight": 0.5,
+    "throttle_change_cost": 0.5,
     "arrival_bonus": 25.0,
 }
 

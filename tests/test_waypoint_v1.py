@@ -23,6 +23,7 @@ def test_v1_defaults_over_v0():
         and v1.task.slamming_weight == 0.5
     )
     assert v1.task.time_cost == 0.1 and v0.task.time_cost == 0.01
+    assert v1.task.throttle_change_cost == 0.5 and v0.task.throttle_change_cost == 0.0
     assert tuple(v1.randomization.current_speed) == (0.3, 1.0)
     assert tuple(v0.randomization.current_speed) == (0.0, 0.0)
 
@@ -129,3 +130,29 @@ def test_v1_braking_with_the_engine_costs_energy():
             costs.append(info["reward_energy"])
     assert costs and all(c < 0.0 for c in costs)
     env.close()
+
+
+def test_v1_throttle_change_cost_charges_swings_not_settings():
+    """-throttle_change_cost x |change of the applied throttle|: the slew-rate
+    limited ramp to full ahead costs its change, holding full ahead nothing,
+    and swinging to astern costs again; -v0 charges nothing."""
+    env = gym.make("boat_gym/Waypoint-v1", **CALM)
+    obs, _ = env.reset(seed=2)
+    prev, costs = float(obs[17]), []
+    for a in [1.0] * 8 + [-1.0] * 12:
+        obs, *_, info = env.step(np.array([a, 0.0], np.float32))
+        th = float(obs[17])
+        assert info["reward_throttle_change"] == pytest.approx(-0.5 * abs(th - prev), abs=1e-6)
+        costs.append(info["reward_throttle_change"])
+        prev = th
+    # ramp 0 -> 1 (0.5), hold (0), ramp 1 -> -1 (1.0)
+    assert sum(costs[:8]) == pytest.approx(-0.5, abs=1e-6)
+    assert costs[6:8] == [pytest.approx(0.0, abs=1e-12)] * 2
+    assert sum(costs[8:]) == pytest.approx(-1.0, abs=1e-6)
+    env.close()
+    v0 = gym.make("boat_gym/Waypoint-v0", **CALM)
+    v0.reset(seed=2)
+    for a in (1.0, -1.0):
+        info = v0.step(np.array([a, 0.0], np.float32))[4]
+        assert info["reward_throttle_change"] == 0.0
+    v0.close()

@@ -54,6 +54,14 @@ class WaypointConfig(_Validated):
     slamming_weight: float = param(
         0.0, "", "cost per step per unit of |F_slam| / (m g)", 0.0, 100.0
     )
+    throttle_change_cost: float = param(
+        0.0,
+        "",
+        "cost per unit of change of the applied throttle over the step (|delta throttle|: "
+        "a swing from full ahead to full astern costs 2x this)",
+        0.0,
+        100.0,
+    )
     failure_penalty: float = param(10.0, "", "penalty for capsizing or leaving the area", 0.0, 1e4)
     initial_speed: tuple = param(
         (0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2
@@ -69,7 +77,9 @@ class WaypointTask(Task):
         "next target x body (m)", "next target y body (m)",
         "throttle", "rudder",
     )  # fmt: skip
-    reward_terms = ("progress", "arrival", "action", "time", "energy", "slamming", "failure")
+    reward_terms = (
+        "progress", "arrival", "action", "time", "energy", "slamming", "throttle_change", "failure",
+    )  # fmt: skip
 
     def __init__(self, config: WaypointConfig, num_boats: int, physics) -> None:
         super().__init__(config, num_boats, physics)
@@ -86,6 +96,7 @@ class WaypointTask(Task):
         self.current = np.zeros((num_boats, 2))  # m/s, world frame
         self.slam_sum = np.zeros(num_boats)  # sum over the steps of |F_slam| / (m g)
         self.steps = np.zeros(num_boats, dtype=np.int64)
+        self.prev_throttle = np.zeros(num_boats)  # applied throttle at the last step
 
     def reset(self, idx, rngs, world) -> None:
         c = self.config
@@ -109,6 +120,7 @@ class WaypointTask(Task):
         self.current[idx] = world.boat_params(idx)["current"][:, :2]
         self.slam_sum[idx] = 0.0
         self.steps[idx] = 0
+        self.prev_throttle[idx] = world.controls_applied()[idx, 0]
 
     def _targets(self):
         K = self.config.num_waypoints
@@ -169,6 +181,9 @@ class WaypointTask(Task):
         self.slam_sum += slam
         self.steps += 1
         slamming = -c.slamming_weight * slam
+        throttle = world.controls_applied()[:, 0]
+        throttle_change = -c.throttle_change_cost * np.abs(throttle - self.prev_throttle)
+        self.prev_throttle = throttle.copy()
         terms = {
             "progress": progress,
             "arrival": arrival,
@@ -176,10 +191,12 @@ class WaypointTask(Task):
             "time": time,
             "energy": energy,
             "slamming": slamming,
+            "throttle_change": throttle_change,
             "failure": failure,
         }
-        # at zero weights energy and slamming are -0.0: -v0's rewards unchanged
-        reward = progress + arrival + action + time + energy + slamming + failure
+        # at zero weights energy, slamming and throttle_change are -0.0: -v0's
+        # rewards unchanged
+        reward = progress + arrival + action + time + energy + slamming + throttle_change + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
         reason[finished] = 1
         reason[out] = 3
@@ -256,7 +273,10 @@ class WaypointEnv(BoatEnv):
     the step in kJ (the magnitude of the step-averaged thrust dotted with the
     velocity through the water, over ground less the current: braking with
     the engine costs as much as driving); ``slamming`` =
-    ``-slamming_weight |F_slam| / (m g)``. Each term is in
+    ``-slamming_weight |F_slam| / (m g)``; ``throttle_change`` =
+    ``-throttle_change_cost |delta throttle|`` (the applied throttle's change
+    over the step: swinging between ahead and astern costs, holding a setting
+    does not). Each term is in
     ``info["reward_<term>"]``; ``info["energy"]`` (kJ, this episode) and
     ``info["mean_slamming"]`` are measured whatever the weights.
 
@@ -269,7 +289,8 @@ class WaypointEnv(BoatEnv):
     episode (``randomization.current_speed``; not observed: it shows in the
     drift), ``time_cost=0.1`` (1 per second), ``energy_cost=0.1`` per kJ
     (full ahead at top speed costs ~0.17 per step), ``slamming_weight=0.5``
-    and ``arrival_bonus=25`` (finishing outweighs the energy a slow,
+    ``throttle_change_cost=0.5`` (a swing from full ahead to full astern
+    costs 1, ten steps' time), and ``arrival_bonus=25`` (finishing outweighs the energy a slow,
     unfinished episode saves). Its score is the episode return: faster legs
     cost energy and slamming, slower ones time, and the best speed depends on
     the leg's heading to the waves and the current.

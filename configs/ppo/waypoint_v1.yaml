@@ -1,10 +1,10 @@
 # PPO on boat_gym/Waypoint-v1 (rl-baselines3-zoo hyperparams format): Waypoint
 # on a WMO 5 sea with a 0.3-1.0 m/s current, scored by time, propulsive energy
-# and slamming. Waypoint-v0's settings, 6e5 steps.
+# and slamming, with a cost on throttle swings. Waypoint-v0's settings, 1e6 steps.
 #   python train/ppo.py --config configs/ppo/waypoint_v1.yaml --output runs/waypoint_v1
 boat_gym/Waypoint-v1:
   n_envs: 32
-  n_timesteps: !!float 6e5
+  n_timesteps: !!float 1e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
   normalize: true
