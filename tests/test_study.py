@@ -122,3 +122,28 @@ def test_run_all_quick_section(tmp_path):
     )
     assert "run_all_water.png" in res["figures"] and (tmp_path / "run_all_water.png").exists()
     assert "| ocean | N = 64 |" in mod.table(res)
+
+
+def test_train_seeds_quick_keeps_each_seeds_files_and_training_draws_their_band(tmp_path):
+    """train_seeds --quick trains two seeds and keeps their files; training.py's
+    reader puts them on common bins with the median inside the seeds' range."""
+    mod = _load("train_seeds")
+    d = mod.main(["--quick", "--out", str(tmp_path)])
+    assert [r["seed"] for r in d["runs"]] == [0, 1]
+    assert all(r["num_timesteps"] >= 2048 for r in d["runs"])
+    kept = tmp_path / "train_seeds_curves" / "waypoint"
+    for s in (0, 1):
+        for name in ("learning_curve.csv", "train_stats.json", "eval.json"):
+            assert (kept / f"seed_{s}" / name).is_file(), (s, name)
+        ev = json.loads((kept / f"seed_{s}" / "eval.json").read_text())
+        assert ev["episodes"] == 4 and 0.0 <= ev["success_rate"] <= 1.0
+    # a band from hand-made curves: seed 0 always fails, seed 1 always succeeds
+    for s, ok in ((0, 0), (1, 1)):
+        rows = "\n".join(f"{t},1.0,100,{ok},x" for t in range(100, 2001, 100))
+        (kept / f"seed_{s}" / "learning_curve.csv").write_text(
+            "timesteps,return,length,success,reason\n" + rows + "\n"
+        )
+    band = _load("training")._seed_curves(kept, bins=10)
+    assert band["seeds"] == [0, 1] and len(band["timesteps"]) == 10
+    assert band["low"] == [0.0] * 10 and band["high"] == [1.0] * 10
+    assert band["median"] == [0.5] * 10

@@ -1,6 +1,13 @@
-"""Training curves: success over training steps for every task, from the shipped runs' records.
+"""Training curves: success over training steps for every task, seeds as a band, beside the shipped runs.
 
     python benchmarks/study/training.py [--quick] [--out DIR] [--models models]
+
+The seeds' curves are ``models/curves/<task>/seed_<k>/learning_curve.csv``,
+written by ``benchmarks/study/train_seeds.py`` (PPO on the task's tuned
+config, one step budget, several seeds): drawn as the median over the seeds
+of the success rate of the training episodes per bin of training steps, the
+seeds' range as a band, and each seed's final evaluation (100 seeded
+episodes, deterministic actions) as a dot at its last step.
 
 Reads what each shipped policy folder ``models/<task>/`` holds: a
 ``learning_curve.csv`` (one row per training episode, written by
@@ -47,14 +54,65 @@ def _curve(path: Path, bins: int = 20):
     return {"timesteps": mid, "success_rate": rate, "episodes": len(rows)}
 
 
+def _seed_curves(folder: Path, bins: int = 20):
+    """The seeds of one task: their curves on common bins, the median and range."""
+    seeds = sorted(p for p in folder.glob("seed_*") if (p / "learning_curve.csv").exists())
+    runs = []
+    for p in seeds:
+        rows = list(csv.DictReader(open(p / "learning_curve.csv", encoding="utf-8")))
+        st = json.load(open(p / "train_stats.json", encoding="utf-8"))
+        ev = p / "eval.json"
+        e = json.load(open(ev, encoding="utf-8")) if ev.exists() else {}
+        runs.append({
+            "seed": int(p.name.split("_")[1]),
+            "t": np.array([float(r["timesteps"]) for r in rows]),
+            "s": np.array([float(r["success"]) for r in rows]),
+            "num_timesteps": int(st["num_timesteps"]),
+            "env_id": st["env_id"],
+            "eval_success_rate": e.get("success_rate"),
+        })  # fmt: skip
+    if not runs:
+        return None
+    top = max(r["num_timesteps"] for r in runs)
+    edges = np.linspace(0, top, bins + 1)
+    grid = np.full((len(runs), bins), np.nan)
+    for i, r in enumerate(runs):
+        for j, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+            m = (r["t"] > a) & (r["t"] <= b)
+            if m.any():
+                grid[i, j] = r["s"][m].mean()
+    ok = np.isfinite(grid).any(axis=0)
+    mid = 0.5 * (edges[:-1] + edges[1:])
+    g = grid[:, ok]
+    return {
+        "env_id": runs[0]["env_id"],
+        "seeds": [r["seed"] for r in runs],
+        "timesteps": mid[ok].tolist(),
+        "median": np.nanmedian(g, axis=0).tolist(),
+        "low": np.nanmin(g, axis=0).tolist(),
+        "high": np.nanmax(g, axis=0).tolist(),
+        "final_eval_success_rate": [r["eval_success_rate"] for r in runs],
+        "num_timesteps": [r["num_timesteps"] for r in runs],
+        "episodes": [int(len(r["t"])) for r in runs],
+    }
+
+
 def read(models: Path) -> dict:
     tasks, missing = {}, []
+    seeds = {}
+    curves = models / "curves"
+    if curves.is_dir():
+        for folder in sorted(p for p in curves.iterdir() if p.is_dir()):
+            c = _seed_curves(folder)
+            if c is not None:
+                seeds[folder.name] = c
     baselines = {}
     for p in sorted((models / "baselines").glob("eval_*.json")):
         d = json.load(open(p, encoding="utf-8"))
         baselines[p.stem[len("eval_"):]] = {"success_rate": d["success_rate"],
                                             "policy": d.get("policy")}  # fmt: skip
-    for folder in sorted(p for p in models.iterdir() if p.is_dir() and p.name != "baselines"):
+    skip = ("baselines", "curves")
+    for folder in sorted(p for p in models.iterdir() if p.is_dir() and p.name not in skip):
         stats, ev = folder / "train_stats.json", folder / "eval.json"
         if not stats.exists():
             continue
@@ -80,21 +138,50 @@ def read(models: Path) -> dict:
         if folder.name in baselines:
             row["baseline_success_rate"] = baselines[folder.name]["success_rate"]
         tasks[folder.name] = row
-    untrained = sorted(set(baselines) - set(tasks))
-    return {"tasks": tasks, "without_learning_curve": missing, "without_policy": untrained,
-            "baselines": baselines}  # fmt: skip
+    untrained = sorted(set(baselines) - set(tasks) - set(seeds))
+    return {"tasks": tasks, "seed_curves": seeds, "without_learning_curve": missing,
+            "without_policy": untrained, "baselines": baselines}  # fmt: skip
 
 
 def plot(data: dict, out) -> list:
     plt = C.pyplot()
     tasks = data["tasks"]
-    fig, axes = plt.subplots(1, max(1, len(tasks)), figsize=(4.6 * max(1, len(tasks)), 4),
-                             squeeze=False)  # fmt: skip
-    for ax, t in zip(axes[0], tasks.values(), strict=False):
+    seeds = data.get("seed_curves", {})
+    names = sorted(set(tasks) | set(seeds))
+    cols = min(3, max(1, len(names)))
+    rows = -(-max(1, len(names)) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.8 * cols, 3.9 * rows), squeeze=False)
+    for ax in axes.flat[len(names):]:
+        ax.axis("off")
+    for ax, name in zip(axes.flat, names, strict=False):
+        sc = seeds.get(name)
+        right = 0
+        if sc:
+            x = np.array(sc["timesteps"])
+            ax.fill_between(x, sc["low"], sc["high"], color="C2", alpha=0.25,
+                            label=f"seeds' range ({len(sc['seeds'])} seeds)")  # fmt: skip
+            ax.plot(x, sc["median"], "-", color="C2", label="seeds' median (training episodes)")
+            ev = [(n, e) for n, e in zip(sc["num_timesteps"], sc["final_eval_success_rate"],
+                                         strict=True) if e is not None]  # fmt: skip
+            if ev:
+                ax.plot(*zip(*ev, strict=True), ".", color="C2", ms=9,
+                        label="seeds' final evaluation")  # fmt: skip
+            right = max(sc["num_timesteps"])
+        t = tasks.get(name)
+        if t is None:
+            ax.set(xlim=(0, 1.1 * right), ylim=(-0.02, 1.02), xlabel="training steps",
+                   ylabel="success rate", title=sc["env_id"])  # fmt: skip
+            base = data["baselines"].get(name)
+            if base is not None:
+                ax.axhline(base["success_rate"], color="k", ls="--", lw=1, label="baseline")
+            ax.grid(alpha=0.3)
+            ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+            ax.legend(fontsize=7, loc="lower right")
+            continue
         if t.get("curve"):
             c = t["curve"]
-            ax.plot(c["timesteps"], c["success_rate"], "-", label="training episodes (binned)")
-        else:
+            ax.plot(c["timesteps"], c["success_rate"], "-", label="shipped run's training episodes")
+        elif not sc:
             ax.text(0.5, 0.55, "no learning curve recorded\n(final figures only)",
                     transform=ax.transAxes, ha="center", color="0.4")  # fmt: skip
         n = t["num_timesteps"]
@@ -106,9 +193,10 @@ def plot(data: dict, out) -> list:
                         label="evaluation, 100 episodes (95 % CI)")  # fmt: skip
         if "baseline_success_rate" in t:
             ax.axhline(t["baseline_success_rate"], color="k", ls="--", lw=1, label="baseline")
-        ax.set(xlim=(0, 1.1 * n), ylim=(-0.02, 1.02), xlabel="training steps",
+        ax.set(xlim=(0, 1.1 * max(n, right)), ylim=(-0.02, 1.02), xlabel="training steps",
                ylabel="success rate", title=t["env_id"])  # fmt: skip
         ax.grid(alpha=0.3)
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
         ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     p = os.path.join(out, "training.png")
