@@ -1,6 +1,7 @@
 """The renderer's look: foam history, prop wash, hull colours, cameras, the V
 of a wake seen from above, and artifact scans (blown-out blobs, seams)."""
 
+import dataclasses
 import math
 
 import cv2
@@ -191,3 +192,50 @@ def test_foam_decay_survives_folding_the_window_decay_back():
         f, _ = r.foam.foam(0)
         np.testing.assert_allclose(f, f0 * math.exp(-1.0 * k), atol=1e-6, rtol=1e-4)
     assert folded  # the first frame credits foam_warmup = 2 s: K < 1e-3 by frame 5
+
+
+def _frame_changes(r, water, state, cam, move):
+    """Mean absolute grey change between consecutive frames while ``move(k)``
+    gives the (state, camera) of frame k."""
+    prev, out = None, []
+    for k in range(12):
+        s, c = move(k)
+        img = r.render(water, s, c, time=0.0).astype(float).mean(axis=2)
+        if prev is not None:
+            out.append(np.abs(img - prev).mean())
+        prev = img
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["rough", "wake", "top"])
+def test_the_projected_grid_does_not_pop_as_the_camera_moves(scenes, name):
+    """A camera gliding over a frozen sea changes the picture smoothly: every
+    step of a steady glide changes it by about as much as the others (no
+    frame where the grid snaps), and half the step changes it half as much
+    (the change goes to zero with the motion: no snapping floor)."""
+    water, state, cam = scenes[name]
+    r = Renderer(320, 240)
+
+    def glide(step):
+        def move(k):
+            s = state.copy()
+            s[:, 0] += step * k
+            s[:, 1] += 0.5 * step * k
+            return s, cam
+
+        return move
+
+    def turn(step):
+        def move(k):
+            return state, dataclasses.replace(cam, yaw=cam.yaw + step * k)
+
+        return move
+
+    for motion, step in ((glide, 0.02), (turn, math.radians(0.2))):
+        full = _frame_changes(r, water, state, cam, motion(step))
+        half = _frame_changes(r, water, state, cam, motion(0.5 * step))
+        assert np.median(full) > 0, (name, motion.__name__)
+        assert full.max() < 1.5 * np.median(full), (name, motion.__name__, full)
+        assert half.max() < 1.5 * np.median(half), (name, motion.__name__, half)
+        ratio = np.median(full) / np.median(half)
+        assert 1.6 < ratio < 2.4, (name, motion.__name__, ratio)
