@@ -1,6 +1,5 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/multi_crossing.yaml --output runs/multi_crossing --eval-n-envs 100 --no-progress-bar
-# shipped: the run's checkpoint at 699,776 of these 1.2e6 steps (see train_stats.json)
+# command: python train/ppo.py --resume models/multi_crossing/model.zip --output /work/runs/multi_crossing --eval-n-envs 100 --no-progress-bar --threads 1
 boat_gym/multi/crossing:
   n_envs: 64
   n_timesteps: 1200000.0
