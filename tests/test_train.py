@@ -271,9 +271,11 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
         "time",
         "energy",
         "slamming",
+        "throttle_change",
         "failure",
     }
-    assert res["reward_terms_mean"]["energy"] == 0.0 == res["reward_terms_mean"]["slamming"]  # -v0
+    terms = res["reward_terms_mean"]
+    assert terms["energy"] == terms["slamming"] == terms["throttle_change"] == 0.0  # -v0
     lo, hi = res["success_ci95"]
     assert 0.0 <= lo <= res["success_rate"] <= hi <= 1.0
     # episode returns are the sums of the reward terms
