@@ -75,6 +75,9 @@ def _keep(run: Path, dest: Path) -> dict:
                 d = json.loads(data)
                 d.pop("per_episode", None)
                 d.pop("episodes_detail", None)
+                # the run's model is not kept: no path that exists only here
+                d["model"] = None
+                d["model_kept"] = False
                 data = json.dumps(d, indent=1) + "\n"
             (dest / name).write_text(data, encoding="utf-8")
     stats = json.loads((run / "train_stats.json").read_text(encoding="utf-8"))

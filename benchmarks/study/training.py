@@ -6,8 +6,9 @@ The seeds' curves are ``models/curves/<task>/seed_<k>/learning_curve.csv``,
 written by ``benchmarks/study/train_seeds.py`` (PPO on the task's tuned
 config, one step budget, several seeds): drawn as the median over the seeds
 of the success rate of the training episodes per bin of training steps, the
-seeds' range as a band, and each seed's final evaluation (100 seeded
-episodes, deterministic actions) as a dot at its last step.
+seeds' range as a band, and each seed's final evaluation (seeded
+episodes, deterministic actions; ``train_seeds.py --eval-episodes``) as a
+dot at its last step.
 
 Reads what each shipped policy folder ``models/<task>/`` holds: a
 ``learning_curve.csv`` (one row per training episode, written by
@@ -15,7 +16,9 @@ Reads what each shipped policy folder ``models/<task>/`` holds: a
 training steps; and always ``train_stats.json`` (the final training
 success rate at the run's step count) and ``eval.json`` (the 100-episode
 evaluation: success rate with its Wilson 95 % interval), beside the task's
-scripted baseline (``models/baselines/eval_<task>.json``). Tasks with a
+scripted baseline (``models/baselines/eval_<task>.json``, or the
+``baseline`` entry of the policy's ``eval.json``, where ``train/ppo.py``
+evaluated both on the same seeds). Tasks with a
 baseline but no trained policy are listed. ``--quick`` changes nothing
 (the study only reads files).
 """
@@ -38,23 +41,43 @@ import _study as C  # noqa: E402
 MODELS = C.ROOT / "models"
 
 
-def _curve(path: Path, bins: int = 20):
+#: training episodes in the trailing mean a curve point stands for (SB3's
+#: console statistics use the last 100)
+WINDOW = 50
+
+
+def _trailing(t: np.ndarray, s: np.ndarray, at: np.ndarray, window: int = WINDOW) -> np.ndarray:
+    """Success rate of the last ``window`` training episodes ended by each step in ``at``.
+
+    Episodes of a vector env end in bursts (all time-outs at the same step), so
+    a rate over a fixed bin of steps would rest on one or two episodes in some
+    bins; a trailing window over episodes does not. NaN before the first one.
+    """
+    order = np.argsort(t, kind="stable")
+    t, s = t[order], s[order]
+    csum = np.concatenate([[0.0], np.cumsum(s)])
+    out = np.full(len(at), np.nan)
+    for i, x in enumerate(at):
+        n = int(np.searchsorted(t, x, side="right"))
+        if n:
+            k = min(window, n)
+            out[i] = (csum[n] - csum[n - k]) / k
+    return out
+
+
+def _curve(path: Path, bins: int = 40):
     rows = list(csv.DictReader(open(path, encoding="utf-8")))
     if not rows:
         return None
     t = np.array([float(r["timesteps"]) for r in rows])
     s = np.array([float(r["success"]) for r in rows])
-    edges = np.linspace(0, t.max(), bins + 1)
-    mid, rate = [], []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        m = (t > a) & (t <= b)
-        if m.any():
-            mid.append(0.5 * (a + b))
-            rate.append(float(s[m].mean()))
-    return {"timesteps": mid, "success_rate": rate, "episodes": len(rows)}
+    at = np.linspace(t.min(), t.max(), bins)
+    rate = _trailing(t, s, at)
+    return {"timesteps": at.tolist(), "success_rate": rate.tolist(), "episodes": len(rows),
+            "window_episodes": WINDOW}  # fmt: skip
 
 
-def _seed_curves(folder: Path, bins: int = 20):
+def _seed_curves(folder: Path, bins: int = 40):
     """The seeds of one task: their curves on common bins, the median and range."""
     seeds = sorted(p for p in folder.glob("seed_*") if (p / "learning_curve.csv").exists())
     runs = []
@@ -70,28 +93,26 @@ def _seed_curves(folder: Path, bins: int = 20):
             "num_timesteps": int(st["num_timesteps"]),
             "env_id": st["env_id"],
             "eval_success_rate": e.get("success_rate"),
+            "eval_episodes": e.get("episodes"),
         })  # fmt: skip
     if not runs:
         return None
     top = max(r["num_timesteps"] for r in runs)
-    edges = np.linspace(0, top, bins + 1)
-    grid = np.full((len(runs), bins), np.nan)
-    for i, r in enumerate(runs):
-        for j, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
-            m = (r["t"] > a) & (r["t"] <= b)
-            if m.any():
-                grid[i, j] = r["s"][m].mean()
-    ok = np.isfinite(grid).any(axis=0)
-    mid = 0.5 * (edges[:-1] + edges[1:])
+    first = min(r["t"].min() for r in runs if len(r["t"])) if any(len(r["t"]) for r in runs) else 0
+    at = np.linspace(first, top, bins)
+    grid = np.array([_trailing(r["t"], r["s"], at) for r in runs])
+    ok = np.isfinite(grid).all(axis=0)
     g = grid[:, ok]
     return {
         "env_id": runs[0]["env_id"],
         "seeds": [r["seed"] for r in runs],
-        "timesteps": mid[ok].tolist(),
-        "median": np.nanmedian(g, axis=0).tolist(),
-        "low": np.nanmin(g, axis=0).tolist(),
-        "high": np.nanmax(g, axis=0).tolist(),
+        "timesteps": at[ok].tolist(),
+        "window_episodes": WINDOW,
+        "median": np.median(g, axis=0).tolist(),
+        "low": g.min(axis=0).tolist(),
+        "high": g.max(axis=0).tolist(),
         "final_eval_success_rate": [r["eval_success_rate"] for r in runs],
+        "final_eval_episodes": [r["eval_episodes"] for r in runs],
         "num_timesteps": [r["num_timesteps"] for r in runs],
         "episodes": [int(len(r["t"])) for r in runs],
     }
@@ -137,10 +158,23 @@ def read(models: Path) -> dict:
             missing.append(folder.name)
         if folder.name in baselines:
             row["baseline_success_rate"] = baselines[folder.name]["success_rate"]
+        elif ev.exists() and isinstance(e.get("baseline"), dict):
+            row["baseline_success_rate"] = e["baseline"]["success_rate"]
         tasks[folder.name] = row
     untrained = sorted(set(baselines) - set(tasks) - set(seeds))
     return {"tasks": tasks, "seed_curves": seeds, "without_learning_curve": missing,
             "without_policy": untrained, "baselines": baselines}  # fmt: skip
+
+
+def _axes(ax, left: float, right: float, title: str) -> None:
+    """Log steps (the seeds' short runs beside the shipped long ones), legend above the data."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.set_xscale("log")
+    ax.set(xlim=(0.7 * max(left, 1.0), 1.4 * max(right, 1.0)), ylim=(-0.02, 1.02),
+           xlabel="training steps (log)", ylabel="success rate", title=title)  # fmt: skip
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.grid(alpha=0.3)
 
 
 def plot(data: dict, out) -> list:
@@ -160,45 +194,48 @@ def plot(data: dict, out) -> list:
             x = np.array(sc["timesteps"])
             ax.fill_between(x, sc["low"], sc["high"], color="C2", alpha=0.25,
                             label=f"seeds' range ({len(sc['seeds'])} seeds)")  # fmt: skip
-            ax.plot(x, sc["median"], "-", color="C2", label="seeds' median (training episodes)")
+            ax.plot(x, sc["median"], "-", color="C2",
+                    label=f"seeds' median (last {sc['window_episodes']} training episodes)")  # fmt: skip
             ev = [(n, e) for n, e in zip(sc["num_timesteps"], sc["final_eval_success_rate"],
                                          strict=True) if e is not None]  # fmt: skip
             if ev:
+                k = sorted({e for e in sc.get("final_eval_episodes", []) if e})
                 ax.plot(*zip(*ev, strict=True), ".", color="C2", ms=9,
-                        label="seeds' final evaluation")  # fmt: skip
+                        label="seeds' final evaluation"
+                        + (f", {k[0]} episodes" if len(k) == 1 else ""))  # fmt: skip
             right = max(sc["num_timesteps"])
         t = tasks.get(name)
         if t is None:
-            ax.set(xlim=(0, 1.1 * right), ylim=(-0.02, 1.02), xlabel="training steps",
-                   ylabel="success rate", title=sc["env_id"])  # fmt: skip
             base = data["baselines"].get(name)
             if base is not None:
                 ax.axhline(base["success_rate"], color="k", ls="--", lw=1, label="baseline")
-            ax.grid(alpha=0.3)
-            ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
-            ax.legend(fontsize=7, loc="lower right")
+            _axes(ax, sc["timesteps"][0] if sc["timesteps"] else right / 10, right, sc["env_id"])
             continue
         if t.get("curve"):
             c = t["curve"]
-            ax.plot(c["timesteps"], c["success_rate"], "-", label="shipped run's training episodes")
+            ax.plot(c["timesteps"], c["success_rate"], "-", color="C0",
+                    label=f"shipped run (last {c.get('window_episodes', WINDOW)} training episodes)")  # fmt: skip
         elif not sc:
             ax.text(0.5, 0.55, "no learning curve recorded\n(final figures only)",
                     transform=ax.transAxes, ha="center", color="0.4")  # fmt: skip
         n = t["num_timesteps"]
-        ax.plot([n], [t["final_train_success_rate"]], "o", label="final training success")
+        ax.plot([n], [t["final_train_success_rate"]], "o", color="C0", label="final training success")
         if "eval_success_rate" in t:
             lo, hi = t["eval_ci95"]
             s = t["eval_success_rate"]
-            ax.errorbar([n], [s], yerr=[[s - lo], [hi - s]], fmt="D", capsize=4,
+            ax.errorbar([n], [s], yerr=[[s - lo], [hi - s]], fmt="D", color="C1", capsize=4,
                         label="evaluation, 100 episodes (95 % CI)")  # fmt: skip
         if "baseline_success_rate" in t:
             ax.axhline(t["baseline_success_rate"], color="k", ls="--", lw=1, label="baseline")
-        ax.set(xlim=(0, 1.1 * max(n, right)), ylim=(-0.02, 1.02), xlabel="training steps",
-               ylabel="success rate", title=t["env_id"])  # fmt: skip
-        ax.grid(alpha=0.3)
-        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
-        ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+        lo_x = [v for v in ((sc or {}).get("timesteps", [])[:1] + (t.get("curve") or {}).get("timesteps", [])[:1])]
+        _axes(ax, min(lo_x) if lo_x else n / 10, max(n, right), t["env_id"])
+    handles = {}  # one legend for every panel: the same marks mean the same things
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, fontsize=8,
+               frameon=False)  # fmt: skip
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
     p = os.path.join(out, "training.png")
     fig.savefig(p, dpi=110)
     plt.close(fig)
