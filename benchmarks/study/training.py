@@ -5,8 +5,8 @@
 The seeds' curves are ``models/curves/<task>/seed_<k>/learning_curve.csv``,
 written by ``benchmarks/study/train_seeds.py`` (PPO on the task's tuned
 config, one step budget, several seeds): drawn as the median over the seeds
-of the success rate of the training episodes per bin of training steps, the
-seeds' range as a band, and each seed's final evaluation (seeded
+of the success rate of their last ``WINDOW`` training episodes at each of
+evenly spaced training steps, the seeds' range as a band, and each seed's final evaluation (seeded
 episodes, deterministic actions; ``train_seeds.py --eval-episodes``) as a
 dot at its last step.
 
@@ -54,42 +54,43 @@ def _trailing(t: np.ndarray, s: np.ndarray, at: np.ndarray, window: int = WINDOW
     bins; a trailing window over episodes does not. NaN before the first one.
     """
     order = np.argsort(t, kind="stable")
-    t, s = t[order], s[order]
-    csum = np.concatenate([[0.0], np.cumsum(s)])
-    out = np.full(len(at), np.nan)
-    for i, x in enumerate(at):
-        n = int(np.searchsorted(t, x, side="right"))
-        if n:
-            k = min(window, n)
-            out[i] = (csum[n] - csum[n - k]) / k
-    return out
+    csum = np.concatenate([[0.0], np.cumsum(s[order])])
+    n = np.searchsorted(t[order], at, side="right")
+    k = np.minimum(window, n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(n > 0, (csum[n] - csum[n - k]) / k, np.nan)
+
+
+def _episodes(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """A ``learning_curve.csv``: each training episode's end step and success (0/1)."""
+    rows = list(csv.DictReader(open(path, encoding="utf-8")))
+    return (np.array([float(r["timesteps"]) for r in rows]),
+            np.array([float(r["success"]) for r in rows]))  # fmt: skip
 
 
 def _curve(path: Path, bins: int = 40):
-    rows = list(csv.DictReader(open(path, encoding="utf-8")))
-    if not rows:
+    t, s = _episodes(path)
+    if not len(t):
         return None
-    t = np.array([float(r["timesteps"]) for r in rows])
-    s = np.array([float(r["success"]) for r in rows])
     at = np.linspace(t.min(), t.max(), bins)
     rate = _trailing(t, s, at)
-    return {"timesteps": at.tolist(), "success_rate": rate.tolist(), "episodes": len(rows),
+    return {"timesteps": at.tolist(), "success_rate": rate.tolist(), "episodes": len(t),
             "window_episodes": WINDOW}  # fmt: skip
 
 
 def _seed_curves(folder: Path, bins: int = 40):
-    """The seeds of one task: their curves on common bins, the median and range."""
+    """The seeds of one task: their curves at common steps, the median and range."""
     seeds = sorted(p for p in folder.glob("seed_*") if (p / "learning_curve.csv").exists())
     runs = []
     for p in seeds:
-        rows = list(csv.DictReader(open(p / "learning_curve.csv", encoding="utf-8")))
+        t, s = _episodes(p / "learning_curve.csv")
         st = json.load(open(p / "train_stats.json", encoding="utf-8"))
         ev = p / "eval.json"
         e = json.load(open(ev, encoding="utf-8")) if ev.exists() else {}
         runs.append({
             "seed": int(p.name.split("_")[1]),
-            "t": np.array([float(r["timesteps"]) for r in rows]),
-            "s": np.array([float(r["success"]) for r in rows]),
+            "t": t,
+            "s": s,
             "num_timesteps": int(st["num_timesteps"]),
             "env_id": st["env_id"],
             "eval_success_rate": e.get("success_rate"),
@@ -98,7 +99,7 @@ def _seed_curves(folder: Path, bins: int = 40):
     if not runs:
         return None
     top = max(r["num_timesteps"] for r in runs)
-    first = min(r["t"].min() for r in runs if len(r["t"])) if any(len(r["t"]) for r in runs) else 0
+    first = min((r["t"].min() for r in runs if len(r["t"])), default=0.0)
     at = np.linspace(first, top, bins)
     grid = np.array([_trailing(r["t"], r["s"], at) for r in runs])
     ok = np.isfinite(grid).all(axis=0)
@@ -194,8 +195,9 @@ def plot(data: dict, out) -> list:
             x = np.array(sc["timesteps"])
             ax.fill_between(x, sc["low"], sc["high"], color="C2", alpha=0.25,
                             label=f"seeds' range ({len(sc['seeds'])} seeds)")  # fmt: skip
+            w = sc["window_episodes"]
             ax.plot(x, sc["median"], "-", color="C2",
-                    label=f"seeds' median (last {sc['window_episodes']} training episodes)")  # fmt: skip
+                    label=f"seeds' median (last {w} training episodes)")  # fmt: skip
             ev = [(n, e) for n, e in zip(sc["num_timesteps"], sc["final_eval_success_rate"],
                                          strict=True) if e is not None]  # fmt: skip
             if ev:
@@ -205,21 +207,26 @@ def plot(data: dict, out) -> list:
                         + (f", {k[0]} episodes" if len(k) == 1 else ""))  # fmt: skip
             right = max(sc["num_timesteps"])
         t = tasks.get(name)
+        # the first step any curve of the panel has
+        shipped = (t or {}).get("curve") or {}
+        starts = (sc or {}).get("timesteps", [])[:1] + shipped.get("timesteps", [])[:1]
         if t is None:
             base = data["baselines"].get(name)
             if base is not None:
                 ax.axhline(base["success_rate"], color="k", ls="--", lw=1, label="baseline")
-            _axes(ax, sc["timesteps"][0] if sc["timesteps"] else right / 10, right, sc["env_id"])
+            _axes(ax, min(starts, default=right / 10), right, sc["env_id"])
             continue
         if t.get("curve"):
             c = t["curve"]
+            w = c.get("window_episodes", WINDOW)
             ax.plot(c["timesteps"], c["success_rate"], "-", color="C0",
-                    label=f"shipped run (last {c.get('window_episodes', WINDOW)} training episodes)")  # fmt: skip
+                    label=f"shipped run (last {w} training episodes)")  # fmt: skip
         elif not sc:
             ax.text(0.5, 0.55, "no learning curve recorded\n(final figures only)",
                     transform=ax.transAxes, ha="center", color="0.4")  # fmt: skip
         n = t["num_timesteps"]
-        ax.plot([n], [t["final_train_success_rate"]], "o", color="C0", label="final training success")
+        ax.plot([n], [t["final_train_success_rate"]], "o", color="C0",
+                label="final training success")  # fmt: skip
         if "eval_success_rate" in t:
             lo, hi = t["eval_ci95"]
             s = t["eval_success_rate"]
@@ -227,8 +234,7 @@ def plot(data: dict, out) -> list:
                         label="evaluation, 100 episodes (95 % CI)")  # fmt: skip
         if "baseline_success_rate" in t:
             ax.axhline(t["baseline_success_rate"], color="k", ls="--", lw=1, label="baseline")
-        lo_x = [v for v in ((sc or {}).get("timesteps", [])[:1] + (t.get("curve") or {}).get("timesteps", [])[:1])]
-        _axes(ax, min(lo_x) if lo_x else n / 10, max(n, right), t["env_id"])
+        _axes(ax, min(starts, default=n / 10), max(n, right), t["env_id"])
     handles = {}  # one legend for every panel: the same marks mean the same things
     for ax in axes.flat:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
