@@ -72,15 +72,20 @@ def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) (w, x, y, z)."""
-    w, x, y, z = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
+    q = np.asarray(q, dtype=np.float64)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    out = np.empty(q.shape[:-1] + (3, 3))
+    xx, yy, zz = x * x, y * y, z * z
+    out[..., 0, 0] = 1 - 2 * (yy + zz)
+    out[..., 0, 1] = 2 * (x * y - w * z)
+    out[..., 0, 2] = 2 * (x * z + w * y)
+    out[..., 1, 0] = 2 * (x * y + w * z)
+    out[..., 1, 1] = 1 - 2 * (xx + zz)
+    out[..., 1, 2] = 2 * (y * z - w * x)
+    out[..., 2, 0] = 2 * (x * z - w * y)
+    out[..., 2, 1] = 2 * (y * z + w * x)
+    out[..., 2, 2] = 1 - 2 * (xx + yy)
+    return out
 
 
 class World:
@@ -192,6 +197,8 @@ class World:
         self.state.from_numpy(s0.astype(backend.real_np()))
         self._state_np = s0
         self._out_np = np.zeros((B, F.NOUT))
+        self._rotation_of = None  # the host state :meth:`rotation` was computed from
+        self._rotation = None
         self._draft_cache: dict[float, tuple[float, float]] = {}
 
     @classmethod
@@ -417,21 +424,18 @@ class World:
     def set_controls(self, throttle, rudder) -> None:
         """Engine commands in [-1, 1] per boat (throttle: forward +, reverse -;
         rudder: + turns the bow to port). Slew-rate limits of the boat config apply."""
-        cmd = np.stack(
-            [
-                np.broadcast_to(np.asarray(throttle, dtype=np.float64), (self.num_boats,)),
-                np.broadcast_to(np.asarray(rudder, dtype=np.float64), (self.num_boats,)),
-            ],
-            axis=1,
-        )
-        if not np.all(np.isfinite(cmd)):
+        B = self.num_boats
+        cmd = np.empty((B, 2))
+        cmd[:, 0] = throttle  # broadcasts a scalar or a (B,) array
+        cmd[:, 1] = rudder
+        if not np.isfinite(cmd).all():
             raise ValueError("throttle and rudder must be finite")
-        cmd = np.clip(cmd, -1.0, 1.0)
+        np.clip(cmd, -1.0, 1.0, out=cmd)
         dt = self.physics.control_dt
         for k, rate in enumerate((self.boat.throttle_rate, self.boat.rudder_rate)):
             if rate > 0:
-                step = np.clip(cmd[:, k] - self._controls_np[:, k], -rate * dt, rate * dt)
-                cmd[:, k] = self._controls_np[:, k] + step
+                prev = self._controls_np[:, k]
+                cmd[:, k] = prev + np.clip(cmd[:, k] - prev, -rate * dt, rate * dt)
         self._controls_np = cmd
         self._controls[:] = cmd
 
@@ -526,8 +530,13 @@ class World:
         return self._state_np[:, 10:13]
 
     def rotation(self) -> np.ndarray:
-        """``(B, 3, 3)`` body -> world rotation matrices."""
-        return quat_to_matrix(self.orientation())
+        """``(B, 3, 3)`` body -> world rotation matrices (computed once per
+        state; do not modify the returned array)."""
+        src = self._state_np
+        if self._rotation_of is not src:
+            self._rotation = quat_to_matrix(src[:, 3:7])
+            self._rotation_of = src
+        return self._rotation
 
     def forces(self) -> dict[str, np.ndarray]:
         """World-frame forces on each boat averaged over the last control step,

@@ -9,7 +9,8 @@ __all__ = ["euler_from_quat", "body_frame"]
 
 def euler_from_quat(q: np.ndarray) -> np.ndarray:
     """(roll, pitch, yaw) in rad of (..., 4) quaternions, R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    w, x, y, z = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
+    q = np.asarray(q, dtype=np.float64)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
@@ -18,4 +19,6 @@ def euler_from_quat(q: np.ndarray) -> np.ndarray:
 
 def body_frame(R: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """World vectors (B, ..., 3) expressed in the body frames R (B, 3, 3)."""
-    return np.einsum("bji,b...j->b...i", R, vectors)
+    v = np.asarray(vectors, dtype=np.float64)
+    # v_b[b, ..., i] = sum_j R[b, j, i] v[b, ..., j]: row vectors times R
+    return np.matmul(v.reshape(v.shape[0], -1, 3), R).reshape(v.shape)

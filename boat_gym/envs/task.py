@@ -13,7 +13,7 @@ import numpy as np
 
 from boat_gym.config import PhysicsConfig
 from boat_gym.envs.geometry import body_frame, euler_from_quat
-from boat_gym.world import World, quat_to_matrix
+from boat_gym.world import World
 
 __all__ = ["REASONS", "Task"]
 
@@ -64,22 +64,14 @@ class Task:
     def base_observation(self, world: World) -> tuple[np.ndarray, np.ndarray]:
         """Body-frame velocities and rates, attitude sin/cos: (B, 12) and R."""
         s = world.state_np
-        R = quat_to_matrix(s[:, 3:7])
-        v_b = body_frame(R, s[:, 7:10])
-        w_b = body_frame(R, s[:, 10:13])
+        R = world.rotation()
+        out = np.empty((s.shape[0], 12))
+        # velocity and angular velocity together: (B, 2, 3) in the body frame
+        out[:, :6] = body_frame(R, s[:, 7:13].reshape(-1, 2, 3)).reshape(-1, 6)
         e = euler_from_quat(s[:, 3:7])
-        att = np.stack(
-            [
-                np.sin(e[:, 0]),
-                np.cos(e[:, 0]),
-                np.sin(e[:, 1]),
-                np.cos(e[:, 1]),
-                np.sin(e[:, 2]),
-                np.cos(e[:, 2]),
-            ],
-            axis=1,
-        )
-        return np.concatenate([v_b, w_b, att], axis=1), R
+        np.sin(e, out=out[:, 6::2])  # sin roll, cos roll, sin pitch, ...
+        np.cos(e, out=out[:, 7::2])
+        return out, R
 
     def place_level(
         self,
@@ -115,5 +107,4 @@ class Task:
     @staticmethod
     def capsized(world: World, limit_deg: float) -> np.ndarray:
         """Boats whose body z axis is tilted more than ``limit_deg`` from vertical."""
-        R = quat_to_matrix(world.orientation())
-        return R[:, 2, 2] < math.cos(math.radians(limit_deg))
+        return world.rotation()[:, 2, 2] < math.cos(math.radians(limit_deg))

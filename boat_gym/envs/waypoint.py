@@ -68,6 +68,11 @@ class WaypointConfig(_Validated):
     )
 
 
+def _norm2(v: np.ndarray) -> np.ndarray:
+    """``(B,)`` lengths of ``(B, 2)`` vectors (``np.linalg.norm(v, axis=1)``, with less overhead)."""
+    return np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1])
+
+
 class WaypointTask(Task):
     config_cls = WaypointConfig
     obs_names = (
@@ -97,6 +102,7 @@ class WaypointTask(Task):
         self.slam_sum = np.zeros(num_boats)  # sum over the steps of |F_slam| / (m g)
         self.steps = np.zeros(num_boats, dtype=np.int64)
         self.prev_throttle = np.zeros(num_boats)  # applied throttle at the last step
+        self._rows = np.arange(num_boats)
 
     def reset(self, idx, rngs, world) -> None:
         c = self.config
@@ -122,15 +128,17 @@ class WaypointTask(Task):
         self.steps[idx] = 0
         self.prev_throttle[idx] = world.controls_applied()[idx, 0]
 
+    def _current(self) -> np.ndarray:
+        """``(B, 2)`` the waypoint each boat is heading for, m."""
+        return self.waypoints[self._rows, np.minimum(self.index, self.config.num_waypoints - 1)]
+
     def _targets(self):
         K = self.config.num_waypoints
-        cur = self.waypoints[np.arange(self.num_boats), np.minimum(self.index, K - 1)]
-        nxt = self.waypoints[np.arange(self.num_boats), np.minimum(self.index + 1, K - 1)]
-        return cur, nxt
+        nxt = self.waypoints[self._rows, np.minimum(self.index + 1, K - 1)]
+        return self._current(), nxt
 
     def _distance(self, world) -> np.ndarray:
-        cur, _ = self._targets()
-        return np.linalg.norm(cur - world.position()[:, :2], axis=1)
+        return _norm2(self._current() - world.position()[:, :2])
 
     def observe(self, world) -> np.ndarray:
         base, R = self.base_observation(world)
@@ -142,7 +150,7 @@ class WaypointTask(Task):
         last = self.index >= self.config.num_waypoints - 1
         rb = body_frame(R, rel)
         nxt_b = np.where(last[:, None], 0.0, rb[:, 1, :2])
-        dist = np.linalg.norm(rel[:, 0, :2], axis=1)
+        dist = _norm2(rel[:, 0, :2])
         return np.concatenate(
             [base, rb[:, 0, :2], dist[:, None], nxt_b, world.controls_applied()], axis=1
         ).astype(np.float32)
@@ -158,10 +166,12 @@ class WaypointTask(Task):
         # advance the waypoint of boats that arrived (and are not done)
         adv = arrived & ~finished
         self.index[adv] += 1
-        new_dist = self._distance(world)
-        self.prev_dist = np.where(adv, new_dist, dist)
+        if adv.any():
+            self.prev_dist = np.where(adv, self._distance(world), dist)
+        else:
+            self.prev_dist = dist
         capsized = self.capsized(world, c.capsize_angle)
-        out = np.linalg.norm(world.position()[:, :2] - self.start, axis=1) > c.area_radius
+        out = _norm2(world.position()[:, :2] - self.start) > c.area_radius
         blown = world.blown_up()
         failure = np.where(capsized | out | blown, -c.failure_penalty, 0.0)
         action = -c.action_cost * np.sum(np.asarray(actions) ** 2, axis=1)
@@ -211,7 +221,7 @@ class WaypointTask(Task):
         return {"waypoints": wp, "active_waypoint": int(self.index[b])}
 
     def task_info(self) -> dict:
-        cur, _ = self._targets()
+        cur = self._current()
         return {
             "waypoint_index": self.index.copy(),
             "target": cur.copy(),

@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.hull.launch import Launcher
 from boat_gym.water import fft as _fft
 from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
@@ -114,6 +115,7 @@ class HostFFT:
         self._real = backend.real_np()
         self._cplx = np.complex64 if self._real == np.float32 else np.complex128
         self.serial = serial
+        self._evolve = Launcher(K.evolve)  # the same arrays every step
         # numpy >= 2 can write the FFT into a preallocated array
         self._np_out = {}
         # numpy.fft is faster on planar fields, scipy.fft on the interleaved maps layout
@@ -162,8 +164,10 @@ class HostFFT:
             np.multiply(times[:, None], self._omega_pairs[None, :], out=self._phase)
             np.cos(self._phase, out=self._cs[0])
             np.sin(self._phase, out=self._cs[1])
-        phase = self._cs_flat if self._host_trig else times
-        K.evolve(h0, phase, self._spec_f, *args, self.planar, self._host_trig, self.serial)
+        if self._host_trig:
+            self._evolve(h0, self._cs_flat, self._spec_f, *args, self.planar, True, self.serial)
+        else:  # a new times array every call: the ordinary launch
+            K.evolve(h0, times, self._spec_f, *args, self.planar, False, self.serial)
 
     def advance(self, h0, times: np.ndarray, maps, args: tuple) -> None:
         """``maps`` at ``times``; ``args`` = (dk, gravity, choppiness, log2 N)."""
@@ -182,7 +186,7 @@ class HostFFT:
                 workers=self._fft_workers,
             )
             if self.in_place:
-                if not np.shares_memory(res, maps):
+                if res is not self._spec_c and not np.shares_memory(res, maps):
                     self._spec_c[...] = res  # a scipy that did not transform in place
                 res = None
         if res is not None:

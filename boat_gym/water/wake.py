@@ -40,6 +40,7 @@ import taichi as ti
 
 from boat_gym import backend
 from boat_gym.config import GRAVITY, WAKE_MAX_HALO, WakeConfig
+from boat_gym.hull.launch import Launcher
 from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_map as wm
@@ -141,6 +142,9 @@ class Wake:
         self._buffers = self._filter_buffers(m)
         # the step kernel's passes on one thread for small batches (CPU)
         self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS
+        # the per-step launches, with their argument handling done once
+        self._step_map = Launcher(wm.step_map_kernel)
+        self._step_particles = Launcher(wg.step_kernel)
         self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._mask = backend.ndarray(ti.i32, (nw,))
 
@@ -242,10 +246,10 @@ class Wake:
             self._bint, self._wint, self._wtime, self._par,
         )  # fmt: skip
         if not maps:
-            wg.step_kernel(*particles, dt, advance, self._levels, self._serial_step)
+            self._step_particles(*particles, dt, advance, self._levels, self._serial_step)
             return
         buf = self._buffers
-        wm.step_map_kernel(
+        self._step_map(
             *particles,
             self._X,
             buf["acc"],
