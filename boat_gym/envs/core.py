@@ -117,27 +117,30 @@ class BoatCore:
         pixels = self.render_frames()
         return pixels if t == "pixels" else {"state": state, "pixels": pixels}
 
-    def infos(self, terms: dict, success: np.ndarray, reason: np.ndarray) -> dict:
-        """Batched info: every entry has a leading boat dimension."""
+    def infos(
+        self, terms: dict, success: np.ndarray, reason: np.ndarray, copy: bool = True
+    ) -> dict:
+        """Batched info: every entry has a leading boat dimension. With
+        ``copy=False`` some entries are views of the world's host arrays, for
+        a caller that copies what it keeps (as :func:`unbatch` does)."""
         w = self.world
         f = w.forces()
+        c = np.copy if copy else np.asarray
         info = {
-            "position": w.position().copy(),
-            "velocity": w.velocity().copy(),
-            "orientation": w.orientation().copy(),
-            "angular_velocity": w.angular_velocity().copy(),
-            "submerged_volume": w.submerged_volume().copy(),
+            "position": c(w.position()),
+            "velocity": c(w.velocity()),
+            "orientation": c(w.orientation()),
+            "angular_velocity": c(w.angular_velocity()),
+            "submerged_volume": c(w.submerged_volume()),
             "forces": {
-                k: f[k].copy() for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")
+                k: c(f[k]) for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")
             },
-            "is_success": np.asarray(success, dtype=bool).copy(),
+            "is_success": np.array(success, dtype=bool),
             "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
-            "time": w.time[w.world_of_boat].copy(),
+            "time": w.time[w.world_of_boat],
             "num_wave_particles": self.wave_particles(),
         }
-        info.update(
-            {f"reward_{k}": np.asarray(v, dtype=np.float64).copy() for k, v in terms.items()}
-        )
+        info.update({f"reward_{k}": np.array(v, dtype=np.float64) for k, v in terms.items()})
         info.update(self.task.task_info())
         return info
 

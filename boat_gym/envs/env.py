@@ -62,7 +62,7 @@ class BoatEnv(gym.Env):
     def step(self, action):
         a = validate_actions(action, self.spec_cfg.options.action_type, 1)
         reward, terms, success, done, reason = self.core.step(a)
-        info = unbatch(self.core.infos(terms, success, reason))
+        info = unbatch(self.core.infos(terms, success, reason, copy=False))
         return self._obs(), float(reward[0]), bool(done[0]), False, info
 
     def _obs(self):
