@@ -161,7 +161,7 @@ class WaypointTask(Task):
         dist = self._distance(world)
         progress = c.progress_weight * (self.prev_dist - dist)
         arrived = dist <= c.arrival_radius
-        arrival = np.where(arrived, c.arrival_bonus, 0.0)
+        arrival = arrived * c.arrival_bonus  # 0.0 where not arrived (bonus >= 0)
         finished = arrived & (self.index >= c.num_waypoints - 1)
         # advance the waypoint of boats that arrived (and are not done)
         adv = arrived & ~finished
@@ -173,8 +173,9 @@ class WaypointTask(Task):
         capsized = self.capsized(world, c.capsize_angle)
         out = _norm2(world.position()[:, :2] - self.start) > c.area_radius
         blown = world.blown_up()
-        failure = np.where(capsized | out | blown, -c.failure_penalty, 0.0)
-        action = -c.action_cost * np.sum(np.asarray(actions) ** 2, axis=1)
+        failure = 0.0 - (capsized | out | blown) * c.failure_penalty
+        a = np.asarray(actions)
+        action = -c.action_cost * (a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1])
         time = np.full(self.num_boats, -c.time_cost)
         forces = world.forces()
         # the engine's work over the control step, kJ: the magnitude of the
@@ -182,12 +183,15 @@ class WaypointTask(Task):
         # step's end (over ground less the current); braking with the engine
         # costs as much as driving
         rel = world.velocity()[:, :2] - self.current
-        work = np.abs(np.sum(forces["thrust"][:, :2] * rel, axis=1))
+        thrust = forces["thrust"]
+        work = np.abs(thrust[:, 0] * rel[:, 0] + thrust[:, 1] * rel[:, 1])
         work *= self.physics.control_dt * 1e-3
         self.energy += work
         energy = -c.energy_cost * work
         mg = world.boat_mass() * world.physics.gravity
-        slam = np.linalg.norm(forces["slamming"], axis=1) / np.maximum(mg, 1e-9)
+        f = forces["slamming"]
+        slam = np.sqrt(f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1] + f[:, 2] * f[:, 2])
+        slam /= np.maximum(mg, 1e-9)
         self.slam_sum += slam
         self.steps += 1
         slamming = -c.slamming_weight * slam
