@@ -12,6 +12,7 @@ import math
 import gymnasium as gym
 import numpy as np
 
+from boat_gym import backend
 from boat_gym.envs.geometry import euler_from_quat
 from boat_gym.envs.spec import EnvSpec
 from boat_gym.envs.task import REASONS
@@ -76,8 +77,6 @@ class BoatCore:
                 hull=self._hull,
             )
         else:
-            from boat_gym import backend
-
             backend._check_process()
         return self._world
 

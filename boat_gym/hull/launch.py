@@ -27,6 +27,8 @@ import numpy as np
 
 from boat_gym._taichi import ti
 
+impl = ti.lang.impl  # (taichi is imported through boat_gym._taichi)
+
 __all__ = ["Launcher"]
 
 _MAX_CACHED = 8
@@ -54,8 +56,6 @@ class Launcher:
         if not self.fast:
             self.kernel(*args)
             return
-        from taichi.lang import impl
-
         prog = impl.get_runtime().prog
         if self._sig is None and not self._read_signature():
             self.kernel(*args)
@@ -123,7 +123,6 @@ class Launcher:
         argument slots, the filled launch context or None, the argument
         objects) or None (use the ordinary call)."""
         from taichi._lib import core as _ti_core
-        from taichi.lang import impl
         from taichi.lang.util import cook_dtype
         from taichi.types import primitive_types
         from taichi.types.utils import is_signed

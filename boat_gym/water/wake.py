@@ -210,7 +210,10 @@ class Wake:
     @property
     def num_particles(self) -> np.ndarray:
         """``(W,)`` int: live particles per world (one small device read)."""
-        return surface.to_numpy(self._wint)[:, wp.W_LIVE].astype(np.int64)
+        w = self._wint
+        if isinstance(w, np.ndarray):  # the CPU: the kernels' own array, one column read
+            return w[:, wp.W_LIVE].astype(np.int64)
+        return w.to_numpy()[:, wp.W_LIVE].astype(np.int64)
 
     @property
     def active(self) -> bool:
