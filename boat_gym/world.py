@@ -70,22 +70,24 @@ def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
     )
 
 
+# quat_to_matrix: entry k of the flattened R is BASE[k] + 2 SIGN2[k] (q_a q_b + SIGN[k] q_c q_d)
+# with (a, b) = _QA[k], (c, d) = _QB[k] in the products q_i q_j (index 4 i + j of the
+# outer product), e.g. R00 = 1 - 2 (y y + z z), R01 = 2 (x y - w z)
+_QA = np.array([10, 6, 7, 6, 5, 11, 7, 11, 5])  # yy xy xz xy xx yz xz yz xx
+_QB = np.array([15, 3, 2, 3, 15, 1, 2, 1, 10])  # zz wz wy wz zz wx wy wx yy
+_QSIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+_QSCALE = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
+_QBASE = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
+
+
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) (w, x, y, z)."""
     q = np.asarray(q, dtype=np.float64)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty(q.shape[:-1] + (3, 3))
-    xx, yy, zz = x * x, y * y, z * z
-    out[..., 0, 0] = 1 - 2 * (yy + zz)
-    out[..., 0, 1] = 2 * (x * y - w * z)
-    out[..., 0, 2] = 2 * (x * z + w * y)
-    out[..., 1, 0] = 2 * (x * y + w * z)
-    out[..., 1, 1] = 1 - 2 * (xx + zz)
-    out[..., 1, 2] = 2 * (y * z - w * x)
-    out[..., 2, 0] = 2 * (x * z - w * y)
-    out[..., 2, 1] = 2 * (y * z + w * x)
-    out[..., 2, 2] = 1 - 2 * (xx + yy)
-    return out
+    lead = q.shape[:-1]
+    q = q.reshape(-1, 4)
+    prod = (q[:, :, None] * q[:, None, :]).reshape(-1, 16)
+    r = _QBASE + _QSCALE * (prod[:, _QA] + _QSIGN * prod[:, _QB])
+    return r.reshape(lead + (3, 3))
 
 
 class World:
@@ -430,12 +432,14 @@ class World:
         cmd[:, 1] = rudder
         if not np.isfinite(cmd).all():
             raise ValueError("throttle and rudder must be finite")
-        np.clip(cmd, -1.0, 1.0, out=cmd)
+        # np.clip, without its wrapper's overhead on small arrays
+        np.minimum(np.maximum(cmd, -1.0, out=cmd), 1.0, out=cmd)
         dt = self.physics.control_dt
         for k, rate in enumerate((self.boat.throttle_rate, self.boat.rudder_rate)):
             if rate > 0:
                 prev = self._controls_np[:, k]
-                cmd[:, k] = prev + np.clip(cmd[:, k] - prev, -rate * dt, rate * dt)
+                step = np.minimum(np.maximum(cmd[:, k] - prev, -rate * dt), rate * dt)
+                cmd[:, k] = prev + step
         self._controls_np = cmd
         self._controls[:] = cmd
 

@@ -47,6 +47,6 @@ def validate_actions(actions, action_type: str, num: int) -> np.ndarray:
             f"action must have shape {expect} ([throttle, rudder] in [-1, 1]), got {a.shape}"
         )
     a = a.reshape(num, 2)
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ValueError(f"action must be finite [throttle, rudder] in [-1, 1], got {actions!r}")
-    return np.clip(a, -1.0, 1.0)
+    return np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip, with less overhead

@@ -109,8 +109,10 @@ class BoatCore:
         t = self.spec.options.obs_type
         state = None
         if t in ("state", "dict"):
-            state = self.task.observe(self.world)
-            state = np.nan_to_num(state, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+            state = np.array(self.task.observe(self.world), dtype=np.float32)
+            finite = np.isfinite(state)
+            if not finite.all():  # NaN and +-inf (also float32 overflow) read as 0
+                state[~finite] = 0.0
             if t == "state":
                 return state
         pixels = self.render_frames()
