@@ -452,7 +452,9 @@ class World:
         self._parity = (self._parity + p.substeps) % 2
         self.time += T
         self.shared_clock += T
-        self.water.wake.step(self.time.copy(), T, self.state, self.sub, self.nsub)
+        self.water.wake.step(
+            self.time, T, self.state, self.sub, self.nsub
+        )  # (copies what it keeps)
 
     # ------------------------------------------------------------------ hydrostatics
     def equilibrium_height(self, mass_scale: float = 1.0) -> tuple[float, float]:

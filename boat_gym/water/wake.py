@@ -232,13 +232,15 @@ class Wake:
             maps: False: advance the particles only (the maps keep their
                 last values until :meth:`rebuild_maps`).
         """
-        t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,))
+        t = np.asarray(t, dtype=np.float64)
+        if t.shape != (self.num_worlds,):
+            t = np.broadcast_to(t, (self.num_worlds,))
         dt = float(dt)
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0 s, got {dt}")
         expected = self._t_host + dt
         # the device keeps the times: upload only when t does not continue by dt
-        advance = 1 if np.all(np.abs(t - expected) <= 1e-9 * np.maximum(1.0, np.abs(t))) else 0
+        advance = 1 if (np.abs(t - expected) <= 1e-9 * np.maximum(1.0, np.abs(t))).all() else 0
         if not advance:
             self._wtime.from_numpy(np.ascontiguousarray(t))
         self._t_host = expected if advance else t.copy()
