@@ -70,9 +70,9 @@ def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
     )
 
 
-# quat_to_matrix: entry k of the flattened R is BASE[k] + 2 SIGN2[k] (q_a q_b + SIGN[k] q_c q_d)
-# with (a, b) = _QA[k], (c, d) = _QB[k] in the products q_i q_j (index 4 i + j of the
-# outer product), e.g. R00 = 1 - 2 (y y + z z), R01 = 2 (x y - w z)
+# quat_to_matrix: entry k of the flattened R is
+# _QBASE[k] + _QSCALE[k] (prod[_QA[k]] + _QSIGN[k] prod[_QB[k]]), prod[4 i + j] = q_i q_j
+# (q = w, x, y, z), e.g. R00 = 1 - 2 (y y + z z), R01 = 2 (x y - w z)
 _QA = np.array([10, 6, 7, 6, 5, 11, 7, 11, 5])  # yy xy xz xy xx yz xz yz xx
 _QB = np.array([15, 3, 2, 3, 15, 1, 2, 1, 10])  # zz wz wy wz zz wx wy wx yy
 _QSIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
@@ -452,9 +452,8 @@ class World:
         self._parity = (self._parity + p.substeps) % 2
         self.time += T
         self.shared_clock += T
-        self.water.wake.step(
-            self.time, T, self.state, self.sub, self.nsub
-        )  # (copies what it keeps)
+        # the wake copies the times it keeps
+        self.water.wake.step(self.time, T, self.state, self.sub, self.nsub)
 
     # ------------------------------------------------------------------ hydrostatics
     def equilibrium_height(self, mass_scale: float = 1.0) -> tuple[float, float]:
@@ -536,11 +535,12 @@ class World:
         return self._state_np[:, 10:13]
 
     def rotation(self) -> np.ndarray:
-        """``(B, 3, 3)`` body -> world rotation matrices (computed once per
-        state; do not modify the returned array)."""
+        """``(B, 3, 3)`` body -> world rotation matrices, computed once per
+        state and shared by the callers: read-only (copy to modify)."""
         src = self._state_np
         if self._rotation_of is not src:
             self._rotation = quat_to_matrix(src[:, 3:7])
+            self._rotation.flags.writeable = False
             self._rotation_of = src
         return self._rotation
 

@@ -51,6 +51,7 @@ class Launcher:
         self._plans: dict[tuple, tuple] = {}
         self.fast = True  # False: always the ordinary call
         self._sig = None  # (array getter, template getter) from the annotations
+        self._templates: frozenset[int] = frozenset()  # their positions, with _sig
 
     def __call__(self, *args) -> None:
         if not self.fast:

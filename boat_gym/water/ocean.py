@@ -279,7 +279,6 @@ class Ocean:
         self._h0 = backend.ndarray(real, (size,))
         self._h0_host = np.zeros((w, n, n, 4), self._real)
         self._times = np.zeros(w, self._real)
-        self._fft_args = None  # (key, (dk, gravity, choppiness, log2 N)) of the transform
         self.normal_maps = surface.zeros((w, n, n, 3)) if normals else None
         self._transform = make_fft(
             self.fft_backend, self.maps, w, n, self.patch_size, self.gravity, self._serial
@@ -433,11 +432,8 @@ class Ocean:
             raise ValueError("t must be finite (seconds)")
         self.time = tt
         self._times[:] = tt
-        key = (self.patch_size, self.gravity, self.choppiness)
-        if self._fft_args is None or self._fft_args[0] != key:
-            dk = 2.0 * np.pi / self.patch_size
-            self._fft_args = (key, (dk, self.gravity, self.choppiness, self._lg))
-        args = self._fft_args[1]
+        dk = 2.0 * np.pi / self.patch_size
+        args = (dk, self.gravity, self.choppiness, self._lg)
         self._transform.advance(self._h0, self._times, self.maps, args)
         if self.normal_maps is not None:
             K.normals_kernel(self.maps, self.grid_spacing, self.normal_maps, self._lg)
