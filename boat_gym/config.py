@@ -113,6 +113,14 @@ class PhysicsConfig(_Validated):
     c_sd1: float = param(10.0, "N s/m^3", "suction drag, linear coefficient", 0.0, 1e4)
     c_sd2: float = param(10.0, "N s^2/m^4", "suction drag, quadratic coefficient", 0.0, 1e4)
     f_s: float = param(0.5, "", "suction drag falloff exponent", 0.0, 5.0)
+    crossflow_drag: float = param(
+        0.0,
+        "",
+        "crossflow drag coefficient C_D of the hull in sway, on its lateral projected area "
+        "(0: off, as the thesis; see docs/physics.md, manoeuvring)",
+        0.0,
+        5.0,
+    )
     slam_gamma_max: float = param(
         20.0,
         "m/s^2",

@@ -5,7 +5,9 @@ from __future__ import annotations
 import gymnasium as gym
 
 #: keyword defaults of boat_gym/Waypoint-v1 over Waypoint-v0's (the task's
-#: ``WaypointConfig``, the env's sea and randomisation)
+#: ``WaypointConfig``, the env's sea, randomisation and physics: the hull's
+#: crossflow drag, docs/physics.md, manoeuvring); registered as the id's
+#: ``env_defaults``, under a YAML file and the keywords, merged key by key
 WAYPOINT_V1 = {
     "sea_state": 5,
     "randomization": {"current_speed": (0.3, 1.0)},
@@ -14,6 +16,7 @@ WAYPOINT_V1 = {
     "slamming_weight": 0.5,
     "throttle_change_cost": 0.5,
     "arrival_bonus": 25.0,
+    "physics": {"crossflow_drag": 0.6},
 }
 
 #: (id, entry point, vector entry point, max_episode_steps[, kwargs])
@@ -38,5 +41,5 @@ def register_envs() -> None:
             entry_point=entry,
             vector_entry_point=vec_entry,
             max_episode_steps=steps,
-            kwargs=dict(kwargs[0]) if kwargs else {},
+            kwargs={"env_defaults": dict(kwargs[0])} if kwargs else {},
         )

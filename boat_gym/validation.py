@@ -574,12 +574,11 @@ def check_wake_angle(quick: bool) -> list[Check]:
 
 
 # ------------------------------------------------------------------ manoeuvring
-def _turning_circle(seconds_approach: float):
+def _turning_circle(seconds_approach: float, physics=None):
     """Full rudder to port from steady full-ahead running: (advance, tactical
-    diameter, steady turning diameter, boat length), m."""
-    from boat_gym.config import PhysicsConfig
-
-    w = _world(hull="motorboat", physics=PhysicsConfig())
+    diameter, steady turning diameter, boat length) in m, and the steady
+    drift angle (between the bow and the track) in degrees."""
+    w = _world(hull="motorboat", physics=physics or PhysicsConfig())
     z_eq, _ = w.equilibrium_height()
     w.set_state([0], (0.0, 0.0, z_eq))
     for _ in range(int(seconds_approach / w.physics.control_dt)):
@@ -591,7 +590,7 @@ def _turning_circle(seconds_approach: float):
     left = np.array([-heading[1], heading[0]])
     psi_prev, turned = psi0, 0.0
     advance = tactical = float("nan")
-    track = []  # (speed m/s, |yaw rate| rad/s)
+    track = []  # (speed m/s, |yaw rate| rad/s, |drift| rad)
     for _ in range(int(120.0 / w.physics.control_dt)):
         w.set_controls(1.0, 1.0)
         w.step()
@@ -599,9 +598,9 @@ def _turning_circle(seconds_approach: float):
         turned += (psi - psi_prev + math.pi) % (2 * math.pi) - math.pi
         psi_prev = psi
         d = w.position()[0, :2] - p0
-        track.append(
-            (float(np.linalg.norm(w.velocity()[0, :2])), abs(float(w.angular_velocity()[0, 2])))
-        )
+        u = w.velocity()[0, :2]
+        drift = (math.atan2(u[1], u[0]) - psi + math.pi) % (2 * math.pi) - math.pi
+        track.append((float(np.linalg.norm(u)), abs(float(w.angular_velocity()[0, 2])), abs(drift)))
         if math.isnan(advance) and turned >= math.pi / 2:
             advance = float(np.dot(d, heading))
         if math.isnan(tactical) and turned >= math.pi:
@@ -611,15 +610,13 @@ def _turning_circle(seconds_approach: float):
     # steady turning diameter 2 U / r over the last half of the turn
     last = np.array(track[len(track) // 2 :])
     diameter = float(2.0 * np.mean(last[:, 0]) / max(np.mean(last[:, 1]), 1e-9))
-    return advance, tactical, diameter, w.hull.length
+    return advance, tactical, diameter, w.hull.length, math.degrees(float(np.mean(last[:, 2])))
 
 
-def _zigzag(angle_deg: float):
+def _zigzag(angle_deg: float, physics=None):
     """10/10 zig-zag from steady full-ahead running: (first, second overshoot
     in degrees, L / V in s)."""
-    from boat_gym.config import PhysicsConfig
-
-    w = _world(hull="motorboat", physics=PhysicsConfig())
+    w = _world(hull="motorboat", physics=physics or PhysicsConfig())
     z_eq, _ = w.equilibrium_height()
     w.set_state([0], (0.0, 0.0, z_eq))
     for _ in range(int(40.0 / w.physics.control_dt)):
@@ -653,19 +650,14 @@ def _zigzag(angle_deg: float):
     return overshoots[0], overshoots[1], w.hull.length / max(speed, 1e-6)
 
 
-def check_manoeuvring(quick: bool) -> list[Check]:
-    """The default motorboat's turning circle at full rudder and its 10/10
-    zig-zag, beside the IMO MSC.137(76) ship criteria (advance <= 4.5 L,
-    tactical diameter <= 5 L; first overshoot <= 10 deg and second <= 25 deg
-    for L / V < 10 s). Plausibility rows: a small craft is expected to pass
-    them by a wide margin."""
-    adv, tac, dia, length = _turning_circle(20.0 if quick else 40.0)
-    o1, o2, lv = _zigzag(10.0)
+def _manoeuvring_rows(quick: bool, physics, suffix: str, label: str) -> list[Check]:
+    adv, tac, dia, length, drift = _turning_circle(20.0 if quick else 40.0, physics)
+    o1, o2, lv = _zigzag(10.0, physics)
     note_d = f"steady turning diameter {dia:.1f} m = {dia / length:.2f} L"
     return [
         Check(
-            "advance",
-            "turning circle advance / L",
+            "advance" + suffix,
+            label + "turning circle advance / L",
             4.5,
             adv / length,
             0,
@@ -674,8 +666,8 @@ def check_manoeuvring(quick: bool) -> list[Check]:
             note_d,
         ),
         Check(
-            "tactical_diameter",
-            "tactical diameter / L",
+            "tactical_diameter" + suffix,
+            label + "tactical diameter / L",
             5.0,
             tac / length,
             0,
@@ -684,8 +676,18 @@ def check_manoeuvring(quick: bool) -> list[Check]:
             note_d,
         ),
         Check(
-            "zigzag_1",
-            f"10/10 zig-zag first overshoot, deg (L/V = {lv:.2f} s)",
+            "turn_drift" + suffix,
+            label + "steady full-rudder turn: drift angle between bow and track, deg "
+            "(ships turn at 10-20; near 90 the hull slides sideways, pivoting)",
+            45.0,
+            drift,
+            0,
+            "max",
+            "plausibility",
+        ),
+        Check(
+            "zigzag_1" + suffix,
+            label + f"10/10 zig-zag first overshoot, deg (L/V = {lv:.2f} s)",
             10.0,
             o1,
             0,
@@ -693,7 +695,70 @@ def check_manoeuvring(quick: bool) -> list[Check]:
             "plausibility",
         ),
         Check(
-            "zigzag_2", "10/10 zig-zag second overshoot, deg", 25.0, o2, 0, "max", "plausibility"
+            "zigzag_2" + suffix,
+            label + "10/10 zig-zag second overshoot, deg",
+            25.0,
+            o2,
+            0,
+            "max",
+            "plausibility",
+        ),
+    ]
+
+
+def check_manoeuvring(quick: bool) -> list[Check]:
+    """The default motorboat's turning circle at full rudder and its 10/10
+    zig-zag, beside the IMO MSC.137(76) ship criteria (advance <= 4.5 L,
+    tactical diameter <= 5 L; first overshoot <= 10 deg and second <= 25 deg
+    for L / V < 10 s), and the steady turn's drift angle. Plausibility rows,
+    on the default physics and again with Waypoint-v1's crossflow drag."""
+    from boat_gym.registration import WAYPOINT_V1
+
+    cd = WAYPOINT_V1["physics"]["crossflow_drag"]
+    return _manoeuvring_rows(quick, PhysicsConfig(), "", "") + _manoeuvring_rows(
+        quick,
+        PhysicsConfig(crossflow_drag=cd),
+        "_crossflow",
+        f"crossflow drag C_D = {cd:g} (Waypoint-v1): ",
+    )
+
+
+def check_crossflow(quick: bool) -> list[Check]:
+    """The crossflow drag on the box against the crossflow principle: the sway
+    force -1/2 rho C_D (L T) v |v| of a uniform sideways flow (exact on any
+    mesh), and the yaw moment -rho C_D T r |r| (L/2)^4 / 4 of a pure yaw
+    rotation (the centroid rule over the side faces' triangles, on a finer
+    box mesh)."""
+    cd = 0.8
+    phys = PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, crossflow_drag=cd)
+    length, beam, depth = BOX["length"], BOX["beam"], BOX["depth"]
+    draft = BOX_MASS / (RHO * length * beam)
+    errs = []
+    for v in (0.5, 2.0, -3.0):
+        w = _world(physics=phys)
+        w.set_state([0], (0.0, 0.0, depth / 2 - draft), velocity=[(0.0, v, 0.0)])
+        exact = -0.5 * RHO * cd * length * draft * v * abs(v)
+        errs.append(abs(float(w.forces()["crossflow"][0][1]) / exact - 1.0))
+    r = 0.8
+    w = _world(hull_params=dict(BOX, divisions=16), physics=phys)
+    w.set_state([0], (0.0, 0.0, depth / 2 - draft), angular_velocity=[(0.0, 0.0, r)])
+    yaw_exact = -RHO * cd * draft * r * r * (length / 2) ** 4 / 4
+    yaw = float(w.forces()["torque"][0][2])
+    return [
+        Check(
+            "crossflow_sway",
+            "box sway force at 0.5, 2, -3 m/s against 1/2 rho C_D L T v|v|, worst relative error",
+            0.0,
+            max(errs),
+            1e-4,
+            "abs",
+        ),
+        Check(
+            "crossflow_yaw",
+            f"box yaw moment at r = {r} rad/s, N m (rho C_D T r^2 (L/2)^4 / 4)",
+            yaw_exact,
+            yaw,
+            0.01,
         ),
     ]
 
@@ -713,6 +778,7 @@ CHECKS: dict[str, Callable[[bool], list[Check]]] = {
     "dispersion": check_dispersion,
     "hs": check_hs,
     "wake_angle": check_wake_angle,
+    "crossflow": check_crossflow,
     "manoeuvring": check_manoeuvring,
 }
 

@@ -51,7 +51,7 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
 
 
 STATE_SIZE = 13
-FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity")
+FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity", "crossflow")
 
 
 def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
@@ -235,6 +235,7 @@ class World:
         c[F.C_SB] = self.hull.area
         c[F.C_REACH] = self._reach
         c[F.C_WCELL] = 0.0 if p.surface_window_cell is None else p.surface_window_cell
+        c[F.C_CROSS] = p.crossflow_drag
         if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
             c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
         else:
@@ -547,7 +548,7 @@ class World:
     def forces(self) -> dict[str, np.ndarray]:
         """World-frame forces on each boat averaged over the last control step,
         N, ``(B, 3)`` each: buoyancy, viscous, pressure, slamming, thrust, gravity,
-        plus ``total`` and ``torque`` (N m, about the centre of mass)."""
+        crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), plus ``total`` and ``torque`` (N m, about the centre of mass)."""
         o = self._out_np
         d = {name: o[:, 3 * i : 3 * i + 3] for i, name in enumerate(FORCE_NAMES)}
         d["total"] = o[:, F.O_FORCE : F.O_FORCE + 3]

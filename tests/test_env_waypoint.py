@@ -31,7 +31,14 @@ def test_spaces_and_info_keys():
     ]:
         assert np.shape(info[key]) == shape
     assert info["submerged_volume"] > 0
-    assert set(info["forces"]) == {"buoyancy", "viscous", "pressure", "slamming", "thrust"}
+    assert set(info["forces"]) == {
+        "buoyancy",
+        "viscous",
+        "pressure",
+        "crossflow",
+        "slamming",
+        "thrust",
+    }
     for v in info["forces"].values():
         assert np.shape(v) == (3,)
     obs, reward, term, trunc, info2 = env.step(env.action_space.sample())

@@ -28,6 +28,30 @@ def test_v1_defaults_over_v0():
     assert tuple(v0.randomization.current_speed) == (0.0, 0.0)
 
 
+def test_v1_has_crossflow_drag_and_keywords_merge_into_its_defaults():
+    assert gym.make("boat_gym/Waypoint-v0").unwrapped.spec_cfg.physics.crossflow_drag == 0.0
+    v1 = gym.make("boat_gym/Waypoint-v1").unwrapped.spec_cfg
+    assert v1.physics.crossflow_drag == WAYPOINT_V1["physics"]["crossflow_drag"] == 0.6
+    # a physics / randomization keyword adds to the id's section, it does not replace it
+    c = gym.make(
+        "boat_gym/Waypoint-v1", physics={"dt": 0.02}, randomization={"mass_scale": (0.9, 1.1)}
+    ).unwrapped.spec_cfg
+    assert c.physics.dt == 0.02 and c.physics.crossflow_drag == 0.6
+    assert tuple(c.randomization.current_speed) == (0.3, 1.0)
+    assert tuple(c.randomization.mass_scale) == (0.9, 1.1)
+    # and overrides what it names, in the native vector env too
+    venv = gym.make_vec(
+        "boat_gym/Waypoint-v1",
+        num_envs=2,
+        vectorization_mode="vector_entry_point",
+        physics={"crossflow_drag": 0.0},
+    )
+    assert venv.unwrapped.spec_cfg.physics.crossflow_drag == 0.0
+    venv.close()
+    with pytest.raises(ValueError, match="env_defaults"):
+        gym.make("boat_gym/Waypoint-v1", env_defaults=3)
+
+
 def test_v1_draws_a_current_in_its_range():
     venv = gym.make_vec(
         "boat_gym/Waypoint-v1", num_envs=8, vectorization_mode="vector_entry_point", **CALM

@@ -134,7 +134,8 @@ class BoatCore:
             "angular_velocity": c(w.angular_velocity()),
             "submerged_volume": c(w.submerged_volume()),
             "forces": {
-                k: c(f[k]) for k in ("buoyancy", "viscous", "pressure", "slamming", "thrust")
+                k: c(f[k])
+                for k in ("buoyancy", "viscous", "pressure", "crossflow", "slamming", "thrust")
             },
             "is_success": np.array(success, dtype=bool),
             "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),

@@ -129,21 +129,39 @@ class EnvSpec:
 _FLAT_SECTIONS = (("sea", SeaConfig), ("boat", BoatConfig), ("options", EnvOptions))
 
 
-def resolve_config(task_config_cls, config=None, **kwargs) -> EnvSpec:
+_NESTED = ("physics", "randomization", "wake")
+
+
+def _merge(base: dict, over: dict) -> dict:
+    """``base`` updated by ``over``; the nested sections (physics,
+    randomization, wake) are merged key by key, not replaced."""
+    out = dict(base)
+    for k, v in over.items():
+        if k in _NESTED and isinstance(v, dict) and isinstance(out.get(k), dict):
+            v = {**out[k], **v}
+        out[k] = v
+    return out
+
+
+def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) -> EnvSpec:
     """Merge a YAML file (or mapping) and keyword overrides into an :class:`EnvSpec`.
 
     Flat keys go to the section that declares them; ``physics`` and
     ``randomization`` take mappings. Unknown keys raise ValueError naming them.
-    A task's own defaults of env keys (the config class's ``env_defaults``,
-    e.g. a rougher sea) sit below the file and the keywords.
+    Defaults sit below the file and the keywords, in this order: the task's
+    own defaults of env keys (the config class's ``env_defaults``), then the
+    registered id's (``env_defaults``, e.g. ``Waypoint-v1``'s rough sea and
+    crossflow drag). The nested sections merge key by key at every level, so
+    ``physics={"dt": 0.02}`` keeps an id's other physics keys.
     """
     data: dict = dict(getattr(task_config_cls, "env_defaults", {}))
+    if env_defaults is not None:
+        if not isinstance(env_defaults, dict):
+            raise ValueError(f"env_defaults must be a mapping of env keys, got {env_defaults!r}")
+        data = _merge(data, env_defaults)
     if config is not None:
-        data.update(load_yaml(config) if not isinstance(config, dict) else dict(config))
-    for k in ("physics", "randomization", "wake"):
-        if k in kwargs and k in data and isinstance(data[k], dict) and isinstance(kwargs[k], dict):
-            kwargs[k] = {**data[k], **kwargs[k]}
-    data.update(kwargs)
+        data = _merge(data, load_yaml(config) if not isinstance(config, dict) else dict(config))
+    data = _merge(data, kwargs)
     sections: dict[str, dict] = {"sea": {}, "boat": {}, "options": {}, "task": {}}
     task_fields = {f.name for f in dataclasses.fields(task_config_cls)}
     owners = {f.name: name for name, cls in _FLAT_SECTIONS for f in dataclasses.fields(cls)}

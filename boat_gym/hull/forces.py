@@ -11,7 +11,8 @@ One call of :func:`boat_substep` advances one boat by one physics step:
    storing the submerged triangles, each triangle's submerged area and
    centre velocity (double-buffered), and the slamming force;
 3. buoyancy, viscous (ITTC-1957) and pressure drag on every submerged
-   triangle, engine thrust at the stern, gravity at the centre of mass;
+   triangle, and its crossflow drag when ``C_CROSS`` > 0; engine thrust at
+   the stern, gravity at the centre of mass;
 4. semi-implicit Euler integration (:mod:`boat_gym.dynamics`) with a
    blow-up guard.
 
@@ -68,8 +69,9 @@ from boat_gym.hull.window import fill_window, window_sample
     C_SLAMA,
     C_REACH,
     C_WCELL,
-) = range(24)
-NCFG = 24
+    C_CROSS,
+) = range(25)
+NCFG = 25
 
 # per-boat parameter indices
 BP_MASS = 0
@@ -83,17 +85,20 @@ BP_CUR = 25  # current (vx, vy), m/s (2)
 BP_DCOM = 27  # centre-of-mass shift from the mesh's nominal one, body axes, m (3)
 NBP = 32
 
-# output indices: 8 vectors of 3, then scalars
-O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_FORCE, O_TORQUE = (3 * i for i in range(8))
-D_VOLUME = 24  # submerged volume, m^3
-D_WETTED = 25  # wetted area, m^2
-D_LWL = 26  # waterline length, m
-D_STATUS = 27  # 0 ok, 1 blow-up (non-finite or too fast)
-D_HPOT = 28  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
-D_PROP = 29  # 1 when the thrust point was under water
-D_CF = 30  # ITTC-1957 C_f used
-D_NSUB = 31  # number of submerged triangles (last substep)
-NOUT = 32
+# output indices: 9 vectors of 3, then scalars
+(O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_CROSS, O_FORCE, O_TORQUE) = (
+    3 * i for i in range(9)
+)
+NVEC = 9
+D_VOLUME = 27  # submerged volume, m^3
+D_WETTED = 28  # wetted area, m^2
+D_LWL = 29  # waterline length, m
+D_STATUS = 30  # 0 ok, 1 blow-up (non-finite or too fast)
+D_HPOT = 31  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
+D_PROP = 32  # 1 when the thrust point was under water
+D_CF = 33  # ITTC-1957 C_f used
+D_NSUB = 34  # number of submerged triangles (last substep)
+NOUT = 35
 
 SUB_W = 12  # floats per submerged-triangle row
 
@@ -178,6 +183,25 @@ def pressure_drag(
 
 
 @ti.func
+def crossflow_drag(
+    n: ti.math.vec3, vr: ti.math.vec3, area: float, side: ti.math.vec3, cd: float, rho: float
+) -> ti.math.vec3:
+    """Crossflow drag on one submerged triangle (docs/physics.md, Forces):
+    the sectional drag of the hull in sway, -1/2 rho C_D (A |n . y|) v_y |v_y| y,
+    with y the body's starboard-to-port axis ``side``, v_y = v_r . y the
+    lateral flow and A |n . y| the triangle's area projected on the hull's
+    centre plane. Only triangles facing the lateral flow (n . y and v_y of one
+    sign) carry it, so the sum over a hull is C_D times its lateral projected
+    area, once, and a boat running straight ahead feels none."""
+    f = ti.math.vec3(0.0)
+    vy = vr.dot(side)
+    ny = n.dot(side)
+    if ny * vy > 0.0:
+        f = -0.5 * rho * cd * area * ti.abs(ny) * vy * ti.abs(vy) * side
+    return f
+
+
+@ti.func
 def hydrostatic_load(
     ra: ti.math.vec3,
     rb: ti.math.vec3,
@@ -248,6 +272,7 @@ def boat_substep(
     w = _vec3(state, b, 10)
     R = quat_to_mat(q)
     fwd = ti.math.vec3(R[0, 0], R[1, 0], R[2, 0])
+    side = ti.math.vec3(R[0, 1], R[1, 1], R[2, 1])
     dcom = _vec3(bp, b, BP_DCOM)
     cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
     wi = amb_index[b]
@@ -267,6 +292,7 @@ def boat_substep(
     t_slam = ti.math.vec3(0.0)
     f_b = ti.math.vec3(0.0)
     f_p = ti.math.vec3(0.0)
+    f_c = ti.math.vec3(0.0)
     f_vu = ti.math.vec3(0.0)  # skin friction / C_f
     t_vu = ti.math.vec3(0.0)
     torque = ti.math.vec3(0.0)
@@ -347,6 +373,10 @@ def boat_substep(
                     f_p += fp
                     # drag loads are not linear over the triangle: centroid rule
                     torque += (c - p).cross(fp)
+                if cfg[C_CROSS] > 0.0:
+                    fc = crossflow_drag(n, vr, area, side, cfg[C_CROSS], rho)
+                    f_c += fc
+                    torque += (c - p).cross(fc)
                 if cfg[C_VISC] > 0.0:
                     fv = viscous_force(n, vr, area, 1.0, rho)
                     f_vu += fv
@@ -421,6 +451,8 @@ def boat_substep(
         torque += (tp - p).cross(f_t)
     f_g = ti.math.vec3(0.0, 0.0, -mass * g)
     f_tot = f_b + f_v + f_p + f_slam + f_t + f_g
+    if cfg[C_CROSS] > 0.0:
+        f_tot += f_c
 
     # 4. integrate
     if integrate_on != 0:
@@ -437,8 +469,8 @@ def boat_substep(
         else:
             out[b, D_STATUS] = 1.0
 
-    vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_tot, torque])
-    for r, e in ti.static(ti.ndrange(8, 3)):
+    vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_c, f_tot, torque])
+    for r, e in ti.static(ti.ndrange(NVEC, 3)):
         out[b, 3 * r + e] += weight * vecs[r, e]
     out[b, D_VOLUME] = volume
     out[b, D_WETTED] = wetted
@@ -498,7 +530,7 @@ def physics_step(
                 b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
                 reach, cfg[C_WCELL], horizon, tau0,
             )  # fmt: skip
-            for e in range(24):
+            for e in range(3 * NVEC):
                 out[b, e] = 0.0
             weight = 1.0 / substeps
             for s in range(substeps):
