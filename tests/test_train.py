@@ -458,6 +458,7 @@ def test_record_one_episode_ends_with_the_episode(tmp_path):
 #: current physics they score 0.77 and 0.26 until they are re-trained.
 SHIPPED = {
     "waypoint": ("boat_gym/Waypoint-v0", 0.9),
+    "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.7),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.2),
 }
@@ -494,6 +495,10 @@ def test_success_rate_test_rejects_a_broken_policy():
     assert not success_rate_consistent(24, 30, 0.44)[0]
     assert success_rate_consistent(29, 30, 0.96)[0]
     assert not success_rate_consistent(21, 30, 0.96)[0]
+    # a recorded 1.00 over 100 episodes, tested at 1 - 0.5 / 101: one failure
+    # in 30 passes, three do not
+    assert success_rate_consistent(29, 30, 1.0 - 0.5 / 101)[0]
+    assert not success_rate_consistent(27, 30, 1.0 - 0.5 / 101)[0]
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
@@ -534,7 +539,11 @@ def test_shipped_model_success_rate(name):
     assert [e["seed"] for e in res["per_episode"]] == [
         e["seed"] for e in rec["per_episode"][:SHIPPED_EPISODES]
     ]
-    ok, p = success_rate_consistent(res["successes"], SHIPPED_EPISODES, rec["success_rate"])
+    # a recorded 100 / 100 (or 0 / 100) would make one differing episode a
+    # rejection: test against the rate half an episode inside the range
+    n = rec["episodes"]
+    rate = min(max(rec["success_rate"], 0.5 / (n + 1)), 1.0 - 0.5 / (n + 1))
+    ok, p = success_rate_consistent(res["successes"], SHIPPED_EPISODES, rate)
     assert ok, (
         f"{name}: {res['successes']}/{SHIPPED_EPISODES} successes against the recorded rate "
         f"{rec['success_rate']:.2f} (binomial p = {p:.4f} < {SHIPPED_ALPHA})"
