@@ -180,3 +180,19 @@ def test_v1_throttle_change_cost_charges_swings_not_settings():
         info = v0.step(np.array([a, 0.0], np.float32))[4]
         assert info["reward_throttle_change"] == 0.0
     v0.close()
+
+
+def test_policy_behaviour_tells_stern_first_running_from_forward_running():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    from policy_behaviour import behaviour
+
+    ctrl = make_baseline("baseline", "boat_gym/Waypoint-v1")
+    fwd = behaviour(ctrl.act, "boat_gym/Waypoint-v1", 1, 10000, ctrl.reset)
+    assert fwd["astern_share"] == 0.0 and fwd["episodes_stern_first"] == 0
+    assert fwd["drift_mean_deg"] < 45.0
+    back = behaviour(lambda o: np.array([-1.0, 0.0]), "boat_gym/Waypoint-v1", 1, 10000)
+    assert back["astern_share"] == 1.0 and back["episodes_stern_first_over_20pct"] == 1
+    assert back["drift_mean_deg"] > 120.0
