@@ -117,7 +117,7 @@ class PhysicsConfig(_Validated):
         0.0,
         "",
         "crossflow drag coefficient C_D of the hull in sway, on its lateral projected area "
-        "(0: off, as the thesis; see docs/physics.md, manoeuvring)",
+        "(0: off, as the thesis; see docs/physics.md, Forces)",
         0.0,
         5.0,
     )

@@ -6,7 +6,7 @@ import gymnasium as gym
 
 #: keyword defaults of boat_gym/Waypoint-v1 over Waypoint-v0's (the task's
 #: ``WaypointConfig``, the env's sea, randomisation and physics: the hull's
-#: crossflow drag, docs/physics.md, manoeuvring); registered as the id's
+#: crossflow drag, docs/physics.md, Forces); registered as the id's
 #: ``env_defaults``, under a YAML file and the keywords, merged key by key
 WAYPOINT_V1 = {
     "sea_state": 5,

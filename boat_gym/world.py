@@ -548,7 +548,8 @@ class World:
     def forces(self) -> dict[str, np.ndarray]:
         """World-frame forces on each boat averaged over the last control step,
         N, ``(B, 3)`` each: buoyancy, viscous, pressure, slamming, thrust, gravity,
-        crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), plus ``total`` and ``torque`` (N m, about the centre of mass)."""
+        crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), plus
+        ``total`` and ``torque`` (N m, about the centre of mass)."""
         o = self._out_np
         d = {name: o[:, 3 * i : 3 * i + 3] for i, name in enumerate(FORCE_NAMES)}
         d["total"] = o[:, F.O_FORCE : F.O_FORCE + 3]
