@@ -31,15 +31,12 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
 def behaviour(act, env_id: str, episodes: int, seed: int, reset=None) -> dict:
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
     from boat_gym.envs.base import euler_from_quat
+    from boat_gym.envs.path_follow import wrap_angle
 
     env = gym.make(env_id)
     dt = env.unwrapped.spec_cfg.physics.control_dt
@@ -57,7 +54,7 @@ def behaviour(act, env_id: str, episodes: int, seed: int, reset=None) -> dict:
             v = info["velocity"][:2]
             u = float(np.linalg.norm(v))
             psi = float(euler_from_quat(info["orientation"])[2])
-            off = abs(_wrap(math.atan2(v[1], v[0]) - psi))
+            off = abs(float(wrap_angle(math.atan2(v[1], v[0]) - psi)))
             back += u > 2.0 and off > math.radians(120)
             yaw.append(abs(float(info["angular_velocity"][2])))
             if u > 1.0:

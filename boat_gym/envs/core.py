@@ -16,7 +16,10 @@ from boat_gym import backend
 from boat_gym.envs.geometry import euler_from_quat
 from boat_gym.envs.spec import EnvSpec
 from boat_gym.envs.task import REASONS
-from boat_gym.world import World
+from boat_gym.world import FORCE_NAMES, World
+
+#: ``info["forces"]`` entries: the world's forces (World.forces) less gravity
+INFO_FORCES = tuple(k for k in FORCE_NAMES if k != "gravity")
 
 __all__ = ["NO_COPY_MESSAGE", "BoatCore", "unbatch"]
 
@@ -133,10 +136,7 @@ class BoatCore:
             "orientation": c(w.orientation()),
             "angular_velocity": c(w.angular_velocity()),
             "submerged_volume": c(w.submerged_volume()),
-            "forces": {
-                k: c(f[k])
-                for k in ("buoyancy", "viscous", "pressure", "crossflow", "slamming", "thrust")
-            },
+            "forces": {k: c(f[k]) for k in INFO_FORCES},
             "is_success": np.array(success, dtype=bool),
             "termination_reason": np.array([REASONS[r] for r in reason], dtype=object),
             "time": w.time[w.world_of_boat],
