@@ -121,6 +121,14 @@ class PhysicsConfig(_Validated):
         0.0,
         5.0,
     )
+    transom_drag: float = param(
+        0.0,
+        "",
+        "form drag coefficient C_T of the transom in sternway, on its submerged area "
+        "(0: off, as the thesis; see docs/physics.md, Forces)",
+        0.0,
+        5.0,
+    )
     slam_gamma_max: float = param(
         20.0,
         "m/s^2",

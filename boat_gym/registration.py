@@ -6,7 +6,8 @@ import gymnasium as gym
 
 #: keyword defaults of boat_gym/Waypoint-v1 over Waypoint-v0's (the task's
 #: ``WaypointConfig``, the env's sea, randomisation and physics: the hull's
-#: crossflow drag, docs/physics.md, Forces); registered as the id's
+#: crossflow drag and the transom's form drag in sternway, docs/physics.md,
+#: Forces); registered as the id's
 #: ``env_defaults``, under a YAML file and the keywords, merged key by key
 WAYPOINT_V1 = {
     "sea_state": 5,
@@ -16,7 +17,7 @@ WAYPOINT_V1 = {
     "slamming_weight": 0.5,
     "throttle_change_cost": 0.5,
     "arrival_bonus": 25.0,
-    "physics": {"crossflow_drag": 0.6},
+    "physics": {"crossflow_drag": 0.6, "transom_drag": 1.0},
 }
 
 #: (id, entry point, vector entry point, max_episode_steps[, kwargs])

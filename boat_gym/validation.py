@@ -763,6 +763,53 @@ def check_crossflow(quick: bool) -> list[Check]:
     ]
 
 
+def check_transom(quick: bool) -> list[Check]:
+    """The transom's form drag on the box's flat stern against the stagnation
+    pressure 1/2 rho C_T (B T) u^2 in sternway (exact on any mesh), and, as a
+    plausibility row, the default motorboat's steady speed at full astern
+    with Waypoint-v1's physics as a share of its top speed ahead (small craft
+    back at a third of their speed ahead or less)."""
+    from boat_gym.registration import WAYPOINT_V1
+
+    ct = 1.1
+    phys = PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, transom_drag=ct)
+    length, beam, depth = BOX["length"], BOX["beam"], BOX["depth"]
+    draft = BOX_MASS / (RHO * length * beam)
+    errs = []
+    for u in (0.5, 2.0, 3.0):
+        w = _world(physics=phys)
+        w.set_state([0], (0.0, 0.0, depth / 2 - draft), velocity=[(-u, 0.0, 0.0)])
+        exact = 0.5 * RHO * ct * beam * draft * u * u
+        errs.append(abs(float(w.forces()["transom"][0][0]) / exact - 1.0))
+    v1 = PhysicsConfig(**WAYPOINT_V1["physics"])
+    seconds = 40.0
+    ahead, _ = _run_straight(v1, seconds, 1.0)
+    astern, _ = _run_straight(v1, seconds, -1.0)
+    n = int(5.0 / v1.control_dt)
+    top, back = float(np.mean(ahead[-n:])), float(np.mean(astern[-n:]))
+    return [
+        Check(
+            "transom_sternway",
+            "box transom force backing at 0.5, 2, 3 m/s against 1/2 rho C_T B T u^2, "
+            "worst relative error",
+            0.0,
+            max(errs),
+            1e-4,
+            "abs",
+        ),
+        Check(
+            "sternway_speed",
+            f"Waypoint-v1 physics (C_T = {v1.transom_drag:g}): motorboat speed at full astern "
+            f"{back:.2f} m/s / top speed ahead {top:.2f} m/s",
+            0.35,
+            back / top,
+            0,
+            "max",
+            "plausibility",
+        ),
+    ]
+
+
 CHECKS: dict[str, Callable[[bool], list[Check]]] = {
     "hydrostatics": check_hydrostatics,
     "draft": check_draft,
@@ -779,6 +826,7 @@ CHECKS: dict[str, Callable[[bool], list[Check]]] = {
     "hs": check_hs,
     "wake_angle": check_wake_angle,
     "crossflow": check_crossflow,
+    "transom": check_transom,
     "manoeuvring": check_manoeuvring,
 }
 

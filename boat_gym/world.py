@@ -51,7 +51,16 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
 
 
 STATE_SIZE = 13
-FORCE_NAMES = ("buoyancy", "viscous", "pressure", "slamming", "thrust", "gravity", "crossflow")
+FORCE_NAMES = (
+    "buoyancy",
+    "viscous",
+    "pressure",
+    "slamming",
+    "thrust",
+    "gravity",
+    "crossflow",
+    "transom",
+)
 
 
 def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
@@ -236,6 +245,7 @@ class World:
         c[F.C_REACH] = self._reach
         c[F.C_WCELL] = 0.0 if p.surface_window_cell is None else p.surface_window_cell
         c[F.C_CROSS] = p.crossflow_drag
+        c[F.C_TRANSOM] = p.transom_drag
         if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
             c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
         else:
@@ -548,7 +558,8 @@ class World:
     def forces(self) -> dict[str, np.ndarray]:
         """World-frame forces on each boat averaged over the last control step,
         N, ``(B, 3)`` each: buoyancy, viscous, pressure, slamming, thrust, gravity,
-        crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), plus
+        crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), transom
+        (zero unless ``PhysicsConfig.transom_drag`` > 0), plus
         ``total`` and ``torque`` (N m, about the centre of mass)."""
         o = self._out_np
         d = {name: o[:, 3 * i : 3 * i + 3] for i, name in enumerate(FORCE_NAMES)}

@@ -36,6 +36,7 @@ def test_spaces_and_info_keys():
         "viscous",
         "pressure",
         "crossflow",
+        "transom",
         "slamming",
         "thrust",
     }

@@ -11,8 +11,9 @@ One call of :func:`boat_substep` advances one boat by one physics step:
    storing the submerged triangles, each triangle's submerged area and
    centre velocity (double-buffered), and the slamming force;
 3. buoyancy, viscous (ITTC-1957) and pressure drag on every submerged
-   triangle, and its crossflow drag when ``C_CROSS`` > 0; engine thrust at
-   the stern, gravity at the centre of mass;
+   triangle, its crossflow drag when ``C_CROSS`` > 0 and the transom's form
+   drag in sternway when ``C_TRANSOM`` > 0; engine thrust at the stern,
+   gravity at the centre of mass;
 4. semi-implicit Euler integration (:mod:`boat_gym.dynamics`) with a
    blow-up guard.
 
@@ -70,8 +71,9 @@ from boat_gym.hull.window import fill_window, window_sample
     C_REACH,
     C_WCELL,
     C_CROSS,
-) = range(25)
-NCFG = 25
+    C_TRANSOM,
+) = range(26)
+NCFG = 26
 
 # per-boat parameter indices
 BP_MASS = 0
@@ -85,20 +87,24 @@ BP_CUR = 25  # current (vx, vy), m/s (2)
 BP_DCOM = 27  # centre-of-mass shift from the mesh's nominal one, body axes, m (3)
 NBP = 32
 
-# output indices: 9 vectors of 3, then scalars
-(O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_CROSS, O_FORCE, O_TORQUE) = (
-    3 * i for i in range(9)
+# output indices: 10 vectors of 3, then scalars
+(O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_CROSS, O_TRANSOM, O_FORCE, O_TORQUE) = (
+    3 * i for i in range(10)
 )
-NVEC = 9
-D_VOLUME = 27  # submerged volume, m^3
-D_WETTED = 28  # wetted area, m^2
-D_LWL = 29  # waterline length, m
-D_STATUS = 30  # 0 ok, 1 blow-up (non-finite or too fast)
-D_HPOT = 31  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
-D_PROP = 32  # 1 when the thrust point was under water
-D_CF = 33  # ITTC-1957 C_f used
-D_NSUB = 34  # number of submerged triangles (last substep)
-NOUT = 35
+NVEC = 10
+D_VOLUME = 30  # submerged volume, m^3
+D_WETTED = 31  # wetted area, m^2
+D_LWL = 32  # waterline length, m
+D_STATUS = 33  # 0 ok, 1 blow-up (non-finite or too fast)
+D_HPOT = 34  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
+D_PROP = 35  # 1 when the thrust point was under water
+D_CF = 36  # ITTC-1957 C_f used
+D_NSUB = 37  # number of submerged triangles (last substep)
+NOUT = 38
+
+#: a triangle belongs to the transom when its outward normal is within
+#: arccos(0.9) = 26 degrees of the hull's aft axis (n . x_b <= -0.9)
+TRANSOM_COS = 0.9
 
 SUB_W = 12  # floats per submerged-triangle row
 
@@ -202,6 +208,24 @@ def crossflow_drag(
 
 
 @ti.func
+def transom_drag(
+    n: ti.math.vec3, vr: ti.math.vec3, area: float, fwd: ti.math.vec3, ct: float, rho: float
+) -> ti.math.vec3:
+    """Form drag of the transom in sternway on one submerged triangle
+    (docs/physics.md, Forces): the stagnation pressure 1/2 rho C_T (v_r . n)^2
+    on the flat stern when it advances into the water, F = -1/2 rho C_T A
+    (v_r . n)^2 n. Only triangles whose outward normal points aft
+    (n . x_b <= -TRANSOM_COS, ``fwd`` = x_b) and that meet the flow
+    (v_r . n > 0) carry it, so a boat making headway feels none and a flat
+    transom of submerged area A_T backing at u feels 1/2 rho C_T A_T u^2."""
+    f = ti.math.vec3(0.0)
+    vn = vr.dot(n)
+    if n.dot(fwd) <= -TRANSOM_COS and vn > 0.0:
+        f = -0.5 * rho * ct * area * vn * vn * n
+    return f
+
+
+@ti.func
 def hydrostatic_load(
     ra: ti.math.vec3,
     rb: ti.math.vec3,
@@ -293,6 +317,7 @@ def boat_substep(
     f_b = ti.math.vec3(0.0)
     f_p = ti.math.vec3(0.0)
     f_c = ti.math.vec3(0.0)
+    f_tr = ti.math.vec3(0.0)
     f_vu = ti.math.vec3(0.0)  # skin friction / C_f
     t_vu = ti.math.vec3(0.0)
     torque = ti.math.vec3(0.0)
@@ -377,6 +402,10 @@ def boat_substep(
                     fc = crossflow_drag(n, vr, area, side, cfg[C_CROSS], rho)
                     f_c += fc
                     torque += (c - p).cross(fc)
+                if cfg[C_TRANSOM] > 0.0:
+                    ftr = transom_drag(n, vr, area, fwd, cfg[C_TRANSOM], rho)
+                    f_tr += ftr
+                    torque += (c - p).cross(ftr)
                 if cfg[C_VISC] > 0.0:
                     fv = viscous_force(n, vr, area, 1.0, rho)
                     f_vu += fv
@@ -453,6 +482,8 @@ def boat_substep(
     f_tot = f_b + f_v + f_p + f_slam + f_t + f_g
     if cfg[C_CROSS] > 0.0:
         f_tot += f_c
+    if cfg[C_TRANSOM] > 0.0:
+        f_tot += f_tr
 
     # 4. integrate
     if integrate_on != 0:
@@ -469,7 +500,7 @@ def boat_substep(
         else:
             out[b, D_STATUS] = 1.0
 
-    vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_c, f_tot, torque])
+    vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_c, f_tr, f_tot, torque])
     for r, e in ti.static(ti.ndrange(NVEC, 3)):
         out[b, 3 * r + e] += weight * vecs[r, e]
     out[b, D_VOLUME] = volume

@@ -91,6 +91,7 @@ physics:
   c_sd2: 10.0  # N s^2/m^4; suction drag, quadratic coefficient; in [0, 10000] N s^2/m^4
   f_s: 0.5  # -; suction drag falloff exponent; in [0, 5]
   crossflow_drag: 0.0  # -; crossflow drag coefficient C_D of the hull in sway, on its lateral projected area (0: off, as the thesis; see docs/physics.md, Forces); in [0, 5]
+  transom_drag: 0.0  # -; form drag coefficient C_T of the transom in sternway, on its submerged area (0: off, as the thesis; see docs/physics.md, Forces); in [0, 5]
   slam_gamma_max: 20.0  # m/s^2; slamming: Gamma_max, the swept-volume acceleration at which the term saturates (reference code: 2.0, with its one-step form at dt = 0.02 s; see docs/physics.md); in [0.001, 10000] m/s^2
   slam_power: 2.0  # -; slamming: exponent p; in [0.1, 10]
   slam_time: 0.1  # s; slamming: impact time scale tau, in place of dt in F_stop and the time over which Gamma is smoothed (None: tau = dt, unsmoothed, as the thesis: not convergent in dt); in [0.001, 10] s
