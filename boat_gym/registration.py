@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import gymnasium as gym
 
+#: the marine extensions of the thesis's hull model that every -v1 id turns
+#: on (docs/physics.md, Forces): the hull's crossflow drag in sway and yaw
+#: (C_D, without it a hard turn ends in a pivot) and the transom's form drag
+#: in sternway (C_T, without it the boat backs at 0.7 of its speed ahead)
+MARINE_PHYSICS = {"crossflow_drag": 0.6, "transom_drag": 1.0}
+
 #: keyword defaults of boat_gym/Waypoint-v1 over Waypoint-v0's (the task's
-#: ``WaypointConfig``, the env's sea, randomisation and physics: the hull's
-#: crossflow drag and the transom's form drag in sternway, docs/physics.md,
-#: Forces); registered as the id's
-#: ``env_defaults``, under a YAML file and the keywords, merged key by key
+#: ``WaypointConfig``, the env's sea, randomisation and physics); registered
+#: as the id's ``env_defaults``, under a YAML file and the keywords, merged
+#: key by key
 WAYPOINT_V1 = {
     "sea_state": 5,
     "randomization": {"current_speed": (0.3, 1.0)},
@@ -17,16 +22,23 @@ WAYPOINT_V1 = {
     "slamming_weight": 0.5,
     "throttle_change_cost": 0.5,
     "arrival_bonus": 25.0,
-    "physics": {"crossflow_drag": 0.6, "transom_drag": 1.0},
+    "physics": dict(MARINE_PHYSICS),
 }
+
+#: PathFollow-v1, StationKeeping-v1 and Seakeeping-v1: their -v0 task on the
+#: marine physics, nothing else changed
+V1_PHYSICS_ONLY = {"physics": dict(MARINE_PHYSICS)}
 
 #: (id, entry point, vector entry point, max_episode_steps[, kwargs])
 _ENVS = (
     ("boat_gym/Waypoint-v0", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.waypoint:WaypointVectorEnv", 600),
     ("boat_gym/Waypoint-v1", "boat_gym.envs.waypoint:WaypointEnv", "boat_gym.envs.waypoint:WaypointVectorEnv", 600, WAYPOINT_V1),
     ("boat_gym/PathFollow-v0", "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600),
+    ("boat_gym/PathFollow-v1", "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/StationKeeping-v0", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600),
+    ("boat_gym/StationKeeping-v1", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),
+    ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, V1_PHYSICS_ONLY),
 )  # fmt: skip
 
 ENV_IDS: tuple[str, ...] = tuple(e[0] for e in _ENVS)

@@ -711,15 +711,16 @@ def check_manoeuvring(quick: bool) -> list[Check]:
     zig-zag, beside the IMO MSC.137(76) ship criteria (advance <= 4.5 L,
     tactical diameter <= 5 L; first overshoot <= 10 deg and second <= 25 deg
     for L / V < 10 s), and the steady turn's drift angle. Plausibility rows,
-    on the default physics and again with Waypoint-v1's crossflow drag."""
-    from boat_gym.registration import WAYPOINT_V1
+    on the default physics and again on the -v1 ids' marine physics (the
+    crossflow drag; the transom's drag plays no part ahead)."""
+    from boat_gym.registration import MARINE_PHYSICS
 
-    cd = WAYPOINT_V1["physics"]["crossflow_drag"]
+    cd = MARINE_PHYSICS["crossflow_drag"]
     return _manoeuvring_rows(quick, PhysicsConfig(), "", "") + _manoeuvring_rows(
         quick,
-        PhysicsConfig(crossflow_drag=cd),
+        PhysicsConfig(**MARINE_PHYSICS),
         "_crossflow",
-        f"crossflow drag C_D = {cd:g} (Waypoint-v1): ",
+        f"marine physics (-v1 ids; crossflow drag C_D = {cd:g}): ",
     )
 
 
@@ -767,9 +768,9 @@ def check_transom(quick: bool) -> list[Check]:
     """The transom's form drag on the box's flat stern against the stagnation
     pressure 1/2 rho C_T (B T) u^2 in sternway (exact on any mesh), and, as a
     plausibility row, the default motorboat's steady speed at full astern
-    with Waypoint-v1's physics as a share of its top speed ahead (small craft
-    back at a third of their speed ahead or less)."""
-    from boat_gym.registration import WAYPOINT_V1
+    on the -v1 ids' marine physics as a share of its top speed ahead (small
+    craft back at a third of their speed ahead or less)."""
+    from boat_gym.registration import MARINE_PHYSICS
 
     ct = 1.1
     phys = PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, transom_drag=ct)
@@ -781,7 +782,7 @@ def check_transom(quick: bool) -> list[Check]:
         w.set_state([0], (0.0, 0.0, depth / 2 - draft), velocity=[(-u, 0.0, 0.0)])
         exact = 0.5 * RHO * ct * beam * draft * u * u
         errs.append(abs(float(w.forces()["transom"][0][0]) / exact - 1.0))
-    v1 = PhysicsConfig(**WAYPOINT_V1["physics"])
+    v1 = PhysicsConfig(**MARINE_PHYSICS)
     seconds = 40.0
     ahead, _ = _run_straight(v1, seconds, 1.0)
     astern, _ = _run_straight(v1, seconds, -1.0)
@@ -799,7 +800,7 @@ def check_transom(quick: bool) -> list[Check]:
         ),
         Check(
             "sternway_speed",
-            f"Waypoint-v1 physics (C_T = {v1.transom_drag:g}): motorboat speed at full astern "
+            f"marine physics (-v1 ids; C_T = {v1.transom_drag:g}): motorboat speed at full astern "
             f"{back:.2f} m/s / top speed ahead {top:.2f} m/s",
             0.35,
             back / top,

@@ -27,8 +27,11 @@ def test_every_id_is_registered_with_a_vector_entry_point():
         "boat_gym/Waypoint-v0",
         "boat_gym/Waypoint-v1",
         "boat_gym/PathFollow-v0",
+        "boat_gym/PathFollow-v1",
         "boat_gym/StationKeeping-v0",
+        "boat_gym/StationKeeping-v1",
         "boat_gym/Seakeeping-v0",
+        "boat_gym/Seakeeping-v1",
     }
     for env_id in IDS:
         spec = gym.spec(env_id)
@@ -426,7 +429,9 @@ def test_default_sea(env_id):
     spec = env.unwrapped.spec_cfg
     assert spec.sea.wake.active
     assert spec.sea.sea_state == (
-        5 if env_id in ("boat_gym/Seakeeping-v0", "boat_gym/Waypoint-v1") else 4
+        5
+        if env_id in ("boat_gym/Seakeeping-v0", "boat_gym/Seakeeping-v1", "boat_gym/Waypoint-v1")
+        else 4
     )
     obs, info = env.reset(seed=0)
     z0 = info["position"][2]

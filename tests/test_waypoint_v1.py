@@ -196,3 +196,17 @@ def test_policy_behaviour_tells_stern_first_running_from_forward_running():
     back = behaviour(lambda o: np.array([-1.0, 0.0]), "boat_gym/Waypoint-v1", 1, 10000)
     assert back["astern_share"] == 1.0 and back["episodes_stern_first_over_20pct"] == 1
     assert back["drift_mean_deg"] > 120.0
+
+
+@pytest.mark.parametrize("task", ["PathFollow", "StationKeeping", "Seakeeping"])
+def test_other_v1_ids_are_their_v0_task_on_the_marine_physics(task):
+    from boat_gym.config import PhysicsConfig
+    from boat_gym.registration import MARINE_PHYSICS
+
+    v0 = gym.make(f"boat_gym/{task}-v0").unwrapped.spec_cfg
+    v1 = gym.make(f"boat_gym/{task}-v1").unwrapped.spec_cfg
+    assert v1.physics == PhysicsConfig(**{**vars(v0.physics), **MARINE_PHYSICS})
+    assert v1.physics.crossflow_drag == 0.6 and v1.physics.transom_drag == 1.0
+    assert v0.physics.crossflow_drag == 0.0 and v0.physics.transom_drag == 0.0
+    assert v1.task == v0.task and v1.sea == v0.sea and v1.randomization == v0.randomization
+    assert WAYPOINT_V1["physics"] == MARINE_PHYSICS

@@ -2,10 +2,10 @@
 
 | name | class | tasks | control law |
 |------|-------|-------|-------------|
-| ``los`` | :class:`LOSGuidance` | Waypoint-v0, -v1, PathFollow-v0 | line-of-sight guidance, heading PID, speed PI |
-| ``ilos`` | :class:`IntegralLOSGuidance` | Waypoint-v0, -v1, PathFollow-v0 | integral LOS (cancels current and drift) |
-| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0 | surge PID, ferry-glide sway PID, heading PID |
-| ``autopilot`` | :class:`Autopilot` | Seakeeping-v0 | heading PID, speed PI with feedforward |
+| ``los`` | :class:`LOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | line-of-sight guidance, heading PID, speed PI |
+| ``ilos`` | :class:`IntegralLOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | integral LOS (cancels current and drift) |
+| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1 | surge PID, ferry-glide sway PID, heading PID |
+| ``autopilot`` | :class:`Autopilot` | Seakeeping-v0, -v1 | heading PID, speed PI with feedforward |
 
 Each reads the state observation only and acts on batches::
 
@@ -68,8 +68,11 @@ TASK_BASELINES: dict[str, str] = {
     "boat_gym/Waypoint-v0": "los",
     "boat_gym/Waypoint-v1": "los",
     "boat_gym/PathFollow-v0": "los",
+    "boat_gym/PathFollow-v1": "los",
     "boat_gym/StationKeeping-v0": "dp",
+    "boat_gym/StationKeeping-v1": "dp",
     "boat_gym/Seakeeping-v0": "autopilot",
+    "boat_gym/Seakeeping-v1": "autopilot",
 }
 
 #: env id -> the gains its baseline is tuned with (over the baseline's defaults)

@@ -96,7 +96,7 @@ class Autopilot(Baseline):
 
     name = "autopilot"
     config_cls = AutopilotConfig
-    env_ids = ("boat_gym/Seakeeping-v0",)
+    env_ids = ("boat_gym/Seakeeping-v0", "boat_gym/Seakeeping-v1")
     obs_names = {
         "*": {
             "r": "r (rad/s)",

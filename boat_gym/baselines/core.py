@@ -20,12 +20,9 @@ import importlib
 
 import numpy as np
 
+from boat_gym.envs.path_follow import wrap_angle
+
 __all__ = ["Baseline", "PID", "wrap_angle", "task_class", "obs_layout"]
-
-
-def wrap_angle(a):
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
 def task_class(env_id: str):

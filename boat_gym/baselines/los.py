@@ -19,6 +19,7 @@ __all__ = ["LOSConfig", "ILOSConfig", "LOSGuidance", "IntegralLOSGuidance"]
 WAYPOINT = "boat_gym/Waypoint-v0"
 WAYPOINT_V1 = "boat_gym/Waypoint-v1"
 PATH = "boat_gym/PathFollow-v0"
+PATH_V1 = "boat_gym/PathFollow-v1"
 
 _BASE = {"u": "u (m/s)", "v": "v (m/s)", "r": "r (rad/s)"}
 _WAYPOINT_NAMES = {
@@ -34,6 +35,7 @@ _NAMES = {
     WAYPOINT: _WAYPOINT_NAMES,
     WAYPOINT_V1: _WAYPOINT_NAMES,
     PATH: {**_BASE, "xte": "cross-track error (m)", "heading_error": "heading error (rad)"},
+    PATH_V1: {**_BASE, "xte": "cross-track error (m)", "heading_error": "heading error (rad)"},
 }
 
 
@@ -103,7 +105,7 @@ class LOSGuidance(Baseline):
 
     name = "los"
     config_cls = LOSConfig
-    env_ids = (WAYPOINT, PATH, WAYPOINT_V1)
+    env_ids = (WAYPOINT, PATH, WAYPOINT_V1, PATH_V1)
     obs_names = _NAMES
 
     def __init__(self, env_id=None, dt=0.1, config=None, **gains) -> None:

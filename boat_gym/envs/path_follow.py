@@ -1,4 +1,5 @@
-"""boat_gym/PathFollow-v0: follow a smooth random path with small cross-track error."""
+"""boat_gym/PathFollow-v0 (and -v1, the same task on the marine physics): follow a
+smooth random path with small cross-track error."""
 
 from __future__ import annotations
 

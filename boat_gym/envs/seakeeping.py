@@ -1,4 +1,5 @@
-"""boat_gym/Seakeeping-v0: hold a course and speed through rough head or quartering seas."""
+"""boat_gym/Seakeeping-v0 (and -v1, the same task on the marine physics): hold a
+course and speed through rough head or quartering seas."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""boat_gym/StationKeeping-v0: hold a position and heading against current, wind and waves."""
+"""boat_gym/StationKeeping-v0 (and -v1, the same task on the marine physics): hold
+a position and heading against current, wind and waves."""
 
 from __future__ import annotations
 
