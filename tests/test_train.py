@@ -459,6 +459,7 @@ def test_record_one_episode_ends_with_the_episode(tmp_path):
 SHIPPED = {
     "waypoint": ("boat_gym/Waypoint-v0", 0.9),
     "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
+    "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.7),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.2),
 }

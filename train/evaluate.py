@@ -108,7 +108,8 @@ def evaluate(
             a :class:`boat_gym.baselines.Baseline` (used when ``policy`` is
             ``"model"``).
         seed: episode ``k`` is reset with ``seed + k``.
-        n_envs: boats stepped together (speed only).
+        n_envs: boats stepped together (for speed: a figure may move within its
+            noise, as the batched policy rounds differently).
         env_id, env_kwargs: default to the model's ``config.yaml`` (for a
             baseline: its first task, the env defaults); ``env_kwargs``
             given here replace the config's entirely.
@@ -431,7 +432,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--episodes", type=int, default=100, help="number of episodes")
     ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
     ap.add_argument(
-        "--n-envs", type=int, default=16, help="boats stepped together (speed only, not results)"
+        "--n-envs", type=int, default=16, help="boats stepped together (for speed: a figure may move within its noise, as the batched policy rounds differently)"
     )
     ap.add_argument(
         "--env",

@@ -203,7 +203,8 @@ def train(
             episodes; 0 skips the evaluation and the trajectory plot).
         eval_seed: episode k of the evaluation is reset with ``eval_seed + k``
             (default :data:`train.evaluate.EVAL_SEED`).
-        eval_n_envs: boats evaluated together (speed only).
+        eval_n_envs: boats evaluated together (for speed: a figure may move
+            within its noise, as the batched policy rounds differently).
         baseline: evaluate the task's baseline over the same seeds too.
         plots: draw ``learning_curve.png`` and ``trajectories.png``.
     """
@@ -427,7 +428,7 @@ def main(argv: list[str] | None = None) -> Path:
         "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
     )
     ap.add_argument(
-        "--eval-n-envs", type=int, default=32, help="boats evaluated together (speed only)"
+        "--eval-n-envs", type=int, default=32, help="boats evaluated together (for speed: a figure may move within its noise)"
     )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"

@@ -13,8 +13,8 @@ published figures are measured on episodes the tuning never saw). The
 combinations are ranked by success rate, then by the task's objective
 (:data:`OBJECTIVES`: the mean episode time on Waypoint-v0, minus the mean
 return on Waypoint-v1 (its time, energy and slamming costs), the mean
-cross-track error on PathFollow-v0, the final distance on StationKeeping-v0,
-the mean course error on Seakeeping-v0; lower is better). One JSON line is
+cross-track error on PathFollow, the final distance on StationKeeping,
+the mean course error on Seakeeping; lower is better). One JSON line is
 printed per combination, then the best; copy its gains into the config's
 defaults (or pass them to ``make_baseline``).
 """
@@ -37,8 +37,11 @@ OBJECTIVES = {
     "boat_gym/Waypoint-v0": "episode_time_mean_s",
     "boat_gym/Waypoint-v1": "-return_mean",
     "boat_gym/PathFollow-v0": "mean_cross_track_error",
+    "boat_gym/PathFollow-v1": "mean_cross_track_error",
     "boat_gym/StationKeeping-v0": "distance",
+    "boat_gym/StationKeeping-v1": "distance",
     "boat_gym/Seakeeping-v0": "mean_course_error",
+    "boat_gym/Seakeeping-v1": "mean_course_error",
 }
 
 #: the grids the shipped gains were chosen from (16 episodes each, seeds 20000 + k;
