@@ -432,7 +432,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--episodes", type=int, default=100, help="number of episodes")
     ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
     ap.add_argument(
-        "--n-envs", type=int, default=16, help="boats stepped together (for speed: a figure may move within its noise, as the batched policy rounds differently)"
+        "--n-envs",
+        type=int,
+        default=16,
+        help="boats stepped together (for speed: a figure may move within its noise, as the batched policy rounds differently)",
     )
     ap.add_argument(
         "--env",

@@ -428,7 +428,10 @@ def main(argv: list[str] | None = None) -> Path:
         "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
     )
     ap.add_argument(
-        "--eval-n-envs", type=int, default=32, help="boats evaluated together (for speed: a figure may move within its noise)"
+        "--eval-n-envs",
+        type=int,
+        default=32,
+        help="boats evaluated together (for speed: a figure may move within its noise)",
     )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"

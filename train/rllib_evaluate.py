@@ -159,7 +159,12 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--episodes", type=int, default=100,
                     help="episodes (multi-boat tasks: world episodes)")  # fmt: skip
     ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
-    ap.add_argument("--n-envs", type=int, default=32, help="boats stepped together (for speed: a figure may move within its noise)")
+    ap.add_argument(
+        "--n-envs",
+        type=int,
+        default=32,
+        help="boats stepped together (for speed: a figure may move within its noise)",
+    )
     ap.add_argument("--output", default=None, help="write the JSON report to this path")
     ap.add_argument("--video", default=None, help="also write a video of one episode (mp4 / gif)")
     ap.add_argument("--threads", type=int, default=1, help="torch threads")

@@ -78,7 +78,8 @@ TASK_BASELINES: dict[str, str] = {
 #: env id -> the gains its baseline is tuned with (over the baseline's defaults)
 TASK_GAINS: dict[str, dict] = {
     "boat_gym/Waypoint-v1": {"cruise_speed": 9.5},  # train/tune_baselines.py, 32 episodes per value
-    # train/tune_baselines.py --grid lookahead=4,6,9,12 heading_kp=3,6,10, 16 episodes each
+    # train/tune_baselines.py, 16 episodes each: --grid lookahead=6,9,12 heading_kp=3,6,
+    # then --grid lookahead=4,6 heading_kp=6,10
     "boat_gym/PathFollow-v1": {"heading_kp": 6.0, "lookahead": 6.0},
 }
 
