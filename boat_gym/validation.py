@@ -731,7 +731,7 @@ def check_crossflow(quick: bool) -> list[Check]:
     rotation (the centroid rule over the side faces' triangles, on a finer
     box mesh)."""
     cd = 0.8
-    phys = PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, crossflow_drag=cd)
+    phys = _still(crossflow_drag=cd)
     length, beam, depth = BOX["length"], BOX["beam"], BOX["depth"]
     draft = BOX_MASS / (RHO * length * beam)
     errs = []
@@ -773,7 +773,7 @@ def check_transom(quick: bool) -> list[Check]:
     from boat_gym.registration import MARINE_PHYSICS
 
     ct = 1.1
-    phys = PhysicsConfig(viscous=False, pressure_drag=False, slamming=False, transom_drag=ct)
+    phys = _still(transom_drag=ct)
     length, beam, depth = BOX["length"], BOX["beam"], BOX["depth"]
     draft = BOX_MASS / (RHO * length * beam)
     errs = []

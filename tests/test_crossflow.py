@@ -5,34 +5,16 @@ import math
 
 import numpy as np
 import pytest
+from box_world import MASS, RHO, B, D, G, L, T, at, box_world
 
 from boat_gym.config import BoatConfig, PhysicsConfig
 from boat_gym.world import World
 
-RHO, G = 1000.0, 9.81
-L, B, D = 4.0, 2.0, 1.0
-MASS = 2000.0
-T = MASS / (RHO * L * B)  # draft, m
 CD = 0.8
-# crossflow only: every other force but buoyancy off
-ONLY = dict(viscous=False, pressure_drag=False, slamming=False, crossflow_drag=CD)
 
 
 def box(divisions=4, **physics):
-    return World(
-        1,
-        BoatConfig(
-            hull="box", hull_params=dict(length=L, beam=B, depth=D, divisions=divisions), mass=MASS
-        ),
-        PhysicsConfig(**{**ONLY, **physics}),
-    )
-
-
-def at(w, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0), heading=0.0):
-    q = (math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2))
-    # the box's centre of mass at its centre: the waterline D/2 - T above its bottom
-    w.set_state([0], (0.0, 0.0, D / 2 - T), q, velocity=[velocity], angular_velocity=[omega])
-    return w.forces()
+    return box_world(divisions, crossflow_drag=CD, **physics)
 
 
 @pytest.mark.parametrize("v", [0.5, 2.0, -3.0])

@@ -31,11 +31,12 @@ _WAYPOINT_NAMES = {
     "nx": "next target x body (m)",
     "ny": "next target y body (m)",
 }
+_PATH_NAMES = {**_BASE, "xte": "cross-track error (m)", "heading_error": "heading error (rad)"}
 _NAMES = {
     WAYPOINT: _WAYPOINT_NAMES,
     WAYPOINT_V1: _WAYPOINT_NAMES,
-    PATH: {**_BASE, "xte": "cross-track error (m)", "heading_error": "heading error (rad)"},
-    PATH_V1: {**_BASE, "xte": "cross-track error (m)", "heading_error": "heading error (rad)"},
+    PATH: _PATH_NAMES,
+    PATH_V1: _PATH_NAMES,
 }
 
 
