@@ -25,9 +25,15 @@ WAYPOINT_V1 = {
     "physics": dict(MARINE_PHYSICS),
 }
 
-#: PathFollow-v1, StationKeeping-v1 and Seakeeping-v1: their -v0 task on the
-#: marine physics, nothing else changed
+#: PathFollow-v1 and StationKeeping-v1: their -v0 task on the marine
+#: physics, nothing else changed
 V1_PHYSICS_ONLY = {"physics": dict(MARINE_PHYSICS)}
+
+#: Seakeeping-v1: Seakeeping-v0 on the marine physics with a linear cost of
+#: the speed error beside the speed kernel. The kernel exp(-(e/1 m/s)^2) is
+#: flat far from the command, and a policy trained without the cost stopped
+#: dead in 1 episode in 6 (5 m/s short, 0.01 of the speed reward lost to it)
+SEAKEEPING_V1 = {"physics": dict(MARINE_PHYSICS), "speed_error_cost": 0.25}
 
 #: (id, entry point, vector entry point, max_episode_steps[, kwargs])
 _ENVS = (
@@ -38,7 +44,7 @@ _ENVS = (
     ("boat_gym/StationKeeping-v0", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600),
     ("boat_gym/StationKeeping-v1", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),
-    ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, V1_PHYSICS_ONLY),
+    ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, SEAKEEPING_V1),
 )  # fmt: skip
 
 ENV_IDS: tuple[str, ...] = tuple(e[0] for e in _ENVS)

@@ -362,6 +362,26 @@ def test_seakeeping_course_relative_to_the_waves():
     assert resolve_config(SeakeepingConfig, {"sea_state": 2}).sea.sea_state == 2
 
 
+def test_seakeeping_v1_speed_error_cost():
+    """-v1's speed term is the kernel minus 0.25 |e_v|: a boat stopped far
+    short of the command is pulled toward it (the kernel alone is flat)."""
+    kw = dict(sea_state=0, wake=False, speed=(5.0, 5.0), initial_heading_error=0.0)
+    out = {}
+    for env_id, cost in (("boat_gym/Seakeeping-v0", 0.0), ("boat_gym/Seakeeping-v1", 0.25)):
+        env = make(env_id, **kw)
+        assert env.unwrapped.spec_cfg.task.speed_error_cost == cost
+        env.reset(seed=0)
+        for _ in range(80):  # throttle off: the boat slows from 5 m/s
+            *_, info = env.step(np.array([-0.3, 0.0], np.float32))
+        e = info["speed_error"]
+        assert 1.5 < e < 5.0
+        assert info["reward_speed"] == pytest.approx(math.exp(-(e**2)) - cost * abs(e), abs=1e-6)
+        out[env_id] = info["reward_speed"]
+    assert out["boat_gym/Seakeeping-v1"] < out["boat_gym/Seakeeping-v0"] - 0.3
+    with pytest.raises(ValueError, match="speed_error_cost"):
+        make("boat_gym/Seakeeping-v1", speed_error_cost=-1.0)
+
+
 # ---------------------------------------------------------------- scripted controllers
 def _run(env, ctrl, seed, steps=600):
     obs, info = env.reset(seed=seed)

@@ -56,6 +56,12 @@ class SeakeepingConfig(_Validated):
     speed_scale: float = param(
         1.0, "m/s", "width of the speed kernel exp(-(e/scale)^2)", 0.01, 100.0
     )
+    speed_error_cost: float = param(
+        0.0, "s/m",
+        "cost per step per m/s of |speed error| (beside the kernel, which is flat far from the "
+        "command: without it a boat stopped 5 m/s short of the command feels no pull to go)",
+        0.0, 100.0,
+    )  # fmt: skip
     slamming_weight: float = param(
         2.0, "", "cost per step per unit of |F_slam| / (m g)", 0.0, 100.0
     )
@@ -159,7 +165,9 @@ class SeakeepingTask(Task):
         roll = euler_from_quat(world.orientation())[:, 0]
         g = world.physics.gravity
         course = c.course_weight * np.exp(-((self.course_error / c.course_scale) ** 2))
-        speed = c.speed_weight * np.exp(-((self.speed_error / c.speed_scale) ** 2))
+        speed = c.speed_weight * np.exp(
+            -((self.speed_error / c.speed_scale) ** 2)
+        ) - c.speed_error_cost * np.abs(self.speed_error)
         slamming = -c.slamming_weight * self.slamming
         vacc = -c.vertical_accel_weight * (self.vertical_accel / g) ** 2
         roll_t = -c.roll_weight * roll**2
@@ -251,7 +259,8 @@ class SeakeepingEnv(BoatEnv):
     ## Rewards
 
     Per step: ``course`` = ``course_weight exp(-(e_c / course_scale)^2)``;
-    ``speed`` = ``speed_weight exp(-(e_v / speed_scale)^2)``; ``slamming`` =
+    ``speed`` = ``speed_weight exp(-(e_v / speed_scale)^2) - speed_error_cost |e_v|``
+    (``speed_error_cost`` 0 in -v0, 0.25 in -v1); ``slamming`` =
     ``-slamming_weight |F_slam| / (m g)``; ``vertical_accel`` =
     ``-vertical_accel_weight (a_z / g)^2``; ``roll`` = ``-roll_weight roll^2``
     (rad); ``action`` = ``-action_cost |a|^2``; ``failure`` =

@@ -12,6 +12,7 @@ course_weight: 1.0  # -; reward per step on course (exp kernel); in [0, 100]
 course_scale: 0.3  # rad; width of the course kernel exp(-(e/scale)^2); in [0.01, 10] rad
 speed_weight: 1.0  # -; reward per step at the commanded speed (exp kernel); in [0, 100]
 speed_scale: 1.0  # m/s; width of the speed kernel exp(-(e/scale)^2); in [0.01, 100] m/s
+speed_error_cost: 0.0  # s/m; cost per step per m/s of |speed error| (beside the kernel, which is flat far from the command: without it a boat stopped 5 m/s short of the command feels no pull to go); in [0, 100] s/m
 slamming_weight: 2.0  # -; cost per step per unit of |F_slam| / (m g); in [0, 100]
 vertical_accel_weight: 1.0  # -; cost per step per unit of (a_z / g)^2; in [0, 100]
 roll_weight: 1.0  # 1/rad^2; cost per step per rad^2 of roll; in [0, 100] 1/rad^2
