@@ -29,11 +29,17 @@ WAYPOINT_V1 = {
 #: physics, nothing else changed
 V1_PHYSICS_ONLY = {"physics": dict(MARINE_PHYSICS)}
 
-#: Seakeeping-v1: Seakeeping-v0 on the marine physics with a linear cost of
-#: the speed error beside the speed kernel. The kernel exp(-(e/1 m/s)^2) is
-#: flat far from the command, and a policy trained without the cost stopped
-#: dead in 1 episode in 6 (5 m/s short, 0.01 of the speed reward lost to it)
-SEAKEEPING_V1 = {"physics": dict(MARINE_PHYSICS), "speed_error_cost": 0.25}
+#: Seakeeping-v1: Seakeeping-v0 on the marine physics with linear costs of
+#: the speed and course errors beside their kernels. The kernels
+#: exp(-(e/scale)^2) are flat far from the command: a policy trained without
+#: the costs stopped dead in 1 episode in 6 (5 m/s short of the command), and
+#: one trained with the speed cost alone held a course more than 1 rad off the
+#: commanded one (as a mean over the episode) in 26 episodes of 100
+SEAKEEPING_V1 = {
+    "physics": dict(MARINE_PHYSICS),
+    "speed_error_cost": 0.25,
+    "course_error_cost": 0.5,
+}
 
 #: (id, entry point, vector entry point, max_episode_steps[, kwargs])
 _ENVS = (

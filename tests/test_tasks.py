@@ -364,7 +364,8 @@ def test_seakeeping_course_relative_to_the_waves():
 
 def test_seakeeping_v1_speed_error_cost():
     """-v1's speed term is the kernel minus 0.25 |e_v|: a boat stopped far
-    short of the command is pulled toward it (the kernel alone is flat)."""
+    short of the command is pulled toward it (the kernel alone is flat).
+    Its course term is the kernel minus 0.5 |e_c|."""
     kw = dict(sea_state=0, wake=False, speed=(5.0, 5.0), initial_heading_error=0.0)
     out = {}
     for env_id, cost in (("boat_gym/Seakeeping-v0", 0.0), ("boat_gym/Seakeeping-v1", 0.25)):
@@ -376,10 +377,17 @@ def test_seakeeping_v1_speed_error_cost():
         e = info["speed_error"]
         assert 1.5 < e < 5.0
         assert info["reward_speed"] == pytest.approx(math.exp(-(e**2)) - cost * abs(e), abs=1e-6)
+        ec, ccost = info["course_error"], 2.0 * cost
+        assert env.unwrapped.spec_cfg.task.course_error_cost == ccost
+        assert info["reward_course"] == pytest.approx(
+            math.exp(-((ec / 0.3) ** 2)) - ccost * abs(ec), abs=1e-6
+        )
         out[env_id] = info["reward_speed"]
     assert out["boat_gym/Seakeeping-v1"] < out["boat_gym/Seakeeping-v0"] - 0.3
     with pytest.raises(ValueError, match="speed_error_cost"):
         make("boat_gym/Seakeeping-v1", speed_error_cost=-1.0)
+    with pytest.raises(ValueError, match="course_error_cost"):
+        make("boat_gym/Seakeeping-v1", course_error_cost=101.0)
 
 
 # ---------------------------------------------------------------- scripted controllers

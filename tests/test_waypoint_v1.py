@@ -200,7 +200,7 @@ def test_policy_behaviour_tells_stern_first_running_from_forward_running():
 
 @pytest.mark.parametrize("task", ["PathFollow", "StationKeeping", "Seakeeping"])
 def test_other_v1_ids_are_their_v0_task_on_the_marine_physics(task):
-    """Nothing but the physics differs (and Seakeeping-v1's speed-error cost)."""
+    """Nothing but the physics differs (and Seakeeping-v1's error costs)."""
     from boat_gym.config import PhysicsConfig
     from boat_gym.registration import MARINE_PHYSICS
 
@@ -209,7 +209,7 @@ def test_other_v1_ids_are_their_v0_task_on_the_marine_physics(task):
     assert v1.physics == PhysicsConfig(**{**vars(v0.physics), **MARINE_PHYSICS})
     assert v1.physics.crossflow_drag == 0.6 and v1.physics.transom_drag == 1.0
     assert v0.physics.crossflow_drag == 0.0 and v0.physics.transom_drag == 0.0
-    task_v0 = vars(v0.task) | ({"speed_error_cost": 0.25} if task == "Seakeeping" else {})
-    assert vars(v1.task) == task_v0  # Seakeeping-v1 adds the speed error's linear cost
+    extra = {"speed_error_cost": 0.25, "course_error_cost": 0.5} if task == "Seakeeping" else {}
+    assert vars(v1.task) == vars(v0.task) | extra  # Seakeeping-v1 adds the errors' linear costs
     assert v1.sea == v0.sea and v1.randomization == v0.randomization
     assert WAYPOINT_V1["physics"] == MARINE_PHYSICS

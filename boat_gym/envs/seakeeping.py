@@ -50,6 +50,12 @@ class SeakeepingConfig(_Validated):
     course_scale: float = param(
         0.3, "rad", "width of the course kernel exp(-(e/scale)^2)", 0.01, 10.0
     )
+    course_error_cost: float = param(
+        0.0, "1/rad",
+        "cost per step per rad of |course error| (beside the kernel, which is flat far off the "
+        "course: without it a boat knocked 1 rad off course feels no pull back)",
+        0.0, 100.0,
+    )  # fmt: skip
     speed_weight: float = param(
         1.0, "", "reward per step at the commanded speed (exp kernel)", 0.0, 100.0
     )
@@ -164,7 +170,9 @@ class SeakeepingTask(Task):
         self._measure(world)
         roll = euler_from_quat(world.orientation())[:, 0]
         g = world.physics.gravity
-        course = c.course_weight * np.exp(-((self.course_error / c.course_scale) ** 2))
+        course = c.course_weight * np.exp(
+            -((self.course_error / c.course_scale) ** 2)
+        ) - c.course_error_cost * np.abs(self.course_error)
         speed = c.speed_weight * np.exp(
             -((self.speed_error / c.speed_scale) ** 2)
         ) - c.speed_error_cost * np.abs(self.speed_error)
@@ -258,7 +266,8 @@ class SeakeepingEnv(BoatEnv):
 
     ## Rewards
 
-    Per step: ``course`` = ``course_weight exp(-(e_c / course_scale)^2)``;
+    Per step: ``course`` = ``course_weight exp(-(e_c / course_scale)^2) -
+    course_error_cost |e_c|`` (``course_error_cost`` 0 in -v0, 0.5 in -v1);
     ``speed`` = ``speed_weight exp(-(e_v / speed_scale)^2) - speed_error_cost |e_v|``
     (``speed_error_cost`` 0 in -v0, 0.25 in -v1); ``slamming`` =
     ``-slamming_weight |F_slam| / (m g)``; ``vertical_accel`` =

@@ -10,6 +10,7 @@ initial_heading_error: 0.1  # rad; largest initial heading error; in [0, 3.1416]
 capsize_angle: 70.0  # deg; tilt of the deck that counts as capsizing; in [10, 180] deg
 course_weight: 1.0  # -; reward per step on course (exp kernel); in [0, 100]
 course_scale: 0.3  # rad; width of the course kernel exp(-(e/scale)^2); in [0.01, 10] rad
+course_error_cost: 0.0  # 1/rad; cost per step per rad of |course error| (beside the kernel, which is flat far off the course: without it a boat knocked 1 rad off course feels no pull back); in [0, 100] 1/rad
 speed_weight: 1.0  # -; reward per step at the commanded speed (exp kernel); in [0, 100]
 speed_scale: 1.0  # m/s; width of the speed kernel exp(-(e/scale)^2); in [0.01, 100] m/s
 speed_error_cost: 0.0  # s/m; cost per step per m/s of |speed error| (beside the kernel, which is flat far from the command: without it a boat stopped 5 m/s short of the command feels no pull to go); in [0, 100] s/m

@@ -1,4 +1,4 @@
-# PPO on boat_gym/Seakeeping-v1 (rl-baselines3-zoo hyperparams format): Seakeeping-v0's task on the marine physics (crossflow and transom drag) with a linear speed-error cost; seakeeping.yaml's settings with Waypoint-v1's initial action noise.
+# PPO on boat_gym/Seakeeping-v1 (rl-baselines3-zoo hyperparams format): Seakeeping-v0's task on the marine physics (crossflow and transom drag) with linear speed- and course-error costs; seakeeping.yaml's settings with Waypoint-v1's initial action noise.
 #   python train/ppo.py --config configs/ppo/seakeeping_v1.yaml --output runs/seakeeping_v1
 boat_gym/Seakeeping-v1:
   n_envs: 32
