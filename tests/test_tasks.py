@@ -207,6 +207,28 @@ def test_seeded_determinism(env_id):
     assert not np.allclose(a, c)
 
 
+@pytest.mark.parametrize("env_id", ["boat_gym/Waypoint-v0", "boat_gym/Seakeeping-v1"])
+def test_reset_after_an_episode_is_a_fresh_env(env_id):
+    """An env reset with seed s after an episode of another seed replays the
+    episode a new env gives for s: nothing of the last episode (its wake,
+    the wake map's layout, the slamming filter) reaches the next. Before
+    the wake's map layout was cleared at reset, the first step's surface
+    window differed and the two episodes parted by 8e-3 in the first step."""
+
+    def rollout(env, seed, steps=40):
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        for k in range(steps):
+            obs, r, *_ = env.step(np.array([0.8, 0.4 * math.sin(0.1 * k)], np.float32))
+            out.append(np.append(obs, r))
+        return np.concatenate([o.ravel() for o in out])
+
+    fresh = rollout(gym.make(env_id), 7)  # the default sea and wake
+    used = gym.make(env_id)
+    rollout(used, 3, steps=80)
+    np.testing.assert_allclose(rollout(used, 7), fresh, rtol=1e-6, atol=1e-6)
+
+
 @pytest.mark.parametrize("env_id", NEW_IDS)
 def test_random_initial_states(env_id):
     env = make(env_id)

@@ -345,7 +345,9 @@ class Wake:
 
     def reset(self, worlds=None) -> None:
         """Free the particles of ``worlds`` (default all) and restart their time
-        at 0; the maps of their boats read zero until the next step."""
+        at 0; the maps of their boats read zero, and their layout rows of
+        ``meta`` are cleared, until the next step: a reset world steps as a
+        new one."""
         mask = np.zeros(self.num_worlds, dtype=np.int32)
         if worlds is None:
             mask[:] = 1
@@ -356,8 +358,9 @@ class Wake:
             mask[idx] = 1
         self._mask.from_numpy(mask)
         wp.reset_kernel(
-            self._P, self._tev, self._wint, self._wtime, self._mask, self._bint, self.maps
-        )
+            self._P, self._tev, self._wint, self._wtime, self._mask, self._bint, self.maps,
+            self.meta,
+        )  # fmt: skip
         self._t_host = np.where(mask != 0, 0.0, self._t_host)
 
     def set_active(self, active: bool) -> None:

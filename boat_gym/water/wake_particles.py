@@ -481,9 +481,13 @@ def reset_kernel(
     mask: ti.types.ndarray(ndim=1),
     bint: ti.types.ndarray(ndim=2),
     maps: ti.types.ndarray(ndim=4),
+    meta: ti.types.ndarray(ndim=2),
 ):
     """Free every slot of the worlds w with mask[w] != 0; their time restarts
-    at 0 and the maps of their boats read zero."""
+    at 0, the maps of their boats read zero and the maps' layout rows
+    (``meta``) are cleared as in a new wake, so that a reset world's first
+    step sees the same inputs as a new world's (the hull's surface window
+    aligns its cells to the wake map's texels while ``meta[b, 3] > 0``)."""
     for w, s in ti.ndrange(P.shape[0], tev.shape[1]):
         if mask[w] != 0:
             if s < P.shape[1]:
@@ -497,6 +501,9 @@ def reset_kernel(
     for b, i, j, c in ti.ndrange(maps.shape[0], maps.shape[1], maps.shape[2], maps.shape[3]):
         if mask[bint[b, B_WORLD]] != 0:
             maps[b, i, j, c] = 0.0
+    for b, e in ti.ndrange(meta.shape[0], meta.shape[1]):
+        if mask[bint[b, B_WORLD]] != 0:
+            meta[b, e] = 0.0
 
 
 @ti.kernel
