@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/waypoint.yaml --record
+# command: python train/ppo.py --config configs/ppo/waypoint.yaml --hyperparams n_timesteps:1e6 --output runs/waypoint_1e6
 boat_gym/Waypoint-v0:
   n_envs: 32
-  n_timesteps: 500000.0
+  n_timesteps: 1000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true
