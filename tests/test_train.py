@@ -303,6 +303,21 @@ def test_evaluation_is_reproducible_and_batch_independent(tmp_path):
         assert x["return"] == pytest.approx(y["return"], rel=1e-3, abs=1e-3)
 
 
+def test_evaluation_on_the_default_sea_is_batch_independent():
+    """On the default sea with the wake, episode k is the same whether it
+    runs alone in a batch slot after other episodes (n_envs 1) or beside
+    them from the start (n_envs 3): a reset world keeps nothing of its last
+    episode (before the wake reset cleared its map layout, LOS's second
+    Waypoint-v0 episode took 301 steps in one and 333 in the other)."""
+    from train.evaluate import evaluate
+
+    a = evaluate(policy="baseline", env_id="boat_gym/Waypoint-v0", episodes=3, n_envs=1, seed=10000)
+    b = evaluate(policy="baseline", env_id="boat_gym/Waypoint-v0", episodes=3, n_envs=3, seed=10000)
+    for x, y in zip(a["per_episode"], b["per_episode"], strict=True):
+        assert x["seed"] == y["seed"] and x["length"] == y["length"] and x["reason"] == y["reason"]
+        assert x["return"] == pytest.approx(y["return"], rel=1e-5, abs=1e-5)
+
+
 def test_planned_timesteps_are_whole_rollouts():
     assert planned_timesteps(5e5, 32, 64) == 245 * 2048 == 501_760
     assert planned_timesteps(4096, 32, 64) == 4096

@@ -108,8 +108,8 @@ def evaluate(
             a :class:`boat_gym.baselines.Baseline` (used when ``policy`` is
             ``"model"``).
         seed: episode ``k`` is reset with ``seed + k``.
-        n_envs: boats stepped together (for speed; a figure may move within its
-            noise).
+        n_envs: boats stepped together (for speed only: episode k is the
+            same episode whatever the batch).
         env_id, env_kwargs: default to the model's ``config.yaml`` (for a
             baseline: its first task, the env defaults); ``env_kwargs``
             given here replace the config's entirely.
@@ -435,7 +435,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--n-envs",
         type=int,
         default=16,
-        help="boats stepped together (for speed; a figure may move within its noise)",
+        help="boats stepped together (for speed only: episode k is the same whatever the batch)",
     )
     ap.add_argument(
         "--env",

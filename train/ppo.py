@@ -203,8 +203,8 @@ def train(
             episodes; 0 skips the evaluation and the trajectory plot).
         eval_seed: episode k of the evaluation is reset with ``eval_seed + k``
             (default :data:`train.evaluate.EVAL_SEED`).
-        eval_n_envs: boats evaluated together (for speed; a figure may move
-            within its noise).
+        eval_n_envs: boats evaluated together (for speed only: episode k is
+            the same episode whatever the batch).
         baseline: evaluate the task's baseline over the same seeds too.
         plots: draw ``learning_curve.png`` and ``trajectories.png``.
     """
@@ -431,7 +431,7 @@ def main(argv: list[str] | None = None) -> Path:
         "--eval-n-envs",
         type=int,
         default=32,
-        help="boats evaluated together (for speed; a figure may move within its noise)",
+        help="boats evaluated together (for speed only: episode k is the same whatever the batch)",
     )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"
