@@ -390,7 +390,8 @@ def test_seakeeping_v1_speed_error_cost():
     Its course term is the kernel minus 0.5 |e_c|."""
     kw = dict(sea_state=0, wake=False, speed=(5.0, 5.0), initial_heading_error=0.0)
     out = {}
-    for env_id, cost in (("boat_gym/Seakeeping-v0", 0.0), ("boat_gym/Seakeeping-v1", 0.25)):
+    costs = (("boat_gym/Seakeeping-v0", 0.0, 0.0), ("boat_gym/Seakeeping-v1", 0.25, 0.5))
+    for env_id, cost, ccost in costs:
         env = make(env_id, **kw)
         assert env.unwrapped.spec_cfg.task.speed_error_cost == cost
         env.reset(seed=0)
@@ -399,7 +400,7 @@ def test_seakeeping_v1_speed_error_cost():
         e = info["speed_error"]
         assert 1.5 < e < 5.0
         assert info["reward_speed"] == pytest.approx(math.exp(-(e**2)) - cost * abs(e), abs=1e-6)
-        ec, ccost = info["course_error"], 2.0 * cost
+        ec = info["course_error"]
         assert env.unwrapped.spec_cfg.task.course_error_cost == ccost
         assert info["reward_course"] == pytest.approx(
             math.exp(-((ec / 0.3) ** 2)) - ccost * abs(ec), abs=1e-6

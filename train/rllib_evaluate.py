@@ -163,7 +163,7 @@ def main(argv: list[str] | None = None) -> dict:
         "--n-envs",
         type=int,
         default=32,
-        help="boats stepped together (for speed; a figure may move within its noise)",
+        help="boats stepped together (for speed only: episode k of a single-boat task is the same whatever the batch)",
     )
     ap.add_argument("--output", default=None, help="write the JSON report to this path")
     ap.add_argument("--video", default=None, help="also write a video of one episode (mp4 / gif)")

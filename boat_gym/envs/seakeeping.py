@@ -13,7 +13,7 @@ from boat_gym.envs.env import BoatEnv
 from boat_gym.envs.geometry import euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.randomize import document_reset_options
-from boat_gym.envs.task import Task
+from boat_gym.envs.task import Task, kernel_reward
 from boat_gym.envs.vector import BoatVectorEnv
 
 __all__ = [
@@ -170,12 +170,10 @@ class SeakeepingTask(Task):
         self._measure(world)
         roll = euler_from_quat(world.orientation())[:, 0]
         g = world.physics.gravity
-        course = c.course_weight * np.exp(
-            -((self.course_error / c.course_scale) ** 2)
-        ) - c.course_error_cost * np.abs(self.course_error)
-        speed = c.speed_weight * np.exp(
-            -((self.speed_error / c.speed_scale) ** 2)
-        ) - c.speed_error_cost * np.abs(self.speed_error)
+        course = kernel_reward(
+            self.course_error, c.course_weight, c.course_scale, c.course_error_cost
+        )
+        speed = kernel_reward(self.speed_error, c.speed_weight, c.speed_scale, c.speed_error_cost)
         slamming = -c.slamming_weight * self.slamming
         vacc = -c.vertical_accel_weight * (self.vertical_accel / g) ** 2
         roll_t = -c.roll_weight * roll**2

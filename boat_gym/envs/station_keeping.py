@@ -12,7 +12,7 @@ from boat_gym.envs.env import BoatEnv
 from boat_gym.envs.geometry import body_frame, euler_from_quat
 from boat_gym.envs.path_follow import wrap_angle
 from boat_gym.envs.randomize import document_reset_options
-from boat_gym.envs.task import Task
+from boat_gym.envs.task import Task, kernel_reward
 from boat_gym.envs.vector import BoatVectorEnv
 
 __all__ = [
@@ -152,8 +152,8 @@ class StationKeepingTask(Task):
         c = self.config
         self.update_motion(world)
         self._errors(world)
-        position = c.position_weight * np.exp(-((self.distance / c.position_scale) ** 2))
-        heading = c.heading_weight * np.exp(-((self.heading_error / c.heading_scale) ** 2))
+        position = kernel_reward(self.distance, c.position_weight, c.position_scale)
+        heading = kernel_reward(self.heading_error, c.heading_weight, c.heading_scale)
         effort = -c.effort_cost * np.sum(np.asarray(actions) ** 2, axis=1)
         inside = (self.distance <= c.station_radius) & (
             np.abs(self.heading_error) <= c.heading_tolerance

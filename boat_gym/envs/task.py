@@ -15,9 +15,17 @@ from boat_gym.config import PhysicsConfig
 from boat_gym.envs.geometry import body_frame, euler_from_quat
 from boat_gym.world import World
 
-__all__ = ["REASONS", "Task"]
+__all__ = ["REASONS", "Task", "kernel_reward"]
 
 REASONS = ("", "success", "capsized", "out_of_area", "physics_error", "path_end")
+
+
+def kernel_reward(error, weight: float, scale: float, linear_cost: float = 0.0) -> np.ndarray:
+    """A task's reward for holding an error near zero, per boat:
+    ``weight exp(-(error / scale)^2) - linear_cost |error|``. The kernel is
+    flat a few ``scale`` from zero; ``linear_cost`` keeps a slope there."""
+    reward = weight * np.exp(-((np.asarray(error) / scale) ** 2))
+    return reward - linear_cost * np.abs(error) if linear_cost else reward
 
 
 class Task:
