@@ -71,8 +71,8 @@ def calm_loads(world, pose: np.ndarray) -> np.ndarray:
     world.set_state(np.arange(B), pos, pose_quaternion(pose[:, 1], pose[:, 2]), evaluate=False)
     world._evaluate(calm=True)
     o = world._out_np
-    weight = world.bp_np[:, F.BP_MASS] * world.physics.gravity
-    return np.stack([o[:, F.O_BUOY + 2] - weight, o[:, F.O_TORQUE], o[:, F.O_TORQUE + 1]], axis=1)
+    weight = world.bp_np[:, F.BP.MASS] * world.physics.gravity
+    return np.stack([o[:, F.OUT.BUOY + 2] - weight, o[:, F.OUT.TORQUE], o[:, F.OUT.TORQUE + 1]], axis=1)
 
 
 def _jacobian(world, pose: np.ndarray, steps: np.ndarray) -> np.ndarray:
@@ -99,7 +99,7 @@ def equilibrium_pose(world, z0=None, iterations: int = 20) -> np.ndarray:
     after ``iterations``."""
     B = world.num_boats
     steps, length = _scales(world)
-    mg = world.bp_np[:, F.BP_MASS] * world.physics.gravity
+    mg = world.bp_np[:, F.BP.MASS] * world.physics.gravity
     tol = np.stack([1e-6 * mg, 1e-6 * mg * length, 1e-6 * mg * length], axis=1)
     pose = np.zeros((B, 3))
     with _Saved(world):
@@ -125,7 +125,7 @@ def metacentric_heights(world, pose: np.ndarray | None = None) -> np.ndarray:
     steps, _ = _scales(world)
     with _Saved(world):
         stiff = -_jacobian(world, pose, steps)
-    mg = world.bp_np[:, F.BP_MASS] * world.physics.gravity
+    mg = world.bp_np[:, F.BP.MASS] * world.physics.gravity
     gm = np.zeros((world.num_boats, 2))
     for col, k in enumerate((1, 2)):
         c = stiff[:, k, k] - stiff[:, k, 0] * stiff[:, 0, k] / stiff[:, 0, 0]

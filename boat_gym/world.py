@@ -51,16 +51,7 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
 
 
 STATE_SIZE = 13
-FORCE_NAMES = (
-    "buoyancy",
-    "viscous",
-    "pressure",
-    "slamming",
-    "thrust",
-    "gravity",
-    "crossflow",
-    "transom",
-)
+FORCE_NAMES = F.FORCE_NAMES
 
 
 def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
@@ -169,19 +160,19 @@ class World:
         self.faces.from_numpy(pf.astype(np.int32))
         self._reach = max(self.hull.reach, float(np.linalg.norm(pv, axis=1).max()))  # m
         self.state = backend.ndarray(real, (B, STATE_SIZE))
-        self.bp = backend.ndarray(real, (B, F.NBP))
-        self.cfg = backend.ndarray(real, (F.NCFG,))
+        self.bp = backend.ndarray(real, (B, F.BP.size))
+        self.cfg = backend.ndarray(real, (F.CFG.size,))
         self.scratch = backend.ndarray(real, (B, V, 4))
         self.tribuf = backend.ndarray(real, (B, 2, T, 4))
         self.sub = backend.ndarray(real, (B, 2 * T, F.SUB_W))
         self.nsub = backend.ndarray(ti.i32, (B,))
-        self.out = backend.ndarray(real, (B, F.NOUT))
+        self.out = backend.ndarray(real, (B, F.OUT.size))
         # the surface under each hull, sampled once per control step (hull.window)
         self.win = backend.ndarray(real, (B, SW.WINDOW_NODES, SW.WINDOW_NODES, 2))
-        self.winmeta = backend.ndarray(real, (B, SW.WM_SIZE))
+        self.winmeta = backend.ndarray(real, (B, SW.WINMETA.size))
         self._physics_step = Launcher(F.physics_step)
         npr = backend.real_np()
-        self._host = np.zeros((B, STATE_SIZE + F.NOUT), dtype=npr)  # filled by the kernel
+        self._host = np.zeros((B, STATE_SIZE + F.OUT.size), dtype=npr)  # filled by the kernel
         self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
         for arr in (
             self.state,
@@ -200,14 +191,14 @@ class World:
         self._calm = Water(B)  # flat water for hydrostatic queries
         self._controls_np = np.zeros((B, 2))
         self._write_cfg()
-        self.bp_np = np.zeros((B, F.NBP))
+        self.bp_np = np.zeros((B, F.BP.size))
         self.set_boat_params()
         q0 = np.array([1.0, 0, 0, 0])
         s0 = np.zeros((B, STATE_SIZE))
         s0[:, 3:7] = q0
         self.state.from_numpy(s0.astype(backend.real_np()))
         self._state_np = s0
-        self._out_np = np.zeros((B, F.NOUT))
+        self._out_np = np.zeros((B, F.OUT.size))
         self._rotation_of = None  # the host state :meth:`rotation` was computed from
         self._rotation = None
         self._draft_cache: dict[float, tuple[float, float]] = {}
@@ -226,30 +217,40 @@ class World:
     # ------------------------------------------------------------------ set-up
     def _write_cfg(self) -> None:
         p = self.physics
-        c = np.zeros(F.NCFG)
-        c[F.C_DT] = p.dt
-        c[F.C_RHO] = p.rho
-        c[F.C_G] = p.gravity
-        c[F.C_NU] = p.nu
-        c[F.C_CPD1], c[F.C_CPD2], c[F.C_FP] = p.c_pd1, p.c_pd2, p.f_p
-        c[F.C_CSD1], c[F.C_CSD2], c[F.C_FS] = p.c_sd1, p.c_sd2, p.f_s
-        c[F.C_GMAX], c[F.C_PSLAM] = p.slam_gamma_max, p.slam_power
-        c[F.C_RNMIN] = p.reynolds_min
-        c[F.C_VMAX] = p.max_speed
-        c[F.C_BUOY] = float(p.buoyancy)
-        c[F.C_FULL] = float(p.buoyancy_full_vector)
-        c[F.C_VISC] = float(p.viscous)
-        c[F.C_PRESS] = float(p.pressure_drag)
-        c[F.C_SLAM] = float(p.slamming)
-        c[F.C_SB] = self.hull.area
-        c[F.C_REACH] = self._reach
-        c[F.C_WCELL] = 0.0 if p.surface_window_cell is None else p.surface_window_cell
-        c[F.C_CROSS] = p.crossflow_drag
-        c[F.C_TRANSOM] = p.transom_drag
         if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
-            c[F.C_SLAMT], c[F.C_SLAMA] = p.dt, 1.0
+            slam_t, slam_a = p.dt, 1.0
         else:
-            c[F.C_SLAMT], c[F.C_SLAMA] = p.slam_time, -np.expm1(-p.dt / p.slam_time)
+            slam_t, slam_a = p.slam_time, -np.expm1(-p.dt / p.slam_time)
+        c = F.CFG.pack(
+            {
+                "DT": p.dt,
+                "RHO": p.rho,
+                "G": p.gravity,
+                "NU": p.nu,
+                "CPD1": p.c_pd1,
+                "CPD2": p.c_pd2,
+                "FP": p.f_p,
+                "CSD1": p.c_sd1,
+                "CSD2": p.c_sd2,
+                "FS": p.f_s,
+                "GMAX": p.slam_gamma_max,
+                "PSLAM": p.slam_power,
+                "RNMIN": p.reynolds_min,
+                "VMAX": p.max_speed,
+                "BUOY": float(p.buoyancy),
+                "FULL": float(p.buoyancy_full_vector),
+                "VISC": float(p.viscous),
+                "PRESS": float(p.pressure_drag),
+                "SLAM": float(p.slamming),
+                "SB": self.hull.area,
+                "SLAMT": slam_t,
+                "SLAMA": slam_a,
+                "REACH": self._reach,
+                "WCELL": 0.0 if p.surface_window_cell is None else p.surface_window_cell,
+                "CROSS": p.crossflow_drag,
+                "TRANSOM": p.transom_drag,
+            }
+        )
         self.cfg.from_numpy(c.astype(backend.real_np()))
 
     def set_physics(self, physics: PhysicsConfig) -> None:
@@ -290,26 +291,31 @@ class World:
                 "maps are hull windows sized for the randomisation's com_shift ranges "
                 "(widen randomization.com_shift_x/y/z to allow more)"
             )
-        rows = np.zeros((n, F.NBP))
-        rows[:, F.BP_MASS] = h.mass * ms
+        inertia = np.empty((n, 3, 3))
         for k in range(n):
             m = h.mass * ms[k]
             d = dc[k]
-            inertia = h.inertia * ms[k] + m * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
-            rows[k, F.BP_I : F.BP_I + 9] = inertia.ravel()
-            rows[k, F.BP_IINV : F.BP_IINV + 9] = np.linalg.inv(inertia).ravel()
-        rows[:, F.BP_TP : F.BP_TP + 3] = h.thrust_point
-        rows[:, F.BP_TMAX] = bc.thrust_max * ts
-        rows[:, F.BP_REV] = bc.reverse_fraction
-        rows[:, F.BP_RUD] = bc.rudder_max
-        rows[:, F.BP_CUR : F.BP_CUR + 2] = cu
-        rows[:, F.BP_DCOM : F.BP_DCOM + 3] = dc
+            inertia[k] = h.inertia * ms[k] + m * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+        rows = F.BP.pack(
+            {
+                "MASS": h.mass * ms,
+                "I": inertia.reshape(n, 9),
+                "IINV": np.linalg.inv(inertia).reshape(n, 9),
+                "TP": np.broadcast_to(h.thrust_point, (n, 3)),
+                "TMAX": bc.thrust_max * ts,
+                "REV": np.full(n, bc.reverse_fraction),
+                "RUD": np.full(n, bc.rudder_max),
+                "CUR": cu,
+                "DCOM": dc,
+            },
+            out=np.zeros((n, F.BP.size)),
+        )
         self.bp_np[idx] = rows
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
 
     def boat_mass(self) -> np.ndarray:
         """``(B,)`` mass of each boat, kg (its ``mass_scale`` applied)."""
-        return self.bp_np[:, F.BP_MASS].copy()
+        return self.bp_np[:, F.BP.MASS].copy()
 
     def boat_params(self, boats=None) -> dict[str, np.ndarray]:
         """The per-boat parameters of :meth:`set_boat_params`, by name: ``mass``
@@ -320,11 +326,11 @@ class World:
         bp = self.bp_np[idx]
         tmax = self.boat.thrust_max
         return {
-            "mass": bp[:, F.BP_MASS].copy(),
-            "mass_scale": bp[:, F.BP_MASS] / self.hull.mass,
-            "com_shift": bp[:, F.BP_DCOM : F.BP_DCOM + 3].copy(),
-            "thrust_scale": bp[:, F.BP_TMAX] / tmax if tmax > 0 else np.ones(len(idx)),
-            "current": bp[:, F.BP_CUR : F.BP_CUR + 2].copy(),
+            "mass": bp[:, F.BP.MASS].copy(),
+            "mass_scale": bp[:, F.BP.MASS] / self.hull.mass,
+            "com_shift": bp[:, F.BP.slice("DCOM")].copy(),
+            "thrust_scale": bp[:, F.BP.TMAX] / tmax if tmax > 0 else np.ones(len(idx)),
+            "current": bp[:, F.BP.slice("CUR")].copy(),
         }
 
     def update_boat_params(self, boats=None, **changes) -> None:
@@ -488,7 +494,7 @@ class World:
         def lift(z: float) -> float:
             self.set_state(all_boats, (0.0, 0.0, z), evaluate=False)
             self._evaluate(calm=True)
-            return float(self._out_np[0, F.O_BUOY + 2])
+            return float(self._out_np[0, F.OUT.BUOY + 2])
 
         for _ in range(40):
             mid = 0.5 * (lo + hi)
@@ -562,35 +568,35 @@ class World:
         (zero unless ``PhysicsConfig.transom_drag`` > 0), plus
         ``total`` and ``torque`` (N m, about the centre of mass)."""
         o = self._out_np
-        d = {name: o[:, 3 * i : 3 * i + 3] for i, name in enumerate(FORCE_NAMES)}
-        d["total"] = o[:, F.O_FORCE : F.O_FORCE + 3]
-        d["torque"] = o[:, F.O_TORQUE : F.O_TORQUE + 3]
+        d = {name: o[:, F.OUT.slice(field)] for field, name in F.FORCE_FIELDS.items()}
+        d["total"] = o[:, F.OUT.slice("FORCE")]
+        d["torque"] = o[:, F.OUT.slice("TORQUE")]
         return d
 
     def submerged_volume(self) -> np.ndarray:
         """``(B,)`` submerged volume at the last substep, m^3."""
-        return self._out_np[:, F.D_VOLUME]
+        return self._out_np[:, F.OUT.VOLUME]
 
     def wetted_area(self) -> np.ndarray:
         """``(B,)`` wetted hull area, m^2."""
-        return self._out_np[:, F.D_WETTED]
+        return self._out_np[:, F.OUT.WETTED]
 
     def waterline_length(self) -> np.ndarray:
         """``(B,)`` length of the submerged part along the hull's x axis, m."""
-        return self._out_np[:, F.D_LWL]
+        return self._out_np[:, F.OUT.LWL]
 
     def friction_coefficient(self) -> np.ndarray:
         """``(B,)`` ITTC-1957 C_f used in the last substep."""
-        return self._out_np[:, F.D_CF]
+        return self._out_np[:, F.OUT.CF]
 
     def propeller_submerged(self) -> np.ndarray:
         """``(B,)`` bool: the thrust point was under water in the last substep."""
-        return self._out_np[:, F.D_PROP] > 0.5
+        return self._out_np[:, F.OUT.PROP] > 0.5
 
     def blown_up(self) -> np.ndarray:
         """``(B,)`` bool: the physics produced a non-finite or runaway state;
         the boat is frozen until it is reset."""
-        return self._out_np[:, F.D_STATUS] > 0.5
+        return self._out_np[:, F.OUT.STATUS] > 0.5
 
     def controls_applied(self) -> np.ndarray:
         """``(B, 2)`` throttle and rudder after the slew-rate limits."""
@@ -600,29 +606,29 @@ class World:
         """``(B,)`` kinetic + gravitational + hydrostatic energy, J, in calm
         water at z = 0: ``1/2 m v^2 + 1/2 w.Iw + m g z - rho g int_sub z dV``."""
         s = self._state_np
-        m = self.bp_np[:, F.BP_MASS]
+        m = self.bp_np[:, F.BP.MASS]
         R = self.rotation()
-        inertia = self.bp_np[:, F.BP_I : F.BP_I + 9].reshape(-1, 3, 3)
+        inertia = self.bp_np[:, F.BP.slice("I")].reshape(-1, 3, 3)
         w_body = np.einsum("bji,bj->bi", R, s[:, 10:13])
         ke = 0.5 * m * np.sum(s[:, 7:10] ** 2, axis=1) + 0.5 * np.einsum(
             "bi,bij,bj->b", w_body, inertia, w_body
         )
         g = self.physics.gravity
-        return ke + m * g * s[:, 2] - self.physics.rho * g * self._out_np[:, F.D_HPOT]
+        return ke + m * g * s[:, 2] - self.physics.rho * g * self._out_np[:, F.OUT.HPOT]
 
     def triangle_forces(self) -> np.ndarray:
         """``(B, 2T, 6)`` viscous and pressure-drag force (N, world) on each
         submerged triangle of the last substep (rows past the count are zero)."""
         out = backend.ndarray(backend.real(), (self.num_boats, self.sub.shape[1], 6))
         out.fill(0)
-        cf = np.ascontiguousarray(self._out_np[:, F.D_CF], dtype=backend.real_np())
+        cf = np.ascontiguousarray(self._out_np[:, F.OUT.CF], dtype=backend.real_np())
         F.triangle_forces_kernel(self.sub, self.nsub, self.state, self.bp, self.cfg, cf, out)
         return out.to_numpy().astype(np.float64)
 
     def submerged_triangles(self, boat: int = 0) -> np.ndarray:
         """``(n, 12)`` submerged triangles of one boat at the last substep (see
         :mod:`boat_gym.hull.forces`)."""
-        n = int(self._out_np[boat, F.D_NSUB])
+        n = int(self._out_np[boat, F.OUT.NSUB])
         return self.sub.to_numpy()[boat, :n].astype(np.float64)
 
     def surface_height(self, points) -> np.ndarray:

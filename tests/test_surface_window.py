@@ -90,7 +90,7 @@ def test_window_is_exact_in_calm_water():
     win, direct = _pair(SeaConfig(sea_state=0, wake=False), boats=1)
     a, b = _drive(win, 20), _drive(direct, 20)
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-5)
-    assert win.winmeta.to_numpy()[0, SW.WM_MODE] == SW.MODE_CALM
+    assert win.winmeta.to_numpy()[0, SW.WINMETA.MODE] == SW.MODE_CALM
 
 
 def test_window_covers_the_hull_and_sits_on_the_wake_texels():
@@ -98,8 +98,8 @@ def test_window_covers_the_hull_and_sits_on_the_wake_texels():
     _drive(win, 10)
     meta = win.winmeta.to_numpy()[0]
     wake = win.water.wake.meta.to_numpy()[0]
-    assert meta[SW.WM_MODE] == SW.MODE_WINDOW
-    cell = meta[SW.WM_CELL]
+    assert meta[SW.WINMETA.MODE] == SW.MODE_WINDOW
+    cell = meta[SW.WINMETA.CELL]
     k = wake[2] / cell
     assert cell <= win.physics.surface_window_cell + 1e-6 and abs(k - round(k)) < 1e-4
     # node (0, 0) on a wake texel centre (within float32 rounding)
@@ -108,8 +108,8 @@ def test_window_covers_the_hull_and_sits_on_the_wake_texels():
         assert abs(off - round(off)) < 1e-3
     # every hull point of the last state lies inside the window
     pts = win.position()[0] + win.hull.vertices @ win.rotation()[0].T
-    lo = meta[[SW.WM_OX, SW.WM_OY]]
-    hi = lo + (meta[SW.WM_N] - 1) * cell
+    lo = meta[[SW.WINMETA.OX, SW.WINMETA.OY]]
+    hi = lo + (meta[SW.WINMETA.N] - 1) * cell
     assert np.all(pts[:, :2] > lo) and np.all(pts[:, :2] < hi)
 
 

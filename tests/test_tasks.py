@@ -244,12 +244,12 @@ def test_reset_options_set_boat_parameters(env_id):
     opts = dict(mass_scale=1.2, com_shift=(0.1, -0.05, 0.02), thrust_scale=0.8, current=(0.3, -0.1))
     env.reset(seed=0, options=opts)
     bp = w.bp_np[0]
-    assert bp[F.BP_MASS] == pytest.approx(1.2 * w.hull.mass)
-    np.testing.assert_allclose(bp[F.BP_DCOM : F.BP_DCOM + 3], opts["com_shift"])
-    assert bp[F.BP_TMAX] == pytest.approx(0.8 * w.boat.thrust_max)
-    np.testing.assert_allclose(bp[F.BP_CUR : F.BP_CUR + 2], opts["current"])
+    assert bp[F.BP.MASS] == pytest.approx(1.2 * w.hull.mass)
+    np.testing.assert_allclose(bp[F.BP.slice("DCOM")], opts["com_shift"])
+    assert bp[F.BP.TMAX] == pytest.approx(0.8 * w.boat.thrust_max)
+    np.testing.assert_allclose(bp[F.BP.slice("CUR")], opts["current"])
     env.reset(seed=0)
-    assert env.unwrapped.world.bp_np[0, F.BP_MASS] == pytest.approx(w.hull.mass)
+    assert env.unwrapped.world.bp_np[0, F.BP.MASS] == pytest.approx(w.hull.mass)
     with pytest.raises(ValueError, match="mass_scale"):
         env.reset(options=dict(mass_scale=10.0))
 
@@ -268,10 +268,10 @@ def test_randomization_config_ranges(env_id):
     for s in range(5):
         env.reset(seed=s)
         bp = w.bp_np[0]
-        masses.append(bp[F.BP_MASS] / w.hull.mass)
-        thrusts.append(bp[F.BP_TMAX] / w.boat.thrust_max)
-        shifts.append(bp[F.BP_DCOM])
-        currents.append(np.linalg.norm(bp[F.BP_CUR : F.BP_CUR + 2]))
+        masses.append(bp[F.BP.MASS] / w.hull.mass)
+        thrusts.append(bp[F.BP.TMAX] / w.boat.thrust_max)
+        shifts.append(bp[F.BP.DCOM])
+        currents.append(np.linalg.norm(bp[F.BP.slice("CUR")]))
     assert all(0.8 <= m <= 1.2 for m in masses) and np.ptp(masses) > 0.01
     assert all(0.5 <= t <= 0.7 for t in thrusts) and np.ptp(thrusts) > 0.01
     assert all(-0.1 <= x <= 0.1 for x in shifts) and np.ptp(shifts) > 0.01
@@ -286,7 +286,7 @@ def test_station_keeping_draws_its_current_and_faces_upstream():
     speeds = []
     for s in range(4):
         _, info = env.reset(seed=s)
-        cur = w.bp_np[0, F.BP_CUR : F.BP_CUR + 2]
+        cur = w.bp_np[0, F.BP.slice("CUR")]
         speeds.append(np.linalg.norm(cur))
         upstream = math.atan2(-cur[1], -cur[0])
         off = (info["target_heading"] - upstream + math.pi) % (2 * math.pi) - math.pi
@@ -294,11 +294,11 @@ def test_station_keeping_draws_its_current_and_faces_upstream():
     assert all(0.2 <= v <= 0.6 for v in speeds)
     # the task's current keeps the other randomised parameters
     env.reset(seed=0, options=dict(mass_scale=1.3))
-    assert w.bp_np[0, F.BP_MASS] == pytest.approx(1.3 * w.hull.mass)
-    assert np.linalg.norm(w.bp_np[0, F.BP_CUR : F.BP_CUR + 2]) >= 0.2
+    assert w.bp_np[0, F.BP.MASS] == pytest.approx(1.3 * w.hull.mass)
+    assert np.linalg.norm(w.bp_np[0, F.BP.slice("CUR")]) >= 0.2
     env = make("boat_gym/StationKeeping-v0", current_speed=(0.0, 0.0))
     env.reset(seed=0)
-    assert not np.any(env.unwrapped.world.bp_np[0, F.BP_CUR : F.BP_CUR + 2])
+    assert not np.any(env.unwrapped.world.bp_np[0, F.BP.slice("CUR")])
 
 
 # ---------------------------------------------------------------- task logic

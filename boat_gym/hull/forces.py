@@ -11,8 +11,8 @@ One call of :func:`boat_substep` advances one boat by one physics step:
    storing the submerged triangles, each triangle's submerged area and
    centre velocity (double-buffered), and the slamming force;
 3. buoyancy, viscous (ITTC-1957) and pressure drag on every submerged
-   triangle, its crossflow drag when ``C_CROSS`` > 0 and the transom's form
-   drag in sternway when ``C_TRANSOM`` > 0; engine thrust at the stern,
+   triangle, its crossflow drag when ``CFG.CROSS`` > 0 and the transom's form
+   drag in sternway when ``CFG.TRANSOM`` > 0; engine thrust at the stern,
    gravity at the centre of mass;
 4. semi-implicit Euler integration (:mod:`boat_gym.dynamics`) with a
    blow-up guard.
@@ -20,22 +20,23 @@ One call of :func:`boat_substep` advances one boat by one physics step:
 Array layouts (all float unless noted; B boats, V vertices, T triangles):
 
 - ``state (B, 13)``: see :mod:`boat_gym.world`.
-- ``bp (B, NBP)``: per-boat parameters, indices ``BP_*`` below.
-- ``cfg (NCFG,)``: physics constants, indices ``C_*`` below.
-- ``out (B, NOUT)``: forces averaged over the control step (``O_*`` world
-  (3,) vectors in N, torque in N m about the centre of mass) and diagnostics.
+- ``bp (B, BP.size)``: per-boat parameters, the :class:`~boat_gym.layout.Layout` ``BP`` below.
+- ``cfg (CFG.size,)``: physics constants, the layout ``CFG``.
+- ``out (B, OUT.size)``: forces averaged over the control step (world (3,)
+  vectors in N, torque in N m about the centre of mass) and diagnostics, the
+  layout ``OUT``.
 - ``sub (B, 2T, 12)``, ``scratch (B, V, 4)``.
 - ``tribuf (B, 2, T, 4)``: per hull triangle, double-buffered (this step at
   ``[parity]``, the previous at ``[1 - parity]``): the smoothed swept-volume
   rate (m^3/s), the submerged area A_j (m^2), the speed of the triangle's
   centre through the water |v_j| (m/s) and the slamming rate Gamma_j (m/s^2).
 
-Slamming (spec 3.4 with a physical time scale tau = ``C_SLAMT`` in place of
+Slamming (spec 3.4 with a physical time scale tau = ``CFG.SLAMT`` in place of
 dt, see docs/physics.md): the swept-volume rate V_j = A_j |v_j| is smoothed
-by a first-order filter of time constant tau (``C_SLAMA`` = 1 - exp(-dt/tau),
+by a first-order filter of time constant tau (``CFG.SLAMA`` = 1 - exp(-dt/tau),
 the filter's exact step), Gamma_j = (V_j - Vbar_j) / (S_j tau) is its rate of
-change, F_stop = -m v_j (2 A_j / S_b) / tau. With ``C_SLAMT = dt`` and
-``C_SLAMA = 1`` this is the thesis's one-step form.
+change, F_stop = -m v_j (2 A_j / S_b) / tau. With ``CFG.SLAMT = dt`` and
+``CFG.SLAMA = 1`` this is the thesis's one-step form.
 """
 
 import taichi as ti
@@ -43,64 +44,92 @@ import taichi as ti
 from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
 from boat_gym.hull.immersion import clip_triangle, triangle_h_moment
 from boat_gym.hull.window import fill_window, window_sample
+from boat_gym.layout import Layout
 
-# cfg indices
-(
-    C_DT,
-    C_RHO,
-    C_G,
-    C_NU,
-    C_CPD1,
-    C_CPD2,
-    C_FP,
-    C_CSD1,
-    C_CSD2,
-    C_FS,
-    C_GMAX,
-    C_PSLAM,
-    C_RNMIN,
-    C_VMAX,
-    C_BUOY,
-    C_FULL,
-    C_VISC,
-    C_PRESS,
-    C_SLAM,
-    C_SB,
-    C_SLAMT,
-    C_SLAMA,
-    C_REACH,
-    C_WCELL,
-    C_CROSS,
-    C_TRANSOM,
-) = range(26)
-NCFG = 26
-
-# per-boat parameter indices
-BP_MASS = 0
-BP_I = 1  # 9 entries, row-major, body axes, kg m^2
-BP_IINV = 10  # 9 entries
-BP_TP = 19  # thrust point, body frame, m (3)
-BP_TMAX = 22  # N
-BP_REV = 23  # reverse fraction
-BP_RUD = 24  # rad
-BP_CUR = 25  # current (vx, vy), m/s (2)
-BP_DCOM = 27  # centre-of-mass shift from the mesh's nominal one, body axes, m (3)
-NBP = 32
-
-# output indices: 10 vectors of 3, then scalars
-(O_BUOY, O_VISC, O_PRESS, O_SLAM, O_THRUST, O_GRAV, O_CROSS, O_TRANSOM, O_FORCE, O_TORQUE) = (
-    3 * i for i in range(10)
+#: the physics constants ``cfg (CFG.size,)``, filled by :class:`boat_gym.world.World`
+#: from :class:`boat_gym.config.PhysicsConfig` (0/1 flags switch force terms)
+CFG = Layout(
+    "physics constants",
+    (
+        ("DT", 1, "physics step, s"),
+        ("RHO", 1, "water density, kg/m^3"),
+        ("G", 1, "gravity, m/s^2"),
+        ("NU", 1, "kinematic viscosity, m^2/s"),
+        ("CPD1", 1, "linear pressure-drag coefficient C_PD1, N s/m^3"),
+        ("CPD2", 1, "quadratic pressure-drag coefficient C_PD2, N s^2/m^4"),
+        ("FP", 1, "pressure-drag falloff exponent f_P"),
+        ("CSD1", 1, "linear suction-drag coefficient C_SD1, N s/m^3"),
+        ("CSD2", 1, "quadratic suction-drag coefficient C_SD2, N s^2/m^4"),
+        ("FS", 1, "suction-drag falloff exponent f_S"),
+        ("GMAX", 1, "slamming rate of full force Gamma_max, m/s^2"),
+        ("PSLAM", 1, "slamming ramp exponent p"),
+        ("RNMIN", 1, "Reynolds number floor of the ITTC-1957 line"),
+        ("VMAX", 1, "blow-up guard: largest speed, m/s"),
+        ("BUOY", 1, "buoyancy on (1) or off (0)"),
+        ("FULL", 1, "full pressure-vector buoyancy (1) or vertical only (0)"),
+        ("VISC", 1, "viscous drag on (1) or off (0)"),
+        ("PRESS", 1, "pressure drag on (1) or off (0)"),
+        ("SLAM", 1, "slamming on (1) or off (0)"),
+        ("SB", 1, "hull surface area S_b, m^2"),
+        ("SLAMT", 1, "slamming time scale tau, s"),
+        ("SLAMA", 1, "slamming filter step 1 - exp(-dt / tau)"),
+        ("REACH", 1, "the hull's largest distance from its centre of mass, m"),
+        ("WCELL", 1, "surface-window cell, m (0: sample every vertex directly)"),
+        ("CROSS", 1, "crossflow drag coefficient C_D (0: off)"),
+        ("TRANSOM", 1, "transom form-drag coefficient C_T (0: off)"),
+    ),
 )
-NVEC = 10
-D_VOLUME = 30  # submerged volume, m^3
-D_WETTED = 31  # wetted area, m^2
-D_LWL = 32  # waterline length, m
-D_STATUS = 33  # 0 ok, 1 blow-up (non-finite or too fast)
-D_HPOT = 34  # integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))
-D_PROP = 35  # 1 when the thrust point was under water
-D_CF = 36  # ITTC-1957 C_f used
-D_NSUB = 37  # number of submerged triangles (last substep)
-NOUT = 38
+
+#: per-boat parameters ``bp (B, BP.size)``, body axes
+BP = Layout(
+    "per-boat parameters",
+    (
+        ("MASS", 1, "mass, kg"),
+        ("I", 9, "inertia tensor about the centre of mass, row-major, kg m^2"),
+        ("IINV", 9, "its inverse, 1/(kg m^2)"),
+        ("TP", 3, "thrust point, body frame, m"),
+        ("TMAX", 1, "full-ahead thrust, N"),
+        ("REV", 1, "astern thrust as a fraction of TMAX"),
+        ("RUD", 1, "largest rudder (thrust) angle, rad"),
+        ("CUR", 2, "surface current (vx, vy), world frame, m/s"),
+        ("DCOM", 3, "centre-of-mass shift from the mesh's nominal one, m"),
+    ),
+    size=32,
+)
+
+#: the force terms of ``out`` (world frame, N, averaged over the control
+#: step), each with the name :meth:`boat_gym.world.World.forces` gives it
+FORCE_FIELDS = {
+    "BUOY": "buoyancy",
+    "VISC": "viscous",
+    "PRESS": "pressure",
+    "SLAM": "slamming",
+    "THRUST": "thrust",
+    "GRAV": "gravity",
+    "CROSS": "crossflow",
+    "TRANSOM": "transom",
+}
+FORCE_NAMES = tuple(FORCE_FIELDS.values())
+#: the vectors of ``out`` in order: the force terms, their sum and the torque
+#: about the centre of mass (N m)
+OUT_VECTORS = (*FORCE_FIELDS, "FORCE", "TORQUE")
+NVEC = len(OUT_VECTORS)
+
+#: per-boat outputs ``out (B, OUT.size)``: the force vectors, then diagnostics
+OUT = Layout(
+    "per-boat outputs",
+    tuple((name, 3, f"{name.lower()} vector, world frame") for name in OUT_VECTORS)
+    + (
+        ("VOLUME", 1, "submerged volume, m^3"),
+        ("WETTED", 1, "wetted area, m^2"),
+        ("LWL", 1, "waterline length, m"),
+        ("STATUS", 1, "0 ok, 1 blow-up (non-finite or too fast)"),
+        ("HPOT", 1, "integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))"),
+        ("PROP", 1, "1 when the thrust point was under water"),
+        ("CF", 1, "ITTC-1957 C_f used"),
+        ("NSUB", 1, "number of submerged triangles (last substep)"),
+    ),
+)
 
 #: a triangle belongs to the transom when its outward normal is within
 #: arccos(0.9) = 26 degrees of the hull's aft axis (n . x_b <= -0.9)
@@ -173,16 +202,16 @@ def pressure_drag(
         cos_t = vr.dot(n) / vmag
         if cos_t >= 0.0:
             f = (
-                -(cfg[C_CPD1] * vmag + cfg[C_CPD2] * vmag * vmag)
+                -(cfg[CFG.CPD1] * vmag + cfg[CFG.CPD2] * vmag * vmag)
                 * area
-                * fast_pow(cos_t, cfg[C_FP])
+                * fast_pow(cos_t, cfg[CFG.FP])
                 * n
             )
         else:
             f = (
-                (cfg[C_CSD1] * vmag + cfg[C_CSD2] * vmag * vmag)
+                (cfg[CFG.CSD1] * vmag + cfg[CFG.CSD2] * vmag * vmag)
                 * area
-                * fast_pow(-cos_t, cfg[C_FS])
+                * fast_pow(-cos_t, cfg[CFG.FS])
                 * n
             )
     return f
@@ -248,14 +277,14 @@ def hydrostatic_load(
 
     With ``buoyancy_full_vector`` off only the vertical part of the pressure
     load is kept, for the force and the moment alike (n -> (0, 0, n_z))."""
-    rg = cfg[C_RHO] * cfg[C_G]
+    rg = cfg[CFG.RHO] * cfg[CFG.G]
     pa = rg * ti.max(-ha, 0.0)
     pb = rg * ti.max(-hb, 0.0)
     pc = rg * ti.max(-hc, 0.0)
     ps = pa + pb + pc
     ipr = area / 12.0 * (ps * (ra + rb + rc) + pa * ra + pb * rb + pc * rc)
     nv = n
-    if cfg[C_FULL] <= 0.0:
+    if cfg[CFG.FULL] <= 0.0:
         nv = ti.math.vec3(0.0, 0.0, n[2])
     return -area * ps / 3.0 * nv, -ipr.cross(nv)
 
@@ -286,10 +315,10 @@ def boat_substep(
     integrate_on: ti.i32,
     write_sub: ti.i32,
 ):
-    dt = cfg[C_DT]
-    rho = cfg[C_RHO]
-    g = cfg[C_G]
-    mass = bp[b, BP_MASS]
+    dt = cfg[CFG.DT]
+    rho = cfg[CFG.RHO]
+    g = cfg[CFG.G]
+    mass = bp[b, BP.MASS]
     p = _vec3(state, b, 0)
     q = ti.math.vec4(state[b, 3], state[b, 4], state[b, 5], state[b, 6])
     v = _vec3(state, b, 7)
@@ -297,8 +326,8 @@ def boat_substep(
     R = quat_to_mat(q)
     fwd = ti.math.vec3(R[0, 0], R[1, 0], R[2, 0])
     side = ti.math.vec3(R[0, 1], R[1, 1], R[2, 1])
-    dcom = _vec3(bp, b, BP_DCOM)
-    cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
+    dcom = _vec3(bp, b, BP.DCOM)
+    cur = ti.math.vec3(bp[b, BP.CUR], bp[b, BP.CUR + 1], 0.0)
     wi = amb_index[b]
 
     # 1. vertex heights above the surface
@@ -338,7 +367,7 @@ def boat_substep(
             # dry triangle: nothing submerged; the smoothed swept-volume rate decays
             vbar = 0.0
             if integrate_on != 0:
-                vbar = (1.0 - cfg[C_SLAMA]) * tribuf[b, 1 - parity, j, 0]
+                vbar = (1.0 - cfg[CFG.SLAMA]) * tribuf[b, 1 - parity, j, 0]
             tribuf[b, parity, j, 0] = vbar
             tribuf[b, parity, j, 1] = 0.0
             tribuf[b, parity, j, 2] = 0.0
@@ -389,24 +418,24 @@ def boat_substep(
                 # summed without C_f (it needs the waterline length, known only
                 # after the loop) and scaled once below: the result is the same
                 vr = vel - cur
-                if cfg[C_BUOY] > 0.0:
+                if cfg[CFG.BUOY] > 0.0:
                     fb, tb = hydrostatic_load(a - p, bb - p, c3 - p, ha, hb, hc, area, n, cfg)
                     f_b += fb
                     torque += tb
-                if cfg[C_PRESS] > 0.0:
+                if cfg[CFG.PRESS] > 0.0:
                     fp = pressure_drag(n, vr, area, cfg)
                     f_p += fp
                     # drag loads are not linear over the triangle: centroid rule
                     torque += (c - p).cross(fp)
-                if cfg[C_CROSS] > 0.0:
-                    fc = crossflow_drag(n, vr, area, side, cfg[C_CROSS], rho)
+                if cfg[CFG.CROSS] > 0.0:
+                    fc = crossflow_drag(n, vr, area, side, cfg[CFG.CROSS], rho)
                     f_c += fc
                     torque += (c - p).cross(fc)
-                if cfg[C_TRANSOM] > 0.0:
-                    ftr = transom_drag(n, vr, area, fwd, cfg[C_TRANSOM], rho)
+                if cfg[CFG.TRANSOM] > 0.0:
+                    ftr = transom_drag(n, vr, area, fwd, cfg[CFG.TRANSOM], rho)
                     f_tr += ftr
                     torque += (c - p).cross(ftr)
-                if cfg[C_VISC] > 0.0:
+                if cfg[CFG.VISC] > 0.0:
                     fv = viscous_force(n, vr, area, 1.0, rho)
                     f_vu += fv
                     t_vu += (c - p).cross(fv)
@@ -431,20 +460,20 @@ def boat_substep(
         vbar_prev = tribuf[b, 1 - parity, j, 0]
         gamma = 0.0
         if s_full > 0.0:
-            gamma = (vol_rate - vbar_prev) / (s_full * cfg[C_SLAMT])
+            gamma = (vol_rate - vbar_prev) / (s_full * cfg[CFG.SLAMT])
         vbar = vol_rate
         if integrate_on != 0:
-            vbar = vbar_prev + cfg[C_SLAMA] * (vol_rate - vbar_prev)
+            vbar = vbar_prev + cfg[CFG.SLAMA] * (vol_rate - vbar_prev)
         tribuf[b, parity, j, 0] = vbar
         tribuf[b, parity, j, 1] = a_sub
         tribuf[b, parity, j, 2] = speed_j
         tribuf[b, parity, j, 3] = gamma
-        if cfg[C_SLAM] > 0.0 and integrate_on != 0 and a_sub > 0.0 and speed_j > 1e-6:
+        if cfg[CFG.SLAM] > 0.0 and integrate_on != 0 and a_sub > 0.0 and speed_j > 1e-6:
             cos_t = vj.dot(n) / speed_j
             if cos_t >= 0.0:
-                f_stop = -mass * vj * (2.0 * a_sub / cfg[C_SB]) / cfg[C_SLAMT]
-                ratio = ti.min(ti.max(gamma / cfg[C_GMAX], 0.0), 1.0)
-                fs = fast_pow(ratio, cfg[C_PSLAM]) * cos_t * f_stop
+                f_stop = -mass * vj * (2.0 * a_sub / cfg[CFG.SB]) / cfg[CFG.SLAMT]
+                ratio = ti.min(ti.max(gamma / cfg[CFG.GMAX], 0.0), 1.0)
+                fs = fast_pow(ratio, cfg[CFG.PSLAM]) * cos_t * f_stop
                 f_slam += fs
                 t_slam += (cj - p).cross(fs)
     # guard: the slamming impulse of one step never more than stops the boat
@@ -459,38 +488,38 @@ def boat_substep(
     # 3. skin friction with the ITTC-1957 C_f of this step's waterline length
     l_wl = ti.max(lmax - lmin, 0.0)
     speed = v_rel.norm()
-    cf = ittc1957(speed * l_wl / cfg[C_NU], cfg[C_RNMIN])
+    cf = ittc1957(speed * l_wl / cfg[CFG.NU], cfg[CFG.RNMIN])
     f_v = cf * f_vu
     torque += t_slam + cf * t_vu
 
     # engine thrust at the stern, only while the thrust point is under water
-    tp = R @ (_vec3(bp, b, BP_TP) - dcom) + p
+    tp = R @ (_vec3(bp, b, BP.TP) - dcom) + p
     s_tp = window_sample(b, win, winmeta, amb, patch, wi, wake, wmeta, tp[0], tp[1], tau)
     f_t = ti.math.vec3(0.0)
     prop = 0.0
     if tp[2] <= s_tp[0]:
         prop = 1.0
         thr = controls[b, 0]
-        mag = thr * bp[b, BP_TMAX]
+        mag = thr * bp[b, BP.TMAX]
         if thr < 0.0:
-            mag *= bp[b, BP_REV]
-        delta = controls[b, 1] * bp[b, BP_RUD]
+            mag *= bp[b, BP.REV]
+        delta = controls[b, 1] * bp[b, BP.RUD]
         # positive rudder pushes the stern to starboard: the bow turns to port (+yaw)
         f_t = R @ ti.math.vec3(ti.cos(delta), -ti.sin(delta), 0.0) * mag
         torque += (tp - p).cross(f_t)
     f_g = ti.math.vec3(0.0, 0.0, -mass * g)
     f_tot = f_b + f_v + f_p + f_slam + f_t + f_g
-    if cfg[C_CROSS] > 0.0:
+    if cfg[CFG.CROSS] > 0.0:
         f_tot += f_c
-    if cfg[C_TRANSOM] > 0.0:
+    if cfg[CFG.TRANSOM] > 0.0:
         f_tot += f_tr
 
     # 4. integrate
     if integrate_on != 0:
-        inertia = _mat3(bp, b, BP_I)
-        inertia_inv = _mat3(bp, b, BP_IINV)
+        inertia = _mat3(bp, b, BP.I)
+        inertia_inv = _mat3(bp, b, BP.IINV)
         pn, qn, vn, wn = integrate(p, q, v, w, f_tot, torque, mass, inertia, inertia_inv, dt)
-        if is_finite_state(pn, qn, vn, wn, cfg[C_VMAX]):
+        if is_finite_state(pn, qn, vn, wn, cfg[CFG.VMAX]):
             for e in ti.static(range(3)):
                 state[b, e] = pn[e]
                 state[b, 7 + e] = vn[e]
@@ -498,18 +527,18 @@ def boat_substep(
             for e in ti.static(range(4)):
                 state[b, 3 + e] = qn[e]
         else:
-            out[b, D_STATUS] = 1.0
+            out[b, OUT.STATUS] = 1.0
 
     vecs = ti.Matrix.rows([f_b, f_v, f_p, f_slam, f_t, f_g, f_c, f_tr, f_tot, torque])
     for r, e in ti.static(ti.ndrange(NVEC, 3)):
         out[b, 3 * r + e] += weight * vecs[r, e]
-    out[b, D_VOLUME] = volume
-    out[b, D_WETTED] = wetted
-    out[b, D_LWL] = l_wl
-    out[b, D_HPOT] = hpot
-    out[b, D_PROP] = prop
-    out[b, D_CF] = cf
-    out[b, D_NSUB] = ti.cast(ns, float)
+    out[b, OUT.VOLUME] = volume
+    out[b, OUT.WETTED] = wetted
+    out[b, OUT.LWL] = l_wl
+    out[b, OUT.HPOT] = hpot
+    out[b, OUT.PROP] = prop
+    out[b, OUT.CF] = cf
+    out[b, OUT.NSUB] = ti.cast(ns, float)
 
 
 @ti.kernel
@@ -545,27 +574,27 @@ def physics_step(
     thread, so one launch does the whole control step. A boat whose status
     is non-zero (blown up) is left untouched until it is reset, and so is a
     boat whose ``mask`` entry is 0. ``controls``
-    and ``host`` may be numpy arrays: ``host (B, 13 + NOUT)`` receives the
+    and ``host`` may be numpy arrays: ``host (B, 13 + OUT.size)`` receives the
     state and the output rows (the one host copy per step).
 
     The surface under each boat is sampled first, once for the whole step,
     into its window (:mod:`boat_gym.hull.window`); the substeps read it.
     One parallel loop over the boats: a second one (over the window nodes)
     would cost a thread-pool dispatch more than its work at small B."""
-    horizon = substeps * cfg[C_DT]
+    horizon = substeps * cfg[CFG.DT]
     for b in range(state.shape[0]):
-        if mask[b] != 0 and out[b, D_STATUS] == 0.0:
+        if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
             # the hull's reach from the (possibly shifted) centre of mass
-            reach = cfg[C_REACH] + _vec3(bp, b, BP_DCOM).norm()
+            reach = cfg[CFG.REACH] + _vec3(bp, b, BP.DCOM).norm()
             fill_window(
                 b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
-                reach, cfg[C_WCELL], horizon, tau0,
+                reach, cfg[CFG.WCELL], horizon, tau0,
             )  # fmt: skip
             for e in range(3 * NVEC):
                 out[b, e] = 0.0
             weight = 1.0 / substeps
             for s in range(substeps):
-                if out[b, D_STATUS] == 0.0:
+                if out[b, OUT.STATUS] == 0.0:
                     boat_substep(
                         b,
                         state,
@@ -586,15 +615,15 @@ def physics_step(
                         sub,
                         out,
                         (parity0 + s) % 2,
-                        tau0 + s * cfg[C_DT],
+                        tau0 + s * cfg[CFG.DT],
                         weight,
                         integrate_on,
                         ti.cast(s == substeps - 1, ti.i32),
                     )
-        nsub[b] = ti.cast(out[b, D_NSUB], ti.i32)
+        nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
         for e in range(13):
             host[b, e] = state[b, e]
-        for e in range(NOUT):
+        for e in range(OUT.size):
             host[b, 13 + e] = out[b, e]
 
 
@@ -640,9 +669,9 @@ def triangle_forces_kernel(
     for b, k in ti.ndrange(sub.shape[0], sub.shape[1]):
         if k < nsub[b]:
             n = ti.math.vec3(sub[b, k, 3], sub[b, k, 4], sub[b, k, 5])
-            cur = ti.math.vec3(bp[b, BP_CUR], bp[b, BP_CUR + 1], 0.0)
+            cur = ti.math.vec3(bp[b, BP.CUR], bp[b, BP.CUR + 1], 0.0)
             vr = ti.math.vec3(sub[b, k, 7], sub[b, k, 8], sub[b, k, 9]) - cur
-            fv = viscous_force(n, vr, sub[b, k, 6], cf[b], cfg[C_RHO])
+            fv = viscous_force(n, vr, sub[b, k, 6], cf[b], cfg[CFG.RHO])
             fp = pressure_drag(n, vr, sub[b, k, 6], cfg)
             for e in ti.static(range(3)):
                 out[b, k, e] = fv[e]

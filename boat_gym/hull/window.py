@@ -21,7 +21,7 @@ texel size divided by a whole number, on the wake's texel centres, so that
 the wake part (bilinear in its texels) is reproduced exactly. A point
 outside the window (a boat faster than its bound) is sampled directly.
 
-``winmeta (B, WM_SIZE)`` per boat: origin x, y (m, node (0, 0)), cell (m),
+``winmeta (B, WINMETA.size)`` per boat: origin x, y (m, node (0, 0)), cell (m),
 nodes per side, mode (``MODE_DIRECT`` sample every point directly,
 ``MODE_CALM`` flat calm water z = 0, ``MODE_WINDOW``), reference time (s).
 ``win (B, G, G, 2)``: per node (height z in m, dh/dt in m/s).
@@ -29,10 +29,23 @@ nodes per side, mode (``MODE_DIRECT`` sample every point directly,
 
 import taichi as ti
 
-from boat_gym.water.surface import _wake_channel, ambient_sample, surface_sample
+from boat_gym.layout import Layout
+from boat_gym.water.surface import WAKE_META, _wake_channel, ambient_sample, surface_sample
 
-WM_OX, WM_OY, WM_CELL, WM_N, WM_MODE, WM_TAU = range(6)
-WM_SIZE = 8
+#: a boat's window layout row ``winmeta (B, WINMETA.size)``; the first four
+#: fields are :func:`window_layout`'s vec4, in its order
+WINMETA = Layout(
+    "surface window layout",
+    (
+        ("OX", 1, "world x of node (0, 0), m"),
+        ("OY", 1, "world y of node (0, 0), m"),
+        ("CELL", 1, "node spacing, m"),
+        ("N", 1, "nodes per side"),
+        ("MODE", 1, "MODE_DIRECT, MODE_CALM or MODE_WINDOW"),
+        ("TAU", 1, "reference time of the samples, s"),
+    ),
+    size=8,
+)
 MODE_DIRECT, MODE_CALM, MODE_WINDOW = 0, 1, 2
 
 #: window nodes per side (the largest window; a boat needs about
@@ -63,9 +76,9 @@ def window_layout(
     cell = cell_max
     if patch > 0.0:
         cell = ti.min(cell, 0.5 * patch / amb_n)
-    wake_on = wmeta[b, 3] > 0.0
+    wake_on = wmeta[b, WAKE_META.ACTIVE] > 0.0
     if wake_on:
-        wc = wmeta[b, 2]
+        wc = wmeta[b, WAKE_META.CELL]
         k = ti.max(ti.ceil(wc / cell - 1e-4), 1.0)
         cell = wc / k
     # centre on the mid-step position; half-width: reach, half the distance
@@ -79,8 +92,8 @@ def window_layout(
     oy = cy - 0.5 * (n - 1) * cell
     if wake_on:
         # snap node (0, 0) onto a wake texel centre
-        ax = wmeta[b, 0] + 0.5 * wmeta[b, 2]
-        ay = wmeta[b, 1] + 0.5 * wmeta[b, 2]
+        ax = wmeta[b, WAKE_META.OX] + 0.5 * wmeta[b, WAKE_META.CELL]
+        ay = wmeta[b, WAKE_META.OY] + 0.5 * wmeta[b, WAKE_META.CELL]
         ox = ax + ti.floor((ox - ax) / cell) * cell
         oy = ay + ti.floor((oy - ay) / cell) * cell
     return ti.math.vec4(ox, oy, cell, ti.cast(n, float))
@@ -94,11 +107,11 @@ def _node_wake(wake: ti.template(), wmeta: ti.template(), b: ti.i32, x: float, y
     zero), so the window's interpolation reproduces the wake wherever the
     direct sample reads the map."""
     dz = 0.0
-    if wmeta[b, 3] > 0.0:
+    if wmeta[b, WAKE_META.ACTIVE] > 0.0:
         m = wake.shape[1]
-        cell = wmeta[b, 2]
-        u = (x - wmeta[b, 0]) / cell - 0.5
-        v = (y - wmeta[b, 1]) / cell - 0.5
+        cell = wmeta[b, WAKE_META.CELL]
+        u = (x - wmeta[b, WAKE_META.OX]) / cell - 0.5
+        v = (y - wmeta[b, WAKE_META.OY]) / cell - 0.5
         eps = 1e-3
         if u >= -eps and v >= -eps and u <= m - 1 + eps and v <= m - 1 + eps:
             i0 = ti.min(ti.max(ti.cast(ti.floor(u), ti.i32), 0), m - 2)
@@ -131,15 +144,15 @@ def fill_window(
     mode = MODE_DIRECT
     lay = ti.math.vec4(0.0)
     if cell_max > 0.0:
-        if patch <= 0.0 and wmeta[b, 3] <= 0.0:
+        if patch <= 0.0 and wmeta[b, WAKE_META.ACTIVE] <= 0.0:
             mode = MODE_CALM
         else:
             mode = MODE_WINDOW
             lay = window_layout(b, state, wmeta, patch, amb.shape[1], reach, cell_max, horizon, g)
     for e in ti.static(range(4)):
         winmeta[b, e] = lay[e]
-    winmeta[b, WM_MODE] = ti.cast(mode, float)
-    winmeta[b, WM_TAU] = tau_ref
+    winmeta[b, WINMETA.MODE] = ti.cast(mode, float)
+    winmeta[b, WINMETA.TAU] = tau_ref
     if mode == MODE_WINDOW:
         n = ti.cast(lay[3], ti.i32)
         w = amb_index[b]
@@ -170,13 +183,13 @@ def window_sample(
     tau s after the maps' reference time: from the window where it covers
     (x, y), else sampled directly (:func:`surface_sample`)."""
     r = ti.math.vec2(0.0)
-    mode = ti.cast(winmeta[b, WM_MODE], ti.i32)
+    mode = ti.cast(winmeta[b, WINMETA.MODE], ti.i32)
     direct = mode == MODE_DIRECT
     if mode == MODE_WINDOW:
-        cell = winmeta[b, WM_CELL]
-        top = winmeta[b, WM_N] - 1.0
-        u = (x - winmeta[b, WM_OX]) / cell
-        v = (y - winmeta[b, WM_OY]) / cell
+        cell = winmeta[b, WINMETA.CELL]
+        top = winmeta[b, WINMETA.N] - 1.0
+        u = (x - winmeta[b, WINMETA.OX]) / cell
+        v = (y - winmeta[b, WINMETA.OY]) / cell
         if u >= 0.0 and v >= 0.0 and u < top and v < top:
             i0 = ti.cast(ti.floor(u), ti.i32)
             j0 = ti.cast(ti.floor(v), ti.i32)
@@ -186,7 +199,7 @@ def window_sample(
                 r[c] = (win[b, i0, j0, c] * (1.0 - au) + win[b, i0 + 1, j0, c] * au) * (
                     1.0 - av
                 ) + (win[b, i0, j0 + 1, c] * (1.0 - au) + win[b, i0 + 1, j0 + 1, c] * au) * av
-            r[0] += (tau - winmeta[b, WM_TAU]) * r[1]
+            r[0] += (tau - winmeta[b, WINMETA.TAU]) * r[1]
         else:
             direct = True
     if direct:

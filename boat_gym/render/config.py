@@ -1,5 +1,5 @@
 """Look and cost of the renderer: :class:`RenderConfig`, and the scene
-header (the ``S_*`` slots of :mod:`boat_gym.render.shading`) it fills."""
+header (the fields of :data:`boat_gym.render.shading.SCENE`) it fills."""
 
 from __future__ import annotations
 
@@ -286,44 +286,44 @@ def static_header(cfg: RenderConfig) -> np.ndarray:
     """The part of a frame's scene header that only the config sets (look,
     colours, sun); :func:`frame_headers` adds the camera and the station."""
     h = np.zeros(K.HEADER, dtype=np.float64)
-    h[K.S_FAR] = cfg.far
-    h[K.S_SUN : K.S_SUN + 3] = cfg.sun_direction
+    h[K.SCENE.FAR] = cfg.far
+    h[K.SCENE.SUN : K.SCENE.SUN + 3] = cfg.sun_direction
     for off, name in (
-        (K.S_ZENITH, "sky_zenith"),
-        (K.S_HORIZON, "sky_horizon"),
-        (K.S_SUNCOL, "sun_color"),
-        (K.S_DEEP, "water_deep"),
-        (K.S_SCATTER, "water_scatter"),
-        (K.S_FOAMCOL, "foam_color"),
-        (K.S_PATHCOL, "path_color"),
-        (K.S_STATIONCOL, "station_color"),
-        (K.S_WPACTIVE, "waypoint_active"),
-        (K.S_WPPENDING, "waypoint_pending"),
-        (K.S_WPDONE, "waypoint_reached"),
-        (K.S_UWTINT, "underwater_tint"),
+        (K.SCENE.ZENITH, "sky_zenith"),
+        (K.SCENE.HORIZON, "sky_horizon"),
+        (K.SCENE.SUNCOL, "sun_color"),
+        (K.SCENE.DEEP, "water_deep"),
+        (K.SCENE.SCATTER, "water_scatter"),
+        (K.SCENE.FOAMCOL, "foam_color"),
+        (K.SCENE.PATHCOL, "path_color"),
+        (K.SCENE.STATIONCOL, "station_color"),
+        (K.SCENE.WPACTIVE, "waypoint_active"),
+        (K.SCENE.WPPENDING, "waypoint_pending"),
+        (K.SCENE.WPDONE, "waypoint_reached"),
+        (K.SCENE.UWTINT, "underwater_tint"),
     ):
         h[off : off + 3] = getattr(cfg, name)
-    h[K.S_F0], h[K.S_FOG] = cfg.fresnel_f0, cfg.fog_density
-    h[K.S_ROUGH], h[K.S_SPEC], h[K.S_SPECMAX] = cfg.sun_roughness, cfg.spec_strength, cfg.spec_max
-    h[K.S_SHOULDER] = cfg.tone_shoulder
-    h[K.S_WCAP0], h[K.S_WCAP1] = -1e6, -2e6  # no whitecaps (see FoamStore.whitecap_ramp)
-    h[K.S_WAKEGAIN], h[K.S_WAKECREST] = cfg.wake_relief, cfg.wake_crest_gain
-    h[K.S_HULLSPEC], h[K.S_HULLSHINE] = cfg.hull_specular, cfg.hull_shininess
-    h[K.S_DECKCOL : K.S_DECKCOL + 3] = cfg.deck_color
-    h[K.S_BOTTOMCOL : K.S_BOTTOMCOL + 3] = cfg.bottom_color
-    h[K.S_WETBAND], h[K.S_WETDARK] = cfg.wet_band, cfg.wet_darkening
-    h[K.S_WLWIDTH] = cfg.waterline_width
-    h[K.S_FOAMCELL], h[K.S_WASH] = cfg.foam_map_cell, cfg.prop_wash
-    h[K.S_FOAMRATE], h[K.S_FOAMDECAY] = cfg.foam_rate, cfg.foam_decay
-    h[K.S_FOAMSRC0], h[K.S_FOAMSRC1] = cfg.foam_source_start, cfg.foam_source_full
+    h[K.SCENE.F0], h[K.SCENE.FOG] = cfg.fresnel_f0, cfg.fog_density
+    h[K.SCENE.ROUGH], h[K.SCENE.SPEC], h[K.SCENE.SPECMAX] = cfg.sun_roughness, cfg.spec_strength, cfg.spec_max
+    h[K.SCENE.SHOULDER] = cfg.tone_shoulder
+    h[K.SCENE.WCAP0], h[K.SCENE.WCAP1] = -1e6, -2e6  # no whitecaps (see FoamStore.whitecap_ramp)
+    h[K.SCENE.WAKEGAIN], h[K.SCENE.WAKECREST] = cfg.wake_relief, cfg.wake_crest_gain
+    h[K.SCENE.HULLSPEC], h[K.SCENE.HULLSHINE] = cfg.hull_specular, cfg.hull_shininess
+    h[K.SCENE.DECKCOL : K.SCENE.DECKCOL + 3] = cfg.deck_color
+    h[K.SCENE.BOTTOMCOL : K.SCENE.BOTTOMCOL + 3] = cfg.bottom_color
+    h[K.SCENE.WETBAND], h[K.SCENE.WETDARK] = cfg.wet_band, cfg.wet_darkening
+    h[K.SCENE.WLWIDTH] = cfg.waterline_width
+    h[K.SCENE.FOAMCELL], h[K.SCENE.WASH] = cfg.foam_map_cell, cfg.prop_wash
+    h[K.SCENE.FOAMRATE], h[K.SCENE.FOAMDECAY] = cfg.foam_rate, cfg.foam_decay
+    h[K.SCENE.FOAMSRC0], h[K.SCENE.FOAMSRC1] = cfg.foam_source_start, cfg.foam_source_full
     cols = np.asarray(cfg.hull_colors, dtype=np.float64)
-    h[K.S_NCOL] = len(cols)
-    h[K.S_PALETTE : K.S_PALETTE + cols.size] = cols.ravel()
-    h[K.S_ABSORB], h[K.S_AMBIENT] = cfg.absorption, cfg.ambient_light
-    h[K.S_CREST] = cfg.crest_gain
-    h[K.S_LINEW], h[K.S_POLER] = cfg.line_width, cfg.pole_radius
-    h[K.S_POLEH], h[K.S_BUOYR] = cfg.pole_height, cfg.buoy_radius
-    h[K.S_FOAMFREQ] = cfg.foam_frequency
+    h[K.SCENE.NCOL] = len(cols)
+    h[K.SCENE.PALETTE : K.SCENE.PALETTE + cols.size] = cols.ravel()
+    h[K.SCENE.ABSORB], h[K.SCENE.AMBIENT] = cfg.absorption, cfg.ambient_light
+    h[K.SCENE.CREST] = cfg.crest_gain
+    h[K.SCENE.LINEW], h[K.SCENE.POLER] = cfg.line_width, cfg.pole_radius
+    h[K.SCENE.POLEH], h[K.SCENE.BUOYR] = cfg.pole_height, cfg.buoy_radius
+    h[K.SCENE.FOAMFREQ] = cfg.foam_frequency
     return h
 
 
@@ -337,13 +337,13 @@ def frame_headers(
     n = len(frames["eye"])
     h = np.repeat(base[None, :], n, axis=0)
     tany = math.tan(math.radians(fov) / 2.0)
-    h[:, K.S_EYE : K.S_EYE + 3] = frames["eye"]
-    h[:, K.S_FWD : K.S_FWD + 3] = frames["forward"]
-    h[:, K.S_RIGHT : K.S_RIGHT + 3] = frames["right"]
-    h[:, K.S_UP : K.S_UP + 3] = frames["up"]
-    h[:, K.S_TANX], h[:, K.S_TANY] = tany * width / height, tany
-    h[:, K.S_NEAR] = near
-    h[:, K.S_PIXANG] = 2.0 * tany / height
+    h[:, K.SCENE.EYE : K.SCENE.EYE + 3] = frames["eye"]
+    h[:, K.SCENE.FWD : K.SCENE.FWD + 3] = frames["forward"]
+    h[:, K.SCENE.RIGHT : K.SCENE.RIGHT + 3] = frames["right"]
+    h[:, K.SCENE.UP : K.SCENE.UP + 3] = frames["up"]
+    h[:, K.SCENE.TANX], h[:, K.SCENE.TANY] = tany * width / height, tany
+    h[:, K.SCENE.NEAR] = near
+    h[:, K.SCENE.PIXANG] = 2.0 * tany / height
     return h
 
 
@@ -358,5 +358,5 @@ def scene_header(cfg: RenderConfig, frame, width: int, height: int, station) -> 
     }
     h = frame_headers(static_header(cfg), poses, frame.fov, frame.near, width, height)[0]
     if station is not None:
-        h[K.S_STATION : K.S_STATION + 3] = station
+        h[K.SCENE.STATION : K.SCENE.STATION + 3] = station
     return h

@@ -35,7 +35,7 @@ whitecap cover from the grid's own Jacobian (displaced over undisplaced
 cell area) and foam without its texture.
 
 Everything a frame needs besides the maps travels in its row of the float
-``scene`` array (frames x L; layout: the ``S_*`` offsets of
+``scene`` array (frames x L; layout: :data:`~boat_gym.render.shading.SCENE` of
 :mod:`boat_gym.render.shading`, then per visible boat 9 floats
 ``[px, py, pz, qw, qx, qy, qz, boat_index, throttle]``, then 8 per waypoint
 ``[x, y, z, status, i0, i1, j0, j1]`` with status 0 pending / 1 active /
@@ -49,56 +49,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     HEADER,
     INF,
     POSE_STRIDE,
-    S_ABSORB,
-    S_AMBIENT,
-    S_BOTTOMCOL,
-    S_CREST,
-    S_DECKCOL,
-    S_DEEP,
-    S_EYE,
-    S_F0,
-    S_FAR,
-    S_FDT,
-    S_FOAMCELL,
-    S_FOAMCOL,
-    S_FOAMFREQ,
-    S_FOAMORIG,
-    S_FOAMRATE,
-    S_FOAMSCALE,
-    S_FOAMSRC0,
-    S_FOAMSRC1,
-    S_FOG,
-    S_FRECT,
-    S_FSLOT,
-    S_FWD,
-    S_HASSTATION,
-    S_HORIZON,
-    S_LINEW,
-    S_NB,
-    S_NCOL,
-    S_NEAR,
-    S_NPATH,
-    S_NWP,
-    S_PALETTE,
-    S_PATHCOL,
-    S_PIXANG,
-    S_RIGHT,
-    S_SCATTER,
-    S_STATION,
-    S_STATIONCOL,
-    S_STERNX,
-    S_SUN,
-    S_SUNCOL,
-    S_TANX,
-    S_TANY,
-    S_UP,
-    S_UWTINT,
-    S_WAKECREST,
-    S_WAKEGAIN,
-    S_WASH,
-    S_WCAP0,
-    S_WCAP1,
-    S_WORLD,
+    SCENE,
     TRI_BOTTOM,
     TRI_DECK,
     TRI_TOPSIDES,
@@ -146,18 +97,18 @@ def _frame(scene: ti.template(), sb: ti.i32):
     """Frame ``sb``'s scene row: (world, boats, eye, forward, right, up,
     tan half-angles x / y, near, far, pixel angle, sun direction)."""
     return (
-        ti.cast(scene[sb, S_WORLD], ti.i32),
-        ti.cast(scene[sb, S_NB], ti.i32),
-        _v3(scene, sb, S_EYE),
-        _v3(scene, sb, S_FWD),
-        _v3(scene, sb, S_RIGHT),
-        _v3(scene, sb, S_UP),
-        scene[sb, S_TANX],
-        scene[sb, S_TANY],
-        scene[sb, S_NEAR],
-        scene[sb, S_FAR],
-        scene[sb, S_PIXANG],
-        _v3(scene, sb, S_SUN),
+        ti.cast(scene[sb, SCENE.WORLD], ti.i32),
+        ti.cast(scene[sb, SCENE.NB], ti.i32),
+        _v3(scene, sb, SCENE.EYE),
+        _v3(scene, sb, SCENE.FWD),
+        _v3(scene, sb, SCENE.RIGHT),
+        _v3(scene, sb, SCENE.UP),
+        scene[sb, SCENE.TANX],
+        scene[sb, SCENE.TANY],
+        scene[sb, SCENE.NEAR],
+        scene[sb, SCENE.FAR],
+        scene[sb, SCENE.PIXANG],
+        _v3(scene, sb, SCENE.SUN),
     )
 
 
@@ -211,9 +162,9 @@ def render_kernel(
     margin)``; ``scratch`` (>= N, 8 + 6 nbmax ntri) the hull triangles'
     albedo and normal; ``foam`` (S, F, F) and ``ftag`` (S, F, F, 2) int32
     are the foam windows' toroidal stores (one slot per followed boat; no
-    two frames of a batch share one; texels hold foam / ``S_FOAMSCALE``)
-    and the world cell each texel holds; a frame's growth time ``S_FDT`` s
-    (0: the foam is only read) and its growth rectangle ``S_FRECT`` (at most
+    two frames of a batch share one; texels hold foam / ``SCENE.FOAMSCALE``)
+    and the world cell each texel holds; a frame's growth time ``SCENE.FDT`` s
+    (0: the foam is only read) and its growth rectangle ``SCENE.FRECT`` (at most
     ``frect_i`` x ``frect_j`` texels). ``fast``: the cheaper shading.
     """
     nbat = img.shape[0]
@@ -234,22 +185,22 @@ def render_kernel(
     # throttle is on (the decay of every texel is the frame's K)
     nf = foam.shape[1]
     for sb, a, bq in ti.ndrange(nbat, frect_i, frect_j):
-        fdt = scene[sb, S_FDT]
-        ri = ti.cast(scene[sb, S_FRECT + 2], ti.i32)
-        rj = ti.cast(scene[sb, S_FRECT + 3], ti.i32)
+        fdt = scene[sb, SCENE.FDT]
+        ri = ti.cast(scene[sb, SCENE.FRECT + 2], ti.i32)
+        rj = ti.cast(scene[sb, SCENE.FRECT + 3], ti.i32)
         if fdt <= 0.0 or a >= ri or bq >= rj:
             continue
-        nb = ti.cast(scene[sb, S_NB], ti.i32)
-        fs = ti.cast(scene[sb, S_FSLOT], ti.i32)
-        fcell = scene[sb, S_FOAMCELL]
-        ci = ti.cast(ti.floor(scene[sb, S_FOAMORIG] / fcell + 0.5), ti.i32) + a
-        cj = ti.cast(ti.floor(scene[sb, S_FOAMORIG + 1] / fcell + 0.5), ti.i32) + bq
-        ci += ti.cast(scene[sb, S_FRECT], ti.i32)
-        cj += ti.cast(scene[sb, S_FRECT + 1], ti.i32)
+        nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
+        fs = ti.cast(scene[sb, SCENE.FSLOT], ti.i32)
+        fcell = scene[sb, SCENE.FOAMCELL]
+        ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / fcell + 0.5), ti.i32) + a
+        cj = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / fcell + 0.5), ti.i32) + bq
+        ci += ti.cast(scene[sb, SCENE.FRECT], ti.i32)
+        cj += ti.cast(scene[sb, SCENE.FRECT + 1], ti.i32)
         x = (ci + 0.5) * fcell
         y = (cj + 0.5) * fcell
-        src0 = scene[sb, S_FOAMSRC0]
-        src1 = scene[sb, S_FOAMSRC1]
+        src0 = scene[sb, SCENE.FOAMSRC0]
+        src1 = scene[sb, SCENE.FOAMSRC1]
         src = 0.0
         if nb > 0:
             strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
@@ -258,7 +209,7 @@ def render_kernel(
         for k in range(nb):
             o = HEADER + k * POSE_STRIDE
             thr = scene[sb, o + 8]
-            reach = ti.abs(scene[sb, S_STERNX]) + WASH_LENGTH + 1.0
+            reach = ti.abs(scene[sb, SCENE.STERNX]) + WASH_LENGTH + 1.0
             if thr > 0.02 and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach:
                 qw = scene[sb, o + 3]
                 qx = scene[sb, o + 4]
@@ -270,8 +221,8 @@ def render_kernel(
                 hx /= hn
                 hy /= hn
                 # the wash: a stripe from the transom WASH_LENGTH m aft
-                rx = x - (scene[sb, o] + scene[sb, S_STERNX] * hx)
-                ry = y - (scene[sb, o + 1] + scene[sb, S_STERNX] * hy)
+                rx = x - (scene[sb, o] + scene[sb, SCENE.STERNX] * hx)
+                ry = y - (scene[sb, o + 1] + scene[sb, SCENE.STERNX] * hy)
                 aft = -(rx * hx + ry * hy)
                 lat = rx * hy - ry * hx
                 if aft > -0.3 and aft < WASH_LENGTH:
@@ -282,8 +233,8 @@ def render_kernel(
                     )
         # elsewhere the texel only decays, with K (or reads 0: not yet in the window)
         if src > 0.0 or wash > 0.0:
-            kscale = scene[sb, S_FOAMSCALE]
-            rate = scene[sb, S_FOAMRATE] * fdt
+            kscale = scene[sb, SCENE.FOAMSCALE]
+            rate = scene[sb, SCENE.FOAMRATE] * fdt
             sa = ti.raw_mod(ci, nf)
             sq = ti.raw_mod(cj, nf)
             if sa < 0:
@@ -296,7 +247,7 @@ def render_kernel(
                 ftag[fs, sa, sq, 1] = cj
             else:
                 f = foam[fs, sa, sq] * kscale
-            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[sb, S_WASH] * fdt * wash))
+            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[sb, SCENE.WASH] * fdt * wash))
             foam[fs, sa, sq] = ti.min(ti.max(f, 0.0), 1.0) / kscale
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
@@ -333,15 +284,15 @@ def render_kernel(
         if calm == 0 and ti.static(not fast):
             jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
             cap = ti.min(
-                ti.max((scene[sb, S_WCAP0] - jac) / (scene[sb, S_WCAP0] - scene[sb, S_WCAP1]), 0.0),
+                ti.max((scene[sb, SCENE.WCAP0] - jac) / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]), 0.0),
                 1.0,
             )
         vbuf[sb, gj, gi, 11] = cap
         for c in ti.static(range(3)):
             vbuf[sb, gj, gi, 8 + c] = pw[c]
-        # the normals see the wake's relief ``S_WAKEGAIN`` times steeper (its
+        # the normals see the wake's relief ``SCENE.WAKEGAIN`` times steeper (its
         # centimetre crests would not show in the sky's reflection otherwise)
-        vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, S_WAKEGAIN] - 1.0) * srf[3]
+        vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, SCENE.WAKEGAIN] - 1.0) * srf[3]
     # normals from the grid neighbours' displaced positions (the grid spacing
     # is the pixel footprint, so this also filters distant waves)
     for sb, gj, gi in ti.ndrange(nbat, gh, gw):
@@ -380,7 +331,7 @@ def render_kernel(
             pv = vec3(
                 vbuf[sb, gj, gi, 8],
                 vbuf[sb, gj, gi, 9],
-                vbuf[sb, gj, gi, 10] - (scene[sb, S_WAKEGAIN] - 1.0) * wz,
+                vbuf[sb, gj, gi, 10] - (scene[sb, SCENE.WAKEGAIN] - 1.0) * wz,
             )
             dv_eye = (pv - eye).normalized()
             c = _water_colour(scene, sb, dv_eye, nrm, ha, wz, vec3(0.0), 0.0)
@@ -399,7 +350,7 @@ def render_kernel(
                     jac = (du.x * dv.y - du.y * dv.x) / a0
                     cap = ti.min(
                         ti.max(
-                            (scene[sb, S_WCAP0] - jac) / (scene[sb, S_WCAP0] - scene[sb, S_WCAP1]),
+                            (scene[sb, SCENE.WCAP0] - jac) / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
                             0.0,
                         ),
                         1.0,
@@ -456,14 +407,14 @@ def render_kernel(
         cls = ti.cast(tris[t, 12], ti.i32)
         alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
         b = ti.cast(scene[sb, o + 7], ti.i32)
-        own = _v3(scene, sb, S_PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, S_NCOL], ti.i32)))
+        own = _v3(scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32)))
         if cls == TRI_TOPSIDES:
             alb = own
         elif cls == TRI_DECK:
             # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
-            alb = _v3(scene, sb, S_DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
+            alb = _v3(scene, sb, SCENE.DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
         elif cls == TRI_BOTTOM:
-            alb = _v3(scene, sb, S_BOTTOMCOL)
+            alb = _v3(scene, sb, SCENE.BOTTOMCOL)
         tid = k * ntri + t
         for c in ti.static(range(3)):
             scratch[sb, 8 + 6 * tid + c] = alb[c]
@@ -496,9 +447,9 @@ def render_kernel(
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
     for sb, j, i in ti.ndrange(nbat, hh, ww):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        nwp = ti.cast(scene[sb, S_NWP], ti.i32)
-        npath = ti.cast(scene[sb, S_NPATH], ti.i32)
-        has_station = ti.cast(scene[sb, S_HASSTATION], ti.i32)
+        nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
+        npath = ti.cast(scene[sb, SCENE.NPATH], ti.i32)
+        has_station = ti.cast(scene[sb, SCENE.HASSTATION], ti.i32)
         wp0 = HEADER + nb * POSE_STRIDE
         path0 = wp0 + WP_STRIDE * nwp
         px = i + 0.5
@@ -604,14 +555,14 @@ def render_kernel(
                 # the vertices' colour (nrm holds it), the foam light in ha
                 col = nrm
                 if t_obj < INF:
-                    a = ti.exp(-scene[sb, S_ABSORB] * (t_obj - t_w))
-                    col = col * (1.0 - a) + obj * _v3(scene, sb, S_UWTINT) * a
+                    a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
+                    col = col * (1.0 - a) + obj * _v3(scene, sb, SCENE.UWTINT) * a
             else:
                 a = 0.0
                 if t_obj < INF:
                     # a submerged hull / pole seen through the water
-                    a = ti.exp(-scene[sb, S_ABSORB] * (t_obj - t_w))
-                c = _water_colour(scene, sb, d, nrm, ha, wz, obj * _v3(scene, sb, S_UWTINT), a)
+                    a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
+                c = _water_colour(scene, sb, d, nrm, ha, wz, obj * _v3(scene, sb, SCENE.UWTINT), a)
                 col = vec3(c[0], c[1], c[2])
             hx = eye.x + t_w * d.x
             hy = eye.y + t_w * d.y
@@ -621,24 +572,24 @@ def render_kernel(
                 if ti.static(fast):
                     # no texture: the cover of the texture's mean
                     cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - 0.45, 0.0), 1.0)
-                    col = col * (1.0 - cover) + _v3(scene, sb, S_FOAMCOL) * ha * cover
+                    col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * ha * cover
                 else:
-                    ff = scene[sb, S_FOAMFREQ]
+                    ff = scene[sb, SCENE.FOAMFREQ]
                     tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(
                         hx * ff * 3.1, hy * ff * 3.1
                     )
                     cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
                     # foam is lit by the sky as well as the sun
                     lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                    col = col * (1.0 - cover) + _v3(scene, sb, S_FOAMCOL) * lam * cover
+                    col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * lam * cover
             # task overlays on the water
-            hw = ti.max(scene[sb, S_LINEW], t_w * pixang)
+            hw = ti.max(scene[sb, SCENE.LINEW], t_w * pixang)
             if has_station == 1:
                 dc = ti.sqrt(
-                    (hx - scene[sb, S_STATION]) ** 2 + (hy - scene[sb, S_STATION + 1]) ** 2
+                    (hx - scene[sb, SCENE.STATION]) ** 2 + (hy - scene[sb, SCENE.STATION + 1]) ** 2
                 )
-                if ti.abs(dc - scene[sb, S_STATION + 2]) < hw:
-                    col = col * 0.3 + _v3(scene, sb, S_STATIONCOL) * 0.7
+                if ti.abs(dc - scene[sb, SCENE.STATION + 2]) < hw:
+                    col = col * 0.3 + _v3(scene, sb, SCENE.STATIONCOL) * 0.7
             for s in range(npath - 1):
                 ax = scene[sb, path0 + 2 * s]
                 ay = scene[sb, path0 + 2 * s + 1]
@@ -651,19 +602,19 @@ def render_kernel(
                     and hy < ti.max(ay, by) + hw
                 ):
                     if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
-                        col = col * 0.3 + _v3(scene, sb, S_PATHCOL) * 0.7
+                        col = col * 0.3 + _v3(scene, sb, SCENE.PATHCOL) * 0.7
                         break
         elif t_obj < INF:
             col = obj
         elif d.z < 0.0:
-            col = _v3(scene, sb, S_HORIZON)
+            col = _v3(scene, sb, SCENE.HORIZON)
             t_fog = 0.0
         else:
             col = _sky(scene, sb, d, 1)
             t_fog = 0.0
         if t_fog > 0.0:
-            fog = 1.0 - ti.exp(-scene[sb, S_FOG] * t_fog)
-            col = col * (1.0 - fog) + _v3(scene, sb, S_HORIZON) * fog
+            fog = 1.0 - ti.exp(-scene[sb, SCENE.FOG] * t_fog)
+            col = col * (1.0 - fog) + _v3(scene, sb, SCENE.HORIZON) * fog
         col = _tonemap(scene, sb, col)
         for c in ti.static(range(3)):
             img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

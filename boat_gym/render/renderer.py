@@ -439,22 +439,22 @@ class Renderer:
         h = frame_headers(self._base_header, frames, self._fov, self._near, self.width, self.height)
         for k, p in enumerate(parsed):
             if p[2] is not None:
-                h[k, K.S_STATION : K.S_STATION + 3] = p[2]
-                h[k, K.S_HASSTATION] = 1
-        h[:, K.S_FOAMORIG : K.S_FOAMORIG + 2] = origins
-        h[:, K.S_STERNX] = self.stern_x
+                h[k, K.SCENE.STATION : K.SCENE.STATION + 3] = p[2]
+                h[k, K.SCENE.HASSTATION] = 1
+        h[:, K.SCENE.FOAMORIG : K.SCENE.FOAMORIG + 2] = origins
+        h[:, K.SCENE.STERNX] = self.stern_x
         worlds = amb_idx[bidx]
-        h[:, K.S_WCAP0 : K.S_WCAP1 + 1] = self.foam.whitecap_ramps(
+        h[:, K.SCENE.WCAP0 : K.SCENE.WCAP1 + 1] = self.foam.whitecap_ramps(
             water.ambient, worlds, cfg.whitecap_coverage
         )
-        h[:, K.S_WORLD] = worlds
-        h[:, K.S_FDT] = fdts
-        h[:, K.S_NB] = nvis
-        h[:, K.S_NWP] = nwp
-        h[:, K.S_NPATH] = npath
-        h[:, K.S_FSLOT] = slots
-        h[:, K.S_FOAMKEEP] = keeps
-        h[:, K.S_FOAMSCALE] = scales
+        h[:, K.SCENE.WORLD] = worlds
+        h[:, K.SCENE.FDT] = fdts
+        h[:, K.SCENE.NB] = nvis
+        h[:, K.SCENE.NWP] = nwp
+        h[:, K.SCENE.NPATH] = npath
+        h[:, K.SCENE.FSLOT] = slots
+        h[:, K.SCENE.FOAMKEEP] = keeps
+        h[:, K.SCENE.FOAMSCALE] = scales
         key = None if any(t is None for t in used) else tuple(used)
         wake_maps, wake_meta = self._wake_view(water, state, key)
         thr_on = poses[:, :, 8] > 0.02
@@ -462,7 +462,7 @@ class Renderer:
             thr_on[k, nvis[k] :] = False
         rects = self._growth_rects(wake_meta, wake_maps, poses, nvis, origins, thr_on)
         rects[fdts <= 0.0] = 0
-        h[:, K.S_FRECT : K.S_FRECT + 4] = rects
+        h[:, K.SCENE.FRECT : K.SCENE.FRECT + 4] = rects
         # the scene rows: header | poses | waypoints | path
         if np.all(nvis == nbmax) and np.all(nwp == nwp[0]) and np.all(npath == npath[0]):
             parts = [h, poses.reshape(n, -1), boxes.reshape(n, -1)]

@@ -4,50 +4,90 @@ and the layout of its ``scene`` array; the kernel is in
 
 import taichi as ti
 
+from boat_gym.layout import Layout
+from boat_gym.water.surface import WAKE_META
+
 vec3 = ti.math.vec3
 vec4 = ti.math.vec4
 
-# scene header offsets (floats)
-S_EYE, S_FWD, S_RIGHT, S_UP = 0, 3, 6, 9
-S_TANX, S_TANY, S_NEAR, S_FAR = 12, 13, 14, 15
-S_SUN = 16  # unit vector towards the sun (3)
-S_PIXANG = 19  # rad per pixel (vertical)
-S_ZENITH, S_HORIZON, S_SUNCOL = 20, 23, 26
-S_DEEP, S_SCATTER, S_FOAMCOL = 29, 32, 35
-S_F0, S_FOG, S_SPEC = 38, 39, 41
-S_WAKECREST = 40  # 1/m, lightening of the water per m of wake height
-S_WAKEGAIN = 42  # the wake's relief gain in the normals
-S_ABSORB, S_AMBIENT = 44, 45
-S_CREST = 47
-S_STATION = 48  # x, y, radius
-S_LINEW, S_POLER, S_POLEH, S_BUOYR = 51, 52, 53, 54
-S_PATHCOL, S_STATIONCOL = 55, 58
-S_WPACTIVE, S_WPPENDING, S_WPDONE = 61, 64, 67
-S_UWTINT, S_FOAMFREQ = 70, 73
-S_ROUGH, S_SPECMAX = 74, 75  # sun lobe slope variance; cap of the sun's specular
-S_WCAP0, S_WCAP1 = 76, 77  # Jacobian of no / full whitecap
-S_HULLSPEC, S_HULLSHINE = 78, 79
-S_DECKCOL, S_BOTTOMCOL = 80, 83
-S_WETBAND, S_WETDARK, S_WLWIDTH = 86, 87, 88  # m, factor, m
-S_FOAMORIG = 89  # x, y of the foam window's texel (0, 0) corner, m
-S_FOAMCELL, S_STERNX = 91, 92  # foam texel, m; body x of the transom, m
-S_WASH = 93  # prop-wash foam per unit throttle, 1/s
-S_FOAMRATE, S_FOAMDECAY = 94, 95  # 1/s; s
-S_FOAMSRC0, S_FOAMSRC1 = 96, 97  # wake strength of no / full foam source
-S_SHOULDER = 98  # tone-map shoulder start (0..1)
-S_NCOL = 99  # hull colours in the palette
-S_PALETTE = 100  # up to MAX_COLOURS RGB triples
 MAX_COLOURS = 8
-# per frame of a batch: the ambient world, the foam growth time (s), the
-# counts of visible boats, waypoints, path points, the station flag, the
-# foam store's slot, the foam kept over the growth time (exp(-fdt / decay)),
-# the window's accumulated decay K after this frame (foam = texel x K) and
-# the rectangle of window texels where foam may grow (i0, j0, ni, nj)
-S_WORLD = S_PALETTE + 3 * MAX_COLOURS
-S_FDT, S_NB, S_NWP, S_NPATH, S_HASSTATION, S_FSLOT, S_FOAMKEEP = (S_WORLD + k for k in range(1, 8))
-S_FOAMSCALE = S_WORLD + 8
-S_FRECT = S_WORLD + 9
-HEADER = S_WORLD + 13
+#: the scene header ``scene[frame, :HEADER]``: the static part (camera,
+#: sky, sea, markers, palette; :func:`boat_gym.render.config.static_header`),
+#: then per-frame fields from ``WORLD`` on; boat poses follow from ``HEADER``
+SCENE = Layout(
+    "render scene header",
+    (
+        ("EYE", 3, "camera position, world, m"),
+        ("FWD", 3, "camera forward axis"),
+        ("RIGHT", 3, "camera right axis"),
+        ("UP", 3, "camera up axis"),
+        ("TANX", 1, "tan of the horizontal half field of view"),
+        ("TANY", 1, "tan of the vertical half field of view"),
+        ("NEAR", 1, "near plane, m"),
+        ("FAR", 1, "RenderConfig.far"),
+        ("SUN", 3, "RenderConfig.sun_direction"),
+        ("PIXANG", 1, "rad per pixel (vertical)"),
+        ("ZENITH", 3, "RenderConfig.sky_zenith"),
+        ("HORIZON", 3, "RenderConfig.sky_horizon"),
+        ("SUNCOL", 3, "RenderConfig.sun_color"),
+        ("DEEP", 3, "RenderConfig.water_deep"),
+        ("SCATTER", 3, "RenderConfig.water_scatter"),
+        ("FOAMCOL", 3, "RenderConfig.foam_color"),
+        ("F0", 1, "RenderConfig.fresnel_f0"),
+        ("FOG", 1, "RenderConfig.fog_density"),
+        ("WAKECREST", 1, "RenderConfig.wake_crest_gain"),
+        ("SPEC", 1, "RenderConfig.spec_strength"),
+        ("WAKEGAIN", 1, "RenderConfig.wake_relief"),
+        ("ABSORB", 1, "RenderConfig.absorption"),
+        ("AMBIENT", 1, "RenderConfig.ambient_light"),
+        ("CREST", 1, "RenderConfig.crest_gain"),
+        ("STATION", 3, "station x, y, radius, m"),
+        ("LINEW", 1, "RenderConfig.line_width"),
+        ("POLER", 1, "RenderConfig.pole_radius"),
+        ("POLEH", 1, "RenderConfig.pole_height"),
+        ("BUOYR", 1, "RenderConfig.buoy_radius"),
+        ("PATHCOL", 3, "RenderConfig.path_color"),
+        ("STATIONCOL", 3, "RenderConfig.station_color"),
+        ("WPACTIVE", 3, "RenderConfig.waypoint_active"),
+        ("WPPENDING", 3, "RenderConfig.waypoint_pending"),
+        ("WPDONE", 3, "RenderConfig.waypoint_reached"),
+        ("UWTINT", 3, "RenderConfig.underwater_tint"),
+        ("FOAMFREQ", 1, "RenderConfig.foam_frequency"),
+        ("ROUGH", 1, "RenderConfig.sun_roughness"),
+        ("SPECMAX", 1, "RenderConfig.spec_max"),
+        ("WCAP0", 1, "Jacobian of no whitecap"),
+        ("WCAP1", 1, "Jacobian of full whitecap (follows WCAP0)"),
+        ("HULLSPEC", 1, "RenderConfig.hull_specular"),
+        ("HULLSHINE", 1, "RenderConfig.hull_shininess"),
+        ("DECKCOL", 3, "RenderConfig.deck_color"),
+        ("BOTTOMCOL", 3, "RenderConfig.bottom_color"),
+        ("WETBAND", 1, "RenderConfig.wet_band"),
+        ("WETDARK", 1, "RenderConfig.wet_darkening"),
+        ("WLWIDTH", 1, "RenderConfig.waterline_width"),
+        ("FOAMORIG", 2, "x, y of the foam window's texel (0, 0) corner, m"),
+        ("FOAMCELL", 1, "RenderConfig.foam_map_cell"),
+        ("STERNX", 1, "body x of the transom, m"),
+        ("WASH", 1, "RenderConfig.prop_wash"),
+        ("FOAMRATE", 1, "RenderConfig.foam_rate"),
+        ("FOAMDECAY", 1, "RenderConfig.foam_decay"),
+        ("FOAMSRC0", 1, "RenderConfig.foam_source_start"),
+        ("FOAMSRC1", 1, "RenderConfig.foam_source_full"),
+        ("SHOULDER", 1, "RenderConfig.tone_shoulder"),
+        ("NCOL", 1, "hull colours in the palette"),
+        ("PALETTE", 3 * MAX_COLOURS, "hull colours, up to MAX_COLOURS RGB triples"),
+        ("WORLD", 1, "per frame: the ambient world"),
+        ("FDT", 1, "the foam growth time, s"),
+        ("NB", 1, "visible boats"),
+        ("NWP", 1, "waypoints"),
+        ("NPATH", 1, "path points"),
+        ("HASSTATION", 1, "1 when a station is drawn"),
+        ("FSLOT", 1, "the foam store's slot"),
+        ("FOAMKEEP", 1, "the foam kept over the growth time, exp(-fdt / decay)"),
+        ("FOAMSCALE", 1, "the window's accumulated decay K after this frame (foam = texel x K)"),
+        ("FRECT", 4, "the rectangle of window texels where foam may grow (i0, j0, ni, nj)"),
+    ),
+)
+HEADER = SCENE.size
 POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
 WP_STRIDE = 8
 #: triangle classes of the hull soup (column 12 of the triangle array)
@@ -149,10 +189,10 @@ def _wake(
     m = wake.shape[1]
     for k in range(nb):
         b = ti.cast(scene[sb, HEADER + k * POSE_STRIDE + 7], ti.i32)
-        if wmeta[b, 3] > 0.0:
-            cell = wmeta[b, 2]
-            u = (x - wmeta[b, 0]) / cell - 0.5
-            v = (y - wmeta[b, 1]) / cell - 0.5
+        if wmeta[b, WAKE_META.ACTIVE] > 0.0:
+            cell = wmeta[b, WAKE_META.CELL]
+            u = (x - wmeta[b, WAKE_META.OX]) / cell - 0.5
+            v = (y - wmeta[b, WAKE_META.OY]) / cell - 0.5
             edge = ti.min(ti.min(u, v), ti.min(m - 1.0 - u, m - 1.0 - v))
             if edge > 1.0:
                 a = ti.min((edge - 1.0) / TAPER, 1.0)
@@ -217,10 +257,10 @@ def _wake_strength(
     m = wake.shape[1]
     for k in range(nb):
         b = ti.cast(scene[sb, HEADER + k * POSE_STRIDE + 7], ti.i32)
-        if wmeta[b, 3] > 0.0:
-            cell = wmeta[b, 2]
-            u = (x - wmeta[b, 0]) / cell - 0.5
-            v = (y - wmeta[b, 1]) / cell - 0.5
+        if wmeta[b, WAKE_META.ACTIVE] > 0.0:
+            cell = wmeta[b, WAKE_META.CELL]
+            u = (x - wmeta[b, WAKE_META.OX]) / cell - 0.5
+            v = (y - wmeta[b, WAKE_META.OY]) / cell - 0.5
             if u >= 1.0 and v >= 1.0 and u < m - 2.0 and v < m - 2.0:
                 i0 = ti.cast(ti.floor(u), ti.i32)
                 j0 = ti.cast(ti.floor(v), ti.i32)
@@ -287,17 +327,17 @@ def _water_colour(
     ``a`` > 0 blends ``under`` (a submerged hull or pole seen through the
     water) into the body colour with that weight. Returns (r, g, b, Fresnel
     term)."""
-    sun = _v3(scene, sb, S_SUN)
+    sun = _v3(scene, sb, SCENE.SUN)
     cosv = ti.max(-d.dot(nrm), 0.0)
-    f0s = scene[sb, S_F0]
+    f0s = scene[sb, SCENE.F0]
     c1 = 1.0 - cosv
     fres = f0s + (1.0 - f0s) * c1 * c1 * c1 * c1 * c1
     r = d - 2.0 * d.dot(nrm) * nrm
     r.z = ti.abs(r.z)
     refl = _sky(scene, sb, r, 0)
-    crest = ti.min(ti.max(0.5 + ha * scene[sb, S_CREST] + wz * scene[sb, S_WAKECREST], 0.0), 1.0)
+    crest = ti.min(ti.max(0.5 + ha * scene[sb, SCENE.CREST] + wz * scene[sb, SCENE.WAKECREST], 0.0), 1.0)
     diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
-    body = _v3(scene, sb, S_DEEP) + _v3(scene, sb, S_SCATTER) * (0.25 + 0.75 * crest) * diff
+    body = _v3(scene, sb, SCENE.DEEP) + _v3(scene, sb, SCENE.SCATTER) * (0.25 + 0.75 * crest) * diff
     if a > 0.0:
         body = body * (1.0 - a) + under * a
     col = body * (1.0 - fres) + refl * fres + _sun_specular(scene, sb, d, nrm, fres)
@@ -329,7 +369,7 @@ def _whitecap(
 def _tonemap(scene: ti.template(), sb: ti.i32, c: vec3) -> vec3:
     """Linear below the shoulder, then an exponential roll-off that never
     reaches 1 (no clipped, blown-out highlights)."""
-    s0 = scene[sb, S_SHOULDER]
+    s0 = scene[sb, SCENE.SHOULDER]
     r = vec3(0.0)
     for k in ti.static(range(3)):
         x = ti.max(c[k], 0.0)
@@ -341,21 +381,21 @@ def _tonemap(scene: ti.template(), sb: ti.i32, c: vec3) -> vec3:
 
 @ti.func
 def _sun_specular(scene: ti.template(), sb: ti.i32, d: vec3, nrm: vec3, fres: float) -> vec3:
-    """Sun glitter: a Beckmann lobe of slope variance ``S_ROUGH`` (the
+    """Sun glitter: a Beckmann lobe of slope variance ``SCENE.ROUGH`` (the
     sub-pixel roughness no map resolves) around the half vector, weighted by
-    the Fresnel term and capped at ``S_SPECMAX``."""
-    sun = _v3(scene, sb, S_SUN)
+    the Fresnel term and capped at ``SCENE.SPECMAX``."""
+    sun = _v3(scene, sb, SCENE.SUN)
     h = (sun - d).normalized()
     c = ti.max(nrm.dot(h), 1e-3)
     c2 = c * c
-    s2 = scene[sb, S_ROUGH]
+    s2 = scene[sb, SCENE.ROUGH]
     tan2 = (1.0 - c2) / c2
     dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
     cosv = ti.max(-d.dot(nrm), 0.05)
     spec = 0.0
     if nrm.dot(sun) > 0.0:
-        spec = ti.min(scene[sb, S_SPEC] * fres * dist / (4.0 * cosv), scene[sb, S_SPECMAX])
-    return _v3(scene, sb, S_SUNCOL) * spec
+        spec = ti.min(scene[sb, SCENE.SPEC] * fres * dist / (4.0 * cosv), scene[sb, SCENE.SPECMAX])
+    return _v3(scene, sb, SCENE.SUNCOL) * spec
 
 
 @ti.func
@@ -365,24 +405,24 @@ def _hull_shade(
     """A hull point ``p`` with albedo ``alb`` and normal ``nrm`` (facing the
     eye along ``d``), the water surface at ``zs`` (m) beside it: Lambert +
     ambient + a Blinn-Phong sun highlight; wet (darker, glossier) below
-    ``zs + S_WETBAND`` scaled by ``wet``, a light line where it meets the water."""
-    sun = _v3(scene, sb, S_SUN)
-    amb_l = scene[sb, S_AMBIENT]
+    ``zs + SCENE.WETBAND`` scaled by ``wet``, a light line where it meets the water."""
+    sun = _v3(scene, sb, SCENE.SUN)
+    amb_l = scene[sb, SCENE.AMBIENT]
     dz = p.z - zs
-    band = scene[sb, S_WETBAND]
+    band = scene[sb, SCENE.WETBAND]
     wetness = 0.0
     if dz < 0.0:
         wetness = 1.0
     elif dz < band:
         wetness = (1.0 - dz / band) * wet
-    a = alb * (1.0 - (1.0 - scene[sb, S_WETDARK]) * wetness)
+    a = alb * (1.0 - (1.0 - scene[sb, SCENE.WETDARK]) * wetness)
     lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
     h = (sun - d).normalized()
-    shine = scene[sb, S_HULLSHINE] * (1.0 + 3.0 * wetness)
-    spec = scene[sb, S_HULLSPEC] * (1.0 + wetness) * ti.pow(ti.max(nrm.dot(h), 0.0), shine)
-    c = a * lam + _v3(scene, sb, S_SUNCOL) * spec
-    if ti.abs(dz) < scene[sb, S_WLWIDTH]:
-        c = c * 0.35 + _v3(scene, sb, S_FOAMCOL) * 0.65 * lam
+    shine = scene[sb, SCENE.HULLSHINE] * (1.0 + 3.0 * wetness)
+    spec = scene[sb, SCENE.HULLSPEC] * (1.0 + wetness) * ti.pow(ti.max(nrm.dot(h), 0.0), shine)
+    c = a * lam + _v3(scene, sb, SCENE.SUNCOL) * spec
+    if ti.abs(dz) < scene[sb, SCENE.WLWIDTH]:
+        c = c * 0.35 + _v3(scene, sb, SCENE.FOAMCOL) * 0.65 * lam
     return c
 
 
@@ -392,10 +432,10 @@ def _foam_sample(
 ) -> float:
     """Bilinear sample of the foam window at world (x, y) (0 outside it)."""
     f = foam.shape[1]
-    fs = ti.cast(scene[sb, S_FSLOT], ti.i32)
-    cell = scene[sb, S_FOAMCELL]
-    u = (x - scene[sb, S_FOAMORIG]) / cell - 0.5
-    v = (y - scene[sb, S_FOAMORIG + 1]) / cell - 0.5
+    fs = ti.cast(scene[sb, SCENE.FSLOT], ti.i32)
+    cell = scene[sb, SCENE.FOAMCELL]
+    u = (x - scene[sb, SCENE.FOAMORIG]) / cell - 0.5
+    v = (y - scene[sb, SCENE.FOAMORIG + 1]) / cell - 0.5
     r = 0.0
     if u >= 0.0 and v >= 0.0 and u < f - 1.0 and v < f - 1.0:
         i0 = ti.cast(ti.floor(u), ti.i32)
@@ -405,8 +445,8 @@ def _foam_sample(
         # texel (i, j) of the window is world cell o + (i, j), stored at
         # (o + (i, j)) mod f in the toroidal store; a texel whose tag is
         # another cell has not been written since it entered the window: 0
-        ci = ti.cast(ti.floor(scene[sb, S_FOAMORIG] / cell + 0.5), ti.i32) + i0
-        cj = ti.cast(ti.floor(scene[sb, S_FOAMORIG + 1] / cell + 0.5), ti.i32) + j0
+        ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / cell + 0.5), ti.i32) + i0
+        cj = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / cell + 0.5), ti.i32) + j0
         a0 = ti.raw_mod(ci, f)
         b0 = ti.raw_mod(cj, f)
         if a0 < 0:
@@ -424,7 +464,7 @@ def _foam_sample(
         g01 = _foam_texel(foam, ftag, fs, a0, b1, ci, cj + 1)
         g11 = _foam_texel(foam, ftag, fs, a1, b1, ci + 1, cj + 1)
         r = ((g00 * (1.0 - au) + g10 * au) * (1.0 - av) + (g01 * (1.0 - au) + g11 * au) * av) * (
-            scene[sb, S_FOAMSCALE]
+            scene[sb, SCENE.FOAMSCALE]
         )
     return ti.min(r, 1.0)
 
@@ -471,15 +511,15 @@ def _sky(scene: ti.template(), sb: ti.i32, d: vec3, disc: ti.template()) -> vec3
     water reflects the sun through :func:`_sun_specular` instead)."""
     z = ti.max(d.z, 0.0)
     g = 1.0 - (1.0 - z) ** 3
-    c = _v3(scene, sb, S_HORIZON) * (1.0 - g) + _v3(scene, sb, S_ZENITH) * g
-    cs = ti.max(d.dot(_v3(scene, sb, S_SUN)), 0.0)
+    c = _v3(scene, sb, SCENE.HORIZON) * (1.0 - g) + _v3(scene, sb, SCENE.ZENITH) * g
+    cs = ti.max(d.dot(_v3(scene, sb, SCENE.SUN)), 0.0)
     c2 = cs * cs
     c4 = c2 * c2
     glow = c4 * c4 * 0.12
     if ti.static(disc == 1):
         if cs > 0.985:
             glow += ti.exp(900.0 * (cs - 1.0)) * 3.0
-    return c + _v3(scene, sb, S_SUNCOL) * glow
+    return c + _v3(scene, sb, SCENE.SUNCOL) * glow
 
 
 @ti.func
@@ -509,8 +549,8 @@ def _markers(
 ) -> vec4:
     """Nearest waypoint buoy / pole hit along the ray: (t, r, g, b) (t = INF: none)."""
     best = vec4(INF, 0.0, 0.0, 0.0)
-    sun = _v3(scene, sb, S_SUN)
-    amb_l = scene[sb, S_AMBIENT]
+    sun = _v3(scene, sb, SCENE.SUN)
+    amb_l = scene[sb, SCENE.AMBIENT]
     for k in range(nwp):
         o = wp0 + WP_STRIDE * k
         if (
@@ -524,14 +564,14 @@ def _markers(
         st = ti.cast(scene[sb, o + 3], ti.i32)
         dist = (c - e).norm()
         grow = dist * pixang * 0.8  # keep markers at least ~1.5 px wide
-        rb = ti.max(scene[sb, S_BUOYR], grow)
-        rp = ti.max(scene[sb, S_POLER], grow)
-        top = c.z + scene[sb, S_POLEH]
-        alb = _v3(scene, sb, S_WPPENDING)
+        rb = ti.max(scene[sb, SCENE.BUOYR], grow)
+        rp = ti.max(scene[sb, SCENE.POLER], grow)
+        top = c.z + scene[sb, SCENE.POLEH]
+        alb = _v3(scene, sb, SCENE.WPPENDING)
         if st == 1:
-            alb = _v3(scene, sb, S_WPACTIVE)
+            alb = _v3(scene, sb, SCENE.WPACTIVE)
         elif st == 2:
-            alb = _v3(scene, sb, S_WPDONE)
+            alb = _v3(scene, sb, SCENE.WPDONE)
         t_hit = INF
         nrm = vec3(0.0, 0.0, 1.0)
         # buoy: a sphere at the waypoint

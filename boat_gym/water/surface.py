@@ -24,8 +24,8 @@ within a control step the hull extrapolates linearly,
 
 **Wake maps** (one per boat, centred near the boat, not periodic):
 ``ti.ndarray`` of shape ``(B, M, M, 4)``, float, channels
-``[dz, dx, dy, 0]`` in m, with ``meta`` of shape ``(B, 4)``:
-``[origin_x, origin_y, cell, active]``; texel ``(i, j)`` has its centre at
+``[dz, dx, dy, 0]`` in m, with ``meta`` of shape ``(B, 4)``
+(:data:`WAKE_META`: ``[origin_x, origin_y, cell, active]``); texel ``(i, j)`` has its centre at
 ``(origin_x + (i + 0.5) cell, origin_y + (j + 0.5) cell)``; outside the map
 the wake is zero; ``active <= 0`` switches the map off. The hull uses ``dz``;
 the renderer uses all three.
@@ -40,6 +40,8 @@ Axes: world x east, y north, z up (ROS REP-103). SI units throughout.
 import numpy as np
 import taichi as ti
 
+from boat_gym.layout import Layout
+
 __all__ = [
     "surface_sample",
     "ambient_sample",
@@ -47,7 +49,19 @@ __all__ = [
     "wake_sample",
     "sample_surface_kernel",
     "NUM_INVERSION_ITERS",
+    "WAKE_META",
 ]
+
+#: a boat's wake-map layout row ``meta (B, WAKE_META.size)``
+WAKE_META = Layout(
+    "wake map layout",
+    (
+        ("OX", 1, "world x of texel (0, 0)'s corner, m"),
+        ("OY", 1, "world y of texel (0, 0)'s corner, m"),
+        ("CELL", 1, "texel size, m"),
+        ("ACTIVE", 1, "> 0 when the map is on"),
+    ),
+)
 
 #: fixed-point iterations of the choppy-displacement inversion
 NUM_INVERSION_ITERS = 4
@@ -109,10 +123,10 @@ def _wake_stencil(wmeta: ti.template(), b: ti.i32, m: ti.i32, x: float, y: float
     j0 = 0
     au = 0.0
     av = 0.0
-    if wmeta[b, 3] > 0.0:
-        cell = wmeta[b, 2]
-        u = (x - wmeta[b, 0]) / cell - 0.5
-        v = (y - wmeta[b, 1]) / cell - 0.5
+    if wmeta[b, WAKE_META.ACTIVE] > 0.0:
+        cell = wmeta[b, WAKE_META.CELL]
+        u = (x - wmeta[b, WAKE_META.OX]) / cell - 0.5
+        v = (y - wmeta[b, WAKE_META.OY]) / cell - 0.5
         if u >= 0.0 and v >= 0.0 and u < m - 1 and v < m - 1:
             inside = 1
             i0 = ti.cast(ti.floor(u), ti.i32)

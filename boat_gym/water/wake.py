@@ -128,9 +128,9 @@ class Wake:
         # kernels update in place, so reading the live counts costs no copy
         counts = np.bincount(self.boat_world, minlength=nw)
         wint = np.zeros((nw, wp.W_CHUNK0 + 2 * nch + 2 * nch * wp.CHUNK), dtype=np.int32)
-        wint[:, wp.W_BOAT] = -1
+        wint[:, wp.WINT.BOAT] = -1
         single = np.flatnonzero(counts[self.boat_world] == 1)
-        wint[self.boat_world[single], wp.W_BOAT] = single
+        wint[self.boat_world[single], wp.WINT.BOAT] = single
         if surface.host_arrays():
             self._wint = wint
         else:
@@ -149,25 +149,25 @@ class Wake:
         self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
-        bint[:, wp.B_WORLD] = self.boat_world
-        bint[:, wp.B_RANK] = rank
+        bint[:, wp.BINT.WORLD] = self.boat_world
+        bint[:, wp.BINT.RANK] = rank
         self._bint.from_numpy(bint)
         self._wtime.from_numpy(np.zeros(nw))
         par = np.zeros(wg.NPAR)
-        par[wg.PAR_R] = cfg.radius
-        par[wg.PAR_C] = cfg.particle_speed
-        par[wg.PAR_AMIN] = cfg.min_amplitude
-        par[wg.PAR_INVTAU] = 0.0 if math.isinf(cfg.damping_time) else 1.0 / cfg.damping_time
-        par[wg.PAR_DEPTHTOL] = cfg.direct_depth_tolerance
-        par[wg.PAR_SPLITCAP] = emit0
-        par[wg.PAR_EMIT0] = emit0
-        par[wg.PAR_EMAX] = emax
-        par[wg.PAR_CELL] = cfg.map_cell
-        par[wg.PAR_KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
-        par[wg.PAR_ACTIVE] = 1.0 if cfg.active else 0.0
+        par[wg.PAR.R] = cfg.radius
+        par[wg.PAR.C] = cfg.particle_speed
+        par[wg.PAR.AMIN] = cfg.min_amplitude
+        par[wg.PAR.INVTAU] = 0.0 if math.isinf(cfg.damping_time) else 1.0 / cfg.damping_time
+        par[wg.PAR.DEPTHTOL] = cfg.direct_depth_tolerance
+        par[wg.PAR.SPLITCAP] = emit0
+        par[wg.PAR.EMIT0] = emit0
+        par[wg.PAR.EMAX] = emax
+        par[wg.PAR.CELL] = cfg.map_cell
+        par[wg.PAR.KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
+        par[wg.PAR.ACTIVE] = 1.0 if cfg.active else 0.0
         # the scattered footprint filter's (boat, band) threads: as many as
         # the CPU has cores (more would only repeat the scan), 16 on a GPU
-        par[wg.PAR_THREADS] = backend.cpu_threads() if backend.active().on_cpu else 16
+        par[wg.PAR.THREADS] = backend.cpu_threads() if backend.active().on_cpu else 16
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
@@ -212,8 +212,8 @@ class Wake:
         """``(W,)`` int: live particles per world (one small device read)."""
         w = self._wint
         if isinstance(w, np.ndarray):  # the CPU: the kernels' own array, one column read
-            return w[:, wp.W_LIVE].astype(np.int64)
-        return w.to_numpy()[:, wp.W_LIVE].astype(np.int64)
+            return w[:, wp.WINT.LIVE].astype(np.int64)
+        return w.to_numpy()[:, wp.WINT.LIVE].astype(np.int64)
 
     @property
     def active(self) -> bool:
@@ -364,14 +364,14 @@ class Wake:
         self._t_host = np.where(mask != 0, 0.0, self._t_host)
 
     def set_active(self, active: bool) -> None:
-        """Switch the wake on or off (off: zero maps, ``meta[:, 3] = 0``)."""
+        """Switch the wake on or off (off: zero maps and the maps' ``ACTIVE`` flag)."""
         self._active = bool(active)
-        self._par_np[wg.PAR_ACTIVE] = 1.0 if active else 0.0
+        self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
         self._par.from_numpy(self._par_np.astype(backend.real_np()))
         if not active:
             self.maps.fill(0)
             meta = self.meta.to_numpy()
-            meta[:, 3] = 0.0
+            meta[:, surface.WAKE_META.ACTIVE] = 0.0
             self.meta.from_numpy(meta)
 
     # -- numpy helpers (tests, renderer, tools) --------------------------------
@@ -392,29 +392,29 @@ class Wake:
         w = int(world)
         P = self._P.to_numpy()[w].astype(np.float64)
         t = float(self._wtime.to_numpy()[w])
-        slot = np.flatnonzero(P[:, wp.P_A] != 0.0)
+        slot = np.flatnonzero(P[:, wp.PROW.A] != 0.0)
         P = P[slot]
         cfg = self.config
         c = cfg.particle_speed
-        o = P[:, [wp.P_OX, wp.P_OY]]
-        d = P[:, [wp.P_DX, wp.P_DY]]
-        l0 = P[:, wp.P_L0]
-        tb = P[:, wp.P_TB]
-        iso = P[:, wp.P_PHI] >= wp.ISOTROPIC
+        o = P[:, [wp.PROW.OX, wp.PROW.OY]]
+        d = P[:, [wp.PROW.DX, wp.PROW.DY]]
+        l0 = P[:, wp.PROW.L0]
+        tb = P[:, wp.PROW.TB]
+        iso = P[:, wp.PROW.PHI] >= wp.ISOTROPIC
         pos = np.where(iso[:, None], o, o + (l0 + c * (t - tb))[:, None] * d)
-        inv_tau = float(self._par_np[wg.PAR_INVTAU])
+        inv_tau = float(self._par_np[wg.PAR.INVTAU])
         return {
             "slot": slot,
             "origin": o,
             "birth": o + l0[:, None] * d,
             "birth_time": tb,
-            "amplitude": P[:, wp.P_A],
+            "amplitude": P[:, wp.PROW.A],
             "direction": d,
-            "dispersion": P[:, wp.P_PHI],
-            "split_time": P[:, wp.P_TS],
-            "death_time": P[:, wp.P_TD],
+            "dispersion": P[:, wp.PROW.PHI],
+            "split_time": P[:, wp.PROW.TS],
+            "death_time": P[:, wp.PROW.TD],
             "position": pos,
-            "amplitude_now": P[:, wp.P_A] * np.exp(-(t - tb) * inv_tau),
+            "amplitude_now": P[:, wp.PROW.A] * np.exp(-(t - tb) * inv_tau),
             "radius": cfg.radius,
             "speed": c,
             "time": t,
@@ -448,10 +448,10 @@ class Wake:
             self._wint,
             src,
             int(world),
-            float(par[wg.PAR_R]),
-            float(par[wg.PAR_C]),
-            float(par[wg.PAR_AMIN]),
-            float(par[wg.PAR_INVTAU]),
+            float(par[wg.PAR.R]),
+            float(par[wg.PAR.C]),
+            float(par[wg.PAR.AMIN]),
+            float(par[wg.PAR.INVTAU]),
         )
 
     def set_time(self, t) -> None:

@@ -44,33 +44,64 @@ import math
 
 import taichi as ti
 
+from boat_gym.layout import Layout
 from boat_gym.water import wake_particles as wp
 
 __all__ = ["NC", "generate", "step_passes", "step_kernel"]
 
-# pyramid channels
-C_E, C_N, C_NB, C_DX, C_DY, C_U, C_SX, C_SY, C_DEPTH, C_DIRECT, C_COV = range(11)
-NC = 11
-#: frame of each boat's silhouette: bfl[b, :]
-F_CX, F_CY, F_COS, F_SIN, F_HX, F_HY, F_CELLU, F_CELLV = range(8)
-NF = 8
-
-# float parameters: par[:] (filled once by the Wake)
-(
-    PAR_R,
-    PAR_C,
-    PAR_AMIN,
-    PAR_INVTAU,
-    PAR_DEPTHTOL,
-    PAR_SPLITCAP,
-    PAR_EMIT0,
-    PAR_EMAX,
-    PAR_CELL,
-    PAR_ACTIVE,
-    PAR_KEEPWEAK,
-    PAR_THREADS,
-) = range(12)
-NPAR = 16
+#: channels of the silhouette pyramid ``pyr[b, level, i, j, :]``
+CH = Layout(
+    "silhouette pyramid channels",
+    (
+        ("E", 1, "indirect wave effect summed over the texel, m^3"),
+        ("N", 1, "children holding boundary"),
+        ("NB", 1, "boundary texels"),
+        ("DX", 1, "summed boundary direction x"),
+        ("DY", 1, "summed boundary direction y"),
+        ("U", 1, "distributed volume, m^3 (level 0 first: inside flag)"),
+        ("SX", 1, "smoothed direction x"),
+        ("SY", 1, "smoothed direction y"),
+        ("DEPTH", 1, "smallest depth over the covering triangles, m"),
+        ("DIRECT", 1, "direct wave effect, m^3"),
+        ("COV", 1, "1 when a triangle covers the texel"),
+    ),
+)
+NC = CH.size
+#: frame of each boat's silhouette ``bfl[b, :]``
+FRAME = Layout(
+    "silhouette frame",
+    (
+        ("CX", 1, "centre x, world, m"),
+        ("CY", 1, "centre y, world, m"),
+        ("COS", 1, "cosine of the heading"),
+        ("SIN", 1, "sine of the heading"),
+        ("HX", 1, "half extent along the heading, m"),
+        ("HY", 1, "half extent to port, m"),
+        ("CELLU", 1, "texel along the heading, m"),
+        ("CELLV", 1, "texel to port, m"),
+    ),
+)
+NF = FRAME.size
+#: the wake's float parameters ``par[:]`` (filled once by the Wake)
+PAR = Layout(
+    "wake parameters",
+    (
+        ("R", 1, "particle radius r, m"),
+        ("C", 1, "particle speed c, m/s"),
+        ("AMIN", 1, "smallest amplitude emitted or kept, m"),
+        ("INVTAU", 1, "1 / damping time, 1/s (0: no damping)"),
+        ("DEPTHTOL", 1, "depth tolerance of a direct effect, m"),
+        ("SPLITCAP", 1, "split children kept per step"),
+        ("EMIT0", 1, "emission slots per boat and step"),
+        ("EMAX", 1, "largest emission per boat and step"),
+        ("CELL", 1, "wake map texel, m"),
+        ("ACTIVE", 1, "1 when the wake is on"),
+        ("KEEPWEAK", 1, "1: keep split children below the minimum amplitude"),
+        ("THREADS", 1, "threads of the scattered footprint filter"),
+    ),
+    size=16,
+)
+NPAR = PAR.size
 
 #: half side of a triangle's silhouette footprint per sqrt(projected area):
 #: 0.75 (a square 1.5 x the side of its projected area) closes the gaps
@@ -92,19 +123,19 @@ def _level_index(k: ti.i32, i: ti.i32, s: ti.i32) -> ti.math.ivec2:
 @ti.func
 def _to_world(bfl: ti.template(), b: ti.i32, i: ti.i32, j: ti.i32, s: ti.i32) -> ti.math.vec2:
     """World (x, y) of the centre of silhouette texel (i, j) of boat b."""
-    lu = (i + 0.5 - 0.5 * s) * bfl[b, F_CELLU]
-    lv = (j + 0.5 - 0.5 * s) * bfl[b, F_CELLV]
-    cs = bfl[b, F_COS]
-    sn = bfl[b, F_SIN]
-    return ti.math.vec2(bfl[b, F_CX] + cs * lu - sn * lv, bfl[b, F_CY] + sn * lu + cs * lv)
+    lu = (i + 0.5 - 0.5 * s) * bfl[b, FRAME.CELLU]
+    lv = (j + 0.5 - 0.5 * s) * bfl[b, FRAME.CELLV]
+    cs = bfl[b, FRAME.COS]
+    sn = bfl[b, FRAME.SIN]
+    return ti.math.vec2(bfl[b, FRAME.CX] + cs * lu - sn * lv, bfl[b, FRAME.CY] + sn * lu + cs * lv)
 
 
 @ti.func
 def _local(bfl: ti.template(), b: ti.i32, x: float, y: float) -> ti.math.vec2:
-    dx = x - bfl[b, F_CX]
-    dy = y - bfl[b, F_CY]
-    cs = bfl[b, F_COS]
-    sn = bfl[b, F_SIN]
+    dx = x - bfl[b, FRAME.CX]
+    dy = y - bfl[b, FRAME.CY]
+    cs = bfl[b, FRAME.COS]
+    sn = bfl[b, FRAME.SIN]
     return ti.math.vec2(cs * dx + sn * dy, -sn * dx + cs * dy)
 
 
@@ -127,19 +158,19 @@ def generate(
     (``serial``: every pass on the calling thread)."""
     nb = pyr.shape[0]
     s = pyr.shape[2]
-    r = par[PAR_R]
-    c = par[PAR_C]
-    a_min = par[PAR_AMIN]
-    inv_tau = par[PAR_INVTAU]
+    r = par[PAR.R]
+    c = par[PAR.C]
+    a_min = par[PAR.AMIN]
+    inv_tau = par[PAR.INVTAU]
     vol = wp.VOLUME_FACTOR * r * r
-    emit0 = ti.cast(par[PAR_EMIT0], ti.i32)
-    emax = ti.cast(par[PAR_EMAX], ti.i32)
+    emit0 = ti.cast(par[PAR.EMIT0], ti.i32)
+    emax = ti.cast(par[PAR.EMAX], ti.i32)
     # --- clear level 0
     ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
         for ch in ti.static(range(NC)):
             pyr[b, 0, i, j, ch] = 0.0
-        pyr[b, 0, i, j, C_DEPTH] = wp.T_INF
+        pyr[b, 0, i, j, CH.DEPTH] = wp.T_INF
     # --- frame, silhouette and wave effects (serial per boat: deterministic sums)
     ti.loop_config(serialize=serial, block_dim=1)
     for b in range(nb):
@@ -154,10 +185,10 @@ def generate(
         if nrm > 1e-6:
             cs = ex[0] / nrm
             sn = ex[1] / nrm
-        bfl[b, F_CX] = state[b, 0]
-        bfl[b, F_CY] = state[b, 1]
-        bfl[b, F_COS] = cs
-        bfl[b, F_SIN] = sn
+        bfl[b, FRAME.CX] = state[b, 0]
+        bfl[b, FRAME.CY] = state[b, 1]
+        bfl[b, FRAME.COS] = cs
+        bfl[b, FRAME.SIN] = sn
         n = nsub[b]
         hx = 0.0
         hy = 0.0
@@ -168,10 +199,10 @@ def generate(
             hy = ti.max(hy, ti.abs(loc[1]) + hf)
         cu = ti.max(2.0 * hx / (s - 4), 1e-3)
         cv = ti.max(2.0 * hy / (s - 4), 1e-3)
-        bfl[b, F_HX] = hx
-        bfl[b, F_HY] = hy
-        bfl[b, F_CELLU] = cu
-        bfl[b, F_CELLV] = cv
+        bfl[b, FRAME.HX] = hx
+        bfl[b, FRAME.HY] = hy
+        bfl[b, FRAME.CELLU] = cu
+        bfl[b, FRAME.CELLV] = cv
         for k in range(n):
             loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
             hf = FOOTPRINT * ti.sqrt(sub[b, k, 6] * ti.abs(sub[b, k, 5]))
@@ -186,8 +217,8 @@ def generate(
             dep = sub[b, k, 10]
             for i in range(i0, i1 + 1):
                 for j in range(j0, j1 + 1):
-                    pyr[b, 0, i, j, C_DEPTH] = ti.min(pyr[b, 0, i, j, C_DEPTH], dep)
-                    pyr[b, 0, i, j, C_COV] = 1.0
+                    pyr[b, 0, i, j, CH.DEPTH] = ti.min(pyr[b, 0, i, j, CH.DEPTH], dep)
+                    pyr[b, 0, i, j, CH.COV] = 1.0
         for k in range(n):
             loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
             ic = ti.min(ti.max(ti.cast(ti.floor(loc[0] / cu + 0.5 * s), ti.i32), 0), s - 1)
@@ -195,27 +226,27 @@ def generate(
             vn = sub[b, k, 3] * sub[b, k, 7] + sub[b, k, 4] * sub[b, k, 8]
             vn += sub[b, k, 5] * sub[b, k, 9]
             e = sub[b, k, 6] * vn * dt
-            top = pyr[b, 0, ic, jc, C_DEPTH]
-            if sub[b, k, 5] > 0.0 and sub[b, k, 10] <= top + par[PAR_DEPTHTOL]:
-                pyr[b, 0, ic, jc, C_DIRECT] += e
+            top = pyr[b, 0, ic, jc, CH.DEPTH]
+            if sub[b, k, 5] > 0.0 and sub[b, k, 10] <= top + par[PAR.DEPTHTOL]:
+                pyr[b, 0, ic, jc, CH.DIRECT] += e
             else:
-                pyr[b, 0, ic, jc, C_E] += e
+                pyr[b, 0, ic, jc, CH.E] += e
     # --- closing: a gap texel between two covered opposite neighbours is inside
     ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
-        inside = pyr[b, 0, i, j, C_COV]
+        inside = pyr[b, 0, i, j, CH.COV]
         if inside == 0.0 and 0 < i < s - 1 and 0 < j < s - 1:
             for di, dj in ti.static(((1, 0), (0, 1), (1, 1), (1, -1))):
                 if (
-                    pyr[b, 0, i + di, j + dj, C_COV] > 0.0
-                    and pyr[b, 0, i - di, j - dj, C_COV] > 0.0
+                    pyr[b, 0, i + di, j + dj, CH.COV] > 0.0
+                    and pyr[b, 0, i - di, j - dj, CH.COV] > 0.0
                 ):
                     inside = 1.0
-        pyr[b, 0, i, j, C_U] = inside
+        pyr[b, 0, i, j, CH.U] = inside
     # --- boundary and its directions
     ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
-        if pyr[b, 0, i, j, C_U] == 0.0:
+        if pyr[b, 0, i, j, CH.U] == 0.0:
             d = ti.math.vec2(0.0)
             inside = 0
             for di, dj in ti.static(ti.ndrange((-1, 2), (-1, 2))):
@@ -223,17 +254,17 @@ def generate(
                     ii = i + di
                     jj = j + dj
                     if 0 <= ii < s and 0 <= jj < s:
-                        if pyr[b, 0, ii, jj, C_U] > 0.0:
+                        if pyr[b, 0, ii, jj, CH.U] > 0.0:
                             inside += 1
-                            v = ti.math.vec2(-di * bfl[b, F_CELLU], -dj * bfl[b, F_CELLV])
+                            v = ti.math.vec2(-di * bfl[b, FRAME.CELLU], -dj * bfl[b, FRAME.CELLV])
                             d += v.normalized()
             if inside > 0:
                 if d.norm() > 1e-9:
                     d = d.normalized()
-                pyr[b, 0, i, j, C_N] = 1.0
-                pyr[b, 0, i, j, C_NB] = 1.0
-                pyr[b, 0, i, j, C_DX] = d[0]
-                pyr[b, 0, i, j, C_DY] = d[1]
+                pyr[b, 0, i, j, CH.N] = 1.0
+                pyr[b, 0, i, j, CH.NB] = 1.0
+                pyr[b, 0, i, j, CH.DX] = d[0]
+                pyr[b, 0, i, j, CH.DY] = d[1]
     # --- pyramid down: level k from level k - 1
     for k in ti.static(range(1, levels + 1)):
         ti.loop_config(serialize=serial)
@@ -245,39 +276,39 @@ def generate(
             for a, bb in ti.static(ti.ndrange(2, 2)):
                 src = _level_index(k - 1, 2 * i + a, s)
                 cj = 2 * j + bb
-                e += pyr[b, src[0], src[1], cj, C_E]
-                nbc = pyr[b, src[0], src[1], cj, C_NB]
+                e += pyr[b, src[0], src[1], cj, CH.E]
+                nbc = pyr[b, src[0], src[1], cj, CH.NB]
                 nbd += nbc
                 if nbc > 0.0:
                     cnt += 1.0
                 dsum += ti.math.vec2(
-                    pyr[b, src[0], src[1], cj, C_DX], pyr[b, src[0], src[1], cj, C_DY]
+                    pyr[b, src[0], src[1], cj, CH.DX], pyr[b, src[0], src[1], cj, CH.DY]
                 )
             dst = _level_index(k, i, s)
-            pyr[b, dst[0], dst[1], j, C_E] = e
-            pyr[b, dst[0], dst[1], j, C_N] = cnt
-            pyr[b, dst[0], dst[1], j, C_NB] = nbd
-            pyr[b, dst[0], dst[1], j, C_DX] = dsum[0]
-            pyr[b, dst[0], dst[1], j, C_DY] = dsum[1]
+            pyr[b, dst[0], dst[1], j, CH.E] = e
+            pyr[b, dst[0], dst[1], j, CH.N] = cnt
+            pyr[b, dst[0], dst[1], j, CH.NB] = nbd
+            pyr[b, dst[0], dst[1], j, CH.DX] = dsum[0]
+            pyr[b, dst[0], dst[1], j, CH.DY] = dsum[1]
     # --- pyramid up: the top keeps its total, then level k from level k + 1
     ti.loop_config(serialize=serial)
     for b in range(nb):
         top = _level_index(levels, 0, s)
-        nbt = pyr[b, top[0], top[1], 0, C_NB]
-        pyr[b, top[0], top[1], 0, C_U] = pyr[b, top[0], top[1], 0, C_E]
+        nbt = pyr[b, top[0], top[1], 0, CH.NB]
+        pyr[b, top[0], top[1], 0, CH.U] = pyr[b, top[0], top[1], 0, CH.E]
         sx = 0.0
         sy = 0.0
         if nbt > 0.0:
-            sx = pyr[b, top[0], top[1], 0, C_DX] / nbt
-            sy = pyr[b, top[0], top[1], 0, C_DY] / nbt
-        pyr[b, top[0], top[1], 0, C_SX] = sx
-        pyr[b, top[0], top[1], 0, C_SY] = sy
+            sx = pyr[b, top[0], top[1], 0, CH.DX] / nbt
+            sy = pyr[b, top[0], top[1], 0, CH.DY] / nbt
+        pyr[b, top[0], top[1], 0, CH.SX] = sx
+        pyr[b, top[0], top[1], 0, CH.SY] = sy
     for kk in ti.static(range(levels)):
         k = levels - 1 - kk
         ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, s >> k, s >> k):
             me = _level_index(k, i, s)
-            nbp = pyr[b, me[0], me[1], j, C_NB]
+            nbp = pyr[b, me[0], me[1], j, CH.NB]
             u = 0.0
             sx = 0.0
             sy = 0.0
@@ -288,35 +319,35 @@ def generate(
                 kept = 0.0
                 for a, bb in ti.static(ti.ndrange(2, 2)):
                     sib = _level_index(k, 2 * par_i + a, s)
-                    if pyr[b, sib[0], sib[1], 2 * par_j + bb, C_NB] > 0.0:
-                        kept += pyr[b, sib[0], sib[1], 2 * par_j + bb, C_E]
-                orphan = pyr[b, q[0], q[1], par_j, C_U] - kept
-                u = pyr[b, me[0], me[1], j, C_E] + orphan / pyr[b, q[0], q[1], par_j, C_N]
-                sx = 0.5 * (pyr[b, me[0], me[1], j, C_DX] / nbp + pyr[b, q[0], q[1], par_j, C_SX])
-                sy = 0.5 * (pyr[b, me[0], me[1], j, C_DY] / nbp + pyr[b, q[0], q[1], par_j, C_SY])
-            pyr[b, me[0], me[1], j, C_U] = u
-            pyr[b, me[0], me[1], j, C_SX] = sx
-            pyr[b, me[0], me[1], j, C_SY] = sy
+                    if pyr[b, sib[0], sib[1], 2 * par_j + bb, CH.NB] > 0.0:
+                        kept += pyr[b, sib[0], sib[1], 2 * par_j + bb, CH.E]
+                orphan = pyr[b, q[0], q[1], par_j, CH.U] - kept
+                u = pyr[b, me[0], me[1], j, CH.E] + orphan / pyr[b, q[0], q[1], par_j, CH.N]
+                sx = 0.5 * (pyr[b, me[0], me[1], j, CH.DX] / nbp + pyr[b, q[0], q[1], par_j, CH.SX])
+                sy = 0.5 * (pyr[b, me[0], me[1], j, CH.DY] / nbp + pyr[b, q[0], q[1], par_j, CH.SY])
+            pyr[b, me[0], me[1], j, CH.U] = u
+            pyr[b, me[0], me[1], j, CH.SX] = sx
+            pyr[b, me[0], me[1], j, CH.SY] = sy
     # --- final (smoothed, unit) boundary directions, local frame
     ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
-        if pyr[b, 0, i, j, C_NB] > 0.0:
-            sm = ti.math.vec2(pyr[b, 0, i, j, C_SX], pyr[b, 0, i, j, C_SY])
+        if pyr[b, 0, i, j, CH.NB] > 0.0:
+            sm = ti.math.vec2(pyr[b, 0, i, j, CH.SX], pyr[b, 0, i, j, CH.SY])
             if sm.norm() > 1e-6:
                 sm = sm.normalized()
-                pyr[b, 0, i, j, C_DX] = sm[0]
-                pyr[b, 0, i, j, C_DY] = sm[1]
+                pyr[b, 0, i, j, CH.DX] = sm[0]
+                pyr[b, 0, i, j, CH.DY] = sm[1]
     # --- emission (serial per boat: deterministic order and count)
     ti.loop_config(serialize=serial, block_dim=1)
     for b in range(nb):
-        w = bint[b, wp.B_WORLD]
+        w = bint[b, wp.BINT.WORLD]
         t = ti.cast(wtime[w], ti.f32)
-        base = emit0 + bint[b, wp.B_RANK] * emax
+        base = emit0 + bint[b, wp.BINT.RANK] * emax
         cnt = 0
-        cs = bfl[b, F_COS]
-        sn = bfl[b, F_SIN]
+        cs = bfl[b, FRAME.COS]
+        sn = bfl[b, FRAME.SIN]
         for i, j in ti.ndrange(s, s):
-            ed = pyr[b, 0, i, j, C_DIRECT]
+            ed = pyr[b, 0, i, j, CH.DIRECT]
             if ed != 0.0:
                 a = ed / vol
                 if ti.abs(a) >= a_min:
@@ -337,11 +368,11 @@ def generate(
                         inv_tau,
                     )
                     cnt += 1
-            eu = pyr[b, 0, i, j, C_U]
-            if pyr[b, 0, i, j, C_NB] > 0.0 and eu != 0.0:
+            eu = pyr[b, 0, i, j, CH.U]
+            if pyr[b, 0, i, j, CH.NB] > 0.0 and eu != 0.0:
                 a = eu / vol
                 if ti.abs(a) >= a_min:
-                    dl = ti.math.vec2(pyr[b, 0, i, j, C_DX], pyr[b, 0, i, j, C_DY])
+                    dl = ti.math.vec2(pyr[b, 0, i, j, CH.DX], pyr[b, 0, i, j, CH.DY])
                     ang = 0.0
                     dist = 0.0
                     nn = 0
@@ -350,17 +381,17 @@ def generate(
                             ii = i + di
                             jj = j + dj
                             if 0 <= ii < s and 0 <= jj < s:
-                                if pyr[b, 0, ii, jj, C_NB] > 0.0:
+                                if pyr[b, 0, ii, jj, CH.NB] > 0.0:
                                     dn = ti.math.vec2(
-                                        pyr[b, 0, ii, jj, C_DX], pyr[b, 0, ii, jj, C_DY]
+                                        pyr[b, 0, ii, jj, CH.DX], pyr[b, 0, ii, jj, CH.DY]
                                     )
                                     ang += ti.acos(ti.min(ti.max(dl.dot(dn), -1.0), 1.0))
                                     dist += ti.math.vec2(
-                                        di * bfl[b, F_CELLU], dj * bfl[b, F_CELLV]
+                                        di * bfl[b, FRAME.CELLU], dj * bfl[b, FRAME.CELLV]
                                     ).norm()
                                     nn += 1
                     phi = 0.5 * math.pi
-                    w0 = 0.5 * (bfl[b, F_CELLU] + bfl[b, F_CELLV])
+                    w0 = 0.5 * (bfl[b, FRAME.CELLU] + bfl[b, FRAME.CELLV])
                     if nn > 0:
                         phi = ang / nn
                         w0 = dist / nn
@@ -372,7 +403,7 @@ def generate(
                         stage, w, base + cnt, x - l0 * dw, dw, l0, t, a, phi, r, c, a_min, inv_tau
                     )
                     cnt += 1
-        bint[b, wp.B_NEMIT] = cnt
+        bint[b, wp.BINT.NEMIT] = cnt
 
 
 @ti.func
@@ -407,12 +438,12 @@ def step_passes(
         stage,
         wint,
         wtime,
-        ti.cast(par[PAR_SPLITCAP], ti.i32),
-        par[PAR_R],
-        par[PAR_C],
-        par[PAR_AMIN],
-        par[PAR_INVTAU],
-        ti.cast(par[PAR_KEEPWEAK], ti.i32),
+        ti.cast(par[PAR.SPLITCAP], ti.i32),
+        par[PAR.R],
+        par[PAR.C],
+        par[PAR.AMIN],
+        par[PAR.INVTAU],
+        ti.cast(par[PAR.KEEPWEAK], ti.i32),
         serial,
     )
     generate(
@@ -424,8 +455,8 @@ def step_passes(
         stage,
         wint,
         bint,
-        ti.cast(par[PAR_EMIT0], ti.i32),
-        ti.cast(par[PAR_EMAX], ti.i32),
+        ti.cast(par[PAR.EMIT0], ti.i32),
+        ti.cast(par[PAR.EMAX], ti.i32),
         serial,
     )
 

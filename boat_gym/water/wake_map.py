@@ -47,6 +47,7 @@ import taichi as ti
 
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_particles as wp
+from boat_gym.water.surface import WAKE_META
 
 __all__ = ["NQ", "TILE", "FIX", "build_lut", "build_maps", "map_kernel", "step_map_kernel"]
 
@@ -160,11 +161,11 @@ def build_maps(
     the calling thread, for small batches)."""
     nb = maps.shape[0]
     m = maps.shape[1]
-    cell = par[wg.PAR_CELL]
-    r = par[wg.PAR_R]
-    c = par[wg.PAR_C]
-    inv_tau = par[wg.PAR_INVTAU]
-    active = par[wg.PAR_ACTIVE]
+    cell = par[wg.PAR.CELL]
+    r = par[wg.PAR.R]
+    c = par[wg.PAR.C]
+    inv_tau = par[wg.PAR.INVTAU]
+    active = par[wg.PAR.ACTIVE]
     rr = r / cell
     inv_r2 = 1.0 / (r * r)
     cap = P.shape[1]
@@ -173,10 +174,10 @@ def build_maps(
     cen = 0.5 * m - 0.5
     ti.loop_config(serialize=serial)
     for b in range(nb):
-        meta[b, 0] = (ti.floor(state[b, 0] / cell) - 0.5 * m) * cell
-        meta[b, 1] = (ti.floor(state[b, 1] / cell) - 0.5 * m) * cell
-        meta[b, 2] = cell
-        meta[b, 3] = active
+        meta[b, WAKE_META.OX] = (ti.floor(state[b, 0] / cell) - 0.5 * m) * cell
+        meta[b, WAKE_META.OY] = (ti.floor(state[b, 1] / cell) - 0.5 * m) * cell
+        meta[b, WAKE_META.CELL] = cell
+        meta[b, WAKE_META.ACTIVE] = active
     # the live particles of each world, compacted in slot order (so the filters
     # scan only those): positions and damped amplitudes at the world's time. A
     # world of one boat keeps only the particles that reach its map (the
@@ -187,20 +188,20 @@ def build_maps(
         nlive = 0
         if active > 0.0:
             t = ti.cast(wtime[w], ti.f32)
-            wb = wint[w, wp.W_BOAT]
+            wb = wint[w, wp.WINT.BOAT]
             cx = 0.0
             cy = 0.0
             if wb >= 0:
                 cx, cy = _anchor(state, wb, cell)
             for s in range(cap):
-                if P[w, s, wp.P_A] != 0.0:
+                if P[w, s, wp.PROW.A] != 0.0:
                     x = wp.position(P, w, s, t, c)
                     if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
                         X[w, 0, nlive] = x[0]
                         X[w, 1, nlive] = x[1]
                         X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
                         nlive += 1
-        wint[w, wp.W_XN] = nlive
+        wint[w, wp.WINT.XN] = nlive
     if ti.static(not exact and not scatter):
         # footprint filter, gathered: each boat sorts the particles that reach
         # its map into a grid of texel-sized bins (bin (bi, bj) holds the
@@ -220,11 +221,11 @@ def build_maps(
         dmax = ti.cast(ti.floor(rr + 0.5 + 1e-3), ti.i32)
         ti.loop_config(serialize=serial, block_dim=1)
         for b in range(nb):
-            w = bint[b, wp.B_WORLD]
+            w = bint[b, wp.BINT.WORLD]
             ax, ay = _anchor(state, b, cell)
             for k in range(nbins + 1):
                 bins[b, k, 0] = 0
-            n = wint[w, wp.W_XN]
+            n = wint[w, wp.WINT.XN]
             # pass 1: bin of each particle (-1: reaches no texel), counts
             for s in range(n):
                 bu = ti.cast(ti.floor((X[w, 0, s] - ax) / cell + cen + 0.5), ti.i32) + g
@@ -292,15 +293,15 @@ def build_maps(
         for b, i, j in ti.ndrange(nb, m, m):
             for ch in ti.static(range(4)):
                 maps[b, i, j, ch] = 0.0
-        nband = ti.max(1, ti.min(m // 8, (ti.cast(par[wg.PAR_THREADS], ti.i32) + nb - 1) // nb))
+        nband = ti.max(1, ti.min(m // 8, (ti.cast(par[wg.PAR.THREADS], ti.i32) + nb - 1) // nb))
         bh = (m + nband - 1) // nband
         ti.loop_config(serialize=serial, block_dim=1)
         for b, band in ti.ndrange(nb, nband):
-            w = bint[b, wp.B_WORLD]
+            w = bint[b, wp.BINT.WORLD]
             r0 = band * bh
             r1 = ti.min(r0 + bh, m) - 1
             ax, ay = _anchor(state, b, cell)
-            for s in range(wint[w, wp.W_XN]):
+            for s in range(wint[w, wp.WINT.XN]):
                 a = X[w, 2, s]
                 if a != 0.0:
                     # offsets from the boat's anchor texel, the same in every
@@ -333,9 +334,9 @@ def build_maps(
         for b, i, j in ti.ndrange(nb, mt, mt):
             tiles[b, i, j] = 0
         for b, s in ti.ndrange(nb, cap):
-            w = bint[b, wp.B_WORLD]
+            w = bint[b, wp.BINT.WORLD]
             a = 0.0
-            if s < wint[w, wp.W_XN]:
+            if s < wint[w, wp.WINT.XN]:
                 a = X[w, 2, s]
             if a != 0.0:
                 ax, ay = _anchor(state, b, cell)

@@ -54,8 +54,11 @@ import math
 import numpy as np
 import taichi as ti
 
+from boat_gym.layout import Layout
+
 __all__ = [
     "NP",
+    "PROW",
     "VOLUME_FACTOR",
     "MAX_GENERATIONS",
     "CHUNK",
@@ -63,9 +66,24 @@ __all__ = [
     "displacement_numpy",
 ]
 
+#: one particle record ``P[w, s, :]`` (the module docstring)
+PROW = Layout(
+    "wave particle",
+    (
+        ("OX", 1, "origin x, world, m"),
+        ("OY", 1, "origin y, world, m"),
+        ("DX", 1, "unit direction x, world"),
+        ("DY", 1, "unit direction y, world"),
+        ("L0", 1, "distance of the birth point from the origin, m"),
+        ("TB", 1, "birth time, s (world time)"),
+        ("A", 1, "amplitude at birth, m (0: a free slot)"),
+        ("PHI", 1, "dispersion angle, rad (2 pi: a circular wave)"),
+        ("TS", 1, "subdivision time, s"),
+        ("TD", 1, "time its damped amplitude falls below the cull threshold, s"),
+    ),
+)
 #: floats per particle record
-NP = 10
-P_OX, P_OY, P_DX, P_DY, P_L0, P_TB, P_A, P_PHI, P_TS, P_TD = range(NP)
+NP = PROW.size
 
 #: volume of one particle of unit amplitude and unit radius: pi (1/2 - 2/pi^2)
 VOLUME_FACTOR = math.pi * (0.5 - 2.0 / math.pi**2)
@@ -87,15 +105,31 @@ ISOTROPIC = 2.0 * math.pi - 1e-3
 #: stands for +inf in f32 kernels (times, s)
 T_INF = 1e30
 
-# per-world integers: wint[w, :]: ring head, live particles, split children and
-# new particles this step, particles kept for the map, the boat of a one-boat
-# world (-1: several boats; set once)
-W_HEAD, W_LIVE, W_NSPLIT, W_NEW, W_XN, W_BOAT = range(6)
+#: per-world integers ``wint[w, :]``, then its per-chunk columns from ``W_CHUNK0``
+WINT = Layout(
+    "per-world wake counters",
+    (
+        ("HEAD", 1, "ring head (next free slot)"),
+        ("LIVE", 1, "live particles"),
+        ("NSPLIT", 1, "split children this step"),
+        ("NEW", 1, "new particles this step"),
+        ("XN", 1, "particles kept for the map"),
+        ("BOAT", 1, "the boat of a one-boat world (-1: several boats; set once)"),
+    ),
+)
 #: first column of wint's per-chunk children counts (then nch due counts, then
 #: the split scan's due list: (slot, children count) pairs, CHUNK per chunk)
-W_CHUNK0 = 6
-# per-boat integer rows: bint[b, :]
-B_WORLD, B_RANK, B_NEMIT, B_OFFSET = range(4)
+W_CHUNK0 = WINT.used
+#: per-boat integers ``bint[b, :]``
+BINT = Layout(
+    "per-boat wake integers",
+    (
+        ("WORLD", 1, "the boat's wake world"),
+        ("RANK", 1, "its rank among the boats of that world"),
+        ("NEMIT", 1, "particles it emitted this step"),
+        ("OFFSET", 1, "first ring slot of its emission this step"),
+    ),
+)
 
 
 # ---------------------------------------------------------------------------
@@ -149,18 +183,18 @@ def displacement_numpy(points, positions, amplitudes, radius: float) -> np.ndarr
 @ti.func
 def position(P: ti.template(), w: ti.i32, s: ti.i32, t: float, c: float) -> ti.math.vec2:
     """World (x, y) of particle (w, s) at time t (s); c: speed, m/s."""
-    o = ti.math.vec2(P[w, s, P_OX], P[w, s, P_OY])
-    d = ti.math.vec2(P[w, s, P_DX], P[w, s, P_DY])
+    o = ti.math.vec2(P[w, s, PROW.OX], P[w, s, PROW.OY])
+    d = ti.math.vec2(P[w, s, PROW.DX], P[w, s, PROW.DY])
     x = o
-    if P[w, s, P_PHI] < ISOTROPIC:
-        x = o + (P[w, s, P_L0] + c * (t - P[w, s, P_TB])) * d
+    if P[w, s, PROW.PHI] < ISOTROPIC:
+        x = o + (P[w, s, PROW.L0] + c * (t - P[w, s, PROW.TB])) * d
     return x
 
 
 @ti.func
 def amplitude(P: ti.template(), w: ti.i32, s: ti.i32, t: float, inv_tau: float) -> float:
     """Damped amplitude (m) of particle (w, s) at time t (s)."""
-    return P[w, s, P_A] * ti.exp(-(t - P[w, s, P_TB]) * inv_tau)
+    return P[w, s, PROW.A] * ti.exp(-(t - P[w, s, PROW.TB]) * inv_tau)
 
 
 @ti.func
@@ -198,24 +232,24 @@ def write_particle(
     inv_tau: float,
 ):
     """Fill record S[w, k] with a new particle (its event times included)."""
-    S[w, k, P_OX] = o[0]
-    S[w, k, P_OY] = o[1]
-    S[w, k, P_DX] = d[0]
-    S[w, k, P_DY] = d[1]
-    S[w, k, P_L0] = l0
-    S[w, k, P_TB] = tb
-    S[w, k, P_A] = a
-    S[w, k, P_PHI] = phi
-    S[w, k, P_TS] = split_time(phi, l0, tb, r, c)
-    S[w, k, P_TD] = death_time(a, tb, a_min, inv_tau)
+    S[w, k, PROW.OX] = o[0]
+    S[w, k, PROW.OY] = o[1]
+    S[w, k, PROW.DX] = d[0]
+    S[w, k, PROW.DY] = d[1]
+    S[w, k, PROW.L0] = l0
+    S[w, k, PROW.TB] = tb
+    S[w, k, PROW.A] = a
+    S[w, k, PROW.PHI] = phi
+    S[w, k, PROW.TS] = split_time(phi, l0, tb, r, c)
+    S[w, k, PROW.TD] = death_time(a, tb, a_min, inv_tau)
 
 
 @ti.func
 def generations(P: ti.template(), w: ti.i32, s: ti.i32, t: float, r: float, c: float) -> ti.i32:
     """Generations g >= 1 that particle (w, s), due by time t, splits through."""
-    phi = P[w, s, P_PHI]
-    l0 = P[w, s, P_L0]
-    tb = P[w, s, P_TB]
+    phi = P[w, s, PROW.PHI]
+    l0 = P[w, s, PROW.L0]
+    tb = P[w, s, PROW.TB]
     g = 1
     lk = r / (2.0 * phi)
     for _ in range(MAX_GENERATIONS - 1):
@@ -245,7 +279,7 @@ def children_count(
     children stay at or above ``a_min``, and one that cannot split once stops
     splitting (-1): its volume stays in the wake as fewer, stronger particles."""
     n = 0
-    if P[w, s, P_TS] <= t and P[w, s, P_TS] < P[w, s, P_TD]:
+    if P[w, s, PROW.TS] <= t and P[w, s, PROW.TS] < P[w, s, PROW.TD]:
         g = generations(P, w, s, t, r, c)
         n = 1
         for _ in range(g):
@@ -261,7 +295,7 @@ def children_count(
                 n = -1
         if n > 0 and (ti.abs(ac) < a_min or ac == 0.0):
             n = 0
-        if P[w, s, P_A] == 0.0:
+        if P[w, s, PROW.A] == 0.0:
             n = 0
     return n
 
@@ -272,10 +306,10 @@ def _child_amplitude(
 ) -> float:
     """Amplitude (m) of each of the n = 3^g children of particle (w, s)."""
     tg = ti.max(
-        P[w, s, P_TB] + (r / (2.0 * P[w, s, P_PHI]) * n / 3.0 - P[w, s, P_L0]) / c,
-        P[w, s, P_TB],
+        P[w, s, PROW.TB] + (r / (2.0 * P[w, s, PROW.PHI]) * n / 3.0 - P[w, s, PROW.L0]) / c,
+        P[w, s, PROW.TB],
     )
-    return P[w, s, P_A] * ti.exp(-(tg - P[w, s, P_TB]) * inv_tau) / n
+    return P[w, s, PROW.A] * ti.exp(-(tg - P[w, s, PROW.TB]) * inv_tau) / n
 
 
 @ti.func
@@ -292,16 +326,16 @@ def write_children(
     inv_tau: float,
 ):
     """Write the n = 3^g children of particle (w, s) to S[w, k0 : k0 + n]."""
-    phi = P[w, s, P_PHI]
-    l0 = P[w, s, P_L0]
-    tb = P[w, s, P_TB]
+    phi = P[w, s, PROW.PHI]
+    l0 = P[w, s, PROW.L0]
+    tb = P[w, s, PROW.TB]
     lg = r / (2.0 * phi) * n / 3.0
     tg = ti.max(tb + (lg - l0) / c, tb)
     lc = ti.max(lg, l0)
-    ac = P[w, s, P_A] * ti.exp(-(tg - tb) * inv_tau) / n
+    ac = P[w, s, PROW.A] * ti.exp(-(tg - tb) * inv_tau) / n
     phic = phi / n
-    theta = ti.atan2(P[w, s, P_DY], P[w, s, P_DX])
-    o = ti.math.vec2(P[w, s, P_OX], P[w, s, P_OY])
+    theta = ti.atan2(P[w, s, PROW.DY], P[w, s, PROW.DX])
+    o = ti.math.vec2(P[w, s, PROW.OX], P[w, s, PROW.OY])
     for j in range(n):
         th = theta + (j - 0.5 * (n - 1)) * phic
         d = ti.math.vec2(ti.cos(th), ti.sin(th))
@@ -310,7 +344,7 @@ def write_children(
 
 @ti.func
 def kill(P: ti.template(), tev: ti.template(), w: ti.i32, s: ti.i32):
-    P[w, s, P_A] = 0.0
+    P[w, s, PROW.A] = 0.0
     tev[w, s] = T_INF
 
 
@@ -376,7 +410,7 @@ def split_passes(
             n = wint[w, W_CHUNK0 + ch]
             wint[w, W_CHUNK0 + ch] = acc
             acc += n
-        wint[w, W_NSPLIT] = 0
+        wint[w, WINT.NSPLIT] = 0
     # pass 3: write children (a parent whose children do not fit waits)
     ti.loop_config(serialize=serial, block_dim=1)
     for w, ch in ti.ndrange(nw, nch):
@@ -386,15 +420,15 @@ def split_passes(
             n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
             if n < 0:
                 # too weak to split: it stays, and splits no more
-                P[w, s, P_TS] = T_INF
-                tev[w, s] = P[w, s, P_TD]
+                P[w, s, PROW.TS] = T_INF
+                tev[w, s] = P[w, s, PROW.TD]
                 _lower_block(tev, w, s, cap)
             elif k + n <= split_cap:
                 if n > 0:
                     write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
-                    ti.atomic_max(wint[w, W_NSPLIT], k + n)
+                    ti.atomic_max(wint[w, WINT.NSPLIT], k + n)
                 kill(P, tev, w, s)
-                ti.atomic_sub(wint[w, W_LIVE], 1)
+                ti.atomic_sub(wint[w, WINT.LIVE], 1)
             else:
                 _lower_block(tev, w, s, cap)  # waits: due again next step
             k += ti.max(n, 0)
@@ -418,15 +452,15 @@ def store(
 ):
     """Write staged particle S[w, src], the idx-th new one of this step, to the ring."""
     cap = P.shape[1]
-    if idx >= wint[w, W_NEW] - cap:
-        slot = (wint[w, W_HEAD] + idx) % cap
-        if P[w, slot, P_A] != 0.0:
-            ti.atomic_sub(wint[w, W_LIVE], 1)
+    if idx >= wint[w, WINT.NEW] - cap:
+        slot = (wint[w, WINT.HEAD] + idx) % cap
+        if P[w, slot, PROW.A] != 0.0:
+            ti.atomic_sub(wint[w, WINT.LIVE], 1)
         for q in ti.static(range(NP)):
             P[w, slot, q] = S[w, src, q]
-        tev[w, slot] = ti.min(S[w, src, P_TS], S[w, src, P_TD])
+        tev[w, slot] = ti.min(S[w, src, PROW.TS], S[w, src, PROW.TD])
         _lower_block(tev, w, slot, cap)
-        ti.atomic_add(wint[w, W_LIVE], 1)
+        ti.atomic_add(wint[w, WINT.LIVE], 1)
 
 
 @ti.func
@@ -452,24 +486,24 @@ def commit(
     # offsets of each boat's emission within its world's batch (boat order)
     ti.loop_config(serialize=serial)
     for w in range(nw):
-        acc = wint[w, W_NSPLIT]
+        acc = wint[w, WINT.NSPLIT]
         for b in range(nb):
-            if bint[b, B_WORLD] == w:
-                bint[b, B_OFFSET] = acc
-                acc += bint[b, B_NEMIT]
-        wint[w, W_NEW] = acc
+            if bint[b, BINT.WORLD] == w:
+                bint[b, BINT.OFFSET] = acc
+                acc += bint[b, BINT.NEMIT]
+        wint[w, WINT.NEW] = acc
     ti.loop_config(serialize=serial)
     for w, k in ti.ndrange(nw, emit0):
-        if k < wint[w, W_NSPLIT]:
+        if k < wint[w, WINT.NSPLIT]:
             store(P, tev, S, wint, w, k, k)
     ti.loop_config(serialize=serial)
     for b, j in ti.ndrange(nb, emax):
-        if j < bint[b, B_NEMIT]:
-            w = bint[b, B_WORLD]
-            store(P, tev, S, wint, w, emit0 + bint[b, B_RANK] * emax + j, bint[b, B_OFFSET] + j)
+        if j < bint[b, BINT.NEMIT]:
+            w = bint[b, BINT.WORLD]
+            store(P, tev, S, wint, w, emit0 + bint[b, BINT.RANK] * emax + j, bint[b, BINT.OFFSET] + j)
     ti.loop_config(serialize=serial)
     for w in range(nw):
-        wint[w, W_HEAD] = (wint[w, W_HEAD] + wint[w, W_NEW]) % cap
+        wint[w, WINT.HEAD] = (wint[w, WINT.HEAD] + wint[w, WINT.NEW]) % cap
 
 
 @ti.kernel
@@ -491,18 +525,18 @@ def reset_kernel(
     for w, s in ti.ndrange(P.shape[0], tev.shape[1]):
         if mask[w] != 0:
             if s < P.shape[1]:
-                P[w, s, P_A] = 0.0
+                P[w, s, PROW.A] = 0.0
             tev[w, s] = T_INF
     for w in range(P.shape[0]):
         if mask[w] != 0:
-            wint[w, W_HEAD] = 0
-            wint[w, W_LIVE] = 0
+            wint[w, WINT.HEAD] = 0
+            wint[w, WINT.LIVE] = 0
             wtime[w] = 0.0
     for b, i, j, c in ti.ndrange(maps.shape[0], maps.shape[1], maps.shape[2], maps.shape[3]):
-        if mask[bint[b, B_WORLD]] != 0:
+        if mask[bint[b, BINT.WORLD]] != 0:
             maps[b, i, j, c] = 0.0
     for b, e in ti.ndrange(meta.shape[0], meta.shape[1]):
-        if mask[bint[b, B_WORLD]] != 0:
+        if mask[bint[b, BINT.WORLD]] != 0:
             meta[b, e] = 0.0
 
 
@@ -524,15 +558,15 @@ def load_kernel(
     n = src.shape[0]
     ti.loop_config(serialize=True)
     for k in range(n):
-        slot = (wint[w, W_HEAD] + k) % cap
-        if P[w, slot, P_A] != 0.0:
-            wint[w, W_LIVE] -= 1
+        slot = (wint[w, WINT.HEAD] + k) % cap
+        if P[w, slot, PROW.A] != 0.0:
+            wint[w, WINT.LIVE] -= 1
         o = ti.math.vec2(src[k, 0], src[k, 1])
         d = ti.math.vec2(src[k, 2], src[k, 3])
         write_particle(
             P, w, slot, o, d, src[k, 4], src[k, 5], src[k, 6], src[k, 7], r, c, a_min, inv_tau
         )
-        tev[w, slot] = ti.min(P[w, slot, P_TS], P[w, slot, P_TD])
+        tev[w, slot] = ti.min(P[w, slot, PROW.TS], P[w, slot, PROW.TD])
         _lower_block(tev, w, slot, cap)
-        wint[w, W_LIVE] += 1
-    wint[w, W_HEAD] = (wint[w, W_HEAD] + n) % cap
+        wint[w, WINT.LIVE] += 1
+    wint[w, WINT.HEAD] = (wint[w, WINT.HEAD] + n) % cap
