@@ -30,7 +30,9 @@ import numpy as np
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--repeats", type=int, default=2000, help="launches per style and round (default 2000)")
+    ap.add_argument(
+        "--repeats", type=int, default=2000, help="launches per style and round (default 2000)"
+    )
     ap.add_argument("--rounds", type=int, default=5, help="alternating rounds (default 5)")
     args = ap.parse_args(argv)
     if args.repeats < 1 or args.rounds < 1:
@@ -91,12 +93,13 @@ def main(argv=None) -> int:
 
     world = World.build(1)
     w = world.water
+    # World._run's arguments: one substep, forces only
     step_args = (
         world.state, world.bp, world._controls, world.cfg, world.verts, world.faces,
         w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
         world.win, world.winmeta, world.scratch, world.tribuf, world.sub, world.out, world.nsub,
         world._host, world._all, 1, 0, 0.0, 0,
-    )  # fmt: skip  (World._run's arguments: one substep, forces only)
+    )  # fmt: skip
     launcher = Launcher(F.physics_step)
     styles["physics_step_kernel_call"] = lambda: F.physics_step(*step_args)
     styles["physics_step_launcher"] = lambda: launcher(*step_args)

@@ -75,7 +75,9 @@ class Layout:
         try:
             return self.fields[name]
         except KeyError:
-            raise KeyError(f"{self.name} has no field {name!r}; fields: {', '.join(self.fields)}") from None
+            raise KeyError(
+                f"{self.name} has no field {name!r}; fields: {', '.join(self.fields)}"
+            ) from None
 
     def slice(self, name: str) -> slice:
         """The columns of field ``name``: ``row[..., layout.slice("TP")]``."""
@@ -100,7 +102,9 @@ class Layout:
         if out is None:
             out = np.zeros(self.size)
         elif out.shape[-1] != self.size:
-            raise ValueError(f"{self.name} row: last axis has {out.shape[-1]} entries, not {self.size}")
+            raise ValueError(
+                f"{self.name} row: last axis has {out.shape[-1]} entries, not {self.size}"
+            )
         for name, f in self.fields.items():
             v = np.asarray(values[name], dtype=float)
             if f.size > 1 and (v.ndim == 0 or v.shape[-1] != f.size):

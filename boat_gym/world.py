@@ -52,6 +52,11 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
 
 STATE_SIZE = 13
 FORCE_NAMES = F.FORCE_NAMES
+#: (name, columns of the output row) of each vector World.forces() returns
+_FORCE_COLUMNS = tuple((name, F.OUT.slice(field)) for field, name in F.FORCE_FIELDS.items()) + (
+    ("total", F.OUT.slice("FORCE")),
+    ("torque", F.OUT.slice("TORQUE")),
+)
 
 
 def _quat_from_euler(roll, pitch, yaw) -> np.ndarray:
@@ -216,41 +221,7 @@ class World:
 
     # ------------------------------------------------------------------ set-up
     def _write_cfg(self) -> None:
-        p = self.physics
-        if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
-            slam_t, slam_a = p.dt, 1.0
-        else:
-            slam_t, slam_a = p.slam_time, -np.expm1(-p.dt / p.slam_time)
-        c = F.CFG.pack(
-            {
-                "DT": p.dt,
-                "RHO": p.rho,
-                "G": p.gravity,
-                "NU": p.nu,
-                "CPD1": p.c_pd1,
-                "CPD2": p.c_pd2,
-                "FP": p.f_p,
-                "CSD1": p.c_sd1,
-                "CSD2": p.c_sd2,
-                "FS": p.f_s,
-                "GMAX": p.slam_gamma_max,
-                "PSLAM": p.slam_power,
-                "RNMIN": p.reynolds_min,
-                "VMAX": p.max_speed,
-                "BUOY": float(p.buoyancy),
-                "FULL": float(p.buoyancy_full_vector),
-                "VISC": float(p.viscous),
-                "PRESS": float(p.pressure_drag),
-                "SLAM": float(p.slamming),
-                "SB": self.hull.area,
-                "SLAMT": slam_t,
-                "SLAMA": slam_a,
-                "REACH": self._reach,
-                "WCELL": 0.0 if p.surface_window_cell is None else p.surface_window_cell,
-                "CROSS": p.crossflow_drag,
-                "TRANSOM": p.transom_drag,
-            }
-        )
+        c = F.constants_row(self.physics, self.hull.area, self._reach)
         self.cfg.from_numpy(c.astype(backend.real_np()))
 
     def set_physics(self, physics: PhysicsConfig) -> None:
@@ -568,10 +539,7 @@ class World:
         (zero unless ``PhysicsConfig.transom_drag`` > 0), plus
         ``total`` and ``torque`` (N m, about the centre of mass)."""
         o = self._out_np
-        d = {name: o[:, F.OUT.slice(field)] for field, name in F.FORCE_FIELDS.items()}
-        d["total"] = o[:, F.OUT.slice("FORCE")]
-        d["torque"] = o[:, F.OUT.slice("TORQUE")]
-        return d
+        return {name: o[:, cols] for name, cols in _FORCE_COLUMNS}
 
     def submerged_volume(self) -> np.ndarray:
         """``(B,)`` submerged volume at the last substep, m^3."""

@@ -12,7 +12,20 @@ from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_particles as wp
 
-ALL = (F.CFG, F.BP, F.OUT, SW.WINMETA, surface.WAKE_META, wp.PROW, wp.WINT, wp.BINT, wg.CH, wg.FRAME, wg.PAR, K.SCENE)
+ALL = (
+    F.CFG,
+    F.BP,
+    F.OUT,
+    SW.WINMETA,
+    surface.WAKE_META,
+    wp.PROW,
+    wp.WINT,
+    wp.BINT,
+    wg.CH,
+    wg.FRAME,
+    wg.PAR,
+    K.SCENE,
+)
 
 
 def test_offsets_follow_the_declaration_order():
@@ -63,7 +76,9 @@ def test_the_physics_row_holds_the_config_by_name():
     assert row["SLAMA"] == pytest.approx(-np.expm1(-p.dt / 0.05), rel=1e-6)
     bp = F.BP.unpack(w.bp_np[0])
     assert bp["MASS"] == pytest.approx(w.hull.mass)
-    np.testing.assert_allclose(bp["I"].reshape(3, 3) @ bp["IINV"].reshape(3, 3), np.eye(3), atol=1e-9)
+    np.testing.assert_allclose(
+        bp["I"].reshape(3, 3) @ bp["IINV"].reshape(3, 3), np.eye(3), atol=1e-9
+    )
     np.testing.assert_allclose(bp["TP"], w.hull.thrust_point)
 
 

@@ -39,6 +39,7 @@ change, F_stop = -m v_j (2 A_j / S_b) / tau. With ``CFG.SLAMT = dt`` and
 ``CFG.SLAMA = 1`` this is the thesis's one-step form.
 """
 
+import numpy as np
 import taichi as ti
 
 from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
@@ -124,12 +125,56 @@ OUT = Layout(
         ("WETTED", 1, "wetted area, m^2"),
         ("LWL", 1, "waterline length, m"),
         ("STATUS", 1, "0 ok, 1 blow-up (non-finite or too fast)"),
-        ("HPOT", 1, "integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))"),
+        (
+            "HPOT",
+            1,
+            "integral of h over the submerged volume, m^4 (hydrostatic potential / (-rho g))",
+        ),
         ("PROP", 1, "1 when the thrust point was under water"),
         ("CF", 1, "ITTC-1957 C_f used"),
         ("NSUB", 1, "number of submerged triangles (last substep)"),
     ),
 )
+
+
+def constants_row(p, hull_area: float, reach: float) -> np.ndarray:
+    """The ``cfg`` row (:data:`CFG`) of a :class:`boat_gym.config.PhysicsConfig`
+    ``p`` for a hull of surface area ``hull_area`` (m^2) and ``reach`` (m)."""
+    if p.slam_time is None:  # the thesis's one-step form: tau = dt, no smoothing
+        slam_t, slam_a = p.dt, 1.0
+    else:
+        slam_t, slam_a = p.slam_time, -np.expm1(-p.dt / p.slam_time)
+    return CFG.pack(
+        {
+            "DT": p.dt,
+            "RHO": p.rho,
+            "G": p.gravity,
+            "NU": p.nu,
+            "CPD1": p.c_pd1,
+            "CPD2": p.c_pd2,
+            "FP": p.f_p,
+            "CSD1": p.c_sd1,
+            "CSD2": p.c_sd2,
+            "FS": p.f_s,
+            "GMAX": p.slam_gamma_max,
+            "PSLAM": p.slam_power,
+            "RNMIN": p.reynolds_min,
+            "VMAX": p.max_speed,
+            "BUOY": float(p.buoyancy),
+            "FULL": float(p.buoyancy_full_vector),
+            "VISC": float(p.viscous),
+            "PRESS": float(p.pressure_drag),
+            "SLAM": float(p.slamming),
+            "SB": hull_area,
+            "SLAMT": slam_t,
+            "SLAMA": slam_a,
+            "REACH": reach,
+            "WCELL": 0.0 if p.surface_window_cell is None else p.surface_window_cell,
+            "CROSS": p.crossflow_drag,
+            "TRANSOM": p.transom_drag,
+        }
+    )
+
 
 #: a triangle belongs to the transom when its outward normal is within
 #: arccos(0.9) = 26 degrees of the hull's aft axis (n . x_b <= -0.9)

@@ -304,7 +304,11 @@ def static_header(cfg: RenderConfig) -> np.ndarray:
     ):
         h[off : off + 3] = getattr(cfg, name)
     h[K.SCENE.F0], h[K.SCENE.FOG] = cfg.fresnel_f0, cfg.fog_density
-    h[K.SCENE.ROUGH], h[K.SCENE.SPEC], h[K.SCENE.SPECMAX] = cfg.sun_roughness, cfg.spec_strength, cfg.spec_max
+    h[K.SCENE.ROUGH], h[K.SCENE.SPEC], h[K.SCENE.SPECMAX] = (
+        cfg.sun_roughness,
+        cfg.spec_strength,
+        cfg.spec_max,
+    )
     h[K.SCENE.SHOULDER] = cfg.tone_shoulder
     h[K.SCENE.WCAP0], h[K.SCENE.WCAP1] = -1e6, -2e6  # no whitecaps (see FoamStore.whitecap_ramp)
     h[K.SCENE.WAKEGAIN], h[K.SCENE.WAKECREST] = cfg.wake_relief, cfg.wake_crest_gain

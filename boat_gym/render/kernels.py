@@ -284,7 +284,11 @@ def render_kernel(
         if calm == 0 and ti.static(not fast):
             jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
             cap = ti.min(
-                ti.max((scene[sb, SCENE.WCAP0] - jac) / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]), 0.0),
+                ti.max(
+                    (scene[sb, SCENE.WCAP0] - jac)
+                    / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
+                    0.0,
+                ),
                 1.0,
             )
         vbuf[sb, gj, gi, 11] = cap
@@ -350,7 +354,8 @@ def render_kernel(
                     jac = (du.x * dv.y - du.y * dv.x) / a0
                     cap = ti.min(
                         ti.max(
-                            (scene[sb, SCENE.WCAP0] - jac) / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
+                            (scene[sb, SCENE.WCAP0] - jac)
+                            / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
                             0.0,
                         ),
                         1.0,
@@ -407,7 +412,9 @@ def render_kernel(
         cls = ti.cast(tris[t, 12], ti.i32)
         alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
         b = ti.cast(scene[sb, o + 7], ti.i32)
-        own = _v3(scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32)))
+        own = _v3(
+            scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32))
+        )
         if cls == TRI_TOPSIDES:
             alb = own
         elif cls == TRI_DECK:

@@ -335,7 +335,9 @@ def _water_colour(
     r = d - 2.0 * d.dot(nrm) * nrm
     r.z = ti.abs(r.z)
     refl = _sky(scene, sb, r, 0)
-    crest = ti.min(ti.max(0.5 + ha * scene[sb, SCENE.CREST] + wz * scene[sb, SCENE.WAKECREST], 0.0), 1.0)
+    crest = ti.min(
+        ti.max(0.5 + ha * scene[sb, SCENE.CREST] + wz * scene[sb, SCENE.WAKECREST], 0.0), 1.0
+    )
     diff = 0.5 + 0.5 * ti.max(nrm.dot(sun), 0.0)
     body = _v3(scene, sb, SCENE.DEEP) + _v3(scene, sb, SCENE.SCATTER) * (0.25 + 0.75 * crest) * diff
     if a > 0.0:

@@ -500,7 +500,9 @@ def commit(
     for b, j in ti.ndrange(nb, emax):
         if j < bint[b, BINT.NEMIT]:
             w = bint[b, BINT.WORLD]
-            store(P, tev, S, wint, w, emit0 + bint[b, BINT.RANK] * emax + j, bint[b, BINT.OFFSET] + j)
+            store(
+                P, tev, S, wint, w, emit0 + bint[b, BINT.RANK] * emax + j, bint[b, BINT.OFFSET] + j
+            )
     ti.loop_config(serialize=serial)
     for w in range(nw):
         wint[w, WINT.HEAD] = (wint[w, WINT.HEAD] + wint[w, WINT.NEW]) % cap
