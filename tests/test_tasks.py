@@ -413,6 +413,35 @@ def test_seakeeping_v1_speed_error_cost():
         make("boat_gym/Seakeeping-v1", course_error_cost=101.0)
 
 
+def test_station_keeping_shaping_terms():
+    """The optional costs and bonus of StationKeeping: each term against its
+    formula, the bonus only while inside both tolerances, zero by default."""
+    kw = dict(sea_state=0, wake=False, initial_distance=(2.0, 2.0), initial_heading_error=0.0)
+    shaped = dict(distance_cost=0.1, heading_error_cost=0.5, inside_bonus=0.7)
+    for env_kw, (dc, hc, ib) in ((kw, (0.0, 0.0, 0.0)), ({**kw, **shaped}, (0.1, 0.5, 0.7))):
+        env = make("boat_gym/StationKeeping-v1", **env_kw)
+        env.reset(seed=1)
+        seen_inside = seen_outside = False
+        for _ in range(100):  # full ahead from near the station: inside at first, then out
+            *_, info = env.step(np.array([1.0, 0.0], np.float32))
+            d, e = info["distance"], info["heading_error"]
+            assert info["reward_position"] == pytest.approx(
+                math.exp(-((d / 4.0) ** 2)) - dc * d, abs=1e-6
+            )
+            assert info["reward_heading"] == pytest.approx(
+                0.5 * math.exp(-((e / 0.4) ** 2)) - hc * abs(e), abs=1e-6
+            )
+            inside = d <= 3.0 and abs(e) <= 0.35
+            assert info["reward_inside"] == (ib if inside else 0.0)
+            seen_inside |= inside
+            seen_outside |= not inside
+        assert seen_inside and seen_outside
+    with pytest.raises(ValueError, match="inside_bonus"):
+        make("boat_gym/StationKeeping-v1", inside_bonus=-1.0)
+    with pytest.raises(ValueError, match="distance_cost"):
+        make("boat_gym/StationKeeping-v1", distance_cost=101.0)
+
+
 # ---------------------------------------------------------------- scripted controllers
 def _run(env, ctrl, seed, steps=600):
     obs, info = env.reset(seed=seed)

@@ -69,6 +69,21 @@ class StationKeepingConfig(_Validated):
     heading_scale: float = param(
         0.4, "rad", "width of the heading kernel exp(-(e/scale)^2)", 0.01, 10.0
     )
+    distance_cost: float = param(
+        0.0, "1/m",
+        "cost per step per m of distance to the station (beside the position kernel, which is "
+        "flat a few position_scale away)",
+        0.0, 100.0,
+    )  # fmt: skip
+    heading_error_cost: float = param(
+        0.0, "1/rad",
+        "cost per step per rad of |heading error| (beside the heading kernel, which is flat a "
+        "few heading_scale off)",
+        0.0, 100.0,
+    )  # fmt: skip
+    inside_bonus: float = param(
+        0.0, "", "reward per step while within station_radius and heading_tolerance", 0.0, 100.0
+    )
     effort_cost: float = param(0.05, "", "cost per unit squared action per step", 0.0, 10.0)
     failure_penalty: float = param(
         50.0, "", "penalty for capsizing, leaving the area or a blow-up", 0.0, 1e4
@@ -83,7 +98,7 @@ class StationKeepingTask(Task):
         "station x body (m)", "station y body (m)", "station distance (m)",
         "sin heading error", "cos heading error", "throttle", "rudder",
     )  # fmt: skip
-    reward_terms = ("position", "heading", "effort", "failure")
+    reward_terms = ("position", "heading", "inside", "effort", "failure")
 
     def __init__(self, config: StationKeepingConfig, num_boats: int, physics) -> None:
         super().__init__(config, num_boats, physics)
@@ -152,20 +167,28 @@ class StationKeepingTask(Task):
         c = self.config
         self.update_motion(world)
         self._errors(world)
-        position = kernel_reward(self.distance, c.position_weight, c.position_scale)
-        heading = kernel_reward(self.heading_error, c.heading_weight, c.heading_scale)
+        position = kernel_reward(
+            self.distance, c.position_weight, c.position_scale, c.distance_cost
+        )
+        heading = kernel_reward(
+            self.heading_error, c.heading_weight, c.heading_scale, c.heading_error_cost
+        )
         effort = -c.effort_cost * np.sum(np.asarray(actions) ** 2, axis=1)
         inside = (self.distance <= c.station_radius) & (
             np.abs(self.heading_error) <= c.heading_tolerance
         )
+        bonus = np.where(inside, c.inside_bonus, 0.0)
         self.hold_steps = np.where(inside, self.hold_steps + 1, 0)
         capsized = self.capsized(world, c.capsize_angle)
         out = self.distance > c.area_radius
         blown = world.blown_up()
         failed = capsized | out | blown
         failure = np.where(failed, -c.failure_penalty, 0.0)
-        terms = {"position": position, "heading": heading, "effort": effort, "failure": failure}
-        reward = position + heading + effort + failure
+        terms = {
+            "position": position, "heading": heading, "inside": bonus, "effort": effort,
+            "failure": failure,
+        }  # fmt: skip
+        reward = position + heading + bonus + effort + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
         reason[out] = 3
         reason[capsized] = 2
@@ -229,12 +252,16 @@ class StationKeepingEnv(BoatEnv):
 
     ## Rewards
 
-    Per step: ``position`` = ``position_weight exp(-(d / position_scale)^2)``
-    (d: distance to the station, m); ``heading`` = ``heading_weight
-    exp(-(e / heading_scale)^2)`` (e: heading error, rad); ``effort`` =
+    Per step: ``position`` = ``position_weight exp(-(d / position_scale)^2)
+    - distance_cost d`` (d: distance to the station, m); ``heading`` =
+    ``heading_weight exp(-(e / heading_scale)^2) - heading_error_cost |e|``
+    (e: heading error, rad); ``inside`` = ``inside_bonus`` while within both
+    success tolerances, else 0 (the three costs and the bonus are 0 in -v0
+    and -v1, so those rewards are the kernels alone); ``effort`` =
     ``-effort_cost |a|^2``; ``failure`` = ``-failure_penalty`` on capsizing,
-    leaving the ``area_radius`` circle or a physics blow-up. The tracking
-    terms are positive, so ending the episode early never pays. Each term is
+    leaving the ``area_radius`` circle or a physics blow-up. With the default
+    (zero) costs the tracking terms are positive, so ending the episode early
+    never pays. Each term is
     in ``info["reward_<term>"]``.
 
     ## Starting State

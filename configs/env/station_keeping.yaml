@@ -17,6 +17,9 @@ position_weight: 1.0  # -; reward per step at the station (exp kernel); in [0, 1
 position_scale: 4.0  # m; width of the position kernel exp(-(d/scale)^2); in [0.1, 1000] m
 heading_weight: 0.5  # -; reward per step on the target heading (exp kernel); in [0, 100]
 heading_scale: 0.4  # rad; width of the heading kernel exp(-(e/scale)^2); in [0.01, 10] rad
+distance_cost: 0.0  # 1/m; cost per step per m of distance to the station (beside the position kernel, which is flat a few position_scale away); in [0, 100] 1/m
+heading_error_cost: 0.0  # 1/rad; cost per step per rad of |heading error| (beside the heading kernel, which is flat a few heading_scale off); in [0, 100] 1/rad
+inside_bonus: 0.0  # -; reward per step while within station_radius and heading_tolerance; in [0, 100]
 effort_cost: 0.05  # -; cost per unit squared action per step; in [0, 10]
 failure_penalty: 50.0  # -; penalty for capsizing, leaving the area or a blow-up; in [0, 10000]
 
