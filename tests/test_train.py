@@ -477,7 +477,7 @@ SHIPPED = {
     "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.7),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.15),
-    "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.6),
+    "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.65),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.2),
 }
 
