@@ -476,7 +476,7 @@ SHIPPED = {
     "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
     "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.7),
-    "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.15),
+    "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.25),
     "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.65),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.2),
 }
@@ -490,6 +490,8 @@ def _shipped(name: str = "waypoint"):
 
 
 #: episodes replayed per shipped policy, and the test's significance level
+#: reward-shaping keywords a shipped policy may be trained with and scored without
+SHAPING_KEYS = {"distance_cost", "heading_error_cost", "inside_bonus"}
 SHIPPED_EPISODES = 30
 SHIPPED_ALPHA = 0.01
 
@@ -532,9 +534,12 @@ def test_shipped_model_files(name):
     assert rec["success_rate"] >= floor
     cfg_id, hp = load_config(files.config)
     assert cfg_id == rec["env_id"]
-    assert (
-        yaml.safe_load(files.config.read_text())[cfg_id].get("env_kwargs", {}) == rec["env_kwargs"]
-    )
+    # evaluated on the task it was trained on; only reward shaping may differ
+    # (StationKeeping-v1's policy: trained shaped, scored on the id's own reward)
+    trained = yaml.safe_load(files.config.read_text())[cfg_id].get("env_kwargs", {})
+    scored = rec["env_kwargs"]
+    changed = {k for k in set(trained) | set(scored) if trained.get(k) != scored.get(k)}
+    assert changed <= SHAPING_KEYS, changed
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
@@ -598,3 +603,24 @@ def test_model_for_another_env_is_refused(tmp_path):
     with pytest.raises(ValueError, match=msg):
         load_policy(bad, env_id="boat_gym/Seakeeping-v0")
     assert load_policy(model, env_id="boat_gym/Waypoint-v0").env_id == "boat_gym/Waypoint-v0"
+
+
+def test_evaluate_command_line_merges_env_kwargs(tmp_path):
+    """``--env-kwargs KEY:VALUE`` is merged over the policy's env keywords and
+    recorded in the JSON; a malformed pair is a usage error naming the option."""
+    from train.evaluate import main
+
+    out = tmp_path / "e.json"
+    res = main(
+        ["--policy", "baseline", "--env", "boat_gym/StationKeeping-v1", "--episodes", "1",
+         "--env-kwargs", "sea_state:0", "wake:false", "inside_bonus:1.0", "--output", str(out)]
+    )  # fmt: skip
+    rec = json.loads(out.read_text())
+    assert (
+        rec["env_kwargs"]
+        == res["env_kwargs"]
+        == {"sea_state": 0, "wake": False, "inside_bonus": 1.0}
+    )
+    assert "inside" in rec["reward_terms_mean"]
+    with pytest.raises(SystemExit):
+        main(["--policy", "baseline", "--env-kwargs", "sea_state"])

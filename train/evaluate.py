@@ -52,6 +52,7 @@ from train.common import (
     check_env_id,
     is_multi,
     load_policy,
+    parse_overrides,
     set_torch_threads,
     wilson_interval,
 )
@@ -100,6 +101,7 @@ def evaluate(
     deterministic: bool = True,
     policy: str = "model",
     trace: int = 0,
+    env_overrides: dict | None = None,
 ) -> dict:
     """Run ``episodes`` episodes and return the summary (see the module doc).
 
@@ -113,6 +115,8 @@ def evaluate(
         env_id, env_kwargs: default to the model's ``config.yaml`` (for a
             baseline: its first task, the env defaults); ``env_kwargs``
             given here replace the config's entirely.
+        env_overrides: keywords merged over ``env_kwargs`` (the command
+            line's ``--env-kwargs``).
         policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
             with the env's control step.
         trace: record the boat's track (world x, y, m, after the reset and
@@ -147,7 +151,7 @@ def evaluate(
         )
     if env_kwargs is None:
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
-    env_kwargs = dict(env_kwargs)
+    env_kwargs = {**env_kwargs, **(env_overrides or {})}
     episodes = int(episodes)
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -444,6 +448,14 @@ def build_parser() -> argparse.ArgumentParser:
         "'baseline')",
     )
     ap.add_argument(
+        "--env-kwargs",
+        nargs="*",
+        default=None,
+        metavar="KEY:VALUE",
+        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs, "
+        "e.g. inside_bonus:0 to score a shaped policy on the id's own reward",
+    )
+    ap.add_argument(
         "--stochastic", action="store_true", help="sample the model's actions instead of its mean"
     )
     ap.add_argument("--output", default=None, help="write the JSON summary to this path")
@@ -452,7 +464,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> dict:
-    args = build_parser().parse_args(argv)
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        overrides = parse_overrides(args.env_kwargs, "--env-kwargs")
+    except ValueError as e:
+        ap.error(str(e))
     set_torch_threads(args.threads)
     res = evaluate(
         args.model,
@@ -460,6 +477,7 @@ def main(argv: list[str] | None = None) -> dict:
         seed=args.seed,
         n_envs=args.n_envs,
         env_id=args.env,
+        env_overrides=overrides,
         deterministic=not args.stochastic,
         policy=args.policy,
     )
