@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/station_keeping_v1.yaml --resume runs/station_keeping_v1/checkpoints/ppo_1300000_steps.zip --output runs/station_keeping_v1
+# command: python train/ppo.py --config runs/sk1_shaped.yaml --resume models/station_keeping_v1/model.zip --output runs/station_keeping_v1_shaped
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: 2000000.0
+  n_timesteps: 3000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true
@@ -16,5 +16,8 @@ boat_gym/StationKeeping-v1:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {}
+  env_kwargs:
+    distance_cost: 0.05
+    heading_error_cost: 0.5
+    inside_bonus: 0.5
   seed: 0
