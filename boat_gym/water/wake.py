@@ -153,21 +153,24 @@ class Wake:
         bint[:, wp.BINT.RANK] = rank
         self._bint.from_numpy(bint)
         self._wtime.from_numpy(np.zeros(nw))
-        par = np.zeros(wg.NPAR)
-        par[wg.PAR.R] = cfg.radius
-        par[wg.PAR.C] = cfg.particle_speed
-        par[wg.PAR.AMIN] = cfg.min_amplitude
-        par[wg.PAR.INVTAU] = 0.0 if math.isinf(cfg.damping_time) else 1.0 / cfg.damping_time
-        par[wg.PAR.DEPTHTOL] = cfg.direct_depth_tolerance
-        par[wg.PAR.SPLITCAP] = emit0
-        par[wg.PAR.EMIT0] = emit0
-        par[wg.PAR.EMAX] = emax
-        par[wg.PAR.CELL] = cfg.map_cell
-        par[wg.PAR.KEEPWEAK] = 1.0 if cfg.weak_splits == "keep" else 0.0
-        par[wg.PAR.ACTIVE] = 1.0 if cfg.active else 0.0
-        # the scattered footprint filter's (boat, band) threads: as many as
-        # the CPU has cores (more would only repeat the scan), 16 on a GPU
-        par[wg.PAR.THREADS] = backend.cpu_threads() if backend.active().on_cpu else 16
+        par = wg.PAR.pack(
+            {
+                "R": cfg.radius,
+                "C": cfg.particle_speed,
+                "AMIN": cfg.min_amplitude,
+                "INVTAU": 0.0 if math.isinf(cfg.damping_time) else 1.0 / cfg.damping_time,
+                "DEPTHTOL": cfg.direct_depth_tolerance,
+                "SPLITCAP": emit0,
+                "EMIT0": emit0,
+                "EMAX": emax,
+                "CELL": cfg.map_cell,
+                "ACTIVE": 1.0 if cfg.active else 0.0,
+                "KEEPWEAK": 1.0 if cfg.weak_splits == "keep" else 0.0,
+                # the scattered footprint filter's (boat, band) threads: as many
+                # as the CPU has cores (more would only repeat the scan), 16 on a GPU
+                "THREADS": backend.cpu_threads() if backend.active().on_cpu else 16,
+            }
+        )
         self._par_np = par
         self._par.from_numpy(par.astype(backend.real_np()))
         self._lut.from_numpy(wm.build_lut(cfg.radius, cfg.map_cell, halo).astype(backend.real_np()))
