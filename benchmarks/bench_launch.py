@@ -38,9 +38,8 @@ def main(argv=None) -> int:
     if args.repeats < 1 or args.rounds < 1:
         ap.error("--repeats and --rounds must be >= 1")
 
-    import taichi as ti
-
     from boat_gym import backend
+    from boat_gym._taichi import ti  # Taichi without its banner on stdout
 
     backend.init("cpu")
     f32 = ti.f32
