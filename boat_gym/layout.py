@@ -32,6 +32,11 @@ class Field:
     size: int
     doc: str
 
+    @property
+    def columns(self) -> slice:
+        """Its columns of a row: ``row[..., field.columns]``."""
+        return slice(self.offset, self.offset + self.size)
+
 
 class Layout:
     """A packed float row with named fields.
@@ -81,8 +86,7 @@ class Layout:
 
     def slice(self, name: str) -> slice:
         """The columns of field ``name``: ``row[..., layout.slice("TP")]``."""
-        f = self.field(name)
-        return slice(f.offset, f.offset + f.size)
+        return self.field(name).columns
 
     def pack(self, values: Mapping[str, object], out: np.ndarray | None = None) -> np.ndarray:
         """Fill a row (or the last axis of ``out``) from ``values``, a mapping of
@@ -110,7 +114,7 @@ class Layout:
             if f.size > 1 and (v.ndim == 0 or v.shape[-1] != f.size):
                 raise ValueError(f"{self.name}.{name}: {f.size} values, got shape {v.shape}")
             try:
-                out[..., f.offset : f.offset + f.size] = v if f.size > 1 else v[..., None]
+                out[..., f.columns] = v if f.size > 1 else v[..., None]
             except ValueError:
                 raise ValueError(
                     f"{self.name}.{name}: shape {v.shape} does not fit rows of shape {out.shape[:-1]}"
@@ -122,7 +126,7 @@ class Layout:
         fields, arrays of the field's size otherwise (views, not copies)."""
         row = np.asarray(row)
         return {
-            name: row[..., f.offset] if f.size == 1 else row[..., f.offset : f.offset + f.size]
+            name: row[..., f.offset] if f.size == 1 else row[..., f.columns]
             for name, f in self.fields.items()
         }
 

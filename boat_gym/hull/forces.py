@@ -47,8 +47,8 @@ from boat_gym.hull.immersion import clip_triangle, triangle_h_moment
 from boat_gym.hull.window import fill_window, window_sample
 from boat_gym.layout import Layout
 
-#: the physics constants ``cfg (CFG.size,)``, filled by :class:`boat_gym.world.World`
-#: from :class:`boat_gym.config.PhysicsConfig` (0/1 flags switch force terms)
+#: the physics constants ``cfg (CFG.size,)``, packed by :func:`constants_row`
+#: from a :class:`boat_gym.config.PhysicsConfig` (0/1 flags switch force terms)
 CFG = Layout(
     "physics constants",
     (

@@ -310,7 +310,7 @@ def static_header(cfg: RenderConfig) -> np.ndarray:
         cfg.spec_max,
     )
     h[K.SCENE.SHOULDER] = cfg.tone_shoulder
-    h[K.SCENE.WCAP0], h[K.SCENE.WCAP1] = -1e6, -2e6  # no whitecaps (see FoamStore.whitecap_ramp)
+    h[K.SCENE.slice("WCAP")] = -1e6, -2e6  # no whitecaps (see FoamStore.whitecap_ramp)
     h[K.SCENE.WAKEGAIN], h[K.SCENE.WAKECREST] = cfg.wake_relief, cfg.wake_crest_gain
     h[K.SCENE.HULLSPEC], h[K.SCENE.HULLSHINE] = cfg.hull_specular, cfg.hull_shininess
     h[K.SCENE.DECKCOL : K.SCENE.DECKCOL + 3] = cfg.deck_color

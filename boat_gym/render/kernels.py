@@ -285,8 +285,8 @@ def render_kernel(
             jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
             cap = ti.min(
                 ti.max(
-                    (scene[sb, SCENE.WCAP0] - jac)
-                    / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
+                    (scene[sb, SCENE.WCAP] - jac)
+                    / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
                     0.0,
                 ),
                 1.0,
@@ -354,8 +354,8 @@ def render_kernel(
                     jac = (du.x * dv.y - du.y * dv.x) / a0
                     cap = ti.min(
                         ti.max(
-                            (scene[sb, SCENE.WCAP0] - jac)
-                            / (scene[sb, SCENE.WCAP0] - scene[sb, SCENE.WCAP1]),
+                            (scene[sb, SCENE.WCAP] - jac)
+                            / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
                             0.0,
                         ),
                         1.0,

@@ -444,7 +444,7 @@ class Renderer:
         h[:, K.SCENE.FOAMORIG : K.SCENE.FOAMORIG + 2] = origins
         h[:, K.SCENE.STERNX] = self.stern_x
         worlds = amb_idx[bidx]
-        h[:, K.SCENE.WCAP0 : K.SCENE.WCAP1 + 1] = self.foam.whitecap_ramps(
+        h[:, K.SCENE.slice("WCAP")] = self.foam.whitecap_ramps(
             water.ambient, worlds, cfg.whitecap_coverage
         )
         h[:, K.SCENE.WORLD] = worlds
