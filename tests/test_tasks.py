@@ -101,6 +101,44 @@ def test_spaces_info_and_reward_terms(env_id):
     env.close()
 
 
+def _same_info(a, b, path=""):
+    """Equal keys, types and values (arrays: dtype, shape and elements)."""
+    assert set(a) == set(b), path
+    for k in a:
+        x, y = a[k], b[k]
+        assert type(x) is type(y), f"{path}{k}: {type(x).__name__} != {type(y).__name__}"
+        if isinstance(x, dict):
+            _same_info(x, y, f"{path}{k}.")
+        elif isinstance(x, np.ndarray):
+            assert x.dtype == y.dtype and x.shape == y.shape, f"{path}{k}"
+            np.testing.assert_array_equal(x, y, err_msg=f"{path}{k}")
+        else:
+            assert x == y, f"{path}{k}: {x!r} != {y!r}"
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_single_env_info_is_the_unbatched_info(env_id):
+    # the single env builds its info directly (BoatCore.info_of); it must be
+    # what unbatching the vector env's batched info gives, key for key
+    from boat_gym.envs.core import unbatch
+
+    for env, boats in ((make(env_id), [0]), (make_vec(env_id, 3), [0, 2])):
+        env.reset(seed=5)
+        core = env.unwrapped.core
+        rng = np.random.default_rng(1)
+        for step in range(4):
+            a = rng.uniform(-1, 1, (core.num_boats, 2))
+            _, terms, success, _, reason = core.step(a)
+            if step == 3:  # a success and a termination reason that is not ""
+                success, reason = success.copy(), reason.copy()
+                success[-1], reason[-1] = True, 1
+            for b in boats:
+                own = core.info_of(terms, success, reason, b)
+                _same_info(own, unbatch(core.infos(terms, success, reason), b))
+                assert not np.shares_memory(own["position"], core.world.state_np)
+        env.close()
+
+
 @pytest.mark.parametrize("env_id", NEW_IDS)
 def test_markers_are_renderable(env_id):
     from boat_gym.render.renderer import _parse_markers

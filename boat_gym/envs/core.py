@@ -146,6 +146,31 @@ class BoatCore:
         info.update(self.task.task_info())
         return info
 
+    def info_of(self, terms: dict, success: np.ndarray, reason: np.ndarray, b: int = 0) -> dict:
+        """Boat ``b``'s info: ``unbatch(self.infos(terms, success, reason), b)``
+        (the same keys, Python scalars and array copies), built directly
+        (the single env's per-step path: a third of the batched one's cost)."""
+        w = self.world
+        f = w.forces()
+        n = self.world.water.wake.num_particles
+        n = n[0] if n.size == 1 else n[w.world_of_boat[b]]
+        info = {
+            "position": w.position()[b].copy(),
+            "velocity": w.velocity()[b].copy(),
+            "orientation": w.orientation()[b].copy(),
+            "angular_velocity": w.angular_velocity()[b].copy(),
+            "submerged_volume": float(w.submerged_volume()[b]),
+            "forces": {k: f[k][b].copy() for k in INFO_FORCES},
+            "is_success": bool(success[b]),
+            "termination_reason": REASONS[reason[b]],
+            "time": float(w.time[w.world_of_boat[b]]),
+            "num_wave_particles": int(n),
+        }
+        for k, v in terms.items():
+            info[f"reward_{k}"] = float(v[b])
+        info.update(unbatch(self.task.task_info(), b))
+        return info
+
     def zero_terms(self) -> dict:
         return {k: np.zeros(self.num_boats) for k in self.task.reward_terms}
 

@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 
 from boat_gym.envs.actions import validate_actions
-from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore, unbatch
+from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
 from boat_gym.envs.spec import resolve_config
 from boat_gym.envs.task import Task
 from boat_gym.world import World
@@ -56,13 +56,13 @@ class BoatEnv(gym.Env):
         self.core.world  # noqa: B018  (raises if closed or in a forked child)
         super().reset(seed=seed)
         self.core.reset_boats([0], [self.np_random], options)
-        info = unbatch(self.core.infos(self.core.zero_terms(), np.zeros(1, bool), np.zeros(1, int)))
+        info = self.core.info_of(self.core.zero_terms(), np.zeros(1, bool), np.zeros(1, int))
         return self._obs(), info
 
     def step(self, action):
         a = validate_actions(action, self.spec_cfg.options.action_type, 1)
         reward, terms, success, done, reason = self.core.step(a)
-        info = unbatch(self.core.infos(terms, success, reason, copy=False))
+        info = self.core.info_of(terms, success, reason)
         return self._obs(), float(reward[0]), bool(done[0]), False, info
 
     def _obs(self):
