@@ -149,7 +149,8 @@ class BoatCore:
     def info_of(self, terms: dict, success: np.ndarray, reason: np.ndarray, b: int = 0) -> dict:
         """Boat ``b``'s info: ``unbatch(self.infos(terms, success, reason), b)``
         (the same keys, Python scalars and array copies), built directly
-        (the single env's per-step path: a third of the batched one's cost)."""
+        (the single env's per-step path; about 0.6x the time of building the
+        batched info and unbatching it)."""
         w = self.world
         f = w.forces()
         n = self.world.water.wake.num_particles
