@@ -4,10 +4,11 @@
 # bonus per step inside the success tolerances; evaluate on the id's own reward with
 #   train/evaluate.py --model <run> --env-kwargs distance_cost:0 heading_error_cost:0 inside_bonus:0
 # The shipped policy (models/station_keeping_v1) is 2e6 steps of this config without the shaping
-# (env_kwargs {}), resumed with it to 3e6 and then to 4e6 steps (the last command is in its config.yaml).
+# (env_kwargs {}), resumed with it to 3e6, 4e6, 6e6 and then 7e6 steps (the last command is in its
+# config.yaml).
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: !!float 4e6
+  n_timesteps: !!float 7e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
   normalize: true

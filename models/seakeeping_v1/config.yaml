@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/seakeeping_v1.yaml --hyperparams n_timesteps:3e6 --resume runs/seakeeping_v1_2e6/model.zip --output runs/seakeeping_v1_3e6
+# command: python train/ppo.py --config runs/sea1_5e6/config.yaml --resume runs/sea1_5e6/model.zip --hyperparams n_timesteps:6e6 --output runs/sea1_6e6
 boat_gym/Seakeeping-v1:
   n_envs: 32
-  n_timesteps: 3000000.0
+  n_timesteps: 6000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true

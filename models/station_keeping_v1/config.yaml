@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config runs/sk1_shaped_4e6.yaml --resume runs/station_keeping_v1_shaped/model.zip --output runs/station_keeping_v1_4e6
+# command: python train/ppo.py --config runs/sk1_6e6/config.yaml --resume runs/sk1_6e6/model.zip --hyperparams n_timesteps:7e6 --output runs/sk1_7e6
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: 4000000.0
+  n_timesteps: 7000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true
