@@ -9,13 +9,15 @@
 # worlds (boat_gym.multi.evaluate); again later with
 #   python -m boat_gym.multi.evaluate --model runs/multi_crossing --baseline \
 #       --episodes 100 --seed 10000 --num-worlds 25
-# The policy in models/multi_crossing is this run's checkpoint at 699,776
-# steps (models/multi_crossing/train_stats.json).
+# The policy in models/multi_crossing is this run (1.2e6 steps, its first
+# 699,776 in one process and the rest resumed from that checkpoint) resumed
+# with --resume and --hyperparams n_timesteps:<N> to 2.4e6 and then 3.6e6
+# steps (the last command is in models/multi_crossing/config.yaml).
 # Episodes are at most 400 steps (40 s); 16 worlds x 4 boats give 64 agents,
 # n_steps 64 gives 4096 agent-steps per update.
 boat_gym/multi/crossing:
   n_envs: 64
-  n_timesteps: !!float 1.2e6
+  n_timesteps: !!float 3.6e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"
   normalize: true

@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --resume models/multi_crossing/model.zip --output /work/runs/multi_crossing --eval-n-envs 100 --no-progress-bar --threads 1
+# command: python train/ppo.py --config runs/multi_2p4/config.yaml --resume runs/multi_2p4/model.zip --hyperparams n_timesteps:3.6e6 --output runs/multi_3p6 --eval-n-envs 100 --threads 1
 boat_gym/multi/crossing:
   n_envs: 64
-  n_timesteps: 1200000.0
+  n_timesteps: 3600000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[128, 128], log_std_init=-0.5)
   normalize: true
