@@ -153,8 +153,6 @@ class BoatCore:
         batched info and unbatching it)."""
         w = self.world
         f = w.forces()
-        n = self.world.water.wake.num_particles
-        n = n[0] if n.size == 1 else n[w.world_of_boat[b]]
         info = {
             "position": w.position()[b].copy(),
             "velocity": w.velocity()[b].copy(),
@@ -165,7 +163,7 @@ class BoatCore:
             "is_success": bool(success[b]),
             "termination_reason": REASONS[reason[b]],
             "time": float(w.time[w.world_of_boat[b]]),
-            "num_wave_particles": int(n),
+            "num_wave_particles": int(self.wave_particles()[b]),
         }
         for k, v in terms.items():
             info[f"reward_{k}"] = float(v[b])
