@@ -20,7 +20,11 @@ frames x items), four passes.
    depth buffers (per-triangle bounding box over pixel centres,
    ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
    id); each hull triangle gets its albedo (class and boat colour) and normal;
-4. per pixel: analytic waypoint buoys / poles, then compose water (Schlick
+   then every pixel of a waypoint marker's screen box casts its ray at the
+   analytic buoy and pole and depth-tests the hit into the hulls' buffer
+   (id after the triangles'), so the per-pixel pass reads one nearest
+   object and tests no marker itself;
+4. per pixel: compose water (Schlick
    Fresnel sky reflection, depth tint, Beckmann sun glitter, foam and
    whitecaps, path and station overlays; a submerged hull shows through
    tinted), hulls (lit per pixel, wet band and waterline against the water
@@ -60,7 +64,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     _bary,
     _foam_sample,
     _hull_shade,
-    _markers,
+    _marker_hit,
     _noise,
     _raster,
     _seg_dist,
@@ -149,6 +153,9 @@ def render_kernel(
     margin: float,
     frect_i: ti.i32,
     frect_j: ti.i32,
+    mk_n: ti.i32,
+    mk_i: ti.i32,
+    mk_j: ti.i32,
     fast: ti.template(),
 ):
     """Render a batch of frames into ``img`` (N, H, W, 3) uint8, frame ``sb``
@@ -165,7 +172,9 @@ def render_kernel(
     two frames of a batch share one; texels hold foam / ``SCENE.FOAMSCALE``)
     and the world cell each texel holds; a frame's growth time ``SCENE.FDT`` s
     (0: the foam is only read) and its growth rectangle ``SCENE.FRECT`` (at most
-    ``frect_i`` x ``frect_j`` texels). ``fast``: the cheaper shading.
+    ``frect_i`` x ``frect_j`` texels). ``mk_n``: the most waypoint markers
+    of a frame; ``mk_i`` x ``mk_j``: the largest screen box of a marker, px
+    (clipped to the screen). ``fast``: the cheaper shading.
     """
     nbat = img.shape[0]
     hh = img.shape[1]
@@ -451,6 +460,38 @@ def render_kernel(
                 tid,
             )
 
+    # the waypoint markers: every pixel of a marker's screen box casts its
+    # ray at it and depth-tests the hit into the object layer (id ntri nbmax
+    # + k: after every hull triangle, so a hull wins a tie)
+    for sb, k, bj, bi in ti.ndrange(nbat, mk_n, mk_j, mk_i):
+        nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
+        if k >= nwp:
+            continue
+        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+        o = HEADER + nb * POSE_STRIDE + WP_STRIDE * k
+        i = ti.cast(ti.max(ti.floor(scene[sb, o + 4]), 0.0), ti.i32) + bi
+        j = ti.cast(ti.max(ti.floor(scene[sb, o + 6]), 0.0), ti.i32) + bj
+        px = i + 0.5
+        py = j + 0.5
+        if (
+            i >= ww
+            or j >= hh
+            or px < scene[sb, o + 4]
+            or px > scene[sb, o + 5]
+            or py < scene[sb, o + 6]
+            or py > scene[sb, o + 7]
+        ):
+            continue
+        sx = (px / ww * 2.0 - 1.0) * tanx
+        sy = (1.0 - py / hh * 2.0) * tany
+        d = (fwd + sx * right + sy * up).normalized()
+        t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
+        zc = t * d.dot(fwd)
+        if t < INF and zc > near:  # clipped at the near plane, as the hulls are
+            bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
+            key = (ti.cast(bits, ti.i64) << 32) | ti.cast(nbmax * ntri + k, ti.i64)
+            ti.atomic_min(zbuf[sb, 0, j, i], key)
+
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
     for sb, j, i in ti.ndrange(nbat, hh, ww):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
@@ -472,21 +513,23 @@ def render_kernel(
         zbuf[sb, 0, j, i] = ti.i64(ZCLEAR)
         if key != ti.i64(ZCLEAR):
             tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
-            t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            alb = vec3(
-                scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid]
-            )
-            hn = vec3(
-                scratch[sb, 11 + 6 * tid], scratch[sb, 12 + 6 * tid], scratch[sb, 13 + 6 * tid]
-            )
-            ph = eye + t_obj * d
-            zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y, fast)[0]
-            obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
-        if nwp > 0:
-            mk = _markers(scene, sb, wp0, nwp, eye, d, pixang, px, py)
-            if mk[0] < t_obj:
+            if tid >= nbmax * ntri:  # a marker (the marker pass): its hit again, shaded
+                mk = _marker_hit(scene, sb, wp0 + WP_STRIDE * (tid - nbmax * ntri), eye, d, pixang)
                 t_obj = mk[0]
                 obj = vec3(mk[1], mk[2], mk[3])
+            else:
+                t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+                alb = vec3(
+                    scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid]
+                )
+                hn = vec3(
+                    scratch[sb, 11 + 6 * tid],
+                    scratch[sb, 12 + 6 * tid],
+                    scratch[sb, 13 + 6 * tid],
+                )
+                ph = eye + t_obj * d
+                zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y, fast)[0]
+                obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
         # water: the nearest grid triangle, else the plane z = 0
         t_w = INF
         nrm = vec3(0.0, 0.0, 1.0)

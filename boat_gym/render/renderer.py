@@ -36,6 +36,15 @@ __all__ = ["FoamStore", "RenderConfig", "Renderer"]
 _SX = np.repeat([-1.0, 1.0], 4)
 _SY = np.tile(np.repeat([-1.0, 1.0], 2), 2)
 _TOP = np.tile([False, True], 4)
+#: the box's 12 edges: the corner pairs that differ in one of x, y, top
+_EDGES = np.array(
+    [
+        (a, b)
+        for a in range(8)
+        for b in range(a + 1, 8)
+        if (_SX[a] != _SX[b]) + (_SY[a] != _SY[b]) + (_TOP[a] != _TOP[b]) == 1
+    ]
+)
 
 
 def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
@@ -185,7 +194,9 @@ class Renderer:
     def _marker_boxes(self, frames: dict, fidx: np.ndarray, wps: np.ndarray) -> np.ndarray:
         """Waypoints ``wps`` (K, 4) of frames ``fidx`` (K,) (camera poses
         ``frames``) with their screen bounding boxes: (K, WP_STRIDE) rows
-        ``[x, y, z, status, i0, i1, j0, j1]`` (px)."""
+        ``[x, y, z, status, i0, i1, j0, j1]`` (px): the projected box of the
+        part of the marker's bounding box in front of the camera's near plane
+        (an empty box where none is)."""
         out = np.zeros((len(wps), K.WP_STRIDE))
         out[:, :4] = wps
         out[:, 4:] = [-1e9, 1e9, -1e9, 1e9]
@@ -214,15 +225,46 @@ class Renderer:
         xc = np.einsum("kcd,kd->kc", corners, frames["right"][fidx])
         yc = np.einsum("kcd,kd->kc", corners, frames["up"][fidx])
         zc = np.einsum("kcd,kd->kc", corners, frames["forward"][fidx])
-        ok = np.all(zc > self._near, axis=1)
-        zs = np.where(zc > self._near, zc, 1.0)
-        u = (xc / zs / (tany * self.width / self.height) + 1.0) * 0.5 * self.width
-        v = (1.0 - yc / zs / tany) * 0.5 * self.height
-        out[ok, 4] = u[ok].min(axis=1) - 2
-        out[ok, 5] = u[ok].max(axis=1) + 2
-        out[ok, 6] = v[ok].min(axis=1) - 2
-        out[ok, 7] = v[ok].max(axis=1) + 2
+        # the part of the box in front of the near plane (the hulls are clipped
+        # there too): its corners there and its edges' crossings of the plane
+        near = self._near
+        za, zb = zc[:, _EDGES[:, 0]], zc[:, _EDGES[:, 1]]
+        cross = (za - near) * (zb - near) < 0.0
+        f = np.where(cross, (near - za) / np.where(cross, zb - za, 1.0), 0.0)
+        px = np.concatenate(
+            [xc, xc[:, _EDGES[:, 0]] + f * (xc[:, _EDGES[:, 1]] - xc[:, _EDGES[:, 0]])], axis=1
+        )
+        py = np.concatenate(
+            [yc, yc[:, _EDGES[:, 0]] + f * (yc[:, _EDGES[:, 1]] - yc[:, _EDGES[:, 0]])], axis=1
+        )
+        pz = np.concatenate([zc, np.full_like(za, near)], axis=1)
+        keep = np.concatenate([zc >= near, cross], axis=1)
+        zs = np.where(keep, pz, 1.0)
+        u = (px / zs / (tany * self.width / self.height) + 1.0) * 0.5 * self.width
+        v = (1.0 - py / zs / tany) * 0.5 * self.height
+        ok = keep.any(axis=1)
+        out[:, 4:] = [1e9, -1e9, 1e9, -1e9]  # nothing in front: an empty box
+        out[ok, 4] = np.where(keep, u, np.inf)[ok].min(axis=1) - 2
+        out[ok, 5] = np.where(keep, u, -np.inf)[ok].max(axis=1) + 2
+        out[ok, 6] = np.where(keep, v, np.inf)[ok].min(axis=1) - 2
+        out[ok, 7] = np.where(keep, v, -np.inf)[ok].max(axis=1) + 2
+        np.clip(out[:, 4:], -1e9, 1e9, out=out[:, 4:])  # the kernel casts them to int32
         return out
+
+    def _marker_extents(self, boxes: np.ndarray) -> tuple[int, int]:
+        """The marker pass's extents, px: the widest and the tallest screen box
+        of ``boxes`` (K, WP_STRIDE) clipped to the screen (at least 1). The
+        kernel starts a box at its floored corner (at least 0), as here, from
+        the box as the scene row holds it (in the kernels' precision)."""
+        if len(boxes) == 0:
+            return 1, 1
+        b = boxes[:, 4:8].astype(self._real_np).astype(np.float64)
+        ext = []
+        for lo, hi, size in ((b[:, 0], b[:, 1], self.width), (b[:, 2], b[:, 3], self.height)):
+            first = np.maximum(np.floor(lo), 0.0)
+            last = np.minimum(np.floor(hi), size - 1.0)
+            ext.append(int(max(1.0, (last - first + 1.0).max())))
+        return ext[0], ext[1]
 
     def render(
         self,
@@ -486,6 +528,7 @@ class Renderer:
             for k, r in enumerate(rows):
                 scene[k, : len(r)] = r
         self._buffers(n, 8 + 6 * nbmax * self.num_triangles)
+        mk_i, mk_j = self._marker_extents(boxes)
         img = np.empty((n, self.height, self.width, 3), dtype=np.uint8)
         render_kernel(
             water.ambient.maps,
@@ -506,6 +549,9 @@ class Renderer:
             float(self._margin),
             max(1, int(rects[:, 2].max())),
             max(1, int(rects[:, 3].max())),
+            max(1, int(nwp.max())),
+            mk_i,
+            mk_j,
             cfg.shading == "fast",
         )
         return img

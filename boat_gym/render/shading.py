@@ -537,77 +537,62 @@ def _seg_dist(px: float, py: float, ax: float, ay: float, bx: float, by: float) 
 
 
 @ti.func
-def _markers(
-    scene: ti.template(),
-    sb: ti.i32,
-    wp0: ti.i32,
-    nwp: ti.i32,
-    e: vec3,
-    d: vec3,
-    pixang: float,
-    px: float,
-    py: float,
+def _marker_hit(
+    scene: ti.template(), sb: ti.i32, o: ti.i32, e: vec3, d: vec3, pixang: float
 ) -> vec4:
-    """Nearest waypoint buoy / pole hit along the ray: (t, r, g, b) (t = INF: none)."""
+    """The waypoint buoy / pole of the scene row's marker at offset ``o``
+    (``WP_STRIDE`` floats) hit along the ray from ``e`` along ``d``: (t, r,
+    g, b) (t = INF: missed). The caller checks the marker's screen box."""
     best = vec4(INF, 0.0, 0.0, 0.0)
     sun = _v3(scene, sb, SCENE.SUN)
     amb_l = scene[sb, SCENE.AMBIENT]
-    for k in range(nwp):
-        o = wp0 + WP_STRIDE * k
-        if (
-            px < scene[sb, o + 4]
-            or px > scene[sb, o + 5]
-            or py < scene[sb, o + 6]
-            or py > scene[sb, o + 7]
-        ):
-            continue
-        c = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
-        st = ti.cast(scene[sb, o + 3], ti.i32)
-        dist = (c - e).norm()
-        grow = dist * pixang * 0.8  # keep markers at least ~1.5 px wide
-        rb = ti.max(scene[sb, SCENE.BUOYR], grow)
-        rp = ti.max(scene[sb, SCENE.POLER], grow)
-        top = c.z + scene[sb, SCENE.POLEH]
-        alb = _v3(scene, sb, SCENE.WPPENDING)
-        if st == 1:
-            alb = _v3(scene, sb, SCENE.WPACTIVE)
-        elif st == 2:
-            alb = _v3(scene, sb, SCENE.WPDONE)
-        t_hit = INF
-        nrm = vec3(0.0, 0.0, 1.0)
-        # buoy: a sphere at the waypoint
-        oc = e - c
-        b = oc.dot(d)
-        cc = oc.dot(oc) - rb * rb
-        disc = b * b - cc
-        if disc > 0.0:
-            t = -b - ti.sqrt(disc)
-            if t > 0.0:
+    c = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
+    st = ti.cast(scene[sb, o + 3], ti.i32)
+    dist = (c - e).norm()
+    grow = dist * pixang * 0.8  # keep markers at least ~1.5 px wide
+    rb = ti.max(scene[sb, SCENE.BUOYR], grow)
+    rp = ti.max(scene[sb, SCENE.POLER], grow)
+    top = c.z + scene[sb, SCENE.POLEH]
+    alb = _v3(scene, sb, SCENE.WPPENDING)
+    if st == 1:
+        alb = _v3(scene, sb, SCENE.WPACTIVE)
+    elif st == 2:
+        alb = _v3(scene, sb, SCENE.WPDONE)
+    t_hit = INF
+    nrm = vec3(0.0, 0.0, 1.0)
+    # buoy: a sphere at the waypoint
+    oc = e - c
+    b = oc.dot(d)
+    cc = oc.dot(oc) - rb * rb
+    disc = b * b - cc
+    if disc > 0.0:
+        t = -b - ti.sqrt(disc)
+        if t > 0.0:
+            t_hit = t
+            nrm = (e + t * d - c) / rb
+    # pole: a vertical cylinder from the buoy to c.z + pole height, with a cap
+    a2 = d.x * d.x + d.y * d.y
+    if a2 > 1e-12:
+        bq = oc.x * d.x + oc.y * d.y
+        cq = oc.x * oc.x + oc.y * oc.y - rp * rp
+        dq = bq * bq - a2 * cq
+        if dq > 0.0:
+            t = (-bq - ti.sqrt(dq)) / a2
+            z = e.z + t * d.z
+            if t > 0.0 and t < t_hit and z > c.z and z < top:
                 t_hit = t
-                nrm = (e + t * d - c) / rb
-        # pole: a vertical cylinder from the buoy to c.z + pole height, with a cap
-        a2 = d.x * d.x + d.y * d.y
-        if a2 > 1e-12:
-            bq = oc.x * d.x + oc.y * d.y
-            cq = oc.x * oc.x + oc.y * oc.y - rp * rp
-            dq = bq * bq - a2 * cq
-            if dq > 0.0:
-                t = (-bq - ti.sqrt(dq)) / a2
-                z = e.z + t * d.z
-                if t > 0.0 and t < t_hit and z > c.z and z < top:
-                    t_hit = t
-                    nrm = vec3(oc.x + t * d.x, oc.y + t * d.y, 0.0) / rp
-        if ti.abs(d.z) > 1e-9:
-            t = (top - e.z) / d.z
-            if t > 0.0 and t < t_hit:
-                hx = e.x + t * d.x - c.x
-                hy = e.y + t * d.y - c.y
-                if hx * hx + hy * hy < rp * rp:
-                    t_hit = t
-                    nrm = vec3(0.0, 0.0, 1.0)
-        if t_hit < best[0]:
-            lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
-            best = vec4(t_hit, alb[0] * lam, alb[1] * lam, alb[2] * lam)
+                nrm = vec3(oc.x + t * d.x, oc.y + t * d.y, 0.0) / rp
+    if ti.abs(d.z) > 1e-9:
+        t = (top - e.z) / d.z
+        if t > 0.0 and t < t_hit:
+            hx = e.x + t * d.x - c.x
+            hy = e.y + t * d.y - c.y
+            if hx * hx + hy * hy < rp * rp:
+                t_hit = t
+                nrm = vec3(0.0, 0.0, 1.0)
+    if t_hit < INF:
+        lam = amb_l + (1.0 - amb_l) * ti.max(nrm.dot(sun), 0.0)
+        best = vec4(t_hit, alb[0] * lam, alb[1] * lam, alb[2] * lam)
     return best
 
 

@@ -164,6 +164,56 @@ def test_markers_drawn(small):
     assert 0.005 < changed < 0.3
 
 
+def test_marker_boxes_hold_every_marker_pixel(monkeypatch):
+    """The marker pass casts rays only inside each marker's screen box: with
+    the boxes as computed (the part of the marker in front of the near
+    plane, projected; empty behind the eye) every frame is the frame drawn
+    with whole-screen boxes, for markers in front, behind, beside and
+    across the camera's plane, and a box behind the eye is empty."""
+    r = Renderer(96, 72)
+    state = boat_state(yaw=0.3)
+    wps = np.array([[8.0, 1.0, 0.0], [-6.0, 0.5, 0.0], [0.5, 3.0, 0.0], [1.5, -0.4, 0.0]])
+    markers = {"waypoints": wps, "active_waypoint": 1}
+    cams = [
+        Camera(),  # chase: some markers ahead, one behind
+        Camera(mode="top", distance=20.0),
+        Camera(mode="side", distance=6.0),
+        # eyes inside a marker's box, beside its pole: the box crosses the
+        # near plane (its corners in front alone would miss part of the pole)
+        Camera(mode="orbit", center=(1.5, -0.4, 1.0), distance=0.2, yaw=0.0, pitch=0.6),
+        Camera(mode="orbit", center=(1.5, -0.4, 0.3), distance=0.5, yaw=2.0, pitch=-0.6),
+        Camera(mode="orbit", center=(0.5, 3.0, 0.5), distance=1.5, yaw=-2.0, pitch=0.1),
+    ]
+    water = Water(1)
+    computed = [r.render(water, state, c, markers=markers) for c in cams]
+    boxes_of = Renderer._marker_boxes
+    seen = {}
+
+    def whole_screen(self, frames, fidx, w):
+        out = boxes_of(self, frames, fidx, w)
+        seen.setdefault("empty", 0)
+        seen["empty"] += int(np.sum(out[:, 4] > out[:, 5]))
+        out[:, 4:] = [-1e9, 1e9, -1e9, 1e9]
+        return out
+
+    monkeypatch.setattr(Renderer, "_marker_boxes", whole_screen)
+    for c, img in zip(cams, computed, strict=True):
+        ref = r.render(water, state, c, markers=markers)
+        assert np.array_equal(img, ref), c
+    assert seen["empty"] >= 1  # the chase camera has a marker behind it
+    # the boxes of a marker ahead are finite, of one behind the eye empty
+    frames = {
+        "eye": np.array([[0.0, 0.0, 2.0]] * 2),
+        "forward": np.array([[1.0, 0.0, 0.0]] * 2),
+        "right": np.array([[0.0, -1.0, 0.0]] * 2),
+        "up": np.array([[0.0, 0.0, 1.0]] * 2),
+    }
+    r._fov, r._near = 60.0, 0.05
+    b = boxes_of(r, frames, np.array([0, 1]), np.array([[10.0, 0, 0, 0], [-10.0, 0, 0, 0]]))
+    assert 0 < b[0, 4] < b[0, 5] < 96 and 0 < b[0, 6] < b[0, 7] < 72
+    assert b[1, 4] > b[1, 5] and b[1, 6] > b[1, 7]
+
+
 def test_several_boats_drawn(small):
     cam = Camera(mode="top", distance=30.0)
     one = boat_state(2, z=0.1)
