@@ -84,6 +84,12 @@ class StationKeepingConfig(_Validated):
     inside_bonus: float = param(
         0.0, "", "reward per step while within station_radius and heading_tolerance", 0.0, 100.0
     )
+    hold_bonus: float = param(
+        0.0, "",
+        "reward per step while inside both tolerances, times the unbroken hold so far over "
+        "hold_time (capped at 1): a break of the hold forfeits it",
+        0.0, 100.0,
+    )  # fmt: skip
     effort_cost: float = param(0.05, "", "cost per unit squared action per step", 0.0, 10.0)
     failure_penalty: float = param(
         50.0, "", "penalty for capsizing, leaving the area or a blow-up", 0.0, 1e4
@@ -177,8 +183,11 @@ class StationKeepingTask(Task):
         inside = (self.distance <= c.station_radius) & (
             np.abs(self.heading_error) <= c.heading_tolerance
         )
-        bonus = np.where(inside, c.inside_bonus, 0.0)
         self.hold_steps = np.where(inside, self.hold_steps + 1, 0)
+        held_share = np.minimum(
+            self.hold_steps * self.physics.control_dt / max(c.hold_time, 1e-9), 1.0
+        )
+        bonus = np.where(inside, c.inside_bonus + c.hold_bonus * held_share, 0.0)
         capsized = self.capsized(world, c.capsize_angle)
         out = self.distance > c.area_radius
         blown = world.blown_up()
@@ -255,9 +264,11 @@ class StationKeepingEnv(BoatEnv):
     Per step: ``position`` = ``position_weight exp(-(d / position_scale)^2)
     - distance_cost d`` (d: distance to the station, m); ``heading`` =
     ``heading_weight exp(-(e / heading_scale)^2) - heading_error_cost |e|``
-    (e: heading error, rad); ``inside`` = ``inside_bonus`` while within both
-    success tolerances, else 0 (the three costs and the bonus are 0 in -v0
-    and -v1, so those rewards are the kernels alone); ``effort`` =
+    (e: heading error, rad); ``inside`` = ``inside_bonus + hold_bonus
+    min(h / hold_time, 1)`` while within both success tolerances (h: the
+    unbroken hold so far, s, this step included), else 0 (the three costs
+    and both bonuses are 0 in -v0 and -v1, so those rewards are the kernels
+    alone); ``effort`` =
     ``-effort_cost |a|^2``; ``failure`` = ``-failure_penalty`` on capsizing,
     leaving the ``area_radius`` circle or a physics blow-up. With the default
     (zero) costs the tracking terms are positive, so ending the episode early

@@ -386,16 +386,21 @@ def _sun_specular(scene: ti.template(), sb: ti.i32, d: vec3, nrm: vec3, fres: fl
     sub-pixel roughness no map resolves) around the half vector, weighted by
     the Fresnel term and capped at ``SCENE.SPECMAX``."""
     sun = _v3(scene, sb, SCENE.SUN)
-    h = (sun - d).normalized()
-    c = ti.max(nrm.dot(h), 1e-3)
-    c2 = c * c
-    s2 = scene[sb, SCENE.ROUGH]
-    tan2 = (1.0 - c2) / c2
-    dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
-    cosv = ti.max(-d.dot(nrm), 0.05)
     spec = 0.0
     if nrm.dot(sun) > 0.0:
-        spec = ti.min(scene[sb, SCENE.SPEC] * fres * dist / (4.0 * cosv), scene[sb, SCENE.SPECMAX])
+        h = (sun - d).normalized()
+        c = ti.max(nrm.dot(h), 1e-3)
+        c2 = c * c
+        s2 = scene[sb, SCENE.ROUGH]
+        tan2 = (1.0 - c2) / c2
+        # beyond tan2 = 40 s2 the lobe is below exp(-40) (under 1e-6 of white
+        # for any roughness and gain): not worth its exp
+        if tan2 < 40.0 * s2:
+            dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
+            cosv = ti.max(-d.dot(nrm), 0.05)
+            spec = ti.min(
+                scene[sb, SCENE.SPEC] * fres * dist / (4.0 * cosv), scene[sb, SCENE.SPECMAX]
+            )
     return _v3(scene, sb, SCENE.SUNCOL) * spec
 
 
