@@ -452,14 +452,22 @@ def test_seakeeping_v1_speed_error_cost():
 
 
 def test_station_keeping_shaping_terms():
-    """The optional costs and bonus of StationKeeping: each term against its
-    formula, the bonus only while inside both tolerances, zero by default."""
+    """The optional costs and bonuses of StationKeeping: each term against its
+    formula, the bonuses only while inside both tolerances (the hold bonus
+    growing with the unbroken hold up to hold_time, then capped), zero by
+    default."""
     kw = dict(sea_state=0, wake=False, initial_distance=(2.0, 2.0), initial_heading_error=0.0)
-    shaped = dict(distance_cost=0.1, heading_error_cost=0.5, inside_bonus=0.7)
-    for env_kw, (dc, hc, ib) in ((kw, (0.0, 0.0, 0.0)), ({**kw, **shaped}, (0.1, 0.5, 0.7))):
+    shaped = dict(distance_cost=0.1, heading_error_cost=0.5, inside_bonus=0.7, hold_bonus=2.0)
+    for env_kw, (dc, hc, ib, hb) in (
+        (kw, (0.0, 0.0, 0.0, 0.0)),
+        ({**kw, **shaped}, (0.1, 0.5, 0.7, 2.0)),
+        ({**kw, **shaped, "hold_time": 0.5}, (0.1, 0.5, 0.7, 2.0)),
+    ):
         env = make("boat_gym/StationKeeping-v1", **env_kw)
         env.reset(seed=1)
-        seen_inside = seen_outside = False
+        hold_time = env_kw.get("hold_time", 20.0)
+        held = 0.0  # s inside without a break, this step included
+        seen_inside = seen_outside = seen_full = False
         for _ in range(100):  # full ahead from near the station: inside at first, then out
             *_, info = env.step(np.array([1.0, 0.0], np.float32))
             d, e = info["distance"], info["heading_error"]
@@ -470,12 +478,20 @@ def test_station_keeping_shaping_terms():
                 0.5 * math.exp(-((e / 0.4) ** 2)) - hc * abs(e), abs=1e-6
             )
             inside = d <= 3.0 and abs(e) <= 0.35
-            assert info["reward_inside"] == (ib if inside else 0.0)
+            held = held + 0.1 if inside else 0.0
+            share = min(held / hold_time, 1.0)
+            assert info["reward_inside"] == pytest.approx(
+                ib + hb * share if inside else 0.0, abs=1e-9
+            )
             seen_inside |= inside
             seen_outside |= not inside
+            seen_full |= share == 1.0
         assert seen_inside and seen_outside
+        assert seen_full == (hold_time < 20.0)  # the hold's share reaches 1, capped
     with pytest.raises(ValueError, match="inside_bonus"):
         make("boat_gym/StationKeeping-v1", inside_bonus=-1.0)
+    with pytest.raises(ValueError, match="hold_bonus"):
+        make("boat_gym/StationKeeping-v1", hold_bonus=101.0)
     with pytest.raises(ValueError, match="distance_cost"):
         make("boat_gym/StationKeeping-v1", distance_cost=101.0)
 

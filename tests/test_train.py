@@ -491,7 +491,11 @@ def _shipped(name: str = "waypoint"):
 
 #: episodes replayed per shipped policy, and the test's significance level
 #: reward-shaping keywords a shipped policy may be trained with and scored without
-SHAPING_KEYS = {"distance_cost", "heading_error_cost", "inside_bonus"}
+#: (StationKeeping's costs and bonuses; Seakeeping's linear costs, zero in -v0)
+SHAPING_KEYS = {
+    "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus",
+    "speed_error_cost", "course_error_cost",
+}  # fmt: skip
 SHIPPED_EPISODES = 30
 SHIPPED_ALPHA = 0.01
 
