@@ -1,14 +1,15 @@
 # PPO on boat_gym/StationKeeping-v1 (rl-baselines3-zoo hyperparams format): StationKeeping-v0's task on the marine physics (crossflow and transom drag); station_keeping.yaml's settings with Waypoint-v1's initial action noise.
 #   python train/ppo.py --config configs/ppo/station_keeping_v1.yaml --output runs/station_keeping_v1
-# Trained with the task's optional shaping (env_kwargs): a linear distance and heading-error cost and a
-# bonus per step inside the success tolerances; evaluate on the id's own reward with
-#   train/evaluate.py --model <run> --env-kwargs distance_cost:0 heading_error_cost:0 inside_bonus:0
+# Trained with the task's optional shaping (env_kwargs): a linear distance and heading-error cost, a
+# bonus per step inside the success tolerances and one that grows with the unbroken hold; evaluate on
+# the id's own reward with
+#   train/evaluate.py --model <run> --env-kwargs distance_cost:0 heading_error_cost:0 inside_bonus:0 hold_bonus:0
 # The shipped policy (models/station_keeping_v1) is 2e6 steps of this config without the shaping
-# (env_kwargs {}), resumed with it to 3e6, 4e6, 6e6 and then 7e6 steps (the last command is in its
-# config.yaml).
+# (env_kwargs {}), resumed with the first three shaping terms to 3e6, 4e6, 6e6 and 7e6 steps, then
+# with all four to 9e6 (the last command is in its config.yaml).
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: !!float 7e6
+  n_timesteps: !!float 9e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
   normalize: true
@@ -22,4 +23,4 @@ boat_gym/StationKeeping-v1:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {distance_cost: 0.05, heading_error_cost: 0.5, inside_bonus: 0.5}
+  env_kwargs: {distance_cost: 0.05, heading_error_cost: 0.5, inside_bonus: 0.5, hold_bonus: 1.0}

@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config runs/sk1_6e6/config.yaml --resume runs/sk1_6e6/model.zip --hyperparams n_timesteps:7e6 --output runs/sk1_7e6
+# command: python train/ppo.py --config runs/sk_hold.yaml --resume models/station_keeping_v1/model.zip --output runs/sk_hold --no-baseline --no-progress-bar
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: 7000000.0
+  n_timesteps: 9000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true
@@ -20,4 +20,5 @@ boat_gym/StationKeeping-v1:
     distance_cost: 0.05
     heading_error_cost: 0.5
     inside_bonus: 0.5
+    hold_bonus: 1.0
   seed: 0
