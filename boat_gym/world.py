@@ -176,6 +176,7 @@ class World:
         self.win = backend.ndarray(real, (B, SW.WINDOW_NODES, SW.WINDOW_NODES, 2))
         self.winmeta = backend.ndarray(real, (B, SW.WINMETA.size))
         self._physics_step = Launcher(F.physics_step)
+        self._serial_physics = False
         npr = backend.real_np()
         self._host = np.zeros((B, STATE_SIZE + F.OUT.size), dtype=npr)  # filled by the kernel
         self._controls = np.zeros((B, 2), dtype=npr)  # read by the kernel
@@ -223,6 +224,23 @@ class World:
     def _write_cfg(self) -> None:
         c = F.constants_row(self.physics, self.hull.area, self._reach)
         self.cfg.from_numpy(c.astype(backend.real_np()))
+
+    @property
+    def serial_physics(self) -> bool:
+        """Run the physics step's loop over the boats on the calling thread
+        (default False: in parallel). For a single boat on the CPU it is
+        faster (waking Taichi's thread pool costs more than the boat's step:
+        the single env sets it, 12-15% of its step). The same physics, but
+        compiled as another loop: float results differ in the last bits from
+        the parallel loop's, so runs compare bit for bit only at the same
+        setting."""
+        return self._serial_physics
+
+    @serial_physics.setter
+    def serial_physics(self, value: bool) -> None:
+        if not isinstance(value, (bool, np.bool_)):
+            raise TypeError(f"serial_physics must be a bool, got {type(value).__name__}")
+        self._serial_physics = bool(value)
 
     def set_physics(self, physics: PhysicsConfig) -> None:
         """Replace the physics constants (dt, coefficients, switches)."""
@@ -385,6 +403,7 @@ class World:
             w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
             self.win, self.winmeta, self.scratch, self.tribuf, self.sub, self.out, self.nsub, self._host,
             self._all if mask is None else mask, substeps, parity0, tau0, integrate_on,
+            self._serial_physics,
         )  # fmt: skip
         host = self._host.astype(np.float64)
         self._state_np = host[:, :STATE_SIZE]

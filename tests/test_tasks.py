@@ -155,10 +155,17 @@ def test_markers_are_renderable(env_id):
 # ---------------------------------------------------------------- vector env
 @pytest.mark.parametrize("env_id", IDS)
 def test_vector_env_equals_single_envs(env_id):
+    """The vector env's boats are single envs stepped together: the same
+    resets, observations, rewards and terminations. The single envs here run
+    the vector env's parallel physics loop (``serial_physics`` off; see
+    test_serial_physics_is_the_same_physics for the single env's own)."""
     seed, n, steps = 11, 4, 50
     venv = make_vec(env_id, n)
     obs_v, _ = venv.reset(seed=seed)
     singles = [make(env_id) for _ in range(n)]
+    for e in singles:
+        assert e.unwrapped.world.serial_physics  # the single env's default
+        e.unwrapped.world.serial_physics = False  # before its reset's evaluation
     obs_s = np.stack([e.reset(seed=seed + i)[0] for i, e in enumerate(singles)])
     np.testing.assert_allclose(obs_v, obs_s, rtol=1e-5, atol=1e-5)
     rng = np.random.default_rng(0)
@@ -171,6 +178,31 @@ def test_vector_env_equals_single_envs(env_id):
         assert list(term_v) == [o[2] for o in out]
         assert not np.any(term_v), "the comparison needs episodes longer than 50 steps"
     venv.close()
+
+
+def test_serial_physics_is_the_same_physics():
+    """The single env steps its one boat's physics on the calling thread, the
+    vector env in parallel: the same physics, compiled as two loops, so the
+    runs agree to float rounding grown over closed-loop steps (measured up to
+    8e-5 in an observation over 50 random-action steps), and each setting is
+    bitwise reproducible."""
+    env_id = "boat_gym/Waypoint-v1"
+    envs = [make(env_id) for _ in range(3)]
+    assert not make_vec(env_id, 1).unwrapped.world.serial_physics
+    envs[2].unwrapped.world.serial_physics = False
+    with pytest.raises(TypeError, match="serial_physics"):
+        envs[2].unwrapped.world.serial_physics = 1
+    for e in envs:
+        e.reset(seed=5)
+    rng = np.random.default_rng(1)
+    worst = 0.0
+    for _ in range(50):
+        a = rng.uniform(-1, 1, 2).astype(np.float32)
+        o0, o1, o2 = (e.step(a)[0] for e in envs)
+        np.testing.assert_array_equal(o0, o1)  # serial again: bit for bit
+        np.testing.assert_allclose(o0, o2, rtol=1e-3, atol=1e-3)
+        worst = max(worst, float(np.abs(o0 - o2).max()))
+    assert worst < 1e-3
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -587,6 +619,8 @@ def test_default_sea(env_id):
     venv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point")
     obs_v, _ = venv.reset(seed=5)
     singles = [gym.make(env_id) for _ in range(2)]
+    for e in singles:  # the vector env's parallel physics loop (see test_serial_physics_...)
+        e.unwrapped.world.serial_physics = False
     obs_s = np.stack([e.reset(seed=5 + i)[0] for i, e in enumerate(singles)])
     a = np.tile(np.array([0.5, 0.1], np.float32), (2, 1))
     for _ in range(10):

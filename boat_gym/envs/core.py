@@ -37,9 +37,17 @@ class BoatCore:
     per-boat resets, observations and infos. :class:`BoatEnv` wraps it with
     B = 1, :class:`boat_gym.envs.vector.BoatVectorEnv` with B = num_envs."""
 
-    def __init__(self, task_cls, num_boats: int, spec: EnvSpec, shared_water: bool = False) -> None:
+    def __init__(
+        self,
+        task_cls,
+        num_boats: int,
+        spec: EnvSpec,
+        shared_water: bool = False,
+        serial_physics: bool = False,
+    ) -> None:
         from boat_gym.simulator import boat_hull
 
+        self.serial_physics = bool(serial_physics)  # World.serial_physics
         self.spec = spec
         self.num_boats = int(num_boats)
         self.shared_water = bool(shared_water)
@@ -79,6 +87,7 @@ class BoatCore:
                 shared_water=self.shared_water,
                 hull=self._hull,
             )
+            self._world.serial_physics = self.serial_physics
         else:
             backend._check_process()
         return self._world

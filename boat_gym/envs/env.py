@@ -37,7 +37,8 @@ class BoatEnv(gym.Env):
             )
         self.render_mode = render_mode
         spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
-        self.core = BoatCore(self.task_cls, 1, spec)
+        # one boat: its physics on the calling thread (World.serial_physics)
+        self.core = BoatCore(self.task_cls, 1, spec, serial_physics=True)
         self.spec_cfg = spec
         self.task = self.core.task
         self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))

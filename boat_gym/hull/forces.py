@@ -612,6 +612,7 @@ def physics_step(
     parity0: ti.i32,
     tau0: float,
     integrate_on: ti.i32,
+    serial: ti.template(),
 ):
     """Advance every boat by ``substeps`` physics steps (one control step).
 
@@ -625,8 +626,11 @@ def physics_step(
     The surface under each boat is sampled first, once for the whole step,
     into its window (:mod:`boat_gym.hull.window`); the substeps read it.
     One parallel loop over the boats: a second one (over the window nodes)
-    would cost a thread-pool dispatch more than its work at small B."""
+    would cost a thread-pool dispatch more than its work at small B.
+    ``serial`` (compile-time) runs it on the calling thread instead: for a
+    single boat, waking the CPU thread pool costs more than it can share."""
     horizon = substeps * cfg[CFG.DT]
+    ti.loop_config(serialize=serial)
     for b in range(state.shape[0]):
         if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
             # the hull's reach from the (possibly shifted) centre of mass

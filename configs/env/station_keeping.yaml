@@ -20,6 +20,7 @@ heading_scale: 0.4  # rad; width of the heading kernel exp(-(e/scale)^2); in [0.
 distance_cost: 0.0  # 1/m; cost per step per m of distance to the station (beside the position kernel, which is flat a few position_scale away); in [0, 100] 1/m
 heading_error_cost: 0.0  # 1/rad; cost per step per rad of |heading error| (beside the heading kernel, which is flat a few heading_scale off); in [0, 100] 1/rad
 inside_bonus: 0.0  # -; reward per step while within station_radius and heading_tolerance; in [0, 100]
+hold_bonus: 0.0  # -; reward per step while inside both tolerances, times the unbroken hold so far over hold_time (capped at 1): a break of the hold forfeits it; in [0, 100]
 effort_cost: 0.05  # -; cost per unit squared action per step; in [0, 10]
 failure_penalty: 50.0  # -; penalty for capsizing, leaving the area or a blow-up; in [0, 10000]
 

@@ -84,8 +84,9 @@ def test_two_boats_far_apart_move_as_two_single_agent_envs():
     singles = []
     for k in range(2):
         e = gym.make("boat_gym/Waypoint-v0", sea_state=0, area_radius=5000.0)
-        e.reset(seed=k)
         u = e.unwrapped
+        u.world.serial_physics = False  # the multi-boat env's parallel physics loop
+        e.reset(seed=k)
         u.task.place_level(
             u.world, np.array([0]), starts[k : k + 1], yaw[k : k + 1], speed[k : k + 1]
         )
