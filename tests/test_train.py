@@ -475,7 +475,7 @@ SHIPPED = {
     "waypoint": ("boat_gym/Waypoint-v0", 0.9),
     "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
     "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
-    "seakeeping": ("boat_gym/Seakeeping-v0", 0.7),
+    "seakeeping": ("boat_gym/Seakeeping-v0", 0.9),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.5),
     "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.9),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.2),

@@ -2,9 +2,15 @@
 # Hold a commanded course and speed across the waves, with little slamming and roll.
 # Same settings as Waypoint-v0 (tuned there); train with
 #   python train/ppo.py --config configs/ppo/seakeeping.yaml --output runs/seakeeping
+# Trained with Seakeeping-v1's linear speed- and course-error costs as shaping (env_kwargs; 0 in -v0:
+# the kernels alone are flat far from the command); evaluate on the id's own reward with
+#   train/evaluate.py --model <run> --env-kwargs speed_error_cost:0 course_error_cost:0
+# The shipped policy (models/seakeeping) is 1e6 steps of this config without the costs on the physics
+# before the exact hydrostatic moments, resumed on the current physics with them to 4e6 steps (the
+# command is in its config.yaml).
 boat_gym/Seakeeping-v0:
   n_envs: 32
-  n_timesteps: !!float 1e6
+  n_timesteps: !!float 4e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64])"
   normalize: true
@@ -18,4 +24,4 @@ boat_gym/Seakeeping-v0:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {}
+  env_kwargs: {speed_error_cost: 0.25, course_error_cost: 0.5}

@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/seakeeping.yaml --n-timesteps 1000000 --output runs/seakeeping --no-progress-bar
+# command: python train/ppo.py --config runs/sea0.yaml --resume models/seakeeping/model.zip --output runs/sea0 --no-baseline --no-progress-bar
 boat_gym/Seakeeping-v0:
   n_envs: 32
-  n_timesteps: 1000000.0
+  n_timesteps: 4000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64])
   normalize: true
@@ -16,5 +16,7 @@ boat_gym/Seakeeping-v0:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {}
+  env_kwargs:
+    speed_error_cost: 0.25
+    course_error_cost: 0.5
   seed: 0
