@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/station_keeping.yaml --n-timesteps 2000000 --hyperparams gamma:0.995 n_steps:128 --output runs/station_keeping --no-progress-bar
+# command: python train/ppo.py --config runs/sk0.yaml --resume models/station_keeping/model.zip --output runs/sk0 --no-baseline --no-progress-bar
 boat_gym/StationKeeping-v0:
   n_envs: 32
-  n_timesteps: 2000000.0
+  n_timesteps: 4500000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64])
   normalize: true
@@ -16,5 +16,9 @@ boat_gym/StationKeeping-v0:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {}
+  env_kwargs:
+    distance_cost: 0.05
+    heading_error_cost: 0.5
+    inside_bonus: 0.5
+    hold_bonus: 1.0
   seed: 0
