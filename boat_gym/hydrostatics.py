@@ -72,7 +72,9 @@ def calm_loads(world, pose: np.ndarray) -> np.ndarray:
     world._evaluate(calm=True)
     o = world._out_np
     weight = world.bp_np[:, F.BP.MASS] * world.physics.gravity
-    return np.stack([o[:, F.OUT.BUOY + 2] - weight, o[:, F.OUT.TORQUE], o[:, F.OUT.TORQUE + 1]], axis=1)
+    return np.stack(
+        [o[:, F.OUT.BUOY + 2] - weight, o[:, F.OUT.TORQUE], o[:, F.OUT.TORQUE + 1]], axis=1
+    )
 
 
 def _jacobian(world, pose: np.ndarray, steps: np.ndarray) -> np.ndarray:

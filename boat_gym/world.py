@@ -230,7 +230,7 @@ class World:
         """Run the physics step's loop over the boats on the calling thread
         (default False: in parallel). For a single boat on the CPU it is
         faster (waking Taichi's thread pool costs more than the boat's step:
-        the single env sets it, 12-15% of its step). The same physics, but
+        the single env sets it: 12-17% of its step). The same physics, but
         compiled as another loop: float results differ in the last bits from
         the parallel loop's, so runs compare bit for bit only at the same
         setting."""

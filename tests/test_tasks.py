@@ -619,7 +619,7 @@ def test_default_sea(env_id):
     venv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point")
     obs_v, _ = venv.reset(seed=5)
     singles = [gym.make(env_id) for _ in range(2)]
-    for e in singles:  # the vector env's parallel physics loop (see test_serial_physics_...)
+    for e in singles:  # the vector env's parallel loop (test_serial_physics_is_the_same_physics)
         e.unwrapped.world.serial_physics = False
     obs_s = np.stack([e.reset(seed=5 + i)[0] for i, e in enumerate(singles)])
     a = np.tile(np.array([0.5, 0.1], np.float32), (2, 1))

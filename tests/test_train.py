@@ -489,13 +489,13 @@ def _shipped(name: str = "waypoint"):
     return json.loads(p.read_text())
 
 
-#: episodes replayed per shipped policy, and the test's significance level
 #: reward-shaping keywords a shipped policy may be trained with and scored without
 #: (StationKeeping's costs and bonuses; Seakeeping's linear costs, zero in -v0)
 SHAPING_KEYS = {
     "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus",
     "speed_error_cost", "course_error_cost",
 }  # fmt: skip
+#: episodes replayed per shipped policy, and the test's significance level
 SHIPPED_EPISODES = 30
 SHIPPED_ALPHA = 0.01
 

@@ -184,9 +184,8 @@ class StationKeepingTask(Task):
             np.abs(self.heading_error) <= c.heading_tolerance
         )
         self.hold_steps = np.where(inside, self.hold_steps + 1, 0)
-        held_share = np.minimum(
-            self.hold_steps * self.physics.control_dt / max(c.hold_time, 1e-9), 1.0
-        )
+        hold_s = self.hold_steps * self.physics.control_dt  # unbroken hold, this step included
+        held_share = np.minimum(hold_s / max(c.hold_time, 1e-9), 1.0)
         bonus = np.where(inside, c.inside_bonus + c.hold_bonus * held_share, 0.0)
         capsized = self.capsized(world, c.capsize_angle)
         out = self.distance > c.area_radius
@@ -202,7 +201,7 @@ class StationKeepingTask(Task):
         reason[out] = 3
         reason[capsized] = 2
         reason[blown] = 4
-        held = self.hold_steps * self.physics.control_dt >= c.hold_time - 1e-9
+        held = hold_s >= c.hold_time - 1e-9
         return reward, terms, held & ~failed, reason > 0, reason
 
     def markers(self, b: int) -> dict:

@@ -116,6 +116,14 @@ def _frame(scene: ti.template(), sb: ti.i32):
     )
 
 
+@ti.func
+def _ray(fwd, right, up, tanx, tany, px, py, ww, hh):
+    """The unit view ray through screen point (px, py), px from the top left."""
+    sx = (px / ww * 2.0 - 1.0) * tanx
+    sy = (1.0 - py / hh * 2.0) * tany
+    return (fwd + sx * right + sy * up).normalized()
+
+
 @ti.kernel
 def clear_foam_slot(foam: ti.types.ndarray(ndim=3), tags: ti.types.ndarray(ndim=4), slot: ti.i32):
     """Empty foam window ``slot`` of a foam store (no foam, no cells)."""
@@ -263,9 +271,7 @@ def render_kernel(
     # the surface is sampled there and the displaced point is projected back)
     for sb, gj, gi in ti.ndrange(nbat, gh, gw):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        sx = ((gi * gstep - margin) / ww * 2.0 - 1.0) * tanx
-        sy = (1.0 - (gj * gstep - margin) / hh * 2.0) * tany
-        d = (fwd + sx * right + sy * up).normalized()
+        d = _ray(fwd, right, up, tanx, tany, gi * gstep - margin, gj * gstep - margin, ww, hh)
         ez = ti.max(eye.z, 1e-3)
         t = far
         if d.z < -1e-9:
@@ -482,9 +488,7 @@ def render_kernel(
             or py > scene[sb, o + 7]
         ):
             continue
-        sx = (px / ww * 2.0 - 1.0) * tanx
-        sy = (1.0 - py / hh * 2.0) * tany
-        d = (fwd + sx * right + sy * up).normalized()
+        d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
         t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
         zc = t * d.dot(fwd)
         if t < INF and zc > near:  # clipped at the near plane, as the hulls are
@@ -502,9 +506,7 @@ def render_kernel(
         path0 = wp0 + WP_STRIDE * nwp
         px = i + 0.5
         py = j + 0.5
-        sx = (px / ww * 2.0 - 1.0) * tanx
-        sy = (1.0 - py / hh * 2.0) * tany
-        d = (fwd + sx * right + sy * up).normalized()
+        d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
         cosf = d.dot(fwd)
         # nearest opaque object: hull or marker
         t_obj = INF

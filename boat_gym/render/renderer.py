@@ -199,7 +199,6 @@ class Renderer:
         (an empty box where none is)."""
         out = np.zeros((len(wps), K.WP_STRIDE))
         out[:, :4] = wps
-        out[:, 4:] = [-1e9, 1e9, -1e9, 1e9]
         if len(wps) == 0:
             return out
         cfg = self.config
