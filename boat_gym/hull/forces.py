@@ -46,6 +46,7 @@ from boat_gym.dynamics import integrate, is_finite_state, quat_to_mat
 from boat_gym.hull.immersion import clip_triangle, triangle_h_moment
 from boat_gym.hull.window import fill_window, window_sample
 from boat_gym.layout import Layout
+from boat_gym.spread import spread
 
 #: the physics constants ``cfg (CFG.size,)``, packed by :func:`constants_row`
 #: from a :class:`boat_gym.config.PhysicsConfig` (0/1 flags switch force terms)
@@ -626,54 +627,57 @@ def physics_step(
     The surface under each boat is sampled first, once for the whole step,
     into its window (:mod:`boat_gym.hull.window`); the substeps read it.
     One parallel loop over the boats: a second one (over the window nodes)
-    would cost a thread-pool dispatch more than its work at small B.
+    would cost a thread-pool dispatch more than its work at small B; the
+    loop is padded (:mod:`boat_gym.spread`) so that the boats share the CPU
+    threads.
     ``serial`` (compile-time) runs it on the calling thread instead: for a
     single boat, waking the CPU thread pool costs more than it can share."""
     horizon = substeps * cfg[CFG.DT]
     ti.loop_config(serialize=serial)
-    for b in range(state.shape[0]):
-        if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
-            # the hull's reach from the (possibly shifted) centre of mass
-            reach = cfg[CFG.REACH] + _vec3(bp, b, BP.DCOM).norm()
-            fill_window(
-                b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
-                reach, cfg[CFG.WCELL], horizon, tau0,
-            )  # fmt: skip
-            for e in range(3 * NVEC):
-                out[b, e] = 0.0
-            weight = 1.0 / substeps
-            for s in range(substeps):
-                if out[b, OUT.STATUS] == 0.0:
-                    boat_substep(
-                        b,
-                        state,
-                        bp,
-                        controls,
-                        cfg,
-                        verts,
-                        faces,
-                        amb,
-                        patch,
-                        amb_index,
-                        wake,
-                        wmeta,
-                        win,
-                        winmeta,
-                        scratch,
-                        tribuf,
-                        sub,
-                        out,
-                        (parity0 + s) % 2,
-                        tau0 + s * cfg[CFG.DT],
-                        weight,
-                        integrate_on,
-                        ti.cast(s == substeps - 1, ti.i32),
-                    )
-        nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
-        for e in range(13):
-            host[b, e] = state[b, e]
-        for e in range(OUT.size):
-            host[b, 13 + e] = out[b, e]
+    for b, rep in ti.ndrange(state.shape[0], spread(state.shape[0], serial)):
+        if rep == 0:
+            if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
+                # the hull's reach from the (possibly shifted) centre of mass
+                reach = cfg[CFG.REACH] + _vec3(bp, b, BP.DCOM).norm()
+                fill_window(
+                    b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
+                    reach, cfg[CFG.WCELL], horizon, tau0,
+                )  # fmt: skip
+                for e in range(3 * NVEC):
+                    out[b, e] = 0.0
+                weight = 1.0 / substeps
+                for s in range(substeps):
+                    if out[b, OUT.STATUS] == 0.0:
+                        boat_substep(
+                            b,
+                            state,
+                            bp,
+                            controls,
+                            cfg,
+                            verts,
+                            faces,
+                            amb,
+                            patch,
+                            amb_index,
+                            wake,
+                            wmeta,
+                            win,
+                            winmeta,
+                            scratch,
+                            tribuf,
+                            sub,
+                            out,
+                            (parity0 + s) % 2,
+                            tau0 + s * cfg[CFG.DT],
+                            weight,
+                            integrate_on,
+                            ti.cast(s == substeps - 1, ti.i32),
+                        )
+            nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
+            for e in range(13):
+                host[b, e] = state[b, e]
+            for e in range(OUT.size):
+                host[b, 13 + e] = out[b, e]
 
 
 @ti.kernel

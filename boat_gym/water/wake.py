@@ -19,7 +19,9 @@ e.g. after a reset). Its passes:
 On the CPU, small batches run every pass on the calling thread (waking
 Taichi's thread pool for each of the ~40 passes costs more than it saves):
 the particle passes up to ``SERIAL_STEP_TEXELS`` silhouette texels in all,
-the map passes up to ``SERIAL_MAP_TEXELS`` map texels in all.
+the map passes up to ``SERIAL_MAP_TEXELS`` map texels in all. Larger
+batches run them in parallel, the passes over boats and worlds padded
+(:mod:`boat_gym.spread`) so that the items share the threads.
 
 Everything is deterministic: the same inputs give bit-identical particles and
 maps however the threads are scheduled.

@@ -55,6 +55,7 @@ import numpy as np
 import taichi as ti
 
 from boat_gym.layout import Layout
+from boat_gym.spread import spread
 
 __all__ = [
     "NP",
@@ -378,30 +379,31 @@ def split_passes(
     nch = (cap + CHUNK - 1) // CHUNK
     due0 = W_CHUNK0 + 2 * nch
     # pass 1: children per chunk (serial inside a chunk: deterministic order)
-    ti.loop_config(serialize=serial, block_dim=1)
-    for w, ch in ti.ndrange(nw, nch):
-        t = ti.cast(wtime[w], ti.f32)
-        cnt = 0
-        due = 0
-        nblk = (cap + BLOCK - 1) // BLOCK
-        for blk in range(ch * (CHUNK // BLOCK), ti.min(nblk, (ch + 1) * (CHUNK // BLOCK))):
-            if tev[w, cap + blk] <= t:
-                # the block's next event time: its slots not due now (a due one
-                # that stays lowers it again in pass 3)
-                nxt = T_INF
-                for s in range(blk * BLOCK, ti.min(cap, (blk + 1) * BLOCK)):
-                    te = tev[w, s]
-                    if te <= t:
-                        n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
-                        wint[w, due0 + 2 * (ch * CHUNK + due)] = s
-                        wint[w, due0 + 2 * (ch * CHUNK + due) + 1] = n
-                        cnt += ti.max(n, 0)
-                        due += 1
-                    else:
-                        nxt = ti.min(nxt, te)
-                tev[w, cap + blk] = nxt
-        wint[w, W_CHUNK0 + ch] = cnt
-        wint[w, W_CHUNK0 + nch + ch] = due
+    ti.loop_config(serialize=serial)
+    for w, ch, rep in ti.ndrange(nw, nch, spread(nw * nch, serial)):
+        if rep == 0:
+            t = ti.cast(wtime[w], ti.f32)
+            cnt = 0
+            due = 0
+            nblk = (cap + BLOCK - 1) // BLOCK
+            for blk in range(ch * (CHUNK // BLOCK), ti.min(nblk, (ch + 1) * (CHUNK // BLOCK))):
+                if tev[w, cap + blk] <= t:
+                    # the block's next event time: its slots not due now (a due one
+                    # that stays lowers it again in pass 3)
+                    nxt = T_INF
+                    for s in range(blk * BLOCK, ti.min(cap, (blk + 1) * BLOCK)):
+                        te = tev[w, s]
+                        if te <= t:
+                            n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
+                            wint[w, due0 + 2 * (ch * CHUNK + due)] = s
+                            wint[w, due0 + 2 * (ch * CHUNK + due) + 1] = n
+                            cnt += ti.max(n, 0)
+                            due += 1
+                        else:
+                            nxt = ti.min(nxt, te)
+                    tev[w, cap + blk] = nxt
+            wint[w, W_CHUNK0 + ch] = cnt
+            wint[w, W_CHUNK0 + nch + ch] = due
     # pass 2: exclusive prefix sums over the chunks of each world
     ti.loop_config(serialize=serial)
     for w in range(nw):
@@ -412,26 +414,27 @@ def split_passes(
             acc += n
         wint[w, WINT.NSPLIT] = 0
     # pass 3: write children (a parent whose children do not fit waits)
-    ti.loop_config(serialize=serial, block_dim=1)
-    for w, ch in ti.ndrange(nw, nch):
-        k = wint[w, W_CHUNK0 + ch]
-        for j in range(wint[w, W_CHUNK0 + nch + ch]):
-            s = wint[w, due0 + 2 * (ch * CHUNK + j)]
-            n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
-            if n < 0:
-                # too weak to split: it stays, and splits no more
-                P[w, s, PROW.TS] = T_INF
-                tev[w, s] = P[w, s, PROW.TD]
-                _lower_block(tev, w, s, cap)
-            elif k + n <= split_cap:
-                if n > 0:
-                    write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
-                    ti.atomic_max(wint[w, WINT.NSPLIT], k + n)
-                kill(P, tev, w, s)
-                ti.atomic_sub(wint[w, WINT.LIVE], 1)
-            else:
-                _lower_block(tev, w, s, cap)  # waits: due again next step
-            k += ti.max(n, 0)
+    ti.loop_config(serialize=serial)
+    for w, ch, rep in ti.ndrange(nw, nch, spread(nw * nch, serial)):
+        if rep == 0:
+            k = wint[w, W_CHUNK0 + ch]
+            for j in range(wint[w, W_CHUNK0 + nch + ch]):
+                s = wint[w, due0 + 2 * (ch * CHUNK + j)]
+                n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
+                if n < 0:
+                    # too weak to split: it stays, and splits no more
+                    P[w, s, PROW.TS] = T_INF
+                    tev[w, s] = P[w, s, PROW.TD]
+                    _lower_block(tev, w, s, cap)
+                elif k + n <= split_cap:
+                    if n > 0:
+                        write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
+                        ti.atomic_max(wint[w, WINT.NSPLIT], k + n)
+                    kill(P, tev, w, s)
+                    ti.atomic_sub(wint[w, WINT.LIVE], 1)
+                else:
+                    _lower_block(tev, w, s, cap)  # waits: due again next step
+                k += ti.max(n, 0)
 
 
 @ti.func
