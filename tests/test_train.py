@@ -474,6 +474,7 @@ def test_record_one_episode_ends_with_the_episode(tmp_path):
 SHIPPED = {
     "waypoint": ("boat_gym/Waypoint-v0", 0.9),
     "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
+    "path_follow": ("boat_gym/PathFollow-v0", 0.75),
     "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.9),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.5),

@@ -1,12 +1,13 @@
 # PPO on boat_gym/PathFollow-v0 (rl-baselines3-zoo hyperparams format; see waypoint.yaml).
 # Follow a curved path (cross-track error, progress along the path).
-# Same settings as Waypoint-v0 (tuned there); train with
+# Waypoint-v0's settings with Waypoint-v1's initial action noise, 3e6 steps (the shipped policy:
+# 1e6, then resumed twice for 1e6 with --resume); train with
 #   python train/ppo.py --config configs/ppo/path_follow.yaml --output runs/path_follow
 boat_gym/PathFollow-v0:
   n_envs: 32
-  n_timesteps: !!float 3e5
+  n_timesteps: !!float 3e6
   policy: MlpPolicy
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
   normalize: true
   n_steps: 64
   batch_size: 512
