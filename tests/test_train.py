@@ -479,7 +479,7 @@ SHIPPED = {
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.9),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.5),
     "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.9),
-    "station_keeping": ("boat_gym/StationKeeping-v0", 0.35),
+    "station_keeping": ("boat_gym/StationKeeping-v0", 0.4),
 }
 
 

@@ -8,10 +8,10 @@
 #   train/evaluate.py --model <run> --env-kwargs distance_cost:0 heading_error_cost:0 inside_bonus:0 hold_bonus:0
 # The shipped policy (models/station_keeping) is 2e6 steps of this config without the shaping on
 # the physics before the exact hydrostatic moments, resumed on the current physics with it to
-# 4.5e6 steps (the command is in its config.yaml).
+# 4.5e6 steps and again to 6e6 (the command is in its config.yaml).
 boat_gym/StationKeeping-v0:
   n_envs: 32
-  n_timesteps: !!float 4.5e6
+  n_timesteps: !!float 6e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64])"
   normalize: true

@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config runs/sk0.yaml --resume models/station_keeping/model.zip --output runs/sk0 --no-baseline --no-progress-bar
+# command: python train/ppo.py --config configs/ppo/station_keeping.yaml --resume models/station_keeping/model.zip --hyperparams n_timesteps:6000000 --output runs/sk0b --no-baseline --no-progress-bar
 boat_gym/StationKeeping-v0:
   n_envs: 32
-  n_timesteps: 4500000.0
+  n_timesteps: 6000000
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64])
   normalize: true
