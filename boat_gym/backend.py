@@ -226,13 +226,6 @@ def cpu_threads() -> int:
     return cpu_cores()
 
 
-#: Taichi 1.7's CPU backend hands a parallel range-for to its threads in
-#: blocks of at least this many consecutive iterations (``ti.loop_config``'s
-#: ``block_dim`` does not change it on the CPU): a loop over fewer items
-#: runs on one thread however heavy each item is (see :mod:`boat_gym.spread`)
-CPU_RANGE_BLOCK = 512
-
-
 def real():
     """The Taichi float type of simulator arrays (``ti.f32`` or ``ti.f64``)."""
     import taichi as ti

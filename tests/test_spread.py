@@ -10,7 +10,7 @@ import numpy as np
 
 from boat_gym import backend
 from boat_gym._taichi import ti
-from boat_gym.spread import BLOCKS_PER_THREAD, spread
+from boat_gym.spread import BLOCKS_PER_THREAD, CPU_RANGE_BLOCK, spread
 
 CODE = """
 import hashlib, json
@@ -52,11 +52,11 @@ def test_spread_fills_blocks_for_every_thread():
     if not info.on_cpu:
         assert np.all(pads == 1)
         return
-    want = backend.CPU_RANGE_BLOCK * BLOCKS_PER_THREAD * backend.cpu_threads()
+    want = CPU_RANGE_BLOCK * BLOCKS_PER_THREAD * backend.cpu_threads()
     for n, p in zip(ns, pads, strict=True):
-        assert 1 <= p <= backend.CPU_RANGE_BLOCK, (n, p)
+        assert 1 <= p <= CPU_RANGE_BLOCK, (n, p)
         # enough iterations for the blocks the threads need, or a block per item
-        assert n * p >= want or p == backend.CPU_RANGE_BLOCK, (n, p)
+        assert n * p >= want or p == CPU_RANGE_BLOCK, (n, p)
         # and no more than one padding step beyond that
         assert p == 1 or n * (p - 1) < want, (n, p)
 

@@ -635,49 +635,50 @@ def physics_step(
     horizon = substeps * cfg[CFG.DT]
     ti.loop_config(serialize=serial)
     for b, rep in ti.ndrange(state.shape[0], spread(state.shape[0], serial)):
-        if rep == 0:
-            if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
-                # the hull's reach from the (possibly shifted) centre of mass
-                reach = cfg[CFG.REACH] + _vec3(bp, b, BP.DCOM).norm()
-                fill_window(
-                    b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
-                    reach, cfg[CFG.WCELL], horizon, tau0,
-                )  # fmt: skip
-                for e in range(3 * NVEC):
-                    out[b, e] = 0.0
-                weight = 1.0 / substeps
-                for s in range(substeps):
-                    if out[b, OUT.STATUS] == 0.0:
-                        boat_substep(
-                            b,
-                            state,
-                            bp,
-                            controls,
-                            cfg,
-                            verts,
-                            faces,
-                            amb,
-                            patch,
-                            amb_index,
-                            wake,
-                            wmeta,
-                            win,
-                            winmeta,
-                            scratch,
-                            tribuf,
-                            sub,
-                            out,
-                            (parity0 + s) % 2,
-                            tau0 + s * cfg[CFG.DT],
-                            weight,
-                            integrate_on,
-                            ti.cast(s == substeps - 1, ti.i32),
-                        )
-            nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
-            for e in range(13):
-                host[b, e] = state[b, e]
-            for e in range(OUT.size):
-                host[b, 13 + e] = out[b, e]
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        if mask[b] != 0 and out[b, OUT.STATUS] == 0.0:
+            # the hull's reach from the (possibly shifted) centre of mass
+            reach = cfg[CFG.REACH] + _vec3(bp, b, BP.DCOM).norm()
+            fill_window(
+                b, state, amb, patch, amb_index, wake, wmeta, win, winmeta,
+                reach, cfg[CFG.WCELL], horizon, tau0,
+            )  # fmt: skip
+            for e in range(3 * NVEC):
+                out[b, e] = 0.0
+            weight = 1.0 / substeps
+            for s in range(substeps):
+                if out[b, OUT.STATUS] == 0.0:
+                    boat_substep(
+                        b,
+                        state,
+                        bp,
+                        controls,
+                        cfg,
+                        verts,
+                        faces,
+                        amb,
+                        patch,
+                        amb_index,
+                        wake,
+                        wmeta,
+                        win,
+                        winmeta,
+                        scratch,
+                        tribuf,
+                        sub,
+                        out,
+                        (parity0 + s) % 2,
+                        tau0 + s * cfg[CFG.DT],
+                        weight,
+                        integrate_on,
+                        ti.cast(s == substeps - 1, ti.i32),
+                    )
+        nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
+        for e in range(13):
+            host[b, e] = state[b, e]
+        for e in range(OUT.size):
+            host[b, 13 + e] = out[b, e]
 
 
 @ti.kernel

@@ -175,64 +175,65 @@ def generate(
     # --- frame, silhouette and wave effects (serial per boat: deterministic sums)
     ti.loop_config(serialize=serial)
     for b, rep in ti.ndrange(nb, spread(nb, serial)):
-        if rep == 0:
-            qw = state[b, 3]
-            qx = state[b, 4]
-            qy = state[b, 5]
-            qz = state[b, 6]
-            ex = ti.math.vec2(1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + qw * qz))
-            nrm = ex.norm()
-            cs = 1.0
-            sn = 0.0
-            if nrm > 1e-6:
-                cs = ex[0] / nrm
-                sn = ex[1] / nrm
-            bfl[b, FRAME.CX] = state[b, 0]
-            bfl[b, FRAME.CY] = state[b, 1]
-            bfl[b, FRAME.COS] = cs
-            bfl[b, FRAME.SIN] = sn
-            n = nsub[b]
-            hx = 0.0
-            hy = 0.0
-            for k in range(n):
-                loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
-                hf = FOOTPRINT * ti.sqrt(sub[b, k, 6] * ti.abs(sub[b, k, 5]))
-                hx = ti.max(hx, ti.abs(loc[0]) + hf)
-                hy = ti.max(hy, ti.abs(loc[1]) + hf)
-            cu = ti.max(2.0 * hx / (s - 4), 1e-3)
-            cv = ti.max(2.0 * hy / (s - 4), 1e-3)
-            bfl[b, FRAME.HX] = hx
-            bfl[b, FRAME.HY] = hy
-            bfl[b, FRAME.CELLU] = cu
-            bfl[b, FRAME.CELLV] = cv
-            for k in range(n):
-                loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
-                hf = FOOTPRINT * ti.sqrt(sub[b, k, 6] * ti.abs(sub[b, k, 5]))
-                fu = loc[0] / cu + 0.5 * s
-                fv = loc[1] / cv + 0.5 * s
-                ic = ti.min(ti.max(ti.cast(ti.floor(fu), ti.i32), 0), s - 1)
-                jc = ti.min(ti.max(ti.cast(ti.floor(fv), ti.i32), 0), s - 1)
-                i0 = ti.max(ti.min(ti.cast(ti.ceil(fu - hf / cu - 0.5), ti.i32), ic), 0)
-                i1 = ti.min(ti.max(ti.cast(ti.floor(fu + hf / cu - 0.5), ti.i32), ic), s - 1)
-                j0 = ti.max(ti.min(ti.cast(ti.ceil(fv - hf / cv - 0.5), ti.i32), jc), 0)
-                j1 = ti.min(ti.max(ti.cast(ti.floor(fv + hf / cv - 0.5), ti.i32), jc), s - 1)
-                dep = sub[b, k, 10]
-                for i in range(i0, i1 + 1):
-                    for j in range(j0, j1 + 1):
-                        pyr[b, 0, i, j, CH.DEPTH] = ti.min(pyr[b, 0, i, j, CH.DEPTH], dep)
-                        pyr[b, 0, i, j, CH.COV] = 1.0
-            for k in range(n):
-                loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
-                ic = ti.min(ti.max(ti.cast(ti.floor(loc[0] / cu + 0.5 * s), ti.i32), 0), s - 1)
-                jc = ti.min(ti.max(ti.cast(ti.floor(loc[1] / cv + 0.5 * s), ti.i32), 0), s - 1)
-                vn = sub[b, k, 3] * sub[b, k, 7] + sub[b, k, 4] * sub[b, k, 8]
-                vn += sub[b, k, 5] * sub[b, k, 9]
-                e = sub[b, k, 6] * vn * dt
-                top = pyr[b, 0, ic, jc, CH.DEPTH]
-                if sub[b, k, 5] > 0.0 and sub[b, k, 10] <= top + par[PAR.DEPTHTOL]:
-                    pyr[b, 0, ic, jc, CH.DIRECT] += e
-                else:
-                    pyr[b, 0, ic, jc, CH.E] += e
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        qw = state[b, 3]
+        qx = state[b, 4]
+        qy = state[b, 5]
+        qz = state[b, 6]
+        ex = ti.math.vec2(1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + qw * qz))
+        nrm = ex.norm()
+        cs = 1.0
+        sn = 0.0
+        if nrm > 1e-6:
+            cs = ex[0] / nrm
+            sn = ex[1] / nrm
+        bfl[b, FRAME.CX] = state[b, 0]
+        bfl[b, FRAME.CY] = state[b, 1]
+        bfl[b, FRAME.COS] = cs
+        bfl[b, FRAME.SIN] = sn
+        n = nsub[b]
+        hx = 0.0
+        hy = 0.0
+        for k in range(n):
+            loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
+            hf = FOOTPRINT * ti.sqrt(sub[b, k, 6] * ti.abs(sub[b, k, 5]))
+            hx = ti.max(hx, ti.abs(loc[0]) + hf)
+            hy = ti.max(hy, ti.abs(loc[1]) + hf)
+        cu = ti.max(2.0 * hx / (s - 4), 1e-3)
+        cv = ti.max(2.0 * hy / (s - 4), 1e-3)
+        bfl[b, FRAME.HX] = hx
+        bfl[b, FRAME.HY] = hy
+        bfl[b, FRAME.CELLU] = cu
+        bfl[b, FRAME.CELLV] = cv
+        for k in range(n):
+            loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
+            hf = FOOTPRINT * ti.sqrt(sub[b, k, 6] * ti.abs(sub[b, k, 5]))
+            fu = loc[0] / cu + 0.5 * s
+            fv = loc[1] / cv + 0.5 * s
+            ic = ti.min(ti.max(ti.cast(ti.floor(fu), ti.i32), 0), s - 1)
+            jc = ti.min(ti.max(ti.cast(ti.floor(fv), ti.i32), 0), s - 1)
+            i0 = ti.max(ti.min(ti.cast(ti.ceil(fu - hf / cu - 0.5), ti.i32), ic), 0)
+            i1 = ti.min(ti.max(ti.cast(ti.floor(fu + hf / cu - 0.5), ti.i32), ic), s - 1)
+            j0 = ti.max(ti.min(ti.cast(ti.ceil(fv - hf / cv - 0.5), ti.i32), jc), 0)
+            j1 = ti.min(ti.max(ti.cast(ti.floor(fv + hf / cv - 0.5), ti.i32), jc), s - 1)
+            dep = sub[b, k, 10]
+            for i in range(i0, i1 + 1):
+                for j in range(j0, j1 + 1):
+                    pyr[b, 0, i, j, CH.DEPTH] = ti.min(pyr[b, 0, i, j, CH.DEPTH], dep)
+                    pyr[b, 0, i, j, CH.COV] = 1.0
+        for k in range(n):
+            loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
+            ic = ti.min(ti.max(ti.cast(ti.floor(loc[0] / cu + 0.5 * s), ti.i32), 0), s - 1)
+            jc = ti.min(ti.max(ti.cast(ti.floor(loc[1] / cv + 0.5 * s), ti.i32), 0), s - 1)
+            vn = sub[b, k, 3] * sub[b, k, 7] + sub[b, k, 4] * sub[b, k, 8]
+            vn += sub[b, k, 5] * sub[b, k, 9]
+            e = sub[b, k, 6] * vn * dt
+            top = pyr[b, 0, ic, jc, CH.DEPTH]
+            if sub[b, k, 5] > 0.0 and sub[b, k, 10] <= top + par[PAR.DEPTHTOL]:
+                pyr[b, 0, ic, jc, CH.DIRECT] += e
+            else:
+                pyr[b, 0, ic, jc, CH.E] += e
     # --- closing: a gap texel between two covered opposite neighbours is inside
     ti.loop_config(serialize=serial)
     for b, i, j in ti.ndrange(nb, s, s):
@@ -342,83 +343,72 @@ def generate(
     # --- emission (serial per boat: deterministic order and count)
     ti.loop_config(serialize=serial)
     for b, rep in ti.ndrange(nb, spread(nb, serial)):
-        if rep == 0:
-            w = bint[b, wp.BINT.WORLD]
-            t = ti.cast(wtime[w], ti.f32)
-            base = emit0 + bint[b, wp.BINT.RANK] * emax
-            cnt = 0
-            cs = bfl[b, FRAME.COS]
-            sn = bfl[b, FRAME.SIN]
-            for i, j in ti.ndrange(s, s):
-                ed = pyr[b, 0, i, j, CH.DIRECT]
-                if ed != 0.0:
-                    a = ed / vol
-                    if ti.abs(a) >= a_min:
-                        x = _to_world(bfl, b, i, j, s)
-                        wp.write_particle(
-                            stage,
-                            w,
-                            base + cnt,
-                            x,
-                            ti.math.vec2(1.0, 0.0),
-                            0.0,
-                            t,
-                            a,
-                            2.0 * math.pi,
-                            r,
-                            c,
-                            a_min,
-                            inv_tau,
-                        )
-                        cnt += 1
-                eu = pyr[b, 0, i, j, CH.U]
-                if pyr[b, 0, i, j, CH.NB] > 0.0 and eu != 0.0:
-                    a = eu / vol
-                    if ti.abs(a) >= a_min:
-                        dl = ti.math.vec2(pyr[b, 0, i, j, CH.DX], pyr[b, 0, i, j, CH.DY])
-                        ang = 0.0
-                        dist = 0.0
-                        nn = 0
-                        for di, dj in ti.static(ti.ndrange((-1, 2), (-1, 2))):
-                            if ti.static(di != 0 or dj != 0):
-                                ii = i + di
-                                jj = j + dj
-                                if 0 <= ii < s and 0 <= jj < s:
-                                    if pyr[b, 0, ii, jj, CH.NB] > 0.0:
-                                        dn = ti.math.vec2(
-                                            pyr[b, 0, ii, jj, CH.DX], pyr[b, 0, ii, jj, CH.DY]
-                                        )
-                                        ang += ti.acos(ti.min(ti.max(dl.dot(dn), -1.0), 1.0))
-                                        dist += ti.math.vec2(
-                                            di * bfl[b, FRAME.CELLU], dj * bfl[b, FRAME.CELLV]
-                                        ).norm()
-                                        nn += 1
-                        phi = 0.5 * math.pi
-                        w0 = 0.5 * (bfl[b, FRAME.CELLU] + bfl[b, FRAME.CELLV])
-                        if nn > 0:
-                            phi = ang / nn
-                            w0 = dist / nn
-                        phi = ti.min(ti.max(phi, wp.MIN_DISPERSION), math.pi)
-                        l0 = w0 / phi
-                        dw = ti.math.vec2(cs * dl[0] - sn * dl[1], sn * dl[0] + cs * dl[1])
-                        x = _to_world(bfl, b, i, j, s)
-                        wp.write_particle(
-                            stage,
-                            w,
-                            base + cnt,
-                            x - l0 * dw,
-                            dw,
-                            l0,
-                            t,
-                            a,
-                            phi,
-                            r,
-                            c,
-                            a_min,
-                            inv_tau,
-                        )
-                        cnt += 1
-            bint[b, wp.BINT.NEMIT] = cnt
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        w = bint[b, wp.BINT.WORLD]
+        t = ti.cast(wtime[w], ti.f32)
+        base = emit0 + bint[b, wp.BINT.RANK] * emax
+        cnt = 0
+        cs = bfl[b, FRAME.COS]
+        sn = bfl[b, FRAME.SIN]
+        for i, j in ti.ndrange(s, s):
+            ed = pyr[b, 0, i, j, CH.DIRECT]
+            if ed != 0.0:
+                a = ed / vol
+                if ti.abs(a) >= a_min:
+                    x = _to_world(bfl, b, i, j, s)
+                    wp.write_particle(
+                        stage,
+                        w,
+                        base + cnt,
+                        x,
+                        ti.math.vec2(1.0, 0.0),
+                        0.0,
+                        t,
+                        a,
+                        2.0 * math.pi,
+                        r,
+                        c,
+                        a_min,
+                        inv_tau,
+                    )
+                    cnt += 1
+            eu = pyr[b, 0, i, j, CH.U]
+            if pyr[b, 0, i, j, CH.NB] > 0.0 and eu != 0.0:
+                a = eu / vol
+                if ti.abs(a) >= a_min:
+                    dl = ti.math.vec2(pyr[b, 0, i, j, CH.DX], pyr[b, 0, i, j, CH.DY])
+                    ang = 0.0
+                    dist = 0.0
+                    nn = 0
+                    for di, dj in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+                        if ti.static(di != 0 or dj != 0):
+                            ii = i + di
+                            jj = j + dj
+                            if 0 <= ii < s and 0 <= jj < s:
+                                if pyr[b, 0, ii, jj, CH.NB] > 0.0:
+                                    dn = ti.math.vec2(
+                                        pyr[b, 0, ii, jj, CH.DX], pyr[b, 0, ii, jj, CH.DY]
+                                    )
+                                    ang += ti.acos(ti.min(ti.max(dl.dot(dn), -1.0), 1.0))
+                                    dist += ti.math.vec2(
+                                        di * bfl[b, FRAME.CELLU], dj * bfl[b, FRAME.CELLV]
+                                    ).norm()
+                                    nn += 1
+                    phi = 0.5 * math.pi
+                    w0 = 0.5 * (bfl[b, FRAME.CELLU] + bfl[b, FRAME.CELLV])
+                    if nn > 0:
+                        phi = ang / nn
+                        w0 = dist / nn
+                    phi = ti.min(ti.max(phi, wp.MIN_DISPERSION), math.pi)
+                    l0 = w0 / phi
+                    dw = ti.math.vec2(cs * dl[0] - sn * dl[1], sn * dl[0] + cs * dl[1])
+                    x = _to_world(bfl, b, i, j, s)
+                    wp.write_particle(
+                        stage, w, base + cnt, x - l0 * dw, dw, l0, t, a, phi, r, c, a_min, inv_tau
+                    )
+                    cnt += 1
+        bint[b, wp.BINT.NEMIT] = cnt
 
 
 @ti.func

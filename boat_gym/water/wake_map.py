@@ -186,24 +186,25 @@ def build_maps(
     reach = (0.5 * m + 1.0) * cell + r
     ti.loop_config(serialize=serial)
     for w, rep in ti.ndrange(P.shape[0], spread(P.shape[0], serial)):
-        if rep == 0:
-            nlive = 0
-            if active > 0.0:
-                t = ti.cast(wtime[w], ti.f32)
-                wb = wint[w, wp.WINT.BOAT]
-                cx = 0.0
-                cy = 0.0
-                if wb >= 0:
-                    cx, cy = _anchor(state, wb, cell)
-                for s in range(cap):
-                    if P[w, s, wp.PROW.A] != 0.0:
-                        x = wp.position(P, w, s, t, c)
-                        if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
-                            X[w, 0, nlive] = x[0]
-                            X[w, 1, nlive] = x[1]
-                            X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
-                            nlive += 1
-            wint[w, wp.WINT.XN] = nlive
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        nlive = 0
+        if active > 0.0:
+            t = ti.cast(wtime[w], ti.f32)
+            wb = wint[w, wp.WINT.BOAT]
+            cx = 0.0
+            cy = 0.0
+            if wb >= 0:
+                cx, cy = _anchor(state, wb, cell)
+            for s in range(cap):
+                if P[w, s, wp.PROW.A] != 0.0:
+                    x = wp.position(P, w, s, t, c)
+                    if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
+                        X[w, 0, nlive] = x[0]
+                        X[w, 1, nlive] = x[1]
+                        X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
+                        nlive += 1
+        wint[w, wp.WINT.XN] = nlive
     if ti.static(not exact and not scatter):
         # footprint filter, gathered: each boat sorts the particles that reach
         # its map into a grid of texel-sized bins (bin (bi, bj) holds the
@@ -223,43 +224,42 @@ def build_maps(
         dmax = ti.cast(ti.floor(rr + 0.5 + 1e-3), ti.i32)
         ti.loop_config(serialize=serial)
         for b, rep in ti.ndrange(nb, spread(nb, serial)):
-            if rep == 0:
-                w = bint[b, wp.BINT.WORLD]
-                ax, ay = _anchor(state, b, cell)
-                for k in range(nbins + 1):
-                    bins[b, k, 0] = 0
-                n = wint[w, wp.WINT.XN]
-                # pass 1: bin of each particle (-1: reaches no texel), counts
-                for s in range(n):
-                    bu = ti.cast(ti.floor((X[w, 0, s] - ax) / cell + cen + 0.5), ti.i32) + g
-                    bv = ti.cast(ti.floor((X[w, 1, s] - ay) / cell + cen + 0.5), ti.i32) + g
-                    k = -1
-                    if 0 <= bu < ng and 0 <= bv < ng and X[w, 2, s] != 0.0:
-                        k = bu * ng + bv
-                        bins[b, k + 1, 0] += 1
-                    bins[b, s, 1] = k
-                # pass 2: bin starts (bins[b, k, 0] = first entry of bin k)
-                for k in range(nbins):
-                    bins[b, k + 1, 0] += bins[b, k, 0]
-                for k in range(nbins):
-                    bins[b, k, 2] = bins[b, k, 0]
-                # pass 3: scatter (rx, ry, a) in slot order
-                for s in range(n):
-                    k = bins[b, s, 1]
-                    if k >= 0:
-                        d = bins[b, k, 2]
-                        bins[b, k, 2] = d + 1
-                        sorted_[b, 0, d] = X[w, 0, s] - ax
-                        sorted_[b, 1, d] = X[w, 1, s] - ay
-                        sorted_[b, 2, d] = X[w, 2, s]
-                # the half width (bins) of bin row i + di that can hold particles
-                # within r of texel i's centre: nearest distance |di| - 1/2 texels
-                for di in range(-g, g + 1):
-                    du = ti.max(ti.abs(di) - 0.5, 0.0)
-                    hw = ti.cast(
-                        ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32
-                    )
-                    bins[b, di + g, 2] = hw
+            if rep != 0:
+                continue  # the padding (boat_gym.spread)
+            w = bint[b, wp.BINT.WORLD]
+            ax, ay = _anchor(state, b, cell)
+            for k in range(nbins + 1):
+                bins[b, k, 0] = 0
+            n = wint[w, wp.WINT.XN]
+            # pass 1: bin of each particle (-1: reaches no texel), counts
+            for s in range(n):
+                bu = ti.cast(ti.floor((X[w, 0, s] - ax) / cell + cen + 0.5), ti.i32) + g
+                bv = ti.cast(ti.floor((X[w, 1, s] - ay) / cell + cen + 0.5), ti.i32) + g
+                k = -1
+                if 0 <= bu < ng and 0 <= bv < ng and X[w, 2, s] != 0.0:
+                    k = bu * ng + bv
+                    bins[b, k + 1, 0] += 1
+                bins[b, s, 1] = k
+            # pass 2: bin starts (bins[b, k, 0] = first entry of bin k)
+            for k in range(nbins):
+                bins[b, k + 1, 0] += bins[b, k, 0]
+            for k in range(nbins):
+                bins[b, k, 2] = bins[b, k, 0]
+            # pass 3: scatter (rx, ry, a) in slot order
+            for s in range(n):
+                k = bins[b, s, 1]
+                if k >= 0:
+                    d = bins[b, k, 2]
+                    bins[b, k, 2] = d + 1
+                    sorted_[b, 0, d] = X[w, 0, s] - ax
+                    sorted_[b, 1, d] = X[w, 1, s] - ay
+                    sorted_[b, 2, d] = X[w, 2, s]
+            # the half width (bins) of bin row i + di that can hold particles
+            # within r of texel i's centre: nearest distance |di| - 1/2 texels
+            for di in range(-g, g + 1):
+                du = ti.max(ti.abs(di) - 0.5, 0.0)
+                hw = ti.cast(ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32)
+                bins[b, di + g, 2] = hw
         ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, m, m):
             dz = 0.0
@@ -302,33 +302,34 @@ def build_maps(
         bh = (m + nband - 1) // nband
         ti.loop_config(serialize=serial)
         for b, band, rep in ti.ndrange(nb, nband, spread(nb * nband, serial)):
-            if rep == 0:
-                w = bint[b, wp.BINT.WORLD]
-                r0 = band * bh
-                r1 = ti.min(r0 + bh, m) - 1
-                ax, ay = _anchor(state, b, cell)
-                for s in range(wint[w, wp.WINT.XN]):
-                    a = X[w, 2, s]
-                    if a != 0.0:
-                        # offsets from the boat's anchor texel, the same in every
-                        # map of this grid (the hull windows' texels equal the full
-                        # map's bit for bit); the texel set is decided by q < 1
-                        # alone, the index ranges only bound it (one texel wider)
-                        rx = X[w, 0, s] - ax
-                        ry = X[w, 1, s] - ay
-                        u = rx / cell + cen
-                        v = ry / cell + cen
-                        if u + rr >= r0 and u - rr <= r1 and v + rr >= 0.0 and v - rr <= m - 1:
-                            i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32) - 1, r0)
-                            i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32) + 1, r1)
-                            for i in range(i0, i1 + 1):
-                                px = (i - cen) * cell - rx
-                                du = px / cell
-                                half = ti.sqrt(ti.max(rr * rr - du * du, 0.0))
-                                j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
-                                j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
-                                for j in range(j0, j1 + 1):
-                                    _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
+            if rep != 0:
+                continue  # the padding (boat_gym.spread)
+            w = bint[b, wp.BINT.WORLD]
+            r0 = band * bh
+            r1 = ti.min(r0 + bh, m) - 1
+            ax, ay = _anchor(state, b, cell)
+            for s in range(wint[w, wp.WINT.XN]):
+                a = X[w, 2, s]
+                if a != 0.0:
+                    # offsets from the boat's anchor texel, the same in every
+                    # map of this grid (the hull windows' texels equal the full
+                    # map's bit for bit); the texel set is decided by q < 1
+                    # alone, the index ranges only bound it (one texel wider)
+                    rx = X[w, 0, s] - ax
+                    ry = X[w, 1, s] - ay
+                    u = rx / cell + cen
+                    v = ry / cell + cen
+                    if u + rr >= r0 and u - rr <= r1 and v + rr >= 0.0 and v - rr <= m - 1:
+                        i0 = ti.max(ti.cast(ti.ceil(u - rr), ti.i32) - 1, r0)
+                        i1 = ti.min(ti.cast(ti.floor(u + rr), ti.i32) + 1, r1)
+                        for i in range(i0, i1 + 1):
+                            px = (i - cen) * cell - rx
+                            du = px / cell
+                            half = ti.sqrt(ti.max(rr * rr - du * du, 0.0))
+                            j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
+                            j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
+                            for j in range(j0, j1 + 1):
+                                _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
     else:
         for b, i, j in ti.ndrange(nb, m, m):
             for ch in ti.static(range(4)):

@@ -381,29 +381,30 @@ def split_passes(
     # pass 1: children per chunk (serial inside a chunk: deterministic order)
     ti.loop_config(serialize=serial)
     for w, ch, rep in ti.ndrange(nw, nch, spread(nw * nch, serial)):
-        if rep == 0:
-            t = ti.cast(wtime[w], ti.f32)
-            cnt = 0
-            due = 0
-            nblk = (cap + BLOCK - 1) // BLOCK
-            for blk in range(ch * (CHUNK // BLOCK), ti.min(nblk, (ch + 1) * (CHUNK // BLOCK))):
-                if tev[w, cap + blk] <= t:
-                    # the block's next event time: its slots not due now (a due one
-                    # that stays lowers it again in pass 3)
-                    nxt = T_INF
-                    for s in range(blk * BLOCK, ti.min(cap, (blk + 1) * BLOCK)):
-                        te = tev[w, s]
-                        if te <= t:
-                            n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
-                            wint[w, due0 + 2 * (ch * CHUNK + due)] = s
-                            wint[w, due0 + 2 * (ch * CHUNK + due) + 1] = n
-                            cnt += ti.max(n, 0)
-                            due += 1
-                        else:
-                            nxt = ti.min(nxt, te)
-                    tev[w, cap + blk] = nxt
-            wint[w, W_CHUNK0 + ch] = cnt
-            wint[w, W_CHUNK0 + nch + ch] = due
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        t = ti.cast(wtime[w], ti.f32)
+        cnt = 0
+        due = 0
+        nblk = (cap + BLOCK - 1) // BLOCK
+        for blk in range(ch * (CHUNK // BLOCK), ti.min(nblk, (ch + 1) * (CHUNK // BLOCK))):
+            if tev[w, cap + blk] <= t:
+                # the block's next event time: its slots not due now (a due one
+                # that stays lowers it again in pass 3)
+                nxt = T_INF
+                for s in range(blk * BLOCK, ti.min(cap, (blk + 1) * BLOCK)):
+                    te = tev[w, s]
+                    if te <= t:
+                        n = children_count(P, w, s, t, r, c, a_min, inv_tau, keep)
+                        wint[w, due0 + 2 * (ch * CHUNK + due)] = s
+                        wint[w, due0 + 2 * (ch * CHUNK + due) + 1] = n
+                        cnt += ti.max(n, 0)
+                        due += 1
+                    else:
+                        nxt = ti.min(nxt, te)
+                tev[w, cap + blk] = nxt
+        wint[w, W_CHUNK0 + ch] = cnt
+        wint[w, W_CHUNK0 + nch + ch] = due
     # pass 2: exclusive prefix sums over the chunks of each world
     ti.loop_config(serialize=serial)
     for w in range(nw):
@@ -416,25 +417,26 @@ def split_passes(
     # pass 3: write children (a parent whose children do not fit waits)
     ti.loop_config(serialize=serial)
     for w, ch, rep in ti.ndrange(nw, nch, spread(nw * nch, serial)):
-        if rep == 0:
-            k = wint[w, W_CHUNK0 + ch]
-            for j in range(wint[w, W_CHUNK0 + nch + ch]):
-                s = wint[w, due0 + 2 * (ch * CHUNK + j)]
-                n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
-                if n < 0:
-                    # too weak to split: it stays, and splits no more
-                    P[w, s, PROW.TS] = T_INF
-                    tev[w, s] = P[w, s, PROW.TD]
-                    _lower_block(tev, w, s, cap)
-                elif k + n <= split_cap:
-                    if n > 0:
-                        write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
-                        ti.atomic_max(wint[w, WINT.NSPLIT], k + n)
-                    kill(P, tev, w, s)
-                    ti.atomic_sub(wint[w, WINT.LIVE], 1)
-                else:
-                    _lower_block(tev, w, s, cap)  # waits: due again next step
-                k += ti.max(n, 0)
+        if rep != 0:
+            continue  # the padding (boat_gym.spread)
+        k = wint[w, W_CHUNK0 + ch]
+        for j in range(wint[w, W_CHUNK0 + nch + ch]):
+            s = wint[w, due0 + 2 * (ch * CHUNK + j)]
+            n = wint[w, due0 + 2 * (ch * CHUNK + j) + 1]
+            if n < 0:
+                # too weak to split: it stays, and splits no more
+                P[w, s, PROW.TS] = T_INF
+                tev[w, s] = P[w, s, PROW.TD]
+                _lower_block(tev, w, s, cap)
+            elif k + n <= split_cap:
+                if n > 0:
+                    write_children(P, S, w, s, k, n, r, c, a_min, inv_tau)
+                    ti.atomic_max(wint[w, WINT.NSPLIT], k + n)
+                kill(P, tev, w, s)
+                ti.atomic_sub(wint[w, WINT.LIVE], 1)
+            else:
+                _lower_block(tev, w, s, cap)  # waits: due again next step
+            k += ti.max(n, 0)
 
 
 @ti.func
