@@ -256,8 +256,17 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
     assert files.config == out / "config.yaml"
     out2 = tmp_path / "resumed"
     main(["--resume", str(files.model), "--n-timesteps", "384", "--output", str(out2),
-          "--no-progress-bar", "-v", "0", "--eval-episodes", "0"])  # fmt: skip
+          "--no-progress-bar", "-v", "0", "--eval-episodes", "0",
+          "--hyperparams", "learning_rate:2e-5", "n_epochs:3"])  # fmt: skip
     assert json.loads((out2 / "train_stats.json").read_text())["num_timesteps"] == 384
+    # the resumed model trained with the overridden settings, and saved them
+    from stable_baselines3 import PPO
+
+    saved = PPO.load(out / "model.zip", device="cpu")
+    resumed = PPO.load(out2 / "model.zip", device="cpu")
+    assert resumed.n_epochs == 3 != saved.n_epochs
+    assert resumed.lr_schedule(0.5) == pytest.approx(2e-5)
+    assert saved.lr_schedule(0.5) != pytest.approx(2e-5)
     assert not (out2 / "eval.json").exists() and (out2 / "learning_curve.png").is_file()
 
     res = evaluate(out, episodes=3, n_envs=2, seed=5)

@@ -80,6 +80,7 @@ from train.progress import (
 )
 
 __all__ = [
+    "RESUMED_KEYS",
     "QUICK_TIMESTEPS",
     "QUICK_EVAL_EPISODES",
     "EVAL_EPISODES",
@@ -152,6 +153,15 @@ def _refuse_full_run(out: Path) -> None:
         )
 
 
+#: PPO settings of the config that a resumed model takes (the rest of PPO_KEYS:
+#: ``seed``, set by the run, and ``use_sde`` / ``sde_sample_freq`` /
+#: ``stats_window_size``, kept as saved)
+RESUMED_KEYS = (
+    "learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "clip_range",
+    "clip_range_vf", "normalize_advantage", "ent_coef", "vf_coef", "max_grad_norm", "target_kl",
+)  # fmt: skip
+
+
 def train(
     config: str | os.PathLike | None = None,
     env_id: str | None = None,
@@ -187,7 +197,9 @@ def train(
         n_timesteps: overrides the config's total; ``quick`` sets it to
             :data:`QUICK_TIMESTEPS`.
         resume: an SB3 ``.zip`` (checkpoint or model) to continue from, with
-            its VecNormalize statistics; trains up to the total timesteps.
+            its VecNormalize statistics; trains up to the total timesteps,
+            with the config's :data:`RESUMED_KEYS` (learning rate, epochs,
+            ...) in place of the saved ones; the network stays the saved one.
         hyperparams: overrides of config keys (validated as the file).
         env_kwargs: overrides merged into the config's ``env_kwargs``.
         save_freq: checkpoint period in environment steps (all boats).
@@ -259,7 +271,12 @@ def train(
     sb3_verbose = 1 if verbose >= 2 else 0
     if resume is not None:
         files = model_files(resume)
-        model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=sb3_verbose)
+        # the config's training settings replace the saved ones (the network,
+        # policy and policy_kwargs, stays the saved one; schedules go on from
+        # the resumed fraction of n_timesteps, as in a run from scratch)
+        resumed = {k: v for k, v in kwargs.items() if k in RESUMED_KEYS}
+        model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=sb3_verbose,
+                         custom_objects=resumed)  # fmt: skip
         env = make_training_env(env_id, hp, seed + int(model.num_timesteps), files.vecnormalize)
         model.set_env(env)
         remaining = max(total - int(model.num_timesteps), 0)
