@@ -395,7 +395,7 @@ def comparison_line(res: dict, base: dict | None) -> str:
 
     if "boat_episodes" in res:  # several boats
         what = (f"{res['episodes']} world episodes x {res['num_boats']} boats "
-                f"(worlds seeded {res['seed']}+m)")  # fmt: skip
+                f"(seeds {res['seed']}+k)")  # fmt: skip
     else:
         what = f"{res['episodes']} episodes (seeds {res['seed']}+k)"
     line = f"{res['env_id']}, {what}: PPO {figures(res)}"

@@ -33,7 +33,7 @@ def evaluate_multi(
 ) -> dict:
     """Evaluate a policy on a multi-boat task with
     :func:`boat_gym.multi.evaluate.evaluate` (``episodes`` world episodes,
-    ``num_worlds`` at a time, world ``m`` seeded ``seed + m``), adding the success rate over
+    ``num_worlds`` at a time, episode ``k`` seeded ``seed + k``), adding the success rate over
     boat episodes with its Wilson 95% interval and the mean episode time.
 
     Args:
@@ -71,8 +71,8 @@ def evaluate_multi(
         env_kwargs={"num_boats": num_boats, **kw},
         policy=name,
         seeding=(
-            f"world m of the {min(int(num_worlds), int(episodes))} run together is seeded "
-            f"{seed} + m; its later episodes continue its generator"
+            f"world episode k is reset with seed {seed} + k, whichever of the "
+            f"{min(int(num_worlds), int(episodes))} worlds run together runs it"
         ),
         boat_episodes=boat_eps,
         successes=succ,

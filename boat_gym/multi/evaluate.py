@@ -109,21 +109,26 @@ def evaluate(
     **env_kwargs,
 ) -> dict:
     """Run ``episodes`` world episodes of ``num_boats`` boats (``num_worlds``
-    at a time; world ``m`` seeded ``seed + m``) and return the figures.
+    at a time) and return the figures.
 
-    Each world contributes a fixed share of the episodes (world ``m`` its
-    first ``episodes // M`` episodes, one more for ``m < episodes % M``),
-    so that short episodes (early collisions) are not over-represented, as
-    they would be by counting the first episodes to end."""
+    World episode ``k`` is reset with seed ``seed + k``, whichever world runs
+    it: the first ``M`` run in worlds ``0 .. M-1``, and a world whose episode
+    ends takes the next episode not yet started. So the episodes, and the
+    figures, are the same whatever ``num_worlds`` (up to the last bits of the
+    floats); every episode ``0 .. episodes-1`` is waited for, so short
+    episodes (early collisions) are not over-represented, as they would be
+    by counting the first episodes to end."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
-    M = max(1, min(int(num_worlds), int(episodes)))
+    episodes = int(episodes)
+    M = max(1, min(int(num_worlds), episodes))
     env = MultiBoatVectorEnv(task, num_worlds=M, num_boats=num_boats, **env_kwargs)
     K = env.K
-    obs, _ = env.reset(seed=seed)
+    obs, _ = env.reset(seed=[seed + m for m in range(M)])
+    slot_ep = np.arange(M)  # the episode each world runs (-1: none left, idle)
+    next_ep = M
     acc = {k: np.zeros(M) for k in ("ok", "collided", "resolved", "violated", "steps")}
     per_episode = []  # one dict of counts per finished world episode
-    quota = np.full(M, int(episodes) // M) + (np.arange(M) < int(episodes) % M)
     # the actions of live boats: throttle histogram, step-to-step throttle change
     bins = np.linspace(-1.0, 1.0, THROTTLE_BINS + 1)
     hist = np.zeros((M, THROTTLE_BINS))
@@ -152,21 +157,36 @@ def evaluate(
             acc["resolved"] += info["encounters_resolved"].reshape(M, K).sum(axis=1)
             acc["violated"] += info["colregs_violations"].reshape(M, K).sum(axis=1)
         acc["steps"] += alive.any(axis=1)
+        restarted = []
         for m in np.flatnonzero(world_reset):
-            if quota[m] > 0:
-                per_episode.append({"world": int(m), **{k: int(acc[k][m]) for k in acc}})
+            if slot_ep[m] >= 0:
+                per_episode.append(
+                    {"episode": int(slot_ep[m]), "world": int(m),
+                     **{k: int(acc[k][m]) for k in acc}}
+                )  # fmt: skip
                 kept_hist += hist[m]
                 kept_dthr += dthr[m]
                 kept_ndthr += ndthr[m]
-                quota[m] -= 1
                 done_eps += 1
+            if next_ep < episodes:
+                # the env's own reset went on with the world's generator: the
+                # world restarts on the next episode's seed instead
+                env.core.seed([seed + next_ep if w == m else None for w in range(M)])
+                restarted.append(int(m))
+                slot_ep[m] = next_ep
+                next_ep += 1
+            else:
+                slot_ep[m] = -1
             for k in acc:
                 acc[k][m] = 0.0
             hist[m], dthr[m], ndthr[m] = 0.0, 0.0, 0.0
             prev[m * K : (m + 1) * K] = np.nan
+        if restarted:
+            env.core.reset_worlds(np.array(restarted))
+            obs = env.core.observations()
     env.close()
     n = float(episodes)
-    per_episode.sort(key=lambda e: e["world"])  # stable: world m's episodes in order
+    per_episode.sort(key=lambda e: e["episode"])
     col = {k: np.array([e[k] for e in per_episode], dtype=np.float64) for k in acc}
     totals = {k: float(v.sum()) for k, v in col.items()}
     boats = np.full(len(per_episode), float(K))

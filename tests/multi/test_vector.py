@@ -94,6 +94,26 @@ def test_scripted_baseline_finishes_a_solo_race_and_evaluation_counts():
         evaluate(scripted_policy, "race", episodes=0)
 
 
+def test_evaluation_episodes_do_not_depend_on_the_number_of_worlds():
+    """World episode k is seeded seed + k whichever world runs it: 3 episodes
+    on 1, 2 or 3 worlds give the same episodes (their counts; the lengths
+    within a step, for the last bits of the floats)."""
+    runs = [
+        evaluate(scripted_policy, "race", num_boats=2, episodes=3, num_worlds=w, seed=5,
+                 sea_state=0)["per_episode"]
+        for w in (1, 2, 3)
+    ]  # fmt: skip
+    assert [e["episode"] for e in runs[0]] == [0, 1, 2]
+    assert [e["world"] for e in runs[0]] == [0, 0, 0]
+    assert [e["world"] for e in runs[2]] == [0, 1, 2]
+    for other in runs[1:]:
+        for a, b in zip(runs[0], other, strict=True):
+            assert a["ok"] == b["ok"] and a["collided"] == b["collided"]
+            assert abs(a["steps"] - b["steps"]) <= 1
+    # and the episodes differ from one another (the seeds reach the worlds)
+    assert len({e["steps"] for e in runs[0]}) > 1
+
+
 def test_bootstrap_interval_of_a_mean_and_of_a_ratio():
     from boat_gym.multi.evaluate import bootstrap_ci
 
