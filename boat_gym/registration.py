@@ -29,6 +29,26 @@ WAYPOINT_V1 = {
 #: physics, nothing else changed
 V1_PHYSICS_ONLY = {"physics": dict(MARINE_PHYSICS)}
 
+#: StationKeeping-v2: StationKeeping-v1 with the heading free. The boat has
+#: one stern engine and no side thrust, so it cannot push sideways against a
+#: current or waves from abeam at a heading fixed to within 0.35 rad: a
+#: policy held that station and heading 0.56 of the time after 9e6 steps,
+#: the DP PID 0.10 (and 0.12 scored on position alone). -v2 scores the
+#: position only, as a single-screw boat holds a mark (weathervaning: it
+#: chooses the heading the current and waves let it hold); the target heading
+#: stays in the observation as advice. Its own reward is the shaping -v1's
+#: policy was trained with: a kernel as wide as the station radius, a linear
+#: distance cost and the bonuses inside the circle
+STATION_KEEPING_V2 = {
+    "physics": dict(MARINE_PHYSICS),
+    "heading_tolerance": 3.1416,
+    "heading_weight": 0.0,
+    "position_scale": 3.0,
+    "distance_cost": 0.05,
+    "inside_bonus": 0.5,
+    "hold_bonus": 1.0,
+}
+
 #: Seakeeping-v1: Seakeeping-v0 on the marine physics with linear costs of
 #: the speed and course errors beside their kernels. The kernels
 #: exp(-(e/scale)^2) are flat far from the command: a policy trained without
@@ -49,6 +69,7 @@ _ENVS = (
     ("boat_gym/PathFollow-v1", "boat_gym.envs.path_follow:PathFollowEnv", "boat_gym.envs.path_follow:PathFollowVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/StationKeeping-v0", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600),
     ("boat_gym/StationKeeping-v1", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, V1_PHYSICS_ONLY),
+    ("boat_gym/StationKeeping-v2", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, STATION_KEEPING_V2),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),
     ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, SEAKEEPING_V1),
 )  # fmt: skip

@@ -30,6 +30,7 @@ def test_every_id_is_registered_with_a_vector_entry_point():
         "boat_gym/PathFollow-v1",
         "boat_gym/StationKeeping-v0",
         "boat_gym/StationKeeping-v1",
+        "boat_gym/StationKeeping-v2",
         "boat_gym/Seakeeping-v0",
         "boat_gym/Seakeeping-v1",
     }
@@ -526,6 +527,41 @@ def test_station_keeping_shaping_terms():
         make("boat_gym/StationKeeping-v1", hold_bonus=101.0)
     with pytest.raises(ValueError, match="distance_cost"):
         make("boat_gym/StationKeeping-v1", distance_cost=101.0)
+
+
+def test_station_keeping_v2_scores_the_position_alone():
+    """StationKeeping-v2: -v1 with the heading free. A boat held at the station
+    broadside to the target heading (1.5 rad off) is inside, its hold grows
+    to success after hold_time; the heading earns nothing; the reward is the
+    id's shaping (kernel width 3 m, distance cost 0.05, bonuses 0.5 and 1)."""
+    from boat_gym.registration import MARINE_PHYSICS
+
+    kw = dict(sea_state=0, wake=False, initial_distance=(0.5, 0.5), current_speed=(0.0, 0.0))
+    env = make("boat_gym/StationKeeping-v2", **kw)
+    assert env.unwrapped.spec_cfg.physics.crossflow_drag == MARINE_PHYSICS["crossflow_drag"]
+    env.reset(seed=3)
+    task = env.unwrapped.task
+    task.target_heading[:] += 1.5  # the boat now lies 1.5 rad off the advised heading
+    successes = []
+    for k in range(250):
+        *_, info = env.step(np.array([0.0, 0.0], np.float32))
+        d, e = info["distance"], info["heading_error"]
+        assert abs(abs(e) - 1.5) < 0.2 and d < 1.0
+        assert info["reward_heading"] == 0.0
+        assert info["reward_position"] == pytest.approx(
+            math.exp(-((d / 3.0) ** 2)) - 0.05 * d, abs=1e-6
+        )
+        share = min(0.1 * (k + 1) / 20.0, 1.0)
+        assert info["reward_inside"] == pytest.approx(0.5 + 1.0 * share, abs=1e-6)
+        successes.append(bool(info["is_success"]))
+    assert not any(successes[:195]) and all(successes[201:])
+    # -v1 on the same start: outside the heading tolerance, never a success
+    env1 = make("boat_gym/StationKeeping-v1", **kw)
+    env1.reset(seed=3)
+    env1.unwrapped.task.target_heading[:] += 1.5
+    for _ in range(250):
+        *_, info = env1.step(np.array([0.0, 0.0], np.float32))
+        assert not info["is_success"] and info["reward_inside"] == 0.0
 
 
 # ---------------------------------------------------------------- scripted controllers

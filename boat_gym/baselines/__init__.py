@@ -4,7 +4,7 @@
 |------|-------|-------|-------------|
 | ``los`` | :class:`LOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | line-of-sight guidance, heading PID, speed PI |
 | ``ilos`` | :class:`IntegralLOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | integral LOS (cancels current and drift) |
-| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1 | surge PID, ferry-glide sway PID, heading PID |
+| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1, -v2 | surge PID, ferry-glide sway PID, heading PID |
 | ``autopilot`` | :class:`Autopilot` | Seakeeping-v0, -v1 | heading PID, speed PI with feedforward |
 
 Each reads the state observation only and acts on batches::
@@ -71,6 +71,7 @@ TASK_BASELINES: dict[str, str] = {
     "boat_gym/PathFollow-v1": "los",
     "boat_gym/StationKeeping-v0": "dp",
     "boat_gym/StationKeeping-v1": "dp",
+    "boat_gym/StationKeeping-v2": "dp",
     "boat_gym/Seakeeping-v0": "autopilot",
     "boat_gym/Seakeeping-v1": "autopilot",
 }
@@ -81,6 +82,10 @@ TASK_GAINS: dict[str, dict] = {
     # train/tune_baselines.py, 16 episodes each: --grid lookahead=6,9,12 heading_kp=3,6,
     # then --grid lookahead=4,6 heading_kp=6,10
     "boat_gym/PathFollow-v1": {"heading_kp": 6.0, "lookahead": 6.0},
+    # train/tune_baselines.py, 16 episodes each: --grid sway_limit=0.25,0.5,1 sway_kp=0.05,0.15
+    # surge_kp=0.05,0.15, then sway_limit=1,1.5 sway_kp=0.15,0.3 surge_kp=0.15,0.3, then
+    # sway_kp=0.3,0.6 surge_kp=0.3,0.6 surge_kd=0.3,0.6 (8 / 16 held at best; the -v0 gains 2)
+    "boat_gym/StationKeeping-v2": {"surge_kp": 0.3, "sway_kp": 0.3, "sway_limit": 1.5},
 }
 
 

@@ -80,7 +80,11 @@ class DynamicPositioning(Baseline):
 
     name = "dp"
     config_cls = DPConfig
-    env_ids = ("boat_gym/StationKeeping-v0", "boat_gym/StationKeeping-v1")
+    env_ids = (
+        "boat_gym/StationKeeping-v0",
+        "boat_gym/StationKeeping-v1",
+        "boat_gym/StationKeeping-v2",
+    )
     obs_names = {
         "*": {
             "u": "u (m/s)",

@@ -1,5 +1,6 @@
-"""boat_gym/StationKeeping-v0 (and -v1, the same task on the marine physics): hold
-a position and heading against current, wind and waves."""
+"""boat_gym/StationKeeping-v0 (and -v1, the same task on the marine physics; -v2,
+-v1 with the heading free): hold a position and heading against current, wind and
+waves."""
 
 from __future__ import annotations
 
@@ -267,7 +268,9 @@ class StationKeepingEnv(BoatEnv):
     min(h / hold_time, 1)`` while within both success tolerances (h: the
     unbroken hold so far, s, this step included), else 0 (the three costs
     and both bonuses are 0 in -v0 and -v1, so those rewards are the kernels
-    alone); ``effort`` =
+    alone; -v2 sets ``distance_cost`` 0.05, ``inside_bonus`` 0.5,
+    ``hold_bonus`` 1, ``position_scale`` 3 and ``heading_weight`` 0);
+    ``effort`` =
     ``-effort_cost |a|^2``; ``failure`` = ``-failure_penalty`` on capsizing,
     leaving the ``area_radius`` circle or a physics blow-up. With the default
     (zero) costs the tracking terms are positive, so ending the episode early
@@ -315,6 +318,19 @@ class StationKeepingEnv(BoatEnv):
     ## Version History
 
     * v0: initial release.
+    * v1: the marine physics (``boat_gym.registration.MARINE_PHYSICS``:
+      crossflow drag in sway and yaw, transom drag in sternway); the task
+      unchanged.
+    * v2: -v1 with the heading free (``heading_tolerance`` 3.1416, so any
+      heading counts; ``heading_weight`` 0): success is ``station_radius``
+      alone, held for ``hold_time``. A single-screw boat without side thrust
+      holds a mark by weathervaning, at the heading the current and the
+      waves let it hold; at a heading fixed within 0.35 rad of upstream a
+      policy held station and heading in 0.56 of the episodes after 9e6
+      steps, the DP baseline in 0.10. The target heading (upstream within
+      ``heading_offset``) stays in the observation as advice. The reward is
+      -v1's training shaping (see Rewards): a kernel as wide as the station
+      radius, a linear distance cost, the bonuses inside the circle.
     """
 
     task_cls = StationKeepingTask

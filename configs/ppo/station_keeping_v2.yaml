@@ -1,0 +1,26 @@
+# PPO on boat_gym/StationKeeping-v2 (rl-baselines3-zoo hyperparams format): StationKeeping-v1 with the
+# heading free (weathervaning: scored on the position alone), its own reward the shaping -v1 was trained with.
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --output runs/station_keeping_v2
+# The shipped policy (models/station_keeping_v2) is StationKeeping-v1's shipped policy (9e6 steps)
+# resumed on this id with this config (a run to 12e6 steps, stopped at its 10.3e6-step checkpoint),
+# then from that checkpoint with a constant learning rate to n_timesteps (--resume applies the
+# config's learning rate, epochs, ...):
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:12e6 --output runs/sk2
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume runs/sk2/checkpoints/ppo_10300480_steps.zip --hyperparams learning_rate:1e-4 --output runs/sk2b
+boat_gym/StationKeeping-v2:
+  n_envs: 32
+  n_timesteps: !!float 13.5e6
+  policy: MlpPolicy
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
+  normalize: true
+  n_steps: 128
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  env_kwargs: {}
