@@ -227,13 +227,23 @@ def evaluate(
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--task", default="crossing", choices=("crossing", "race"))
-    p.add_argument("--num-boats", type=int, default=4)
-    p.add_argument("--episodes", type=int, default=50)
-    p.add_argument("--num-worlds", type=int, default=8)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--model", default=None, help="SB3 run folder (default: the scripted baseline)")
+    p = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--task", default="crossing", choices=("crossing", "race"), help="the task")
+    p.add_argument("--num-boats", type=int, default=4, help="boats in each world")
+    p.add_argument("--episodes", type=int, default=50, help="world episodes to run")
+    p.add_argument(
+        "--num-worlds",
+        type=int,
+        default=8,
+        help="worlds stepped together (for speed only: episode k is the same whatever the number)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="world episode k is reset with seed + k")
+    p.add_argument(
+        "--model", default=None, help="SB3 run folder; without it the scripted baseline acts"
+    )
     p.add_argument(
         "--baseline",
         action="store_true",
