@@ -476,14 +476,12 @@ def test_record_one_episode_ends_with_the_episode(tmp_path):
 
 
 # ------------------------------------------------------------------ the shipped policies
-#: shipped model -> (env id, the lowest recorded success rate it may ship with).
-#: Seakeeping and StationKeeping were trained on the physics before the exact
-#: hydrostatic moments and the converged slamming (0.95 and 0.44 there); on the
-#: current physics they score 0.77 and 0.26 until they are re-trained.
+#: shipped model -> (env id, the lowest recorded success rate it may ship with):
+#: the tasks' 90% where the policy meets it, a floor under its record where not.
 SHIPPED = {
     "waypoint": ("boat_gym/Waypoint-v0", 0.9),
     "waypoint_v1": ("boat_gym/Waypoint-v1", 0.9),
-    "path_follow": ("boat_gym/PathFollow-v0", 0.75),
+    "path_follow": ("boat_gym/PathFollow-v0", 0.9),
     "path_follow_v1": ("boat_gym/PathFollow-v1", 0.9),
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.9),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.5),
@@ -503,7 +501,7 @@ def _shipped(name: str = "waypoint"):
 #: (StationKeeping's costs and bonuses; Seakeeping's linear costs, zero in -v0)
 SHAPING_KEYS = {
     "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus",
-    "speed_error_cost", "course_error_cost",
+    "speed_error_cost", "course_error_cost", "cross_track_weight", "completion_bonus",
 }  # fmt: skip
 #: episodes replayed per shipped policy, and the test's significance level
 SHIPPED_EPISODES = 30
@@ -549,7 +547,7 @@ def test_shipped_model_files(name):
     cfg_id, hp = load_config(files.config)
     assert cfg_id == rec["env_id"]
     # evaluated on the task it was trained on; only reward shaping may differ
-    # (StationKeeping-v1's policy: trained shaped, scored on the id's own reward)
+    # (e.g. StationKeeping-v1's policy: trained shaped, scored on the id's own reward)
     trained = yaml.safe_load(files.config.read_text())[cfg_id].get("env_kwargs", {})
     scored = rec["env_kwargs"]
     changed = {k for k in set(trained) | set(scored) if trained.get(k) != scored.get(k)}

@@ -1,8 +1,12 @@
 # PPO on boat_gym/PathFollow-v0 (rl-baselines3-zoo hyperparams format; see waypoint.yaml).
 # Follow a curved path (cross-track error, progress along the path).
-# Waypoint-v0's settings with Waypoint-v1's initial action noise, 3e6 steps (the shipped policy:
-# 1e6, then resumed twice for 1e6 with --resume); train with
+# Waypoint-v0's settings with Waypoint-v1's initial action noise, 3e6 steps; train with
 #   python train/ppo.py --config configs/ppo/path_follow.yaml --output runs/path_follow
+# The shipped policy (models/path_follow): 1e6 steps, resumed twice for 1e6 with --resume, then
+# 1.5e6 more with a stronger cross-track term and completion bonus as shaping (scored on the id's
+# own reward: train/evaluate.py --env-kwargs cross_track_weight:0.05 completion_bonus:20):
+#   python train/ppo.py --config <the 3e6 run>/config.yaml --resume <the 3e6 run>/model.zip \
+#       --hyperparams n_timesteps:4500000 "env_kwargs:{cross_track_weight: 0.2, completion_bonus: 50.0}"
 boat_gym/PathFollow-v0:
   n_envs: 32
   n_timesteps: !!float 3e6
