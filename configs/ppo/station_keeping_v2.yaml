@@ -2,11 +2,9 @@
 # heading free (weathervaning: scored on the position alone), its own reward the shaping -v1 was trained with.
 #   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --output runs/station_keeping_v2
 # The shipped policy (models/station_keeping_v2) is StationKeeping-v1's shipped policy (9e6 steps)
-# resumed on this id with this config (a run to 12e6 steps, stopped at its 10.3e6-step checkpoint),
-# then from that checkpoint with a constant learning rate to n_timesteps (--resume applies the
-# config's learning rate, epochs, ...):
-#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:12e6 --output runs/sk2
-#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume runs/sk2/checkpoints/ppo_10300480_steps.zip --hyperparams learning_rate:1e-4 --output runs/sk2b
+# resumed on this id for 3.5e6 steps with a constant learning rate (--resume applies the config's
+# learning rate, epochs, ...):
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:12500000 learning_rate:1e-4 --output runs/sk2
 boat_gym/StationKeeping-v2:
   n_envs: 32
   n_timesteps: !!float 13.5e6
