@@ -137,7 +137,9 @@ def run_quick(out: Path) -> dict:
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a tiny version (seconds)")
-    ap.add_argument("--out", default=str(C.DEFAULT_OUT), help="folder of the JSON (quick: runs too)")
+    ap.add_argument(
+        "--out", default=str(C.DEFAULT_OUT), help="folder of the JSON (quick: runs too)"
+    )
     ap.add_argument("--timesteps", type=float, default=2e5,
                     help="steps per run (at most the config's n_timesteps)")  # fmt: skip
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])

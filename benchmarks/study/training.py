@@ -186,7 +186,7 @@ def plot(data: dict, out) -> list:
     cols = min(3, max(1, len(names)))
     rows = -(-max(1, len(names)) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(4.8 * cols, 3.9 * rows), squeeze=False)
-    for ax in axes.flat[len(names):]:
+    for ax in axes.flat[len(names) :]:
         ax.axis("off")
     for ax, name in zip(axes.flat, names, strict=False):
         sc = seeds.get(name)
