@@ -6,10 +6,11 @@
 #   train/evaluate.py --model <run> --env-kwargs distance_cost:0 heading_error_cost:0 inside_bonus:0 hold_bonus:0
 # The shipped policy (models/station_keeping_v1) is 2e6 steps of this config without the shaping
 # (env_kwargs {}), resumed with the first three shaping terms to 3e6, 4e6, 6e6 and 7e6 steps, then
-# with all four to 9e6 (the last command is in its config.yaml).
+# with all four to 9e6, then at a constant learning rate of 1e-4 to 11.5e6 (--resume applies the
+# config's learning rate; the last command is in its config.yaml).
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: !!float 9e6
+  n_timesteps: !!float 11.5e6
   policy: MlpPolicy
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
   normalize: true

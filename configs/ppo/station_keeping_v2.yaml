@@ -1,9 +1,10 @@
 # PPO on boat_gym/StationKeeping-v2 (rl-baselines3-zoo hyperparams format): StationKeeping-v1 with the
 # heading free (weathervaning: scored on the position alone), its own reward the shaping -v1 was trained with.
 #   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --output runs/station_keeping_v2
-# The shipped policy (models/station_keeping_v2) is StationKeeping-v1's shipped policy (9e6 steps)
-# resumed on this id for 3.5e6 steps with a constant learning rate (--resume applies the config's
-# learning rate, epochs, ...):
+# The shipped policy (models/station_keeping_v2) is StationKeeping-v1's policy at 9e6 steps (shipped
+# in models/station_keeping_v1 up to commit 54136c6: git show 54136c6:models/station_keeping_v1/model.zip
+# and vecnormalize.pkl) resumed on this id for 3.5e6 steps with a constant learning rate (--resume
+# applies the config's learning rate, epochs, ...):
 #   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:12500000 learning_rate:1e-4 --output runs/sk2
 boat_gym/StationKeeping-v2:
   n_envs: 32

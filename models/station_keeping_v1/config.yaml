@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config runs/sk_hold.yaml --resume models/station_keeping_v1/model.zip --output runs/sk_hold --no-baseline --no-progress-bar
+# command: python train/ppo.py --config models/station_keeping_v1/config.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:11500000 learning_rate:1e-4 --output runs/sk1c --no-baseline --no-progress-bar
 boat_gym/StationKeeping-v1:
   n_envs: 32
-  n_timesteps: 9000000.0
+  n_timesteps: 11500000
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
   normalize: true
@@ -11,7 +11,7 @@ boat_gym/StationKeeping-v1:
   n_epochs: 10
   gamma: 0.995
   gae_lambda: 0.95
-  learning_rate: lin_3e-4
+  learning_rate: 1e-4
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
