@@ -156,6 +156,17 @@ def test_shipped_configs_load():
         ppo_kwargs(hp)
 
 
+@pytest.mark.parametrize("folder", ["ppo", "rllib"])
+def test_every_registered_id_has_a_config(folder):
+    # without Ray too: tests/test_rllib.py validates the RLlib configs' keys
+    # only where Ray is installed
+    from boat_gym.registration import ENV_IDS
+    from train.common import REPO_ROOT, read_env_entry
+
+    ids = {read_env_entry(p)[0] for p in (REPO_ROOT / "configs" / folder).glob("*.yaml")}
+    assert set(ENV_IDS) | {"boat_gym/multi/crossing"} <= ids
+
+
 # ------------------------------------------------------------------ the pipeline
 #: episodes of the toy runs end after at most this many steps (40 s of sim time at 0.1 s)
 TINY_STEPS = 40
