@@ -92,6 +92,8 @@ __all__ = [
     "ZCLEAR",
 ]
 
+#: pixels per iteration of the per-pixel pass (its frame constants are read once per run)
+PIXEL_RUN = 16
 #: the tag of a foam texel that holds no foam cell yet
 NO_CELL = -(2**31)
 
@@ -121,7 +123,8 @@ def _ray(fwd, right, up, tanx, tany, px, py, ww, hh):
     """The unit view ray through screen point (px, py), px from the top left."""
     sx = (px / ww * 2.0 - 1.0) * tanx
     sy = (1.0 - py / hh * 2.0) * tany
-    return (fwd + sx * right + sy * up).normalized()
+    v = fwd + sx * right + sy * up
+    return v * ti.rsqrt(v.dot(v))
 
 
 @ti.kernel
@@ -497,176 +500,190 @@ def render_kernel(
             ti.atomic_min(zbuf[sb, 0, j, i], key)
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
-    for sb, j, i in ti.ndrange(nbat, hh, ww):
+    for sb, j, iq in ti.ndrange(nbat, hh, (ww + PIXEL_RUN - 1) // PIXEL_RUN):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
         npath = ti.cast(scene[sb, SCENE.NPATH], ti.i32)
         has_station = ti.cast(scene[sb, SCENE.HASSTATION], ti.i32)
         wp0 = HEADER + nb * POSE_STRIDE
         path0 = wp0 + WP_STRIDE * nwp
-        px = i + 0.5
-        py = j + 0.5
-        d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
-        cosf = d.dot(fwd)
-        # nearest opaque object: hull or marker
-        t_obj = INF
-        obj = vec3(0.0)
-        key = zbuf[sb, 0, j, i]
-        zbuf[sb, 0, j, i] = ti.i64(ZCLEAR)
-        if key != ti.i64(ZCLEAR):
-            tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
-            if tid >= nbmax * ntri:  # a marker (the marker pass): its hit again, shaded
-                mk = _marker_hit(scene, sb, wp0 + WP_STRIDE * (tid - nbmax * ntri), eye, d, pixang)
-                t_obj = mk[0]
-                obj = vec3(mk[1], mk[2], mk[3])
-            else:
-                t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-                alb = vec3(
-                    scratch[sb, 8 + 6 * tid], scratch[sb, 9 + 6 * tid], scratch[sb, 10 + 6 * tid]
-                )
-                hn = vec3(
-                    scratch[sb, 11 + 6 * tid],
-                    scratch[sb, 12 + 6 * tid],
-                    scratch[sb, 13 + 6 * tid],
-                )
-                ph = eye + t_obj * d
-                zs = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y, fast)[0]
-                obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
-        # water: the nearest grid triangle, else the plane z = 0
-        t_w = INF
-        nrm = vec3(0.0, 0.0, 1.0)
-        wz = 0.0
-        ha = 0.0
-        cap = 0.0
-        key = zbuf[sb, 1, j, i]
-        zbuf[sb, 1, j, i] = ti.i64(ZCLEAR)
-        if key != ti.i64(ZCLEAR):
-            tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
-            t_w = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
-            gi = (tid >> 1) & 0x7FFF
-            gj = tid >> 16
-            ja = gj
-            ia = gi + 1
-            jb = gj + 1
-            ib = gi + 1
-            if tid & 1 == 1:
-                ja = gj + 1
+        for ir in range(PIXEL_RUN):
+            i = iq * PIXEL_RUN + ir
+            if i >= ww:
+                break
+            px = i + 0.5
+            py = j + 0.5
+            d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
+            cosf = d.dot(fwd)
+            # nearest opaque object: hull or marker
+            t_obj = INF
+            obj = vec3(0.0)
+            key = zbuf[sb, 0, j, i]
+            zbuf[sb, 0, j, i] = ti.i64(ZCLEAR)
+            if key != ti.i64(ZCLEAR):
+                tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
+                if tid >= nbmax * ntri:  # a marker (the marker pass): its hit again, shaded
+                    mk = _marker_hit(
+                        scene, sb, wp0 + WP_STRIDE * (tid - nbmax * ntri), eye, d, pixang
+                    )
+                    t_obj = mk[0]
+                    obj = vec3(mk[1], mk[2], mk[3])
+                else:
+                    t_obj = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+                    alb = vec3(
+                        scratch[sb, 8 + 6 * tid],
+                        scratch[sb, 9 + 6 * tid],
+                        scratch[sb, 10 + 6 * tid],
+                    )
+                    hn = vec3(
+                        scratch[sb, 11 + 6 * tid],
+                        scratch[sb, 12 + 6 * tid],
+                        scratch[sb, 13 + 6 * tid],
+                    )
+                    ph = eye + t_obj * d
+                    zs = _surf(
+                        amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y, fast
+                    )[0]
+                    obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
+            # water: the nearest grid triangle, else the plane z = 0
+            t_w = INF
+            nrm = vec3(0.0, 0.0, 1.0)
+            wz = 0.0
+            ha = 0.0
+            cap = 0.0
+            key = zbuf[sb, 1, j, i]
+            zbuf[sb, 1, j, i] = ti.i64(ZCLEAR)
+            if key != ti.i64(ZCLEAR):
+                tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
+                t_w = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+                gi = (tid >> 1) & 0x7FFF
+                gj = tid >> 16
+                ja = gj
                 ia = gi + 1
                 jb = gj + 1
-                ib = gi
-            bc = _bary(
-                px,
-                py,
-                vbuf[sb, gj, gi, 0],
-                vbuf[sb, gj, gi, 1],
-                vbuf[sb, ja, ia, 0],
-                vbuf[sb, ja, ia, 1],
-                vbuf[sb, jb, ib, 0],
-                vbuf[sb, jb, ib, 1],
-            )
-            bc = vec3(
-                bc[0] / vbuf[sb, gj, gi, 2],
-                bc[1] / vbuf[sb, ja, ia, 2],
-                bc[2] / vbuf[sb, jb, ib, 2],
-            )
-            bc /= bc.sum()
-            v = vec4(0.0)
-            for c in ti.static(range(4)):
-                v[c] = (
-                    bc[0] * vbuf[sb, gj, gi, 3 + c]
-                    + bc[1] * vbuf[sb, ja, ia, 3 + c]
-                    + bc[2] * vbuf[sb, jb, ib, 3 + c]
+                ib = gi + 1
+                if tid & 1 == 1:
+                    ja = gj + 1
+                    ia = gi + 1
+                    jb = gj + 1
+                    ib = gi
+                bc = _bary(
+                    px,
+                    py,
+                    vbuf[sb, gj, gi, 0],
+                    vbuf[sb, gj, gi, 1],
+                    vbuf[sb, ja, ia, 0],
+                    vbuf[sb, ja, ia, 1],
+                    vbuf[sb, jb, ib, 0],
+                    vbuf[sb, jb, ib, 1],
                 )
-            nrm = vec3(v[0], v[1], v[2])
-            if ti.static(not fast):
-                nrm = nrm.normalized()
-            wz = v[3]
-            ha = (
-                bc[0] * vbuf[sb, gj, gi, 7]
-                + bc[1] * vbuf[sb, ja, ia, 7]
-                + bc[2] * vbuf[sb, jb, ib, 7]
-            )
-            cap = (
-                bc[0] * vbuf[sb, gj, gi, 11]
-                + bc[1] * vbuf[sb, ja, ia, 11]
-                + bc[2] * vbuf[sb, jb, ib, 11]
-            )
-        elif d.z < -1e-9 and eye.z > 0.0:
-            t_w = -eye.z / d.z
-            if t_w > far:
-                t_w = INF
-            if ti.static(fast):
-                c = _water_colour(scene, sb, d, nrm, 0.0, 0.0, vec3(0.0), 0.0)
-                nrm = vec3(c[0], c[1], c[2])
-                ha = 0.6 + 0.4 * ti.max(sun.z, 0.0)
-        col = vec3(0.0)
-        t_fog = t_obj
-        if t_w < t_obj:
-            t_fog = t_w
-            if ti.static(fast):
-                # the vertices' colour (nrm holds it), the foam light in ha
-                col = nrm
-                if t_obj < INF:
-                    a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
-                    col = col * (1.0 - a) + obj * _v3(scene, sb, SCENE.UWTINT) * a
-            else:
-                a = 0.0
-                if t_obj < INF:
-                    # a submerged hull / pole seen through the water
-                    a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
-                c = _water_colour(scene, sb, d, nrm, ha, wz, obj * _v3(scene, sb, SCENE.UWTINT), a)
-                col = vec3(c[0], c[1], c[2])
-            hx = eye.x + t_w * d.x
-            hy = eye.y + t_w * d.y
-            # foam: the accumulated wake / prop-wash foam and the whitecaps
-            fh = ti.max(_foam_sample(foam, ftag, scene, sb, hx, hy), cap)
-            if fh > 0.0:
-                if ti.static(fast):
-                    # no texture: the cover of the texture's mean
-                    cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - 0.45, 0.0), 1.0)
-                    col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * ha * cover
-                else:
-                    ff = scene[sb, SCENE.FOAMFREQ]
-                    tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(
-                        hx * ff * 3.1, hy * ff * 3.1
+                # perspective-correct weights b_k / z_k, normalised: with one
+                # division, as b_k z_l z_m / sum
+                z0 = vbuf[sb, gj, gi, 2]
+                z1 = vbuf[sb, ja, ia, 2]
+                z2 = vbuf[sb, jb, ib, 2]
+                bc = vec3(bc[0] * (z1 * z2), bc[1] * (z0 * z2), bc[2] * (z0 * z1))
+                bc *= 1.0 / bc.sum()
+                v = vec4(0.0)
+                for c in ti.static(range(4)):
+                    v[c] = (
+                        bc[0] * vbuf[sb, gj, gi, 3 + c]
+                        + bc[1] * vbuf[sb, ja, ia, 3 + c]
+                        + bc[2] * vbuf[sb, jb, ib, 3 + c]
                     )
-                    cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
-                    # foam is lit by the sky as well as the sun
-                    lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                    col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * lam * cover
-            # task overlays on the water
-            hw = ti.max(scene[sb, SCENE.LINEW], t_w * pixang)
-            if has_station == 1:
-                dc = ti.sqrt(
-                    (hx - scene[sb, SCENE.STATION]) ** 2 + (hy - scene[sb, SCENE.STATION + 1]) ** 2
+                nrm = vec3(v[0], v[1], v[2])
+                if ti.static(not fast):
+                    nrm = nrm * ti.rsqrt(nrm.dot(nrm))
+                wz = v[3]
+                ha = (
+                    bc[0] * vbuf[sb, gj, gi, 7]
+                    + bc[1] * vbuf[sb, ja, ia, 7]
+                    + bc[2] * vbuf[sb, jb, ib, 7]
                 )
-                if ti.abs(dc - scene[sb, SCENE.STATION + 2]) < hw:
-                    col = col * 0.3 + _v3(scene, sb, SCENE.STATIONCOL) * 0.7
-            for s in range(npath - 1):
-                ax = scene[sb, path0 + 2 * s]
-                ay = scene[sb, path0 + 2 * s + 1]
-                bx = scene[sb, path0 + 2 * s + 2]
-                by = scene[sb, path0 + 2 * s + 3]
-                if (
-                    hx > ti.min(ax, bx) - hw
-                    and hx < ti.max(ax, bx) + hw
-                    and hy > ti.min(ay, by) - hw
-                    and hy < ti.max(ay, by) + hw
-                ):
-                    if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
-                        col = col * 0.3 + _v3(scene, sb, SCENE.PATHCOL) * 0.7
-                        break
-        elif t_obj < INF:
-            col = obj
-        elif d.z < 0.0:
-            col = _v3(scene, sb, SCENE.HORIZON)
-            t_fog = 0.0
-        else:
-            col = _sky(scene, sb, d, 1)
-            t_fog = 0.0
-        if t_fog > 0.0:
-            fog = 1.0 - ti.exp(-scene[sb, SCENE.FOG] * t_fog)
-            col = col * (1.0 - fog) + _v3(scene, sb, SCENE.HORIZON) * fog
-        col = _tonemap(scene, sb, col)
-        for c in ti.static(range(3)):
-            img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)
+                cap = (
+                    bc[0] * vbuf[sb, gj, gi, 11]
+                    + bc[1] * vbuf[sb, ja, ia, 11]
+                    + bc[2] * vbuf[sb, jb, ib, 11]
+                )
+            elif d.z < -1e-9 and eye.z > 0.0:
+                t_w = -eye.z / d.z
+                if t_w > far:
+                    t_w = INF
+                if ti.static(fast):
+                    c = _water_colour(scene, sb, d, nrm, 0.0, 0.0, vec3(0.0), 0.0)
+                    nrm = vec3(c[0], c[1], c[2])
+                    ha = 0.6 + 0.4 * ti.max(sun.z, 0.0)
+            col = vec3(0.0)
+            t_fog = t_obj
+            if t_w < t_obj:
+                t_fog = t_w
+                if ti.static(fast):
+                    # the vertices' colour (nrm holds it), the foam light in ha
+                    col = nrm
+                    if t_obj < INF:
+                        a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
+                        col = col * (1.0 - a) + obj * _v3(scene, sb, SCENE.UWTINT) * a
+                else:
+                    a = 0.0
+                    if t_obj < INF:
+                        # a submerged hull / pole seen through the water
+                        a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
+                    c = _water_colour(
+                        scene, sb, d, nrm, ha, wz, obj * _v3(scene, sb, SCENE.UWTINT), a
+                    )
+                    col = vec3(c[0], c[1], c[2])
+                hx = eye.x + t_w * d.x
+                hy = eye.y + t_w * d.y
+                # foam: the accumulated wake / prop-wash foam and the whitecaps
+                fh = ti.max(_foam_sample(foam, ftag, scene, sb, hx, hy), cap)
+                if fh > 0.0:
+                    if ti.static(fast):
+                        # no texture: the cover of the texture's mean
+                        cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - 0.45, 0.0), 1.0)
+                        col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * ha * cover
+                    else:
+                        ff = scene[sb, SCENE.FOAMFREQ]
+                        tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(
+                            hx * ff * 3.1, hy * ff * 3.1
+                        )
+                        cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
+                        # foam is lit by the sky as well as the sun
+                        lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
+                        col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * lam * cover
+                # task overlays on the water
+                hw = ti.max(scene[sb, SCENE.LINEW], t_w * pixang)
+                if has_station == 1:
+                    dc = ti.sqrt(
+                        (hx - scene[sb, SCENE.STATION]) ** 2
+                        + (hy - scene[sb, SCENE.STATION + 1]) ** 2
+                    )
+                    if ti.abs(dc - scene[sb, SCENE.STATION + 2]) < hw:
+                        col = col * 0.3 + _v3(scene, sb, SCENE.STATIONCOL) * 0.7
+                for s in range(npath - 1):
+                    ax = scene[sb, path0 + 2 * s]
+                    ay = scene[sb, path0 + 2 * s + 1]
+                    bx = scene[sb, path0 + 2 * s + 2]
+                    by = scene[sb, path0 + 2 * s + 3]
+                    if (
+                        hx > ti.min(ax, bx) - hw
+                        and hx < ti.max(ax, bx) + hw
+                        and hy > ti.min(ay, by) - hw
+                        and hy < ti.max(ay, by) + hw
+                    ):
+                        if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
+                            col = col * 0.3 + _v3(scene, sb, SCENE.PATHCOL) * 0.7
+                            break
+            elif t_obj < INF:
+                col = obj
+            elif d.z < 0.0:
+                col = _v3(scene, sb, SCENE.HORIZON)
+                t_fog = 0.0
+            else:
+                col = _sky(scene, sb, d, 1)
+                t_fog = 0.0
+            if t_fog > 0.0:
+                fog = 1.0 - ti.exp(-scene[sb, SCENE.FOG] * t_fog)
+                col = col * (1.0 - fog) + _v3(scene, sb, SCENE.HORIZON) * fog
+            col = _tonemap(scene, sb, col)
+            for c in ti.static(range(3)):
+                img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)

@@ -388,15 +388,16 @@ def _sun_specular(scene: ti.template(), sb: ti.i32, d: vec3, nrm: vec3, fres: fl
     sun = _v3(scene, sb, SCENE.SUN)
     spec = 0.0
     if nrm.dot(sun) > 0.0:
-        h = (sun - d).normalized()
-        c = ti.max(nrm.dot(h), 1e-3)
+        h = sun - d
+        c = ti.max(nrm.dot(h) * ti.rsqrt(h.dot(h)), 1e-3)
         c2 = c * c
         s2 = scene[sb, SCENE.ROUGH]
-        tan2 = (1.0 - c2) / c2
+        ic2 = 1.0 / c2
+        tan2 = (1.0 - c2) * ic2
         # beyond tan2 = 40 s2 the lobe is below exp(-40) (under 1e-6 of white
         # for any roughness and gain): not worth its exp
         if tan2 < 40.0 * s2:
-            dist = ti.exp(-tan2 / s2) / (3.14159265 * s2 * c2 * c2)
+            dist = ti.exp(-tan2 / s2) * (ic2 * ic2) / (3.14159265 * s2)
             cosv = ti.max(-d.dot(nrm), 0.05)
             spec = ti.min(
                 scene[sb, SCENE.SPEC] * fres * dist / (4.0 * cosv), scene[sb, SCENE.SPECMAX]
@@ -624,6 +625,9 @@ def _raster(
     area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
     if ti.abs(area) > 1e-12:
         ia = 1.0 / area
+        iz0 = 1.0 / z0
+        iz1 = 1.0 / z1
+        iz2 = 1.0 / z2
         i_lo = ti.max(ti.cast(ti.ceil(ti.min(x0, x1, x2) - 0.5), ti.i32), 0)
         i_hi = ti.min(ti.cast(ti.floor(ti.max(x0, x1, x2) - 0.5), ti.i32), ww - 1)
         j_lo = ti.max(ti.cast(ti.ceil(ti.min(y0, y1, y2) - 0.5), ti.i32), 0)
@@ -636,7 +640,7 @@ def _raster(
                 b1 = ((x2 - px) * (y0 - py) - (x0 - px) * (y2 - py)) * ia
                 b2 = 1.0 - b0 - b1
                 if b0 >= 0.0 and b1 >= 0.0 and b2 >= 0.0:
-                    zc = 1.0 / (b0 / z0 + b1 / z1 + b2 / z2)
+                    zc = 1.0 / (b0 * iz0 + b1 * iz1 + b2 * iz2)
                     bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
                     key = (ti.cast(bits, ti.i64) << 32) | ti.cast(tid, ti.i64)
                     ti.atomic_min(zbuf[sb, layer, j, i], key)
