@@ -507,6 +507,11 @@ def render_kernel(
         has_station = ti.cast(scene[sb, SCENE.HASSTATION], ti.i32)
         wp0 = HEADER + nb * POSE_STRIDE
         path0 = wp0 + WP_STRIDE * nwp
+        # the frame's header row in a local matrix (index 0 for the frame): the
+        # shading reads its constants from registers, not the scene array
+        hdr = ti.Matrix.zero(float, 1, HEADER)
+        for k in ti.static(range(HEADER)):
+            hdr[0, k] = scene[sb, k]
         for ir in range(PIXEL_RUN):
             i = iq * PIXEL_RUN + ir
             if i >= ww:
@@ -544,7 +549,7 @@ def render_kernel(
                     zs = _surf(
                         amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, ph.x, ph.y, fast
                     )[0]
-                    obj = _hull_shade(scene, sb, alb, hn, ph, d, zs, 1.0)
+                    obj = _hull_shade(hdr, 0, alb, hn, ph, d, zs, 1.0)
             # water: the nearest grid triangle, else the plane z = 0
             t_w = INF
             nrm = vec3(0.0, 0.0, 1.0)
@@ -610,7 +615,7 @@ def render_kernel(
                 if t_w > far:
                     t_w = INF
                 if ti.static(fast):
-                    c = _water_colour(scene, sb, d, nrm, 0.0, 0.0, vec3(0.0), 0.0)
+                    c = _water_colour(hdr, 0, d, nrm, 0.0, 0.0, vec3(0.0), 0.0)
                     nrm = vec3(c[0], c[1], c[2])
                     ha = 0.6 + 0.4 * ti.max(sun.z, 0.0)
             col = vec3(0.0)
@@ -621,44 +626,41 @@ def render_kernel(
                     # the vertices' colour (nrm holds it), the foam light in ha
                     col = nrm
                     if t_obj < INF:
-                        a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
-                        col = col * (1.0 - a) + obj * _v3(scene, sb, SCENE.UWTINT) * a
+                        a = ti.exp(-hdr[0, SCENE.ABSORB] * (t_obj - t_w))
+                        col = col * (1.0 - a) + obj * _v3(hdr, 0, SCENE.UWTINT) * a
                 else:
                     a = 0.0
                     if t_obj < INF:
                         # a submerged hull / pole seen through the water
-                        a = ti.exp(-scene[sb, SCENE.ABSORB] * (t_obj - t_w))
-                    c = _water_colour(
-                        scene, sb, d, nrm, ha, wz, obj * _v3(scene, sb, SCENE.UWTINT), a
-                    )
+                        a = ti.exp(-hdr[0, SCENE.ABSORB] * (t_obj - t_w))
+                    c = _water_colour(hdr, 0, d, nrm, ha, wz, obj * _v3(hdr, 0, SCENE.UWTINT), a)
                     col = vec3(c[0], c[1], c[2])
                 hx = eye.x + t_w * d.x
                 hy = eye.y + t_w * d.y
                 # foam: the accumulated wake / prop-wash foam and the whitecaps
-                fh = ti.max(_foam_sample(foam, ftag, scene, sb, hx, hy), cap)
+                fh = ti.max(_foam_sample(foam, ftag, hdr, 0, hx, hy), cap)
                 if fh > 0.0:
                     if ti.static(fast):
                         # no texture: the cover of the texture's mean
                         cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - 0.45, 0.0), 1.0)
-                        col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * ha * cover
+                        col = col * (1.0 - cover) + _v3(hdr, 0, SCENE.FOAMCOL) * ha * cover
                     else:
-                        ff = scene[sb, SCENE.FOAMFREQ]
+                        ff = hdr[0, SCENE.FOAMFREQ]
                         tex = 0.65 * _noise(hx * ff, hy * ff) + 0.35 * _noise(
                             hx * ff * 3.1, hy * ff * 3.1
                         )
                         cover = ti.min(ti.max(ti.min(fh, 1.0) * 1.6 - (1.0 - tex) * 0.9, 0.0), 1.0)
                         # foam is lit by the sky as well as the sun
                         lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-                        col = col * (1.0 - cover) + _v3(scene, sb, SCENE.FOAMCOL) * lam * cover
+                        col = col * (1.0 - cover) + _v3(hdr, 0, SCENE.FOAMCOL) * lam * cover
                 # task overlays on the water
-                hw = ti.max(scene[sb, SCENE.LINEW], t_w * pixang)
+                hw = ti.max(hdr[0, SCENE.LINEW], t_w * pixang)
                 if has_station == 1:
                     dc = ti.sqrt(
-                        (hx - scene[sb, SCENE.STATION]) ** 2
-                        + (hy - scene[sb, SCENE.STATION + 1]) ** 2
+                        (hx - hdr[0, SCENE.STATION]) ** 2 + (hy - hdr[0, SCENE.STATION + 1]) ** 2
                     )
-                    if ti.abs(dc - scene[sb, SCENE.STATION + 2]) < hw:
-                        col = col * 0.3 + _v3(scene, sb, SCENE.STATIONCOL) * 0.7
+                    if ti.abs(dc - hdr[0, SCENE.STATION + 2]) < hw:
+                        col = col * 0.3 + _v3(hdr, 0, SCENE.STATIONCOL) * 0.7
                 for s in range(npath - 1):
                     ax = scene[sb, path0 + 2 * s]
                     ay = scene[sb, path0 + 2 * s + 1]
@@ -671,19 +673,19 @@ def render_kernel(
                         and hy < ti.max(ay, by) + hw
                     ):
                         if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
-                            col = col * 0.3 + _v3(scene, sb, SCENE.PATHCOL) * 0.7
+                            col = col * 0.3 + _v3(hdr, 0, SCENE.PATHCOL) * 0.7
                             break
             elif t_obj < INF:
                 col = obj
             elif d.z < 0.0:
-                col = _v3(scene, sb, SCENE.HORIZON)
+                col = _v3(hdr, 0, SCENE.HORIZON)
                 t_fog = 0.0
             else:
-                col = _sky(scene, sb, d, 1)
+                col = _sky(hdr, 0, d, 1)
                 t_fog = 0.0
             if t_fog > 0.0:
-                fog = 1.0 - ti.exp(-scene[sb, SCENE.FOG] * t_fog)
-                col = col * (1.0 - fog) + _v3(scene, sb, SCENE.HORIZON) * fog
-            col = _tonemap(scene, sb, col)
+                fog = 1.0 - ti.exp(-hdr[0, SCENE.FOG] * t_fog)
+                col = col * (1.0 - fog) + _v3(hdr, 0, SCENE.HORIZON) * fog
+            col = _tonemap(hdr, 0, col)
             for c in ti.static(range(3)):
                 img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)
