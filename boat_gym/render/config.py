@@ -29,6 +29,10 @@ BOTTOM_MARGIN = 3.0
 OBSERVATION_PIXELS = 128 * 128
 #: the observation config's grid spacing, px
 OBSERVATION_GRID_STEP = 6.0
+#: the observation config's wake map, texels per side over the wake's map_size
+#: (32 over the envs' 40 m: 1.25 m texels; the wake's crests are particles of
+#: radius 2 m, whose shape these texels keep, and the map costs a quarter)
+OBSERVATION_WAKE_VIEW = 32
 
 
 def _colour(default: Colour, doc: str, hi: float = 1.0):
@@ -110,6 +114,14 @@ class RenderConfig(_Validated):
         4096,
     )
     foam_map_cell: float = param(0.5, "m", "foam texel size", 0.0, 100.0, lo_open=True)
+    wake_view_resolution: int | None = param(
+        None,
+        "",
+        "texels per side of the wake map the renderer samples, over the wake's map_size (None: "
+        "the wake's own map_resolution; larger values are capped at it); coarser is cheaper",
+        4,
+        4096,
+    )
     foam_warmup: float = param(
         2.0,
         "s",
@@ -256,10 +268,15 @@ class RenderConfig(_Validated):
     @classmethod
     def observation(cls, **overrides) -> RenderConfig:
         """The pixel-observation config (what a :class:`Renderer` of at most
-        ``OBSERVATION_PIXELS`` pixels uses by default): ``shading="fast"`` and
-        a grid every ``OBSERVATION_GRID_STEP`` px; ``overrides`` as for the
+        ``OBSERVATION_PIXELS`` pixels uses by default): ``shading="fast"``, a
+        grid every ``OBSERVATION_GRID_STEP`` px and the wake map at
+        ``OBSERVATION_WAKE_VIEW`` texels per side; ``overrides`` as for the
         constructor."""
-        kw = {"shading": "fast", "grid_step": OBSERVATION_GRID_STEP}
+        kw = {
+            "shading": "fast",
+            "grid_step": OBSERVATION_GRID_STEP,
+            "wake_view_resolution": OBSERVATION_WAKE_VIEW,
+        }
         kw.update(overrides)
         return cls(**kw)
 

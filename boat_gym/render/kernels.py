@@ -94,6 +94,9 @@ __all__ = [
 
 #: pixels per iteration of the per-pixel pass (its frame constants are read once per run)
 PIXEL_RUN = 16
+#: the header's copy is unrolled in blocks of this many entries (Taichi warns
+#: of a longer static loop)
+HEADER_COPY = 32
 #: the tag of a foam texel that holds no foam cell yet
 NO_CELL = -(2**31)
 
@@ -510,8 +513,9 @@ def render_kernel(
         # the frame's header row in a local matrix (index 0 for the frame): the
         # shading reads its constants from registers, not the scene array
         hdr = ti.Matrix.zero(float, 1, HEADER)
-        for k in ti.static(range(HEADER)):
-            hdr[0, k] = scene[sb, k]
+        for k0 in ti.static(range(0, HEADER, HEADER_COPY)):
+            for k in ti.static(range(k0, min(k0 + HEADER_COPY, HEADER))):
+                hdr[0, k] = scene[sb, k]
         for ir in range(PIXEL_RUN):
             i = iq * PIXEL_RUN + ir
             if i >= ww:

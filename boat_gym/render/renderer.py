@@ -161,11 +161,29 @@ class Renderer:
         view = getattr(water.wake, "view", None)
         if view is None:
             return water.wake.maps, water.wake.meta
-        key = (id(water.wake), time, state.tobytes())
+        res = self.config.wake_view_resolution
+        key = (id(water.wake), time, state.tobytes(), res)
         if time is None or self._view_key != key:
-            self._view_maps = view(state)
+            self._view_maps = view(state) if res is None else self._coarse_view(water.wake, state, res)
             self._view_key = key
         return self._view_maps
+
+    @staticmethod
+    def _coarse_view(wake, state, res: int):
+        """``wake.view`` at ``res`` texels per side (at most the wake's own);
+        a wake model whose ``view`` takes no ``resolution`` gives its own."""
+        import inspect
+
+        view = wake.view
+        try:
+            takes = "resolution" in inspect.signature(view).parameters
+        except (TypeError, ValueError):
+            takes = False
+        if not takes:
+            return view(state)
+        cfg = getattr(wake, "config", None)
+        own = getattr(cfg, "map_resolution", None)
+        return view(state, resolution=res if own is None else min(res, int(own)))
 
     def reset_foam(self) -> None:
         """Forget the accumulated foam (the next frame starts a new history)."""

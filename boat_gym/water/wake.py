@@ -141,13 +141,13 @@ class Wake:
         self._wtime = backend.ndarray(ti.f64, (nw,))
         self._par = backend.ndarray(real, (wg.NPAR,))
         self._X = backend.ndarray(real, (nw, 3, cap))
+        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._buffers = self._filter_buffers(m)
         # the step kernel's passes on one thread for small batches (CPU)
         self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS
         # the per-step launches, with their argument handling done once
         self._step_map = Launcher(wm.step_map_kernel)
         self._step_particles = Launcher(wg.step_kernel)
-        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._mask = backend.ndarray(ti.i32, (nw,))
 
         bint = np.zeros((nb, 4), dtype=np.int32)
@@ -180,28 +180,52 @@ class Wake:
             arr.fill(0)
         self._t_host = np.zeros(nw)
         self._active = bool(cfg.active)
-        self._view = None  # full-size maps for the renderer (hull_window only)
+        self._views = {}  # map_size maps for the renderer, by texels per side
         self.reset()
 
-    def _filter_buffers(self, m: int) -> dict:
-        """The map kernel's scratch buffers for M = m maps: the exact filter's
-        accumulation and tile buffers, the footprint filter's particle bins
-        (starts, bin of each particle, cursors) and sorted particles."""
-        halo = self.config.halo
+    def _filter_buffers(self, m: int, cell: float | None = None) -> dict:
+        """The map kernel's scratch buffers for M = m maps of ``cell`` m
+        texels (default the config's): the exact filter's accumulation and
+        tile buffers, the footprint filter's particle bins (starts, bin of
+        each particle, cursors) and sorted particles; and, for another cell
+        than the config's, the map kernel's parameters and tables for it."""
+        cfg = self.config
+        own = cell is None or abs(cell - cfg.map_cell) <= 1e-12 * cfg.map_cell
+        halo = cfg.halo if own else int(math.ceil(cfg.radius / cell - 1e-9))
+        scatter = self._scatter if own else cfg.filter == "footprint" and halo > SCATTER_HALO
         nb = self.num_boats
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
         ng = m + 2 * (halo + 1)
-        gather = not (self._exact or self._scatter)
-        rows = max(ng * ng + 1, self.config.capacity) if gather else 1
-        srt = self.config.capacity if gather else 1
-        return {
+        gather = not (self._exact or scatter)
+        rows = max(ng * ng + 1, cfg.capacity) if gather else 1
+        srt = cfg.capacity if gather else 1
+        buf = {
             "acc": backend.ndarray(ti.i64, (nb, pad, pad, 1)),
             "tiles": backend.ndarray(ti.i32, (nb, mt, mt)),
             "bins": backend.ndarray(ti.i32, (nb, rows, 3)),
             "sorted": backend.ndarray(backend.real(), (nb, 3, srt)),
             "serial": self._serial_maps(m),
+            "scatter": scatter,
+            "lut": self._lut,
+            "par": self._par,
+            "cell": None,
         }
+        if not own:
+            real = backend.real()
+            lut = wm.build_lut(cfg.radius, cell, halo)
+            buf["lut"] = backend.ndarray(real, lut.shape)
+            buf["lut"].from_numpy(lut.astype(backend.real_np()))
+            buf["par"] = backend.ndarray(real, (wg.NPAR,))
+            buf["cell"] = float(cell)
+            self._upload_par(buf)
+        return buf
+
+    def _upload_par(self, buf: dict) -> None:
+        """The map kernel's parameters of a view of another cell than the config's."""
+        par = self._par_np.copy()
+        par[wg.PAR.CELL] = buf["cell"]
+        buf["par"].from_numpy(par.astype(backend.real_np()))
 
     def _serial_maps(self, m: int) -> bool:
         """Run the map passes on the calling thread: on the CPU, for batches
@@ -266,14 +290,14 @@ class Wake:
             buf["tiles"],
             buf["bins"],
             buf["sorted"],
-            self._lut,
+            buf["lut"],
             self.maps,
             self.meta,
             dt,
             advance,
             self._levels,
             self._exact,
-            self._scatter,
+            buf["scatter"],
             self._serial_step,
             buf["serial"],
         )
@@ -295,36 +319,54 @@ class Wake:
             buf["tiles"],
             buf["bins"],
             buf["sorted"],
-            self._lut,
+            buf["lut"],
             maps,
             meta,
-            self._par,
+            buf["par"],
             self._exact,
-            self._scatter,
+            buf["scatter"],
             buf["serial"],
         )
 
-    def view(self, state):
-        """``(maps, meta)`` of the full ``map_size`` map around every boat at
-        the current world times (for the renderer). Without ``hull_window``
-        these are :attr:`maps` / :attr:`meta` themselves; with it they are
-        rebuilt now from the particles (one launch) into separate buffers.
+    def view(self, state, resolution: int | None = None):
+        """``(maps, meta)`` of the ``map_size`` map around every boat at the
+        current world times (for the renderer). Without ``hull_window`` and
+        at the config's resolution these are :attr:`maps` / :attr:`meta`
+        themselves; otherwise they are rebuilt now from the particles (one
+        launch) into separate buffers.
 
         Args:
             state: ``(B, 13)`` boat states (``ti.ndarray`` or numpy; only
                 x, y are read): the maps are centred on the boats.
+            resolution: texels per side, 4 to ``map_resolution`` (default
+                ``map_resolution``): a coarser map over the same ``map_size``
+                m, cheaper, for small renders such as pixel observations.
+                With the footprint filter each texel is the same exact sum
+                of the particles at its centre; the exact filter's point
+                splat error grows as cell^2.
         """
         cfg = self.config
-        if cfg.hull_window is None or cfg.step_resolution == cfg.map_resolution:
+        m = cfg.map_resolution if resolution is None else resolution
+        if isinstance(m, bool) or not isinstance(m, (int, np.integer)):
+            raise TypeError(f"resolution must be an int, got {type(resolution).__name__}")
+        m = int(m)
+        if not 4 <= m <= cfg.map_resolution:
+            raise ValueError(
+                f"resolution must be in [4, {cfg.map_resolution}] texels (the wake's "
+                f"map_resolution), got {resolution}"
+            )
+        if m == cfg.map_resolution and (
+            cfg.hull_window is None or cfg.step_resolution == cfg.map_resolution
+        ):
             return self.maps, self.meta
-        if self._view is None:
-            m = cfg.map_resolution
-            self._view = {
+        v = self._views.get(m)
+        if v is None:
+            cell = None if m == cfg.map_resolution else cfg.map_size / m
+            v = self._views[m] = {
                 "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
-                "buf": self._filter_buffers(m),
+                "buf": self._filter_buffers(m, cell),
             }
-        v = self._view
         if isinstance(state, np.ndarray):
             state = np.ascontiguousarray(state, dtype=backend.real_np())
         self._build(state, v["buf"], v["maps"], v["meta"])
@@ -373,6 +415,9 @@ class Wake:
         self._active = bool(active)
         self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
         self._par.from_numpy(self._par_np.astype(backend.real_np()))
+        for v in self._views.values():
+            if v["buf"]["cell"] is not None:
+                self._upload_par(v["buf"])
         if not active:
             self.maps.fill(0)
             meta = self.meta.to_numpy()

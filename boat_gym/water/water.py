@@ -62,8 +62,8 @@ class NoWake:
     def reset(self, worlds=None) -> None:
         """Nothing to clear."""
 
-    def view(self, state) -> tuple:
-        """The (switched-off) maps themselves."""
+    def view(self, state, resolution: int | None = None) -> tuple:
+        """The (switched-off) maps themselves, whatever ``resolution``."""
         return self.maps, self.meta
 
     def max_com_shift(self, reach: float) -> float | None:

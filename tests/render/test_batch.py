@@ -155,3 +155,52 @@ def test_fast_shading_draws_the_same_scene():
         masks.append(np.abs(img - c).sum(axis=3) > 60)
     assert masks[1].sum() > 100
     assert (masks[0] & masks[1]).sum() > 0.8 * (masks[0] | masks[1]).sum()
+
+
+def _particle_wake_scene(num=2):
+    """Boats on a sinusoid sea with a wave-particle wake (hull windows, as
+    the envs have) after 40 steps of boxes at 5 m/s."""
+    from boat_gym.water.synthetic import Source, box_rows
+    from boat_gym.water.wake import Wake, WakeConfig
+
+    wake = Wake(num, config=WakeConfig.rl(hull_window=9.0))
+    box = box_rows(0.0, 0.0, 8.0, 3.0, 0.6, (5.0, 0.0, 0.0), nx=16, ny=6)
+    src = Source([box] * num, np.tile(np.r_[0.0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0], (num, 1)))
+    t = 0.0
+    for _ in range(40):
+        t += 0.1
+        src.move((0.5, 0.0))
+        wake.step(t, 0.1, src.state, src.sub, src.nsub)
+    s = np.array(src.state.to_numpy(), dtype=np.float64)
+    water = Water(num, ambient=SinusoidSea(n=64, patch_size=32.0), wake=wake)
+    s[:, 2] = water.height(s[:, :2])[:, 0]
+    return water, s
+
+
+def test_observation_frames_sample_a_coarser_wake_map():
+    """The observation config samples the wake at ``wake_view_resolution``
+    (32) texels over the wake's map, not its 64: a quarter of the map's
+    cost, and the frames stay within a few levels of those from the full
+    map (2.4 levels in this scene, against 21 without the wake)."""
+    water, state = _particle_wake_scene()
+    cam = Camera(pitch=0.5, distance=14.0)
+    obs = RenderConfig.observation()
+    assert obs.wake_view_resolution == 32 and RenderConfig().wake_view_resolution is None
+    coarse = Renderer(96, 96, config=obs)
+    fine = Renderer(96, 96, config=RenderConfig.observation(wake_view_resolution=None))
+    a = coarse.render_batch(water, state, cam, times=[4.0, 4.0]).astype(float)
+    b = fine.render_batch(water, state, cam, times=[4.0, 4.0]).astype(float)
+    maps, meta = coarse._view_maps
+    assert maps.shape[1:3] == (32, 32) and np.allclose(meta.to_numpy()[:, 2], 40.0 / 32)
+    assert fine._view_maps[0].shape[1:3] == (64, 64)
+    assert np.abs(a - b).mean() < 3.0
+    # the wake shows: a frame without it differs far more
+    calm = Water(2, ambient=water.ambient)
+    c = Renderer(96, 96, config=obs).render_batch(calm, state, cam, times=[4.0, 4.0]).astype(float)
+    assert np.abs(c - b).mean() > 5.0 * np.abs(a - b).mean()
+    # a value above the wake's own resolution is capped at it
+    capped = Renderer(96, 96, config=RenderConfig.observation(wake_view_resolution=512))
+    capped.render_batch(water, state, cam, times=[4.0, 4.0])
+    assert capped._view_maps[0].shape[1:3] == (64, 64)
+    with pytest.raises(ValueError, match="wake_view_resolution"):
+        RenderConfig(wake_view_resolution=3)

@@ -419,6 +419,58 @@ def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(cfg):
         assert np.all(maps[b, ..., 3] == 0.0)
 
 
+@pytest.mark.parametrize("filt", ["footprint", "exact"])
+def test_coarse_view_is_the_analytic_sum_at_its_texel_centres(filt):
+    """``view(state, resolution=m)`` (the pixel observations' coarser wake
+    map) holds, at each of its m^2 texel centres over the same ``map_size``,
+    eqs. 3.5 / 3.6 summed over the world's particles: with the footprint
+    filter the same exact sum as the full map, at 2x and 4x its cell; the
+    exact filter's point splat carries its O(cell^2) error (3 % RMS at the
+    0.625 m cell, 9 % at 2x). It does not touch the per-step maps, and it
+    reads zero while the wake is switched off."""
+    boat_world = [0, 0, 1]
+    wk, src = _hull_wake(boat_world, 30, hull_window=9.0, filter=filt)
+    step_maps = wk.map_numpy()[0].copy()
+    full = wk.view(src.state)[0].to_numpy().astype(np.float64)
+    scale = np.abs(full[..., 0]).max()
+    assert scale > 1e-3
+    rel = {}
+    for m in (64, 32, 16) if filt == "footprint" else (64, 32):
+        maps, meta = (a.to_numpy().astype(np.float64) for a in wk.view(src.state, resolution=m))
+        assert maps.shape == (3, m, m, 4)
+        for b, w in enumerate(boat_world):
+            assert meta[b, 2] == pytest.approx(40.0 / m)
+            assert meta[b, 3] == 1.0
+            xy = texel_centres(meta[b], m).reshape(-1, 2)
+            want = wk.displacement(xy, world=w).reshape(m, m, 3)
+            if filt == "footprint":
+                np.testing.assert_allclose(maps[b, ..., :3], want, rtol=0, atol=2e-5 * scale + 1e-7)
+            else:
+                err = np.sqrt(((maps[b, ..., 0] - want[..., 0]) ** 2).mean())
+                rel[m, b] = err / np.sqrt((want[..., 0] ** 2).mean())
+    for b in range(3) if filt == "exact" else ():
+        assert rel[64, b] < 0.05 and rel[32, b] < 0.15
+        assert rel[32, b] < 4.5 * rel[64, b]  # O(cell^2)
+    np.testing.assert_array_equal(wk.map_numpy()[0], step_maps)
+    # the coarse view is rebuilt at the current time, and follows set_active
+    wk.set_active(False)
+    maps, meta = wk.view(src.state, resolution=16)
+    assert np.all(meta.to_numpy()[:, 3] == 0.0) and np.all(maps.to_numpy() == 0.0)
+
+
+def test_view_resolution_is_checked():
+    wk = Wake(1, config=WakeConfig.rl(hull_window=9.0))
+    src = empty_source()
+    for bad in (3, 65, 0):
+        with pytest.raises(ValueError, match=r"resolution must be in \[4, 64\]"):
+            wk.view(src.state, resolution=bad)
+    for bad in (16.0, True, "16"):
+        with pytest.raises(TypeError, match="resolution must be an int"):
+            wk.view(src.state, resolution=bad)
+    # the config's own resolution is the full view
+    assert wk.view(src.state, resolution=64)[0].shape == (1, 64, 64, 4)
+
+
 def test_split_scan_finds_every_due_particle_whatever_its_block():
     """Particles whose split times are shuffled over the ring's blocks each
     split into 3 exactly in the step that passes their split time (none is
