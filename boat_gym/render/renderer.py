@@ -164,7 +164,9 @@ class Renderer:
         res = self.config.wake_view_resolution
         key = (id(water.wake), time, state.tobytes(), res)
         if time is None or self._view_key != key:
-            self._view_maps = view(state) if res is None else self._coarse_view(water.wake, state, res)
+            self._view_maps = (
+                view(state) if res is None else self._coarse_view(water.wake, state, res)
+            )
             self._view_key = key
         return self._view_maps
 
