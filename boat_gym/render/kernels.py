@@ -207,71 +207,86 @@ def render_kernel(
     # rectangle, grow where the wake is strong and behind a boat whose
     # throttle is on (the decay of every texel is the frame's K)
     nf = foam.shape[1]
-    for sb, a, bq in ti.ndrange(nbat, frect_i, frect_j):
+    for sb, a, bq0 in ti.ndrange(nbat, frect_i, (frect_j + PIXEL_RUN - 1) // PIXEL_RUN):
+        # a run of PIXEL_RUN texels of one row: the frame's constants once
         fdt = scene[sb, SCENE.FDT]
         ri = ti.cast(scene[sb, SCENE.FRECT + 2], ti.i32)
         rj = ti.cast(scene[sb, SCENE.FRECT + 3], ti.i32)
-        if fdt <= 0.0 or a >= ri or bq >= rj:
+        if fdt <= 0.0 or a >= ri:
             continue
         nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
         fs = ti.cast(scene[sb, SCENE.FSLOT], ti.i32)
         fcell = scene[sb, SCENE.FOAMCELL]
         ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / fcell + 0.5), ti.i32) + a
-        cj = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / fcell + 0.5), ti.i32) + bq
+        cj0 = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / fcell + 0.5), ti.i32)
         ci += ti.cast(scene[sb, SCENE.FRECT], ti.i32)
-        cj += ti.cast(scene[sb, SCENE.FRECT + 1], ti.i32)
+        cj0 += ti.cast(scene[sb, SCENE.FRECT + 1], ti.i32)
         x = (ci + 0.5) * fcell
-        y = (cj + 0.5) * fcell
         src0 = scene[sb, SCENE.FOAMSRC0]
         src1 = scene[sb, SCENE.FOAMSRC1]
-        src = 0.0
-        if nb > 0:
-            strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
-            src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
-        wash = 0.0
-        for k in range(nb):
-            o = HEADER + k * POSE_STRIDE
-            thr = scene[sb, o + 8]
-            reach = ti.abs(scene[sb, SCENE.STERNX]) + WASH_LENGTH + 1.0
-            if thr > 0.02 and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach:
-                qw = scene[sb, o + 3]
-                qx = scene[sb, o + 4]
-                qy = scene[sb, o + 5]
-                qz = scene[sb, o + 6]
-                hx = 1.0 - 2.0 * (qy * qy + qz * qz)
-                hy = 2.0 * (qx * qy + qw * qz)
-                hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
-                hx /= hn
-                hy /= hn
-                # the wash: a stripe from the transom WASH_LENGTH m aft
-                rx = x - (scene[sb, o] + scene[sb, SCENE.STERNX] * hx)
-                ry = y - (scene[sb, o + 1] + scene[sb, SCENE.STERNX] * hy)
-                aft = -(rx * hx + ry * hy)
-                lat = rx * hy - ry * hx
-                if aft > -0.3 and aft < WASH_LENGTH:
-                    wash += (
-                        thr
-                        * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
-                        * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
-                    )
-        # elsewhere the texel only decays, with K (or reads 0: not yet in the window)
-        if src > 0.0 or wash > 0.0:
-            kscale = scene[sb, SCENE.FOAMSCALE]
-            rate = scene[sb, SCENE.FOAMRATE] * fdt
-            sa = ti.raw_mod(ci, nf)
-            sq = ti.raw_mod(cj, nf)
-            if sa < 0:
-                sa += nf
-            if sq < 0:
-                sq += nf
-            f = 0.0
-            if ftag[fs, sa, sq, 0] != ci or ftag[fs, sa, sq, 1] != cj:
-                ftag[fs, sa, sq, 0] = ci
-                ftag[fs, sa, sq, 1] = cj
-            else:
-                f = foam[fs, sa, sq] * kscale
-            f += (1.0 - f) * (1.0 - ti.exp(-rate * src - scene[sb, SCENE.WASH] * fdt * wash))
-            foam[fs, sa, sq] = ti.min(ti.max(f, 0.0), 1.0) / kscale
+        sternx = scene[sb, SCENE.STERNX]
+        reach = ti.abs(sternx) + WASH_LENGTH + 1.0
+        kscale = scene[sb, SCENE.FOAMSCALE]
+        rate = scene[sb, SCENE.FOAMRATE] * fdt
+        washk = scene[sb, SCENE.WASH] * fdt
+        sa = ti.raw_mod(ci, nf)
+        if sa < 0:
+            sa += nf
+        # the store's column of texel bq: (cj0 + bq) mod nf, with 0 <= bq < nf
+        sq0 = ti.raw_mod(cj0, nf)
+        if sq0 < 0:
+            sq0 += nf
+        for br in range(PIXEL_RUN):
+            bq = bq0 * PIXEL_RUN + br
+            if bq >= rj:
+                break
+            cj = cj0 + bq
+            y = (cj + 0.5) * fcell
+            src = 0.0
+            if nb > 0:
+                strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
+                src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
+            wash = 0.0
+            for k in range(nb):
+                o = HEADER + k * POSE_STRIDE
+                thr = scene[sb, o + 8]
+                if (
+                    thr > 0.02
+                    and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach
+                ):
+                    qw = scene[sb, o + 3]
+                    qx = scene[sb, o + 4]
+                    qy = scene[sb, o + 5]
+                    qz = scene[sb, o + 6]
+                    hx = 1.0 - 2.0 * (qy * qy + qz * qz)
+                    hy = 2.0 * (qx * qy + qw * qz)
+                    hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
+                    hx /= hn
+                    hy /= hn
+                    # the wash: a stripe from the transom WASH_LENGTH m aft
+                    rx = x - (scene[sb, o] + sternx * hx)
+                    ry = y - (scene[sb, o + 1] + sternx * hy)
+                    aft = -(rx * hx + ry * hy)
+                    lat = rx * hy - ry * hx
+                    if aft > -0.3 and aft < WASH_LENGTH:
+                        wash += (
+                            thr
+                            * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
+                            * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+                        )
+            # elsewhere the texel only decays, with K (or reads 0: not yet in the window)
+            if src > 0.0 or wash > 0.0:
+                sq = sq0 + bq
+                if sq >= nf:
+                    sq -= nf
+                f = 0.0
+                if ftag[fs, sa, sq, 0] != ci or ftag[fs, sa, sq, 1] != cj:
+                    ftag[fs, sa, sq, 0] = ci
+                    ftag[fs, sa, sq, 1] = cj
+                else:
+                    f = foam[fs, sa, sq] * kscale
+                f += (1.0 - f) * (1.0 - ti.exp(-rate * src - washk * wash))
+                foam[fs, sa, sq] = ti.min(ti.max(f, 0.0), 1.0) / kscale
 
     # ---- pass 2: projected water grid (rays through grid points hit z = 0,
     # the surface is sampled there and the displaced point is projected back)

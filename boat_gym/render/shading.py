@@ -452,14 +452,24 @@ def _foam_sample(
         # texel (i, j) of the window is world cell o + (i, j), stored at
         # (o + (i, j)) mod f in the toroidal store; a texel whose tag is
         # another cell has not been written since it entered the window: 0
-        ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / cell + 0.5), ti.i32) + i0
-        cj = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / cell + 0.5), ti.i32) + j0
-        a0 = ti.raw_mod(ci, f)
-        b0 = ti.raw_mod(cj, f)
+        # (o mod f depends on the frame only; 0 <= i0 <= f - 2, so one
+        # subtraction wraps o mod f + i0: no integer division per pixel)
+        oi = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / cell + 0.5), ti.i32)
+        oj = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / cell + 0.5), ti.i32)
+        ci = oi + i0
+        cj = oj + j0
+        a0 = ti.raw_mod(oi, f)
+        b0 = ti.raw_mod(oj, f)
         if a0 < 0:
             a0 += f
         if b0 < 0:
             b0 += f
+        a0 += i0
+        b0 += j0
+        if a0 >= f:
+            a0 -= f
+        if b0 >= f:
+            b0 -= f
         a1 = a0 + 1
         b1 = b0 + 1
         if a1 == f:
