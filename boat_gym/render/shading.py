@@ -106,23 +106,17 @@ def _v3(s: ti.template(), sb: ti.i32, o: ti.template()) -> vec3:
 
 @ti.func
 def _amb(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> vec4:
-    """Bilinear, periodic sample of the ambient channels at grid coords (u, v)."""
+    """Bilinear, periodic sample of the ambient channels at grid coords (u, v)
+    (n a power of two: the wrap is a bit mask, ``docs/CONTRACTS.md``)."""
     fu = ti.floor(u)
     fv = ti.floor(v)
     au = u - fu
     av = v - fv
-    i0 = ti.raw_mod(ti.cast(fu, ti.i32), n)
-    j0 = ti.raw_mod(ti.cast(fv, ti.i32), n)
-    if i0 < 0:
-        i0 += n
-    if j0 < 0:
-        j0 += n
-    i1 = i0 + 1
-    j1 = j0 + 1
-    if i1 == n:
-        i1 = 0
-    if j1 == n:
-        j1 = 0
+    m = n - 1
+    i0 = ti.cast(fu, ti.i32) & m
+    j0 = ti.cast(fv, ti.i32) & m
+    i1 = (i0 + 1) & m
+    j1 = (j0 + 1) & m
     s00 = vec4(amb[w, i0, j0, 0], amb[w, i0, j0, 1], amb[w, i0, j0, 2], amb[w, i0, j0, 3])
     s10 = vec4(amb[w, i1, j0, 0], amb[w, i1, j0, 1], amb[w, i1, j0, 2], amb[w, i1, j0, 3])
     s01 = vec4(amb[w, i0, j1, 0], amb[w, i0, j1, 1], amb[w, i0, j1, 2], amb[w, i0, j1, 3])
