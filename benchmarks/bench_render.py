@@ -17,9 +17,12 @@ pixel observations of the native vector env (``gymnasium.make_vec(
 obs_type="pixels")``, default sea and wake; all N frames in one kernel launch)
 for each N of ``--num-envs``: frames/s of the rendering alone
 (``observations()`` after a step) and of step + render (``step``), medians
-over ``--obs-reps`` calls after three warm-up steps, with the CPU time of
-the rendering per frame (all threads; on a shared machine the wall-clock
-rate also depends on the load, printed as the 1-minute load average).
+over ``--obs-reps`` calls after ``--obs-warmup`` steps (default 150: 15 s,
+by which the wakes of the boats running at 0.8 throttle hold their steady
+number of particles, with the envs' 10 s damping; the first steps of an
+episode, with young wakes, run faster), with the CPU time of the rendering
+per frame (all threads; on a shared machine the wall-clock rate also
+depends on the load, printed as the 1-minute load average).
 Pixel observations (at most 128 x 128 px) use ``RenderConfig.observation()``
 (``shading="fast"``), larger frames the full shading; ``--shading`` forces one.
 """
@@ -47,6 +50,7 @@ def main() -> None:
     ap.add_argument("--reps", type=int, default=30)
     ap.add_argument("--num-envs", default="1,16,64,256", help="pixel-obs batch sizes")
     ap.add_argument("--obs-reps", type=int, default=5)
+    ap.add_argument("--obs-warmup", type=int, default=150, help="steps before the pixel-obs timing")
     ap.add_argument("--no-pixel-obs", action="store_true")
     ap.add_argument("--shading", choices=("full", "fast"), default=None)
     args = ap.parse_args()
@@ -103,7 +107,7 @@ def main() -> None:
     pixel_obs = []
     if not args.no_pixel_obs and not args.width:
         for num in (int(v) for v in args.num_envs.split(",")):
-            pixel_obs.append(_pixel_obs(num, args.obs_reps))
+            pixel_obs.append(_pixel_obs(num, args.obs_reps, args.obs_warmup))
     print(
         json.dumps(
             {
@@ -125,8 +129,9 @@ def main() -> None:
     )
 
 
-def _pixel_obs(num: int, reps: int) -> dict:
-    """Frames/s of the vector env's 96 x 96 pixel observations, N boats."""
+def _pixel_obs(num: int, reps: int, warmup: int) -> dict:
+    """Frames/s of the vector env's 96 x 96 pixel observations, N boats,
+    after ``warmup`` steps."""
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
@@ -139,7 +144,7 @@ def _pixel_obs(num: int, reps: int) -> dict:
     )
     env.reset(seed=0)
     acts = np.tile(np.array([0.8, 0.1], np.float32), (num, 1))
-    for _ in range(3):
+    for _ in range(max(warmup, 1)):
         env.step(acts)
     core = env.unwrapped.core
     render, step, cpu = [], [], []
@@ -158,6 +163,7 @@ def _pixel_obs(num: int, reps: int) -> dict:
     return {
         "num_envs": num,
         "size": [96, 96],
+        "warmup_steps": max(warmup, 1),
         "render_ms_median": round(1e3 * r, 2),
         "render_frames_per_s": round(num / r, 1),
         "render_cpu_ms_per_frame": round(1e3 * float(np.median(cpu)) / num, 3),
