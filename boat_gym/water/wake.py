@@ -59,7 +59,10 @@ SCATTER_HALO = 6
 #: map texels (all boats) up to which the map passes run on one thread
 SERIAL_MAP_TEXELS = 2048
 #: silhouette texels (all boats) up to which the step kernel runs on one thread
-SERIAL_STEP_TEXELS = 16384
+#: (8 boats of the envs' 16^2 silhouettes: at 16 and more boats, with their
+#: wakes grown, the parallel passes are faster; at 8 and fewer the thread
+#: pool's wake-ups cost more than they save)
+SERIAL_STEP_TEXELS = 2048
 
 
 # ---------------------------------------------------------------------------
