@@ -14,7 +14,11 @@ that each sees the same machine load:
 * the native vector env (``gymnasium.make_vec(..., vectorization_mode=
   "vector_entry_point")``) at each N: boat-steps/s (N x env steps/s).
 
-Each figure is the median over the rounds; each ratio is the median of the
+Before the rounds, the single env and each vector env run ``--warmup`` steps
+(default 150: 15 s, by which the wakes at the fixed action hold their
+steady number of particles, with the envs' 10 s damping; an episode's first
+steps, with young wakes, run faster). Each figure is the median over the
+rounds; each ratio is the median of the
 per-round ratios (boat_gym in round r over HalfCheetah in round r). The
 targets: single env >= 0.05x HalfCheetah-v5, vector env at N = 256 >= 1x.
 
@@ -70,7 +74,7 @@ def _cheetah():
     return run, None
 
 
-def _single():
+def _single(warmup: int = 30):
     import gymnasium as gym
 
     env = gym.make(ENV_ID)
@@ -83,11 +87,11 @@ def _single():
             if term or trunc:
                 env.reset()
 
-    run(30)  # compile and fill the wake
+    run(max(warmup, 30))  # compile and grow the wake
     return env, run
 
 
-def _vector(n: int):
+def _vector(n: int, warmup: int = 5):
     import gymnasium as gym
 
     venv = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point")
@@ -98,7 +102,7 @@ def _vector(n: int):
         for _ in range(k):
             venv.step(actions)
 
-    run(5)
+    run(max(warmup, 5))  # compile and grow the wakes
     return venv, run
 
 
@@ -162,6 +166,7 @@ def run() -> dict:
     ap.add_argument("--sizes", type=int, nargs="+", default=None)
     ap.add_argument("--rounds", type=int, default=None)
     ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--warmup", type=int, default=150, help="steps before the rounds")
     args = ap.parse_args()
     rounds = args.rounds or (3 if args.quick else 5)
     sizes = args.sizes or ([1, 16, 64, 256] if args.quick else [1, 16, 64, 256, 1024])
@@ -171,8 +176,8 @@ def run() -> dict:
 
     info = backend.init(arch=args.arch)
     cheetah, cheetah_err = _cheetah()
-    single_env, single = _single()
-    vectors = {n: _vector(n) for n in sizes}
+    single_env, single = _single(args.warmup)
+    vectors = {n: _vector(n, args.warmup) for n in sizes}
 
     rates = {"halfcheetah": [], "single": [], **{n: [] for n in sizes}}
     for _ in range(rounds):
@@ -199,6 +204,7 @@ def run() -> dict:
         "cpu_count": os.cpu_count(),
         "python": platform.python_version(),
         "rounds": rounds,
+        "warmup_steps": args.warmup,
         "halfcheetah_steps_per_s": round(statistics.median(rates["halfcheetah"]), 1)
         if rates["halfcheetah"]
         else None,
