@@ -166,7 +166,12 @@ def run() -> dict:
     ap.add_argument("--sizes", type=int, nargs="+", default=None)
     ap.add_argument("--rounds", type=int, default=None)
     ap.add_argument("--arch", default="cpu")
-    ap.add_argument("--warmup", type=int, default=150, help="steps before the rounds")
+    ap.add_argument(
+        "--warmup",
+        type=int,
+        default=150,
+        help="steps before the rounds (at least 30 for the single env, 5 for the vector envs)",
+    )
     args = ap.parse_args()
     rounds = args.rounds or (3 if args.quick else 5)
     sizes = args.sizes or ([1, 16, 64, 256] if args.quick else [1, 16, 64, 256, 1024])

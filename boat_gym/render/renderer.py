@@ -172,20 +172,11 @@ class Renderer:
 
     @staticmethod
     def _coarse_view(wake, state, res: int):
-        """``wake.view`` at ``res`` texels per side (at most the wake's own);
-        a wake model whose ``view`` takes no ``resolution`` gives its own."""
-        import inspect
-
-        view = wake.view
-        try:
-            takes = "resolution" in inspect.signature(view).parameters
-        except (TypeError, ValueError):
-            takes = False
-        if not takes:
-            return view(state)
-        cfg = getattr(wake, "config", None)
-        own = getattr(cfg, "map_resolution", None)
-        return view(state, resolution=res if own is None else min(res, int(own)))
+        """``wake.view`` at ``res`` texels per side, at most the wake's own
+        (``docs/CONTRACTS.md``: every wake model's ``view`` takes a
+        ``resolution``, which one with nothing finer may ignore)."""
+        own = getattr(getattr(wake, "config", None), "map_resolution", None)
+        return wake.view(state, resolution=res if own is None else min(res, int(own)))
 
     def reset_foam(self) -> None:
         """Forget the accumulated foam (the next frame starts a new history)."""

@@ -188,12 +188,12 @@ class Wake:
 
     def _filter_buffers(self, m: int, cell: float | None = None) -> dict:
         """The map kernel's scratch buffers for M = m maps of ``cell`` m
-        texels (default the config's): the exact filter's accumulation and
+        texels (None: the config's): the exact filter's accumulation and
         tile buffers, the footprint filter's particle bins (starts, bin of
         each particle, cursors) and sorted particles; and, for another cell
         than the config's, the map kernel's parameters and tables for it."""
         cfg = self.config
-        own = cell is None or abs(cell - cfg.map_cell) <= 1e-12 * cfg.map_cell
+        own = cell is None
         halo = cfg.halo if own else int(math.ceil(cfg.radius / cell - 1e-9))
         scatter = self._scatter if own else cfg.filter == "footprint" and halo > SCATTER_HALO
         nb = self.num_boats
