@@ -174,6 +174,7 @@ class Wake:
                 # the scattered footprint filter's (boat, band) threads: as many
                 # as the CPU has cores (more would only repeat the scan), 16 on a GPU
                 "THREADS": backend.cpu_threads() if backend.active().on_cpu else 16,
+                "BINSPLIT": wm.bin_split(cfg.radius / cfg.map_cell),
             }
         )
         self._par_np = par
@@ -199,9 +200,9 @@ class Wake:
         nb = self.num_boats
         pad = m + 2 * halo if self._exact else 1
         mt = (m + wm.TILE - 1) // wm.TILE if self._exact else 1
-        ng = m + 2 * (halo + 1)
         gather = not (self._exact or scatter)
-        rows = max(ng * ng + 1, cfg.capacity) if gather else 1
+        split = wm.bin_split(cfg.radius / (cfg.map_cell if own else cell))
+        rows = max(wm.bin_rows(m, halo, split), cfg.capacity) if gather else 1
         srt = cfg.capacity if gather else 1
         buf = {
             "acc": backend.ndarray(ti.i64, (nb, pad, pad, 1)),
@@ -228,6 +229,7 @@ class Wake:
         """The map kernel's parameters of a view of another cell than the config's."""
         par = self._par_np.copy()
         par[wg.PAR.CELL] = buf["cell"]
+        par[wg.PAR.BINSPLIT] = wm.bin_split(self.config.radius / buf["cell"])
         buf["par"].from_numpy(par.astype(backend.real_np()))
 
     def _serial_maps(self, m: int) -> bool:

@@ -99,6 +99,7 @@ PAR = Layout(
         ("ACTIVE", 1, "1 when the wake is on"),
         ("KEEPWEAK", 1, "1: keep split children below the minimum amplitude"),
         ("THREADS", 1, "threads of the scattered footprint filter"),
+        ("BINSPLIT", 1, "footprint filter's particle bins per texel side (1 or 2)"),
     ),
     size=16,
 )

@@ -15,11 +15,12 @@ its map. Then one of two filters:
   particle within r of its centre, evaluated at the particle's exact position:
   the exact analytic sum (up to a 1025-entry radial table in q = |p|^2 / r^2
   with linear interpolation, relative error < 1e-5). Each boat sorts the
-  particles that reach its map into texel-sized bins (a stable counting
-  sort), and each texel gathers the particles of the bins that can lie within
-  r of it, one contiguous run of the sorted list per row of bins: the cost is
-  ~ 1.3 x the (particle, texel) pairs within r, whatever the number of
-  particles elsewhere in the world. One thread per texel, no atomics; a texel
+  particles that reach its map into texel-sized bins (half-texel bins when r
+  spans under ``SPLIT_BELOW`` texels, as in a coarse ``Wake.view``; a stable
+  counting sort), and each texel gathers the particles of the bins that can
+  lie within r of it, one contiguous run of the sorted list per row of bins:
+  the cost is ~ 1.2-1.6 x the (particle, texel) pairs within r, whatever the
+  number of particles elsewhere in the world. One thread per texel, no atomics; a texel
   sums its particles in a fixed order (bin rows, bins, slot order), the same
   in every map of the grid (deterministic; windows equal the full map's
   texels bit for bit). When r spans many texels (``Wake``'s
@@ -50,7 +51,18 @@ from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_particles as wp
 from boat_gym.water.surface import WAKE_META
 
-__all__ = ["NQ", "TILE", "FIX", "build_lut", "build_maps", "map_kernel", "step_map_kernel"]
+__all__ = [
+    "NQ",
+    "TILE",
+    "FIX",
+    "SPLIT_BELOW",
+    "bin_split",
+    "bin_rows",
+    "build_lut",
+    "build_maps",
+    "map_kernel",
+    "step_map_kernel",
+]
 
 #: radial table entries (q = |p|^2 / r^2 in [0, 1])
 NQ = 1024
@@ -58,6 +70,24 @@ NQ = 1024
 TILE = 8
 #: fixed-point scale of the accumulation buffer, 1 / m
 FIX = float(2**32)
+#: filter radius r / cell (texels) below which the gathered footprint filter
+#: bins particles in half-texel bins: with r = 1.6 texels the bins within
+#: r of a texel centre cover 21 texels^2 at whole texels, 13 at half texels
+#: (the disc: 8); at r = 3.2 texels, 45 against 39 (the disc: 32)
+SPLIT_BELOW = 2.5
+
+
+def bin_split(rr: float) -> int:
+    """Bins per texel side of the gathered footprint filter for a filter
+    radius of ``rr`` texels: 2 below :data:`SPLIT_BELOW`, else 1."""
+    return 2 if rr < SPLIT_BELOW else 1
+
+
+def bin_rows(m: int, halo: int, split: int) -> int:
+    """Rows of the gathered footprint filter's bin table for M = m maps:
+    the bins (``split`` per texel side over m + 2 (halo + 1) texels) + 1."""
+    ng = split * (m + 2 * (halo + 1))
+    return ng * ng + 1
 
 
 def build_lut(radius: float, cell: float, halo: int) -> np.ndarray:
@@ -207,21 +237,27 @@ def build_maps(
         wint[w, wp.WINT.XN] = nlive
     if ti.static(not exact and not scatter):
         # footprint filter, gathered: each boat sorts the particles that reach
-        # its map into a grid of texel-sized bins (bin (bi, bj) holds the
-        # particles nearest texel (bi - g, bj - g), g = halo + 1; counting
-        # sort, stable: slot order within a bin), then every texel sums the
-        # particles of the bins that can lie within r of its centre, row of
-        # bins by row of bins (each row's bins are contiguous in the sorted
-        # list). Every texel sums its particles in the same order in every
-        # map of this grid (window or full map), and each (particle, texel)
-        # term is the scatter form's: px = (i - cen) cell - rx.
+        # its map into a grid of bins (``BINSPLIT`` = s per texel side; bin
+        # (bi, bj) holds the particles in the 1 / s texel square (bi / s - g,
+        # bj / s - g) to (+ 1 / s) of the texel grid shifted by half a texel,
+        # so texel i's square is bins s (i + g) to s (i + g) + s - 1, g = halo
+        # + 1; counting sort, stable: slot order within a bin), then every
+        # texel sums the particles of the bins that can lie within r of its
+        # centre, row of bins by row of bins (each row's bins are contiguous
+        # in the sorted list). Every texel sums its particles in the same
+        # order in every map of this grid (window or full map), and each
+        # (particle, texel) term is the scatter form's: px = (i - cen) cell - rx.
         halo = ti.cast(ti.ceil(rr - 1e-6), ti.i32)
         g = halo + 1
-        ng = _bin_grid(m, halo)
+        sp = ti.cast(par[wg.PAR.BINSPLIT], ti.i32)
+        fs = ti.cast(sp, float)
+        ng = sp * _bin_grid(m, halo)
         nbins = ng * ng
-        # bin rows i + di with |di| - 1/2 < r / cell hold all the particles
-        # within r of texel row i
-        dmax = ti.cast(ti.floor(rr + 0.5 + 1e-3), ti.i32)
+        # bin row s i + du holds particles at least dist(du) = max(du / s -
+        # 1/2, 1/2 - (du + 1) / s, 0) texels from texel row i's centre:
+        # rows du in [s - 1 - dmax, dmax] hold all those within r
+        dmax = ti.cast(ti.floor(fs * (rr + 0.5) + 1e-3), ti.i32)
+        dmin = sp - 1 - dmax
         ti.loop_config(serialize=serial)
         for b, rep in ti.ndrange(nb, spread(nb, serial)):
             if rep != 0:
@@ -233,8 +269,8 @@ def build_maps(
             n = wint[w, wp.WINT.XN]
             # pass 1: bin of each particle (-1: reaches no texel), counts
             for s in range(n):
-                bu = ti.cast(ti.floor((X[w, 0, s] - ax) / cell + cen + 0.5), ti.i32) + g
-                bv = ti.cast(ti.floor((X[w, 1, s] - ay) / cell + cen + 0.5), ti.i32) + g
+                bu = ti.cast(ti.floor(((X[w, 0, s] - ax) / cell + cen + 0.5) * fs), ti.i32) + sp * g
+                bv = ti.cast(ti.floor(((X[w, 1, s] - ay) / cell + cen + 0.5) * fs), ti.i32) + sp * g
                 k = -1
                 if 0 <= bu < ng and 0 <= bv < ng and X[w, 2, s] != 0.0:
                     k = bu * ng + bv
@@ -254,12 +290,12 @@ def build_maps(
                     sorted_[b, 0, d] = X[w, 0, s] - ax
                     sorted_[b, 1, d] = X[w, 1, s] - ay
                     sorted_[b, 2, d] = X[w, 2, s]
-            # the half width (bins) of bin row i + di that can hold particles
-            # within r of texel i's centre: nearest distance |di| - 1/2 texels
-            for di in range(-g, g + 1):
-                du = ti.max(ti.abs(di) - 0.5, 0.0)
-                hw = ti.cast(ti.floor(0.5 + ti.sqrt(ti.max(rr * rr - du * du, 0.0)) + 1e-3), ti.i32)
-                bins[b, di + g, 2] = hw
+            # the bins of row du that can hold particles within r of the
+            # texel's centre: s j + [s - 1 - hi, hi] (symmetric about it)
+            for du in range(dmin, dmax + 1):
+                dist = ti.max(ti.max(du / fs - 0.5, 0.5 - (du + 1) / fs), 0.0)
+                q = ti.sqrt(ti.max(rr * rr - dist * dist, 0.0))
+                bins[b, du - dmin, 2] = ti.cast(ti.floor(fs * (q + 0.5) + 1e-3), ti.i32)
         ti.loop_config(serialize=serial)
         for b, i, j in ti.ndrange(nb, m, m):
             dz = 0.0
@@ -267,11 +303,12 @@ def build_maps(
             dy = 0.0
             xi = (i - cen) * cell
             yj = (j - cen) * cell
-            for di in range(-dmax, dmax + 1):
-                hw = bins[b, di + g, 2]
-                row = (i + di + g) * ng
-                k0 = bins[b, row + ti.max(j - hw + g, 0), 0]
-                k1 = bins[b, row + ti.min(j + hw + g, ng - 1) + 1, 0]
+            for du in range(dmin, dmax + 1):
+                hi = bins[b, du - dmin, 2]
+                row = (sp * (i + g) + du) * ng
+                c0 = sp * (j + g)
+                k0 = bins[b, row + ti.max(c0 + sp - 1 - hi, 0), 0]
+                k1 = bins[b, row + ti.min(c0 + hi, ng - 1) + 1, 0]
                 for k in range(k0, k1):
                     px = xi - sorted_[b, 0, k]
                     py = yj - sorted_[b, 1, k]
