@@ -36,7 +36,8 @@ frames x items), four passes.
 a compile-time switch): bilinear map samples, the water lit at the grid's
 vertices (reflection, tint, glitter) and interpolated per pixel, the
 whitecap cover from the grid's own Jacobian (displaced over undisplaced
-cell area) and foam without its texture.
+cell area) and foam without its texture, sampled at the grid's vertices
+and interpolated.
 
 Everything a frame needs besides the maps travels in its row of the float
 ``scene`` array (frames x L; layout: :data:`~boat_gym.render.shading.SCENE` of
@@ -80,12 +81,14 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     vec3,
     vec4,
 )
+from boat_gym.water.surface import WAKE_META
 
 __all__ = [
     "NO_CELL",
     "clear_foam_slot",
     "scale_foam_slot",
     "render_kernel",
+    "wake_foam_cells",
     "HEADER",
     "POSE_STRIDE",
     "WP_STRIDE",
@@ -145,6 +148,48 @@ def scale_foam_slot(foam: ti.types.ndarray(ndim=3), slot: ti.i32, k: float):
     window's accumulated decay back into its texels)."""
     for a, b in ti.ndrange(foam.shape[1], foam.shape[2]):
         foam[slot, a, b] *= k
+
+
+@ti.kernel
+def wake_foam_cells(
+    wake: ti.types.ndarray(ndim=4),
+    wmeta: ti.types.ndarray(ndim=2),
+    src0: float,
+    out: ti.types.ndarray(ndim=2),
+):
+    """``out`` (B, 4) int32 ``[i0, i1, j0, j1]``: for each boat's wake map
+    (B, M, M, 4), the cells (i, j) (texels i..i + 1, j..j + 1, of those
+    ``_wake_strength`` reads: 1 <= i, j <= M - 3) where the foam source
+    strength can exceed ``src0`` m (i0 > i1: none, or the map inactive).
+    Within a cell the bilinear |dz| is at most its corners' largest and each
+    gradient component at most its two edges' largest difference / cell, so
+    no foam grows from this map outside these cells."""
+    m = wake.shape[1]
+    for b in range(wake.shape[0]):
+        i0 = m
+        i1 = -1
+        j0 = m
+        j1 = -1
+        if wmeta[b, WAKE_META.ACTIVE] > 0.0:
+            inv = 0.5 / wmeta[b, WAKE_META.CELL]
+            for i, j in ti.ndrange((1, m - 2), (1, m - 2)):
+                z00 = wake[b, i, j, 0]
+                z10 = wake[b, i + 1, j, 0]
+                z01 = wake[b, i, j + 1, 0]
+                z11 = wake[b, i + 1, j + 1, 0]
+                zmax = ti.max(ti.max(ti.abs(z00), ti.abs(z10)), ti.max(ti.abs(z01), ti.abs(z11)))
+                gu = ti.max(ti.abs(z10 - z00), ti.abs(z11 - z01))
+                gv = ti.max(ti.abs(z01 - z00), ti.abs(z11 - z10))
+                # a hair of margin: the shading's float rounding
+                if (zmax + inv * ti.sqrt(gu * gu + gv * gv)) * (1.0 + 1e-4) + 1e-7 > src0:
+                    i0 = ti.min(i0, i)
+                    i1 = ti.max(i1, i)
+                    j0 = ti.min(j0, j)
+                    j1 = ti.max(j1, j)
+        out[b, 0] = i0
+        out[b, 1] = i1
+        out[b, 2] = j0
+        out[b, 3] = j1
 
 
 @ti.kernel
@@ -396,7 +441,9 @@ def render_kernel(
                         ),
                         1.0,
                     )
-            vbuf[sb, gj, gi, 11] = cap
+            # the foam too: the pixels interpolate its strength (cover and
+            # light stay per pixel)
+            vbuf[sb, gj, gi, 11] = ti.max(_foam_sample(foam, ftag, scene, sb, pv.x, pv.y), cap)
         else:
             vbuf[sb, gj, gi, 3] = nrm.x
             vbuf[sb, gj, gi, 4] = nrm.y
@@ -489,33 +536,36 @@ def render_kernel(
 
     # the waypoint markers: every pixel of a marker's screen box casts its
     # ray at it and depth-tests the hit into the object layer (id ntri nbmax
-    # + k: after every hull triangle, so a hull wins a tie)
-    for sb, k, bj, bi in ti.ndrange(nbat, mk_n, mk_j, mk_i):
+    # + k: after every hull triangle, so a hull wins a tie). One thread per
+    # (frame, marker, row of the largest box), walking its own box's row:
+    # the batch's boxes differ by orders of magnitude in size (a marker near
+    # one camera, far from the others)
+    for sb, k, bj in ti.ndrange(nbat, mk_n, mk_j):
         nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
         if k >= nwp:
             continue
-        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+        nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
         o = HEADER + nb * POSE_STRIDE + WP_STRIDE * k
-        i = ti.cast(ti.max(ti.floor(scene[sb, o + 4]), 0.0), ti.i32) + bi
         j = ti.cast(ti.max(ti.floor(scene[sb, o + 6]), 0.0), ti.i32) + bj
-        px = i + 0.5
         py = j + 0.5
-        if (
-            i >= ww
-            or j >= hh
-            or px < scene[sb, o + 4]
-            or px > scene[sb, o + 5]
-            or py < scene[sb, o + 6]
-            or py > scene[sb, o + 7]
-        ):
+        if j >= hh or py < scene[sb, o + 6] or py > scene[sb, o + 7]:
             continue
-        d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
-        t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
-        zc = t * d.dot(fwd)
-        if t < INF and zc > near:  # clipped at the near plane, as the hulls are
-            bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
-            key = (ti.cast(bits, ti.i64) << 32) | ti.cast(nbmax * ntri + k, ti.i64)
-            ti.atomic_min(zbuf[sb, 0, j, i], key)
+        w, nb_, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+        i0 = ti.cast(ti.max(ti.floor(scene[sb, o + 4]), 0.0), ti.i32)
+        for bi in range(mk_i):
+            i = i0 + bi
+            px = i + 0.5
+            if i >= ww or px > scene[sb, o + 5]:
+                break
+            if px < scene[sb, o + 4]:
+                continue
+            d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
+            t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
+            zc = t * d.dot(fwd)
+            if t < INF and zc > near:  # clipped at the near plane, as the hulls are
+                bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
+                key = (ti.cast(bits, ti.i64) << 32) | ti.cast(nbmax * ntri + k, ti.i64)
+                ti.atomic_min(zbuf[sb, 0, j, i], key)
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
     for sb, j, iq in ti.ndrange(nbat, hh, (ww + PIXEL_RUN - 1) // PIXEL_RUN):
@@ -657,7 +707,9 @@ def render_kernel(
                 hx = eye.x + t_w * d.x
                 hy = eye.y + t_w * d.y
                 # foam: the accumulated wake / prop-wash foam and the whitecaps
-                fh = ti.max(_foam_sample(foam, ftag, hdr, 0, hx, hy), cap)
+                fh = cap  # fast: the vertices' foam and whitecaps, interpolated
+                if ti.static(not fast):
+                    fh = ti.max(_foam_sample(foam, ftag, hdr, 0, hx, hy), cap)
                 if fh > 0.0:
                     if ti.static(fast):
                         # no texture: the cover of the texture's mean

@@ -27,7 +27,7 @@ from boat_gym.render.config import (
     static_header,
 )
 from boat_gym.render.foam import FoamStore
-from boat_gym.render.kernels import render_kernel
+from boat_gym.render.kernels import render_kernel, wake_foam_cells
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
 __all__ = ["FoamStore", "RenderConfig", "Renderer"]
@@ -395,37 +395,57 @@ class Renderer:
             out.append(np.array([b] + [o for o in g if o != b], dtype=np.int64))
         return out
 
-    def _growth_rects(self, wake_meta, wake_maps, poses, nvis, origins, thr_on) -> np.ndarray:
+    @staticmethod
+    def _wake_foam_boxes(meta: np.ndarray, wake_meta, wake_maps, m: int, src0: float) -> np.ndarray:
+        """(B, 2, 2) ``[[x0, y0], [x1, y1]]`` m: the world box of each boat's
+        wake-map cells where foam can grow (``wake_foam_cells``; lo > hi:
+        none)."""
+        nb = meta.shape[0]
+        out = np.empty((nb, 2, 2))
+        out[:, 0] = np.inf
+        out[:, 1] = -np.inf
+        if m < 4 or not (meta[:, 3] > 0.0).any():
+            return out
+        cells = np.empty((nb, 4), dtype=np.int32)
+        wake_foam_cells(wake_maps, wake_meta, src0, cells)
+        ok = cells[:, 0] <= cells[:, 1]
+        # cell i spans u in [i, i + 1) texels: world origin + (u + 0.5) cell
+        org, cl = meta[ok, :2], meta[ok, 2:3]
+        out[ok, 0] = org + (cells[ok][:, [0, 2]] + 0.5) * cl
+        out[ok, 1] = org + (cells[ok][:, [1, 3]] + 1.5) * cl
+        return out
+
+    def _growth_rects(self, wake_meta, wake_maps, poses, nvis, origins, thr_on, grow) -> np.ndarray:
         """(N, 4) int ``[i0, j0, ni, nj]``: the window texels of each frame
-        where foam may grow (inside a visible boat's wake map, or within
-        prop-wash reach of a visible boat with its throttle on)."""
+        that grows foam (``grow``, (N,) bool) where foam may grow (the cells
+        of a visible boat's wake map strong enough for it, and within
+        prop-wash reach of a visible boat with its throttle on); 0 elsewhere."""
         from boat_gym.render.shading import WASH_LENGTH
 
         cfg = self.config
         f = int(cfg.foam_map_size)
         cell = float(cfg.foam_map_cell)
         n = len(nvis)
+        out = np.zeros((n, 4), dtype=np.int64)
+        if not np.any(grow):
+            return out
         meta = wake_meta if isinstance(wake_meta, np.ndarray) else wake_meta.to_numpy()
         meta = np.asarray(meta, dtype=np.float64)
         m = int(wake_maps.shape[1])
         lo = np.full((n, 2), np.inf)
         hi = np.full((n, 2), -np.inf)
         reach = abs(self.stern_x) + WASH_LENGTH + 1.0
-        for k in range(n):
+        boxes = self._wake_foam_boxes(meta, wake_meta, wake_maps, m, float(cfg.foam_source_start))
+        for k in np.flatnonzero(grow):
             for q in range(nvis[k]):
                 p = poses[k, q]
                 b = int(p[7])
-                mt = meta[b]
-                if mt[3] > 0.0:
-                    # _wake_strength reads the map for 1 <= u < m - 2 texels
-                    a0 = mt[:2] + 1.5 * mt[2]
-                    a1 = mt[:2] + (m - 1.5) * mt[2]
-                    lo[k] = np.minimum(lo[k], a0)
-                    hi[k] = np.maximum(hi[k], a1)
+                if boxes[b, 0, 0] <= boxes[b, 1, 0]:
+                    lo[k] = np.minimum(lo[k], boxes[b, 0])
+                    hi[k] = np.maximum(hi[k], boxes[b, 1])
                 if thr_on[k, q]:
                     lo[k] = np.minimum(lo[k], p[:2] - reach)
                     hi[k] = np.maximum(hi[k], p[:2] + reach)
-        out = np.zeros((n, 4), dtype=np.int64)
         ok = np.all(np.isfinite(lo), axis=1)
         if np.any(ok):
             # texel i of the window is centred at origin + (i + 0.5) cell
@@ -512,8 +532,7 @@ class Renderer:
         thr_on = poses[:, :, 8] > 0.02
         for k in range(n):
             thr_on[k, nvis[k] :] = False
-        rects = self._growth_rects(wake_meta, wake_maps, poses, nvis, origins, thr_on)
-        rects[fdts <= 0.0] = 0
+        rects = self._growth_rects(wake_meta, wake_maps, poses, nvis, origins, thr_on, fdts > 0.0)
         h[:, K.SCENE.FRECT : K.SCENE.FRECT + 4] = rects
         # the scene rows: header | poses | waypoints | path
         if np.all(nvis == nbmax) and np.all(nwp == nwp[0]) and np.all(npath == npath[0]):

@@ -194,6 +194,46 @@ def test_foam_decay_survives_folding_the_window_decay_back():
     assert folded  # the first frame credits foam_warmup = 2 s: K < 1e-3 by frame 5
 
 
+def test_foam_grows_only_where_the_wake_is_strong_enough_and_nowhere_else(monkeypatch):
+    """The foam pass visits only the wake-map cells whose strength can exceed
+    ``foam_source_start`` (``Renderer._wake_foam_boxes``): the foam it grows
+    is the foam the whole map grows, texel for texel, for particle wakes
+    in turns and on straight runs, with and without the prop wash."""
+    from boat_gym.render import renderer as R
+
+    from .test_batch import _particle_wake_scene
+
+    water, state = _particle_wake_scene(3)
+    state[1, 3], state[1, 6] = math.cos(0.6), math.sin(0.6)
+    state[2, :2] += (25.0, -10.0)  # outside the others' maps
+    whole = R.Renderer._wake_foam_boxes
+
+    def full(meta, wake_meta, wake_maps, m, src0):
+        out = whole(meta, wake_meta, wake_maps, m, src0)
+        on = meta[:, 3] > 0.0
+        out[on, 0] = meta[on, :2] + 1.5 * meta[on, 2:3]
+        out[on, 1] = meta[on, :2] + (m - 1.5) * meta[on, 2:3]
+        return out
+
+    maps, wmeta = water.wake.view(state)
+    meta = wmeta.to_numpy().astype(float)
+    boxes = whole(meta, wmeta, maps, 64, RenderConfig().foam_source_start)
+    # boats 0 and 1 sit in their wakes (strong cells, behind them: less than
+    # the map), boat 2 has moved out of every wake (no cell)
+    assert np.all(boxes[:2, 0] < boxes[:2, 1]) and np.all(boxes[2, 0] > boxes[2, 1])
+    assert np.all(np.prod(boxes[:2, 1] - boxes[:2, 0], axis=1) < 0.8 * (40.0 - 3.0 * meta[:2, 2]) ** 2)
+    for throttle in (0.0, 0.8):
+        got = []
+        for grow in (whole, full):
+            monkeypatch.setattr(R.Renderer, "_wake_foam_boxes", staticmethod(grow))
+            r = Renderer(48, 36)
+            for t in (4.0, 4.5):
+                r.render_batch(water, state, Camera(mode="top"), throttle=np.full(3, throttle), times=[t] * 3)
+            got.append(np.stack([r.foam.foam(b)[0] for b in range(3)]))
+        assert got[0][:2].max() > 0.1
+        np.testing.assert_array_equal(got[0], got[1])
+
+
 def _frame_changes(r, water, state, cam, move):
     """Mean absolute grey change between consecutive frames while ``move(k)``
     gives the (state, camera) of frame k."""
