@@ -144,6 +144,9 @@ class Wake:
         self._wtime = backend.ndarray(ti.f64, (nw,))
         self._par = backend.ndarray(real, (wg.NPAR,))
         self._X = backend.ndarray(real, (nw, 3, cap))
+        # when / where / within which reach each world's X was compacted
+        # (wake_map.build_maps); NaN: never, or its particles changed since
+        self._xinfo = backend.ndarray(ti.f64, (nw, 4))
         self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
         self._buffers = self._filter_buffers(m)
         # the step kernel's passes on one thread for small batches (CPU)
@@ -175,6 +178,7 @@ class Wake:
                 # as the CPU has cores (more would only repeat the scan), 16 on a GPU
                 "THREADS": backend.cpu_threads() if backend.active().on_cpu else 16,
                 "BINSPLIT": wm.bin_split(cfg.radius / cfg.map_cell),
+                "REACH": 0.0,
             }
         )
         self._par_np = par
@@ -298,6 +302,7 @@ class Wake:
             buf["lut"],
             self.maps,
             self.meta,
+            self._xinfo,
             dt,
             advance,
             self._levels,
@@ -308,7 +313,9 @@ class Wake:
         )
 
     def rebuild_maps(self, state) -> None:
-        """Rebuild every boat's map around ``state`` at the current world times."""
+        """Rebuild every boat's map around ``state`` at the current world times
+        (its particle list too)."""
+        self._xinfo.fill(math.nan)
         self._build(state, self._buffers, self.maps, self.meta)
 
     def _build(self, state, buf, maps, meta) -> None:
@@ -328,6 +335,7 @@ class Wake:
             maps,
             meta,
             buf["par"],
+            self._xinfo,
             self._exact,
             buf["scatter"],
             buf["serial"],
@@ -367,6 +375,15 @@ class Wake:
         v = self._views.get(m)
         if v is None:
             cell = None if m == cfg.map_resolution else cfg.map_size / m
+            # from now on every step compacts the particles within this view's
+            # reach too, so that the view reuses the step's list
+            reach = (0.5 * m + 2.0) * (cfg.map_size / m) + cfg.radius
+            if reach > self._par_np[wg.PAR.REACH]:
+                self._par_np[wg.PAR.REACH] = reach
+                self._par.from_numpy(self._par_np.astype(backend.real_np()))
+                for other in self._views.values():
+                    if other["buf"]["cell"] is not None:
+                        self._upload_par(other["buf"])
             v = self._views[m] = {
                 "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
@@ -409,6 +426,7 @@ class Wake:
                 raise ValueError(f"worlds must be in [0, {self.num_worlds - 1}], got {worlds!r}")
             mask[idx] = 1
         self._mask.from_numpy(mask)
+        self._xinfo.fill(math.nan)
         wp.reset_kernel(
             self._P, self._tev, self._wint, self._wtime, self._mask, self._bint, self.maps,
             self.meta,
@@ -418,6 +436,7 @@ class Wake:
     def set_active(self, active: bool) -> None:
         """Switch the wake on or off (off: zero maps and the maps' ``ACTIVE`` flag)."""
         self._active = bool(active)
+        self._xinfo.fill(math.nan)
         self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
         self._par.from_numpy(self._par_np.astype(backend.real_np()))
         for v in self._views.values():
@@ -497,6 +516,7 @@ class Wake:
         src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
+        self._xinfo.fill(math.nan)
         wp.load_kernel(
             self._P,
             self._tev,
@@ -512,5 +532,6 @@ class Wake:
     def set_time(self, t) -> None:
         """Set the world times (s, float or ``(W,)``) without stepping."""
         t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,)).copy()
+        self._xinfo.fill(math.nan)
         self._wtime.from_numpy(t)
         self._t_host = t

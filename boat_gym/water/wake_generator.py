@@ -100,6 +100,7 @@ PAR = Layout(
         ("KEEPWEAK", 1, "1: keep split children below the minimum amplitude"),
         ("THREADS", 1, "threads of the scattered footprint filter"),
         ("BINSPLIT", 1, "footprint filter's particle bins per texel side (1 or 2)"),
+        ("REACH", 1, "least reach (per axis) of a one-boat world's compacted particles, m"),
     ),
     size=16,
 )

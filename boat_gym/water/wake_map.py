@@ -184,12 +184,19 @@ def build_maps(
     maps: ti.template(),
     meta: ti.template(),
     par: ti.template(),
+    xinfo: ti.template(),
     exact: ti.template(),
     scatter: ti.template(),
     serial: ti.template(),
+    force: ti.template(),
 ):
     """Rebuild every boat's map at its world's time (``serial``: every pass on
-    the calling thread, for small batches)."""
+    the calling thread, for small batches). ``xinfo`` (W, 4) float64 ``[t, cx,
+    cy, reach]``: when, around which anchor and within which reach (m, per
+    axis; +inf: every live particle) each world's compacted list ``X`` was
+    made; a world whose list is of its current time and covers this map's
+    reach keeps it (not with ``force``, which the step passes: its particles
+    have changed)."""
     nb = maps.shape[0]
     m = maps.shape[1]
     cell = par[wg.PAR.CELL]
@@ -211,30 +218,51 @@ def build_maps(
         meta[b, WAKE_META.ACTIVE] = active
     # the live particles of each world, compacted in slot order (so the filters
     # scan only those): positions and damped amplitudes at the world's time. A
-    # world of one boat keeps only the particles that reach its map (the
-    # others add nothing to any of its texels)
-    reach = (0.5 * m + 1.0) * cell + r
+    # world of one boat keeps only the particles that can reach its map: within
+    # ``need`` per axis of the boat's position (its anchor lies within a cell
+    # of it), and at least ``PAR.REACH`` (the reach of the renderer's views,
+    # which then reuse the list the step made; the others add nothing to any
+    # of its texels)
+    need = (0.5 * m + 2.0) * cell + r
+    reach = ti.max(need, par[wg.PAR.REACH]) + 2e-3
     ti.loop_config(serialize=serial)
     for w, rep in ti.ndrange(P.shape[0], spread(P.shape[0], serial)):
         if rep != 0:
             continue  # the padding (boat_gym.spread)
-        nlive = 0
-        if active > 0.0:
-            t = ti.cast(wtime[w], ti.f32)
-            wb = wint[w, wp.WINT.BOAT]
-            cx = 0.0
-            cy = 0.0
-            if wb >= 0:
-                cx, cy = _anchor(state, wb, cell)
-            for s in range(cap):
-                if P[w, s, wp.PROW.A] != 0.0:
-                    x = wp.position(P, w, s, t, c)
-                    if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
-                        X[w, 0, nlive] = x[0]
-                        X[w, 1, nlive] = x[1]
-                        X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
-                        nlive += 1
-        wint[w, wp.WINT.XN] = nlive
+        wb = wint[w, wp.WINT.BOAT]
+        cx = 0.0
+        cy = 0.0
+        if wb >= 0:
+            cx = state[wb, 0]
+            cy = state[wb, 1]
+        keep = False
+        if ti.static(not force):
+            # the list holds every particle within ``need`` of this position
+            # (1 mm of margin for the float32 positions)
+            if xinfo[w, 0] == wtime[w]:
+                keep = wb < 0 or (
+                    ti.abs(ti.cast(cx, ti.f64) - xinfo[w, 1]) + need + 1e-3 <= xinfo[w, 3]
+                    and ti.abs(ti.cast(cy, ti.f64) - xinfo[w, 2]) + need + 1e-3 <= xinfo[w, 3]
+                )
+        if not keep:
+            nlive = 0
+            if active > 0.0:
+                t = ti.cast(wtime[w], ti.f32)
+                for s in range(cap):
+                    if P[w, s, wp.PROW.A] != 0.0:
+                        x = wp.position(P, w, s, t, c)
+                        if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
+                            X[w, 0, nlive] = x[0]
+                            X[w, 1, nlive] = x[1]
+                            X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
+                            nlive += 1
+            wint[w, wp.WINT.XN] = nlive
+            xinfo[w, 0] = wtime[w]
+            xinfo[w, 1] = cx
+            xinfo[w, 2] = cy
+            xinfo[w, 3] = ti.cast(reach, ti.f64)
+            if wb < 0:
+                xinfo[w, 3] = 1e300
     if ti.static(not exact and not scatter):
         # footprint filter, gathered: each boat sorts the particles that reach
         # its map into a grid of bins (``BINSPLIT`` = s per texel side; bin
@@ -447,12 +475,14 @@ def map_kernel(
     maps: ti.types.ndarray(ndim=4),
     meta: ti.types.ndarray(ndim=2),
     par: ti.types.ndarray(ndim=1),
+    xinfo: ti.types.ndarray(dtype=ti.f64, ndim=2),
     exact: ti.template(),
     scatter: ti.template(),
     serial: ti.template(),
 ):
     """Rebuild every boat's map (``exact``: the windowed-convolution filter;
-    ``serial``: on the calling thread)."""
+    ``serial``: on the calling thread), reusing a world's compacted
+    particles where they are of its time and reach (``build_maps``)."""
     build_maps(
         state,
         P,
@@ -468,9 +498,11 @@ def map_kernel(
         maps,
         meta,
         par,
+        xinfo,
         exact,
         scatter,
         serial,
+        False,
     )
 
 
@@ -496,6 +528,7 @@ def step_map_kernel(
     lut: ti.types.ndarray(ndim=2),
     maps: ti.types.ndarray(ndim=4),
     meta: ti.types.ndarray(ndim=2),
+    xinfo: ti.types.ndarray(dtype=ti.f64, ndim=2),
     dt: ti.f64,
     advance: ti.i32,
     levels: ti.template(),
@@ -539,7 +572,9 @@ def step_map_kernel(
         maps,
         meta,
         par,
+        xinfo,
         exact,
         scatter,
         serial_map,
+        True,
     )

@@ -419,6 +419,54 @@ def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(cfg):
         assert np.all(maps[b, ..., 3] == 0.0)
 
 
+def test_views_reuse_the_steps_particle_list_and_see_every_change():
+    """Once a view exists, every step compacts the particles within its reach
+    too, and the view at that time reuses the step's list instead of scanning
+    the ring again (its compaction pass is skipped: ``xinfo``): the same map,
+    bit for bit, as a view that compacts for itself. Adding particles,
+    setting the time, reset and set_active make the list stale: the view
+    after them holds the change. The step's own maps stay the same."""
+
+    def view(wk, st, fresh=False):
+        if fresh:
+            wk._xinfo.fill(np.nan)
+        return wk.view(st, resolution=32)[0].to_numpy().copy()
+
+    wk, src = _hull_wake([0, 0, 1], 20, hull_window=9.0)
+    plain, _ = _hull_wake([0, 0, 1], 20, hull_window=9.0)
+    view(wk, src.state)  # creates the view: the steps widen their lists from now on
+    for k in range(20, 24):
+        src.move((0.5, 0.0))
+        for w in (wk, plain):
+            w.step(0.1 * (k + 1), 0.1, src.state, src.sub, src.nsub)
+        # the one-boat world's list now reaches the view's texels: reused
+        assert wk._xinfo.to_numpy()[1, 3] >= (16 + 2) * 40.0 / 32 + 2.0
+        np.testing.assert_array_equal(wk.map_numpy()[0], plain.map_numpy()[0])
+        reused = view(wk, src.state)
+        np.testing.assert_array_equal(reused, view(wk, src.state, fresh=True))
+        np.testing.assert_array_equal(reused, view(plain, src.state))
+    # a boat moved by more than the reach allows: its world compacts again
+    moved = src.state.to_numpy()
+    moved[2, 0] += 3.0
+    far = view(wk, moved)
+    np.testing.assert_array_equal(far, view(wk, moved, fresh=True))
+    # a particle added at the current time shows in the next view
+    before = view(wk, src.state)
+    t = float(wk.time()[1])
+    x, y = src.state.to_numpy()[2, :2]
+    wk.add_particles(1, [[x + 4.0, y, 1.0, 0.0, 0.0, t, 0.05, 2 * np.pi]])
+    after = view(wk, src.state)
+    assert np.abs(after[2] - before[2]).max() > 1e-3
+    np.testing.assert_array_equal(after, view(wk, src.state, fresh=True))
+    # set_time and set_active are seen as well
+    wk.set_time(wk.time() + 0.5)
+    later = view(wk, src.state)
+    assert np.abs(later - after).max() > 1e-4
+    np.testing.assert_array_equal(later, view(wk, src.state, fresh=True))
+    wk.set_active(False)
+    assert np.all(view(wk, src.state) == 0.0)
+
+
 @pytest.mark.parametrize("filt", ["footprint", "exact"])
 def test_coarse_view_is_the_analytic_sum_at_its_texel_centres(filt):
     """``view(state, resolution=m)`` (the pixel observations' coarser wake
