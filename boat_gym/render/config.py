@@ -196,7 +196,8 @@ class RenderConfig(_Validated):
         "full: the water shaded per pixel (the look of rgb_array frames); fast: the pixel-"
         "observation mode, less work per pixel: the water lit at the grid's vertices and "
         "interpolated, bilinear map samples, whitecaps from the grid's own Jacobian, foam "
-        "without its texture (the same sea, wake, foam, hulls and markers, with less detail)",
+        "without its texture and sampled at the grid's vertices (the same sea, wake, foam, "
+        "hulls and markers, with less detail)",
         choices=("full", "fast"),
     )
     far: float = param(
