@@ -396,6 +396,20 @@ class World:
         if np.shape(held) != t.shape or not np.array_equal(held, t):
             amb.advance(t)
 
+    def ambient_for_render(self) -> None:
+        """Bring the ambient maps to the worlds' clocks for a frame, unless
+        they already hold a time within half a control step of them: the
+        maps of the step just taken (its mid-step time), which the renderer
+        draws at the clock by their dh/dt (``Renderer``'s
+        ``AMBIENT_EXTRAPOLATION``), the surface the hull read at the step's
+        end; this saves an ocean update per rendered step."""
+        amb = self.water.ambient
+        t = self._ambient_times(0.0)
+        held = amb.time
+        half = 0.5 * self.physics.control_dt + 1e-9
+        if np.shape(held) != t.shape or not np.all(np.abs(np.asarray(held) - t) <= half):
+            amb.advance(t)
+
     def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
         w = water or self.water
         self._physics_step(

@@ -160,3 +160,42 @@ def test_vector_pixel_observations_match_frames_rendered_boat_by_boat():
     # the same kernel and arithmetic: only rounding may differ (0-255 scale)
     assert worst[0] <= 0.05 and worst[1] <= 8, worst
     assert np.abs(obs[0].astype(int) - obs[1].astype(int)).mean() > 2.0
+
+
+def test_frames_draw_the_step_s_ambient_maps_at_the_frame_s_time(monkeypatch):
+    """A frame after a step does not update the ocean again: the step's maps
+    (held at its mid-step time, half a control step before the clock) are
+    drawn at the clock with h + tau dh/dt, the surface the hull read at the
+    step's end. Those frames are closer to frames of the ocean updated to the
+    clock than the same maps drawn without the extrapolation; a gap larger
+    than AMBIENT_EXTRAPOLATION draws the maps as they are."""
+    from boat_gym.render import renderer as R
+
+    offsets = R.Renderer._ambient_offsets
+    env = gym.make_vec(
+        "boat_gym/Waypoint-v1", num_envs=3, vectorization_mode="vector_entry_point",
+        obs_type="pixels", sea_state=6,
+    )  # fmt: skip
+    env.reset(seed=3)
+    for _ in range(5):
+        env.step(np.tile([0.6, 0.2], (3, 1)).astype(np.float32))
+    core = env.unwrapped.core
+    w = core.world
+    half = 0.5 * core.control_dt
+    held = np.array(w.water.ambient.time, dtype=float)
+    np.testing.assert_allclose(held, w.time[w.world_of_boat] - half, atol=1e-9)
+    extrap = core.render_frames().astype(float)
+    np.testing.assert_array_equal(w.water.ambient.time, held)  # no ocean update
+    w.advance_ambient(0.0)  # the ocean at the clock
+    true = core.render_frames().astype(float)
+    w.advance_ambient(-half)  # the step's maps again, drawn without the extrapolation
+    monkeypatch.setattr(R.Renderer, "_ambient_offsets", staticmethod(lambda t, c, w: np.zeros(len(t))))
+    lag = core.render_frames().astype(float)
+    err_extrap, err_lag = np.abs(extrap - true).mean(), np.abs(lag - true).mean()
+    assert err_lag > 0.2
+    assert err_extrap < 0.6 * err_lag
+    env.close()
+    # the offsets: within the limit only, per frame, from each frame's world
+    off = offsets([1.05, 3.0, None], np.array([1.0, 2.0]), [0, 1, 0])
+    np.testing.assert_allclose(off, [0.05, 0.0, 0.0])
+    assert R.AMBIENT_EXTRAPOLATION >= half

@@ -216,7 +216,7 @@ class BoatCore:
         same images as :meth:`render_frame` of each boat)."""
         o = self.spec.options
         w = self.world
-        w.advance_ambient(0.0)
+        w.ambient_for_render()
         times = w.time[w.world_of_boat]
         return self._renderer(o.pixel_width, o.pixel_height).render_batch(
             w.water,
@@ -234,7 +234,7 @@ class BoatCore:
         cam = self._camera(camera)
         hud_lines = self.hud(b) if hud else None
         w = self.world
-        w.advance_ambient(0.0)
+        w.ambient_for_render()
         return self._renderer(width, height).render(
             w.water,
             w.state_np,

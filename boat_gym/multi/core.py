@@ -214,13 +214,14 @@ class MultiCore:
             distance=max(25.0, 1.3 * spread + 18.0),
             fov=55.0,
         )
-        self.world.advance_ambient(0.0)
+        self.world.ambient_for_render()
         return self._renderers[key].render(
             self.world.water,
             self.world.state_np,
             cam,
             boat_index=follow,
             markers=self.task.goal_markers(m),
+            time=float(self.world.time[self.world.world_of_boat[follow]]),
         )
 
     def close(self) -> None:

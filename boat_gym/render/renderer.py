@@ -30,7 +30,12 @@ from boat_gym.render.foam import FoamStore
 from boat_gym.render.kernels import render_kernel, wake_foam_cells
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
-__all__ = ["FoamStore", "RenderConfig", "Renderer"]
+__all__ = ["AMBIENT_EXTRAPOLATION", "FoamStore", "RenderConfig", "Renderer"]
+
+#: the largest gap (s) between a frame's time and its ambient maps' time over
+#: which the renderer extrapolates the height by dh/dt (half an env control
+#: step is 0.05 s; a larger gap draws the maps as they are)
+AMBIENT_EXTRAPOLATION = 0.25
 
 # the 8 corners of a waypoint's box: signs along x, y, and top / bottom
 _SX = np.repeat([-1.0, 1.0], 4)
@@ -309,7 +314,9 @@ class Renderer:
             time: s, the world time of this frame (default: the ambient
                 model's clock of the boat's world). Foam grows and decays
                 over the time elapsed since the previous frame of this
-                renderer for the same water and boat.
+                renderer for the same water and boat. Ambient maps up to
+                ``AMBIENT_EXTRAPOLATION`` s from it are drawn at it (h + tau
+                dh/dt, as the hull reads them within a control step).
 
         Returns:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
@@ -413,6 +420,23 @@ class Renderer:
         org, cl = meta[ok, :2], meta[ok, 2:3]
         out[ok, 0] = org + (cells[ok][:, [0, 2]] + 0.5) * cl
         out[ok, 1] = org + (cells[ok][:, [1, 3]] + 1.5) * cl
+        return out
+
+    @staticmethod
+    def _ambient_offsets(times, clock, worlds) -> np.ndarray:
+        """(N,) s: each frame's time less the time its ambient maps hold,
+        where that is at most ``AMBIENT_EXTRAPOLATION`` s (the maps are then
+        drawn with h extrapolated by dh/dt over it, the surface the hull read
+        at that time within its control step); 0 otherwise, or without a
+        frame time or an ambient clock (the maps drawn as they are)."""
+        out = np.zeros(len(times))
+        if clock is None:
+            return out
+        for k, (t, w) in enumerate(zip(times, worlds, strict=True)):
+            if t is not None:
+                tau = float(t) - float(clock[int(w)] if clock.size > 1 else clock[0])
+                if abs(tau) <= AMBIENT_EXTRAPOLATION:
+                    out[k] = tau
         return out
 
     def _growth_rects(self, wake_meta, wake_maps, poses, nvis, origins, thr_on, grow) -> np.ndarray:
@@ -520,6 +544,7 @@ class Renderer:
             water.ambient, worlds, cfg.whitecap_coverage
         )
         h[:, K.SCENE.WORLD] = worlds
+        h[:, K.SCENE.AMBTAU] = self._ambient_offsets(used, clock, worlds)
         h[:, K.SCENE.FDT] = fdts
         h[:, K.SCENE.NB] = nvis
         h[:, K.SCENE.NWP] = nwp

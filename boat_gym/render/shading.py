@@ -84,6 +84,7 @@ SCENE = Layout(
         ("FOAMKEEP", 1, "the foam kept over the growth time, exp(-fdt / decay)"),
         ("FOAMSCALE", 1, "the window's accumulated decay K after this frame (foam = texel x K)"),
         ("FRECT", 4, "the rectangle of window texels where foam may grow (i0, j0, ni, nj)"),
+        ("AMBTAU", 1, "the frame's time less its ambient maps' time, s (h drawn as h + tau dh/dt)"),
     ),
 )
 HEADER = SCENE.size
@@ -138,11 +139,11 @@ def _cr_weights(t: float) -> vec4:
 
 
 @ti.func
-def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> vec3:
-    """Periodic Catmull-Rom sample of the ambient (h, Dx, Dy) at grid coords
-    (u, v). It interpolates the texels like the bilinear sampler the physics
-    uses, but its slope is continuous: no facets or seams along map cells
-    larger than a pixel. n is a power of two."""
+def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> vec4:
+    """Periodic Catmull-Rom sample of the ambient (h, Dx, Dy, dh/dt) at grid
+    coords (u, v). It interpolates the texels like the bilinear sampler the
+    physics uses, but its slope is continuous: no facets or seams along map
+    cells larger than a pixel. n is a power of two."""
     fu = ti.floor(u)
     fv = ti.floor(v)
     wu = _cr_weights(u - fu)
@@ -150,13 +151,13 @@ def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> 
     m = n - 1
     i0 = ti.cast(fu, ti.i32) - 1
     j0 = ti.cast(fv, ti.i32) - 1
-    r = vec3(0.0)
+    r = vec4(0.0)
     for b in ti.static(range(4)):
         j = (j0 + b) & m
-        row = vec3(0.0)
+        row = vec4(0.0)
         for a in ti.static(range(4)):
             i = (i0 + a) & m
-            row += wu[a] * vec3(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3])
+            row += wu[a] * vec4(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3], amb[w, i, j, 1])
         r += wv[b] * row
     return r
 
@@ -286,17 +287,20 @@ def _surf(
     y: float,
     fast: ti.template(),
 ) -> vec4:
-    """Total surface at the *undisplaced* point (x, y): (h, Dx, Dy, wake dz);
+    """Total surface at the *undisplaced* point (x, y): (h, Dx, Dy, wake dz)
+    at the frame's time (the ambient h extrapolated from its maps' time by
+    ``SCENE.AMBTAU`` dh/dt, as the hull reads it within a control step);
     ``fast``: bilinear samples of both maps (the ``fast`` shading), else the
     ambient map's cubic one."""
     r = vec4(0.0)
     if calm == 0:
+        tau = scene[sb, SCENE.AMBTAU]
         if ti.static(fast):
             a = _amb(amb, w, n, x * scale, y * scale)
-            r = vec4(a[0], a[2], a[3], 0.0)
+            r = vec4(a[0] + tau * a[1], a[2], a[3], 0.0)
         else:
             a = _amb_cubic(amb, w, n, x * scale, y * scale)
-            r = vec4(a[0], a[1], a[2], 0.0)
+            r = vec4(a[0] + tau * a[3], a[1], a[2], 0.0)
     if nb > 0:
         wk = _wake(wake, wmeta, scene, sb, nb, x, y, fast)
         r += vec4(wk[0], wk[1], wk[2], wk[0])
