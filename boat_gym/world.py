@@ -386,14 +386,14 @@ class World:
         t[self.water.ambient_index_np] = self.time[self.world_of_boat] + offset
         return t
 
-    def advance_ambient(self, offset: float = 0.0) -> None:
+    def advance_ambient(self, offset: float = 0.0, within: float = 0.0) -> None:
         """Bring the ambient maps to the worlds' clocks plus ``offset`` (s);
-        nothing to do when they already hold that time (an ocean re-drawn at
-        reset refreshes its maps itself)."""
+        nothing to do when they already hold a time within ``within`` s of
+        that (an ocean re-drawn at reset refreshes its maps itself)."""
         amb = self.water.ambient
         t = self._ambient_times(offset)
         held = amb.time
-        if np.shape(held) != t.shape or not np.array_equal(held, t):
+        if np.shape(held) != t.shape or not np.all(np.abs(np.asarray(held) - t) <= within):
             amb.advance(t)
 
     def ambient_for_render(self) -> None:
@@ -403,12 +403,7 @@ class World:
         draws at the clock by their dh/dt (``Renderer``'s
         ``AMBIENT_EXTRAPOLATION``), the surface the hull read at the step's
         end; this saves an ocean update per rendered step."""
-        amb = self.water.ambient
-        t = self._ambient_times(0.0)
-        held = amb.time
-        half = 0.5 * self.physics.control_dt + 1e-9
-        if np.shape(held) != t.shape or not np.all(np.abs(np.asarray(held) - t) <= half):
-            amb.advance(t)
+        self.advance_ambient(0.0, within=0.5 * self.physics.control_dt + 1e-9)
 
     def _run(self, substeps, integrate_on, tau0, parity0, mask=None, water=None) -> None:
         w = water or self.water

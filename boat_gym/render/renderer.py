@@ -429,15 +429,11 @@ class Renderer:
         drawn with h extrapolated by dh/dt over it, the surface the hull read
         at that time within its control step); 0 otherwise, or without a
         frame time or an ambient clock (the maps drawn as they are)."""
-        out = np.zeros(len(times))
         if clock is None:
-            return out
-        for k, (t, w) in enumerate(zip(times, worlds, strict=True)):
-            if t is not None:
-                tau = float(t) - float(clock[int(w)] if clock.size > 1 else clock[0])
-                if abs(tau) <= AMBIENT_EXTRAPOLATION:
-                    out[k] = tau
-        return out
+            return np.zeros(len(times))
+        held = clock[np.asarray(worlds, dtype=np.int64)] if clock.size > 1 else clock[0]
+        tau = np.array(times, dtype=np.float64) - held  # a time of None: NaN
+        return np.where(np.abs(tau) <= AMBIENT_EXTRAPOLATION, tau, 0.0)
 
     def _growth_rects(self, wake_meta, wake_maps, poses, nvis, origins, thr_on, grow) -> np.ndarray:
         """(N, 4) int ``[i0, j0, ni, nj]``: the window texels of each frame

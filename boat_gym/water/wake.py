@@ -215,6 +215,7 @@ class Wake:
             "sorted": backend.ndarray(backend.real(), (nb, 3, srt)),
             "serial": self._serial_maps(m),
             "scatter": scatter,
+            "split": split,
             "lut": self._lut,
             "par": self._par,
             "cell": None,
@@ -233,8 +234,16 @@ class Wake:
         """The map kernel's parameters of a view of another cell than the config's."""
         par = self._par_np.copy()
         par[wg.PAR.CELL] = buf["cell"]
-        par[wg.PAR.BINSPLIT] = wm.bin_split(self.config.radius / buf["cell"])
+        par[wg.PAR.BINSPLIT] = buf["split"]
         buf["par"].from_numpy(par.astype(backend.real_np()))
+
+    def _upload_pars(self) -> None:
+        """Every map kernel's parameters after a change to ``_par_np``: the
+        config's, and those of the views of other cells."""
+        self._par.from_numpy(self._par_np.astype(backend.real_np()))
+        for v in self._views.values():
+            if v["buf"]["cell"] is not None:
+                self._upload_par(v["buf"])
 
     def _serial_maps(self, m: int) -> bool:
         """Run the map passes on the calling thread: on the CPU, for batches
@@ -376,14 +385,12 @@ class Wake:
         if v is None:
             cell = None if m == cfg.map_resolution else cfg.map_size / m
             # from now on every step compacts the particles within this view's
-            # reach too, so that the view reuses the step's list
+            # reach too (wake_map.build_maps's ``need`` for M = m), so that
+            # the view reuses the step's list
             reach = (0.5 * m + 2.0) * (cfg.map_size / m) + cfg.radius
             if reach > self._par_np[wg.PAR.REACH]:
                 self._par_np[wg.PAR.REACH] = reach
-                self._par.from_numpy(self._par_np.astype(backend.real_np()))
-                for other in self._views.values():
-                    if other["buf"]["cell"] is not None:
-                        self._upload_par(other["buf"])
+                self._upload_pars()
             v = self._views[m] = {
                 "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),
@@ -438,10 +445,7 @@ class Wake:
         self._active = bool(active)
         self._xinfo.fill(math.nan)
         self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
-        self._par.from_numpy(self._par_np.astype(backend.real_np()))
-        for v in self._views.values():
-            if v["buf"]["cell"] is not None:
-                self._upload_par(v["buf"])
+        self._upload_pars()
         if not active:
             self.maps.fill(0)
             meta = self.meta.to_numpy()
