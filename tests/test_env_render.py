@@ -189,7 +189,9 @@ def test_frames_draw_the_step_s_ambient_maps_at_the_frame_s_time(monkeypatch):
     w.advance_ambient(0.0)  # the ocean at the clock
     true = core.render_frames().astype(float)
     w.advance_ambient(-half)  # the step's maps again, drawn without the extrapolation
-    monkeypatch.setattr(R.Renderer, "_ambient_offsets", staticmethod(lambda t, c, w: np.zeros(len(t))))
+    monkeypatch.setattr(
+        R.Renderer, "_ambient_offsets", staticmethod(lambda t, c, w: np.zeros(len(t)))
+    )
     lag = core.render_frames().astype(float)
     err_extrap, err_lag = np.abs(extrap - true).mean(), np.abs(lag - true).mean()
     assert err_lag > 0.2

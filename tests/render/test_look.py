@@ -221,14 +221,18 @@ def test_foam_grows_only_where_the_wake_is_strong_enough_and_nowhere_else(monkey
     # boats 0 and 1 sit in their wakes (strong cells, behind them: less than
     # the map), boat 2 has moved out of every wake (no cell)
     assert np.all(boxes[:2, 0] < boxes[:2, 1]) and np.all(boxes[2, 0] > boxes[2, 1])
-    assert np.all(np.prod(boxes[:2, 1] - boxes[:2, 0], axis=1) < 0.8 * (40.0 - 3.0 * meta[:2, 2]) ** 2)
+    assert np.all(
+        np.prod(boxes[:2, 1] - boxes[:2, 0], axis=1) < 0.8 * (40.0 - 3.0 * meta[:2, 2]) ** 2
+    )
     for throttle in (0.0, 0.8):
         got = []
         for grow in (whole, full):
             monkeypatch.setattr(R.Renderer, "_wake_foam_boxes", staticmethod(grow))
             r = Renderer(48, 36)
             for t in (4.0, 4.5):
-                r.render_batch(water, state, Camera(mode="top"), throttle=np.full(3, throttle), times=[t] * 3)
+                r.render_batch(
+                    water, state, Camera(mode="top"), throttle=np.full(3, throttle), times=[t] * 3
+                )
             got.append(np.stack([r.foam.foam(b)[0] for b in range(3)]))
         assert got[0][:2].max() > 0.1
         np.testing.assert_array_equal(got[0], got[1])
