@@ -179,18 +179,46 @@ class FoamStore:
         return foam, tags, int(slots[0]), float(dts[0]), origins[0]
 
     def whitecap_ramps(self, ambient, worlds, coverage: float = 1.0) -> np.ndarray:
-        """:meth:`whitecap_ramp` of ambient ``worlds`` (N,): ``(N, 2)``."""
+        """:meth:`whitecap_ramp` of ambient ``worlds`` (N,): ``(N, 2)`` (numpy
+        over the worlds: the same values)."""
         worlds = np.asarray(worlds, dtype=np.int64).reshape(-1)
         out = np.tile([-1e6, -2e6], (len(worlds), 1))
         wind = getattr(ambient, "wind_speed", None)
         if wind is None or float(getattr(ambient, "patch_size", 0.0)) <= 0.0:
             return out
         u = np.asarray(wind, dtype=np.float64).reshape(-1)
-        frac = coverage * np.minimum(3.84e-6 * np.maximum(u, 0.0) ** 3.41, 1.0)
-        on = frac[worlds] >= 1e-4
-        for w in np.unique(worlds[on]).tolist():
-            out[worlds == w] = self.whitecap_ramp(ambient, w, coverage)
+        uw, inv = np.unique(worlds, return_inverse=True)
+        frac = np.array([coverage * monahan_whitecap_fraction(u[w]) for w in uw.tolist()])
+        on = frac >= 1e-4
+        if not on.any():
+            return out
+        from scipy.special import ndtri
+
+        sd = np.array([self._sd(ambient, w, float(u[w])) for w in uw[on].tolist()])
+        start = np.full(len(uw), -1e6)
+        end = np.full(len(uw), -2e6)
+        start[on] = 1.0 + sd * ndtri(np.minimum(frac[on], 0.5))
+        end[on] = start[on] - 0.5 * sd
+        out[:, 0] = start[inv]
+        out[:, 1] = end[inv]
         return out
+
+    def _sd(self, ambient, world: int, u: float) -> float:
+        """The standard deviation of ambient ``world``'s map Jacobian (cached
+        per sea: the ambient model, the world and its wind speed)."""
+        key = (id(ambient), world, u)
+        sd = self._jacobian_sd.get(key)
+        if sd is None:
+            m = ambient.maps
+            m = np.asarray(m[world] if isinstance(m, np.ndarray) else m.to_numpy()[world])
+            cell = float(ambient.patch_size) / m.shape[0]
+
+            def d(c, axis):
+                return (np.roll(m[..., c], -1, axis) - np.roll(m[..., c], 1, axis)) / (2 * cell)
+
+            jac = (1 + d(2, 0)) * (1 + d(3, 1)) - d(2, 1) * d(3, 0)
+            sd = self._jacobian_sd[key] = float(np.std(jac))
+        return sd
 
     def whitecap_ramp(self, ambient, world: int, coverage: float = 1.0) -> tuple[float, float]:
         """Jacobians (no foam, full foam) of the whitecap ramp of one ambient
@@ -206,18 +234,7 @@ class FoamStore:
         frac = coverage * monahan_whitecap_fraction(u)
         if frac < 1e-4:
             return off
-        key = (id(ambient), world, u)
-        sd = self._jacobian_sd.get(key)
-        if sd is None:
-            m = ambient.maps
-            m = np.asarray(m[world] if isinstance(m, np.ndarray) else m.to_numpy()[world])
-            cell = float(ambient.patch_size) / m.shape[0]
-
-            def d(c, axis):
-                return (np.roll(m[..., c], -1, axis) - np.roll(m[..., c], 1, axis)) / (2 * cell)
-
-            jac = (1 + d(2, 0)) * (1 + d(3, 1)) - d(2, 1) * d(3, 0)
-            sd = self._jacobian_sd[key] = float(np.std(jac))
+        sd = self._sd(ambient, world, u)
         from scipy.special import ndtri
 
         start = 1.0 + sd * float(ndtri(min(frac, 0.5)))

@@ -92,6 +92,93 @@ def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     return wps, path, station
 
 
+def _parse_marker_batch(markers: list) -> tuple:
+    """:func:`_parse_markers` of every frame's markers, numpy over the frames
+    where they all have the same keys and shapes (a vector env's tasks).
+
+    Returns ``(waypoints (sum K, 4), nwp (N,), paths, npath (N,), stations (N,
+    3), has_station (N,) bool)``: the frames' waypoint rows one after another,
+    ``paths[k]`` frame k's (P, 2) path.
+    """
+    n = len(markers)
+    fast = _parse_uniform(markers)
+    if fast is not None:
+        return fast
+    parsed = [_parse_markers(mk) for mk in markers]
+    nwp = np.array([len(p[0]) for p in parsed], dtype=np.int64)
+    npath = np.array([len(p[1]) for p in parsed], dtype=np.int64)
+    wps = np.concatenate([p[0] for p in parsed]) if nwp.sum() else np.zeros((0, 4))
+    stations = np.zeros((n, 3))
+    has = np.array([p[2] is not None for p in parsed], dtype=bool)
+    for k, p in enumerate(parsed):
+        if p[2] is not None:
+            stations[k] = p[2]
+    return wps, nwp, [p[1] for p in parsed], npath, stations, has
+
+
+def _parse_uniform(markers: list):
+    """:func:`_parse_marker_batch` in numpy when every frame's markers are a
+    dict with the same keys and same-shaped arrays, all valid; None
+    otherwise (the caller then parses them one by one, which also raises
+    the errors)."""
+    n = len(markers)
+    first = markers[0]
+    if not first or not isinstance(first, dict):
+        return None
+    keys = set(first)
+    if not keys <= {"waypoints", "active_waypoint", "path", "station"}:
+        return None
+    for mk in markers:
+        if not isinstance(mk, dict) or mk.keys() != keys:
+            return None
+    wps = np.zeros((0, 4))
+    nwp = np.zeros(n, dtype=np.int64)
+    paths = np.zeros((n, 0, 2))
+    npath = np.zeros(n, dtype=np.int64)
+    stations = np.zeros((n, 3))
+    has = np.zeros(n, dtype=bool)
+    try:
+        if "waypoints" in keys:
+            w = np.asarray([mk["waypoints"] for mk in markers], dtype=np.float64)
+            if w.ndim != 3 or w.shape[2] not in (2, 3) or not np.all(np.isfinite(w)):
+                return None
+            kw = w.shape[1]
+            if w.shape[2] == 2:
+                w = np.concatenate([w, np.zeros((n, kw, 1))], axis=2)
+            status = np.zeros((n, kw))
+            if "active_waypoint" in keys:
+                act = [mk["active_waypoint"] for mk in markers]
+                if any(a is None for a in act):
+                    return None
+                a = np.asarray(act)
+                if a.ndim != 1 or not np.issubdtype(a.dtype, np.number):
+                    return None
+                a = a.astype(np.int64) if np.issubdtype(a.dtype, np.integer) else None
+                if a is None:
+                    return None
+                idx = np.arange(kw)[None, :]
+                on = (a >= 0)[:, None]
+                status[(idx < a[:, None]) & on] = 2.0
+                status[(idx == a[:, None]) & on] = 1.0
+            wps = np.concatenate([w, status[:, :, None]], axis=2).reshape(-1, 4)
+            nwp[:] = kw
+        if "path" in keys:
+            p = np.asarray([mk["path"] for mk in markers], dtype=np.float64)
+            if p.ndim != 3 or p.shape[2] < 2 or not np.all(np.isfinite(p)):
+                return None
+            paths = p[:, :, :2]
+            npath[:] = p.shape[1]
+        if "station" in keys:
+            st = np.asarray([mk["station"] for mk in markers], dtype=np.float64)
+            if st.shape != (n, 3) or not np.all(np.isfinite(st)):
+                return None
+            stations = st
+            has[:] = True
+    except (TypeError, ValueError):  # ragged or not numbers
+        return None
+    return wps, nwp, paths, npath, stations, has
+
+
 class Renderer:
     """Headless rgb_array renderer of a boat_gym world.
 
@@ -452,20 +539,23 @@ class Renderer:
         meta = wake_meta if isinstance(wake_meta, np.ndarray) else wake_meta.to_numpy()
         meta = np.asarray(meta, dtype=np.float64)
         m = int(wake_maps.shape[1])
-        lo = np.full((n, 2), np.inf)
-        hi = np.full((n, 2), -np.inf)
         reach = abs(self.stern_x) + WASH_LENGTH + 1.0
         boxes = self._wake_foam_boxes(meta, wake_meta, wake_maps, m, float(cfg.foam_source_start))
-        for k in np.flatnonzero(grow):
-            for q in range(nvis[k]):
-                p = poses[k, q]
-                b = int(p[7])
-                if boxes[b, 0, 0] <= boxes[b, 1, 0]:
-                    lo[k] = np.minimum(lo[k], boxes[b, 0])
-                    hi[k] = np.maximum(hi[k], boxes[b, 1])
-                if thr_on[k, q]:
-                    lo[k] = np.minimum(lo[k], p[:2] - reach)
-                    hi[k] = np.maximum(hi[k], p[:2] + reach)
+        # over the frames' visible boats (k, q) at once: each frame's box of
+        # its boats' wake boxes and prop-wash reaches
+        on = grow[:, None] & (np.arange(poses.shape[1])[None, :] < np.asarray(nvis)[:, None])
+        bx = boxes[poses[:, :, 7].astype(np.int64)]  # (N, Q, 2, 2)
+        wk = (on & (bx[:, :, 0, 0] <= bx[:, :, 1, 0]))[:, :, None]
+        th = (on & thr_on)[:, :, None]
+        xy = poses[:, :, :2]
+        lo = np.minimum(
+            np.where(wk, bx[:, :, 0], np.inf).min(axis=1),
+            np.where(th, xy - reach, np.inf).min(axis=1),
+        )
+        hi = np.maximum(
+            np.where(wk, bx[:, :, 1], -np.inf).max(axis=1),
+            np.where(th, xy + reach, -np.inf).max(axis=1),
+        )
         ok = np.all(np.isfinite(lo), axis=1)
         if np.any(ok):
             # texel i of the window is centred at origin + (i + 0.5) cell
@@ -497,24 +587,21 @@ class Renderer:
         frames = camera_frames(camera, state[bidx], groups)
         self._fov, self._near = float(camera.fov), float(camera.near)
         # markers: waypoints of every frame at once, paths and stations
-        parsed = [_parse_markers(mk) for mk in markers]
-        nwp = np.array([len(p[0]) for p in parsed])
-        npath = np.array([len(p[1]) for p in parsed])
+        wps, nwp, paths, npath, stations, has_station = _parse_marker_batch(markers)
         fidx = np.repeat(np.arange(n), nwp)
-        wps = np.concatenate([p[0] for p in parsed]) if nwp.sum() else np.zeros((0, 4))
         boxes = self._marker_boxes(frames, fidx, wps)
-        # visible boats' poses
+        # visible boats' poses: entry (fr[e], col[e]) is boat vflat[e]
         poses = np.zeros((n, nbmax, K.POSE_STRIDE))
         amb_idx = np.asarray(water.ambient_index_np).reshape(-1)
-        for k, v in enumerate(vis):
-            q = state[v, 3:7]
-            poses[k, : len(v), :3] = state[v, :3]
-            poses[k, : len(v), 3:7] = q / np.maximum(
-                np.linalg.norm(q, axis=1, keepdims=True), 1e-12
-            )
-            poses[k, : len(v), 7] = v
-            if thr is not None:
-                poses[k, : len(v), 8] = np.clip(thr[v], -1.0, 1.0)
+        vflat = np.concatenate(vis)
+        fr = np.repeat(np.arange(n), nvis)
+        col = np.arange(len(vflat)) - np.repeat(np.cumsum(nvis) - nvis, nvis)
+        q = state[vflat, 3:7]
+        poses[fr, col, :3] = state[vflat, :3]
+        poses[fr, col, 3:7] = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
+        poses[fr, col, 7] = vflat
+        if thr is not None:
+            poses[fr, col, 8] = np.clip(thr[vflat], -1.0, 1.0)
         # the frames' world times (default: the ambient model's clock)
         clock = getattr(water.ambient, "time", None)
         clock = None if clock is None else np.asarray(clock, dtype=np.float64).reshape(-1)
@@ -529,10 +616,8 @@ class Renderer:
         if self._base_header is None:
             self._base_header = static_header(cfg)
         h = frame_headers(self._base_header, frames, self._fov, self._near, self.width, self.height)
-        for k, p in enumerate(parsed):
-            if p[2] is not None:
-                h[k, K.SCENE.STATION : K.SCENE.STATION + 3] = p[2]
-                h[k, K.SCENE.HASSTATION] = 1
+        h[has_station, K.SCENE.STATION : K.SCENE.STATION + 3] = stations[has_station]
+        h[has_station, K.SCENE.HASSTATION] = 1
         h[:, K.SCENE.FOAMORIG : K.SCENE.FOAMORIG + 2] = origins
         h[:, K.SCENE.STERNX] = self.stern_x
         worlds = amb_idx[bidx]
@@ -550,16 +635,14 @@ class Renderer:
         h[:, K.SCENE.FOAMSCALE] = scales
         key = None if any(t is None for t in used) else tuple(used)
         wake_maps, wake_meta = self._wake_view(water, state, key)
-        thr_on = poses[:, :, 8] > 0.02
-        for k in range(n):
-            thr_on[k, nvis[k] :] = False
+        thr_on = (poses[:, :, 8] > 0.02) & (np.arange(nbmax)[None, :] < nvis[:, None])
         rects = self._growth_rects(wake_meta, wake_maps, poses, nvis, origins, thr_on, fdts > 0.0)
         h[:, K.SCENE.FRECT : K.SCENE.FRECT + 4] = rects
         # the scene rows: header | poses | waypoints | path
         if np.all(nvis == nbmax) and np.all(nwp == nwp[0]) and np.all(npath == npath[0]):
             parts = [h, poses.reshape(n, -1), boxes.reshape(n, -1)]
             if npath[0]:
-                parts.append(np.stack([p[1] for p in parsed]).reshape(n, -1))
+                parts.append(np.stack(list(paths)).reshape(n, -1))
             scene = np.concatenate(parts, axis=1).astype(self._real_np)
         else:
             wp_at = np.concatenate([[0], np.cumsum(nwp)])
@@ -569,7 +652,7 @@ class Renderer:
                         h[k],
                         poses[k, : nvis[k]].ravel(),
                         boxes[wp_at[k] : wp_at[k + 1]].ravel(),
-                        parsed[k][1].ravel(),
+                        np.asarray(paths[k]).ravel(),
                     ]
                 )
                 for k in range(n)

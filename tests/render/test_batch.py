@@ -204,3 +204,86 @@ def test_observation_frames_sample_a_coarser_wake_map():
     assert capped._view_maps[0].shape[1:3] == (64, 64)
     with pytest.raises(ValueError, match="wake_view_resolution"):
         RenderConfig(wake_view_resolution=3)
+
+
+def _per_frame(markers):
+    from boat_gym.render.renderer import _parse_markers
+
+    parsed = [_parse_markers(m) for m in markers]
+    wps = np.concatenate([p[0] for p in parsed]) if parsed else np.zeros((0, 4))
+    return (
+        wps,
+        [len(p[0]) for p in parsed],
+        [p[1] for p in parsed],
+        [p[2] for p in parsed],
+    )
+
+
+@pytest.mark.parametrize(
+    "markers",
+    [
+        # uniform: the batch is parsed in numpy
+        [{"waypoints": np.arange(9.0).reshape(3, 3) + k, "active_waypoint": k} for k in range(5)],
+        [{"waypoints": np.arange(6.0).reshape(3, 2), "active_waypoint": -1} for _ in range(3)],
+        [{"path": np.arange(8.0).reshape(4, 2) * k} for k in range(3)],
+        [{"station": (k, 2.0 * k, 5.0)} for k in range(4)],
+        [{"waypoints": np.zeros((2, 3))} for _ in range(2)],
+        # not uniform: one frame at a time
+        [{"waypoints": np.zeros((2, 3)), "active_waypoint": 1}, None, {"station": (1, 2, 3)}],
+        [{"path": np.zeros((3, 2))}, {"path": np.ones((5, 2))}],
+        [{"waypoints": np.ones((3, 3)), "active_waypoint": None}, {"waypoints": np.ones((3, 3))}],
+        [{}, {}],
+    ],
+)
+def test_marker_batch_parses_as_one_frame_at_a_time(markers):
+    """The batch parse (numpy over frames with the same keys and shapes)
+    gives every frame what ``_parse_markers`` gives it alone."""
+    from boat_gym.render.renderer import _parse_marker_batch
+
+    wps, nwp, paths, npath, stations, has = _parse_marker_batch(markers)
+    ref_wps, ref_nwp, ref_paths, ref_st = _per_frame(markers)
+    np.testing.assert_array_equal(wps, ref_wps)
+    np.testing.assert_array_equal(nwp, ref_nwp)
+    np.testing.assert_array_equal(npath, [len(p) for p in ref_paths])
+    for p, q in zip(paths, ref_paths, strict=True):
+        np.testing.assert_array_equal(np.asarray(p).reshape(-1, 2), q.reshape(-1, 2))
+    np.testing.assert_array_equal(has, [s is not None for s in ref_st])
+    for k, s in enumerate(ref_st):
+        if s is not None:
+            np.testing.assert_array_equal(stations[k], s)
+
+
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        ({"waypoints": np.full((2, 3), np.nan)}, "finite"),
+        ({"waypoints": np.zeros((2, 4))}, "shape"),
+        ({"station": (1.0, 2.0)}, "station"),
+        ({"path": np.zeros((3, 1))}, "shape"),
+        ({"buoys": np.zeros((2, 3))}, "unknown marker keys"),
+    ],
+)
+def test_marker_batch_raises_what_one_frame_raises(bad, match):
+    from boat_gym.render.renderer import _parse_marker_batch
+
+    with pytest.raises(ValueError, match=match):
+        _parse_marker_batch([bad, bad])
+
+
+@pytest.mark.parametrize("wind, coverage", [(12.0, 1.0), (12.0, 1e-6), (0.0, 1.0)])
+def test_whitecap_ramps_are_the_ramp_of_each_world(wind, coverage):
+    """The batched ramps (numpy over the frames' worlds) are each world's
+    ``whitecap_ramp``, worlds repeated or not, whitecaps on or off."""
+    from boat_gym.render.foam import FoamStore
+    from boat_gym.water.ocean import Ocean
+
+    sea = Ocean(32, patch_size=60.0, wind_speed=wind, num_worlds=3, seed=4)
+    worlds = [2, 0, 2, 1, 0]
+    store = FoamStore()
+    ramps = store.whitecap_ramps(sea, worlds, coverage)
+    ref = np.array([FoamStore().whitecap_ramp(sea, w, coverage) for w in worlds])
+    np.testing.assert_array_equal(ramps, ref)
+    if wind > 0.0 and coverage == 1.0:
+        assert np.all(ramps[:, 0] > ramps[:, 1]) and np.all(ramps > -10.0)
+    else:
+        np.testing.assert_array_equal(ramps, np.tile([-1e6, -2e6], (5, 1)))
