@@ -304,11 +304,12 @@ def build_maps(
                     k = bu * ng + bv
                     bins[b, k + 1, 0] += 1
                 bins[b, s, 1] = k
-            # pass 2: bin starts (bins[b, k, 0] = first entry of bin k)
+            # pass 2: bin starts (bins[b, k, 0] = first entry of bin k; column
+            # 2 the scatter's cursor, from the same start)
             for k in range(nbins):
-                bins[b, k + 1, 0] += bins[b, k, 0]
-            for k in range(nbins):
-                bins[b, k, 2] = bins[b, k, 0]
+                start = bins[b, k, 0]
+                bins[b, k, 2] = start
+                bins[b, k + 1, 0] += start
             # pass 3: scatter (rx, ry, a) in slot order
             for s in range(n):
                 k = bins[b, s, 1]
