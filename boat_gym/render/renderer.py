@@ -122,7 +122,7 @@ def _parse_uniform(markers: list):
     otherwise (the caller then parses them one by one, which also raises
     the errors)."""
     n = len(markers)
-    first = markers[0]
+    first = markers[0] if n else None
     if not first or not isinstance(first, dict):
         return None
     keys = set(first)

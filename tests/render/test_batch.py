@@ -233,6 +233,7 @@ def _per_frame(markers):
         [{"path": np.zeros((3, 2))}, {"path": np.ones((5, 2))}],
         [{"waypoints": np.ones((3, 3)), "active_waypoint": None}, {"waypoints": np.ones((3, 3))}],
         [{}, {}],
+        [],
     ],
 )
 def test_marker_batch_parses_as_one_frame_at_a_time(markers):
