@@ -385,9 +385,8 @@ class Wake:
         if v is None:
             cell = None if m == cfg.map_resolution else cfg.map_size / m
             # from now on every step compacts the particles within this view's
-            # reach too (wake_map.build_maps's ``need`` for M = m), so that
-            # the view reuses the step's list
-            reach = (0.5 * m + 2.0) * (cfg.map_size / m) + cfg.radius
+            # reach too, so that the view reuses the step's list
+            reach = wm.map_reach(m, cfg.map_size / m, cfg.radius)
             if reach > self._par_np[wg.PAR.REACH]:
                 self._par_np[wg.PAR.REACH] = reach
                 self._upload_pars()

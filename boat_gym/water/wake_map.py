@@ -60,6 +60,7 @@ __all__ = [
     "bin_rows",
     "build_lut",
     "build_maps",
+    "map_reach",
     "map_kernel",
     "step_map_kernel",
 ]
@@ -88,6 +89,16 @@ def bin_rows(m: int, halo: int, split: int) -> int:
     the bins (``split`` per texel side over m + 2 (halo + 1) texels) + 1."""
     ng = split * (m + 2 * (halo + 1))
     return ng * ng + 1
+
+
+@ti.pyfunc
+def map_reach(m, cell, r):
+    """Per axis, m: how far from a boat's position the particles that can add
+    to its M = ``m`` map of ``cell`` m texels lie, with filter radius ``r`` m
+    (the map's anchor lies within a cell of the position). Taichi and Python
+    scope: ``build_maps`` compacts each world's particles within it, and
+    ``Wake.view`` asks the step for a view's reach with it."""
+    return (0.5 * m + 2.0) * cell + r
 
 
 def build_lut(radius: float, cell: float, halo: int) -> np.ndarray:
@@ -223,7 +234,7 @@ def build_maps(
     # of it), and at least ``PAR.REACH`` (the reach of the renderer's views,
     # which then reuse the list the step made; the others add nothing to any
     # of its texels)
-    need = (0.5 * m + 2.0) * cell + r
+    need = map_reach(m, cell, r)
     reach = ti.max(need, par[wg.PAR.REACH]) + 2e-3
     ti.loop_config(serialize=serial)
     for w, rep in ti.ndrange(P.shape[0], spread(P.shape[0], serial)):
