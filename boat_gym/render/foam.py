@@ -179,29 +179,25 @@ class FoamStore:
         return foam, tags, int(slots[0]), float(dts[0]), origins[0]
 
     def whitecap_ramps(self, ambient, worlds, coverage: float = 1.0) -> np.ndarray:
-        """:meth:`whitecap_ramp` of ambient ``worlds`` (N,): ``(N, 2)`` (numpy
-        over the worlds: the same values)."""
+        """:meth:`whitecap_ramp` of each of the ambient ``worlds`` (N,):
+        ``(N, 2)``, numpy over the worlds."""
         worlds = np.asarray(worlds, dtype=np.int64).reshape(-1)
-        out = np.tile([-1e6, -2e6], (len(worlds), 1))
+        off = np.array([-1e6, -2e6])
         wind = getattr(ambient, "wind_speed", None)
         if wind is None or float(getattr(ambient, "patch_size", 0.0)) <= 0.0:
-            return out
+            return np.tile(off, (len(worlds), 1))
         u = np.asarray(wind, dtype=np.float64).reshape(-1)
         uw, inv = np.unique(worlds, return_inverse=True)
         frac = np.array([coverage * monahan_whitecap_fraction(u[w]) for w in uw.tolist()])
         on = frac >= 1e-4
-        if not on.any():
-            return out
-        from scipy.special import ndtri
+        ramp = np.tile(off, (len(uw), 1))  # one row per distinct world
+        if on.any():
+            from scipy.special import ndtri
 
-        sd = np.array([self._sd(ambient, w, float(u[w])) for w in uw[on].tolist()])
-        start = np.full(len(uw), -1e6)
-        end = np.full(len(uw), -2e6)
-        start[on] = 1.0 + sd * ndtri(np.minimum(frac[on], 0.5))
-        end[on] = start[on] - 0.5 * sd
-        out[:, 0] = start[inv]
-        out[:, 1] = end[inv]
-        return out
+            sd = np.array([self._sd(ambient, w, float(u[w])) for w in uw[on].tolist()])
+            ramp[on, 0] = 1.0 + sd * ndtri(np.minimum(frac[on], 0.5))
+            ramp[on, 1] = ramp[on, 0] - 0.5 * sd
+        return ramp[inv]
 
     def _sd(self, ambient, world: int, u: float) -> float:
         """The standard deviation of ambient ``world``'s map Jacobian (cached
@@ -224,18 +220,7 @@ class FoamStore:
         """Jacobians (no foam, full foam) of the whitecap ramp of one ambient
         world: the quantile of the Monahan fraction (times ``coverage``) in
         a normal fit of the map's Jacobian (mean 1, the map's standard
-        deviation; cached per sea). No whitecaps below a fraction of 1e-4,
-        for a sea without ``wind_speed`` or a calm one."""
-        off = (-1e6, -2e6)
-        wind = getattr(ambient, "wind_speed", None)
-        if wind is None or float(getattr(ambient, "patch_size", 0.0)) <= 0.0:
-            return off
-        u = float(np.asarray(wind, dtype=np.float64).reshape(-1)[world])
-        frac = coverage * monahan_whitecap_fraction(u)
-        if frac < 1e-4:
-            return off
-        sd = self._sd(ambient, world, u)
-        from scipy.special import ndtri
-
-        start = 1.0 + sd * float(ndtri(min(frac, 0.5)))
-        return start, start - 0.5 * sd
+        deviation; cached per sea). No whitecaps (-1e6, -2e6) below a
+        fraction of 1e-4, for a sea without ``wind_speed`` or a calm one."""
+        start, end = self.whitecap_ramps(ambient, [world], coverage)[0]
+        return float(start), float(end)

@@ -147,14 +147,9 @@ def _parse_uniform(markers: list):
                 w = np.concatenate([w, np.zeros((n, kw, 1))], axis=2)
             status = np.zeros((n, kw))
             if "active_waypoint" in keys:
-                act = [mk["active_waypoint"] for mk in markers]
-                if any(a is None for a in act):
-                    return None
-                a = np.asarray(act)
-                if a.ndim != 1 or not np.issubdtype(a.dtype, np.number):
-                    return None
-                a = a.astype(np.int64) if np.issubdtype(a.dtype, np.integer) else None
-                if a is None:
+                # ints only (None, bools or floats: one frame at a time)
+                a = np.asarray([mk["active_waypoint"] for mk in markers])
+                if a.ndim != 1 or not np.issubdtype(a.dtype, np.integer):
                     return None
                 idx = np.arange(kw)[None, :]
                 on = (a >= 0)[:, None]
@@ -642,7 +637,7 @@ class Renderer:
         if np.all(nvis == nbmax) and np.all(nwp == nwp[0]) and np.all(npath == npath[0]):
             parts = [h, poses.reshape(n, -1), boxes.reshape(n, -1)]
             if npath[0]:
-                parts.append(np.stack(list(paths)).reshape(n, -1))
+                parts.append(np.asarray(paths).reshape(n, -1))
             scene = np.concatenate(parts, axis=1).astype(self._real_np)
         else:
             wp_at = np.concatenate([[0], np.cumsum(nwp)])

@@ -274,8 +274,11 @@ def test_marker_batch_raises_what_one_frame_raises(bad, match):
 @pytest.mark.parametrize("wind, coverage", [(12.0, 1.0), (12.0, 1e-6), (0.0, 1.0)])
 def test_whitecap_ramps_are_the_ramp_of_each_world(wind, coverage):
     """The batched ramps (numpy over the frames' worlds) are each world's
-    ``whitecap_ramp``, worlds repeated or not, whitecaps on or off."""
-    from boat_gym.render.foam import FoamStore
+    ``whitecap_ramp``, worlds repeated or not, whitecaps on or off, and the
+    Monahan quantile of each world's Jacobian."""
+    from scipy.special import ndtri
+
+    from boat_gym.render.foam import FoamStore, monahan_whitecap_fraction
     from boat_gym.water.ocean import Ocean
 
     sea = Ocean(32, patch_size=60.0, wind_speed=wind, num_worlds=3, seed=4)
@@ -286,5 +289,20 @@ def test_whitecap_ramps_are_the_ramp_of_each_world(wind, coverage):
     np.testing.assert_array_equal(ramps, ref)
     if wind > 0.0 and coverage == 1.0:
         assert np.all(ramps[:, 0] > ramps[:, 1]) and np.all(ramps > -10.0)
+        # the ramp's start: the Monahan fraction's quantile of a normal fit
+        # (mean 1) of the map's Jacobian, from the map's differences here
+        m = sea.maps.to_numpy() if hasattr(sea.maps, "to_numpy") else np.asarray(sea.maps)
+        cell = 60.0 / m.shape[1]
+        for k, w in enumerate(worlds):
+            mw = m[w]
+
+            def d(c, axis, mw=mw):
+                return (np.roll(mw[..., c], -1, axis) - np.roll(mw[..., c], 1, axis)) / (2 * cell)
+
+            sd = np.std((1 + d(2, 0)) * (1 + d(3, 1)) - d(2, 1) * d(3, 0))
+            frac = min(monahan_whitecap_fraction(wind), 0.5)
+            np.testing.assert_allclose(
+                ramps[k], [1 + sd * ndtri(frac), 1 + sd * ndtri(frac) - 0.5 * sd], rtol=1e-12
+            )
     else:
         np.testing.assert_array_equal(ramps, np.tile([-1e6, -2e6], (5, 1)))
