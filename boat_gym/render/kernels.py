@@ -30,7 +30,11 @@ frames x items), four passes.
    tinted), hulls (lit per pixel, wet band and waterline against the water
    beside them), markers, sky and fog, tone-mapped into the uint8 image, and
    reset the depth buffers. Pixels the grid leaves uncovered below the
-   horizon are shaded as the plane z = 0.
+   horizon are shaded as the plane z = 0. The water's colour (reflection,
+   tint, glitter, foam) of an odd pixel of a run whose left and right
+   neighbours are also water in front of nothing is the mean of theirs (it
+   varies over the grid's cells, several pixels wide); its overlays, fog and
+   tone map are its own.
 
 ``fast`` (``RenderConfig.shading == "fast"``, the pixel-observation mode;
 a compile-time switch): bilinear map samples, the water lit at the grid's
@@ -190,6 +194,64 @@ def wake_foam_cells(
         out[b, 1] = i1
         out[b, 2] = j0
         out[b, 3] = j1
+
+
+@ti.func
+def _overlays(
+    hdr: ti.template(),
+    scene: ti.template(),
+    sb: ti.i32,
+    col: vec3,
+    hx: float,
+    hy: float,
+    foot: float,
+    has_station: ti.i32,
+    npath: ti.i32,
+    path0: ti.i32,
+) -> vec3:
+    """The task's overlays on the water at world (hx, hy), ``foot`` m a pixel
+    there: the station's ring and the path's segments, drawn at least a pixel
+    wide."""
+    hw = ti.max(hdr[0, SCENE.LINEW], foot)
+    if has_station == 1:
+        dc = ti.sqrt((hx - hdr[0, SCENE.STATION]) ** 2 + (hy - hdr[0, SCENE.STATION + 1]) ** 2)
+        if ti.abs(dc - hdr[0, SCENE.STATION + 2]) < hw:
+            col = col * 0.3 + _v3(hdr, 0, SCENE.STATIONCOL) * 0.7
+    for s in range(npath - 1):
+        ax = scene[sb, path0 + 2 * s]
+        ay = scene[sb, path0 + 2 * s + 1]
+        bx = scene[sb, path0 + 2 * s + 2]
+        by = scene[sb, path0 + 2 * s + 3]
+        if (
+            hx > ti.min(ax, bx) - hw
+            and hx < ti.max(ax, bx) + hw
+            and hy > ti.min(ay, by) - hw
+            and hy < ti.max(ay, by) + hw
+        ):
+            if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
+                col = col * 0.3 + _v3(hdr, 0, SCENE.PATHCOL) * 0.7
+                break
+    return col
+
+
+@ti.func
+def _compose(
+    img: ti.template(),
+    hdr: ti.template(),
+    sb: ti.i32,
+    j: ti.i32,
+    i: ti.i32,
+    col: vec3,
+    t_fog: float,
+):
+    """Pixel (i, j) of frame ``sb``: ``col`` fogged over ``t_fog`` m (0: none),
+    tone-mapped, stored as uint8."""
+    if t_fog > 0.0:
+        fog = 1.0 - ti.exp(-hdr[0, SCENE.FOG] * t_fog)
+        col = col * (1.0 - fog) + _v3(hdr, 0, SCENE.HORIZON) * fog
+    col = _tonemap(hdr, 0, col)
+    for c in ti.static(range(3)):
+        img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)
 
 
 @ti.kernel
@@ -581,6 +643,15 @@ def render_kernel(
         for k0 in ti.static(range(0, HEADER, HEADER_COPY)):
             for k in ti.static(range(k0, min(k0 + HEADER_COPY, HEADER))):
                 hdr[0, k] = scene[sb, k]
+        # full shading: a plain water pixel (water in front of nothing) of odd
+        # index between two plain water pixels takes the mean of their water
+        # colours (see the deferral below); ``pend`` marks the pixel waiting
+        # for its right neighbour, at distance ``pend_tw`` along ``pend_d``
+        prev_plain = 0
+        pcol = vec3(0.0)
+        pend = 0
+        pend_tw = 0.0
+        pend_d = vec3(0.0)
         for ir in range(PIXEL_RUN):
             i = iq * PIXEL_RUN + ir
             if i >= ww:
@@ -627,6 +698,32 @@ def render_kernel(
             cap = 0.0
             key = zbuf[sb, 1, j, i]
             zbuf[sb, 1, j, i] = ti.i64(ZCLEAR)
+            plain = 0
+            if key != ti.i64(ZCLEAR) and t_obj >= INF:
+                plain = 1
+            if ti.static(not fast):
+                # the deferral: the water's colour (sky reflection, Fresnel,
+                # glitter, foam) varies over the grid's cells, several pixels
+                # wide, so an odd pixel between two plain water pixels takes
+                # their mean (halves the colour work where the water fills the
+                # screen); its overlays, fog and tone map stay its own. The
+                # right neighbour's depth keys are read ahead (it is plain: it
+                # is shaded next, in this run, and resolves this pixel)
+                if (
+                    plain == 1
+                    and prev_plain == 1
+                    and (ir & 1) == 1
+                    and ir + 1 < PIXEL_RUN
+                    and i + 1 < ww
+                ):
+                    if zbuf[sb, 0, j, i + 1] == ti.i64(ZCLEAR) and zbuf[sb, 1, j, i + 1] != ti.i64(
+                        ZCLEAR
+                    ):
+                        pend = 1
+                        pend_tw = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
+                        pend_d = d
+                        prev_plain = 0
+                        continue
             if key != ti.i64(ZCLEAR):
                 tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
                 t_w = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
@@ -724,28 +821,28 @@ def render_kernel(
                         # foam is lit by the sky as well as the sun
                         lam = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
                         col = col * (1.0 - cover) + _v3(hdr, 0, SCENE.FOAMCOL) * lam * cover
-                # task overlays on the water
-                hw = ti.max(hdr[0, SCENE.LINEW], t_w * pixang)
-                if has_station == 1:
-                    dc = ti.sqrt(
-                        (hx - hdr[0, SCENE.STATION]) ** 2 + (hy - hdr[0, SCENE.STATION + 1]) ** 2
-                    )
-                    if ti.abs(dc - hdr[0, SCENE.STATION + 2]) < hw:
-                        col = col * 0.3 + _v3(hdr, 0, SCENE.STATIONCOL) * 0.7
-                for s in range(npath - 1):
-                    ax = scene[sb, path0 + 2 * s]
-                    ay = scene[sb, path0 + 2 * s + 1]
-                    bx = scene[sb, path0 + 2 * s + 2]
-                    by = scene[sb, path0 + 2 * s + 3]
-                    if (
-                        hx > ti.min(ax, bx) - hw
-                        and hx < ti.max(ax, bx) + hw
-                        and hy > ti.min(ay, by) - hw
-                        and hy < ti.max(ay, by) + hw
-                    ):
-                        if _seg_dist(hx, hy, ax, ay, bx, by) < hw:
-                            col = col * 0.3 + _v3(hdr, 0, SCENE.PATHCOL) * 0.7
-                            break
+                if ti.static(not fast):
+                    if pend == 1:
+                        # the deferred pixel on the left: its water colour the
+                        # mean of its neighbours', then its own overlays and fog
+                        pc = _overlays(
+                            hdr,
+                            scene,
+                            sb,
+                            (pcol + col) * 0.5,
+                            eye.x + pend_tw * pend_d.x,
+                            eye.y + pend_tw * pend_d.y,
+                            pend_tw * pixang,
+                            has_station,
+                            npath,
+                            path0,
+                        )
+                        _compose(img, hdr, sb, j, i - 1, pc, pend_tw)
+                        pend = 0
+                    pcol = col
+                col = _overlays(
+                    hdr, scene, sb, col, hx, hy, t_w * pixang, has_station, npath, path0
+                )
             elif t_obj < INF:
                 col = obj
             elif d.z < 0.0:
@@ -754,9 +851,5 @@ def render_kernel(
             else:
                 col = _sky(hdr, 0, d, 1)
                 t_fog = 0.0
-            if t_fog > 0.0:
-                fog = 1.0 - ti.exp(-hdr[0, SCENE.FOG] * t_fog)
-                col = col * (1.0 - fog) + _v3(hdr, 0, SCENE.HORIZON) * fog
-            col = _tonemap(hdr, 0, col)
-            for c in ti.static(range(3)):
-                img[sb, j, i, c] = ti.cast(ti.min(ti.max(col[c], 0.0), 1.0) * 255.0 + 0.5, ti.u8)
+            prev_plain = plain
+            _compose(img, hdr, sb, j, i, col, t_fog)

@@ -260,6 +260,25 @@ def golden_scene():
     return Water(1, ambient=sea, wake=wake), state, Camera(yaw=0.5, pitch=0.3), markers
 
 
+def test_overlays_are_drawn_on_every_pixel_of_the_line():
+    """The full shading takes an odd water pixel's colour from its two
+    neighbours; the path and station overlays are still each pixel's own: the
+    pixels they change form runs with no one-pixel holes."""
+    water, state, _, markers = golden_scene()
+    lines = {"path": markers["path"], "station": markers["station"]}
+    r = Renderer(320, 240)
+    cam = Camera(mode="top")
+    with_lines = r.render(water, state, cam, markers=lines).astype(int)
+    without = r.render(water, state, cam).astype(int)
+    changed = np.abs(with_lines - without).max(axis=-1) > 20
+    assert changed.sum() > 1000
+    holes = changed[:, :-2] & ~changed[:, 1:-1] & changed[:, 2:]
+    assert holes.sum() == 0
+    # odd and even columns alike
+    odd, even = changed[:, 1::2].sum(), changed[:, 0::2].sum()
+    assert 0.9 < odd / even < 1.1
+
+
 def _golden_frame(name):
     if name == "chase":
         water, state, cam, markers = golden_scene()
