@@ -321,10 +321,16 @@ class Wake:
             buf["serial"],
         )
 
+    def _forget_compaction(self) -> None:
+        """Mark every world's compacted particle list (``_X``) stale: the next
+        map build compacts it again (a rebuild, a reset, a clock set, particles
+        added, the wake switched on or off)."""
+        self._xinfo.fill(math.nan)
+
     def rebuild_maps(self, state) -> None:
         """Rebuild every boat's map around ``state`` at the current world times
         (its particle list too)."""
-        self._xinfo.fill(math.nan)
+        self._forget_compaction()
         self._build(state, self._buffers, self.maps, self.meta)
 
     def _build(self, state, buf, maps, meta) -> None:
@@ -432,7 +438,7 @@ class Wake:
                 raise ValueError(f"worlds must be in [0, {self.num_worlds - 1}], got {worlds!r}")
             mask[idx] = 1
         self._mask.from_numpy(mask)
-        self._xinfo.fill(math.nan)
+        self._forget_compaction()
         wp.reset_kernel(
             self._P, self._tev, self._wint, self._wtime, self._mask, self._bint, self.maps,
             self.meta,
@@ -442,7 +448,7 @@ class Wake:
     def set_active(self, active: bool) -> None:
         """Switch the wake on or off (off: zero maps and the maps' ``ACTIVE`` flag)."""
         self._active = bool(active)
-        self._xinfo.fill(math.nan)
+        self._forget_compaction()
         self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
         self._upload_pars()
         if not active:
@@ -519,7 +525,7 @@ class Wake:
         src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
-        self._xinfo.fill(math.nan)
+        self._forget_compaction()
         wp.load_kernel(
             self._P,
             self._tev,
@@ -535,6 +541,6 @@ class Wake:
     def set_time(self, t) -> None:
         """Set the world times (s, float or ``(W,)``) without stepping."""
         t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,)).copy()
-        self._xinfo.fill(math.nan)
+        self._forget_compaction()
         self._wtime.from_numpy(t)
         self._t_host = t
