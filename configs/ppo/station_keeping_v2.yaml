@@ -6,6 +6,10 @@
 # and vecnormalize.pkl) resumed on this id for 3.5e6 steps with a constant learning rate (--resume
 # applies the config's learning rate, epochs, ...):
 #   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:12500000 learning_rate:1e-4 --output runs/sk2
+# then resumed at a constant learning rate of 5e-5: 1.5e6 steps to its 14.0e6-step checkpoint (that run
+# was stopped there), and 2e6 more from that checkpoint (the shipped model, 16e6 steps in all):
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume runs/sk2/model.zip --hyperparams n_timesteps:20000000 learning_rate:5e-5 --output runs/sk2c --save-freq 500000
+#   python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume runs/sk2c/checkpoints/ppo_14002560_steps.zip --hyperparams n_timesteps:16000000 learning_rate:5e-5 --output runs/sk2d --save-freq 500000
 boat_gym/StationKeeping-v2:
   n_envs: 32
   n_timesteps: !!float 13.5e6
