@@ -110,8 +110,9 @@ def evaluate(
             a :class:`boat_gym.baselines.Baseline` (used when ``policy`` is
             ``"model"``).
         seed: episode ``k`` is reset with ``seed + k``.
-        n_envs: boats stepped together (for speed only: episode k is the
-            same episode whatever the batch).
+        n_envs: boats stepped together (for speed: episode k has the same
+            seed whatever the batch; its float results agree to rounding, which
+            grows over a long closed-loop episode and can tip a borderline one).
         env_id, env_kwargs: default to the model's ``config.yaml`` (for a
             baseline: its first task, the env defaults); ``env_kwargs``
             given here replace the config's entirely.
@@ -439,7 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--n-envs",
         type=int,
         default=16,
-        help="boats stepped together (for speed only: episode k is the same whatever the batch)",
+        help="boats stepped together (for speed: episode k has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
     )
     ap.add_argument(
         "--env",

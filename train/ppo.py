@@ -215,8 +215,9 @@ def train(
             episodes; 0 skips the evaluation and the trajectory plot).
         eval_seed: episode k of the evaluation is reset with ``eval_seed + k``
             (default :data:`train.evaluate.EVAL_SEED`).
-        eval_n_envs: boats evaluated together (for speed only: episode k is
-            the same episode whatever the batch).
+        eval_n_envs: boats evaluated together (for speed: episode k has the same
+            seed whatever the batch; its float results agree to rounding, which
+            grows over a long closed-loop episode and can tip a borderline one).
         baseline: evaluate the task's baseline over the same seeds too.
         plots: draw ``learning_curve.png`` and ``trajectories.png``.
     """
@@ -448,7 +449,7 @@ def main(argv: list[str] | None = None) -> Path:
         "--eval-n-envs",
         type=int,
         default=32,
-        help="boats evaluated together (for speed only: episode k is the same whatever the batch)",
+        help="boats evaluated together (for speed: episode k has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
     )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"

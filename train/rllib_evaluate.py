@@ -163,7 +163,7 @@ def main(argv: list[str] | None = None) -> dict:
         "--n-envs",
         type=int,
         default=32,
-        help="boats stepped together (for speed only: episode k of a single-boat task is the same whatever the batch)",
+        help="boats stepped together (for speed: episode k of a single-boat task has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
     )
     ap.add_argument("--output", default=None, help="write the JSON report to this path")
     ap.add_argument("--video", default=None, help="also write a video of one episode (mp4 / gif)")
