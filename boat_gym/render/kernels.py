@@ -722,7 +722,6 @@ def render_kernel(
                         pend = 1
                         pend_tw = ti.bit_cast(ti.cast(key >> 32, ti.i32), ti.f32) / cosf
                         pend_d = d
-                        prev_plain = 0
                         continue
             if key != ti.i64(ZCLEAR):
                 tid = ti.cast(key & ti.i64(0xFFFFFFFF), ti.i32)
