@@ -194,10 +194,11 @@ class RenderConfig(_Validated):
         "full",
         "",
         "full: the water shaded per pixel (the look of rgb_array frames; an odd pixel between "
-        "two plain water pixels takes the mean of their water colours); fast: the pixel-"
-        "observation mode, less work per pixel: the water lit at the grid's vertices and "
-        "interpolated, bilinear map samples, whitecaps from the grid's own Jacobian, foam "
-        "without its texture and sampled at the grid's vertices (the same sea, wake, foam, "
+        "two plain water pixels takes the mean of their water colours; the foam's and the "
+        "whitecaps' strength at the grid's vertices, interpolated, their texture per pixel); "
+        "fast: the pixel-observation mode, less work per pixel: the water lit at the grid's "
+        "vertices and interpolated, bilinear map samples, whitecaps from the grid's own "
+        "Jacobian, foam without its texture (the same sea, wake, foam, "
         "hulls and markers, with less detail)",
         choices=("full", "fast"),
     )

@@ -15,7 +15,12 @@ frames x items), four passes.
    the displaced point ``(q + D(q), h(q))`` is projected back, and normals
    come from the grid neighbours' displaced points (so the normal filter
    follows the pixel footprint; the wake's relief exaggerated); the
-   whitecap cover from the Jacobian of the ambient displacement;
+   whitecap cover from the Jacobian of the ambient displacement (over one
+   texel from the surface sample's own Catmull-Rom taps where the pixel
+   footprint is within a texel, else differenced over the footprint) and
+   the foam window's strength at the displaced point, both interpolated by
+   the pixels; a ray that ends ``far`` m out (the sky's rows, the horizon's
+   ring) is not sampled;
 3. rasterise the water grid and every visible boat's hull triangles into two
    depth buffers (per-triangle bounding box over pixel centres,
    ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
@@ -76,6 +81,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     _sky,
     _sun_specular,
     _surf,
+    _surf_jac,
     _tonemap,
     _v3,
     _wake,
@@ -135,6 +141,24 @@ def _ray(fwd, right, up, tanx, tany, px, py, ww, hh):
     sy = (1.0 - py / hh * 2.0) * tany
     v = fwd + sx * right + sy * up
     return v * ti.rsqrt(v.dot(v))
+
+
+@ti.func
+def _grid_point(eye, d, far):
+    """(x, y, t) of the undisplaced point of the grid ray ``d`` from ``eye``:
+    where it meets z = 0, at most ``far`` m along it (a ray that misses the
+    plane ends on the ring ``far`` m away)."""
+    ez = ti.max(eye.z, 1e-3)
+    t = far
+    if d.z < -1e-9:
+        t = ti.min(-ez / d.z, far)
+    hx = ti.sqrt(d.x * d.x + d.y * d.y) + 1e-12
+    qx = eye.x + d.x * t
+    qy = eye.y + d.y * t
+    if t >= far:
+        qx = eye.x + d.x / hx * far
+        qy = eye.y + d.y / hx * far
+    return vec3(qx, qy, t)
 
 
 @ti.kernel
@@ -400,17 +424,30 @@ def render_kernel(
     for sb, gj, gi in ti.ndrange(nbat, gh, gw):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         d = _ray(fwd, right, up, tanx, tany, gi * gstep - margin, gj * gstep - margin, ww, hh)
-        ez = ti.max(eye.z, 1e-3)
-        t = far
-        if d.z < -1e-9:
-            t = ti.min(-ez / d.z, far)
-        hx = ti.sqrt(d.x * d.x + d.y * d.y) + 1e-12
-        qx = eye.x + d.x * t
-        qy = eye.y + d.y * t
-        if t >= far:
-            qx = eye.x + d.x / hx * far
-            qy = eye.y + d.y / hx * far
-        srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast)
+        q = _grid_point(eye, d, far)
+        qx = q[0]
+        qy = q[1]
+        t = q[2]
+        # a ray that ends at ``far`` (the sky's rows, the far ring at the
+        # horizon) is not sampled: its point's waves would move it by a small
+        # fraction of a pixel there
+        srf = vec4(0.0)
+        # the whitecaps' Jacobian, differenced over the pixel footprint but at
+        # least a texel (1: none)
+        jac = 1.0
+        fstep = t * pixang * gstep
+        if t < far:
+            if ti.static(not fast):
+                if calm == 0 and fstep * scale <= 1.0:
+                    # a footprint within a texel: the Jacobian over one texel
+                    # from the surface sample's own texels
+                    srf, jac = _surf_jac(amb, w, n, scale, wake, wmeta, scene, sb, nb, qx, qy)
+                else:
+                    srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast)
+                    if calm == 0:
+                        jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, fstep))
+            else:
+                srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast)
         if ti.static(fast):
             vbuf[sb, gj, gi, 12] = srf[1]
             vbuf[sb, gj, gi, 13] = srf[2]
@@ -424,16 +461,22 @@ def render_kernel(
         vbuf[sb, gj, gi, 6] = srf[3]
         vbuf[sb, gj, gi, 7] = srf[0] - srf[3]
         cap = 0.0
-        if calm == 0 and ti.static(not fast):
-            jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, t * pixang * gstep))
-            cap = ti.min(
-                ti.max(
-                    (scene[sb, SCENE.WCAP] - jac)
-                    / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
-                    0.0,
-                ),
-                1.0,
-            )
+        if ti.static(not fast):
+            if t < far:
+                if calm == 0:
+                    cap = ti.min(
+                        ti.max(
+                            (scene[sb, SCENE.WCAP] - jac)
+                            / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
+                            0.0,
+                        ),
+                        1.0,
+                    )
+                # the foam's strength at the displaced point, sampled here and
+                # interpolated by the pixels (its texture and cover stay per
+                # pixel): the grid spacing is a few pixels, finer than the
+                # foam's texels wherever the wake's foam is seen
+                cap = ti.max(_foam_sample(foam, ftag, scene, sb, pw.x, pw.y), cap)
         vbuf[sb, gj, gi, 11] = cap
         for c in ti.static(range(3)):
             vbuf[sb, gj, gi, 8 + c] = pw[c]
@@ -803,9 +846,8 @@ def render_kernel(
                 hx = eye.x + t_w * d.x
                 hy = eye.y + t_w * d.y
                 # foam: the accumulated wake / prop-wash foam and the whitecaps
-                fh = cap  # fast: the vertices' foam and whitecaps, interpolated
-                if ti.static(not fast):
-                    fh = ti.max(_foam_sample(foam, ftag, hdr, 0, hx, hy), cap)
+                # (the strength of both at the grid's vertices, interpolated)
+                fh = cap
                 if fh > 0.0:
                     if ti.static(fast):
                         # no texture: the cover of the texture's mean

@@ -163,6 +163,53 @@ def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> 
 
 
 @ti.func
+def _amb_cubic_jac(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float, inv: float):
+    """:func:`_amb_cubic` at (u, v) and, from the same 4 x 4 texels, the
+    Jacobian of :func:`_whitecap` differenced over one texel (its bilinear
+    samples at u +- 1 and v +- 1 lie in that stencil); ``inv`` = 0.5 / the
+    texel size (1/m). Returns (sample, Jacobian)."""
+    fu = ti.floor(u)
+    fv = ti.floor(v)
+    au = u - fu
+    av = v - fv
+    wu = _cr_weights(au)
+    wv = _cr_weights(av)
+    m = n - 1
+    i0 = ti.cast(fu, ti.i32) - 1
+    j0 = ti.cast(fv, ti.i32) - 1
+    r = vec4(0.0)
+    # the displacement's taps (Dx, Dy) of the stencil, for the differences
+    tx = ti.Matrix.zero(float, 4, 4)
+    ty = ti.Matrix.zero(float, 4, 4)
+    for b in ti.static(range(4)):
+        j = (j0 + b) & m
+        row = vec4(0.0)
+        for a in ti.static(range(4)):
+            i = (i0 + a) & m
+            t = vec4(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3], amb[w, i, j, 1])
+            tx[a, b] = t[1]
+            ty[a, b] = t[2]
+            row += wu[a] * t
+        r += wv[b] * row
+    # bilinear at (u + du, v + dv): columns 1 + du, 2 + du, rows 1 + dv, 2 + dv
+    xp = _bilerp4(tx, 2, 1, au, av) - _bilerp4(tx, 0, 1, au, av)
+    yp = _bilerp4(ty, 2, 1, au, av) - _bilerp4(ty, 0, 1, au, av)
+    xq = _bilerp4(tx, 1, 2, au, av) - _bilerp4(tx, 1, 0, au, av)
+    yq = _bilerp4(ty, 1, 2, au, av) - _bilerp4(ty, 1, 0, au, av)
+    jac = (1.0 + xp * inv) * (1.0 + yq * inv) - xq * inv * (yp * inv)
+    return r, jac
+
+
+@ti.func
+def _bilerp4(t: ti.template(), a: ti.template(), b: ti.template(), au: float, av: float) -> float:
+    """Bilinear sample of the 4 x 4 taps ``t`` between columns a, a + 1 and
+    rows b, b + 1 (static) at fractions (au, av)."""
+    return (t[a, b] * (1.0 - au) + t[a + 1, b] * au) * (1.0 - av) + (
+        t[a, b + 1] * (1.0 - au) + t[a + 1, b + 1] * au
+    ) * av
+
+
+@ti.func
 def _wake(
     wake: ti.template(),
     wmeta: ti.template(),
@@ -305,6 +352,32 @@ def _surf(
         wk = _wake(wake, wmeta, scene, sb, nb, x, y, fast)
         r += vec4(wk[0], wk[1], wk[2], wk[0])
     return r
+
+
+@ti.func
+def _surf_jac(
+    amb: ti.template(),
+    w: ti.i32,
+    n: ti.i32,
+    scale: float,
+    wake: ti.template(),
+    wmeta: ti.template(),
+    scene: ti.template(),
+    sb: ti.i32,
+    nb: ti.i32,
+    x: float,
+    y: float,
+):
+    """:func:`_surf` (full shading, an ambient sea) and the whitecap
+    Jacobian over one texel at (x, y) from the same texels (see
+    :func:`_amb_cubic_jac`). Returns (surface, Jacobian)."""
+    tau = scene[sb, SCENE.AMBTAU]
+    a, jac = _amb_cubic_jac(amb, w, n, x * scale, y * scale, 0.5 * scale)
+    r = vec4(a[0] + tau * a[3], a[1], a[2], 0.0)
+    if nb > 0:
+        wk = _wake(wake, wmeta, scene, sb, nb, x, y, False)
+        r += vec4(wk[0], wk[1], wk[2], wk[0])
+    return r, jac
 
 
 @ti.func
