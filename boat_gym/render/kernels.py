@@ -105,8 +105,12 @@ __all__ = [
     "ZCLEAR",
 ]
 
-#: pixels per iteration of the per-pixel pass (its frame constants are read once per run)
-PIXEL_RUN = 16
+#: pixels per iteration of the per-pixel pass (its frame constants are read
+#: once per run, and a run's odd pixels can take their neighbours' mean
+#: colour): half a 640 px row. Measured on a 2-core x64 CPU, the pass's time
+#: at 640 x 480: 16 px 5.7 ms, 64 px 5.1, 320 px 4.7, 640 px 9.4 (sic); also
+#: the fastest of these at 2560 x 1440 and for 96 x 96 batches
+PIXEL_RUN = 320
 #: the header's copy is unrolled in blocks of this many entries (Taichi warns
 #: of a longer static loop)
 HEADER_COPY = 32
