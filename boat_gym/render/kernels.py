@@ -12,20 +12,23 @@ frames x items), four passes.
    rays (every ``gstep`` px, with a margin around the screen, three margins
    below it) meets the plane z = 0 at undisplaced points q; the surface
    (ambient + wake, Catmull-Rom) is sampled at q with no inversion needed,
-   the displaced point ``(q + D(q), h(q))`` is projected back, and normals
-   come from the grid neighbours' displaced points (so the normal filter
-   follows the pixel footprint; the wake's relief exaggerated); the
+   the displaced point ``(q + D(q), h(q))`` is projected back (the normals
+   come from the grid neighbours' displaced points, in pass 3, so the normal
+   filter follows the pixel footprint; the wake's relief exaggerated); the
    whitecap cover from the Jacobian of the ambient displacement (over one
    texel from the surface sample's own Catmull-Rom taps where the pixel
    footprint is within a texel, else differenced over the footprint) and
    the foam window's strength at the displaced point, both interpolated by
    the pixels; a ray that ends ``far`` m out (the sky's rows, the horizon's
    ring) is not sampled;
-3. rasterise the water grid and every visible boat's hull triangles into two
-   depth buffers (per-triangle bounding box over pixel centres,
-   ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) | triangle
-   id); each hull triangle gets its albedo (class and boat colour) and normal;
-   then every pixel of a waypoint marker's screen box casts its ray at the
+3. one parallel loop over the grid's vertices (each one's normal from its
+   neighbours' displaced points, then its cell rasterised), the hull
+   triangles and the marker rows (independent work, one dispatch of the
+   thread pool): the water grid and every visible boat's hull triangles are
+   rasterised into two depth buffers (per-triangle bounding box over pixel
+   centres, ``atomic_min`` on a 64-bit key = (f32 view depth bits << 32) |
+   triangle id); each hull triangle gets its albedo (class and boat colour)
+   and normal; every pixel of a waypoint marker's screen box casts its ray at the
    analytic buoy and pole and depth-tests the hit into the hulls' buffer
    (id after the triangles'), so the per-pixel pass reads one nearest
    object and tests no marker itself;
@@ -487,194 +490,206 @@ def render_kernel(
         # the normals see the wake's relief ``SCENE.WAKEGAIN`` times steeper (its
         # centimetre crests would not show in the sky's reflection otherwise)
         vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, SCENE.WAKEGAIN] - 1.0) * srf[3]
-    # normals from the grid neighbours' displaced positions (the grid spacing
-    # is the pixel footprint, so this also filters distant waves)
-    for sb, gj, gi in ti.ndrange(nbat, gh, gw):
-        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        il = ti.max(gi - 1, 0)
-        ir = ti.min(gi + 1, gw - 1)
-        jd = ti.max(gj - 1, 0)
-        ju = ti.min(gj + 1, gh - 1)
-        du = vec3(
-            vbuf[sb, gj, ir, 8] - vbuf[sb, gj, il, 8],
-            vbuf[sb, gj, ir, 9] - vbuf[sb, gj, il, 9],
-            vbuf[sb, gj, ir, 10] - vbuf[sb, gj, il, 10],
-        )
-        dv = vec3(
-            vbuf[sb, ju, gi, 8] - vbuf[sb, jd, gi, 8],
-            vbuf[sb, ju, gi, 9] - vbuf[sb, jd, gi, 9],
-            vbuf[sb, ju, gi, 10] - vbuf[sb, jd, gi, 10],
-        )
-        nrm = du.cross(dv)
-        ln = nrm.norm()
-        if ln > 1e-12 and calm + nb > 0:
-            nrm /= ln
-            if nrm.z < 0.0:
-                nrm = -nrm
-        else:
-            nrm = vec3(0.0, 0.0, 1.0)
-        if calm == 1 and nb == 0:
-            nrm = vec3(0.0, 0.0, 1.0)
-        if ti.static(fast):
-            # the water lit here (Gouraud: the pixels interpolate it), the
-            # foam's light, and the whitecap cover from the grid's own
-            # Jacobian of the choppy displacement (displaced over undisplaced
-            # cell area: the grid spacing filters it like the pixel footprint)
-            wz = vbuf[sb, gj, gi, 6]
-            ha = vbuf[sb, gj, gi, 7]
-            pv = vec3(
-                vbuf[sb, gj, gi, 8],
-                vbuf[sb, gj, gi, 9],
-                vbuf[sb, gj, gi, 10] - (scene[sb, SCENE.WAKEGAIN] - 1.0) * wz,
+    # ---- pass 3: one loop over the frames' grid vertices, hull triangles and
+    # marker rows (independent work, one launch of the thread pool):
+    ng = gh * gw
+    nh = nbmax * ntri
+    for sb, e in ti.ndrange(nbat, ng + nh + mk_n * mk_j):
+        if e < ng:
+            # a grid vertex: its normal from its neighbours' displaced
+            # positions (the grid spacing is the pixel footprint, so this also
+            # filters distant waves), then the grid cell below-right of it
+            # rasterised
+            gj = e // gw
+            gi = e - gj * gw
+            w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+            il = ti.max(gi - 1, 0)
+            ir = ti.min(gi + 1, gw - 1)
+            jd = ti.max(gj - 1, 0)
+            ju = ti.min(gj + 1, gh - 1)
+            du = vec3(
+                vbuf[sb, gj, ir, 8] - vbuf[sb, gj, il, 8],
+                vbuf[sb, gj, ir, 9] - vbuf[sb, gj, il, 9],
+                vbuf[sb, gj, ir, 10] - vbuf[sb, gj, il, 10],
             )
-            dv_eye = (pv - eye).normalized()
-            c = _water_colour(scene, sb, dv_eye, nrm, ha, wz, vec3(0.0), 0.0)
-            vbuf[sb, gj, gi, 3] = c[0]
-            vbuf[sb, gj, gi, 4] = c[1]
-            vbuf[sb, gj, gi, 5] = c[2]
-            vbuf[sb, gj, gi, 7] = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
-            cap = 0.0
-            if calm == 0:
-                qux = du.x - (vbuf[sb, gj, ir, 12] - vbuf[sb, gj, il, 12])
-                quy = du.y - (vbuf[sb, gj, ir, 13] - vbuf[sb, gj, il, 13])
-                qvx = dv.x - (vbuf[sb, ju, gi, 12] - vbuf[sb, jd, gi, 12])
-                qvy = dv.y - (vbuf[sb, ju, gi, 13] - vbuf[sb, jd, gi, 13])
-                a0 = qux * qvy - quy * qvx
-                if ti.abs(a0) > 1e-12:
-                    jac = (du.x * dv.y - du.y * dv.x) / a0
-                    cap = ti.min(
-                        ti.max(
-                            (scene[sb, SCENE.WCAP] - jac)
-                            / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
-                            0.0,
-                        ),
-                        1.0,
+            dv = vec3(
+                vbuf[sb, ju, gi, 8] - vbuf[sb, jd, gi, 8],
+                vbuf[sb, ju, gi, 9] - vbuf[sb, jd, gi, 9],
+                vbuf[sb, ju, gi, 10] - vbuf[sb, jd, gi, 10],
+            )
+            nrm = du.cross(dv)
+            ln = nrm.norm()
+            if ln > 1e-12 and calm + nb > 0:
+                nrm /= ln
+                if nrm.z < 0.0:
+                    nrm = -nrm
+            else:
+                nrm = vec3(0.0, 0.0, 1.0)
+            if calm == 1 and nb == 0:
+                nrm = vec3(0.0, 0.0, 1.0)
+            if ti.static(fast):
+                # the water lit here (Gouraud: the pixels interpolate it), the
+                # foam's light, and the whitecap cover from the grid's own
+                # Jacobian of the choppy displacement (displaced over undisplaced
+                # cell area: the grid spacing filters it like the pixel footprint)
+                wz = vbuf[sb, gj, gi, 6]
+                ha = vbuf[sb, gj, gi, 7]
+                pv = vec3(
+                    vbuf[sb, gj, gi, 8],
+                    vbuf[sb, gj, gi, 9],
+                    vbuf[sb, gj, gi, 10] - (scene[sb, SCENE.WAKEGAIN] - 1.0) * wz,
+                )
+                dv_eye = (pv - eye).normalized()
+                c = _water_colour(scene, sb, dv_eye, nrm, ha, wz, vec3(0.0), 0.0)
+                vbuf[sb, gj, gi, 3] = c[0]
+                vbuf[sb, gj, gi, 4] = c[1]
+                vbuf[sb, gj, gi, 5] = c[2]
+                vbuf[sb, gj, gi, 7] = 0.6 + 0.4 * ti.max(nrm.dot(sun), 0.0)
+                cap = 0.0
+                if calm == 0:
+                    qux = du.x - (vbuf[sb, gj, ir, 12] - vbuf[sb, gj, il, 12])
+                    quy = du.y - (vbuf[sb, gj, ir, 13] - vbuf[sb, gj, il, 13])
+                    qvx = dv.x - (vbuf[sb, ju, gi, 12] - vbuf[sb, jd, gi, 12])
+                    qvy = dv.y - (vbuf[sb, ju, gi, 13] - vbuf[sb, jd, gi, 13])
+                    a0 = qux * qvy - quy * qvx
+                    if ti.abs(a0) > 1e-12:
+                        jac = (du.x * dv.y - du.y * dv.x) / a0
+                        cap = ti.min(
+                            ti.max(
+                                (scene[sb, SCENE.WCAP] - jac)
+                                / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
+                                0.0,
+                            ),
+                            1.0,
+                        )
+                # the foam too: the pixels interpolate its strength (cover and
+                # light stay per pixel)
+                vbuf[sb, gj, gi, 11] = ti.max(_foam_sample(foam, ftag, scene, sb, pv.x, pv.y), cap)
+            else:
+                vbuf[sb, gj, gi, 3] = nrm.x
+                vbuf[sb, gj, gi, 4] = nrm.y
+                vbuf[sb, gj, gi, 5] = nrm.z
+            if gj < gh - 1 and gi < gw - 1:
+                z00 = vbuf[sb, gj, gi, 2]
+                z10 = vbuf[sb, gj, gi + 1, 2]
+                z01 = vbuf[sb, gj + 1, gi, 2]
+                z11 = vbuf[sb, gj + 1, gi + 1, 2]
+                x00 = vbuf[sb, gj, gi, 0]
+                y00 = vbuf[sb, gj, gi, 1]
+                x10 = vbuf[sb, gj, gi + 1, 0]
+                y10 = vbuf[sb, gj, gi + 1, 1]
+                x01 = vbuf[sb, gj + 1, gi, 0]
+                y01 = vbuf[sb, gj + 1, gi, 1]
+                x11 = vbuf[sb, gj + 1, gi + 1, 0]
+                y11 = vbuf[sb, gj + 1, gi + 1, 1]
+                cell = ((gj << 15) | gi) << 1
+                if z00 > near and z10 > near and z11 > near:
+                    _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x10, y10, z10, x11, y11, z11, cell)
+                if z00 > near and z11 > near and z01 > near:
+                    _raster(
+                        zbuf, sb, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1
                     )
-            # the foam too: the pixels interpolate its strength (cover and
-            # light stay per pixel)
-            vbuf[sb, gj, gi, 11] = ti.max(_foam_sample(foam, ftag, scene, sb, pv.x, pv.y), cap)
-        else:
-            vbuf[sb, gj, gi, 3] = nrm.x
-            vbuf[sb, gj, gi, 4] = nrm.y
-            vbuf[sb, gj, gi, 5] = nrm.z
-
-    # ---- pass 3: rasterise the water grid and the hulls
-    for sb, gj, gi in ti.ndrange(nbat, gh - 1, gw - 1):
-        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        z00 = vbuf[sb, gj, gi, 2]
-        z10 = vbuf[sb, gj, gi + 1, 2]
-        z01 = vbuf[sb, gj + 1, gi, 2]
-        z11 = vbuf[sb, gj + 1, gi + 1, 2]
-        x00 = vbuf[sb, gj, gi, 0]
-        y00 = vbuf[sb, gj, gi, 1]
-        x10 = vbuf[sb, gj, gi + 1, 0]
-        y10 = vbuf[sb, gj, gi + 1, 1]
-        x01 = vbuf[sb, gj + 1, gi, 0]
-        y01 = vbuf[sb, gj + 1, gi, 1]
-        x11 = vbuf[sb, gj + 1, gi + 1, 0]
-        y11 = vbuf[sb, gj + 1, gi + 1, 1]
-        cell = ((gj << 15) | gi) << 1
-        if z00 > near and z10 > near and z11 > near:
-            _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x10, y10, z10, x11, y11, z11, cell)
-        if z00 > near and z11 > near and z01 > near:
-            _raster(zbuf, sb, 1, ww, hh, x00, y00, z00, x11, y11, z11, x01, y01, z01, cell + 1)
-    for sb, k, t in ti.ndrange(nbat, nbmax, ntri):
-        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        if k >= nb:
-            continue
-        o = HEADER + k * POSE_STRIDE
-        pos = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
-        qw = scene[sb, o + 3]
-        qx = scene[sb, o + 4]
-        qy = scene[sb, o + 5]
-        qz = scene[sb, o + 6]
-        rot = ti.Matrix(
-            [
-                [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
-                [2 * (qx * qy + qw * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx)],
-                [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy)],
-            ]
-        )
-        pw0 = rot @ vec3(tris[t, 0], tris[t, 1], tris[t, 2]) + pos
-        pw1 = rot @ vec3(tris[t, 3], tris[t, 4], tris[t, 5]) + pos
-        pw2 = rot @ vec3(tris[t, 6], tris[t, 7], tris[t, 8]) + pos
-        nrm = (pw1 - pw0).cross(pw2 - pw0).normalized()
-        if nrm.dot(eye - pw0) < 0.0:
-            nrm = -nrm
-        cls = ti.cast(tris[t, 12], ti.i32)
-        alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
-        b = ti.cast(scene[sb, o + 7], ti.i32)
-        own = _v3(
-            scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32))
-        )
-        if cls == TRI_TOPSIDES:
-            alb = own
-        elif cls == TRI_DECK:
-            # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
-            alb = _v3(scene, sb, SCENE.DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
-        elif cls == TRI_BOTTOM:
-            alb = _v3(scene, sb, SCENE.BOTTOMCOL)
-        tid = k * ntri + t
-        for c in ti.static(range(3)):
-            scratch[sb, 8 + 6 * tid + c] = alb[c]
-            scratch[sb, 11 + 6 * tid + c] = nrm[c]
-        r0 = pw0 - eye
-        r1 = pw1 - eye
-        r2 = pw2 - eye
-        z0 = r0.dot(fwd)
-        z1 = r1.dot(fwd)
-        z2 = r2.dot(fwd)
-        if z0 > near and z1 > near and z2 > near:
-            _raster(
-                zbuf,
-                sb,
-                0,
-                ww,
-                hh,
-                (r0.dot(right) / z0 / tanx + 1.0) * 0.5 * ww,
-                (1.0 - r0.dot(up) / z0 / tany) * 0.5 * hh,
-                z0,
-                (r1.dot(right) / z1 / tanx + 1.0) * 0.5 * ww,
-                (1.0 - r1.dot(up) / z1 / tany) * 0.5 * hh,
-                z1,
-                (r2.dot(right) / z2 / tanx + 1.0) * 0.5 * ww,
-                (1.0 - r2.dot(up) / z2 / tany) * 0.5 * hh,
-                z2,
-                tid,
-            )
-
-    # the waypoint markers: every pixel of a marker's screen box casts its
-    # ray at it and depth-tests the hit into the object layer (id ntri nbmax
-    # + k: after every hull triangle, so a hull wins a tie). One thread per
-    # (frame, marker, row of the largest box), walking its own box's row:
-    # the batch's boxes differ by orders of magnitude in size (a marker near
-    # one camera, far from the others)
-    for sb, k, bj in ti.ndrange(nbat, mk_n, mk_j):
-        nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
-        if k >= nwp:
-            continue
-        nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
-        o = HEADER + nb * POSE_STRIDE + WP_STRIDE * k
-        j = ti.cast(ti.max(ti.floor(scene[sb, o + 6]), 0.0), ti.i32) + bj
-        py = j + 0.5
-        if j >= hh or py < scene[sb, o + 6] or py > scene[sb, o + 7]:
-            continue
-        w, nb_, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        i0 = ti.cast(ti.max(ti.floor(scene[sb, o + 4]), 0.0), ti.i32)
-        for bi in range(mk_i):
-            i = i0 + bi
-            px = i + 0.5
-            if i >= ww or px > scene[sb, o + 5]:
-                break
-            if px < scene[sb, o + 4]:
+        elif e < ng + nh:
+            # a hull triangle: its albedo and normal, rasterised
+            k = (e - ng) // ntri
+            t = e - ng - k * ntri
+            w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+            if k >= nb:
                 continue
-            d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
-            t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
-            zc = t * d.dot(fwd)
-            if t < INF and zc > near:  # clipped at the near plane, as the hulls are
-                bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
-                key = (ti.cast(bits, ti.i64) << 32) | ti.cast(nbmax * ntri + k, ti.i64)
-                ti.atomic_min(zbuf[sb, 0, j, i], key)
+            o = HEADER + k * POSE_STRIDE
+            pos = vec3(scene[sb, o], scene[sb, o + 1], scene[sb, o + 2])
+            qw = scene[sb, o + 3]
+            qx = scene[sb, o + 4]
+            qy = scene[sb, o + 5]
+            qz = scene[sb, o + 6]
+            rot = ti.Matrix(
+                [
+                    [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
+                    [2 * (qx * qy + qw * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx)],
+                    [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy)],
+                ]
+            )
+            pw0 = rot @ vec3(tris[t, 0], tris[t, 1], tris[t, 2]) + pos
+            pw1 = rot @ vec3(tris[t, 3], tris[t, 4], tris[t, 5]) + pos
+            pw2 = rot @ vec3(tris[t, 6], tris[t, 7], tris[t, 8]) + pos
+            nrm = (pw1 - pw0).cross(pw2 - pw0).normalized()
+            if nrm.dot(eye - pw0) < 0.0:
+                nrm = -nrm
+            cls = ti.cast(tris[t, 12], ti.i32)
+            alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
+            b = ti.cast(scene[sb, o + 7], ti.i32)
+            own = _v3(
+                scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32))
+            )
+            if cls == TRI_TOPSIDES:
+                alb = own
+            elif cls == TRI_DECK:
+                # the deck: lighter, a hint of the boat's colour (tells boats apart from above)
+                alb = _v3(scene, sb, SCENE.DECKCOL) * (1.0 - DECK_TINT) + own * DECK_TINT
+            elif cls == TRI_BOTTOM:
+                alb = _v3(scene, sb, SCENE.BOTTOMCOL)
+            tid = k * ntri + t
+            for c in ti.static(range(3)):
+                scratch[sb, 8 + 6 * tid + c] = alb[c]
+                scratch[sb, 11 + 6 * tid + c] = nrm[c]
+            r0 = pw0 - eye
+            r1 = pw1 - eye
+            r2 = pw2 - eye
+            z0 = r0.dot(fwd)
+            z1 = r1.dot(fwd)
+            z2 = r2.dot(fwd)
+            if z0 > near and z1 > near and z2 > near:
+                _raster(
+                    zbuf,
+                    sb,
+                    0,
+                    ww,
+                    hh,
+                    (r0.dot(right) / z0 / tanx + 1.0) * 0.5 * ww,
+                    (1.0 - r0.dot(up) / z0 / tany) * 0.5 * hh,
+                    z0,
+                    (r1.dot(right) / z1 / tanx + 1.0) * 0.5 * ww,
+                    (1.0 - r1.dot(up) / z1 / tany) * 0.5 * hh,
+                    z1,
+                    (r2.dot(right) / z2 / tanx + 1.0) * 0.5 * ww,
+                    (1.0 - r2.dot(up) / z2 / tany) * 0.5 * hh,
+                    z2,
+                    tid,
+                )
+        else:
+            # the waypoint markers: every pixel of a marker's screen box casts its
+            # ray at it and depth-tests the hit into the object layer (id ntri nbmax
+            # + k: after every hull triangle, so a hull wins a tie). One thread per
+            # (frame, marker, row of the largest box), walking its own box's row:
+            # the batch's boxes differ by orders of magnitude in size (a marker near
+            # one camera, far from the others)
+            k = (e - ng - nh) // mk_j
+            bj = e - ng - nh - k * mk_j
+            nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
+            if k >= nwp:
+                continue
+            nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
+            o = HEADER + nb * POSE_STRIDE + WP_STRIDE * k
+            j = ti.cast(ti.max(ti.floor(scene[sb, o + 6]), 0.0), ti.i32) + bj
+            py = j + 0.5
+            if j >= hh or py < scene[sb, o + 6] or py > scene[sb, o + 7]:
+                continue
+            w, nb_, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+            i0 = ti.cast(ti.max(ti.floor(scene[sb, o + 4]), 0.0), ti.i32)
+            for bi in range(mk_i):
+                i = i0 + bi
+                px = i + 0.5
+                if i >= ww or px > scene[sb, o + 5]:
+                    break
+                if px < scene[sb, o + 4]:
+                    continue
+                d = _ray(fwd, right, up, tanx, tany, px, py, ww, hh)
+                t = _marker_hit(scene, sb, o, eye, d, pixang)[0]
+                zc = t * d.dot(fwd)
+                if t < INF and zc > near:  # clipped at the near plane, as the hulls are
+                    bits = ti.bit_cast(ti.cast(zc, ti.f32), ti.i32)
+                    key = (ti.cast(bits, ti.i64) << 32) | ti.cast(nbmax * ntri + k, ti.i64)
+                    ti.atomic_min(zbuf[sb, 0, j, i], key)
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
     for sb, j, iq in ti.ndrange(nbat, hh, (ww + PIXEL_RUN - 1) // PIXEL_RUN):
