@@ -1,6 +1,7 @@
 """The renderer's Taichi kernel: one launch per batch of frames (one frame
 per followed boat, each with its own camera; every pass is parallel over
-frames x items), four passes.
+frames x items), four passes in three loops (passes 1 and 2 are
+independent and share one: each loop is one dispatch of the thread pool).
 
 1. the foam window
    (:mod:`boat_gym.render.foam`): its texels hold foam / K, K the window's
@@ -17,12 +18,12 @@ frames x items), four passes.
    filter follows the pixel footprint; the wake's relief exaggerated); the
    whitecap cover from the Jacobian of the ambient displacement (over one
    texel from the surface sample's own Catmull-Rom taps where the pixel
-   footprint is within a texel, else differenced over the footprint) and
-   the foam window's strength at the displaced point, both interpolated by
-   the pixels; a ray that ends ``far`` m out (the sky's rows, the horizon's
-   ring) is not sampled;
+   footprint is within a texel, else differenced over the footprint),
+   interpolated by the pixels with the foam window's strength at the
+   displaced point (sampled in pass 3); a ray that ends ``far`` m out (the
+   sky's rows, the horizon's ring) is not sampled;
 3. one parallel loop over the grid's vertices (each one's normal from its
-   neighbours' displaced points, then its cell rasterised), the hull
+   neighbours' displaced points and its foam, then its cell rasterised), the hull
    triangles and the marker rows (independent work, one dispatch of the
    thread pool): the water grid and every visible boat's hull triangles are
    rasterised into two depth buffers (per-triangle bounding box over pixel
@@ -114,6 +115,8 @@ __all__ = [
 #: at 640 x 480: 16 px 5.7 ms, 64 px 5.1, 320 px 4.7, 640 px 9.4 (sic); also
 #: the fastest of these at 2560 x 1440 and for 96 x 96 batches
 PIXEL_RUN = 320
+#: texels per iteration of the foam pass (its frame constants are read once per run)
+FOAM_RUN = 16
 #: the header's copy is unrolled in blocks of this many entries (Taichi warns
 #: of a longer static loop)
 HEADER_COPY = 32
@@ -345,154 +348,162 @@ def render_kernel(
     # rectangle, grow where the wake is strong and behind a boat whose
     # throttle is on (the decay of every texel is the frame's K)
     nf = foam.shape[1]
-    for sb, a, bq0 in ti.ndrange(nbat, frect_i, (frect_j + PIXEL_RUN - 1) // PIXEL_RUN):
-        # a run of PIXEL_RUN texels of one row: the frame's constants once
-        fdt = scene[sb, SCENE.FDT]
-        ri = ti.cast(scene[sb, SCENE.FRECT + 2], ti.i32)
-        rj = ti.cast(scene[sb, SCENE.FRECT + 3], ti.i32)
-        if fdt <= 0.0 or a >= ri:
-            continue
-        nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
-        fs = ti.cast(scene[sb, SCENE.FSLOT], ti.i32)
-        fcell = scene[sb, SCENE.FOAMCELL]
-        ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / fcell + 0.5), ti.i32) + a
-        cj0 = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / fcell + 0.5), ti.i32)
-        ci += ti.cast(scene[sb, SCENE.FRECT], ti.i32)
-        cj0 += ti.cast(scene[sb, SCENE.FRECT + 1], ti.i32)
-        x = (ci + 0.5) * fcell
-        src0 = scene[sb, SCENE.FOAMSRC0]
-        src1 = scene[sb, SCENE.FOAMSRC1]
-        sternx = scene[sb, SCENE.STERNX]
-        reach = ti.abs(sternx) + WASH_LENGTH + 1.0
-        kscale = scene[sb, SCENE.FOAMSCALE]
-        rate = scene[sb, SCENE.FOAMRATE] * fdt
-        washk = scene[sb, SCENE.WASH] * fdt
-        sa = ti.raw_mod(ci, nf)
-        if sa < 0:
-            sa += nf
-        # the store's column of texel bq: (cj0 + bq) mod nf, with 0 <= bq < nf
-        sq0 = ti.raw_mod(cj0, nf)
-        if sq0 < 0:
-            sq0 += nf
-        for br in range(PIXEL_RUN):
-            bq = bq0 * PIXEL_RUN + br
-            if bq >= rj:
-                break
-            cj = cj0 + bq
-            y = (cj + 0.5) * fcell
-            src = 0.0
-            if nb > 0:
-                strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
-                src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
-            wash = 0.0
-            for k in range(nb):
-                o = HEADER + k * POSE_STRIDE
-                thr = scene[sb, o + 8]
-                if (
-                    thr > 0.02
-                    and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach
-                ):
-                    qw = scene[sb, o + 3]
-                    qx = scene[sb, o + 4]
-                    qy = scene[sb, o + 5]
-                    qz = scene[sb, o + 6]
-                    hx = 1.0 - 2.0 * (qy * qy + qz * qz)
-                    hy = 2.0 * (qx * qy + qw * qz)
-                    hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
-                    hx /= hn
-                    hy /= hn
-                    # the wash: a stripe from the transom WASH_LENGTH m aft
-                    rx = x - (scene[sb, o] + sternx * hx)
-                    ry = y - (scene[sb, o + 1] + sternx * hy)
-                    aft = -(rx * hx + ry * hy)
-                    lat = rx * hy - ry * hx
-                    if aft > -0.3 and aft < WASH_LENGTH:
-                        wash += (
-                            thr
-                            * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
-                            * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+    ng = gh * gw
+    nfr = (frect_j + FOAM_RUN - 1) // FOAM_RUN
+    # passes 1 and 2 are independent (the grid's vertices read the foam in
+    # pass 3): one loop over the frames' foam runs and grid vertices
+    for sb, e in ti.ndrange(nbat, frect_i * nfr + ng):
+        if e < frect_i * nfr:
+            a = e // nfr
+            bq0 = e - a * nfr
+            # a run of FOAM_RUN texels of one row: the frame's constants once
+            fdt = scene[sb, SCENE.FDT]
+            ri = ti.cast(scene[sb, SCENE.FRECT + 2], ti.i32)
+            rj = ti.cast(scene[sb, SCENE.FRECT + 3], ti.i32)
+            if fdt <= 0.0 or a >= ri:
+                continue
+            nb = ti.cast(scene[sb, SCENE.NB], ti.i32)
+            fs = ti.cast(scene[sb, SCENE.FSLOT], ti.i32)
+            fcell = scene[sb, SCENE.FOAMCELL]
+            ci = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG] / fcell + 0.5), ti.i32) + a
+            cj0 = ti.cast(ti.floor(scene[sb, SCENE.FOAMORIG + 1] / fcell + 0.5), ti.i32)
+            ci += ti.cast(scene[sb, SCENE.FRECT], ti.i32)
+            cj0 += ti.cast(scene[sb, SCENE.FRECT + 1], ti.i32)
+            x = (ci + 0.5) * fcell
+            src0 = scene[sb, SCENE.FOAMSRC0]
+            src1 = scene[sb, SCENE.FOAMSRC1]
+            sternx = scene[sb, SCENE.STERNX]
+            reach = ti.abs(sternx) + WASH_LENGTH + 1.0
+            kscale = scene[sb, SCENE.FOAMSCALE]
+            rate = scene[sb, SCENE.FOAMRATE] * fdt
+            washk = scene[sb, SCENE.WASH] * fdt
+            sa = ti.raw_mod(ci, nf)
+            if sa < 0:
+                sa += nf
+            # the store's column of texel bq: (cj0 + bq) mod nf, with 0 <= bq < nf
+            sq0 = ti.raw_mod(cj0, nf)
+            if sq0 < 0:
+                sq0 += nf
+            for br in range(FOAM_RUN):
+                bq = bq0 * FOAM_RUN + br
+                if bq >= rj:
+                    break
+                cj = cj0 + bq
+                y = (cj + 0.5) * fcell
+                src = 0.0
+                if nb > 0:
+                    strength = _wake_strength(wake, wmeta, scene, sb, nb, x, y)
+                    src = ti.min(ti.max((strength - src0) / (src1 - src0), 0.0), 1.0)
+                wash = 0.0
+                for k in range(nb):
+                    o = HEADER + k * POSE_STRIDE
+                    thr = scene[sb, o + 8]
+                    if (
+                        thr > 0.02
+                        and (x - scene[sb, o]) ** 2 + (y - scene[sb, o + 1]) ** 2 < reach * reach
+                    ):
+                        qw = scene[sb, o + 3]
+                        qx = scene[sb, o + 4]
+                        qy = scene[sb, o + 5]
+                        qz = scene[sb, o + 6]
+                        hx = 1.0 - 2.0 * (qy * qy + qz * qz)
+                        hy = 2.0 * (qx * qy + qw * qz)
+                        hn = ti.sqrt(hx * hx + hy * hy) + 1e-9
+                        hx /= hn
+                        hy /= hn
+                        # the wash: a stripe from the transom WASH_LENGTH m aft
+                        rx = x - (scene[sb, o] + sternx * hx)
+                        ry = y - (scene[sb, o + 1] + sternx * hy)
+                        aft = -(rx * hx + ry * hy)
+                        lat = rx * hy - ry * hx
+                        if aft > -0.3 and aft < WASH_LENGTH:
+                            wash += (
+                                thr
+                                * (1.0 - ti.max(aft, 0.0) / WASH_LENGTH)
+                                * ti.exp(-lat * lat / (WASH_WIDTH * WASH_WIDTH))
+                            )
+                # elsewhere the texel only decays, with K (or reads 0: not yet in the window)
+                if src > 0.0 or wash > 0.0:
+                    sq = sq0 + bq
+                    if sq >= nf:
+                        sq -= nf
+                    f = 0.0
+                    if ftag[fs, sa, sq, 0] != ci or ftag[fs, sa, sq, 1] != cj:
+                        ftag[fs, sa, sq, 0] = ci
+                        ftag[fs, sa, sq, 1] = cj
+                    else:
+                        f = foam[fs, sa, sq] * kscale
+                    f += (1.0 - f) * (1.0 - ti.exp(-rate * src - washk * wash))
+                    foam[fs, sa, sq] = ti.min(ti.max(f, 0.0), 1.0) / kscale
+        else:
+            # ---- pass 2: projected water grid (rays through grid points hit z = 0,
+            # the surface is sampled there and the displaced point is projected back)
+            gj = (e - frect_i * nfr) // gw
+            gi = e - frect_i * nfr - gj * gw
+            w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
+            d = _ray(fwd, right, up, tanx, tany, gi * gstep - margin, gj * gstep - margin, ww, hh)
+            q = _grid_point(eye, d, far)
+            qx = q[0]
+            qy = q[1]
+            t = q[2]
+            # a ray that ends at ``far`` (the sky's rows, the far ring at the
+            # horizon) is not sampled: its point's waves would move it by a small
+            # fraction of a pixel there
+            srf = vec4(0.0)
+            # the whitecaps' Jacobian, differenced over the pixel footprint but at
+            # least a texel (1: none)
+            jac = 1.0
+            fstep = t * pixang * gstep
+            if t < far:
+                if ti.static(not fast):
+                    if calm == 0 and fstep * scale <= 1.0:
+                        # a footprint within a texel: the Jacobian over one texel
+                        # from the surface sample's own texels
+                        srf, jac = _surf_jac(amb, w, n, scale, wake, wmeta, scene, sb, nb, qx, qy)
+                    else:
+                        srf = _surf(
+                            amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast
                         )
-            # elsewhere the texel only decays, with K (or reads 0: not yet in the window)
-            if src > 0.0 or wash > 0.0:
-                sq = sq0 + bq
-                if sq >= nf:
-                    sq -= nf
-                f = 0.0
-                if ftag[fs, sa, sq, 0] != ci or ftag[fs, sa, sq, 1] != cj:
-                    ftag[fs, sa, sq, 0] = ci
-                    ftag[fs, sa, sq, 1] = cj
-                else:
-                    f = foam[fs, sa, sq] * kscale
-                f += (1.0 - f) * (1.0 - ti.exp(-rate * src - washk * wash))
-                foam[fs, sa, sq] = ti.min(ti.max(f, 0.0), 1.0) / kscale
-
-    # ---- pass 2: projected water grid (rays through grid points hit z = 0,
-    # the surface is sampled there and the displaced point is projected back)
-    for sb, gj, gi in ti.ndrange(nbat, gh, gw):
-        w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
-        d = _ray(fwd, right, up, tanx, tany, gi * gstep - margin, gj * gstep - margin, ww, hh)
-        q = _grid_point(eye, d, far)
-        qx = q[0]
-        qy = q[1]
-        t = q[2]
-        # a ray that ends at ``far`` (the sky's rows, the far ring at the
-        # horizon) is not sampled: its point's waves would move it by a small
-        # fraction of a pixel there
-        srf = vec4(0.0)
-        # the whitecaps' Jacobian, differenced over the pixel footprint but at
-        # least a texel (1: none)
-        jac = 1.0
-        fstep = t * pixang * gstep
-        if t < far:
-            if ti.static(not fast):
-                if calm == 0 and fstep * scale <= 1.0:
-                    # a footprint within a texel: the Jacobian over one texel
-                    # from the surface sample's own texels
-                    srf, jac = _surf_jac(amb, w, n, scale, wake, wmeta, scene, sb, nb, qx, qy)
+                        if calm == 0:
+                            jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, fstep))
                 else:
                     srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast)
+            if ti.static(fast):
+                vbuf[sb, gj, gi, 12] = srf[1]
+                vbuf[sb, gj, gi, 13] = srf[2]
+            pw = vec3(qx + srf[1], qy + srf[2], srf[0])
+            rel = pw - eye
+            zc = rel.dot(fwd)
+            vbuf[sb, gj, gi, 2] = zc
+            if zc > near:
+                vbuf[sb, gj, gi, 0] = (rel.dot(right) / zc / tanx + 1.0) * 0.5 * ww
+                vbuf[sb, gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
+            vbuf[sb, gj, gi, 6] = srf[3]
+            vbuf[sb, gj, gi, 7] = srf[0] - srf[3]
+            cap = 0.0
+            if ti.static(not fast):
+                # -1: no foam sample at this vertex in pass 3 (its ray ends at far)
+                cap = -1.0
+                if t < far:
+                    cap = 0.0
                     if calm == 0:
-                        jac = _whitecap(amb, w, n, scale, qx, qy, ti.max(patch / n, fstep))
-            else:
-                srf = _surf(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast)
-        if ti.static(fast):
-            vbuf[sb, gj, gi, 12] = srf[1]
-            vbuf[sb, gj, gi, 13] = srf[2]
-        pw = vec3(qx + srf[1], qy + srf[2], srf[0])
-        rel = pw - eye
-        zc = rel.dot(fwd)
-        vbuf[sb, gj, gi, 2] = zc
-        if zc > near:
-            vbuf[sb, gj, gi, 0] = (rel.dot(right) / zc / tanx + 1.0) * 0.5 * ww
-            vbuf[sb, gj, gi, 1] = (1.0 - rel.dot(up) / zc / tany) * 0.5 * hh
-        vbuf[sb, gj, gi, 6] = srf[3]
-        vbuf[sb, gj, gi, 7] = srf[0] - srf[3]
-        cap = 0.0
-        if ti.static(not fast):
-            if t < far:
-                if calm == 0:
-                    cap = ti.min(
-                        ti.max(
-                            (scene[sb, SCENE.WCAP] - jac)
-                            / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
-                            0.0,
-                        ),
-                        1.0,
-                    )
-                # the foam's strength at the displaced point, sampled here and
-                # interpolated by the pixels (its texture and cover stay per
-                # pixel): the grid spacing is a few pixels, finer than the
-                # foam's texels wherever the wake's foam is seen
-                cap = ti.max(_foam_sample(foam, ftag, scene, sb, pw.x, pw.y), cap)
-        vbuf[sb, gj, gi, 11] = cap
-        for c in ti.static(range(3)):
-            vbuf[sb, gj, gi, 8 + c] = pw[c]
-        # the normals see the wake's relief ``SCENE.WAKEGAIN`` times steeper (its
-        # centimetre crests would not show in the sky's reflection otherwise)
-        vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, SCENE.WAKEGAIN] - 1.0) * srf[3]
+                        cap = ti.min(
+                            ti.max(
+                                (scene[sb, SCENE.WCAP] - jac)
+                                / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
+                                0.0,
+                            ),
+                            1.0,
+                        )
+            vbuf[sb, gj, gi, 11] = cap
+            for c in ti.static(range(3)):
+                vbuf[sb, gj, gi, 8 + c] = pw[c]
+            # the normals see the wake's relief ``SCENE.WAKEGAIN`` times steeper (its
+            # centimetre crests would not show in the sky's reflection otherwise)
+            vbuf[sb, gj, gi, 10] = pw.z + (scene[sb, SCENE.WAKEGAIN] - 1.0) * srf[3]
+
     # ---- pass 3: one loop over the frames' grid vertices, hull triangles and
     # marker rows (independent work, one launch of the thread pool):
-    ng = gh * gw
     nh = nbmax * ntri
     for sb, e in ti.ndrange(nbat, ng + nh + mk_n * mk_j):
         if e < ng:
@@ -569,6 +580,20 @@ def render_kernel(
                 vbuf[sb, gj, gi, 3] = nrm.x
                 vbuf[sb, gj, gi, 4] = nrm.y
                 vbuf[sb, gj, gi, 5] = nrm.z
+                # the foam's strength at the displaced point (pass 1 grew it),
+                # with the whitecaps' from pass 2, interpolated by the pixels
+                # (its texture and cover stay per pixel): the grid spacing is
+                # a few pixels, finer than the foam's texels wherever the
+                # wake's foam is seen
+                cap = vbuf[sb, gj, gi, 11]
+                if cap >= 0.0:
+                    cap = ti.max(
+                        _foam_sample(
+                            foam, ftag, scene, sb, vbuf[sb, gj, gi, 8], vbuf[sb, gj, gi, 9]
+                        ),
+                        cap,
+                    )
+                vbuf[sb, gj, gi, 11] = ti.max(cap, 0.0)
             if gj < gh - 1 and gi < gw - 1:
                 z00 = vbuf[sb, gj, gi, 2]
                 z10 = vbuf[sb, gj, gi + 1, 2]
