@@ -92,6 +92,7 @@ from boat_gym.render.shading import (  # noqa: F401 (Taichi reads these as globa
     _wake_strength,
     _water_colour,
     _whitecap,
+    _whitecap_cover,
     vec3,
     vec4,
 )
@@ -487,14 +488,7 @@ def render_kernel(
                 if t < far:
                     cap = 0.0
                     if calm == 0:
-                        cap = ti.min(
-                            ti.max(
-                                (scene[sb, SCENE.WCAP] - jac)
-                                / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
-                                0.0,
-                            ),
-                            1.0,
-                        )
+                        cap = _whitecap_cover(scene, sb, jac)
             vbuf[sb, gj, gi, 11] = cap
             for c in ti.static(range(3)):
                 vbuf[sb, gj, gi, 8 + c] = pw[c]
@@ -565,14 +559,7 @@ def render_kernel(
                     a0 = qux * qvy - quy * qvx
                     if ti.abs(a0) > 1e-12:
                         jac = (du.x * dv.y - du.y * dv.x) / a0
-                        cap = ti.min(
-                            ti.max(
-                                (scene[sb, SCENE.WCAP] - jac)
-                                / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
-                                0.0,
-                            ),
-                            1.0,
-                        )
+                        cap = _whitecap_cover(scene, sb, jac)
                 # the foam too: the pixels interpolate its strength (cover and
                 # light stay per pixel)
                 vbuf[sb, gj, gi, 11] = ti.max(_foam_sample(foam, ftag, scene, sb, pv.x, pv.y), cap)

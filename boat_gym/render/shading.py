@@ -438,6 +438,20 @@ def _whitecap(
 
 
 @ti.func
+def _whitecap_cover(scene: ti.template(), sb: ti.i32, jac: float) -> float:
+    """Whitecap cover in [0, 1] of a Jacobian ``jac`` (:func:`_whitecap`):
+    frame ``sb``'s ramp from ``SCENE.WCAP`` (J at no cover) to ``SCENE.WCAP
+    + 1`` (J at full cover)."""
+    return ti.min(
+        ti.max(
+            (scene[sb, SCENE.WCAP] - jac) / (scene[sb, SCENE.WCAP] - scene[sb, SCENE.WCAP + 1]),
+            0.0,
+        ),
+        1.0,
+    )
+
+
+@ti.func
 def _tonemap(scene: ti.template(), sb: ti.i32, c: vec3) -> vec3:
     """Linear below the shoulder, then an exponential roll-off that never
     reaches 1 (no clipped, blown-out highlights)."""
