@@ -102,6 +102,7 @@ __all__ = [
     "NO_CELL",
     "clear_foam_slot",
     "scale_foam_slot",
+    "pixel_run",
     "render_kernel",
     "wake_foam_cells",
     "HEADER",
@@ -110,12 +111,28 @@ __all__ = [
     "ZCLEAR",
 ]
 
-#: pixels per iteration of the per-pixel pass (its frame constants are read
-#: once per run, and a run's odd pixels can take their neighbours' mean
-#: colour): half a 640 px row. Measured on a 2-core x64 CPU, the pass's time
-#: at 640 x 480: 16 px 5.7 ms, 64 px 5.1, 320 px 4.7, 640 px 9.4 (sic); also
-#: the fastest of these at 2560 x 1440 and for 96 x 96 batches
+#: the longest run of pixels per iteration of the per-pixel pass (its frame
+#: constants are read once per run, and a run's odd pixels can take their
+#: neighbours' mean colour); see :func:`pixel_run`
 PIXEL_RUN = 320
+#: the fewest (frame, row, run) items :func:`pixel_run` leaves the pass
+PIXEL_ITEMS = 960
+
+
+def pixel_run(width: int, rows: int) -> int:
+    """Pixels per iteration of the per-pixel pass for frames ``width`` px
+    wide and ``rows`` rows in all (frames x height): the longest run (at most
+    ``PIXEL_RUN``, even, at least 16) that leaves the pass ``PIXEL_ITEMS``
+    items. Measured on a 2-core x64 CPU (the frame, fastest tenth of 60):
+    640 x 480 with runs of 16 / 64 / 96 / 320 / 640 px 12.0 / 11.2 / 10.8 /
+    10.2 / 16.5 ms (480 items of whole rows: slow); 320 x 240 with 16 / 64 /
+    96 / 160 / 320 px 3.6 / 3.2 / 3.1 / 4.4 / 4.2 ms (480 and 240 items)."""
+    per_row = max(1, -(-PIXEL_ITEMS // max(int(rows), 1)))
+    run = -(-int(width) // per_row)
+    run += run & 1
+    return int(min(PIXEL_RUN, max(16, run)))
+
+
 #: texels per iteration of the foam pass (its frame constants are read once per run)
 FOAM_RUN = 16
 #: the header's copy is unrolled in blocks of this many entries (Taichi warns
@@ -312,6 +329,7 @@ def render_kernel(
     mk_n: ti.i32,
     mk_i: ti.i32,
     mk_j: ti.i32,
+    prun: ti.i32,
     fast: ti.template(),
 ):
     """Render a batch of frames into ``img`` (N, H, W, 3) uint8, frame ``sb``
@@ -330,7 +348,8 @@ def render_kernel(
     (0: the foam is only read) and its growth rectangle ``SCENE.FRECT`` (at most
     ``frect_i`` x ``frect_j`` texels). ``mk_n``: the most waypoint markers
     of a frame; ``mk_i`` x ``mk_j``: the largest screen box of a marker, px
-    (clipped to the screen). ``fast``: the cheaper shading.
+    (clipped to the screen). ``prun``: pixels per iteration of the per-pixel
+    pass (:func:`pixel_run`; even). ``fast``: the cheaper shading.
     """
     nbat = img.shape[0]
     hh = img.shape[1]
@@ -704,7 +723,7 @@ def render_kernel(
                     ti.atomic_min(zbuf[sb, 0, j, i], key)
 
     # ---- pass 4: per pixel shading and composition (resets the depth buffers)
-    for sb, j, iq in ti.ndrange(nbat, hh, (ww + PIXEL_RUN - 1) // PIXEL_RUN):
+    for sb, j, iq in ti.ndrange(nbat, hh, (ww + prun - 1) // prun):
         w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
         nwp = ti.cast(scene[sb, SCENE.NWP], ti.i32)
         npath = ti.cast(scene[sb, SCENE.NPATH], ti.i32)
@@ -726,8 +745,8 @@ def render_kernel(
         pend = 0
         pend_tw = 0.0
         pend_d = vec3(0.0)
-        for ir in range(PIXEL_RUN):
-            i = iq * PIXEL_RUN + ir
+        for ir in range(prun):
+            i = iq * prun + ir
             if i >= ww:
                 break
             px = i + 0.5
@@ -787,7 +806,7 @@ def render_kernel(
                     plain == 1
                     and prev_plain == 1
                     and (ir & 1) == 1
-                    and ir + 1 < PIXEL_RUN
+                    and ir + 1 < prun
                     and i + 1 < ww
                 ):
                     if zbuf[sb, 0, j, i + 1] == ti.i64(ZCLEAR) and zbuf[sb, 1, j, i + 1] != ti.i64(

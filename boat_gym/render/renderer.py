@@ -27,7 +27,7 @@ from boat_gym.render.config import (
     static_header,
 )
 from boat_gym.render.foam import FoamStore
-from boat_gym.render.kernels import render_kernel, wake_foam_cells
+from boat_gym.render.kernels import pixel_run, render_kernel, wake_foam_cells
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
 __all__ = ["AMBIENT_EXTRAPOLATION", "FoamStore", "RenderConfig", "Renderer"]
@@ -680,6 +680,7 @@ class Renderer:
             max(1, int(nwp.max())),
             mk_i,
             mk_j,
+            pixel_run(self.width, n * self.height),
             cfg.shading == "fast",
         )
         return img
