@@ -370,10 +370,11 @@ def render_kernel(
     nf = foam.shape[1]
     ng = gh * gw
     nfr = (frect_j + FOAM_RUN - 1) // FOAM_RUN
+    nfoam = frect_i * nfr
     # passes 1 and 2 are independent (the grid's vertices read the foam in
     # pass 3): one loop over the frames' foam runs and grid vertices
-    for sb, e in ti.ndrange(nbat, frect_i * nfr + ng):
-        if e < frect_i * nfr:
+    for sb, e in ti.ndrange(nbat, nfoam + ng):
+        if e < nfoam:
             a = e // nfr
             bq0 = e - a * nfr
             # a run of FOAM_RUN texels of one row: the frame's constants once
@@ -458,8 +459,8 @@ def render_kernel(
         else:
             # ---- pass 2: projected water grid (rays through grid points hit z = 0,
             # the surface is sampled there and the displaced point is projected back)
-            gj = (e - frect_i * nfr) // gw
-            gi = e - frect_i * nfr - gj * gw
+            gj = (e - nfoam) // gw
+            gi = e - nfoam - gj * gw
             w, nb, eye, fwd, right, up, tanx, tany, near, far, pixang, sun = _frame(scene, sb)
             d = _ray(fwd, right, up, tanx, tany, gi * gstep - margin, gj * gstep - margin, ww, hh)
             q = _grid_point(eye, d, far)
@@ -479,7 +480,9 @@ def render_kernel(
                     if calm == 0 and fstep * scale <= 1.0:
                         # a footprint within a texel: the Jacobian over one texel
                         # from the surface sample's own texels
-                        srf, jac = _surf_jac(amb, w, n, scale, wake, wmeta, scene, sb, nb, qx, qy)
+                        srf, jac = _surf_jac(
+                            amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast, True
+                        )
                     else:
                         srf = _surf(
                             amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, qx, qy, fast

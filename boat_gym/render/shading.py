@@ -144,30 +144,18 @@ def _amb_cubic(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float) -> 
     coords (u, v). It interpolates the texels like the bilinear sampler the
     physics uses, but its slope is continuous: no facets or seams along map
     cells larger than a pixel. n is a power of two."""
-    fu = ti.floor(u)
-    fv = ti.floor(v)
-    wu = _cr_weights(u - fu)
-    wv = _cr_weights(v - fv)
-    m = n - 1
-    i0 = ti.cast(fu, ti.i32) - 1
-    j0 = ti.cast(fv, ti.i32) - 1
-    r = vec4(0.0)
-    for b in ti.static(range(4)):
-        j = (j0 + b) & m
-        row = vec4(0.0)
-        for a in ti.static(range(4)):
-            i = (i0 + a) & m
-            row += wu[a] * vec4(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3], amb[w, i, j, 1])
-        r += wv[b] * row
+    r, _ = _amb_cubic_jac(amb, w, n, u, v, 0.0, False)
     return r
 
 
 @ti.func
-def _amb_cubic_jac(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float, inv: float):
-    """:func:`_amb_cubic` at (u, v) and, from the same 4 x 4 texels, the
-    Jacobian of :func:`_whitecap` differenced over one texel (its bilinear
-    samples at u +- 1 and v +- 1 lie in that stencil); ``inv`` = 0.5 / the
-    texel size (1/m). Returns (sample, Jacobian)."""
+def _amb_cubic_jac(
+    amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float, inv: float, jac: ti.template()
+):
+    """:func:`_amb_cubic` at (u, v) and, with ``jac`` (static), from the same
+    4 x 4 texels the Jacobian of :func:`_whitecap` differenced over one texel
+    (its bilinear samples at u +- 1 and v +- 1 lie in that stencil); ``inv`` =
+    0.5 / the texel size (1/m). Returns (sample, Jacobian; 1 without ``jac``)."""
     fu = ti.floor(u)
     fv = ti.floor(v)
     au = u - fu
@@ -187,17 +175,20 @@ def _amb_cubic_jac(amb: ti.template(), w: ti.i32, n: ti.i32, u: float, v: float,
         for a in ti.static(range(4)):
             i = (i0 + a) & m
             t = vec4(amb[w, i, j, 0], amb[w, i, j, 2], amb[w, i, j, 3], amb[w, i, j, 1])
-            tx[a, b] = t[1]
-            ty[a, b] = t[2]
+            if ti.static(jac):
+                tx[a, b] = t[1]
+                ty[a, b] = t[2]
             row += wu[a] * t
         r += wv[b] * row
-    # bilinear at (u + du, v + dv): columns 1 + du, 2 + du, rows 1 + dv, 2 + dv
-    xp = _bilerp4(tx, 2, 1, au, av) - _bilerp4(tx, 0, 1, au, av)
-    yp = _bilerp4(ty, 2, 1, au, av) - _bilerp4(ty, 0, 1, au, av)
-    xq = _bilerp4(tx, 1, 2, au, av) - _bilerp4(tx, 1, 0, au, av)
-    yq = _bilerp4(ty, 1, 2, au, av) - _bilerp4(ty, 1, 0, au, av)
-    jac = (1.0 + xp * inv) * (1.0 + yq * inv) - xq * inv * (yp * inv)
-    return r, jac
+    jv = 1.0
+    if ti.static(jac):
+        # bilinear at (u + du, v + dv): columns 1 + du, 2 + du, rows 1 + dv, 2 + dv
+        xp = _bilerp4(tx, 2, 1, au, av) - _bilerp4(tx, 0, 1, au, av)
+        yp = _bilerp4(ty, 2, 1, au, av) - _bilerp4(ty, 0, 1, au, av)
+        xq = _bilerp4(tx, 1, 2, au, av) - _bilerp4(tx, 1, 0, au, av)
+        yq = _bilerp4(ty, 1, 2, au, av) - _bilerp4(ty, 1, 0, au, av)
+        jv = (1.0 + xp * inv) * (1.0 + yq * inv) - xq * inv * (yp * inv)
+    return r, jv
 
 
 @ti.func
@@ -339,18 +330,7 @@ def _surf(
     ``SCENE.AMBTAU`` dh/dt, as the hull reads it within a control step);
     ``fast``: bilinear samples of both maps (the ``fast`` shading), else the
     ambient map's cubic one."""
-    r = vec4(0.0)
-    if calm == 0:
-        tau = scene[sb, SCENE.AMBTAU]
-        if ti.static(fast):
-            a = _amb(amb, w, n, x * scale, y * scale)
-            r = vec4(a[0] + tau * a[1], a[2], a[3], 0.0)
-        else:
-            a = _amb_cubic(amb, w, n, x * scale, y * scale)
-            r = vec4(a[0] + tau * a[3], a[1], a[2], 0.0)
-    if nb > 0:
-        wk = _wake(wake, wmeta, scene, sb, nb, x, y, fast)
-        r += vec4(wk[0], wk[1], wk[2], wk[0])
+    r, _ = _surf_jac(amb, w, n, scale, calm, wake, wmeta, scene, sb, nb, x, y, fast, False)
     return r
 
 
@@ -360,6 +340,7 @@ def _surf_jac(
     w: ti.i32,
     n: ti.i32,
     scale: float,
+    calm: ti.i32,
     wake: ti.template(),
     wmeta: ti.template(),
     scene: ti.template(),
@@ -367,17 +348,27 @@ def _surf_jac(
     nb: ti.i32,
     x: float,
     y: float,
+    fast: ti.template(),
+    jac: ti.template(),
 ):
-    """:func:`_surf` (full shading, an ambient sea) and the whitecap
-    Jacobian over one texel at (x, y) from the same texels (see
-    :func:`_amb_cubic_jac`). Returns (surface, Jacobian)."""
-    tau = scene[sb, SCENE.AMBTAU]
-    a, jac = _amb_cubic_jac(amb, w, n, x * scale, y * scale, 0.5 * scale)
-    r = vec4(a[0] + tau * a[3], a[1], a[2], 0.0)
+    """:func:`_surf` and, with ``jac`` (static; the full shading), the
+    whitecap Jacobian over one texel at (x, y) from the cubic sample's own
+    texels (see :func:`_amb_cubic_jac`). Returns (surface, Jacobian; 1
+    without ``jac`` or an ambient sea)."""
+    r = vec4(0.0)
+    jv = 1.0
+    if calm == 0:
+        tau = scene[sb, SCENE.AMBTAU]
+        if ti.static(fast):
+            a = _amb(amb, w, n, x * scale, y * scale)
+            r = vec4(a[0] + tau * a[1], a[2], a[3], 0.0)
+        else:
+            a, jv = _amb_cubic_jac(amb, w, n, x * scale, y * scale, 0.5 * scale, jac)
+            r = vec4(a[0] + tau * a[3], a[1], a[2], 0.0)
     if nb > 0:
-        wk = _wake(wake, wmeta, scene, sb, nb, x, y, False)
+        wk = _wake(wake, wmeta, scene, sb, nb, x, y, fast)
         r += vec4(wk[0], wk[1], wk[2], wk[0])
-    return r, jac
+    return r, jv
 
 
 @ti.func
