@@ -61,6 +61,12 @@ __all__ = [
 ]
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
+#: the evaluation scripts' batch-size help (``--n-envs``, ``--eval-n-envs``)
+BATCH_HELP = (
+    "(for speed: episode k of a single-boat task has the same seed whatever the batch; its "
+    "float results agree to rounding, which grows over a long episode and can tip a "
+    "borderline one)"
+)
 DEFAULT_MODEL_DIR = REPO_ROOT / "models" / "waypoint"
 DEFAULT_ENV_ID = "boat_gym/Waypoint-v0"
 #: the prefix of the multi-boat config ids (``boat_gym.multi.sb3.ID_PREFIX``)

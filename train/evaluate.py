@@ -46,6 +46,7 @@ if __package__ in (None, ""):  # run as a script: make `train` importable
 import numpy as np
 
 from train.common import (
+    BATCH_HELP,
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
@@ -440,7 +441,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--n-envs",
         type=int,
         default=16,
-        help="boats stepped together (for speed: episode k has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
+        help=f"boats stepped together {BATCH_HELP}",
     )
     ap.add_argument(
         "--env",

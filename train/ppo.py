@@ -60,6 +60,7 @@ if __package__ in (None, ""):  # run as a script: make `train` importable
 import numpy as np
 
 from train.common import (
+    BATCH_HELP,
     REPO_ROOT,
     is_multi,
     load_config,
@@ -449,7 +450,7 @@ def main(argv: list[str] | None = None) -> Path:
         "--eval-n-envs",
         type=int,
         default=32,
-        help="boats evaluated together (for speed: episode k has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
+        help=f"boats evaluated together {BATCH_HELP}",
     )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"

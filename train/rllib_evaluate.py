@@ -31,7 +31,7 @@ if __package__ in (None, ""):  # run as a script: make `train` importable
 import numpy as np
 import yaml
 
-from train.common import TrainedPolicy, is_multi, set_torch_threads
+from train.common import BATCH_HELP, TrainedPolicy, is_multi, set_torch_threads
 
 __all__ = ["RLlibTrainedPolicy", "load_rllib_policy", "evaluate_run", "record_video", "main"]
 
@@ -163,7 +163,7 @@ def main(argv: list[str] | None = None) -> dict:
         "--n-envs",
         type=int,
         default=32,
-        help="boats stepped together (for speed: episode k of a single-boat task has the same seed whatever the batch; its float results agree to rounding, which grows over a long episode and can tip a borderline one)",
+        help=f"boats stepped together {BATCH_HELP}",
     )
     ap.add_argument("--output", default=None, help="write the JSON report to this path")
     ap.add_argument("--video", default=None, help="also write a video of one episode (mp4 / gif)")
