@@ -73,12 +73,18 @@ from train.common import (
     validate_hyperparams,
     versions,
 )
+
+# the run's end (evaluation, plots) is imported with its start, so that a run
+# of hours evaluates with the code it started with even if the files change
+from train.evaluate import comparison_line, evaluate_run
+from train.evaluate_multi import evaluate_multi  # noqa: F401  (evaluate_run's multi-boat path)
 from train.progress import (
     episode_stats_callback,
     one_line_output,
     planned_timesteps,
     progress_bar_callback,
 )
+from train.report import CURVE_FILE, write_curve, write_report
 
 __all__ = [
     "RESUMED_KEYS",
@@ -340,8 +346,6 @@ def train(
     if isinstance(env, VecNormalize):
         env.save(str(out / "vecnormalize.pkl"))
     env.close()
-    from train.report import CURVE_FILE, write_curve, write_report
-
     write_curve(out / CURVE_FILE, episodes.rows)
     stepped = int(model.num_timesteps) - steps_before
     recent = episodes.rows[-100:]
@@ -375,8 +379,6 @@ def train(
             flush=True,
         )
     if eval_episodes:
-        from train.evaluate import comparison_line, evaluate_run
-
         t_eval = time.perf_counter()
         res, base = evaluate_run(out, env_id, hp, int(eval_episodes), eval_seed, eval_n_envs,
                                  baseline)  # fmt: skip
