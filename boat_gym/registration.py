@@ -49,6 +49,14 @@ STATION_KEEPING_V2 = {
     "hold_bonus": 1.0,
 }
 
+#: StationKeeping-v3: StationKeeping-v2 on a slight sea (WMO 3, Hs 0.875 m)
+#: instead of a moderate one (WMO 4, Hs 1.875 m). The motorboat is 5 m
+#: long: in -v2's sea each wave surges it by metres, and the best policy
+#: found holds the 3 m circle for 20 s in 0.77 of the episodes (the DP PID
+#: 0.40); the same policy holds it in 0.90 at WMO 3 (DP 0.53) and 0.36 at
+#: WMO 5. -v3 is the task a policy can master; -v2 stays the harder one
+STATION_KEEPING_V3 = {**STATION_KEEPING_V2, "sea_state": 3}
+
 #: Seakeeping-v1: Seakeeping-v0 on the marine physics with linear costs of
 #: the speed and course errors beside their kernels. The kernels
 #: exp(-(e/scale)^2) are flat far from the command: a policy trained without
@@ -70,6 +78,7 @@ _ENVS = (
     ("boat_gym/StationKeeping-v0", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600),
     ("boat_gym/StationKeeping-v1", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/StationKeeping-v2", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, STATION_KEEPING_V2),
+    ("boat_gym/StationKeeping-v3", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, STATION_KEEPING_V3),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),
     ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, SEAKEEPING_V1),
 )  # fmt: skip

@@ -31,6 +31,7 @@ def test_every_id_is_registered_with_a_vector_entry_point():
         "boat_gym/StationKeeping-v0",
         "boat_gym/StationKeeping-v1",
         "boat_gym/StationKeeping-v2",
+        "boat_gym/StationKeeping-v3",
         "boat_gym/Seakeeping-v0",
         "boat_gym/Seakeeping-v1",
     }
@@ -564,6 +565,30 @@ def test_station_keeping_v2_scores_the_position_alone():
         assert not info["is_success"] and info["reward_inside"] == 0.0
 
 
+def test_station_keeping_v3_is_v2_on_a_slight_sea():
+    """StationKeeping-v3: -v2's task, reward and observation on a WMO 3 sea
+    (Hs 0.875 m) instead of WMO 4 (1.875 m): the surface heights under the
+    boat's start, over a 40 m square, have about 0.875 / 1.875 of -v2's
+    spread (4 sigma ~ Hs, one sea realisation each, so loosely)."""
+    env2, env3 = gym.make("boat_gym/StationKeeping-v2"), gym.make("boat_gym/StationKeeping-v3")
+    assert env3.unwrapped.spec_cfg.sea.sea_state == 3
+    assert env2.unwrapped.spec_cfg.sea.sea_state == 4
+    assert env3.unwrapped.task.config == env2.unwrapped.task.config
+    assert env3.observation_space == env2.observation_space
+    g = np.linspace(-20.0, 20.0, 41)
+    pts = np.stack(np.meshgrid(g, g), axis=-1).reshape(1, -1, 2)
+    hs = {}
+    for name, env in (("v2", env2), ("v3", env3)):
+        sig = []
+        for seed in range(4):
+            env.reset(seed=seed)
+            sig.append(np.std(env.unwrapped.world.water.height(pts)))
+        hs[name] = 4.0 * float(np.mean(sig))
+    assert 0.6 * 0.875 < hs["v3"] < 1.4 * 0.875, hs
+    assert 0.6 * 1.875 < hs["v2"] < 1.4 * 1.875, hs
+    assert 0.3 < hs["v3"] / hs["v2"] < 0.65, hs
+
+
 # ---------------------------------------------------------------- scripted controllers
 def _run(env, ctrl, seed, steps=600):
     obs, info = env.reset(seed=seed)
@@ -630,11 +655,9 @@ def test_default_sea(env_id):
     env = gym.make(env_id)
     spec = env.unwrapped.spec_cfg
     assert spec.sea.wake.active
-    assert spec.sea.sea_state == (
-        5
-        if env_id in ("boat_gym/Seakeeping-v0", "boat_gym/Seakeeping-v1", "boat_gym/Waypoint-v1")
-        else 4
-    )
+    rough = ("boat_gym/Seakeeping-v0", "boat_gym/Seakeeping-v1", "boat_gym/Waypoint-v1")
+    slight = ("boat_gym/StationKeeping-v3",)
+    assert spec.sea.sea_state == (5 if env_id in rough else 3 if env_id in slight else 4)
     obs, info = env.reset(seed=0)
     z0 = info["position"][2]
     zs, slam = [], []

@@ -72,6 +72,7 @@ TASK_BASELINES: dict[str, str] = {
     "boat_gym/StationKeeping-v0": "dp",
     "boat_gym/StationKeeping-v1": "dp",
     "boat_gym/StationKeeping-v2": "dp",
+    "boat_gym/StationKeeping-v3": "dp",
     "boat_gym/Seakeeping-v0": "autopilot",
     "boat_gym/Seakeeping-v1": "autopilot",
 }
@@ -86,6 +87,8 @@ TASK_GAINS: dict[str, dict] = {
     # surge_kp=0.05,0.15, then sway_limit=1,1.5 sway_kp=0.15,0.3 surge_kp=0.15,0.3, then
     # sway_kp=0.3,0.6 surge_kp=0.3,0.6 surge_kd=0.3,0.6 (8 / 16 held at best; the -v0 gains 2)
     "boat_gym/StationKeeping-v2": {"surge_kp": 0.3, "sway_kp": 0.3, "sway_limit": 1.5},
+    # -v2's gains on -v3 (the same task on a slighter sea)
+    "boat_gym/StationKeeping-v3": {"surge_kp": 0.3, "sway_kp": 0.3, "sway_limit": 1.5},
 }
 
 

@@ -84,6 +84,7 @@ class DynamicPositioning(Baseline):
         "boat_gym/StationKeeping-v0",
         "boat_gym/StationKeeping-v1",
         "boat_gym/StationKeeping-v2",
+        "boat_gym/StationKeeping-v3",
     )
     obs_names = {
         "*": {

@@ -1,6 +1,6 @@
 """boat_gym/StationKeeping-v0 (and -v1, the same task on the marine physics; -v2,
--v1 with the heading free): hold a position and heading against current, wind and
-waves."""
+-v1 with the heading free; -v3, -v2 on a slighter sea): hold a position and heading
+against current, wind and waves."""
 
 from __future__ import annotations
 
@@ -331,6 +331,12 @@ class StationKeepingEnv(BoatEnv):
       ``heading_offset``) stays in the observation as advice. The reward is
       -v1's training shaping (see Rewards): a kernel as wide as the station
       radius, a linear distance cost, the bonuses inside the circle.
+    * v3: -v2 on a slight sea (``sea_state`` 3, Hs 0.875 m) instead of a
+      moderate one (4, Hs 1.875 m). In -v2's sea every wave surges the 5 m
+      boat by metres and the best policy found holds the 3 m circle for the
+      last 20 s in 0.77 of the episodes (the DP baseline 0.40); the same
+      policy holds it in 0.90 at sea state 3 and 0.36 at 5. -v2 stays the
+      harder task.
     """
 
     task_cls = StationKeepingTask
