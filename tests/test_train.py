@@ -497,6 +497,7 @@ SHIPPED = {
     "seakeeping": ("boat_gym/Seakeeping-v0", 0.9),
     "station_keeping_v1": ("boat_gym/StationKeeping-v1", 0.5),
     "station_keeping_v2": ("boat_gym/StationKeeping-v2", 0.7),
+    "station_keeping_v3": ("boat_gym/StationKeeping-v3", 0.9),
     "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.9),
     "station_keeping": ("boat_gym/StationKeeping-v0", 0.4),
 }

@@ -1,0 +1,20 @@
+# boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
+# command: python train/ppo.py --config configs/ppo/station_keeping_v3.yaml --resume models/station_keeping_v2/model.zip --output runs/sk3 --save-freq 500000 --no-progress-bar
+boat_gym/StationKeeping-v3:
+  n_envs: 32
+  n_timesteps: 19000000.0
+  policy: MlpPolicy
+  policy_kwargs: dict(net_arch=[64, 64], log_std_init=-0.5)
+  normalize: true
+  n_steps: 128
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  learning_rate: 0.0001
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  env_kwargs: {}
+  seed: 0
