@@ -87,9 +87,9 @@ TASK_GAINS: dict[str, dict] = {
     # surge_kp=0.05,0.15, then sway_limit=1,1.5 sway_kp=0.15,0.3 surge_kp=0.15,0.3, then
     # sway_kp=0.3,0.6 surge_kp=0.3,0.6 surge_kd=0.3,0.6 (8 / 16 held at best; the -v0 gains 2)
     "boat_gym/StationKeeping-v2": {"surge_kp": 0.3, "sway_kp": 0.3, "sway_limit": 1.5},
-    # -v2's gains on -v3 (the same task on a slighter sea)
-    "boat_gym/StationKeeping-v3": {"surge_kp": 0.3, "sway_kp": 0.3, "sway_limit": 1.5},
 }
+# -v2's gains on -v3 (the same task on a slighter sea)
+TASK_GAINS["boat_gym/StationKeeping-v3"] = dict(TASK_GAINS["boat_gym/StationKeeping-v2"])
 
 
 def make_baseline(
