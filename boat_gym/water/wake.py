@@ -147,7 +147,7 @@ class Wake:
         # when / where / within which reach each world's X was compacted
         # (wake_map.build_maps); NaN: never, or its particles changed since
         self._xinfo = backend.ndarray(ti.f64, (nw, 4))
-        self._lut = backend.ndarray(real, (wm.NQ + 1 + (2 * halo + 1) ** 2, 4))
+        self._lut = backend.ndarray(real, ((2 * halo + 1) ** 2, 4))
         self._buffers = self._filter_buffers(m)
         # the step kernel's passes on one thread for small batches (CPU)
         self._serial_step = backend.active().on_cpu and nb * s * s <= SERIAL_STEP_TEXELS

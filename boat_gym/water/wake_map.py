@@ -13,8 +13,9 @@ its map. Then one of two filters:
 
 * ``"footprint"`` (default): each texel holds eqs. 3.5 / 3.6 of every
   particle within r of its centre, evaluated at the particle's exact position:
-  the exact analytic sum (up to a 1025-entry radial table in q = |p|^2 / r^2
-  with linear interpolation, relative error < 1e-5). Each boat sorts the
+  the exact analytic sum (up to polynomials of degrees 5 and 7 in q = |p|^2 /
+  r^2, within 1e-6 of the amplitude: :func:`radial_polynomials`; branch-free,
+  so the gather's loop over a row's particles runs in SIMD lanes). Each boat sorts the
   particles that reach its map into texel-sized bins (half-texel bins when r
   spans under ``SPLIT_BELOW`` texels, as in a coarse ``Wake.view``; a stable
   counting sort), and each texel gathers the particles of the bins that can
@@ -52,21 +53,20 @@ from boat_gym.water import wake_particles as wp
 from boat_gym.water.surface import WAKE_META
 
 __all__ = [
-    "NQ",
     "TILE",
     "FIX",
     "SPLIT_BELOW",
     "bin_split",
     "bin_rows",
     "build_lut",
+    "radial_polynomials",
+    "RADIAL_DEG",
     "build_maps",
     "map_reach",
     "map_kernel",
     "step_map_kernel",
 ]
 
-#: radial table entries (q = |p|^2 / r^2 in [0, 1])
-NQ = 1024
 #: tile edge of the exact filter's activity mask, texels
 TILE = 8
 #: fixed-point scale of the accumulation buffer, 1 / m
@@ -102,37 +102,68 @@ def map_reach(m, cell, r):
 
 
 def build_lut(radius: float, cell: float, halo: int) -> np.ndarray:
-    """Tables for the map kernel, ``(NQ + 1 + (2 halo + 1)^2, 4)`` float64.
-
-    Rows ``0..NQ`` (footprint filter): ``[D_k, D_{k+1} - D_k, G_k, G_{k+1} -
-    G_k]`` per unit amplitude at q = k / NQ, with D = (cos(pi sqrt q) + 1) / 2
-    and G = h / |p| (so H = G p, in 1/m); linear interpolation at
-    q = (k + f) / NQ is ``D_k + f dD_k``, and the last row (q = 1, the
-    kernel's edge) is all zero.
-    Rows ``NQ + 1 + (di + halo) (2 halo + 1) + (dj + halo)`` (exact filter):
-    eqs. 3.5 / 3.6 ``[D, Hx, Hy, 0]`` per unit amplitude at the offset
-    ``(di, dj) cell``.
-    """
-    q = np.arange(NQ + 1) / NQ
-    sq = np.sqrt(q)
-    d = 0.5 * (np.cos(np.pi * sq) + 1.0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        g = np.where(
-            sq > 0,
-            -math.sqrt(2.0) / 2.0 * np.sin(np.pi * sq) * (np.cos(np.pi * sq) + 1.0) / (radius * sq),
-            -math.sqrt(2.0) * np.pi / radius,
-        )
-    radial = np.zeros((NQ + 1, 4))
-    radial[:, 0] = d
-    radial[:, 2] = g
-    radial[:-1, 1] = np.diff(d)
-    radial[:-1, 3] = np.diff(g)
-    radial[-1] = 0.0
+    """The exact filter's window, ``((2 halo + 1)^2, 4)`` float64: row ``(di +
+    halo) (2 halo + 1) + (dj + halo)`` holds eqs. 3.5 / 3.6 ``[D, Hx, Hy, 0]``
+    per unit amplitude at the offset ``(di, dj) cell``."""
     k = np.arange(-halo, halo + 1)
     off = np.stack(np.meshgrid(k, k, indexing="ij"), axis=-1).reshape(-1, 2) * cell
     window = np.zeros((off.shape[0], 4))
     window[:, :3] = wp.particle_displacement(off, 1.0, radius)
-    return np.concatenate([radial, window], axis=0)
+    return window
+
+
+#: the degrees of :func:`radial_polynomials` (D, G)
+RADIAL_DEG = (5, 7)
+
+
+def radial_polynomials(deg_d: int = RADIAL_DEG[0], deg_g: int = RADIAL_DEG[1]):
+    """Power-series coefficients (lowest first) in t = 2 q - 1, q = |p|^2 / r^2,
+    of eq. 3.5's D(q) = (cos(pi sqrt q) + 1) / 2 and of eq. 3.6's H / (a |p|)
+    times r, G(q) = -sqrt(2)/2 sin(pi sqrt q) (cos(pi sqrt q) + 1) / sqrt q:
+    both are entire functions of q (power series in q, not in |p|), so their
+    Chebyshev interpolants on q in [0, 1] converge geometrically. Degrees 5 and
+    7: D within 5e-7 and H within 7e-7 (per unit amplitude) evaluated in f32
+    (``tests/water/test_wake.py``)."""
+    from numpy.polynomial import chebyshev as C
+
+    def d(q):
+        return 0.5 * (np.cos(np.pi * np.sqrt(q)) + 1.0)
+
+    def g(q):
+        s = np.sqrt(q)
+        sinc = np.where(s > 0.0, np.sin(np.pi * s) / np.where(s > 0.0, s, 1.0), np.pi)
+        return -math.sqrt(2.0) / 2.0 * sinc * (np.cos(np.pi * s) + 1.0)
+
+    out = []
+    for f, deg in ((d, deg_d), (g, deg_g)):
+        cheb = C.Chebyshev.interpolate(f, deg, domain=[0.0, 1.0])
+        out.append(tuple(float(x) for x in C.cheb2poly(cheb.coef)))
+    return tuple(out)
+
+
+_POLY_D, _POLY_G = radial_polynomials(*RADIAL_DEG)
+
+
+@ti.func
+def _horner(c: ti.template(), t):
+    """sum_k c[k] t^k (``c`` a Python tuple: constants of the compiled code)."""
+    n = ti.static(len(c))
+    y = c[n - 1] + 0.0 * t
+    for k in ti.static(range(n - 2, -1, -1)):
+        y = y * t + c[k]
+    return y
+
+
+@ti.func
+def _radial_d(t):
+    """D(q) of eq. 3.5 per unit amplitude at t = 2 q - 1 (:func:`radial_polynomials`)."""
+    return _horner(_POLY_D, t)
+
+
+@ti.func
+def _radial_g(t):
+    """H / (a |p|) of eq. 3.6 times r at t = 2 q - 1 (:func:`radial_polynomials`)."""
+    return _horner(_POLY_G, t)
 
 
 @ti.func
@@ -143,24 +174,20 @@ def _fix(x: float) -> ti.i64:
 @ti.func
 def _tap(
     maps: ti.template(),
-    lut: ti.template(),
     b: ti.i32,
     i: ti.i32,
     j: ti.i32,
     px: float,
     py: float,
     a: float,
-    inv_r2: float,
+    r: float,
 ):
     """Add one particle's eqs. 3.5 / 3.6 at offset (px, py) m to texel (i, j)
     (plain read-modify-write: the caller owns the texel)."""
-    q = (px * px + py * py) * inv_r2
-    if q < 1.0:
-        f = q * NQ
-        k = ti.cast(f, ti.i32)
-        fr = f - k
-        dd = lut[k, 0] + fr * (lut[k + 1, 0] - lut[k, 0])
-        gg = a * (lut[k, 2] + fr * (lut[k + 1, 2] - lut[k, 2]))
+    t = (px * px + py * py) * (2.0 / (r * r)) - 1.0
+    if t < 1.0:
+        dd = _radial_d(t)
+        gg = a / r * _radial_g(t)
         maps[b, i, j, 0] = maps[b, i, j, 0] + a * dd
         maps[b, i, j, 1] = maps[b, i, j, 1] + gg * px
         maps[b, i, j, 2] = maps[b, i, j, 2] + gg * py
@@ -216,7 +243,8 @@ def build_maps(
     inv_tau = par[wg.PAR.INVTAU]
     active = par[wg.PAR.ACTIVE]
     rr = r / cell
-    inv_r2 = 1.0 / (r * r)
+    two_inv_r2 = 2.0 / (r * r)
+    inv_r = 1.0 / r
     cap = P.shape[1]
     # texel i's centre is the anchor + (i - cen) cell
     mh = m // 2
@@ -352,15 +380,12 @@ def build_maps(
                 for k in range(k0, k1):
                     px = xi - sorted_[b, 0, k]
                     py = yj - sorted_[b, 1, k]
-                    # branch-free: q >= 1 reads the table's last row,
-                    # D = G = 0 (the kernel's edge), and adds exactly 0
-                    f = ti.min((px * px + py * py) * inv_r2, 1.0) * NQ
-                    kq = ti.cast(f, ti.i32)
-                    fr = f - kq
-                    a = sorted_[b, 2, k]
-                    dd = lut[kq, 0] + fr * lut[kq, 1]
-                    gg = a * (lut[kq, 2] + fr * lut[kq, 3])
-                    dz += a * dd
+                    # branch-free (the loop vectorises): beyond r the
+                    # particle's weight is exactly 0
+                    t = ti.min((px * px + py * py) * two_inv_r2 - 1.0, 1.0)
+                    a = ti.select(t < 1.0, sorted_[b, 2, k], 0.0)
+                    gg = a * inv_r * _radial_g(t)
+                    dz += a * _radial_d(t)
                     dx += gg * px
                     dy += gg * py
             maps[b, i, j, 0] = dz
@@ -406,7 +431,7 @@ def build_maps(
                             j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
                             j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
                             for j in range(j0, j1 + 1):
-                                _tap(maps, lut, b, i, j, px, (j - cen) * cell - ry, a, inv_r2)
+                                _tap(maps, b, i, j, px, (j - cen) * cell - ry, a, r)
     else:
         for b, i, j in ti.ndrange(nb, m, m):
             for ch in ti.static(range(4)):
@@ -462,7 +487,7 @@ def build_maps(
                         av = acc[b, i + halo - di, j + halo - dj, 0]
                         if av != 0:
                             a = ti.cast(av, ti.f32) * (1.0 / FIX)
-                            row = NQ + 1 + (di + halo) * n + (dj + halo)
+                            row = (di + halo) * n + (dj + halo)
                             dz += a * lut[row, 0]
                             dx += a * lut[row, 1]
                             dy += a * lut[row, 2]

@@ -49,6 +49,37 @@ def test_particle_kernel_is_eqs_3_5_3_6():
     assert VF == pytest.approx(0.934, abs=5e-4)
 
 
+def test_radial_polynomials_are_eqs_3_5_3_6():
+    """The footprint filter's polynomials in t = 2 |p|^2 / r^2 - 1 (Horner in
+    float32, as the map kernel evaluates them) give eqs. 3.5 / 3.6 per unit
+    amplitude within 1e-6 (the interpolants alone within 1e-6 too), exactly
+    zero weight at and beyond r being the kernel's select, not theirs."""
+    from boat_gym.water import wake_map as wm
+
+    r = 2.0
+    rho = np.linspace(0.0, r, 40001)
+    want = particle_displacement(np.stack([rho, np.zeros_like(rho)], -1), 1.0, r)
+    pd, pg = wm.radial_polynomials()
+    assert (len(pd) - 1, len(pg) - 1) == wm.RADIAL_DEG
+    t32 = (rho.astype(np.float32) ** 2 * np.float32(2.0 / r**2) - np.float32(1.0)).astype(np.float32)
+
+    def horner(c, t):
+        y = np.full_like(t, np.float32(c[-1]))
+        for a in c[-2::-1]:
+            y = (y * t + np.float32(a)).astype(np.float32)
+        return y
+
+    assert np.abs(horner(pd, t32) - want[:, 0]).max() < 1e-6
+    assert np.abs(horner(pg, t32) / r * rho - want[:, 1]).max() < 1e-6
+    t = 2.0 * (rho / r) ** 2 - 1.0
+    assert np.abs(np.polynomial.polynomial.polyval(t, pd) - want[:, 0]).max() < 1e-6
+    assert np.abs(np.polynomial.polynomial.polyval(t, pg) / r * rho - want[:, 1]).max() < 1e-6
+    # lower degrees do not reach it: the degrees are the smallest that do
+    pd4, pg6 = wm.radial_polynomials(wm.RADIAL_DEG[0] - 1, wm.RADIAL_DEG[1] - 1)
+    assert np.abs(np.polynomial.polynomial.polyval(t, pd4) - want[:, 0]).max() > 1e-6
+    assert np.abs(np.polynomial.polynomial.polyval(t, pg6) / r * rho - want[:, 1]).max() > 1e-6
+
+
 @pytest.mark.parametrize("filt", ["footprint", "exact"])
 def test_one_particle_map_matches_analytic(filt):
     """Map texels equal eqs. 3.5 / 3.6 within 1e-3 of the amplitude (the exact
@@ -401,8 +432,8 @@ def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(cfg):
     """After 40 steps of hull emission and splitting (hundreds to thousands of particles,
     worlds of one and of two boats), every texel of every boat's map is eqs.
     3.5 / 3.6 summed over all its world's particles at the texel centre (the
-    numpy reference ``Wake.displacement``), within the radial table's
-    interpolation error (relative 1e-5 per particle, well below f32 sums)."""
+    numpy reference ``Wake.displacement``), within the radial polynomials'
+    error (1e-6 of each particle's amplitude, below the f32 sums')."""
     boat_world = [0, 0, 1]
     wk, src = _hull_wake(boat_world, 40, **cfg)
     maps, meta = wk.map_numpy()
@@ -414,7 +445,7 @@ def test_hull_wake_maps_are_the_analytic_sum_of_the_particles(cfg):
         scale = np.abs(want).max()
         assert scale > 1e-3  # the boat's window holds wake
         # the sum of |a| of the particles within r of a texel bounds the
-        # table's error; 2e-5 of the largest texel keeps a margin
+        # polynomials' error; 2e-5 of the largest texel keeps a margin
         np.testing.assert_allclose(maps[b, ..., :3], want, rtol=0, atol=2e-5 * scale + 1e-7)
         assert np.all(maps[b, ..., 3] == 0.0)
 
