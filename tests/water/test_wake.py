@@ -61,7 +61,9 @@ def test_radial_polynomials_are_eqs_3_5_3_6():
     want = particle_displacement(np.stack([rho, np.zeros_like(rho)], -1), 1.0, r)
     pd, pg = wm.radial_polynomials()
     assert (len(pd) - 1, len(pg) - 1) == wm.RADIAL_DEG
-    t32 = (rho.astype(np.float32) ** 2 * np.float32(2.0 / r**2) - np.float32(1.0)).astype(np.float32)
+    t32 = (rho.astype(np.float32) ** 2 * np.float32(2.0 / r**2) - np.float32(1.0)).astype(
+        np.float32
+    )
 
     def horner(c, t):
         y = np.full_like(t, np.float32(c[-1]))
