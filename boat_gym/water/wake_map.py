@@ -141,7 +141,7 @@ def radial_polynomials(deg_d: int = RADIAL_DEG[0], deg_g: int = RADIAL_DEG[1]):
     return tuple(out)
 
 
-_POLY_D, _POLY_G = radial_polynomials(*RADIAL_DEG)
+_POLY_D, _POLY_G = radial_polynomials()
 
 
 @ti.func
@@ -172,6 +172,14 @@ def _fix(x: float) -> ti.i64:
 
 
 @ti.func
+def _footprint(px: float, py: float, t: float, a: float, inv_r: float):
+    """Eqs. 3.5 / 3.6 ``(D, Hx, Hy)`` (m) of a particle of amplitude ``a`` at
+    offset (px, py) m, t = 2 |p|^2 / r^2 - 1 (< 1: within r), inv_r = 1 / r."""
+    gg = a * inv_r * _radial_g(t)
+    return a * _radial_d(t), gg * px, gg * py
+
+
+@ti.func
 def _tap(
     maps: ti.template(),
     b: ti.i32,
@@ -180,17 +188,17 @@ def _tap(
     px: float,
     py: float,
     a: float,
-    r: float,
+    two_inv_r2: float,
+    inv_r: float,
 ):
     """Add one particle's eqs. 3.5 / 3.6 at offset (px, py) m to texel (i, j)
     (plain read-modify-write: the caller owns the texel)."""
-    t = (px * px + py * py) * (2.0 / (r * r)) - 1.0
+    t = (px * px + py * py) * two_inv_r2 - 1.0
     if t < 1.0:
-        dd = _radial_d(t)
-        gg = a / r * _radial_g(t)
-        maps[b, i, j, 0] = maps[b, i, j, 0] + a * dd
-        maps[b, i, j, 1] = maps[b, i, j, 1] + gg * px
-        maps[b, i, j, 2] = maps[b, i, j, 2] + gg * py
+        dd, hx, hy = _footprint(px, py, t, a, inv_r)
+        maps[b, i, j, 0] = maps[b, i, j, 0] + dd
+        maps[b, i, j, 1] = maps[b, i, j, 1] + hx
+        maps[b, i, j, 2] = maps[b, i, j, 2] + hy
 
 
 @ti.func
@@ -384,10 +392,10 @@ def build_maps(
                     # particle's weight is exactly 0
                     t = ti.min((px * px + py * py) * two_inv_r2 - 1.0, 1.0)
                     a = ti.select(t < 1.0, sorted_[b, 2, k], 0.0)
-                    gg = a * inv_r * _radial_g(t)
-                    dz += a * _radial_d(t)
-                    dx += gg * px
-                    dy += gg * py
+                    dd, hx, hy = _footprint(px, py, t, a, inv_r)
+                    dz += dd
+                    dx += hx
+                    dy += hy
             maps[b, i, j, 0] = dz
             maps[b, i, j, 1] = dx
             maps[b, i, j, 2] = dy
@@ -431,7 +439,7 @@ def build_maps(
                             j0 = ti.max(ti.cast(ti.ceil(v - half), ti.i32) - 1, 0)
                             j1 = ti.min(ti.cast(ti.floor(v + half), ti.i32) + 1, m - 1)
                             for j in range(j0, j1 + 1):
-                                _tap(maps, b, i, j, px, (j - cen) * cell - ry, a, r)
+                                _tap(maps, b, i, j, px, (j - cen) * cell - ry, a, two_inv_r2, inv_r)
     else:
         for b, i, j in ti.ndrange(nb, m, m):
             for ch in ti.static(range(4)):
