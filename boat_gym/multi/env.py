@@ -54,9 +54,10 @@ class MultiBoatParallelEnv(ParallelEnv):
     | 12-14 | crossing: goal in the body frame (x forward, y port), distance | m |
     | 12-17 | race: next buoy x, y, distance; the buoy after it x, y (0 at the finish); fraction of the course done | m, - |
     | next 2 | applied throttle and rudder | - |
-    | then 7 per neighbour | the ``num_neighbors`` nearest other boats in ``sensor_range`` (nearest first): relative position and velocity in the own heading frame, sin/cos of their heading minus the own, mask (1 = a boat, 0 = padding, all zeros) | m, m/s, - |
+    | then 7 per neighbour | the ``num_neighbors`` nearest other boats in ``sensor_range`` (nearest first): relative position and velocity in the own heading frame, sin/cos of their heading minus the own, mask (1 = a boat, 0 = padding, all zeros); with ``neighbor_cpa``, 2 more: the time to the predicted closest point of approach at the present velocities (clipped to [0, ``cpa_horizon``]; 0 for an opening pair) and the distance at it | m, m/s, -, s, m |
 
-    D = 12 + 3 + 2 + 7 n (crossing), 12 + 6 + 2 + 7 n (race); n = 3 by default.
+    D = 12 + 3 + 2 + f n (crossing), 12 + 6 + 2 + f n (race); n = 3 by default, f = 7
+    (9 with ``neighbor_cpa``).
 
     ## Rewards
 

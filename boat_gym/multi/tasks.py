@@ -18,7 +18,7 @@ from boat_gym.config import _Validated, param
 from boat_gym.envs.base import Task, euler_from_quat
 from boat_gym.multi.colregs import cpa
 
-__all__ = ["MultiTask", "REASONS", "NEIGHBOR_FIELDS", "scale_thrust"]
+__all__ = ["MultiTask", "REASONS", "NEIGHBOR_FIELDS", "NEIGHBOR_CPA_FIELDS", "scale_thrust"]
 
 #: termination reasons (index -> ``infos[agent]["termination_reason"]``)
 REASONS = ("", "success", "collision", "capsized", "out_of_area", "physics_error")
@@ -28,6 +28,9 @@ NEIGHBOR_FIELDS = (
     "x body (m)", "y body (m)", "vx body (m/s)", "vy body (m/s)",
     "sin rel. heading", "cos rel. heading", "mask",
 )  # fmt: skip
+#: per-neighbour entries added by ``neighbor_cpa``: the predicted closest point
+#: of approach at the present velocities (``boat_gym.multi.colregs.cpa``)
+NEIGHBOR_CPA_FIELDS = ("time to cpa (s)", "distance at cpa (m)")
 _BASE = (
     "u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)",
     "sin roll", "cos roll", "sin pitch", "cos pitch", "sin yaw", "cos yaw",
@@ -40,6 +43,12 @@ class _Common(_Validated):
 
     num_neighbors: int = param(3, "", "nearest other boats in the observation (padded)", 0, 16)
     sensor_range: float = param(200.0, "m", "other boats beyond this are not observed", 1.0, 1e5)
+    neighbor_cpa: bool = param(
+        False,
+        "",
+        "also observe each neighbour's predicted closest point of approach: time to it "
+        "(s, in [0, cpa_horizon]) and distance at it (m)",
+    )
     arrival_radius: float = param(
         4.0, "m", "a goal or buoy is reached within this distance", 0.1, 100.0
     )
@@ -87,12 +96,17 @@ class MultiTask(Task):
             _BASE
             + self.target_names
             + ("throttle", "rudder")
-            + tuple(f"neighbour {k} {f}" for k in range(n) for f in NEIGHBOR_FIELDS)
+            + tuple(f"neighbour {k} {f}" for k in range(n) for f in self.neighbor_fields)
         )
         self.target = np.zeros((self.num_boats, 2))
         self.prev_dist = np.zeros(self.num_boats)
         self.origin = np.zeros((self.M, 2))
         self.box = None  # set by the core from the hull
+
+    @property
+    def neighbor_fields(self) -> tuple[str, ...]:
+        """The observation entries of one neighbour."""
+        return NEIGHBOR_FIELDS + (NEIGHBOR_CPA_FIELDS if self.config.neighbor_cpa else ())
 
     # -------------------------------------------------------------- helpers
     def world_of(self, idx) -> np.ndarray:
@@ -112,10 +126,11 @@ class MultiTask(Task):
         raise NotImplementedError
 
     def neighbours(self, world, R, alive) -> np.ndarray:
-        """``(B, n, 7)`` the nearest live other boats of each world (padded, masked)."""
+        """``(B, n f)`` the nearest live other boats of each world (padded,
+        masked; f = ``len(self.neighbor_fields)``: 7, or 9 with ``neighbor_cpa``)."""
         n = self.config.num_neighbors
         B, K = self.num_boats, self.K
-        out = np.zeros((B, n, len(NEIGHBOR_FIELDS)))
+        out = np.zeros((B, n, len(self.neighbor_fields)))
         if n == 0 or K < 2:
             return out.reshape(B, -1)
         p = world.position()[:, :2].reshape(self.M, K, 2)
@@ -139,10 +154,12 @@ class MultiTask(Task):
         def rot(x):  # world -> heading frame (level-boat body x, y)
             return np.stack([c * x[..., 0] + s * x[..., 1], -s * x[..., 0] + c * x[..., 1]], -1)
 
-        feats = np.concatenate(
-            [rot(dn), rot(dvn), np.sin(dpsi)[..., None], np.cos(dpsi)[..., None], mask[..., None]],
-            axis=-1,
-        )
+        parts = [rot(dn), rot(dvn), np.sin(dpsi)[..., None], np.cos(dpsi)[..., None], mask[..., None]]
+        if self.config.neighbor_cpa:
+            horizon = self.config.cpa_horizon
+            tcpa, dcpa = cpa(dn, dvn, horizon)
+            parts += [np.clip(tcpa, 0.0, horizon)[..., None], dcpa[..., None]]
+        feats = np.concatenate(parts, axis=-1)
         feats = np.where(mask[..., None], feats, 0.0)
         k = order.shape[-1]
         out[:, :k] = feats.reshape(B, k, -1)

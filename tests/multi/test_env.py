@@ -66,6 +66,40 @@ def test_neighbour_observation_is_the_relative_state_in_the_heading_frame():
     assert np.all(o[n0 + 14 :] == 0.0)
 
 
+def test_neighbour_cpa_entries_are_the_closest_approach_of_the_observed_motion():
+    """``neighbor_cpa``: each neighbour's 7 entries as without it, then the
+    time to the closest point of approach (clipped to [0, cpa_horizon]) and
+    the distance at it, of the relative position and velocity it observes."""
+    starts = np.array([[0.0, 0.0], [20.0, 30.0], [0.0, -50.0]])
+    goals = np.array([[0.0, 100.0], [-80.0, 30.0], [0.0, -150.0]])  # 0 north, 1 west, 2 south
+    opts = {"starts": starts, "goals": goals, "speeds": [3.0, 4.0, 2.0]}
+    kw = dict(num_boats=3, sea_state=0, wake=False, num_neighbors=3, cpa_horizon=20.0)
+    env = multi.parallel_env("crossing", neighbor_cpa=True, **kw)
+    plain = multi.parallel_env("crossing", **kw)
+    obs, _ = env.reset(seed=0, options=opts)
+    ref, _ = plain.reset(seed=0, options=opts)
+    n0 = 12 + 3 + 2
+    assert obs["boat_0"].shape == (n0 + 3 * 9,)
+    assert "neighbour 0 time to cpa (s)" in env.core.task.obs_names
+    for a in env.agents:
+        nb = obs[a][n0:].reshape(3, 9)
+        np.testing.assert_array_equal(nb[:, :7], ref[a][n0:].reshape(3, 7))
+        live = nb[:, 6] == 1.0
+        assert live.sum() == 2 and np.all(nb[~live] == 0.0)
+        d, dv = nb[live, 0:2].astype(float), nb[live, 2:4].astype(float)
+        t = np.clip(-np.sum(d * dv, axis=1) / np.sum(dv * dv, axis=1), 0.0, 20.0)
+        np.testing.assert_allclose(nb[live, 7], t, rtol=1e-4, atol=1e-4)
+        np.testing.assert_allclose(
+            nb[live, 8], np.linalg.norm(d + dv * t[:, None], axis=1), rtol=1e-4, atol=1e-3
+        )
+    # boat 1 (20 m east, 30 m north, heading west at 4 m/s) crosses boat 0's
+    # track (north at 3 m/s): relative velocity (-4, -3) m/s, tcpa 170 / 25 = 6.8 s,
+    # then 12 m apart ((20, 30) + 6.8 (-4, -3) = (-7.2, 9.6))
+    nb = obs["boat_0"][n0:].reshape(3, 9)
+    first = int(np.argmin(np.where(nb[:, 6] == 1.0, np.hypot(nb[:, 0], nb[:, 1]), np.inf)))
+    np.testing.assert_allclose(nb[first, 7:9], [6.8, 12.0], rtol=2e-3)
+
+
 def test_two_boats_far_apart_move_as_two_single_agent_envs():
     """Boats 850 m apart on one calm sea with wakes: the same physics as two
     single-boat envs placed alike and given the same actions. The two boats'
