@@ -154,7 +154,13 @@ class MultiTask(Task):
         def rot(x):  # world -> heading frame (level-boat body x, y)
             return np.stack([c * x[..., 0] + s * x[..., 1], -s * x[..., 0] + c * x[..., 1]], -1)
 
-        parts = [rot(dn), rot(dvn), np.sin(dpsi)[..., None], np.cos(dpsi)[..., None], mask[..., None]]
+        parts = [
+            rot(dn),
+            rot(dvn),
+            np.sin(dpsi)[..., None],
+            np.cos(dpsi)[..., None],
+            mask[..., None],
+        ]
         if self.config.neighbor_cpa:
             horizon = self.config.cpa_horizon
             tcpa, dcpa = cpa(dn, dvn, horizon)
