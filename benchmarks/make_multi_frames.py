@@ -43,7 +43,7 @@ def main(argv=None) -> int:
     import cv2
 
     from boat_gym import multi
-    from boat_gym.multi.evaluate import load_sb3_policy
+    from boat_gym.multi.evaluate import load_sb3_policy, model_env_kwargs
     from boat_gym.render import Camera, write_video
 
     os.makedirs(a.out, exist_ok=True)
@@ -51,7 +51,10 @@ def main(argv=None) -> int:
 
     # ---- crossing: the picture after 4.5 s, boats closing on each other
     policy = load_sb3_policy(a.model) if a.model else None
-    env = multi.parallel_env("crossing", num_boats=4, **kw)
+    # the env keywords the policy was trained with (its observations)
+    trained = model_env_kwargs(a.model) if a.model else {}
+    trained.pop("num_boats", None)
+    env = multi.parallel_env("crossing", num_boats=4, **kw, **trained)
     obs, _ = env.reset(seed=a.seed)
     frames, picture = [], None
     step = 0

@@ -27,7 +27,14 @@ import numpy as np
 
 from boat_gym.multi.vector import MultiBoatVectorEnv
 
-__all__ = ["scripted_policy", "evaluate", "load_sb3_policy", "bootstrap_ci", "main"]
+__all__ = [
+    "scripted_policy",
+    "evaluate",
+    "load_sb3_policy",
+    "model_env_kwargs",
+    "bootstrap_ci",
+    "main",
+]
 
 #: bootstrap resamples of the confidence intervals, and their seed
 BOOTSTRAP_RESAMPLES = 10000
@@ -63,11 +70,40 @@ def load_sb3_policy(path: str):
             norm = pickle.load(f)
         norm.training = False  # frozen statistics
 
+    dim = model.observation_space.shape[-1]
+
     def policy(obs):
+        if np.shape(obs)[-1] != dim:
+            raise ValueError(
+                f"the policy in {path} takes {dim} observation entries, the env gives "
+                f"{np.shape(obs)[-1]}: make the env with the run's env_kwargs "
+                "(model_env_kwargs)"
+            )
         o = norm.normalize_obs(obs) if norm is not None else obs
         return model.predict(o, deterministic=True)[0]
 
     return policy
+
+
+def model_env_kwargs(path: str) -> dict:
+    """The env keywords a run folder's policy was trained with: the
+    ``env_kwargs`` of its ``config.yaml`` (``num_boats`` among them; {}
+    without the file), so that it is evaluated on the observations it knows
+    (``neighbor_cpa``, ``num_neighbors``)."""
+    import yaml
+
+    cfg = os.path.join(path, "config.yaml")
+    if not os.path.exists(cfg):
+        return {}
+    with open(cfg) as f:
+        doc = yaml.safe_load(f) or {}
+    if len(doc) != 1:
+        raise ValueError(f"{cfg} must hold one env id, got {list(doc)}")
+    hp = next(iter(doc.values())) or {}
+    kw = hp.get("env_kwargs") or {}
+    if not isinstance(kw, dict):
+        raise ValueError(f"env_kwargs in {cfg} must be a mapping, got {kw!r}")
+    return dict(kw)
 
 
 def bootstrap_ci(
@@ -232,7 +268,12 @@ def main(argv=None) -> int:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--task", default="crossing", choices=("crossing", "race"), help="the task")
-    p.add_argument("--num-boats", type=int, default=4, help="boats in each world")
+    p.add_argument(
+        "--num-boats",
+        type=int,
+        default=None,
+        help="boats in each world (default: the --model run's, else 4)",
+    )
     p.add_argument("--episodes", type=int, default=50, help="world episodes to run")
     p.add_argument(
         "--num-worlds",
@@ -255,10 +296,16 @@ def main(argv=None) -> int:
     if a.baseline and not a.model:
         p.error("--baseline needs --model")
     policy = load_sb3_policy(a.model) if a.model else scripted_policy
-    res = evaluate(policy, a.task, a.num_boats, a.episodes, a.num_worlds, a.seed)
+    # the model's observations: the env keywords it was trained with
+    kw = model_env_kwargs(a.model) if a.model else {}
+    trained_k = kw.pop("num_boats", None)
+    k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
+    res = evaluate(policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
     res["policy"] = a.model or "scripted"
+    if kw:
+        res["env_kwargs"] = kw
     if a.baseline:
-        base = evaluate(scripted_policy, a.task, a.num_boats, a.episodes, a.num_worlds, a.seed)
+        base = evaluate(scripted_policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
         base["policy"] = "scripted"
         res["baseline"] = base
     res["command"] = "python -m boat_gym.multi.evaluate " + " ".join(

@@ -20,15 +20,17 @@ def _shipped():
 
 def test_shipped_multi_crossing_policy_loads_and_steps_the_env():
     _shipped()
-    from boat_gym.multi.evaluate import load_sb3_policy
+    from boat_gym.multi.evaluate import load_sb3_policy, model_env_kwargs
     from boat_gym.multi.vector import MultiBoatVectorEnv
     from train.common import load_config, load_policy
 
     env_id, hp = load_config(MODEL / "config.yaml")
     assert env_id == "boat_gym/multi/crossing"
-    k = int(hp["env_kwargs"]["num_boats"])
+    kw = model_env_kwargs(str(MODEL))
+    assert kw == hp["env_kwargs"]
+    k = int(kw.pop("num_boats"))
     trained = load_policy(MODEL, env_id=env_id)  # refuses another env id
-    venv = MultiBoatVectorEnv("crossing", num_worlds=2, num_boats=k)
+    venv = MultiBoatVectorEnv("crossing", num_worlds=2, num_boats=k, **kw)
     assert trained.model.observation_space.shape == (venv.obs_dim,)
     act = load_sb3_policy(str(MODEL))
     obs, _ = venv.reset(seed=0)
@@ -42,6 +44,13 @@ def test_shipped_multi_crossing_policy_loads_and_steps_the_env():
     # 2 s under way: every boat has moved (they start at 2-3 m/s)
     moved = np.linalg.norm(venv.core.world.position()[:, :2] - x0, axis=1)
     assert np.all(moved > 2.0)
+    venv.close()
+    # an env of other observations is refused with the reason
+    other = dict(kw, neighbor_cpa=not kw.get("neighbor_cpa", False))
+    venv = MultiBoatVectorEnv("crossing", num_worlds=1, num_boats=k, **other)
+    obs, _ = venv.reset(seed=0)
+    with pytest.raises(ValueError, match="observation entries"):
+        act(obs)
     venv.close()
 
 
