@@ -29,6 +29,7 @@ from boat_gym.multi.vector import MultiBoatVectorEnv
 
 __all__ = [
     "scripted_policy",
+    "avoiding_policy",
     "evaluate",
     "load_sb3_policy",
     "model_env_kwargs",
@@ -53,6 +54,90 @@ def scripted_policy(obs: np.ndarray, gain: float = 2.0, damping: float = 0.5) ->
     bearing = np.arctan2(obs[:, 13], obs[:, 12])
     rudder = np.clip(gain * bearing - damping * obs[:, 5], -1.0, 1.0)
     return np.stack([np.ones(len(obs)), rudder], axis=1)
+
+
+#: first neighbour entry of the crossing observation (12 own + 3 goal + 2 controls)
+_NEIGHBOURS0 = 17
+
+
+def avoiding_policy(
+    obs: np.ndarray,
+    num_neighbors: int = 3,
+    cruise: float = 9.0,
+    safe: float = 16.0,
+    horizon: float = 15.0,
+    gain: float = 2.0,
+    damping: float = 0.5,
+    port_cost: float = 1.5,
+    speed_cost: float = 0.6,
+    risk_weight: float = 4.0,
+    speeds: tuple = (1.0, 0.5),
+    fields: int = 7,
+) -> np.ndarray:
+    """The crossing task's collision-avoiding baseline: velocity obstacles
+    with a COLREGs bias, from the observation alone.
+
+    Each step every boat scores candidate velocities: headings from the
+    goal's bearing -90 to +90 deg in 15 deg steps, at each fraction in
+    ``speeds`` of ``cruise`` (m/s). The cost of a candidate: the turn away
+    from the goal (1 - cos of it), ``speed_cost`` per unit of speed given up,
+    ``port_cost`` per rad of turn to port (rules 14-16: head-on and give-way
+    vessels alter course to starboard), and ``risk_weight`` times, summed over
+    the observed neighbours (each moving on as it moves now), how far the
+    predicted closest approach within ``horizon`` s falls under ``safe`` m
+    (1 - dcpa / safe, at least 0), weighted 2 - tcpa / horizon (sooner is
+    worse). The best candidate is steered with the goal-seeking baseline's
+    rudder law (``gain`` per rad of heading error, ``damping`` per rad/s of
+    yaw rate) at throttle = its speed fraction. Tuned once, on 100 world
+    episodes of 4 boats seeded 0-39 and 100-159 (not the evaluation's 10000
+    on).
+
+    Reads the own body velocity (entries 0-1) and yaw rate (5), the goal in
+    the body frame (12-13), and each neighbour's relative position and
+    velocity in the own heading frame and mask (from entry 17,
+    ``fields`` entries per neighbour: 7, or 9 with ``neighbor_cpa``).
+    """
+    obs = np.asarray(obs, dtype=np.float64)
+    B = len(obs)
+    bearing = np.arctan2(obs[:, 13], obs[:, 12])
+    v_own = obs[:, 0:2]
+    n = int(num_neighbors)
+    if obs.ndim != 2 or obs.shape[1] != _NEIGHBOURS0 + fields * n:
+        raise ValueError(
+            f"avoiding_policy reads the crossing task's observations of {_NEIGHBOURS0} + "
+            f"{fields} x {n} entries (num_neighbors={n}, fields={fields}), got shape "
+            f"{obs.shape}"
+        )
+    nb = obs[:, _NEIGHBOURS0 : _NEIGHBOURS0 + fields * n].reshape(B, n, fields)
+    d, dv, mask = nb[..., 0:2], nb[..., 2:4], nb[..., 6] > 0.5
+    v_other = dv + v_own[:, None, :]  # (B, n, 2), heading frame
+    offs = np.deg2rad(np.arange(-90.0, 91.0, 15.0))
+    speeds = np.asarray(speeds, dtype=np.float64)
+    th = bearing[:, None, None] + offs[None, :, None]  # (B, H, 1)
+    s = np.broadcast_to(speeds[None, None, :], (B, len(offs), len(speeds)))
+    vc = np.stack([cruise * s * np.cos(th), cruise * s * np.sin(th)], axis=-1)  # (B, H, S, 2)
+    rel = v_other[:, None, None, :, :] - vc[:, :, :, None, :]  # (B, H, S, n, 2)
+    dd = d[:, None, None, :, :]
+    vv = np.sum(rel * rel, axis=-1)
+    t = np.clip(-np.sum(dd * rel, axis=-1) / np.maximum(vv, 1e-9), 0.0, horizon)
+    dcpa = np.linalg.norm(dd + rel * t[..., None], axis=-1)
+    risk = np.clip(1.0 - dcpa / safe, 0.0, 1.0) * (2.0 - t / horizon)
+    risk = np.where(mask[:, None, None, :], risk, 0.0).sum(axis=-1)  # (B, H, S)
+    port = np.maximum(offs, 0.0)[None, :, None]  # y is to port: a positive offset turns to port
+    cost = (
+        (1.0 - np.cos(offs))[None, :, None]
+        + port_cost * port
+        + speed_cost * (1.0 - s)
+        + risk_weight * risk
+    )  # fmt: skip
+    best = np.argmin(cost.reshape(B, -1), axis=1)
+    hi, si = np.divmod(best, len(speeds))
+    rudder = np.clip(gain * (bearing + offs[hi]) - damping * obs[:, 5], -1.0, 1.0)
+    return np.stack([speeds[si], rudder], axis=1)
+
+
+#: the scripted policies of the command line (``--scripted``)
+SCRIPTED = {"goal": scripted_policy, "avoid": avoiding_policy}
 
 
 def load_sb3_policy(path: str):
@@ -291,22 +376,44 @@ def main(argv=None) -> int:
         help="with --model: also evaluate the scripted baseline on the same worlds "
         "(its figures under 'baseline')",
     )
+    p.add_argument(
+        "--scripted",
+        default="goal",
+        choices=tuple(SCRIPTED),
+        help="the scripted policy that acts without --model and is the --baseline: goal "
+        "(straight for the goal, blind to the others) or avoid (crossing only: velocity "
+        "obstacles with a COLREGs bias, avoiding_policy)",
+    )
     p.add_argument("--output", default=None, help="also write the JSON here")
     a = p.parse_args(argv)
     if a.baseline and not a.model:
         p.error("--baseline needs --model")
-    policy = load_sb3_policy(a.model) if a.model else scripted_policy
+    if a.scripted == "avoid" and a.task != "crossing":
+        p.error("--scripted avoid is for --task crossing")
+    scripted = SCRIPTED[a.scripted]
+    policy = load_sb3_policy(a.model) if a.model else scripted
     # the model's observations: the env keywords it was trained with
     kw = model_env_kwargs(a.model) if a.model else {}
     trained_k = kw.pop("num_boats", None)
     k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
+    if a.scripted == "avoid":  # on the run's observation layout
+        import functools
+
+        scripted = functools.partial(
+            avoiding_policy,
+            num_neighbors=int(kw.get("num_neighbors", 3)),
+            fields=9 if kw.get("neighbor_cpa") else 7,
+        )
+        if not a.model:
+            policy = scripted
     res = evaluate(policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
-    res["policy"] = a.model or "scripted"
+    name = "scripted" if a.scripted == "goal" else "scripted avoid"
+    res["policy"] = a.model or name
     if kw:
         res["env_kwargs"] = kw
     if a.baseline:
-        base = evaluate(scripted_policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
-        base["policy"] = "scripted"
+        base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
+        base["policy"] = name
         res["baseline"] = base
     res["command"] = "python -m boat_gym.multi.evaluate " + " ".join(
         sys.argv[1:] if argv is None else list(argv)

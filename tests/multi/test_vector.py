@@ -146,6 +146,32 @@ def test_head_on_on_one_line_is_a_collision_for_the_scripted_baseline():
     assert reset[0]  # both out: the world restarts
 
 
+def test_avoiding_baseline_collides_less_and_arrives_more_than_the_blind_one():
+    """``avoiding_policy`` against the goal-seeking baseline on the same 12
+    seeded world episodes of 4 boats (the task's own scenarios; seeds 500
+    on, not those it was tuned on). Over 100 episodes (seed 10000) they
+    measured 0.14 against 1.26 collisions per episode and 0.875 against 0.37
+    success; the bounds leave room for 12 episodes' scatter."""
+    from boat_gym.multi.evaluate import avoiding_policy
+
+    kw = dict(task="crossing", num_boats=4, episodes=12, num_worlds=12, seed=500)
+    avoid = evaluate(avoiding_policy, **kw)
+    blind = evaluate(scripted_policy, **kw)
+    assert avoid["collisions_per_episode"] <= 0.5
+    assert blind["collisions_per_episode"] >= 0.75
+    assert avoid["success_without_collision"] >= 0.7
+    assert avoid["success_without_collision"] >= blind["success_without_collision"] + 0.25
+
+
+def test_avoiding_baseline_refuses_other_observations():
+    from boat_gym.multi.evaluate import avoiding_policy
+
+    with pytest.raises(ValueError, match="num_neighbors"):
+        avoiding_policy(np.zeros((2, 17 + 7 * 3)), num_neighbors=2)
+    with pytest.raises(ValueError, match="crossing"):
+        avoiding_policy(np.zeros((2, 20 + 7 * 3)))  # a race observation
+
+
 def test_ppo_config_loads_and_builds_the_shared_policy_env():
     from pathlib import Path
 
