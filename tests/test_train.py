@@ -409,7 +409,8 @@ boat_gym/multi/crossing:
 def test_multi_boat_run_trains_a_shared_policy_and_evaluates_it(tmp_path, capsys):
     """A multi-boat id routes to the multi-boat adapter (4 agents = 2 worlds of
     2 boats, one policy); the run is evaluated with boat_gym.multi.evaluate
-    against the scripted baseline over the same worlds."""
+    against the task's strongest scripted baseline (crossing: the avoiding
+    one) over the same worlds."""
     from train.ppo import main
 
     out = tmp_path / "multi"
@@ -417,7 +418,7 @@ def test_multi_boat_run_trains_a_shared_policy_and_evaluates_it(tmp_path, capsys
           "--no-progress-bar", "--eval-episodes", "2", "--eval-n-envs", "4"])  # fmt: skip
     line = [x for x in capsys.readouterr().out.splitlines() if "PPO success" in x]
     assert len(line) == 1 and "2 world episodes x 2 boats" in line[0]
-    assert "baseline scripted" in line[0]
+    assert "baseline avoid" in line[0]
     for name in ("model.zip", "vecnormalize.pkl", "eval.json", "eval_baseline.json",
                  "learning_curve.csv", "learning_curve.png", "trajectories.png"):  # fmt: skip
         assert (out / name).is_file(), name
@@ -438,7 +439,7 @@ def test_multi_boat_run_trains_a_shared_policy_and_evaluates_it(tmp_path, capsys
         assert 1 <= r["mean_episode_steps"] <= TINY_STEPS
         assert r["episode_time_mean_s"] == pytest.approx(0.1 * r["mean_episode_steps"])
         assert 0.0 <= r["collisions_per_episode"] <= 1.0  # 2 boats: at most one contact
-    assert ev["policy"] == "model" and base["policy"] == "scripted"
+    assert ev["policy"] == "model" and base["policy"] == "avoid"
     assert ev["baseline"]["success_rate"] == base["success_rate"]
     # episodes of the curve are real ones (padding is none), each within the world's
     # 40 cycles: each of the 4 agents ran 64 steps, so ended at least one

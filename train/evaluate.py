@@ -339,7 +339,7 @@ def evaluate_run(
     Single-boat tasks: :func:`train.evaluate.evaluate` (``n_envs`` boats at a
     time), baseline :data:`boat_gym.baselines.TASK_BASELINES`; multi-boat
     tasks: :func:`train.evaluate_multi.evaluate_multi` (``n_envs / num_boats``
-    worlds at a time; ``episodes`` world episodes), the scripted baseline.
+    worlds at a time; ``episodes`` world episodes), the strongest scripted baseline (crossing: the avoiding one, else the goal-seeking one).
     The first :data:`TRACE_EPISODES` episodes (multi-boat:
     :data:`MULTI_TRACE_WORLDS` worlds) are traced."""
     from train.evaluate_multi import evaluate_multi
@@ -354,7 +354,16 @@ def evaluate_run(
         res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
         res["model"] = str(out)
         base = (
-            evaluate_multi("scripted", env_id, episodes, seed, worlds, env_kwargs, trace)
+            evaluate_multi(
+                # the strongest scripted baseline of the task
+                "avoid" if env_id.endswith("/crossing") else "scripted",
+                env_id,
+                episodes,
+                seed,
+                worlds,
+                env_kwargs,
+                trace,
+            )
             if baseline
             else None
         )

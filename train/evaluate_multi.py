@@ -37,7 +37,8 @@ def evaluate_multi(
     boat episodes with its Wilson 95% interval and the mean episode time.
 
     Args:
-        policy: ``"scripted"`` (the task's scripted baseline), a
+        policy: ``"scripted"`` (the goal-seeking baseline), ``"avoid"``
+            (crossing: :func:`boat_gym.multi.evaluate.avoiding_policy`), a
             :class:`TrainedPolicy` or ``act(obs (N, D)) -> actions (N, 2)``.
         env_id: ``"boat_gym/multi/<task>"`` (or the task name).
         env_kwargs: the env's keywords, ``num_boats`` among them (default 4).
@@ -52,9 +53,29 @@ def evaluate_multi(
     kw = dict(env_kwargs or {})
     num_boats = int(kw.pop("num_boats", 4))
     if isinstance(policy, str):
-        if policy != "scripted":
-            raise ValueError(f"policy: expected 'scripted' or a policy, got {policy!r}")
-        act, name = multi_eval.scripted_policy, name or "scripted"
+        if policy not in ("scripted", "avoid"):
+            raise ValueError(f"policy: expected 'scripted', 'avoid' or a policy, got {policy!r}")
+        if policy == "avoid" and task != "crossing":
+            raise ValueError(f"policy 'avoid' is the crossing task's, not {task!r}'s")
+        # a scripted policy acts alone (not as the residual of itself)
+        kw.pop("residual", None)
+        if policy == "avoid":
+            import functools
+
+            from boat_gym.multi.tasks import NEIGHBOR_CPA_FIELDS, NEIGHBOR_FIELDS
+
+            fields = len(NEIGHBOR_FIELDS) + (
+                len(NEIGHBOR_CPA_FIELDS) if kw.get("neighbor_cpa") else 0
+            )
+            act = functools.partial(
+                multi_eval.avoiding_policy,
+                num_neighbors=int(kw.get("num_neighbors", 3)),
+                fields=fields,
+            )
+            act.__name__ = "avoid"
+            name = name or "avoid"
+        else:
+            act, name = multi_eval.scripted_policy, name or "scripted"
     elif isinstance(policy, TrainedPolicy):
         act, name = (lambda obs: policy.act(obs, deterministic=True)), name or "model"
     else:

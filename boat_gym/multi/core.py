@@ -139,7 +139,10 @@ class MultiCore:
         observations ``(B, D)`` before the boats that ended are parked, then
         ``(B,)`` arrays; ``done`` marks the boats whose episode ended in this
         step (parked afterwards)."""
-        a = np.where(self.alive[:, None], np.asarray(actions, dtype=np.float64), 0.0)
+        a = np.asarray(actions, dtype=np.float64)
+        if getattr(self.task.config, "residual", "none") == "avoid":
+            a = np.clip(self._avoid(self.observations()) + a, -1.0, 1.0)
+        a = np.where(self.alive[:, None], a, 0.0)
         self.world.set_controls(a[:, 0], a[:, 1])
         self.world.step()
         reward, terms, success, done, reason = self.task.evaluate(self.world, a, self.alive)
@@ -151,6 +154,15 @@ class MultiCore:
         self.alive[ended] = False
         self.park(ended)
         return obs, reward, terms, success & done, done, reason
+
+    def _avoid(self, obs: np.ndarray) -> np.ndarray:
+        """The avoiding baseline's actions for ``obs`` (the ``residual``
+        option), on this task's observation layout."""
+        from boat_gym.multi.evaluate import avoiding_policy
+
+        c = self.task.config
+        fields = len(self.task.neighbor_fields)
+        return avoiding_policy(obs, num_neighbors=c.num_neighbors, fields=fields)
 
     def park(self, idx) -> None:
         """Move boats ``idx`` at rest, engine off, to their berths."""

@@ -59,6 +59,14 @@ class CrossingConfig(_Common):
         15.0, "deg", "heading change a stand-on boat may make", 0.0, 180.0
     )
     speed_tolerance: float = param(1.0, "m/s", "loss of speed a stand-on boat may have", 0.0, 100.0)
+    residual: str = param(
+        "none",
+        "",
+        "residual control: avoid adds the avoiding baseline's action for the present "
+        "observation (boat_gym.multi.evaluate.avoiding_policy) to each action, clipped to "
+        "[-1, 1], so that a policy learns a correction to it; none: the actions as given",
+        choices=("none", "avoid"),
+    )
 
 
 class CrossingTask(MultiTask):

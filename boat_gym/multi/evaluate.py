@@ -411,8 +411,9 @@ def main(argv=None) -> int:
     res["policy"] = a.model or name
     if kw:
         res["env_kwargs"] = kw
-    if a.baseline:
-        base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
+    if a.baseline:  # the scripted policy acts alone, on the same worlds
+        base_kw = {key: v for key, v in kw.items() if key != "residual"}
+        base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **base_kw)
         base["policy"] = name
         res["baseline"] = base
     res["command"] = "python -m boat_gym.multi.evaluate " + " ".join(

@@ -163,6 +163,33 @@ def test_avoiding_baseline_collides_less_and_arrives_more_than_the_blind_one():
     assert avoid["success_without_collision"] >= blind["success_without_collision"] + 0.25
 
 
+def test_residual_avoid_adds_the_avoiding_baseline_to_the_actions():
+    """``residual="avoid"``: zero actions drive the boats as the avoiding
+    baseline drives the plain env; other actions are added to it, clipped."""
+    from boat_gym.multi.evaluate import avoiding_policy
+
+    kw = dict(num_worlds=2, num_boats=4, sea_state=0, wake=False)
+    res = MultiBoatVectorEnv("crossing", residual="avoid", **kw)
+    plain = MultiBoatVectorEnv("crossing", **kw)
+    o_res, _ = res.reset(seed=3)
+    o_plain, _ = plain.reset(seed=3)
+    for _ in range(60):
+        o_res, *_ = res.step(np.zeros((8, 2)))
+        o_plain, *_ = plain.step(avoiding_policy(o_plain))
+    np.testing.assert_allclose(o_res, o_plain, atol=1e-5)
+    base = avoiding_policy(o_res)
+    extra = np.tile([[-0.3, 0.8]], (8, 1))
+    world, sent = res.core.world, []
+    set_controls = world.set_controls
+    world.set_controls = lambda t, r: (sent.append(np.stack([t, r], 1)), set_controls(t, r))
+    live = res.core.alive.copy()
+    res.step(extra)
+    assert live.any()
+    np.testing.assert_allclose(sent[0][live], np.clip(base + extra, -1.0, 1.0)[live], atol=1e-6)
+    with pytest.raises(ValueError, match="residual"):
+        MultiBoatVectorEnv("crossing", residual="los", **kw)
+
+
 def test_avoiding_baseline_refuses_other_observations():
     from boat_gym.multi.evaluate import avoiding_policy
 
