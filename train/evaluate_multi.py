@@ -60,20 +60,7 @@ def evaluate_multi(
         # a scripted policy acts alone (not as the residual of itself)
         kw.pop("residual", None)
         if policy == "avoid":
-            import functools
-
-            from boat_gym.multi.tasks import NEIGHBOR_CPA_FIELDS, NEIGHBOR_FIELDS
-
-            fields = len(NEIGHBOR_FIELDS) + (
-                len(NEIGHBOR_CPA_FIELDS) if kw.get("neighbor_cpa") else 0
-            )
-            act = functools.partial(
-                multi_eval.avoiding_policy,
-                num_neighbors=int(kw.get("num_neighbors", 3)),
-                fields=fields,
-            )
-            act.__name__ = "avoid"
-            name = name or "avoid"
+            act, name = multi_eval.avoiding_policy_for(kw), name or "avoid"
         else:
             act, name = multi_eval.scripted_policy, name or "scripted"
     elif isinstance(policy, TrainedPolicy):

@@ -30,6 +30,7 @@ from boat_gym.multi.vector import MultiBoatVectorEnv
 __all__ = [
     "scripted_policy",
     "avoiding_policy",
+    "avoiding_policy_for",
     "evaluate",
     "load_sb3_policy",
     "model_env_kwargs",
@@ -134,6 +135,24 @@ def avoiding_policy(
     hi, si = np.divmod(best, len(speeds))
     rudder = np.clip(gain * (bearing + offs[hi]) - damping * obs[:, 5], -1.0, 1.0)
     return np.stack([speeds[si], rudder], axis=1)
+
+
+def avoiding_policy_for(env_kwargs: dict | None = None):
+    """:func:`avoiding_policy` on the observation layout of a crossing env made
+    with ``env_kwargs`` (its ``num_neighbors`` and ``neighbor_cpa``)."""
+    import functools
+
+    from boat_gym.multi.tasks import NEIGHBOR_CPA_FIELDS, NEIGHBOR_FIELDS
+
+    kw = env_kwargs or {}
+    extra = len(NEIGHBOR_CPA_FIELDS) if kw.get("neighbor_cpa") else 0
+    act = functools.partial(
+        avoiding_policy,
+        num_neighbors=int(kw.get("num_neighbors", 3)),
+        fields=len(NEIGHBOR_FIELDS) + extra,
+    )
+    act.__name__ = "avoid"
+    return act
 
 
 #: the scripted policies of the command line (``--scripted``)
@@ -397,13 +416,7 @@ def main(argv=None) -> int:
     trained_k = kw.pop("num_boats", None)
     k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
     if a.scripted == "avoid":  # on the run's observation layout
-        import functools
-
-        scripted = functools.partial(
-            avoiding_policy,
-            num_neighbors=int(kw.get("num_neighbors", 3)),
-            fields=9 if kw.get("neighbor_cpa") else 7,
-        )
+        scripted = avoiding_policy_for(kw)
         if not a.model:
             policy = scripted
     res = evaluate(policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)

@@ -197,6 +197,17 @@ def test_avoiding_baseline_refuses_other_observations():
         avoiding_policy(np.zeros((2, 17 + 7 * 3)), num_neighbors=2)
     with pytest.raises(ValueError, match="crossing"):
         avoiding_policy(np.zeros((2, 20 + 7 * 3)))  # a race observation
+    # bound to an env's layout: 9 entries a neighbour with neighbor_cpa
+    from boat_gym.multi.evaluate import avoiding_policy_for
+
+    venv = MultiBoatVectorEnv(
+        "crossing", num_worlds=1, num_boats=3, num_neighbors=2, neighbor_cpa=True, sea_state=0
+    )
+    obs, _ = venv.reset(seed=0)
+    act = avoiding_policy_for({"num_neighbors": 2, "neighbor_cpa": True})(obs)
+    assert act.shape == (3, 2) and np.all(np.abs(act) <= 1.0)
+    with pytest.raises(ValueError, match="fields=7"):
+        avoiding_policy_for({"num_neighbors": 2})(obs)
 
 
 def test_ppo_config_loads_and_builds_the_shared_policy_env():
