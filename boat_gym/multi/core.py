@@ -86,6 +86,15 @@ class MultiCore:
         self.success = np.zeros(self.B, dtype=bool)
         self.rngs = [seeding.np_random(None)[0] for _ in range(self.M)]
         self._renderers: dict = {}
+        # the ``residual`` option: the baseline each action is added to
+        self._residual = None
+        if getattr(spec.task, "residual", "none") == "avoid":
+            from boat_gym.multi.evaluate import avoiding_policy_for
+
+            c = spec.task
+            self._residual = avoiding_policy_for(
+                {"num_neighbors": c.num_neighbors, "neighbor_cpa": c.neighbor_cpa}
+            )
 
     @property
     def obs_dim(self) -> int:
@@ -140,8 +149,8 @@ class MultiCore:
         ``(B,)`` arrays; ``done`` marks the boats whose episode ended in this
         step (parked afterwards)."""
         a = np.asarray(actions, dtype=np.float64)
-        if getattr(self.task.config, "residual", "none") == "avoid":
-            a = np.clip(self._avoid(self.observations()) + a, -1.0, 1.0)
+        if self._residual is not None:
+            a = np.clip(self._residual(self.observations()) + a, -1.0, 1.0)
         a = np.where(self.alive[:, None], a, 0.0)
         self.world.set_controls(a[:, 0], a[:, 1])
         self.world.step()
@@ -154,15 +163,6 @@ class MultiCore:
         self.alive[ended] = False
         self.park(ended)
         return obs, reward, terms, success & done, done, reason
-
-    def _avoid(self, obs: np.ndarray) -> np.ndarray:
-        """The avoiding baseline's actions for ``obs`` (the ``residual``
-        option), on this task's observation layout."""
-        from boat_gym.multi.evaluate import avoiding_policy
-
-        c = self.task.config
-        fields = len(self.task.neighbor_fields)
-        return avoiding_policy(obs, num_neighbors=c.num_neighbors, fields=fields)
 
     def park(self, idx) -> None:
         """Move boats ``idx`` at rest, engine off, to their berths."""

@@ -142,21 +142,21 @@ def avoiding_policy_for(env_kwargs: dict | None = None):
     with ``env_kwargs`` (its ``num_neighbors`` and ``neighbor_cpa``)."""
     import functools
 
-    from boat_gym.multi.tasks import NEIGHBOR_CPA_FIELDS, NEIGHBOR_FIELDS
+    from boat_gym.multi.tasks import neighbor_fields
 
     kw = env_kwargs or {}
-    extra = len(NEIGHBOR_CPA_FIELDS) if kw.get("neighbor_cpa") else 0
     act = functools.partial(
         avoiding_policy,
         num_neighbors=int(kw.get("num_neighbors", 3)),
-        fields=len(NEIGHBOR_FIELDS) + extra,
+        fields=len(neighbor_fields(bool(kw.get("neighbor_cpa", False)))),
     )
     act.__name__ = "avoid"
     return act
 
 
-#: the scripted policies of the command line (``--scripted``)
-SCRIPTED = {"goal": scripted_policy, "avoid": avoiding_policy}
+#: the scripted policies of the command line (``--scripted``), each made
+#: for the env keywords of the run
+SCRIPTED = {"goal": lambda env_kwargs: scripted_policy, "avoid": avoiding_policy_for}
 
 
 def load_sb3_policy(path: str):
@@ -194,13 +194,12 @@ def model_env_kwargs(path: str) -> dict:
     ``env_kwargs`` of its ``config.yaml`` (``num_boats`` among them; {}
     without the file), so that it is evaluated on the observations it knows
     (``neighbor_cpa``, ``num_neighbors``)."""
-    import yaml
+    from boat_gym.configlang import load_yaml
 
     cfg = os.path.join(path, "config.yaml")
     if not os.path.exists(cfg):
         return {}
-    with open(cfg) as f:
-        doc = yaml.safe_load(f) or {}
+    doc = load_yaml(cfg)
     if len(doc) != 1:
         raise ValueError(f"{cfg} must hold one env id, got {list(doc)}")
     hp = next(iter(doc.values())) or {}
@@ -409,16 +408,12 @@ def main(argv=None) -> int:
         p.error("--baseline needs --model")
     if a.scripted == "avoid" and a.task != "crossing":
         p.error("--scripted avoid is for --task crossing")
-    scripted = SCRIPTED[a.scripted]
-    policy = load_sb3_policy(a.model) if a.model else scripted
     # the model's observations: the env keywords it was trained with
     kw = model_env_kwargs(a.model) if a.model else {}
     trained_k = kw.pop("num_boats", None)
     k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
-    if a.scripted == "avoid":  # on the run's observation layout
-        scripted = avoiding_policy_for(kw)
-        if not a.model:
-            policy = scripted
+    scripted = SCRIPTED[a.scripted](kw)  # on the run's observation layout
+    policy = load_sb3_policy(a.model) if a.model else scripted
     res = evaluate(policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
     name = "scripted" if a.scripted == "goal" else "scripted avoid"
     res["policy"] = a.model or name

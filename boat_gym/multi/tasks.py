@@ -18,7 +18,14 @@ from boat_gym.config import _Validated, param
 from boat_gym.envs.base import Task, euler_from_quat
 from boat_gym.multi.colregs import cpa
 
-__all__ = ["MultiTask", "REASONS", "NEIGHBOR_FIELDS", "NEIGHBOR_CPA_FIELDS", "scale_thrust"]
+__all__ = [
+    "MultiTask",
+    "REASONS",
+    "NEIGHBOR_FIELDS",
+    "NEIGHBOR_CPA_FIELDS",
+    "neighbor_fields",
+    "scale_thrust",
+]
 
 #: termination reasons (index -> ``infos[agent]["termination_reason"]``)
 REASONS = ("", "success", "collision", "capsized", "out_of_area", "physics_error")
@@ -31,6 +38,13 @@ NEIGHBOR_FIELDS = (
 #: per-neighbour entries added by ``neighbor_cpa``: the predicted closest point
 #: of approach at the present velocities (``boat_gym.multi.colregs.cpa``)
 NEIGHBOR_CPA_FIELDS = ("time to cpa (s)", "distance at cpa (m)")
+
+
+def neighbor_fields(neighbor_cpa: bool = False) -> tuple[str, ...]:
+    """The observation entries of one neighbour (with or without ``neighbor_cpa``)."""
+    return NEIGHBOR_FIELDS + (NEIGHBOR_CPA_FIELDS if neighbor_cpa else ())
+
+
 _BASE = (
     "u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)",
     "sin roll", "cos roll", "sin pitch", "cos pitch", "sin yaw", "cos yaw",
@@ -106,7 +120,7 @@ class MultiTask(Task):
     @property
     def neighbor_fields(self) -> tuple[str, ...]:
         """The observation entries of one neighbour."""
-        return NEIGHBOR_FIELDS + (NEIGHBOR_CPA_FIELDS if self.config.neighbor_cpa else ())
+        return neighbor_fields(self.config.neighbor_cpa)
 
     # -------------------------------------------------------------- helpers
     def world_of(self, idx) -> np.ndarray:
