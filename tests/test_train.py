@@ -134,6 +134,43 @@ def test_config_loader_rejects_unknown_keys(tmp_path):
         validate_hyperparams({"n_timesteps": 10, "n_envs": 2.5})
     with pytest.raises(ValueError, match="unknown name"):
         validate_hyperparams({"n_timesteps": 10, "policy_kwargs": "dict(activation_fn=nn.Foo)"})
+    with pytest.raises(ValueError, match="critic_warmup must be a number >= 0"):
+        validate_hyperparams({"n_timesteps": 10, "critic_warmup": -5})
+    hp = validate_hyperparams({"n_timesteps": 10, "critic_warmup": "1e3", "critic_warmup_lr": 1e-3})
+    assert hp["critic_warmup"] == 1000.0 and "critic_warmup" not in ppo_kwargs(hp)
+
+
+def test_critic_warmup_trains_the_value_function_alone():
+    """During the warm-up the actor (policy branch, action head, log std) keeps
+    its initial parameters while the critic's change, at the warm-up's
+    learning rate; the first update past it trains the actor too."""
+    from stable_baselines3 import PPO
+
+    from train.ppo import actor_parameters, critic_warmup_callback
+
+    def snapshot(model):
+        actor = {id(p) for p in actor_parameters(model.policy)}
+        a = [p.detach().clone() for p in model.policy.parameters() if id(p) in actor]
+        c = [p.detach().clone() for p in model.policy.parameters() if id(p) not in actor]
+        return a, c
+
+    def changed(before, after):
+        return [not torch.equal(x, y) for x, y in zip(before, after)]
+
+    model = PPO("MlpPolicy", "Pendulum-v1", n_steps=64, batch_size=64, n_epochs=2,
+                learning_rate=1e-4, seed=0, device="cpu")  # fmt: skip
+    a0, c0 = snapshot(model)
+    assert len(a0) == 7 and len(c0) == 6  # 2 hidden layers and a head (w, b); the log std
+    model.learn(128, callback=critic_warmup_callback(128, 3e-3))
+    a1, c1 = snapshot(model)
+    assert not any(changed(a0, a1)) and all(changed(c0, c1))
+    assert model.logger.name_to_value["train/learning_rate"] == pytest.approx(3e-3)
+    assert all(p.requires_grad for p in model.policy.parameters())
+    assert model.lr_schedule(1.0) == pytest.approx(1e-4)  # the run's schedule restored
+    model.learn(128, callback=critic_warmup_callback(128, 3e-3), reset_num_timesteps=False)
+    a2, _ = snapshot(model)
+    assert all(changed(a1, a2))
+    assert model.logger.name_to_value["train/learning_rate"] == pytest.approx(1e-4)
 
 
 def test_config_loader_env_selection(tmp_path):

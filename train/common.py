@@ -41,6 +41,7 @@ __all__ = [
     "read_env_entry",
     "versions",
     "ZOO_KEYS",
+    "TRAIN_KEYS",
     "PPO_KEYS",
     "parse_schedule",
     "parse_python_dict",
@@ -74,6 +75,11 @@ MULTI_PREFIX = "boat_gym/multi/"
 
 #: rl-baselines3-zoo keys this loader understands (besides PPO's own)
 ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize", "env_kwargs")
+#: boat_gym's own training keys: ``critic_warmup`` (environment steps, all
+#: agents, at the start of a run from scratch during which only the value
+#: function learns, the policy's actor frozen) and ``critic_warmup_lr`` (its
+#: learning rate; default the run's)
+TRAIN_KEYS = ("critic_warmup", "critic_warmup_lr")
 #: PPO constructor arguments a config may set
 PPO_KEYS = (
     "learning_rate",
@@ -249,7 +255,7 @@ def validate_hyperparams(hp: dict, source: str = "config") -> dict:
         raise ValueError(
             f"{source}: expected a mapping of hyperparameters, got {type(hp).__name__}"
         )
-    allowed = set(ZOO_KEYS) | set(PPO_KEYS)
+    allowed = set(ZOO_KEYS) | set(PPO_KEYS) | set(TRAIN_KEYS)
     unknown = sorted(set(hp) - allowed)
     if unknown:
         raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
@@ -271,6 +277,10 @@ def validate_hyperparams(hp: dict, source: str = "config") -> dict:
             out[k] = int(v)
     if out.get("n_envs", 1) < 1:
         raise ValueError(f"{source}: n_envs must be >= 1, got {out['n_envs']}")
+    for k in TRAIN_KEYS:
+        v = out.get(k)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0):
+            raise ValueError(f"{source}: {k} must be a number >= 0, got {v!r}")
     env_kwargs = out.get("env_kwargs")
     if env_kwargs is not None and not isinstance(env_kwargs, dict):
         raise ValueError(f"{source}: env_kwargs must be a mapping, got {env_kwargs!r}")

@@ -169,6 +169,68 @@ RESUMED_KEYS = (
 )  # fmt: skip
 
 
+def actor_parameters(policy) -> list:
+    """The parameters of an SB3 actor-critic policy that shape its actions:
+    the policy branch of the MLP extractor, the action head, the log std and
+    the features extractor the actor reads (shared with the critic or not)."""
+    import torch
+
+    params = list(policy.mlp_extractor.policy_net.parameters())
+    params += list(policy.action_net.parameters())
+    if isinstance(getattr(policy, "log_std", None), torch.nn.Parameter):
+        params.append(policy.log_std)
+    extractor = getattr(policy, "pi_features_extractor", None) or policy.features_extractor
+    params += list(extractor.parameters())
+    return params
+
+
+def critic_warmup_callback(steps: int, learning_rate: float | None = None):
+    """An SB3 callback under which the updates of the first ``steps``
+    environment steps of a run train the value function alone: the actor's
+    parameters (:func:`actor_parameters`) are frozen, so the rollouts keep the
+    initial policy (e.g. a residual policy's zero correction to its baseline)
+    while the critic learns its returns; ``learning_rate`` replaces the run's
+    schedule meanwhile. A policy-gradient step taken with an untrained
+    critic follows noise, and one that starts from a good baseline mostly
+    makes it worse."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class CriticWarmup(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.frozen = False
+            self._schedule = None
+
+        def _set(self, frozen: bool) -> None:
+            for p in actor_parameters(self.model.policy):
+                p.requires_grad_(not frozen)
+            if learning_rate:
+                if frozen:
+                    self._schedule = self.model.lr_schedule
+                    self.model.lr_schedule = lambda _progress: float(learning_rate)
+                elif self._schedule is not None:
+                    self.model.lr_schedule = self._schedule
+            self.frozen = frozen
+
+        def _on_training_start(self) -> None:
+            if self.model.num_timesteps < steps:
+                self._set(True)
+
+        def _on_rollout_end(self) -> None:
+            # the update of the rollout that passes ``steps`` trains the actor too
+            if self.frozen and self.model.num_timesteps > steps:
+                self._set(False)
+
+        def _on_training_end(self) -> None:
+            if self.frozen:
+                self._set(False)
+
+        def _on_step(self) -> bool:
+            return True
+
+    return CriticWarmup()
+
+
 def train(
     config: str | os.PathLike | None = None,
     env_id: str | None = None,
@@ -320,6 +382,9 @@ def train(
         ),
         episodes,
     ]
+    warmup = int(hp.get("critic_warmup") or 0)
+    if warmup > steps_before:
+        callbacks.append(critic_warmup_callback(warmup, hp.get("critic_warmup_lr")))
     if progress_bar:
         callbacks.append(progress_bar_callback(planned))
     if verbose:
