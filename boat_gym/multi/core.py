@@ -149,12 +149,15 @@ class MultiCore:
         ``(B,)`` arrays; ``done`` marks the boats whose episode ended in this
         step (parked afterwards)."""
         a = np.asarray(actions, dtype=np.float64)
+        # the action term costs the policy's own action: with ``residual``
+        # its correction to the baseline, not the sum applied
+        own = np.where(self.alive[:, None], a, 0.0)
         if self._residual is not None:
             a = np.clip(self._residual(self.observations()) + a, -1.0, 1.0)
         a = np.where(self.alive[:, None], a, 0.0)
         self.world.set_controls(a[:, 0], a[:, 1])
         self.world.step()
-        reward, terms, success, done, reason = self.task.evaluate(self.world, a, self.alive)
+        reward, terms, success, done, reason = self.task.evaluate(self.world, own, self.alive)
         done &= self.alive
         self.reason = np.where(done, reason, self.reason)
         self.success |= success & done

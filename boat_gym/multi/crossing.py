@@ -64,7 +64,8 @@ class CrossingConfig(_Common):
         "",
         "residual control: avoid adds the avoiding baseline's action for the present "
         "observation (boat_gym.multi.evaluate.avoiding_policy) to each action, clipped to "
-        "[-1, 1], so that a policy learns a correction to it; none: the actions as given",
+        "[-1, 1], so that a policy learns a correction to it, and action_cost costs the "
+        "correction (which keeps it at 0 where the clip makes it idle); none: the actions as given",
         choices=("none", "avoid"),
     )
 

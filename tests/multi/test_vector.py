@@ -178,6 +178,10 @@ def test_residual_avoid_adds_the_avoiding_baseline_to_the_actions():
         o_plain, *_ = plain.step(avoiding_policy(o_plain))
     np.testing.assert_allclose(o_res, o_plain, atol=1e-5)
     base = avoiding_policy(o_res)
+    # the action term costs the correction (nothing for zero), not the sum applied
+    info = res.step(np.zeros((8, 2)))[4]
+    assert np.all(info["reward_action"] == 0.0)
+    base = avoiding_policy(res.core.observations())
     extra = np.tile([[-0.3, 0.8]], (8, 1))
     world, sent = res.core.world, []
     set_controls = world.set_controls
@@ -186,6 +190,10 @@ def test_residual_avoid_adds_the_avoiding_baseline_to_the_actions():
     res.step(extra)
     assert live.any()
     np.testing.assert_allclose(sent[0][live], np.clip(base + extra, -1.0, 1.0)[live], atol=1e-6)
+    live = res.core.alive.copy()
+    info = res.step(extra)[4]
+    cost = res.core.spec.task.action_cost * 0.73  # 0.3^2 + 0.8^2
+    np.testing.assert_allclose(info["reward_action"][live], -cost)
     with pytest.raises(ValueError, match="residual"):
         MultiBoatVectorEnv("crossing", residual="los", **kw)
 
