@@ -478,6 +478,12 @@ def test_multi_boat_run_trains_a_shared_policy_and_evaluates_it(tmp_path, capsys
         assert 0.0 <= r["collisions_per_episode"] <= 1.0  # 2 boats: at most one contact
     assert ev["policy"] == "model" and base["policy"] == "avoid"
     assert ev["baseline"]["success_rate"] == base["success_rate"]
+    diff = ev["difference_to_baseline"]
+    assert diff["success_without_collision"] == pytest.approx(
+        ev["success_rate"] - base["success_rate"]
+    )
+    lo, hi = diff["success_without_collision_ci95"]
+    assert lo <= diff["success_without_collision"] <= hi
     # episodes of the curve are real ones (padding is none), each within the world's
     # 40 cycles: each of the 4 agents ran 64 steps, so ended at least one
     curve = read_curve(out / "learning_curve.csv")

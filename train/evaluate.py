@@ -384,6 +384,10 @@ def evaluate_run(
         traj["baseline"] = base.pop("trajectories", [])
         res["baseline"] = _baseline_summary(base)
         res["baseline"]["file"] = "eval_baseline.json"
+        if is_multi(env_id):  # the same world episodes: the difference, paired
+            from boat_gym.multi.evaluate import paired_difference
+
+            res["difference_to_baseline"] = paired_difference(res, base)
         (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
     (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
     (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")

@@ -35,6 +35,7 @@ __all__ = [
     "load_sb3_policy",
     "model_env_kwargs",
     "bootstrap_ci",
+    "paired_difference",
     "main",
 ]
 
@@ -238,6 +239,29 @@ def bootstrap_ci(
     return [float(np.quantile(ratio, a)), float(np.quantile(ratio, 1.0 - a))]
 
 
+def paired_difference(res: dict, base: dict) -> dict:
+    """The policy's figures less the baseline's on the same world episodes
+    (two :func:`evaluate` records of one seed and episode count), each with a
+    paired percentile bootstrap interval: the world episodes are resampled
+    together for both, so the interval is of the difference itself and is
+    narrower than the two records' intervals side by side (much of an
+    episode's difficulty is shared)."""
+    pa, pb = res["per_episode"], base["per_episode"]
+    if [e["episode"] for e in pa] != [e["episode"] for e in pb] or res["seed"] != base["seed"]:
+        raise ValueError("paired_difference needs two evaluations of the same world episodes")
+    k = float(res["num_boats"])
+    ok = np.array([e["ok"] for e in pa], float) - np.array([e["ok"] for e in pb], float)
+    col = (np.array([e["collided"] for e in pa], float)
+           - np.array([e["collided"] for e in pb], float)) / 2.0  # fmt: skip
+    return {
+        "success_without_collision": float(ok.sum() / (k * len(ok))),
+        "success_without_collision_ci95": bootstrap_ci(ok, np.full(len(ok), k)),
+        "collisions_per_episode": float(col.mean()),
+        "collisions_per_episode_ci95": bootstrap_ci(col),
+        "method": "policy less baseline; paired percentile bootstrap over world episodes",
+    }
+
+
 def evaluate(
     policy=scripted_policy,
     task: str = "crossing",
@@ -424,6 +448,7 @@ def main(argv=None) -> int:
         base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **base_kw)
         base["policy"] = name
         res["baseline"] = base
+        res["difference_to_baseline"] = paired_difference(res, base)
     res["command"] = "python -m boat_gym.multi.evaluate " + " ".join(
         sys.argv[1:] if argv is None else list(argv)
     )

@@ -132,6 +132,38 @@ def test_bootstrap_interval_of_a_mean_and_of_a_ratio():
         bootstrap_ci(np.ones(3), level=1.5)
 
 
+def test_paired_difference_resamples_the_episodes_together():
+    """The policy-less-baseline figures over shared world episodes: their
+    interval is of the difference, narrower than either record's when the
+    episodes' difficulty is shared."""
+    from boat_gym.multi.evaluate import bootstrap_ci, paired_difference
+
+    rng = np.random.default_rng(0)
+    hard = rng.integers(0, 5, size=200)  # boats of 4 an episode's difficulty lets arrive
+    ok_b = np.minimum(hard, 4)
+    ok_p = np.minimum(ok_b + (rng.uniform(size=200) < 0.3), 4)  # one more in 30%
+
+    def record(ok, collided):
+        per = [{"episode": k, "ok": int(o), "collided": int(c)}
+               for k, (o, c) in enumerate(zip(ok, collided))]  # fmt: skip
+        return {"seed": 7, "num_boats": 4, "per_episode": per}
+
+    zero = np.zeros(200, int)
+    d = paired_difference(record(ok_p, zero), record(ok_b, 2 * (hard == 0)))
+    assert d["success_without_collision"] == pytest.approx((ok_p - ok_b).sum() / 800)
+    lo, hi = d["success_without_collision_ci95"]
+    assert 0.0 < lo < d["success_without_collision"] < hi
+    lo_b, hi_b = bootstrap_ci(ok_b.astype(float), np.full(200, 4.0))
+    assert hi - lo < 0.5 * (hi_b - lo_b)
+    assert d["collisions_per_episode"] == pytest.approx(-np.mean(hard == 0))
+    same = paired_difference(record(ok_b, zero), record(ok_b, zero))
+    assert same["success_without_collision_ci95"] == [0.0, 0.0]
+    other = record(ok_b, zero)
+    other["seed"] = 8
+    with pytest.raises(ValueError, match="same world episodes"):
+        paired_difference(record(ok_b, zero), other)
+
+
 def test_head_on_on_one_line_is_a_collision_for_the_scripted_baseline():
     venv = MultiBoatVectorEnv("crossing", num_worlds=1, num_boats=2, sea_state=0, wake=False)
     starts = np.array([[0.0, 0.0], [60.0, 0.0]])
