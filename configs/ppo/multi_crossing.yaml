@@ -15,11 +15,11 @@
 # the baseline). gamma 0.999 (gamma 0.99 made arriving sooner worth more
 # than not colliding: 0.64 against 0.79 after 1.6e6 steps). The arrival
 # bonus is 30 (the task's default 10): training reward only; success, the
-# score, is unchanged. 796,672 steps (rounded up to whole rollouts: 98
-# updates of 64 x 128, 802,816 steps) is about the
-# checkpoint (800,000 steps, 97 updates) of a 2.4e6-step run that scored
-# best on the validation worlds
-# (seeds 20000 + k), not the evaluation's (docs/multi.md).
+# score, is unchanged. The shipped policy (models/multi_crossing) is this
+# run (796,672 steps, rounded up to whole rollouts: 98 updates of 64 x 128,
+# 802,816 steps) resumed at a constant 1e-5 to 2e6 steps:
+#   python train/ppo.py --resume runs/multi_crossing/model.zip --n-timesteps 2.0e6 \
+#       --hyperparams learning_rate:1.0e-5 --output runs/multi_crossing_2e6
 # Train with
 #   python train/ppo.py --config configs/ppo/multi_crossing.yaml       # -> runs/multi_crossing
 # which ends by evaluating the policy and the avoiding baseline on the same

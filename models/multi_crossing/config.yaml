@@ -1,8 +1,8 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/multi_crossing.yaml --output /work/main/runs/multi_crossing_res --eval-n-envs 100 --threads 1 --save-freq 400000 --no-progress-bar
+# command: python train/ppo.py --resume /work/main/runs/multi_crossing_res/model.zip --n-timesteps 2.0e6 --hyperparams learning_rate:1.0e-5 --output /work/main/runs/multi_crossing_res_b --eval-n-envs 100 --threads 1 --save-freq 400000 --no-progress-bar
 boat_gym/multi/crossing:
   n_envs: 64
-  n_timesteps: 796672
+  n_timesteps: 2000000.0
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[128, 128], log_std_init=-2.0)
   normalize: true
@@ -11,7 +11,7 @@ boat_gym/multi/crossing:
   n_epochs: 10
   gamma: 0.999
   gae_lambda: 0.95
-  learning_rate: 3.0e-05
+  learning_rate: 1.0e-05
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
