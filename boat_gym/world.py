@@ -629,6 +629,9 @@ class World:
 
     def surface_height(self, points) -> np.ndarray:
         """Total surface height z (m) at world (x, y) points, ``(B, K)``
-        (the wake from its full map around each boat, see ``Wake.view``)."""
+        (the wake from its full map around each boat, see ``Wake.view``;
+        a one-off map: the steps go on compacting only the particles their
+        hull windows need)."""
         self.advance_ambient(0.0)
-        return self.water.height(points, wake_maps=self.water.wake.view(self.state))
+        wake_maps = self.water.wake.view(self.state, keep=False)
+        return self.water.height(points, wake_maps=wake_maps)

@@ -67,11 +67,13 @@ class WakeModel(Protocol):
     def reset(self, worlds=None) -> None:
         """Clear the wakes of ``worlds`` (default all) and restart their time."""
 
-    def view(self, state, resolution: int | None = None) -> tuple:
+    def view(self, state, resolution: int | None = None, *, keep: bool = True) -> tuple:
         """``(maps, meta)`` of the full wake map around every boat (for
         renders and surface queries away from the hulls); ``resolution``:
         texels per side of a coarser map over the same area (a model with
-        nothing finer to give may return its own)."""
+        nothing finer to give may return its own); ``keep=False``: a
+        one-off query (the maps the same), which the model need not
+        prepare its later steps for."""
 
     def max_com_shift(self, reach: float) -> float | None:
         """The longest centre-of-mass shift (m) a hull whose points lie within

@@ -356,7 +356,7 @@ class Wake:
             buf["serial"],
         )
 
-    def view(self, state, resolution: int | None = None):
+    def view(self, state, resolution: int | None = None, *, keep: bool = True):
         """``(maps, meta)`` of the ``map_size`` map around every boat at the
         current world times (for the renderer). Without ``hull_window`` and
         at the config's resolution these are :attr:`maps` / :attr:`meta`
@@ -372,6 +372,12 @@ class Wake:
                 With the footprint filter each texel is the same exact sum
                 of the particles at its centre; the exact filter's point
                 splat error grows as cell^2.
+            keep: True (a renderer's every-frame view): from now on every
+                step also compacts the particles within this view's reach,
+                so that the view reuses the step's list. False (a one-off
+                query such as :meth:`World.surface_height` at a reset): the
+                steps keep compacting only what their hull windows need.
+                The maps are the same either way.
         """
         cfg = self.config
         m = cfg.map_resolution if resolution is None else resolution
@@ -387,15 +393,16 @@ class Wake:
             cfg.hull_window is None or cfg.step_resolution == cfg.map_resolution
         ):
             return self.maps, self.meta
-        v = self._views.get(m)
-        if v is None:
-            cell = None if m == cfg.map_resolution else cfg.map_size / m
+        if keep:
             # from now on every step compacts the particles within this view's
             # reach too, so that the view reuses the step's list
             reach = wm.map_reach(m, cfg.map_size / m, cfg.radius)
             if reach > self._par_np[wg.PAR.REACH]:
                 self._par_np[wg.PAR.REACH] = reach
                 self._upload_pars()
+        v = self._views.get(m)
+        if v is None:
+            cell = None if m == cfg.map_resolution else cfg.map_size / m
             v = self._views[m] = {
                 "maps": backend.ndarray(backend.real(), (self.num_boats, m, m, 4)),
                 "meta": backend.ndarray(backend.real(), (self.num_boats, 4)),

@@ -62,7 +62,7 @@ class NoWake:
     def reset(self, worlds=None) -> None:
         """Nothing to clear."""
 
-    def view(self, state, resolution: int | None = None) -> tuple:
+    def view(self, state, resolution: int | None = None, *, keep: bool = True) -> tuple:
         """The (switched-off) maps themselves, whatever ``resolution``."""
         return self.maps, self.meta
 

@@ -500,6 +500,62 @@ def test_views_reuse_the_steps_particle_list_and_see_every_change():
     assert np.all(view(wk, src.state) == 0.0)
 
 
+def test_a_one_off_view_leaves_the_steps_lists_at_the_hull_window():
+    """``view(..., keep=False)`` (``World.surface_height``, which every reset
+    calls) builds the view without widening the steps' compacted lists: the
+    one-boat world keeps only the particles its hull window needs (fewer
+    than a kept view makes it hold), the view is the same map as a kept
+    view's, and the step's maps are the same bit for bit either way."""
+    from boat_gym.water import wake_generator as wg
+    from boat_gym.water import wake_particles as wpp
+
+    def kept(wk):
+        w = wk._wint
+        return int(np.asarray(w if isinstance(w, np.ndarray) else w.to_numpy())[1, wpp.WINT.XN])
+
+    once, src = _hull_wake([0, 0, 1], 20, hull_window=9.0)
+    wide, _ = _hull_wake([0, 0, 1], 20, hull_window=9.0)
+    a = once.view(src.state, keep=False)[0].to_numpy().copy()
+    b = wide.view(src.state)[0].to_numpy().copy()
+    np.testing.assert_array_equal(a, b)
+    assert once._par_np[wg.PAR.REACH] == 0.0
+    assert wide._par_np[wg.PAR.REACH] > 20.0
+    for k in range(20, 23):
+        src.move((0.5, 0.0))
+        for w in (once, wide):
+            w.step(0.1 * (k + 1), 0.1, src.state, src.sub, src.nsub)
+        np.testing.assert_array_equal(once.map_numpy()[0], wide.map_numpy()[0])
+        assert 0 < kept(once) < kept(wide)
+    # a later kept view widens them from then on
+    once.view(src.state)
+    src.move((0.5, 0.0))
+    for w in (once, wide):
+        w.step(2.4, 0.1, src.state, src.sub, src.nsub)
+    assert kept(once) == kept(wide)
+
+
+def test_an_env_reset_does_not_widen_the_steps_lists():
+    """An env's reset samples the surface under the boat (``World.surface_height``):
+    the wake's steps still compact only what the hull window needs, until a
+    frame is rendered."""
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+    from boat_gym.water import wake_generator as wg
+
+    env = gym.make("boat_gym/Waypoint-v1", render_mode="rgb_array", render_width=64, render_height=48)
+    try:
+        env.reset(seed=0)
+        wk = env.unwrapped.world.water.wake
+        assert wk.config.hull_window is not None
+        assert wk._par_np[wg.PAR.REACH] == 0.0
+        env.step(np.array([1.0, 0.0], np.float32))
+        env.render()
+        assert wk._par_np[wg.PAR.REACH] > wk.config.hull_window
+    finally:
+        env.close()
+
+
 @pytest.mark.parametrize("filt", ["footprint", "exact"])
 def test_coarse_view_is_the_analytic_sum_at_its_texel_centres(filt):
     """``view(state, resolution=m)`` (the pixel observations' coarser wake
