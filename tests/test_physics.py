@@ -255,3 +255,41 @@ def test_blow_up_is_detected_and_state_stays_finite():
         w.step()
     assert w.blown_up()[0]
     assert np.all(np.isfinite(w.state_np))
+
+
+def test_attitude_sin_cos_are_those_of_the_euler_angles():
+    """The observations' attitude terms, read off the rotation matrix, are the
+    sines and cosines of ``euler_from_quat``'s angles: random attitudes, pitch
+    within 1e-6 rad of +-90 deg, and exact gimbal lock (where numpy's
+    atan2(0, 0) = 0 gives roll and yaw 0 from a matrix with R21 = R22 = 0)."""
+    from boat_gym.envs.geometry import attitude_sin_cos
+    from boat_gym.world import quat_to_matrix
+
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(500, 4))
+    # near gimbal lock: pitch +-(pi/2 - 1e-6), roll and yaw random
+    roll, yaw = rng.uniform(-np.pi, np.pi, (2, 40))
+    pitch = np.where(np.arange(40) % 2 == 0, 1.0, -1.0) * (np.pi / 2 - 1e-6)
+    cr, sr, cp, sp, cy, sy = (f(a / 2) for a in (roll, pitch, yaw) for f in (np.cos, np.sin))
+    near = np.stack(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ],
+        axis=1,
+    )
+    q = np.concatenate([q, near, [[1.0, 0.0, 0.0, 0.0]]])
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    e = euler_from_quat(q)
+    want = np.stack([np.sin(e[:, 0]), np.cos(e[:, 0]), np.sin(e[:, 1]), np.cos(e[:, 1]),
+                     np.sin(e[:, 2]), np.cos(e[:, 2])], axis=1)  # fmt: skip
+    got = attitude_sin_cos(quat_to_matrix(q))
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(euler_from_quat(q[500:540])[:, 1], pitch, rtol=0, atol=1e-8)
+    # exact gimbal lock: the matrix's R21 = R22 = 0 and R10 = R00 = 0
+    R = np.zeros((1, 3, 3))
+    R[0, 0, 2] = R[0, 1, 1] = 1.0
+    R[0, 2, 0] = -1.0
+    np.testing.assert_array_equal(attitude_sin_cos(R), [[0.0, 1.0, 1.0, 0.0, 0.0, 1.0]])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["euler_from_quat", "body_frame"]
+__all__ = ["euler_from_quat", "attitude_sin_cos", "body_frame"]
 
 
 def euler_from_quat(q: np.ndarray) -> np.ndarray:
@@ -16,6 +16,34 @@ def euler_from_quat(q: np.ndarray) -> np.ndarray:
     # np.clip to [-1, 1], without its wrapper's overhead on small arrays
     out[..., 1] = np.arcsin(np.minimum(np.maximum(2 * (w * y - z * x), -1.0), 1.0))
     out[..., 2] = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return out
+
+
+def _unit_pair(s: np.ndarray, c: np.ndarray, out_s: np.ndarray, out_c: np.ndarray) -> None:
+    """(sin, cos) of atan2(s, c) into ``out_s``, ``out_c``; atan2(0, 0) = 0 as numpy's."""
+    h = np.sqrt(s * s + c * c)
+    zero = h == 0.0
+    if zero.any():
+        h[zero] = 1.0
+        s = np.where(zero, 0.0, s)
+        c = np.where(zero, 1.0, c)
+    np.divide(s, h, out=out_s)
+    np.divide(c, h, out=out_c)
+
+
+def attitude_sin_cos(R: np.ndarray) -> np.ndarray:
+    """``(B, 6)`` [sin roll, cos roll, sin pitch, cos pitch, sin yaw, cos yaw]
+    of body -> world rotation matrices ``(B, 3, 3)``: the sines and cosines of
+    :func:`euler_from_quat`'s angles (R = Rz(yaw) Ry(pitch) Rx(roll)), read
+    off the matrix without the inverse trig (roll = atan2(R21, R22), pitch =
+    asin(-R20), yaw = atan2(R10, R00))."""
+    R = np.asarray(R, dtype=np.float64)
+    out = np.empty((R.shape[0], 6))
+    _unit_pair(R[:, 2, 1], R[:, 2, 2], out[:, 0], out[:, 1])
+    sp = np.minimum(np.maximum(-R[:, 2, 0], -1.0), 1.0)
+    out[:, 2] = sp
+    out[:, 3] = np.sqrt(1.0 - sp * sp)
+    _unit_pair(R[:, 1, 0], R[:, 0, 0], out[:, 4], out[:, 5])
     return out
 
 

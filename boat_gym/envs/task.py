@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from boat_gym.config import PhysicsConfig
-from boat_gym.envs.geometry import body_frame, euler_from_quat
+from boat_gym.envs.geometry import attitude_sin_cos, body_frame
 from boat_gym.world import World
 
 __all__ = ["REASONS", "Task", "kernel_reward"]
@@ -76,9 +76,7 @@ class Task:
         out = np.empty((s.shape[0], 12))
         # velocity and angular velocity together: (B, 2, 3) in the body frame
         out[:, :6] = body_frame(R, s[:, 7:13].reshape(-1, 2, 3)).reshape(-1, 6)
-        e = euler_from_quat(s[:, 3:7])
-        np.sin(e, out=out[:, 6::2])  # sin roll, cos roll, sin pitch, ...
-        np.cos(e, out=out[:, 7::2])
+        out[:, 6:] = attitude_sin_cos(R)  # sin roll, cos roll, sin pitch, ...
         return out, R
 
     def place_level(
