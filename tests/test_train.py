@@ -693,3 +693,21 @@ def test_evaluate_command_line_merges_env_kwargs(tmp_path):
     assert "inside" in rec["reward_terms_mean"]
     with pytest.raises(SystemExit):
         main(["--policy", "baseline", "--env-kwargs", "sea_state"])
+
+
+def test_the_run_command_names_paths_inside_the_repository_relative_to_it():
+    """A run's config header gives its command as run from the repository's
+    root: absolute paths inside it are relative, others are kept, and every
+    argument is shell-quoted."""
+    from train.common import REPO_ROOT, command_line
+
+    cmd = command_line(
+        "train/ppo.py",
+        ["--config", str(REPO_ROOT / "configs" / "ppo" / "waypoint.yaml"),
+         f"--output={REPO_ROOT / 'runs' / 'a'}", "--resume", "/elsewhere/model.zip",
+         "--env-kwargs", "name:a b"],
+    )  # fmt: skip
+    assert cmd == (
+        "python train/ppo.py --config configs/ppo/waypoint.yaml --output=runs/a "
+        "--resume /elsewhere/model.zip --env-kwargs 'name:a b'"
+    )

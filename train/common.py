@@ -300,6 +300,26 @@ def validate_hyperparams(hp: dict, source: str = "config") -> dict:
     return out
 
 
+def command_line(script: str, argv: list[str]) -> str:
+    """The shell command of a run, for its config header: ``python <script>``
+    and the quoted arguments, with absolute paths inside the repository
+    written relative to its root (the command as run from there, not the
+    machine's own folders)."""
+    import shlex
+
+    root = str(REPO_ROOT) + os.sep
+
+    def rel(a: str) -> str:
+        if a.startswith(root):
+            return a[len(root) :]
+        if "=" in a and a.split("=", 1)[1].startswith(root):  # --output=/abs/path
+            k, v = a.split("=", 1)
+            return f"{k}={v[len(root) :]}"
+        return a
+
+    return " ".join(["python", script] + [shlex.quote(rel(a)) for a in argv])
+
+
 def parse_overrides(items: list[str] | None, what: str = "--hyperparams") -> dict:
     """``["key:value", ...]`` (values as YAML: ``0.01``, ``true``, ``[64, 64]``) -> dict."""
     out = {}

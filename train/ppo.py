@@ -49,7 +49,6 @@ import argparse
 import json
 import os
 import platform
-import shlex
 import sys
 import time
 from pathlib import Path
@@ -62,6 +61,7 @@ import numpy as np
 from train.common import (
     BATCH_HELP,
     REPO_ROOT,
+    command_line,
     is_multi,
     load_config,
     model_files,
@@ -535,9 +535,7 @@ def main(argv: list[str] | None = None) -> Path:
     args = ap.parse_args(argv)
     if args.config is None and args.resume is None:
         args.config = str(REPO_ROOT / "configs" / "ppo" / "waypoint.yaml")
-    cmd = "python train/ppo.py " + " ".join(
-        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv)
-    )
+    cmd = command_line("train/ppo.py", sys.argv[1:] if argv is None else list(argv))
     return train(
         config=args.config,
         env_id=args.env,

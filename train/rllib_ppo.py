@@ -44,7 +44,6 @@ import json
 import math
 import os
 import platform
-import shlex
 import sys
 import time
 from pathlib import Path
@@ -56,6 +55,7 @@ import numpy as np
 
 from train.common import (
     REPO_ROOT,
+    command_line,
     is_multi,
     parse_overrides,
     read_env_entry,
@@ -565,9 +565,7 @@ def main(argv: list[str] | None = None) -> Path:
     args = ap.parse_args(argv)
     if args.config is None and args.resume is None:
         args.config = str(REPO_ROOT / "configs" / "rllib" / "waypoint.yaml")
-    cmd = "python train/rllib_ppo.py " + " ".join(
-        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv)
-    )
+    cmd = command_line("train/rllib_ppo.py", sys.argv[1:] if argv is None else list(argv))
     return train(
         config=args.config,
         env_id=args.env,

@@ -1,5 +1,5 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --resume /work/main/runs/multi_crossing_res/model.zip --n-timesteps 2.0e6 --hyperparams learning_rate:1.0e-5 --output /work/main/runs/multi_crossing_res_b --eval-n-envs 100 --threads 1 --save-freq 400000 --no-progress-bar
+# command: python train/ppo.py --resume runs/multi_crossing_res/model.zip --n-timesteps 2.0e6 --hyperparams learning_rate:1.0e-5 --output runs/multi_crossing_res_b --eval-n-envs 100 --threads 1 --save-freq 400000 --no-progress-bar
 boat_gym/multi/crossing:
   n_envs: 64
   n_timesteps: 2000000.0
