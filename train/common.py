@@ -350,10 +350,11 @@ def read_env_entry(path: str | os.PathLike, env_id: str | None = None) -> tuple[
     """``(env_id, entry)`` of a YAML file keyed by env id (``env_id`` may be
     omitted when the file has one entry); ValueError on a malformed file or a
     missing id. The entry is returned unvalidated."""
+    from boat_gym.configlang import load_yaml
+
     path = Path(path)
-    with open(path, encoding="utf-8") as f:
-        data = yaml.safe_load(f)
-    if not isinstance(data, dict) or not data:
+    data = load_yaml(path)  # a missing file, bad YAML or a non-mapping: ValueError
+    if not data:
         raise ValueError(f"{path}: expected a mapping keyed by env id")
     if env_id is None:
         if len(data) != 1:
