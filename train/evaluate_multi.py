@@ -57,8 +57,7 @@ def evaluate_multi(
             raise ValueError(f"policy: expected 'scripted', 'avoid' or a policy, got {policy!r}")
         if policy == "avoid" and task != "crossing":
             raise ValueError(f"policy 'avoid' is the crossing task's, not {task!r}'s")
-        # a scripted policy acts alone (not as the residual of itself)
-        kw.pop("residual", None)
+        kw = multi_eval.scripted_env_kwargs(kw)
         if policy == "avoid":
             act, name = multi_eval.avoiding_policy_for(kw), name or "avoid"
         else:

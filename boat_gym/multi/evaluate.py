@@ -34,6 +34,7 @@ __all__ = [
     "evaluate",
     "load_sb3_policy",
     "model_env_kwargs",
+    "scripted_env_kwargs",
     "bootstrap_ci",
     "paired_difference",
     "main",
@@ -208,6 +209,13 @@ def model_env_kwargs(path: str) -> dict:
     if not isinstance(kw, dict):
         raise ValueError(f"env_kwargs in {cfg} must be a mapping, got {kw!r}")
     return dict(kw)
+
+
+def scripted_env_kwargs(env_kwargs: dict) -> dict:
+    """The env keywords a scripted policy is evaluated with: ``env_kwargs``
+    without ``residual`` (a scripted policy acts alone, not as the residual
+    of itself)."""
+    return {k: v for k, v in env_kwargs.items() if k != "residual"}
 
 
 def bootstrap_ci(
@@ -444,7 +452,7 @@ def main(argv=None) -> int:
     if kw:
         res["env_kwargs"] = kw
     if a.baseline:  # the scripted policy acts alone, on the same worlds
-        base_kw = {key: v for key, v in kw.items() if key != "residual"}
+        base_kw = scripted_env_kwargs(kw)
         base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **base_kw)
         base["policy"] = name
         res["baseline"] = base

@@ -268,3 +268,12 @@ def test_ppo_config_loads_and_builds_the_shared_policy_env():
     args = ppo_kwargs(hp)
     model = PPO(env=env, **{**args, "n_steps": 8, "batch_size": 16})
     assert model.n_envs == 2 * k
+
+
+def test_a_scripted_baseline_is_evaluated_without_the_residual_keyword():
+    from boat_gym.multi.evaluate import scripted_env_kwargs
+
+    kw = {"residual": "avoid", "neighbor_cpa": True, "action_cost": 0.5}
+    assert scripted_env_kwargs(kw) == {"neighbor_cpa": True, "action_cost": 0.5}
+    assert kw["residual"] == "avoid"  # the caller's mapping is left as it was
+    assert scripted_env_kwargs({}) == {}
