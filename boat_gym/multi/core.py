@@ -152,9 +152,11 @@ class MultiCore:
         # the action term costs the policy's own action: with ``residual``
         # its correction to the baseline, not the sum applied
         own = np.where(self.alive[:, None], a, 0.0)
-        if self._residual is not None:
+        if self._residual is None:
+            a = own
+        else:
             a = np.clip(self._residual(self.observations()) + a, -1.0, 1.0)
-        a = np.where(self.alive[:, None], a, 0.0)
+            a = np.where(self.alive[:, None], a, 0.0)
         self.world.set_controls(a[:, 0], a[:, 1])
         self.world.step()
         reward, terms, success, done, reason = self.task.evaluate(self.world, own, self.alive)
