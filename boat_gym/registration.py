@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import gymnasium as gym
 
 #: the marine extensions of the thesis's hull model that every -v1 id turns
@@ -86,8 +88,19 @@ _ENVS = (
 ENV_IDS: tuple[str, ...] = tuple(e[0] for e in _ENVS)
 
 
+#: Gymnasium's notice for an id with a higher version registered (the
+#: message of ``gymnasium.make``'s ``logger.deprecation``), boat_gym's ids only
+OUT_OF_DATE_NOTICE = r".*The environment boat_gym/\S+ is out of date"
+
+
 def register_envs() -> None:
-    """Register every boat_gym id (idempotent)."""
+    """Register every boat_gym id (idempotent).
+
+    Each version of a boat_gym task stays registered as a task of its own
+    (a -vN changes the task: the README's task table), not as a deprecated
+    revision, so Gymnasium's "out of date, consider upgrading" notice is
+    silenced for boat_gym's ids (other ids keep it)."""
+    warnings.filterwarnings("ignore", message=OUT_OF_DATE_NOTICE, category=DeprecationWarning)
     for env_id, entry, vec_entry, steps, *kwargs in _ENVS:
         if env_id in gym.registry:
             continue

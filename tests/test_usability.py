@@ -97,3 +97,22 @@ def test_every_evaluate_argument_has_help():
     assert {a.dest for a in actions} >= {"policy", "model", "episodes", "seed", "env", "output"}
     for a in actions:
         assert a.help and len(a.help) > 10, a.dest
+
+
+def test_older_task_versions_make_without_gymnasiums_out_of_date_notice():
+    """Every boat_gym version is a task of its own: making Waypoint-v0 (the
+    default task; -v1 is registered) gives no "out of date" notice, while
+    an id of another package keeps Gymnasium's."""
+    import warnings
+
+    import gymnasium as gym
+
+    from boat_gym.registration import register_envs
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        register_envs()  # its filter goes in front of the "always" above
+        gym.make("boat_gym/Waypoint-v0").close()
+        gym.make("CartPole-v0").close()
+    notices = [str(w.message) for w in caught if "out of date" in str(w.message)]
+    assert len(notices) == 1 and "CartPole-v0" in notices[0]
