@@ -27,6 +27,7 @@ import math
 import os
 import pickle
 import re
+import shlex
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -305,8 +306,6 @@ def command_line(script: str, argv: list[str]) -> str:
     and the quoted arguments, with absolute paths inside the repository
     written relative to its root (the command as run from there, not the
     machine's own folders)."""
-    import shlex
-
     root = str(REPO_ROOT) + os.sep
 
     def rel(a: str) -> str:
