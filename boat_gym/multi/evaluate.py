@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import sys
 
 import numpy as np
@@ -397,6 +398,12 @@ def evaluate(
     return out
 
 
+def command_of(argv: list[str]) -> str:
+    """The shell command that reruns an evaluation, each argument quoted as
+    the shell needs (a path with a space stays one argument)."""
+    return shlex.join(["python", "-m", "boat_gym.multi.evaluate", *argv])
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0],
@@ -457,9 +464,7 @@ def main(argv=None) -> int:
         base["policy"] = name
         res["baseline"] = base
         res["difference_to_baseline"] = paired_difference(res, base)
-    res["command"] = "python -m boat_gym.multi.evaluate " + " ".join(
-        sys.argv[1:] if argv is None else list(argv)
-    )
+    res["command"] = command_of(sys.argv[1:] if argv is None else list(argv))
     text = json.dumps(res, indent=2)
     print(text)
     if a.output:

@@ -277,3 +277,14 @@ def test_a_scripted_baseline_is_evaluated_without_the_residual_keyword():
     assert scripted_env_kwargs(kw) == {"neighbor_cpa": True, "action_cost": 0.5}
     assert kw["residual"] == "avoid"  # the caller's mapping is left as it was
     assert scripted_env_kwargs({}) == {}
+
+
+def test_the_evaluation_records_a_command_the_shell_reruns():
+    import shlex
+
+    from boat_gym.multi.evaluate import command_of
+
+    argv = ["--model", "runs/my crossing", "--episodes", "5", "--env-kwargs", "action_cost:0.5"]
+    cmd = command_of(argv)
+    assert cmd.startswith("python -m boat_gym.multi.evaluate ")
+    assert shlex.split(cmd)[3:] == argv
