@@ -196,7 +196,8 @@ class Wake:
         texels (None: the config's): the exact filter's accumulation and
         tile buffers, the footprint filter's particle bins (starts, bin of
         each particle, cursors) and sorted particles; and, for another cell
-        than the config's, the map kernel's parameters and tables for it."""
+        than the config's, the map kernel's parameters and, for the exact
+        filter, its window for that cell."""
         cfg = self.config
         own = cell is None
         halo = cfg.halo if own else int(math.ceil(cfg.radius / cell - 1e-9))
@@ -222,7 +223,9 @@ class Wake:
         }
         if not own:
             real = backend.real()
-            lut = wm.build_lut(cfg.radius, cell, halo)
+            # the exact filter's window (a placeholder row for the footprint
+            # filter, which never reads it)
+            lut = wm.build_lut(cfg.radius, cell, halo) if self._exact else np.zeros((1, 4))
             buf["lut"] = backend.ndarray(real, lut.shape)
             buf["lut"].from_numpy(lut.astype(backend.real_np()))
             buf["par"] = backend.ndarray(real, (wg.NPAR,))

@@ -589,6 +589,10 @@ def test_coarse_view_is_the_analytic_sum_at_its_texel_centres(filt):
         assert rel[64, b] < 0.05 and rel[32, b] < 0.15
         assert rel[32, b] < 4.5 * rel[64, b]  # O(cell^2)
     np.testing.assert_array_equal(wk.map_numpy()[0], step_maps)
+    # only the exact filter reads a window table; the footprint filter's
+    # coarse views hold a one-row placeholder
+    rows = {v["buf"]["lut"].shape[0] for v in wk._views.values() if v["buf"]["cell"] is not None}
+    assert rows and (rows == {1}) == (filt == "footprint")
     # the coarse view is rebuilt at the current time, and follows set_active
     wk.set_active(False)
     maps, meta = wk.view(src.state, resolution=16)
