@@ -543,7 +543,9 @@ def test_an_env_reset_does_not_widen_the_steps_lists():
     import boat_gym  # noqa: F401
     from boat_gym.water import wake_generator as wg
 
-    env = gym.make("boat_gym/Waypoint-v1", render_mode="rgb_array", render_width=64, render_height=48)
+    env = gym.make(
+        "boat_gym/Waypoint-v1", render_mode="rgb_array", render_width=64, render_height=48
+    )
     try:
         env.reset(seed=0)
         wk = env.unwrapped.world.water.wake
