@@ -711,3 +711,33 @@ def test_the_run_command_names_paths_inside_the_repository_relative_to_it():
         "python train/ppo.py --config configs/ppo/waypoint.yaml --output=runs/a "
         "--resume /elsewhere/model.zip --env-kwargs 'name:a b'"
     )
+
+
+def test_both_training_scripts_read_the_shared_arguments_alike():
+    import argparse
+
+    from train.common import REPO_ROOT, add_run_arguments, run_kwargs
+
+    helps = dict(quick="q", resume="r", threads="t", eval_episodes="e", eval_n_envs="n")
+    ap = argparse.ArgumentParser()
+    add_run_arguments(ap, configs="configs/ppo/", output="runs/<task>", **helps)
+    ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("-v", "--verbose", type=int, default=1)
+    argv = ["--env-kwargs", "sea_state:3", "--output", "runs/my run", "--no-baseline"]
+    kw = run_kwargs(ap.parse_args(argv), "train/ppo.py", argv, "configs/ppo")
+    assert kw["config"] == str(REPO_ROOT / "configs" / "ppo" / "waypoint.yaml")
+    assert kw["env_kwargs"] == {"sea_state": 3} and kw["baseline"] is False
+    assert (
+        kw["command"]
+        == "python train/ppo.py --env-kwargs sea_state:3 --output 'runs/my run' --no-baseline"
+    )
+    # a resumed run takes its config from the checkpoint, not the default task's
+    kw = run_kwargs(
+        ap.parse_args(["--resume", "runs/x/model.zip"]), "train/ppo.py", [], "configs/ppo"
+    )
+    assert kw["config"] is None
+    import inspect
+
+    from train.ppo import train
+
+    assert set(kw) <= set(inspect.signature(train).parameters)

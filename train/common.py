@@ -22,12 +22,14 @@ resolved ``config.yaml`` (a valid config file: it trains the same run again).
 
 from __future__ import annotations
 
+import argparse
 import ast
 import math
 import os
 import pickle
 import re
 import shlex
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -52,6 +54,8 @@ __all__ = [
     "validate_hyperparams",
     "ppo_kwargs",
     "save_config",
+    "add_run_arguments",
+    "run_kwargs",
     "ModelFiles",
     "model_files",
     "TrainedPolicy",
@@ -317,6 +321,79 @@ def command_line(script: str, argv: list[str]) -> str:
         return a
 
     return " ".join(["python", script] + [shlex.quote(rel(a)) for a in argv])
+
+
+def add_run_arguments(
+    ap: argparse.ArgumentParser,
+    *,
+    configs: str,
+    output: str,
+    quick: str,
+    resume: str,
+    threads: str,
+    eval_episodes: str,
+    eval_n_envs: str,
+    eval_n_envs_default: int = 32,
+) -> None:
+    """The arguments train/ppo.py and train/rllib_ppo.py share, with the
+    help texts where they differ: ``configs`` (the YAML folder), ``output``
+    (the default run folder), ``quick`` (--quick's run), ``resume`` (what
+    --resume takes), ``threads``, ``eval_episodes``, ``eval_n_envs``."""
+    ap.add_argument("--config", default=None, help=f"YAML under {configs} (keyed by env id)")
+    ap.add_argument("--env", default=None, help="env id inside the config (when it holds several)")
+    ap.add_argument("--output", default=None, help=f"run folder (default {output})")
+    ap.add_argument("--seed", type=int, default=None, help="seed (default: the config's, else 0)")
+    ap.add_argument(
+        "--n-timesteps", type=float, default=None, help="override the config's n_timesteps"
+    )
+    ap.add_argument("--quick", action="store_true", help=quick)
+    ap.add_argument("--resume", default=None, help=resume)
+    ap.add_argument(
+        "--hyperparams", nargs="*", default=None, metavar="KEY:VALUE", help="config overrides"
+    )
+    ap.add_argument(
+        "--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE", help="env_kwargs overrides"
+    )
+    ap.add_argument(
+        "--save-freq", type=int, default=100_000, help="checkpoint every this many steps"
+    )
+    ap.add_argument("--threads", type=int, default=1, help=threads)
+    ap.add_argument("--record", action="store_true", help="write video.mp4 of the final policy")
+    ap.add_argument("--eval-episodes", type=int, default=None, help=eval_episodes)
+    ap.add_argument(
+        "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
+    )
+    ap.add_argument("--eval-n-envs", type=int, default=eval_n_envs_default, help=eval_n_envs)
+
+
+def run_kwargs(args: argparse.Namespace, script: str, argv: list[str] | None, configs: str) -> dict:
+    """The keywords of a training run from the arguments of
+    :func:`add_run_arguments` (and ``--no-baseline``, ``--verbose``): the
+    default task's config under ``configs`` when neither --config nor
+    --resume names one, and the run's command line for its config header."""
+    config = args.config
+    if config is None and args.resume is None:
+        config = str(REPO_ROOT / configs / "waypoint.yaml")
+    return {
+        "config": config,
+        "env_id": args.env,
+        "output": args.output,
+        "seed": args.seed,
+        "n_timesteps": args.n_timesteps,
+        "quick": args.quick,
+        "resume": args.resume,
+        "hyperparams": parse_overrides(args.hyperparams),
+        "env_kwargs": parse_overrides(args.env_kwargs, "--env-kwargs"),
+        "save_freq": args.save_freq,
+        "threads": args.threads,
+        "verbose": args.verbose,
+        "record": args.record,
+        "command": command_line(script, sys.argv[1:] if argv is None else list(argv)),
+        "eval_episodes": args.eval_episodes,
+        "eval_seed": args.eval_seed,
+        "eval_n_envs": args.eval_n_envs,
+        "baseline": not args.no_baseline,
+    }
 
 
 def parse_overrides(items: list[str] | None, what: str = "--hyperparams") -> dict:

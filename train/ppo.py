@@ -60,14 +60,14 @@ import numpy as np
 
 from train.common import (
     BATCH_HELP,
-    REPO_ROOT,
-    command_line,
+    add_run_arguments,
     is_multi,
     load_config,
     model_files,
     normalize_kwargs,
     parse_overrides,
     ppo_kwargs,
+    run_kwargs,
     save_config,
     set_torch_threads,
     validate_hyperparams,
@@ -470,30 +470,19 @@ def main(argv: list[str] | None = None) -> Path:
         description="Train PPO on a boat_gym task (rl-zoo style YAML config).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    ap.add_argument("--config", default=None, help="YAML under configs/ppo/ (keyed by env id)")
-    ap.add_argument("--env", default=None, help="env id inside the config (when it holds several)")
-    ap.add_argument("--output", default=None, help="run folder (default runs/<task>)")
-    ap.add_argument("--seed", type=int, default=None, help="seed (default: the config's, else 0)")
-    ap.add_argument(
-        "--n-timesteps", type=float, default=None, help="override the config's n_timesteps"
-    )
-    ap.add_argument(
-        "--quick",
-        action="store_true",
-        help=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output "
+    add_run_arguments(
+        ap,
+        configs="configs/ppo/",
+        output="runs/<task>",
+        quick=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output "
         "runs/<task>_quick (never a folder holding a full run)",
+        resume="checkpoint or model .zip to continue from",
+        threads="torch threads",
+        eval_episodes=f"seeded evaluation episodes at the end (default {EVAL_EPISODES}, "
+        f"{QUICK_EVAL_EPISODES} with --quick, multi-boat {QUICK_EVAL_WORLDS}; multi-boat tasks "
+        "count world episodes; 0: none)",
+        eval_n_envs=f"boats evaluated together {BATCH_HELP}",
     )
-    ap.add_argument("--resume", default=None, help="checkpoint or model .zip to continue from")
-    ap.add_argument(
-        "--hyperparams", nargs="*", default=None, metavar="KEY:VALUE", help="config overrides"
-    )
-    ap.add_argument(
-        "--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE", help="env_kwargs overrides"
-    )
-    ap.add_argument(
-        "--save-freq", type=int, default=100_000, help="checkpoint every this many steps"
-    )
-    ap.add_argument("--threads", type=int, default=1, help="torch threads")
     ap.add_argument(
         "--log-interval",
         type=int,
@@ -501,24 +490,6 @@ def main(argv: list[str] | None = None) -> Path:
         help=f"rollouts between log dumps (default: about {LOG_LINES} per run)",
     )
     ap.add_argument("--no-progress-bar", action="store_true")
-    ap.add_argument("--record", action="store_true", help="write video.mp4 of the final policy")
-    ap.add_argument(
-        "--eval-episodes",
-        type=int,
-        default=None,
-        help=f"seeded evaluation episodes at the end (default {EVAL_EPISODES}, "
-        f"{QUICK_EVAL_EPISODES} with --quick, multi-boat {QUICK_EVAL_WORLDS}; multi-boat tasks "
-        "count world episodes; 0: none)",
-    )
-    ap.add_argument(
-        "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
-    )
-    ap.add_argument(
-        "--eval-n-envs",
-        type=int,
-        default=32,
-        help=f"boats evaluated together {BATCH_HELP}",
-    )
     ap.add_argument(
         "--no-baseline", action="store_true", help="do not evaluate the task's baseline beside it"
     )
@@ -533,30 +504,10 @@ def main(argv: list[str] | None = None) -> Path:
         help="0 quiet, 1 one line per log dump, 2 (--verbose alone) SB3's tables",
     )
     args = ap.parse_args(argv)
-    if args.config is None and args.resume is None:
-        args.config = str(REPO_ROOT / "configs" / "ppo" / "waypoint.yaml")
-    cmd = command_line("train/ppo.py", sys.argv[1:] if argv is None else list(argv))
     return train(
-        config=args.config,
-        env_id=args.env,
-        output=args.output,
-        seed=args.seed,
-        n_timesteps=args.n_timesteps,
-        quick=args.quick,
-        resume=args.resume,
-        hyperparams=parse_overrides(args.hyperparams),
-        env_kwargs=parse_overrides(args.env_kwargs, "--env-kwargs"),
-        save_freq=args.save_freq,
-        threads=args.threads,
+        **run_kwargs(args, "train/ppo.py", argv, "configs/ppo"),
         progress_bar=not args.no_progress_bar,
-        verbose=args.verbose,
         log_interval=args.log_interval,
-        record=args.record,
-        command=cmd,
-        eval_episodes=args.eval_episodes,
-        eval_seed=args.eval_seed,
-        eval_n_envs=args.eval_n_envs,
-        baseline=not args.no_baseline,
         plots=not args.no_plots,
     )
 

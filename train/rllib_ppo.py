@@ -55,10 +55,10 @@ import numpy as np
 
 from train.common import (
     REPO_ROOT,
-    command_line,
+    add_run_arguments,
     is_multi,
-    parse_overrides,
     read_env_entry,
+    run_kwargs,
     save_config,
     versions,
 )
@@ -524,25 +524,17 @@ def main(argv: list[str] | None = None) -> Path:
         description="Train RLlib PPO on a boat_gym task (local Ray or a cluster).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    ap.add_argument("--config", default=None, help="YAML under configs/rllib/ (keyed by env id)")
-    ap.add_argument("--env", default=None, help="env id inside the config (when it holds several)")
-    ap.add_argument("--output", default=None, help="run folder (default runs/rllib_<task>)")
-    ap.add_argument("--seed", type=int, default=None, help="seed (default: the config's, else 0)")
-    ap.add_argument("--n-timesteps", type=float, default=None, help="override n_timesteps")
-    ap.add_argument(
-        "--quick",
-        action="store_true",
-        help=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output runs/<...>_quick",
+    add_run_arguments(
+        ap,
+        configs="configs/rllib/",
+        output="runs/rllib_<task>",
+        quick=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output runs/<...>_quick",
+        resume="RLlib checkpoint folder to continue from",
+        threads="torch threads of the driver",
+        eval_episodes=f"seeded evaluation episodes (default {EVAL_EPISODES}, "
+        f"{QUICK_EVAL_EPISODES} with --quick; multi-boat: world episodes; 0: none)",
+        eval_n_envs="boats evaluated together",
     )
-    ap.add_argument("--resume", default=None, help="RLlib checkpoint folder to continue from")
-    ap.add_argument("--hyperparams", nargs="*", default=None, metavar="KEY:VALUE",
-                    help="config overrides")  # fmt: skip
-    ap.add_argument("--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE",
-                    help="env_kwargs overrides")  # fmt: skip
-    ap.add_argument(
-        "--save-freq", type=int, default=100_000, help="checkpoint every this many steps"
-    )
-    ap.add_argument("--threads", type=int, default=1, help="torch threads of the driver")
     ap.add_argument(
         "--address",
         default=None,
@@ -552,41 +544,15 @@ def main(argv: list[str] | None = None) -> Path:
     ap.add_argument(
         "--num-cpus", type=int, default=None, help="CPUs of the local Ray (default: all)"
     )
-    ap.add_argument("--record", action="store_true", help="write video.mp4 of the final policy")
-    ap.add_argument("--eval-episodes", type=int, default=None,
-                    help=f"seeded evaluation episodes (default {EVAL_EPISODES}, {QUICK_EVAL_EPISODES} "
-                    "with --quick; multi-boat: world episodes; 0: none)")  # fmt: skip
-    ap.add_argument("--eval-seed", type=int, default=None, help="evaluation episode k: seed + k")
-    ap.add_argument("--eval-n-envs", type=int, default=32, help="boats evaluated together")
     ap.add_argument("--no-baseline", action="store_true", help="skip the baseline's evaluation")
     ap.add_argument(
         "-v", "--verbose", type=int, default=1, help="0 quiet, 1 one line per iteration"
     )
     args = ap.parse_args(argv)
-    if args.config is None and args.resume is None:
-        args.config = str(REPO_ROOT / "configs" / "rllib" / "waypoint.yaml")
-    cmd = command_line("train/rllib_ppo.py", sys.argv[1:] if argv is None else list(argv))
     return train(
-        config=args.config,
-        env_id=args.env,
-        output=args.output,
-        seed=args.seed,
-        n_timesteps=args.n_timesteps,
-        quick=args.quick,
-        resume=args.resume,
-        hyperparams=parse_overrides(args.hyperparams),
-        env_kwargs=parse_overrides(args.env_kwargs, "--env-kwargs"),
-        save_freq=args.save_freq,
-        threads=args.threads,
+        **run_kwargs(args, "train/rllib_ppo.py", argv, "configs/rllib"),
         address=args.address,
         num_cpus=args.num_cpus,
-        verbose=args.verbose,
-        record=args.record,
-        command=cmd,
-        eval_episodes=args.eval_episodes,
-        eval_seed=args.eval_seed,
-        eval_n_envs=args.eval_n_envs,
-        baseline=not args.no_baseline,
     )
 
 
