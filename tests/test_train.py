@@ -555,9 +555,10 @@ def _shipped(name: str = "waypoint"):
 
 
 #: reward-shaping keywords a shipped policy may be trained with and scored without
-#: (StationKeeping's costs and bonuses; Seakeeping's linear costs, zero in -v0)
+#: (StationKeeping's costs and bonuses and the width of its position kernel;
+#: Seakeeping's linear costs, zero in -v0): they change the reward alone
 SHAPING_KEYS = {
-    "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus",
+    "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus", "position_scale",
     "speed_error_cost", "course_error_cost", "cross_track_weight", "completion_bonus",
 }  # fmt: skip
 #: episodes replayed per shipped policy, and the test's significance level

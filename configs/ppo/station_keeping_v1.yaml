@@ -7,7 +7,11 @@
 # The shipped policy (models/station_keeping_v1) is 2e6 steps of this config without the shaping
 # (env_kwargs {}), resumed with the first three shaping terms to 3e6, 4e6, 6e6 and 7e6 steps, then
 # with all four to 9e6, then at a constant learning rate of 1e-4 to 11.5e6 (--resume applies the
-# config's learning rate; the last command is in its config.yaml).
+# config's learning rate), then at 1e-4 with a position kernel 1.5 m wide to 15.5e6; its
+# config.yaml holds the last command:
+#   python train/ppo.py --config configs/ppo/station_keeping_v1.yaml --resume models/station_keeping_v1/model.zip --hyperparams n_timesteps:15500000 learning_rate:1e-4 --env-kwargs position_scale:1.5 --output runs/sk1n --save-freq 500000
+# A run trained with position_scale set evaluates on the id's own reward with position_scale:4
+# beside the four zeros above.
 boat_gym/StationKeeping-v1:
   n_envs: 32
   n_timesteps: !!float 11.5e6
