@@ -721,7 +721,7 @@ def test_both_training_scripts_read_the_shared_arguments_alike():
 
     helps = dict(quick="q", resume="r", threads="t", eval_episodes="e", eval_n_envs="n")
     ap = argparse.ArgumentParser()
-    add_run_arguments(ap, configs="configs/ppo/", output="runs/<task>", **helps)
+    add_run_arguments(ap, configs="configs/ppo", output="runs/<task>", **helps)
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("-v", "--verbose", type=int, default=1)
     argv = ["--env-kwargs", "sea_state:3", "--output", "runs/my run", "--no-baseline"]

@@ -333,13 +333,13 @@ def add_run_arguments(
     threads: str,
     eval_episodes: str,
     eval_n_envs: str,
-    eval_n_envs_default: int = 32,
 ) -> None:
     """The arguments train/ppo.py and train/rllib_ppo.py share, with the
-    help texts where they differ: ``configs`` (the YAML folder), ``output``
+    help texts where they differ: ``configs`` (the YAML folder, relative to the
+    repository; :func:`run_kwargs` takes the same), ``output``
     (the default run folder), ``quick`` (--quick's run), ``resume`` (what
     --resume takes), ``threads``, ``eval_episodes``, ``eval_n_envs``."""
-    ap.add_argument("--config", default=None, help=f"YAML under {configs} (keyed by env id)")
+    ap.add_argument("--config", default=None, help=f"YAML under {configs}/ (keyed by env id)")
     ap.add_argument("--env", default=None, help="env id inside the config (when it holds several)")
     ap.add_argument("--output", default=None, help=f"run folder (default {output})")
     ap.add_argument("--seed", type=int, default=None, help="seed (default: the config's, else 0)")
@@ -363,7 +363,7 @@ def add_run_arguments(
     ap.add_argument(
         "--eval-seed", type=int, default=None, help="evaluation episode k is reset with seed + k"
     )
-    ap.add_argument("--eval-n-envs", type=int, default=eval_n_envs_default, help=eval_n_envs)
+    ap.add_argument("--eval-n-envs", type=int, default=32, help=eval_n_envs)
 
 
 def run_kwargs(args: argparse.Namespace, script: str, argv: list[str] | None, configs: str) -> dict:

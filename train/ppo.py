@@ -472,7 +472,7 @@ def main(argv: list[str] | None = None) -> Path:
     )
     add_run_arguments(
         ap,
-        configs="configs/ppo/",
+        configs="configs/ppo",
         output="runs/<task>",
         quick=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output "
         "runs/<task>_quick (never a folder holding a full run)",

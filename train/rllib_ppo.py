@@ -526,7 +526,7 @@ def main(argv: list[str] | None = None) -> Path:
     )
     add_run_arguments(
         ap,
-        configs="configs/rllib/",
+        configs="configs/rllib",
         output="runs/rllib_<task>",
         quick=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output runs/<...>_quick",
         resume="RLlib checkpoint folder to continue from",
