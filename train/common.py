@@ -403,8 +403,16 @@ def parse_overrides(items: list[str] | None, what: str = "--hyperparams") -> dic
         key, sep, value = item.partition(":")
         if not sep or not key:
             raise ValueError(f"{what}: expected key:value, got {item!r}")
-        out[key.strip()] = yaml.safe_load(value) if value.strip() else None
+        v = yaml.safe_load(value) if value.strip() else None
+        if isinstance(v, str) and _EXPONENT_NUMBER.fullmatch(v.strip()):
+            v = float(v)  # YAML 1.1 reads 1e-4 (no dot) as a string
+        out[key.strip()] = v
     return out
+
+
+#: a number in exponent notation without a dot (``1e-4``, ``2E6``), which
+#: YAML 1.1's float pattern does not match
+_EXPONENT_NUMBER = re.compile(r"[-+]?\d+[eE][-+]?\d+")
 
 
 def load_config(path: str | os.PathLike, env_id: str | None = None) -> tuple[str, dict]:

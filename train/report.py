@@ -253,6 +253,46 @@ def _read_json(path: Path) -> dict | None:
     return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
 
 
+#: the recorded baseline evaluations (``train/evaluate.py --policy baseline ...
+#: --output models/baselines/eval_<task>.json``)
+BASELINES_DIR = Path(__file__).resolve().parents[1] / "models" / "baselines"
+
+
+def recorded_baseline(
+    evaluation: dict | None, run: Path, baselines_dir: Path = BASELINES_DIR
+) -> dict | None:
+    """The baseline evaluation to draw beside ``evaluation``: its own
+    ``"baseline"`` entry (what a training run writes), else the run folder's
+    ``eval_baseline.json``, else a recorded one in ``baselines_dir`` of the
+    same env id, seed and number of episodes (a shipped model folder's
+    ``eval.json`` comes from ``train/evaluate.py`` and names none). A recorded
+    one scored with other env keywords keeps its success rate and drops its
+    return (a return on another reward is not comparable)."""
+    if not evaluation:
+        return None
+    if evaluation.get("baseline"):
+        return evaluation["baseline"]
+    own = _read_json(run / "eval_baseline.json")
+    if own:
+        return own
+    if not baselines_dir.is_dir():
+        return None
+    for path in sorted(baselines_dir.glob("*.json")):
+        rec = _read_json(path) or {}
+        if (rec.get("env_id"), rec.get("seed"), rec.get("episodes")) != (
+            evaluation.get("env_id"), evaluation.get("seed"), evaluation.get("episodes"),
+        ) or rec.get("policy") != "baseline":
+            continue
+        from boat_gym.baselines import TASK_BASELINES
+
+        rec = dict(rec)
+        rec["policy"] = TASK_BASELINES.get(rec["env_id"], "baseline")
+        if (rec.get("env_kwargs") or {}) != (evaluation.get("env_kwargs") or {}):
+            rec["return_mean"] = None
+        return rec
+    return None
+
+
 def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]:
     """Draw ``learning_curve.png`` and ``trajectories.png`` from the files of
     the run folder ``run`` (those present); returns the PNGs written. Without
@@ -262,7 +302,7 @@ def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]
         print("plots skipped: matplotlib is not installed (pip install 'boat_gym[train]')")
         return []
     evaluation = _read_json(run / "eval.json")
-    baseline = (evaluation or {}).get("baseline")
+    baseline = recorded_baseline(evaluation, run)
     title = title or (evaluation or {}).get("env_id") or run.name
     stats = _read_json(run / "train_stats.json") or {}
     written = []

@@ -1,5 +1,5 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume /tmp/train/sk2c/checkpoints/ppo_14002560_steps.zip --hyperparams n_timesteps:16000000 learning_rate:5e-5 --output /tmp/train/sk2d --save-freq 500000 --no-progress-bar
+# command: python train/ppo.py --config configs/ppo/station_keeping_v2.yaml --resume runs/sk2c/checkpoints/ppo_14002560_steps.zip --hyperparams n_timesteps:16000000 learning_rate:5e-5 --output runs/sk2d --save-freq 500000 --no-progress-bar
 boat_gym/StationKeeping-v2:
   n_envs: 32
   n_timesteps: 16000000
