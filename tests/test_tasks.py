@@ -607,7 +607,7 @@ def test_station_keeping_v4_is_v2_with_the_averaged_offset_observed():
     m = np.asarray(info["station"]) - np.asarray(info["position"][:2])
     alpha = 0.1 / 10.0
     rng = np.random.default_rng(0)
-    for k in range(120):
+    for _ in range(120):
         a = rng.uniform(-1.0, 1.0, 2).astype(np.float32)
         o2, r2, *_ = env2.step(a)
         o4, r4, term, trunc, info = env4.step(a)

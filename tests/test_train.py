@@ -155,7 +155,7 @@ def test_critic_warmup_trains_the_value_function_alone():
         return a, c
 
     def changed(before, after):
-        return [not torch.equal(x, y) for x, y in zip(before, after)]
+        return [not torch.equal(x, y) for x, y in zip(before, after, strict=True)]
 
     model = PPO("MlpPolicy", "Pendulum-v1", n_steps=64, batch_size=64, n_epochs=2,
                 learning_rate=1e-4, seed=0, device="cpu")  # fmt: skip
@@ -436,7 +436,12 @@ def test_report_finds_the_recorded_baseline_of_a_shipped_model(tmp_path):
     from train.report import BASELINES_DIR, recorded_baseline
 
     rec = json.loads((BASELINES_DIR / "eval_station_keeping_v2.json").read_text())
-    ev = {"env_id": rec["env_id"], "seed": rec["seed"], "episodes": rec["episodes"], "env_kwargs": {}}
+    ev = {
+        "env_id": rec["env_id"],
+        "seed": rec["seed"],
+        "episodes": rec["episodes"],
+        "env_kwargs": {},
+    }
     got = recorded_baseline(ev, tmp_path)
     assert got["success_rate"] == rec["success_rate"] and got["policy"] == "dp"
     assert got["return_mean"] == rec["return_mean"]

@@ -137,7 +137,11 @@ def extend_observation(
         norm.observation_space = new_space
         # an unpickled VecNormalize has no env; its pickled state is this
         # dict, without the env and what depends on it
-        state = {k: v for k, v in norm.__dict__.items() if k not in ("venv", "class_attributes", "returns")}
+        state = {
+            k: v
+            for k, v in norm.__dict__.items()
+            if k not in ("venv", "class_attributes", "returns")
+        }
         fresh = type(norm).__new__(type(norm))
         fresh.__dict__.update(state)
         fresh.venv = None
@@ -158,7 +162,9 @@ def extend_observation(
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--model", required=True, help="model folder or .zip (with its vecnormalize.pkl)")
+    p.add_argument(
+        "--model", required=True, help="model folder or .zip (with its vecnormalize.pkl)"
+    )
     p.add_argument("--env", required=True, help="the id whose observation appends entries")
     p.add_argument("--output", required=True, help="folder for model.zip and vecnormalize.pkl")
     p.add_argument(

@@ -280,7 +280,9 @@ def recorded_baseline(
     for path in sorted(baselines_dir.glob("*.json")):
         rec = _read_json(path) or {}
         if (rec.get("env_id"), rec.get("seed"), rec.get("episodes")) != (
-            evaluation.get("env_id"), evaluation.get("seed"), evaluation.get("episodes"),
+            evaluation.get("env_id"),
+            evaluation.get("seed"),
+            evaluation.get("episodes"),
         ) or rec.get("policy") != "baseline":
             continue
         from boat_gym.baselines import TASK_BASELINES

@@ -145,7 +145,7 @@ def test_paired_difference_resamples_the_episodes_together():
 
     def record(ok, collided):
         per = [{"episode": k, "ok": int(o), "collided": int(c)}
-               for k, (o, c) in enumerate(zip(ok, collided))]  # fmt: skip
+               for k, (o, c) in enumerate(zip(ok, collided, strict=True))]  # fmt: skip
         return {"seed": 7, "num_boats": 4, "per_episode": per}
 
     zero = np.zeros(200, int)
