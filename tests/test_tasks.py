@@ -32,7 +32,6 @@ def test_every_id_is_registered_with_a_vector_entry_point():
         "boat_gym/StationKeeping-v1",
         "boat_gym/StationKeeping-v2",
         "boat_gym/StationKeeping-v3",
-        "boat_gym/StationKeeping-v4",
         "boat_gym/Seakeeping-v0",
         "boat_gym/Seakeeping-v1",
     }
@@ -588,54 +587,6 @@ def test_station_keeping_v3_is_v2_on_a_slight_sea():
     assert 0.6 * 0.875 < hs["v3"] < 1.4 * 0.875, hs
     assert 0.6 * 1.875 < hs["v2"] < 1.4 * 1.875, hs
     assert 0.3 < hs["v3"] / hs["v2"] < 0.65, hs
-
-
-def test_station_keeping_v4_is_v2_with_the_averaged_offset_observed():
-    """StationKeeping-v4: -v2's task, reward and dynamics; its observation is
-    -v2's 19 entries and the exponential average m of the station offset s
-    (world frame), in the body frame: m starts at the first state's offset
-    and follows m += (dt / T) (s - m) each control step (T = 10 s)."""
-    kw = dict(sea_state=3, wake=False, current_speed=(0.5, 0.5))
-    env2, env4 = make("boat_gym/StationKeeping-v2", **kw), make("boat_gym/StationKeeping-v4", **kw)
-    assert env4.observation_space.shape == (21,) and env2.observation_space.shape == (19,)
-    task4 = env4.unwrapped.task
-    assert task4.config.offset_average_time == 10.0
-    assert task4.obs_names[:19] == env2.unwrapped.task.obs_names
-    o2, _ = env2.reset(seed=4)
-    o4, info = env4.reset(seed=4)
-    np.testing.assert_allclose(o4[:19], o2, atol=1e-6)
-    m = np.asarray(info["station"]) - np.asarray(info["position"][:2])
-    alpha = 0.1 / 10.0
-    rng = np.random.default_rng(0)
-    for _ in range(120):
-        a = rng.uniform(-1.0, 1.0, 2).astype(np.float32)
-        o2, r2, *_ = env2.step(a)
-        o4, r4, term, trunc, info = env4.step(a)
-        np.testing.assert_allclose(o4[:19], o2, atol=1e-5)
-        assert r4 == pytest.approx(r2, abs=1e-6)
-        s = np.asarray(info["station"]) - np.asarray(info["position"][:2])
-        m = m + alpha * (s - m)
-        np.testing.assert_allclose(info["averaged_offset"], m, atol=1e-9)
-        # the body-frame entries: the world offset rotated by -heading (the boat
-        # stays near level on this sea, so the tilt changes them little)
-        yaw = math.atan2(o4[10], o4[11])
-        c, sn = math.cos(yaw), math.sin(yaw)
-        body = np.array([c * m[0] + sn * m[1], -sn * m[0] + c * m[1]])
-        np.testing.assert_allclose(o4[19:], body, atol=0.05 * max(1.0, np.linalg.norm(m)))
-    # the average lags the offset: after 12 s of drift it holds part of it
-    assert 0.0 < np.linalg.norm(m) and not np.allclose(m, s)
-    # the vector env observes the same
-    venv = make_vec("boat_gym/StationKeeping-v4", 2, **kw)
-    ov, _ = venv.reset(seed=7)
-    single = make("boat_gym/StationKeeping-v4", **kw)
-    os_, _ = single.reset(seed=7)
-    np.testing.assert_allclose(ov[0], os_, atol=1e-5)
-    for _ in range(20):
-        ov, *_ = venv.step(np.tile([0.5, 0.2], (2, 1)).astype(np.float32))
-        os_, *_ = single.step(np.array([0.5, 0.2], np.float32))
-    np.testing.assert_allclose(ov[0], os_, atol=1e-4)
-    with pytest.raises(ValueError, match="offset_average_time"):
-        make("boat_gym/StationKeeping-v4", offset_average_time=0.0)
 
 
 # ---------------------------------------------------------------- scripted controllers

@@ -42,7 +42,6 @@ OBJECTIVES = {
     "boat_gym/StationKeeping-v1": "distance",
     "boat_gym/StationKeeping-v2": "distance",
     "boat_gym/StationKeeping-v3": "distance",
-    "boat_gym/StationKeeping-v4": "distance",
     "boat_gym/Seakeeping-v0": "mean_course_error",
     "boat_gym/Seakeeping-v1": "mean_course_error",
 }

@@ -4,7 +4,7 @@
 |------|-------|-------|-------------|
 | ``los`` | :class:`LOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | line-of-sight guidance, heading PID, speed PI |
 | ``ilos`` | :class:`IntegralLOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | integral LOS (cancels current and drift) |
-| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0 to -v4 | surge PID, ferry-glide sway PID, heading PID |
+| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1, -v2 | surge PID, ferry-glide sway PID, heading PID |
 | ``autopilot`` | :class:`Autopilot` | Seakeeping-v0, -v1 | heading PID, speed PI with feedforward |
 
 Each reads the state observation only and acts on batches::
@@ -73,7 +73,6 @@ TASK_BASELINES: dict[str, str] = {
     "boat_gym/StationKeeping-v1": "dp",
     "boat_gym/StationKeeping-v2": "dp",
     "boat_gym/StationKeeping-v3": "dp",
-    "boat_gym/StationKeeping-v4": "dp",
     "boat_gym/Seakeeping-v0": "autopilot",
     "boat_gym/Seakeeping-v1": "autopilot",
 }
@@ -91,8 +90,6 @@ TASK_GAINS: dict[str, dict] = {
 }
 # -v2's gains on -v3 (the same task on a slighter sea)
 TASK_GAINS["boat_gym/StationKeeping-v3"] = dict(TASK_GAINS["boat_gym/StationKeeping-v2"])
-# -v2's gains on -v4 (-v2 with two more observations, which DP does not read)
-TASK_GAINS["boat_gym/StationKeeping-v4"] = dict(TASK_GAINS["boat_gym/StationKeeping-v2"])
 
 
 def make_baseline(

@@ -85,7 +85,6 @@ class DynamicPositioning(Baseline):
         "boat_gym/StationKeeping-v1",
         "boat_gym/StationKeeping-v2",
         "boat_gym/StationKeeping-v3",
-        "boat_gym/StationKeeping-v4",
     )
     obs_names = {
         "*": {
