@@ -81,7 +81,6 @@ _ENVS = (
     ("boat_gym/StationKeeping-v1", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, V1_PHYSICS_ONLY),
     ("boat_gym/StationKeeping-v2", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, STATION_KEEPING_V2),
     ("boat_gym/StationKeeping-v3", "boat_gym.envs.station_keeping:StationKeepingEnv", "boat_gym.envs.station_keeping:StationKeepingVectorEnv", 600, STATION_KEEPING_V3),
-    ("boat_gym/StationKeeping-v4", "boat_gym.envs.station_keeping:StationKeepingAveragedEnv", "boat_gym.envs.station_keeping:StationKeepingAveragedVectorEnv", 600, STATION_KEEPING_V2),
     ("boat_gym/Seakeeping-v0", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600),
     ("boat_gym/Seakeeping-v1", "boat_gym.envs.seakeeping:SeakeepingEnv", "boat_gym.envs.seakeeping:SeakeepingVectorEnv", 600, SEAKEEPING_V1),
 )  # fmt: skip

@@ -770,65 +770,6 @@ def test_both_training_scripts_read_the_shared_arguments_alike():
     assert set(kw) <= set(inspect.signature(train).parameters)
 
 
-def test_extend_observation_carries_a_policy_over_unchanged(tmp_path):
-    """train/extend_observation.py: a StationKeeping-v2 model (with its
-    VecNormalize statistics) carried over to StationKeeping-v4 acts and values
-    as before, whatever the two appended entries read; the appended entries
-    get mean 0 and the given variance; the result resumes through model_files.
-    An id that does not append entries is refused."""
-    import gymnasium as gym
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
-
-    from train.extend_observation import extend_observation
-
-    def env():
-        return gym.make("boat_gym/StationKeeping-v2", **CALM)
-
-    venv = VecNormalize(DummyVecEnv([env]))
-    obs = venv.reset()
-    for _ in range(20):  # statistics away from 0 / 1
-        obs, *_ = venv.step(np.array([[0.5, 0.3]], np.float32))
-    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, device="cpu",
-                policy_kwargs={"net_arch": [16, 16]})  # fmt: skip
-    model.num_timesteps = 1234
-    src = tmp_path / "v2"
-    src.mkdir()
-    model.save(src / "model.zip")
-    venv.save(str(src / "vecnormalize.pkl"))
-    (src / "config.yaml").write_text("boat_gym/StationKeeping-v2:\n  n_timesteps: 1000\n")
-
-    summary = extend_observation(src, "boat_gym/StationKeeping-v4", tmp_path / "v4", variance=4.0)
-    assert (summary["old_dim"], summary["new_dim"], summary["num_timesteps"]) == (19, 21, 1234)
-    old, new = load_policy(src), load_policy(tmp_path / "v4" / "model.zip")
-    np.testing.assert_array_equal(new.vecnormalize.obs_rms.mean[19:], 0.0)
-    np.testing.assert_array_equal(new.vecnormalize.obs_rms.var[19:], 4.0)
-    np.testing.assert_allclose(new.vecnormalize.obs_rms.mean[:19], old.vecnormalize.obs_rms.mean)
-    assert new.model.num_timesteps == 1234
-    raw = np.random.default_rng(0).normal(size=(50, 21)).astype(np.float32)
-    raw[:, 19:] *= 30.0
-    a_old, a_new = old.act(raw[:, :19]), new.act(raw)
-    np.testing.assert_allclose(a_new, a_old, atol=1e-6)
-    with torch.no_grad():
-        v_old = old.model.policy.predict_values(torch.as_tensor(old.normalize(raw[:, :19])))
-        v_new = new.model.policy.predict_values(torch.as_tensor(new.normalize(raw)))
-    np.testing.assert_allclose(v_new.numpy(), v_old.numpy(), atol=1e-5)
-    # it trains on the new id (the widened layers get gradients)
-    venv4 = VecNormalize.load(
-        str(tmp_path / "v4" / "vecnormalize.pkl"),
-        DummyVecEnv([lambda: gym.make("boat_gym/StationKeeping-v4", **CALM)]),
-    )
-    m4 = PPO.load(tmp_path / "v4" / "model.zip", env=venv4, device="cpu")
-    w0 = m4.policy.mlp_extractor.policy_net[0].weight.detach().clone()
-    m4.learn(64, reset_num_timesteps=False)
-    w1 = m4.policy.mlp_extractor.policy_net[0].weight.detach()
-    assert torch.any(w1[:, 19:] != 0.0) and not torch.equal(w0, w1)
-    with pytest.raises(ValueError, match="must append entries"):
-        extend_observation(src, "boat_gym/StationKeeping-v2", tmp_path / "same")
-    with pytest.raises(ValueError, match="variance"):
-        extend_observation(src, "boat_gym/StationKeeping-v4", tmp_path / "bad", variance=0.0)
-
-
 def test_overrides_read_numbers_in_exponent_notation():
     from train.common import parse_overrides
 

@@ -21,10 +21,6 @@ __all__ = [
     "StationKeepingTask",
     "StationKeepingEnv",
     "StationKeepingVectorEnv",
-    "StationKeepingAveragedConfig",
-    "StationKeepingAveragedTask",
-    "StationKeepingAveragedEnv",
-    "StationKeepingAveragedVectorEnv",
 ]
 
 
@@ -350,98 +346,3 @@ class StationKeepingVectorEnv(BoatVectorEnv):
     """Native vector env of ``boat_gym/StationKeeping-v0`` (see :class:`StationKeepingEnv`)."""
 
     task_cls = StationKeepingTask
-
-
-@dataclass(frozen=True)
-class StationKeepingAveragedConfig(StationKeepingConfig):
-    """StationKeeping parameters with the averaged station offset observed."""
-
-    offset_average_time: float = param(
-        10.0, "s", "time constant of the observed exponential average of the station offset",
-        0.1, 1e4,
-    )  # fmt: skip
-
-
-class StationKeepingAveragedTask(StationKeepingTask):
-    """StationKeepingTask whose observation adds the exponential average of the
-    station offset (the station minus the position, world frame), rotated into
-    the body frame: the memory an integral term of a PID has, so that a policy
-    can see a steady offset (the current's, the waves' drift) apart from the
-    wave-by-wave motion."""
-
-    config_cls = StationKeepingAveragedConfig
-    obs_names = StationKeepingTask.obs_names + (
-        "averaged station x body (m)", "averaged station y body (m)",
-    )  # fmt: skip
-
-    def __init__(self, config: StationKeepingAveragedConfig, num_boats: int, physics) -> None:
-        super().__init__(config, num_boats, physics)
-        self.offset_mean = np.zeros((num_boats, 2))  # m, world
-
-    def reset(self, idx, rngs, world) -> None:
-        super().reset(idx, rngs, world)
-        idx = np.asarray(idx, dtype=np.int64)
-        self.offset_mean[idx] = self.station[idx] - world.position()[idx, :2]
-
-    def evaluate(self, world, actions):
-        out = super().evaluate(world, actions)
-        alpha = min(self.physics.control_dt / self.config.offset_average_time, 1.0)
-        self.offset_mean += alpha * (self.station - world.position()[:, :2] - self.offset_mean)
-        return out
-
-    def observe(self, world) -> np.ndarray:
-        obs = super().observe(world)
-        rel = np.zeros((self.num_boats, 3))
-        rel[:, :2] = self.offset_mean
-        rb = body_frame(world.rotation(), rel)
-        return np.concatenate([obs, rb[:, :2].astype(np.float32)], axis=1)
-
-    def task_info(self) -> dict:
-        return {**super().task_info(), "averaged_offset": self.offset_mean.copy()}
-
-
-@document_reset_options
-class StationKeepingAveragedEnv(StationKeepingEnv):
-    """
-    ## Description
-
-    ``boat_gym/StationKeeping-v4``: StationKeeping-v2 (the heading free, the
-    position scored, on the moderate sea) with two more observations, the
-    exponential average of the station offset over the last
-    ``offset_average_time`` s (10 by default), in the body frame. A policy
-    that sees only the present offset acts as a proportional controller: it
-    holds a steady offset wherever a steady push (the current, the waves'
-    drift) balances its correction. The average is the memory that an
-    integral term gives a PID. Everything else is StationKeeping-v2's (see
-    :class:`StationKeepingEnv`).
-
-    ## Observation Space
-
-    ``Box(-inf, inf, (21,), float32)``: StationKeeping-v2's 19 entries, then
-
-    | idx | observation | unit |
-    |-----|-------------|------|
-    | 19-20 | the averaged station offset in the body frame (x forward, y port) | m |
-
-    The average m follows ``dm/dt = (s - m) / offset_average_time`` for the
-    station offset s (world frame, updated once per control step) and starts
-    at the offset of the episode's first state.
-
-    ## Starting State
-
-    As StationKeeping-v2's.
-
-    {RESET_OPTIONS}
-
-    ## Version History
-
-    * v4: StationKeeping-v2 with the averaged station offset observed.
-    """
-
-    task_cls = StationKeepingAveragedTask
-
-
-class StationKeepingAveragedVectorEnv(BoatVectorEnv):
-    """Native vector env of ``boat_gym/StationKeeping-v4`` (see :class:`StationKeepingAveragedEnv`)."""
-
-    task_cls = StationKeepingAveragedTask
