@@ -432,7 +432,8 @@ def test_report_without_matplotlib_skips_the_pngs(tmp_path, monkeypatch, capsys)
 def test_report_finds_the_recorded_baseline_of_a_shipped_model(tmp_path):
     """A shipped model folder's eval.json (train/evaluate.py's, no "baseline"
     entry) gets the recorded baseline evaluation of the same id, seed and
-    episode count; with other env keywords its return is dropped."""
+    episode count; with env keywords that change the task its return is
+    dropped, with keywords that restate the id's defaults it is kept."""
     from train.report import BASELINES_DIR, recorded_baseline
 
     rec = json.loads((BASELINES_DIR / "eval_station_keeping_v2.json").read_text())
@@ -447,6 +448,9 @@ def test_report_finds_the_recorded_baseline_of_a_shipped_model(tmp_path):
     assert got["return_mean"] == rec["return_mean"]
     other = recorded_baseline({**ev, "env_kwargs": {"hold_bonus": 0}}, tmp_path)
     assert other["success_rate"] == rec["success_rate"] and other["return_mean"] is None
+    # keywords that restate the id's defaults (-v2's hold bonus is 1) keep the return
+    same = recorded_baseline({**ev, "env_kwargs": {"hold_bonus": 1.0}}, tmp_path)
+    assert same["return_mean"] == rec["return_mean"]
     assert recorded_baseline({**ev, "seed": 1}, tmp_path) is None
     assert recorded_baseline({**ev, "baseline": {"success_rate": 0.3}}, tmp_path) == {
         "success_rate": 0.3

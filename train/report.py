@@ -266,8 +266,10 @@ def recorded_baseline(
     ``eval_baseline.json``, else a recorded one in ``baselines_dir`` of the
     same env id, seed and number of episodes (a shipped model folder's
     ``eval.json`` comes from ``train/evaluate.py`` and names none). A recorded
-    one scored with other env keywords keeps its success rate and drops its
-    return (a return on another reward is not comparable)."""
+    one scored with env keywords that make another task (another reward, sea
+    or physics; keywords that restate the id's defaults do not) keeps its
+    success rate and drops its return (a return on another reward is not
+    comparable)."""
     if not evaluation:
         return None
     if evaluation.get("baseline"):
@@ -289,10 +291,31 @@ def recorded_baseline(
 
         rec = dict(rec)
         rec["policy"] = TASK_BASELINES.get(rec["env_id"], "baseline")
-        if (rec.get("env_kwargs") or {}) != (evaluation.get("env_kwargs") or {}):
+        if not _same_task(rec["env_id"], rec.get("env_kwargs"), evaluation.get("env_kwargs")):
             rec["return_mean"] = None
         return rec
     return None
+
+
+def _same_task(env_id: str, kwargs_a: dict | None, kwargs_b: dict | None) -> bool:
+    """Whether two sets of env keywords give ``env_id`` the same task, sea and
+    physics (e.g. keywords that restate the id's defaults); False where an
+    env cannot be built from them."""
+    a, b = dict(kwargs_a or {}), dict(kwargs_b or {})
+    if a == b:
+        return True
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401  (registers the ids)
+
+    try:
+        ea, eb = gym.make(env_id, **a).unwrapped, gym.make(env_id, **b).unwrapped
+    except Exception:  # noqa: BLE001  (an id or keyword that no longer builds: not the same)
+        return False
+    same = ea.spec_cfg == eb.spec_cfg and ea.task.config == eb.task.config
+    ea.close()
+    eb.close()
+    return same
 
 
 def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]:
