@@ -299,23 +299,26 @@ def recorded_baseline(
 
 def _same_task(env_id: str, kwargs_a: dict | None, kwargs_b: dict | None) -> bool:
     """Whether two sets of env keywords give ``env_id`` the same task, sea and
-    physics (e.g. keywords that restate the id's defaults); False where an
-    env cannot be built from them."""
+    physics (e.g. keywords that restate the id's defaults): both resolved as
+    ``gymnasium.make`` resolves them (the id's registered keywords under
+    them), without building an env; False where either does not resolve."""
     a, b = dict(kwargs_a or {}), dict(kwargs_b or {})
     if a == b:
         return True
     import gymnasium as gym
 
     import boat_gym  # noqa: F401  (registers the ids)
+    from boat_gym.baselines.core import task_class
+    from boat_gym.envs.spec import resolve_config
 
     try:
-        ea, eb = gym.make(env_id, **a).unwrapped, gym.make(env_id, **b).unwrapped
-    except Exception:  # noqa: BLE001  (an id or keyword that no longer builds: not the same)
+        cls = task_class(env_id).config_cls
+        registered = dict(gym.spec(env_id).kwargs)
+        return resolve_config(cls, **{**registered, **a}) == resolve_config(
+            cls, **{**registered, **b}
+        )
+    except (ValueError, TypeError, gym.error.Error):  # an id or keyword that no longer resolves
         return False
-    same = ea.spec_cfg == eb.spec_cfg and ea.task.config == eb.task.config
-    ea.close()
-    eb.close()
-    return same
 
 
 def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]:
