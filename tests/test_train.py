@@ -288,6 +288,27 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
             assert len(track) == rec["length"] + 1 and e["success"] == rec["success"]
             assert np.array(e["markers"]["waypoints"]).shape == (3, 3)
     assert traj["baseline"][0]["markers"] == traj["policy"][0]["markers"]  # same seed, same task
+    # a folder with an eval.json and no tracks (a shipped model folder) is traced
+    # again by report.py --trace: the same episodes, eval.json untouched
+    from train.evaluate import trace_run
+    from train.report import main as report_main
+
+    (out / "trajectories.json").unlink()
+    eval_text = (out / "eval.json").read_text()
+    report_main([str(out), "--trace"])
+    assert (out / "eval.json").read_text() == eval_text
+    again = json.loads((out / "trajectories.json").read_text())
+    assert again["names"] == traj["names"]
+    for which in ("policy", "baseline"):
+        assert [e["seed"] for e in again[which]] == [e["seed"] for e in traj[which]]
+        for e, f in zip(again[which], traj[which], strict=True):
+            assert e["success"] == f["success"] and e["markers"] == f["markers"]
+            np.testing.assert_allclose(e["tracks"], f["tracks"], atol=1e-3)
+    with pytest.raises(ValueError, match="no eval.json"):
+        trace_run(tmp_path)
+    (tmp_path / "eval.json").write_text(json.dumps({"task": "crossing", "episodes": 2}))
+    with pytest.raises(ValueError, match="not a single-boat evaluation"):
+        trace_run(tmp_path)
 
     policy = load_policy(out)
     assert policy.env_kwargs == TINY_KWARGS

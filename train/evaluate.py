@@ -57,6 +57,7 @@ from train.common import (
     set_torch_threads,
     wilson_interval,
 )
+from train.report import TRAJECTORY_FILE
 
 __all__ = [
     "EVAL_SEED",
@@ -64,6 +65,7 @@ __all__ = [
     "POLICIES",
     "evaluate",
     "evaluate_run",
+    "trace_run",
     "comparison_line",
     "summary_line",
     "main",
@@ -322,6 +324,59 @@ def _baseline_summary(base: dict) -> dict:
     return {k: v for k, v in base.items() if k not in ("per_episode", "trajectories")}
 
 
+def _evaluate_pair(
+    out: Path,
+    env_id: str,
+    env_kwargs: dict,
+    episodes: int,
+    seed: int,
+    n_envs: int,
+    baseline: bool,
+    trace: int,
+) -> tuple[dict, dict | None, dict]:
+    """The model in ``out`` and (``baseline``) the task's baseline over the
+    same seeded episodes, the first ``trace`` episodes (multi-boat: worlds)
+    traced; returns ``(policy result, baseline result or None, trajectories)``
+    with the tracks moved out of the results into the ``trajectories.json``
+    layout."""
+    from train.evaluate_multi import evaluate_multi
+
+    policy = load_policy(out, env_id=env_id)
+    if is_multi(env_id):
+        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
+        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
+        res["model"] = str(out)
+        base = (
+            evaluate_multi(
+                # the strongest scripted baseline of the task
+                "avoid" if env_id.endswith("/crossing") else "scripted",
+                env_id,
+                episodes,
+                seed,
+                worlds,
+                env_kwargs,
+                trace,
+            )
+            if baseline
+            else None
+        )
+    else:
+        from boat_gym.baselines import TASK_BASELINES
+
+        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
+        res["model"] = str(out)
+        base = None
+        if baseline and env_id in TASK_BASELINES:
+            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
+                            trace=trace)  # fmt: skip
+            base["policy"] = TASK_BASELINES[env_id]
+    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
+    if base is not None:
+        traj["names"]["baseline"] = f"baseline ({base['policy']})"
+        traj["baseline"] = base.pop("trajectories", [])
+    return res, base, traj
+
+
 def evaluate_run(
     out: str | os.PathLike,
     env_id: str,
@@ -342,46 +397,13 @@ def evaluate_run(
     worlds at a time; ``episodes`` world episodes), the strongest scripted baseline (crossing: the avoiding one, else the goal-seeking one).
     The first :data:`TRACE_EPISODES` episodes (multi-boat:
     :data:`MULTI_TRACE_WORLDS` worlds) are traced."""
-    from train.evaluate_multi import evaluate_multi
-
     out = Path(out)
     seed = EVAL_SEED if seed is None else int(seed)
     env_kwargs = dict(hp.get("env_kwargs") or {})
-    policy = load_policy(out, env_id=env_id)
-    if is_multi(env_id):
-        worlds = max(1, int(n_envs) // int(env_kwargs.get("num_boats", 4)))
-        trace = min(MULTI_TRACE_WORLDS, episodes)
-        res = evaluate_multi(policy, env_id, episodes, seed, worlds, env_kwargs, trace)
-        res["model"] = str(out)
-        base = (
-            evaluate_multi(
-                # the strongest scripted baseline of the task
-                "avoid" if env_id.endswith("/crossing") else "scripted",
-                env_id,
-                episodes,
-                seed,
-                worlds,
-                env_kwargs,
-                trace,
-            )
-            if baseline
-            else None
-        )
-    else:
-        from boat_gym.baselines import TASK_BASELINES
-
-        trace = min(TRACE_EPISODES, episodes)
-        res = evaluate(policy, episodes, seed, n_envs, env_id, env_kwargs, trace=trace)
-        res["model"] = str(out)
-        base = None
-        if baseline and env_id in TASK_BASELINES:
-            base = evaluate(None, episodes, seed, n_envs, env_id, env_kwargs, policy="baseline",
-                            trace=trace)  # fmt: skip
-            base["policy"] = TASK_BASELINES[env_id]
-    traj = {"names": {"policy": "PPO"}, "policy": res.pop("trajectories", [])}
+    trace = min(MULTI_TRACE_WORLDS if is_multi(env_id) else TRACE_EPISODES, episodes)
+    res, base, traj = _evaluate_pair(out, env_id, env_kwargs, episodes, seed, n_envs, baseline,
+                                     trace)  # fmt: skip
     if base is not None:
-        traj["names"]["baseline"] = f"baseline ({base['policy']})"
-        traj["baseline"] = base.pop("trajectories", [])
         res["baseline"] = _baseline_summary(base)
         res["baseline"]["file"] = "eval_baseline.json"
         if is_multi(env_id):  # the same world episodes: the difference, paired
@@ -390,8 +412,51 @@ def evaluate_run(
             res["difference_to_baseline"] = paired_difference(res, base)
         (out / "eval_baseline.json").write_text(json.dumps(base, indent=2) + "\n", encoding="utf-8")
     (out / "eval.json").write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
-    (out / "trajectories.json").write_text(json.dumps(traj) + "\n", encoding="utf-8")
+    (out / TRAJECTORY_FILE).write_text(json.dumps(traj) + "\n", encoding="utf-8")
     return res, base
+
+
+def trace_run(out: str | os.PathLike) -> Path:
+    """Trace again the evaluation episodes a run's ``trajectories.json``
+    holds, for a model folder that has an ``eval.json`` but no tracks (a
+    shipped ``models/<name>`` folder; ``train/evaluate.py`` writes none):
+    the first :data:`TRACE_EPISODES` episodes of that evaluation (its env id,
+    env keywords and seed), the policy's and the task's baseline's. Writes
+    and returns ``out/trajectories.json``; ``eval.json`` is left as it is.
+
+    The evaluation's first batch is run again (its ``n_envs`` boats stepped
+    together), so the traced episodes are those it scored, identical on the
+    same machine; an outcome that differs from ``eval.json``'s (float
+    rounding on another CPU can tip a borderline episode) is printed.
+
+    Raises:
+        ValueError: ``out`` has no single-boat ``eval.json``.
+    """
+    out = Path(out)
+    path = out / "eval.json"
+    if not path.is_file():
+        raise ValueError(f"{out} has no eval.json to trace (train/evaluate.py --output {path})")
+    ev = json.loads(path.read_text(encoding="utf-8"))
+    env_id = ev.get("env_id")
+    if not env_id or is_multi(env_id):
+        raise ValueError(
+            f"{path} is not a single-boat evaluation (env_id {env_id!r}): a multi-boat "
+            "run's tracks are written by its training run only"
+        )
+    episodes = int(ev.get("episodes", TRACE_EPISODES))
+    n_envs = int(ev.get("n_envs", 16))
+    trace = min(TRACE_EPISODES, episodes)
+    _, _, traj = _evaluate_pair(out, env_id, dict(ev.get("env_kwargs") or {}),
+                                min(episodes, max(trace, n_envs)), int(ev.get("seed", EVAL_SEED)),
+                                n_envs, True, trace)  # fmt: skip
+    scored = {e["seed"]: e.get("success") for e in ev.get("per_episode", [])}
+    for e in traj["policy"]:
+        if e["seed"] in scored and bool(scored[e["seed"]]) != bool(e["success"]):
+            print(f"note: episode seed {e['seed']} traced with success {e['success']}, "
+                  f"{path} scored {scored[e['seed']]}")  # fmt: skip
+    target = out / TRAJECTORY_FILE
+    target.write_text(json.dumps(traj) + "\n", encoding="utf-8")
+    return target
 
 
 def comparison_line(res: dict, base: dict | None) -> str:

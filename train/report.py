@@ -1,6 +1,7 @@
 """Plots of a training run: the learning curve and top-down trajectories.
 
     python train/report.py runs/waypoint        # (re)draw the PNGs of a run folder
+    python train/report.py models/waypoint --trace   # a model folder: trace its evaluation's first episodes again
 
 ``train/ppo.py`` calls :func:`write_report` at the end of a run; it reads
 nothing but the files the run wrote beside its model:
@@ -13,7 +14,11 @@ nothing but the files the run wrote beside its model:
 * ``trajectories.json``: the first evaluation episodes' tracks (world x
   east, y north, m) with the task's marks (waypoints, path, station or
   goals), the baseline's tracks over the same seeds beside them, drawn as
-  ``trajectories.png``.
+  ``trajectories.png``. ``--trace`` writes it first for a folder that has
+  an ``eval.json`` (``train/evaluate.py --output``) but no tracks, a shipped
+  ``models/<name>`` folder: the first evaluation episodes of that
+  ``eval.json`` (its env id, env keywords and seeds) are run again, the
+  policy's and the task's baseline's (:func:`train.evaluate.trace_run`).
 
 Plotting needs matplotlib (the ``train`` extra); without it the PNGs are
 skipped with a one-line notice and the CSV and JSON files are still written.
@@ -321,14 +326,22 @@ def _same_task(env_id: str, kwargs_a: dict | None, kwargs_b: dict | None) -> boo
         return False
 
 
-def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]:
+def write_report(
+    run: str | os.PathLike, title: str | None = None, trace: bool = False
+) -> list[Path]:
     """Draw ``learning_curve.png`` and ``trajectories.png`` from the files of
     the run folder ``run`` (those present); returns the PNGs written. Without
-    matplotlib, prints a one-line notice and returns ``[]``."""
+    matplotlib, prints a one-line notice and returns ``[]``. ``trace``:
+    write ``trajectories.json`` first by running the first episodes of the
+    folder's ``eval.json`` again (:func:`train.evaluate.trace_run`)."""
     run = Path(run)
     if not have_matplotlib():
         print("plots skipped: matplotlib is not installed (pip install 'boat_gym[train]')")
         return []
+    if trace:
+        from train.evaluate import trace_run
+
+        trace_run(run)
     evaluation = _read_json(run / "eval.json")
     baseline = recorded_baseline(evaluation, run)
     title = title or (evaluation or {}).get("env_id") or run.name
@@ -353,10 +366,22 @@ def write_report(run: str | os.PathLike, title: str | None = None) -> list[Path]
 
 
 def main(argv: list[str] | None = None) -> list[Path]:
-    ap = argparse.ArgumentParser(description="Draw the PNGs of a train/ppo.py run folder.")
+    ap = argparse.ArgumentParser(
+        description="Draw the PNGs of a train/ppo.py run folder (or of a model folder with --trace)."
+    )
     ap.add_argument("run", help="run folder (holds learning_curve.csv, trajectories.json)")
+    ap.add_argument(
+        "--trace",
+        action="store_true",
+        help="first write trajectories.json by running the first episodes of the folder's "
+        "eval.json again, the policy's and the baseline's (for a model folder without tracks, "
+        "e.g. models/waypoint)",
+    )
     args = ap.parse_args(argv)
-    paths = write_report(args.run)
+    try:
+        paths = write_report(args.run, trace=args.trace)
+    except ValueError as e:
+        ap.error(str(e))
     for p in paths:
         print(f"wrote {p}")
     return paths
