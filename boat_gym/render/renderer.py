@@ -30,7 +30,10 @@ from boat_gym.render.foam import FoamStore
 from boat_gym.render.kernels import pixel_run, render_kernel, wake_foam_cells
 from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 
-__all__ = ["AMBIENT_EXTRAPOLATION", "FoamStore", "RenderConfig", "Renderer"]
+#: largest image side (px) a Renderer draws (8192 x 8192 is 2**26 pixels)
+MAX_IMAGE_SIDE = 8192
+
+__all__ = ["AMBIENT_EXTRAPOLATION", "MAX_IMAGE_SIDE", "FoamStore", "RenderConfig", "Renderer"]
 
 #: the largest gap (s) between a frame's time and its ambient maps' time over
 #: which the renderer extrapolates the height by dh/dt (half an env control
@@ -203,9 +206,14 @@ class Renderer:
     ) -> None:
 
         backend.init()
+        for name, v in (("width", width), ("height", height)):
+            if (
+                isinstance(v, bool)
+                or not isinstance(v, (int, np.integer))
+                or not 1 <= v <= MAX_IMAGE_SIDE
+            ):
+                raise ValueError(f"{name} must be an int in [1, {MAX_IMAGE_SIDE}] px, got {v!r}")
         self.width, self.height = int(width), int(height)
-        if self.width < 1 or self.height < 1 or self.width * self.height > 2**26:
-            raise ValueError(f"bad image size {width} x {height}")
         if config is None:
             small = self.width * self.height <= OBSERVATION_PIXELS
             config = RenderConfig.observation() if small else RenderConfig()
@@ -276,6 +284,12 @@ class Renderer:
         have = 0 if self._zbuf is None else self._zbuf.shape[0]
         if frames > have:
             cap = max(frames, 2 * have)
+            if cap * max(2 * self.height * self.width, int(np.prod(self._grid)) * 14) >= 2**31:
+                # the kernels index these buffers with 32-bit ints
+                raise ValueError(
+                    f"a batch of {frames} frames of {self.width} x {self.height} px is too large "
+                    "to render in one launch; render fewer frames at a time"
+                )
             zb = np.full((cap, 2, self.height, self.width), K.ZCLEAR, dtype=np.int64)
             self._zbuf = backend.ndarray(ti.i64, zb.shape)
             self._zbuf.from_numpy(zb)

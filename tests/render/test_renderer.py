@@ -28,6 +28,7 @@ from boat_gym.render import (
     video_frame_count,
     write_video,
 )
+from boat_gym.render.renderer import MAX_IMAGE_SIDE
 from boat_gym.render.synthetic import SinusoidSea, VWake, reference_scenes
 from boat_gym.water.water import Water
 
@@ -243,6 +244,25 @@ def test_hud_and_errors(small):
         small.render(Water(1), boat_state(), Camera(), boat_index=1)
     with pytest.raises(ValueError):
         small.render(Water(1), boat_state(), Camera(), markers={"buoys": []})
+
+
+@pytest.mark.parametrize(
+    "width, height, name",
+    [(100_000, 10, "width"), (20.5, 20, "width"), (64, 0, "height"), (64, True, "height"),
+     (64, "64", "height"), (MAX_IMAGE_SIDE + 1, 64, "width")],
+)  # fmt: skip
+def test_image_size_is_checked_before_any_buffer_is_sized(width, height, name):
+    """An image side out of [1, MAX_IMAGE_SIDE] or not an int is refused by
+    name (a 100000 x 10 frame once overflowed the grid's 32-bit indices)."""
+    with pytest.raises(ValueError, match=f"{name} must be an int in \\[1, {MAX_IMAGE_SIDE}\\] px"):
+        Renderer(width, height)
+
+
+def test_a_batch_too_large_for_one_launch_is_refused():
+    r = Renderer(16, 16)
+    r._grid = (2**13, 2**13)  # as a 16 x 16 grid this large would be (no real allocation)
+    with pytest.raises(ValueError, match="a batch of 4 frames of 16 x 16 px is too large"):
+        r._buffers(4, 8)
 
 
 def golden_scene():
