@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from boat_gym.configlang import (
+    ConfigTypeError,
     Quantity,
     _Validated,
     check_number,
@@ -29,6 +30,7 @@ from boat_gym.configlang import (
 
 __all__ = [
     "GRAVITY",
+    "ConfigTypeError",
     "param",
     "Quantity",
     "check_number",
@@ -98,7 +100,7 @@ class PhysicsConfig(_Validated):
     )
     substeps: int = param(4, "", "physics steps per control step", 1, 50)
     rho: float = param(1000.0, "kg/m^3", "water density", 500.0, 1100.0)
-    gravity: float = param(GRAVITY, "m/s^2", "gravitational acceleration", 0.0, 20.0)
+    gravity: float = param(GRAVITY, "m/s^2", "gravitational acceleration", 0.0, 20.0, lo_open=True)
     nu: float = param(1.0533e-6, "m^2/s", "kinematic viscosity of water", 1e-7, 1e-4)
     buoyancy_full_vector: bool = param(
         True, "", "buoyancy as the full pressure vector (False: vertical only, as the thesis)"

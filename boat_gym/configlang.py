@@ -11,11 +11,18 @@ over the field's default). :func:`from_dict` additionally rejects unknown
 keys, naming them and suggesting the closest; :func:`load_yaml` reads YAML
 with a safe loader; :func:`describe` gives the rows of documentation tables
 and of the generated YAML files. :mod:`boat_gym.config` re-exports all of it.
+
+A value of the wrong kind where a mapping belongs (``physics=[]``) raises
+:class:`ConfigTypeError`, a TypeError that is also a ValueError (so that
+``except ValueError`` keeps catching every config error). A pair field
+(``length=2``) is a ``(low, high)`` range unless declared ``ordered=False``:
+``low <= high`` is checked with the elements.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import os
 import warnings
@@ -26,6 +33,7 @@ from typing import Any, get_type_hints
 import numpy as np
 
 __all__ = [
+    "ConfigTypeError",
     "param",
     "Quantity",
     "check_number",
@@ -35,6 +43,11 @@ __all__ = [
     "load_yaml",
     "describe",
 ]
+
+
+class ConfigTypeError(TypeError, ValueError):
+    """A config value of the wrong kind (e.g. a list where a mapping belongs):
+    a TypeError, and a ValueError like every other config error."""
 
 
 def param(
@@ -49,6 +62,8 @@ def param(
     power_of_two: bool = False,
     hi_open: bool = False,
     item_length: int | None = None,
+    integer: bool = False,
+    ordered: bool | None = None,
 ):
     """A config field with its unit, documentation and allowed range.
 
@@ -64,6 +79,10 @@ def param(
         power_of_two: integers must be powers of two.
         item_length: tuple fields of tuples (e.g. a palette of RGB triples),
             each of this many numbers in ``[lo, hi]``.
+        integer: the elements of a tuple field are integers.
+        ordered: a tuple field is a ``(low, high)`` range, ``low <= high``
+            (default: the pairs, ``length = 2``; ``False`` for a pair that is
+            a vector, e.g. an ``(x, y)`` current).
     """
     meta = {
         "unit": unit,
@@ -76,6 +95,8 @@ def param(
         "power_of_two": power_of_two,
         "hi_open": hi_open,
         "item_length": item_length,
+        "integer": integer,
+        "ordered": length == 2 if ordered is None else ordered,
     }
     if isinstance(default, (list, dict)):
         raise TypeError("use tuples (immutable) as defaults")
@@ -127,14 +148,24 @@ def check_number(
     unit: str = "",
     integer: bool = False,
     lo_open: bool = False,
+    hi_open: bool = False,
+    power_of_two: bool = False,
 ):
     """``value`` as a float (an int with ``integer``) in ``[lo, hi]``
-    (``(lo, hi]`` with ``lo_open``): the check behind every config field.
+    (``(lo, hi]`` with ``lo_open``, ``[lo, hi)`` with ``hi_open``; a power of
+    two with ``power_of_two``): the check behind every config field.
 
     Raises:
         ValueError: naming ``name`` and the allowed range.
     """
-    meta = {"lo": lo, "hi": hi, "unit": unit, "lo_open": lo_open}
+    meta = {
+        "lo": lo,
+        "hi": hi,
+        "unit": unit,
+        "lo_open": lo_open,
+        "hi_open": hi_open,
+        "power_of_two": power_of_two,
+    }
     return _check_number(name, value, int if integer else float, meta)
 
 
@@ -153,9 +184,15 @@ class Quantity:
     integer: bool = False
     lo_open: bool = False
 
-    def param(self, default: Any, doc: str | None = None, length: int | None = None):
+    def param(
+        self,
+        default: Any,
+        doc: str | None = None,
+        length: int | None = None,
+        ordered: bool | None = None,
+    ):
         """A config field of this quantity (``length``: a tuple of that many,
-        e.g. 2 for a randomisation range)."""
+        e.g. 2 for a randomisation range; ``ordered``: see :func:`param`)."""
         return param(
             default,
             self.unit,
@@ -164,6 +201,8 @@ class Quantity:
             self.hi,
             length=length,
             lo_open=self.lo_open,
+            integer=self.integer,
+            ordered=ordered,
         )
 
     def check(self, value: Any, name: str | None = None):
@@ -191,21 +230,27 @@ def _nested_cls(hint):
 
 def _nested_value(name: str, cls, default, value):
     """A nested config field's value: an instance of ``cls``, a mapping of its
-    keys over the field's default, or a bool for its ``shorthand`` field."""
+    keys over the field's default (None: the default, as ``{}``), or a bool
+    for its ``shorthand`` field."""
     if isinstance(value, cls):
         return value
     base = default if isinstance(default, cls) else cls()
     shorthand = getattr(cls, "shorthand", None)
+    if value is None:
+        value = {}
     if shorthand and isinstance(value, (bool, np.bool_)):
         value = {shorthand: bool(value)}
     if not isinstance(value, dict):
         alt = f" or true / false ({shorthand})" if shorthand else ""
-        raise ValueError(f"{name} must be a mapping of {cls.__name__} keys{alt}, got {value!r}")
+        raise ConfigTypeError(
+            f"{name} must be a mapping of {cls.__name__} keys{alt}, "
+            f"got {type(value).__name__} {value!r}"
+        )
     current = {f.name: getattr(base, f.name) for f in dataclasses.fields(cls)}
     try:
         return from_dict(cls, {**current, **value})
     except ValueError as exc:
-        raise ValueError(f"{name}: {exc}") from None
+        raise type(exc)(f"{name}: {exc}") from None
 
 
 def validate(obj) -> None:
@@ -246,12 +291,24 @@ def validate(obj) -> None:
             if m is not None:
                 value = tuple(_check_items(f"{name}[{i}]", v, m, meta) for i, v in enumerate(value))
             else:
+                given = tuple(value)
+                kind = int if meta.get("integer") else float
                 value = tuple(
-                    _check_number(f"{name}[{i}]", v, float, meta) for i, v in enumerate(value)
+                    _check_number(f"{name}[{i}]", v, kind, meta) for i, v in enumerate(value)
                 )
+                if meta.get("ordered") and value[0] > value[1]:
+                    noun = "integers" if kind is int else "each"
+                    raise ValueError(
+                        f"{name} must be an increasing range (low, high) with low <= high, "
+                        f"{noun} {_range_text(meta)}, got {given!r}"
+                    )
         elif hint is dict or hint_s.startswith("dict"):
+            if value is None and f.default_factory is not dataclasses.MISSING:
+                value = f.default_factory()  # None: the default, as for the sections
             if not isinstance(value, dict):
-                raise ValueError(f"{name} must be a mapping, got {value!r}")
+                raise ConfigTypeError(
+                    f"{name} must be a mapping, got {type(value).__name__} {value!r}"
+                )
         object.__setattr__(obj, name, value)
 
 
@@ -283,8 +340,15 @@ def _map_deprecated(cls, merged: dict) -> None:
             stacklevel=3,
         )
         value = merged.pop(old)
-        nested = merged.get(field, {})
-        if isinstance(nested, (bool, np.bool_)):
+        nested = merged.get(field)
+        if nested is None:
+            nested = {}
+        elif isinstance(nested, dict) and key in nested:
+            raise ValueError(
+                f"{cls.__name__} keys {old!r} (deprecated) and {field}[{key!r}] both given: "
+                f"give only {field}={{{key!r}: ...}}"
+            )
+        elif isinstance(nested, (bool, np.bool_)):
             nested = {getattr(get_type_hints(cls)[field], "shorthand", None): bool(nested)}
         elif not isinstance(nested, dict):
             nested = dataclasses.asdict(nested)
@@ -305,8 +369,43 @@ def suggest(unknown, allowed) -> str:
     return f"; did you mean {', '.join(pairs)}?" if pairs else ""
 
 
+@functools.cache
+def _unique_key_loader():
+    """A safe YAML loader that rejects a key given twice in one mapping
+    (:class:`DuplicateKeyError` naming it and both lines; PyYAML itself keeps
+    the last)."""
+    import yaml
+
+    class UniqueKeyLoader(yaml.SafeLoader):
+        def construct_mapping(self, node, deep=False):
+            if isinstance(node, yaml.MappingNode):
+                seen: dict = {}
+                for key_node, _ in node.value:
+                    if key_node.tag == "tag:yaml.org,2002:merge":
+                        continue
+                    key = self.construct_object(key_node, deep=True)
+                    line = key_node.start_mark.line + 1
+                    try:
+                        first = seen.get(key)
+                    except TypeError:  # an unhashable key: PyYAML's own error follows
+                        break
+                    if first is not None:
+                        raise DuplicateKeyError(
+                            f"key {key!r} is given twice, at line {first} and line {line} "
+                            "(give each key once)"
+                        )
+                    seen[key] = line
+            return super().construct_mapping(node, deep)
+
+    return UniqueKeyLoader
+
+
+class DuplicateKeyError(ValueError):
+    """A YAML mapping that gives a key twice."""
+
+
 def load_yaml(path: str | os.PathLike) -> dict:
-    """Read a YAML mapping with a safe loader."""
+    """Read a YAML mapping with a safe loader that rejects duplicate keys."""
     import yaml
 
     try:
@@ -317,7 +416,9 @@ def load_yaml(path: str | os.PathLike) -> dict:
         raise ValueError(f"config file {path!r} does not exist")
     try:
         with open(path, encoding="utf-8") as fh:
-            data = yaml.safe_load(fh)
+            data = yaml.load(fh, Loader=_unique_key_loader())  # noqa: S506 - a SafeLoader
+    except DuplicateKeyError as exc:
+        raise ValueError(f"config file {path!r}: {exc}") from None
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise ValueError(
             f"config file {path!r} is not UTF-8 YAML that the safe loader accepts: {exc}"

@@ -148,6 +148,7 @@ def test_env_spec_sizes_the_world_for_its_randomisation():
     spec = resolve_config(
         WaypointConfig,
         sea_state=2,
+        sea={"spectrum": "jonswap", "hs": 2.0, "tp": 7.5},
         randomization={"com_shift_x": (-3.0, 3.0), "sea_state": (1, 5), "sea_tp": (4.0, 8.0)},
     )
     sim = spec.sim_config()

@@ -40,7 +40,9 @@ class ResetOptions(_Validated):
     mass_scale: float | None = MASS_SCALE.param(None)
     com_shift: tuple | None = COM_SHIFT.param(None, "(x, y, z) centre-of-mass shift, body frame", 3)
     thrust_scale: float | None = THRUST_SCALE.param(None)
-    current: tuple | None = CURRENT.param(None, "(x, y) water current, world frame", 2)
+    current: tuple | None = CURRENT.param(
+        None, "(x, y) water current, world frame", 2, ordered=False
+    )
     sea_state: int | None = SEA_STATE.param(None, "WMO sea-state code (a new sea)")
     wind_speed: float | None = WIND_SPEED.param(None, "wind speed at 10 m (a new sea)")
     wind_direction: float | None = WIND_DIRECTION.param(

@@ -25,6 +25,7 @@ from boat_gym.config import (
     WIND_DIRECTION,
     WIND_SPEED,
     BoatConfig,
+    ConfigTypeError,
     PhysicsConfig,
     SeaConfig,
     _Validated,
@@ -131,16 +132,60 @@ _FLAT_SECTIONS = (("sea", SeaConfig), ("boat", BoatConfig), ("options", EnvOptio
 
 _NESTED = ("physics", "randomization", "wake")
 
+#: the mapping-valued keys: None (a keyword ``physics=None``, a YAML
+#: ``physics:`` with every key commented out) means what lies below, as ``{}``
+_MAPPINGS = (*_NESTED, "hull_params")
+
+#: randomisation ranges that redraw the ``sea=`` spectrum's parameters
+_SPECTRUM_RANGES = ("sea_hs", "sea_tp", "sea_direction")
+
 
 def _merge(base: dict, over: dict) -> dict:
     """``base`` updated by ``over``; the nested sections (physics,
-    randomization, wake) are merged key by key, not replaced."""
+    randomization, wake) are merged key by key, not replaced. A mapping-valued
+    key (the nested sections, ``hull_params``) set to None in ``over`` keeps
+    ``base``'s: None means the default below it, the same as leaving it out or
+    ``{}``, never a reset of the registered id's keys."""
     out = dict(base)
     for k, v in over.items():
+        if k in _MAPPINGS and v is None:
+            continue
         if k in _NESTED and isinstance(v, dict) and isinstance(out.get(k), dict):
             v = {**out[k], **v}
         out[k] = v
     return out
+
+
+def _section(data: dict, key: str) -> dict:
+    """The mapping of section ``key`` popped from ``data`` ({} if absent)."""
+    value = data.pop(key, None)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ConfigTypeError(
+            f"{key} must be a mapping of {key} keys, got {type(value).__name__} {value!r}"
+        )
+    return value
+
+
+def _build(section: str, cls, data: dict):
+    """``from_dict(cls, data)``, its ValueError naming the ``section``."""
+    try:
+        return from_dict(cls, data)
+    except ValueError as exc:
+        raise type(exc)(f"{section}: {exc}") from None
+
+
+def _load(config) -> dict:
+    """The keys of a YAML file or mapping given as ``config``."""
+    data = dict(config) if isinstance(config, dict) else load_yaml(config)
+    if "config" in data:
+        where = "a config mapping" if isinstance(config, dict) else f"config file {config!r}"
+        raise ValueError(
+            f"{where} sets 'config': a config file cannot name another config file (there "
+            "are no includes); give its keys in this file, or pass config= to gymnasium.make"
+        )
+    return data
 
 
 def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) -> EnvSpec:
@@ -152,7 +197,13 @@ def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) ->
     own defaults of env keys (the config class's ``env_defaults``), then the
     registered id's (``env_defaults``, e.g. ``Waypoint-v1``'s rough sea and
     crossflow drag). The nested sections merge key by key at every level, so
-    ``physics={"dt": 0.02}`` keeps an id's other physics keys.
+    ``physics={"dt": 0.02}`` keeps an id's other physics keys, and a
+    mapping-valued key set to None (``physics=None``, ``randomization=None``,
+    ``wake=None``, ``hull_params=None``, or a YAML section whose keys are all
+    commented out) means the defaults below it, exactly as ``{}`` or leaving
+    it out. A section that is not a mapping raises
+    :class:`~boat_gym.config.ConfigTypeError` (a TypeError and a ValueError);
+    ``config`` itself may not appear in a config file.
     """
     data: dict = dict(getattr(task_config_cls, "env_defaults", {}))
     if env_defaults is not None:
@@ -160,18 +211,14 @@ def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) ->
             raise ValueError(f"env_defaults must be a mapping of env keys, got {env_defaults!r}")
         data = _merge(data, env_defaults)
     if config is not None:
-        data = _merge(data, load_yaml(config) if not isinstance(config, dict) else dict(config))
+        data = _merge(data, _load(config))
     data = _merge(data, kwargs)
     sections: dict[str, dict] = {"sea": {}, "boat": {}, "options": {}, "task": {}}
     task_fields = {f.name for f in dataclasses.fields(task_config_cls)}
     owners = {f.name: name for name, cls in _FLAT_SECTIONS for f in dataclasses.fields(cls)}
     owners.update({k: n for n, cls in _FLAT_SECTIONS for k in getattr(cls, "deprecated_keys", {})})
-    physics = data.pop("physics", None) or {}
-    rand = data.pop("randomization", None) or {}
-    if not isinstance(physics, dict):
-        raise ValueError(f"physics must be a mapping of PhysicsConfig keys, got {physics!r}")
-    if not isinstance(rand, dict):
-        raise ValueError(f"randomization must be a mapping, got {rand!r}")
+    physics = _section(data, "physics")
+    rand = _section(data, "randomization")
     unknown = []
     for key, value in data.items():
         if key in task_fields:
@@ -186,11 +233,21 @@ def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) ->
             f"unknown env key(s) {sorted(unknown)}{suggest(sorted(unknown), allowed)}; "
             f"allowed keys: {allowed}"
         )
+    sea = from_dict(SeaConfig, sections["sea"])
+    randomization = _build("randomization", RandomizationConfig, rand)
+    if sea.sea is None:
+        for key in _SPECTRUM_RANGES:
+            if getattr(randomization, key) is not None:
+                raise ValueError(
+                    f"randomization: {key} needs a sea= spectrum (e.g. sea={{'spectrum': "
+                    f"'jonswap', 'hs': 2.0, 'tp': 7.5}}): it redraws that spectrum's "
+                    f"{key[4:]}; without one, randomise sea_state or wind_speed"
+                )
     return EnvSpec(
-        sea=from_dict(SeaConfig, sections["sea"]),
+        sea=sea,
         boat=from_dict(BoatConfig, sections["boat"]),
-        physics=from_dict(PhysicsConfig, physics),
-        randomization=from_dict(RandomizationConfig, rand),
+        physics=_build("physics", PhysicsConfig, physics),
+        randomization=randomization,
         options=from_dict(EnvOptions, sections["options"]),
         task=from_dict(task_config_cls, sections["task"]),
     )

@@ -40,6 +40,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
+from boat_gym.configlang import ConfigTypeError, check_number
+
 __all__ = [
     "Hull",
     "box",
@@ -99,16 +101,13 @@ def _grid_faces(rows: int, cols: int, offset: int = 0) -> list[tuple[int, int, i
 
 
 def _positive(name: str, value: float, lo: float = 1e-3, hi: float = 1e3) -> float:
-    v = float(value)
-    if not math.isfinite(v) or not lo <= v <= hi:
-        raise ValueError(f"{name} must be in [{lo}, {hi}] m, got {value!r}")
-    return v
+    return check_number(name, value, lo, hi, "m")
 
 
-def _divisions(name: str, value: int, lo: int = 1, hi: int = 256) -> int:
-    if int(value) != value or not lo <= int(value) <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
-    return int(value)
+def _divisions(
+    name: str, value: int, lo: int = 1, hi: int = 256, power_of_two: bool = False
+) -> int:
+    return check_number(name, value, lo, hi, integer=True, power_of_two=power_of_two)
 
 
 def box(length: float = 4.0, beam: float = 2.0, depth: float = 1.0, divisions: int = 4):
@@ -116,15 +115,16 @@ def box(length: float = 4.0, beam: float = 2.0, depth: float = 1.0, divisions: i
 
     Args:
         length: along x, m. beam: along y, m. depth: along z, m.
-        divisions: subdivisions per face edge (each face is a grid); more
-            gives a better buoyancy torque (the force stays exact).
+        divisions: subdivisions per face edge (each face is a grid), a power
+            of two (each midpoint subdivision doubles them); more gives a
+            better buoyancy torque (the force stays exact).
     """
     length = _positive("length", length)
     beam = _positive("beam", beam)
     depth = _positive("depth", depth)
-    n = _divisions("divisions", divisions)
+    n = _divisions("divisions", divisions, power_of_two=True)
     mesh = trimesh.creation.box(extents=(length, beam, depth))
-    for _ in range(max(0, int(round(math.log2(n))))):
+    for _ in range(n.bit_length() - 1):
         mesh = mesh.subdivide()
     return _finish(mesh.vertices, mesh.faces, "box")
 
@@ -200,12 +200,9 @@ def motorboat(
     L = _positive("length", length)
     B = _positive("beam", beam)
     D = _positive("depth", depth)
-    if not 0.0 <= deadrise_deg <= 35.0:
-        raise ValueError(f"deadrise_deg must be in [0, 35] degrees, got {deadrise_deg!r}")
-    if not 0.0 <= bow_rise < D:
-        raise ValueError(f"bow_rise must be in [0, depth) m, got {bow_rise!r}")
-    if not 0.0 <= parallel_fraction < 1.0:
-        raise ValueError(f"parallel_fraction must be in [0, 1), got {parallel_fraction!r}")
+    deadrise_deg = check_number("deadrise_deg", deadrise_deg, 0.0, 35.0, "degrees")
+    bow_rise = check_number(f"bow_rise (depth = {D:g} m)", bow_rise, 0.0, D, "m", hi_open=True)
+    parallel_fraction = check_number("parallel_fraction", parallel_fraction, 0.0, 1.0, hi_open=True)
     ns = _divisions("stations", stations, 4)
     nb = _divisions("bottom_rows", bottom_rows, 1, 64)
     nside = _divisions("side_rows", side_rows, 1, 64)
@@ -252,6 +249,7 @@ def load_mesh(path: str, scale: float = 1.0) -> trimesh.Trimesh:
         ValueError: missing file, unsupported format, or a mesh that is not
             watertight or not consistently oriented.
     """
+    scale = check_number("scale", scale, 0.0, 1e3, lo_open=True)
     ext = os.path.splitext(str(path))[1].lower()
     if ext not in (".obj", ".stl", ".ply"):
         raise ValueError(f"hull mesh file must be .obj, .stl or .ply, got {path!r}")
@@ -474,6 +472,14 @@ def default_kg(hull: str, hull_params: dict | None = None) -> float | None:
     return frac * float(value)
 
 
+def _build(builder, params: dict) -> trimesh.Trimesh:
+    """``builder(**params)``, a bad keyword's ValueError naming ``hull_params``."""
+    try:
+        return builder(**params)
+    except ValueError as exc:
+        raise ValueError(f"hull_params: {exc}") from None
+
+
 def make_hull(
     hull: str = "motorboat",
     hull_params: dict | None = None,
@@ -508,6 +514,11 @@ def make_hull(
     """
     if physics_mesh not in PHYSICS_MESHES:
         raise ValueError(f"physics_mesh must be one of {PHYSICS_MESHES}, got {physics_mesh!r}")
+    if hull_params is not None and not isinstance(hull_params, dict):
+        raise ConfigTypeError(
+            f"hull_params must be a mapping of the hull builder's keywords, "
+            f"got {type(hull_params).__name__} {hull_params!r}"
+        )
     params = dict(hull_params or {})
     builders = {"box": box, "wigley": wigley, "motorboat": motorboat}
     if hull in builders:
@@ -517,16 +528,23 @@ def make_hull(
         unknown = set(params) - allowed
         if unknown:
             raise ValueError(
-                f"unknown hull_params {sorted(unknown)} for hull {hull!r}; allowed: {sorted(allowed)}"
+                f"unknown hull_params {sorted(unknown, key=str)} for hull {hull!r}; "
+                f"allowed: {sorted(allowed)}"
             )
-        mesh = builders[hull](**params)
+        mesh = _build(builders[hull], params)
         name = hull
     elif isinstance(hull, str) and os.path.splitext(hull)[1].lower() in (".obj", ".stl", ".ply"):
         unknown = set(params) - {"scale"}
         if unknown:
             raise ValueError(
-                f"unknown hull_params {sorted(unknown)} for a mesh file; allowed: ['scale']"
+                f"unknown hull_params {sorted(unknown, key=str)} for a mesh file; "
+                "allowed: ['scale']"
             )
+        if "scale" in params:
+            try:
+                check_number("scale", params["scale"], 0.0, 1e3, lo_open=True)
+            except ValueError as exc:
+                raise ValueError(f"hull_params: {exc}") from None
         mesh = load_mesh(hull, **params)
         name = hull
     else:

@@ -78,7 +78,7 @@ physics:
   dt: 0.025  # s; physics step (default: 0.1 s control steps of 4 steps, the fewest whose results stay within the validation report's tolerances; see docs/physics.md); in [0.0001, 0.05] s
   substeps: 4  # -; physics steps per control step; in [1, 50]
   rho: 1000.0  # kg/m^3; water density; in [500, 1100] kg/m^3
-  gravity: 9.81  # m/s^2; gravitational acceleration; in [0, 20] m/s^2
+  gravity: 9.81  # m/s^2; gravitational acceleration; in (0, 20] m/s^2
   nu: 1.0533e-06  # m^2/s; kinematic viscosity of water; in [1e-07, 0.0001] m^2/s
   buoyancy_full_vector: true  # -; buoyancy as the full pressure vector (False: vertical only, as the thesis); true or false
   buoyancy: true  # -; hydrostatic pressure force on; true or false
