@@ -31,6 +31,7 @@ import math
 import os
 import sys
 import tempfile
+from numbers import Real
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
@@ -38,6 +39,12 @@ from hypothesis import strategies as st
 
 ENV_ID = "boat_gym/Waypoint-v0"
 ACCEPTED = (ValueError, TypeError)
+
+
+def _accepted_name(exc: BaseException) -> str:
+    """The accepted class an error counts as (TypeError first: a config
+    ``ConfigTypeError`` is both)."""
+    return "TypeError" if isinstance(exc, TypeError) else "ValueError"
 
 
 # ---------------------------------------------------------------- strategies
@@ -225,7 +232,7 @@ def check_config(kwargs: dict, render_mode) -> str:
         env = WaypointEnv(render_mode=render_mode, **kwargs)
     except ACCEPTED as exc:
         assert _names_something(str(exc), _flat_keys(kwargs)), (kwargs, repr(exc))
-        return type(exc).__name__
+        return _accepted_name(exc)
     env.close()
     return "made"
 
@@ -242,7 +249,7 @@ def check_yaml(text: str) -> str:
         except ACCEPTED as exc:
             msg = str(exc)
             assert len(msg) > 10, (text, repr(exc))
-            return type(exc).__name__
+            return _accepted_name(exc)
         env.close()
         return "made"
     finally:
@@ -255,7 +262,7 @@ def check_reset(env, options) -> str:
     except ACCEPTED as exc:
         names = list(options or {}) + ["option"]
         assert _names_something(str(exc), names), (options, repr(exc))
-        return type(exc).__name__
+        return _accepted_name(exc)
     assert np.all(np.isfinite(obs)), (options, obs)
     assert np.all(np.isfinite(info["position"])) and np.all(np.isfinite(info["velocity"]))
     return "reset"
@@ -264,6 +271,14 @@ def check_reset(env, options) -> str:
 def _valid_action(action) -> bool:
     if np.iscomplexobj(action):
         return False
+    try:
+        kind = np.asarray(action).dtype.kind
+    except (TypeError, ValueError):
+        return False
+    if kind in "SUV" or (
+        kind == "O" and not all(isinstance(x, Real) for x in np.asarray(action).flat)
+    ):
+        return False  # strings ("1") and other non-numbers are refused, not converted
     try:
         a = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError):
@@ -278,7 +293,7 @@ def check_action(env, action) -> str:
         assert "action" in str(exc) and "[-1, 1]" in str(exc), (action, repr(exc))
         # a finite real [throttle, rudder] must not have been refused
         assert not _valid_action(action), (action, repr(exc))
-        return type(exc).__name__
+        return _accepted_name(exc)
     assert _valid_action(action), action  # an invalid action must have raised
     a = np.asarray(action, dtype=np.float64).reshape(2)
     assert np.all(np.isfinite(a)), action  # a non-finite action must have raised

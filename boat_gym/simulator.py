@@ -23,7 +23,7 @@ import numpy as np
 
 from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
 from boat_gym.hull.mesh import Hull, make_hull
-from boat_gym.world import World
+from boat_gym.world import World, check_count
 
 __all__ = [
     "SimConfig",
@@ -151,7 +151,7 @@ def build_world(
         raise TypeError(f"sim must be a SimConfig, got {type(sim).__name__}")
     sea = sim.sea
     g = sim.physics.gravity
-    B = int(num_boats)
+    B = check_count("num_boats", num_boats)
     if world_of_boat is None:
         world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
     world_of_boat = np.asarray(world_of_boat, dtype=np.int64)

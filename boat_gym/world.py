@@ -30,14 +30,48 @@ import numpy as np
 
 from boat_gym import backend, hydrostatics
 from boat_gym._taichi import ti
-from boat_gym.config import BoatConfig, PhysicsConfig
+from boat_gym.config import (
+    COM_SHIFT,
+    CURRENT,
+    MASS_SCALE,
+    THRUST_SCALE,
+    BoatConfig,
+    PhysicsConfig,
+    Quantity,
+)
 from boat_gym.hull import forces as F
 from boat_gym.hull import window as SW
 from boat_gym.hull.launch import Launcher
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.water.water import Water
 
-__all__ = ["World", "FORCE_NAMES", "STATE_SIZE", "friction_coefficient"]
+__all__ = ["World", "FORCE_NAMES", "STATE_SIZE", "friction_coefficient", "check_count"]
+
+
+def check_count(name: str, value) -> int:
+    """``value`` as an int >= 1 (a count: boats, envs, steps); a Python or
+    NumPy int, not a bool, a float or a string (ValueError naming ``name``)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be an int >= 1, got {value!r}")
+    return int(value)
+
+
+def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:
+    """``value`` broadcast to ``shape`` (n boats first), every entry finite
+    and in ``q``'s declared range (that of the randomisation and the reset
+    options; a 1e-9 slack for values read back from the boat rows):
+    ValueError naming ``q`` and the range."""
+    try:
+        values = np.broadcast_to(np.asarray(value, dtype=np.float64), shape)
+    except (TypeError, ValueError):
+        one = "a number" if len(shape) == 1 else f"{shape[1]} numbers"
+        raise ValueError(
+            f"{q.name} must be {one} or an array of shape {shape} (one row per boat), got {value!r}"
+        ) from None
+    bad = ~np.isfinite(values) | (values < q.lo - 1e-9) | (values > q.hi + 1e-9)
+    if bad.any():
+        q.check(float(values[bad].flat[0]))  # raises the standard message
+    return values
 
 
 def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
@@ -122,9 +156,7 @@ class World:
         hull: Hull | None = None,
     ) -> None:
         backend.init()
-        self.num_boats = B = int(num_boats)
-        if B < 1:
-            raise ValueError(f"num_boats must be >= 1, got {num_boats}")
+        self.num_boats = B = check_count("num_boats", num_boats)
         self.physics = physics or PhysicsConfig()
         if isinstance(boat, Hull):
             self.boat = BoatConfig(hull=boat.name, mass=boat.mass)
@@ -263,16 +295,19 @@ class World:
             com_shift: shift of the centre of mass, body axes, m ((3,) or (n, 3)).
             thrust_scale: factor on the engine's thrust_max.
             current: water current (vx, vy), world, m/s ((2,) or (n, 2)).
+
+        Every value must be finite and in the range the randomisation and
+        the reset options declare (:data:`boat_gym.config.MASS_SCALE`,
+        ``COM_SHIFT`` (each component), ``THRUST_SCALE``, ``CURRENT`` (each
+        component)); ValueError naming the parameter and the range.
         """
         idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
         n = len(idx)
         h, bc = self.hull, self.boat
-        ms = np.broadcast_to(np.asarray(mass_scale, dtype=np.float64), (n,))
-        dc = np.broadcast_to(np.asarray(com_shift, dtype=np.float64), (n, 3))
-        ts = np.broadcast_to(np.asarray(thrust_scale, dtype=np.float64), (n,))
-        cu = np.broadcast_to(np.asarray(current, dtype=np.float64), (n, 2))
-        if np.any(ms <= 0) or np.any(ts < 0):
-            raise ValueError("mass_scale must be > 0 and thrust_scale >= 0")
+        ms = _boat_values(MASS_SCALE, mass_scale, (n,))
+        dc = _boat_values(COM_SHIFT, com_shift, (n, 3))
+        ts = _boat_values(THRUST_SCALE, thrust_scale, (n,))
+        cu = _boat_values(CURRENT, current, (n, 2))
         limit = self.max_com_shift
         if limit is not None and np.any(np.linalg.norm(dc, axis=1) > limit + 1e-9):
             raise ValueError(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from numbers import Real
+
 import gymnasium as gym
 import numpy as np
 
@@ -11,7 +13,7 @@ from boat_gym.envs.spec import resolve_config
 from boat_gym.envs.task import Task
 from boat_gym.world import World
 
-__all__ = ["BoatEnv"]
+__all__ = ["BoatEnv", "numeric_actions"]
 
 
 def _warn_no_render_mode(env) -> None:
@@ -22,6 +24,30 @@ def _warn_no_render_mode(env) -> None:
         "You can specify the render_mode at initialization, "
         f'e.g. gym.make("{env_id}", render_mode="rgb_array")'
     )
+
+
+def numeric_actions(actions, action_type: str, space):
+    """``actions`` as an array for :func:`validate_actions`, refused (ValueError
+    naming the action space ``space``) when it is not numeric: strings,
+    bytes, objects other than real numbers (NumPy would turn ``["1", "0"]``
+    into numbers). One dtype-kind check (the elements of an object array
+    only are looked at); what NumPy cannot make an array of goes on to
+    ``validate_actions``, which says what is wrong with it."""
+    try:
+        a = np.asarray(actions)
+    except (TypeError, ValueError):
+        return actions
+    kind = a.dtype.kind
+    if kind in "SUV" or (kind == "O" and not all(isinstance(x, Real) for x in a.flat)):
+        what = (
+            "an integer in [0, 14]"
+            if action_type == "discrete"
+            else "numbers [throttle, rudder] in [-1, 1]"
+        )
+        raise ValueError(
+            f"action must be {what} (action space {space}), got {actions!r} (dtype {a.dtype})"
+        )
+    return a
 
 
 class BoatEnv(gym.Env):
@@ -44,6 +70,7 @@ class BoatEnv(gym.Env):
         self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
         self.action_space = self.core.action_space
         self.observation_space = self.core.observation_space
+        self._needs_reset = True  # step() before the first reset() raises
 
     @property
     def world(self) -> World:
@@ -55,13 +82,21 @@ class BoatEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         self.core.world  # noqa: B018  (raises if closed or in a forked child)
+        if isinstance(seed, np.integer):  # Gymnasium's seeding takes Python ints only
+            seed = int(seed)
         super().reset(seed=seed)
         self.core.reset_boats([0], [self.np_random], options)
+        self._needs_reset = False
         info = self.core.info_of(self.core.zero_terms(), np.zeros(1, bool), np.zeros(1, int))
         return self._obs(), info
 
     def step(self, action):
-        a = validate_actions(action, self.spec_cfg.options.action_type, 1)
+        if self._needs_reset:
+            if self.core.closed:
+                self.core.world  # noqa: B018  (raises: the env is closed)
+            raise gym.error.ResetNeeded("Cannot call step() before reset(): call reset() first")
+        t = self.spec_cfg.options.action_type
+        a = validate_actions(numeric_actions(action, t, self.action_space), t, 1)
         reward, terms, success, done, reason = self.core.step(a)
         info = self.core.info_of(terms, success, reason)
         return self._obs(), float(reward[0]), bool(done[0]), False, info

@@ -18,6 +18,8 @@ module next to the single env (``boat_gym.envs.waypoint.WaypointVectorEnv``,
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import gymnasium as gym
 import numpy as np
 from gymnasium.utils import seeding
@@ -26,8 +28,9 @@ from gymnasium.vector.utils import batch_space
 
 from boat_gym.envs.actions import validate_actions
 from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
-from boat_gym.envs.env import _warn_no_render_mode
+from boat_gym.envs.env import _warn_no_render_mode, numeric_actions
 from boat_gym.envs.spec import resolve_config
+from boat_gym.world import check_count
 
 __all__ = ["BoatVectorEnv", "make_vector"]
 
@@ -60,17 +63,18 @@ class BoatVectorEnv(VectorEnv):
         config=None,
         **kwargs,
     ) -> None:
-        if int(num_envs) < 1:
-            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        num_envs = check_count("num_envs", num_envs)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
             )
-        if max_episode_steps is not None and int(max_episode_steps) < 1:
-            raise ValueError(f"max_episode_steps must be >= 1, got {max_episode_steps}")
-        self.num_envs = int(num_envs)
+        if max_episode_steps is not None:
+            max_episode_steps = check_count("max_episode_steps", max_episode_steps)
+        if not isinstance(shared_water, (bool, np.bool_)):
+            raise ValueError(f"shared_water must be a bool, got {shared_water!r}")
+        self.num_envs = num_envs
         self.render_mode = render_mode
-        self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        self.max_episode_steps = max_episode_steps
         spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
         self.spec_cfg = spec
         self.core = BoatCore(self.task_cls, self.num_envs, spec, shared_water=shared_water)
@@ -95,13 +99,25 @@ class BoatVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ seeding
     def _seed(self, seed) -> None:
+        """One generator per sub-env from an int (sub-env ``i`` gets ``seed +
+        i``) or ``num_envs`` ints or None (None keeps that sub-env's); NumPy
+        ints and 1-D int arrays become the Python ints Gymnasium's seeding takes."""
         if seed is None:
             return
-        seeds = (
-            [seed + i for i in range(self.num_envs)]
-            if isinstance(seed, (int, np.integer))
-            else list(seed)
-        )
+        if isinstance(seed, np.ndarray) and seed.ndim == 0:
+            seed = seed.item()
+        if isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        else:
+            try:
+                seeds = list(seed)
+            except TypeError:
+                seeds = None
+            if seeds is None or (isinstance(seed, np.ndarray) and seed.ndim != 1):
+                raise ValueError(
+                    f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}"
+                )
+            seeds = [int(s) if isinstance(s, np.integer) else s for s in seeds]
         if len(seeds) != self.num_envs:
             raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
         self._rngs = [
@@ -115,20 +131,33 @@ class BoatVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ API
     def reset(self, *, seed=None, options: dict | None = None):
-        """Reset every sub-env (``options["reset_mask"]`` (N,) bool resets only those)."""
+        """Reset every sub-env; ``options["reset_mask"]``, an (N,) bool array
+        (as Gymnasium's vector envs take it; a list of N bools too), resets
+        only those, the other options go to each sub-env's reset."""
         self.core.world  # noqa: B018  (raises if closed or in a forked child)
-        self._seed(seed)
+        if options is not None and not isinstance(options, Mapping):
+            raise ValueError(
+                f"options must be a mapping (reset options, reset_mask), got {options!r}"
+            )
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
-        idx = (
-            np.arange(self.num_envs)
-            if mask is None
-            else np.flatnonzero(np.asarray(mask, dtype=bool))
-        )
+        idx = np.arange(self.num_envs) if mask is None else np.flatnonzero(self._check_mask(mask))
+        self._seed(seed)
         self._reset_idx(idx, options)
         zero = self.core.zero_terms()
         info = self.core.infos(zero, np.zeros(self.num_envs, bool), np.zeros(self.num_envs, int))
         return self.core.observations(), self._with_masks(info)
+
+    def _check_mask(self, mask) -> np.ndarray:
+        """The ``reset_mask`` option as an (N,) bool array (ValueError otherwise:
+        no casting of ints or strings, no broadcasting of a scalar)."""
+        m = np.asarray(mask)
+        if m.dtype != np.bool_ or m.shape != (self.num_envs,):
+            raise ValueError(
+                f"reset_mask must be a ({self.num_envs},) bool array (one per sub-env), got "
+                f"{mask!r} (shape {m.shape}, dtype {m.dtype})"
+            )
+        return m
 
     def _reset_idx(self, idx: np.ndarray, options: dict | None = None) -> None:
         if len(idx) == 0:
@@ -147,7 +176,8 @@ class BoatVectorEnv(VectorEnv):
 
     def step(self, actions):
         self._check_reset()
-        a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
+        t = self.spec_cfg.options.action_type
+        a = validate_actions(numeric_actions(actions, t, self.action_space), t, self.num_envs)
         # next-step autoreset: sub-envs that ended last step restart now and
         # report their first observation (reward 0, not terminated)
         resetting = np.flatnonzero(self._autoreset)
@@ -185,7 +215,8 @@ class BoatVectorEnv(VectorEnv):
         ``final_obs`` is the batch of observations *before* the resets.
         """
         self._check_reset()
-        a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_envs)
+        t = self.spec_cfg.options.action_type
+        a = validate_actions(numeric_actions(actions, t, self.action_space), t, self.num_envs)
         reward, terms, success, done, reason = self.core.step(a)
         self._elapsed += 1
         truncated = np.zeros(self.num_envs, dtype=bool)

@@ -14,20 +14,31 @@ neither blocks nor pushes the boats still racing, until its world resets.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 from gymnasium.utils import seeding
 
+from boat_gym.config import suggest
 from boat_gym.envs.base import EnvSpec, euler_from_quat, resolve_config
 from boat_gym.multi.collision import HullBox
 from boat_gym.multi.crossing import CrossingTask
 from boat_gym.multi.race import RaceTask
 from boat_gym.multi.tasks import REASONS
-from boat_gym.world import World
+from boat_gym.world import World, check_count
 
 #: task name -> task class
 TASKS = {"crossing": CrossingTask, "race": RaceTask}
 
-__all__ = ["TASKS", "MultiCore", "make_spec", "PARK_DISTANCE", "RESET_KEYS", "SCENARIO_KEYS"]
+__all__ = [
+    "TASKS",
+    "MultiCore",
+    "make_spec",
+    "check_reset_options",
+    "PARK_DISTANCE",
+    "RESET_KEYS",
+    "SCENARIO_KEYS",
+]
 
 #: m, distance of the parking berths from the world origin
 PARK_DISTANCE = 5000.0
@@ -47,6 +58,23 @@ def _reset_keys():
 RESET_KEYS = _reset_keys()
 
 
+def check_reset_options(options) -> Mapping:
+    """``options`` (None: none) checked to be a mapping of :data:`RESET_KEYS`
+    (ValueError naming an unknown key and the closest known one); the values
+    are checked where they are used."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"reset options must be a mapping of {list(RESET_KEYS)}, got {options!r}")
+    unknown = sorted(set(options) - set(RESET_KEYS), key=str)
+    if unknown:
+        raise ValueError(
+            f"unknown reset option(s) {unknown}{suggest(unknown, RESET_KEYS)}; "
+            f"allowed: {list(RESET_KEYS)}"
+        )
+    return options
+
+
 def make_spec(task: str, config=None, **kwargs) -> EnvSpec:
     """The validated configuration of a multi-boat task (``task`` in ``TASKS``)."""
     if task not in TASKS:
@@ -64,8 +92,8 @@ class MultiCore:
     """
 
     def __init__(self, task: str, num_worlds: int, num_boats: int, spec: EnvSpec) -> None:
-        if int(num_worlds) < 1:
-            raise ValueError(f"num_worlds must be >= 1, got {num_worlds}")
+        num_worlds = check_count("num_worlds", num_worlds)
+        num_boats = check_count("num_boats", num_boats)
         if spec.options.obs_type != "state":
             raise ValueError(
                 f"obs_type must be 'state' for the multi-boat envs, got {spec.options.obs_type!r}"
@@ -79,7 +107,8 @@ class MultiCore:
         # the patch is sized for the strongest randomised wind, not for the
         # longest randomised peak period (the single-boat envs size it for both)
         sim = spec.sim_config().replace(max_peak_period=None)
-        self.world = World.build(self.B, sim, world_of_boat=self.world_of_boat)
+        self._world = World.build(self.B, sim, world_of_boat=self.world_of_boat)
+        self.closed = False
         self.task.box = HullBox(self.world.hull.vertices, spec.task.collision_margin)
         self.alive = np.zeros(self.B, dtype=bool)
         self.reason = np.zeros(self.B, dtype=np.int64)
@@ -95,6 +124,16 @@ class MultiCore:
             self._residual = avoiding_policy_for(
                 {"num_neighbors": c.num_neighbors, "neighbor_cpa": c.neighbor_cpa}
             )
+
+    @property
+    def world(self) -> World:
+        """The world of the M K boats (RuntimeError once :meth:`close` freed it)."""
+        if self.closed:
+            raise RuntimeError(
+                "this boat_gym multi-boat env is closed; make a new one with "
+                "boat_gym.multi.parallel_env(...)"
+            )
+        return self._world
 
     @property
     def obs_dim(self) -> int:
@@ -116,15 +155,9 @@ class MultiCore:
         """
         from boat_gym.envs.randomize import RESET_OPTIONS, apply_randomization
 
-        options = dict(options or {})
+        options = dict(check_reset_options(options))
         rand = {k: v for k, v in options.items() if k in RESET_OPTIONS}
         scenario = {k: v for k, v in options.items() if k not in RESET_OPTIONS}
-        allowed = set(SCENARIO_KEYS)
-        unknown = sorted(set(scenario) - allowed)
-        if unknown:
-            raise ValueError(
-                f"unknown reset option(s) {unknown}; allowed: {sorted(set(RESET_OPTIONS) | allowed)}"
-            )
         for m in np.atleast_1d(worlds):
             m = int(m)
             rng = self.rngs[m]
@@ -242,4 +275,8 @@ class MultiCore:
         )
 
     def close(self) -> None:
+        """Free the world and the renderers; later resets and steps raise
+        RuntimeError. Safe to call more than once."""
         self._renderers.clear()
+        self._world = None
+        self.closed = True

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from boat_gym.config import param
+from boat_gym.config import THRUST_SCALE, param
 from boat_gym.envs.base import body_frame
 from boat_gym.multi.colregs import ColregsConfig, EncounterTracker
 from boat_gym.multi.tasks import SUCCESS, MultiTask, _Common, scale_thrust
@@ -163,7 +163,9 @@ class CrossingTask(MultiTask):
         """Draw one world's scenario and place its boats, or take it from
         ``options``: ``starts`` and ``goals`` ((K, 2) m, world), optional
         ``headings`` ((K,) rad, default: towards the goals), ``speeds`` ((K,)
-        m/s, default 0) and ``thrust`` ((K,) factors, default 1)."""
+        m/s, default 0) and ``thrust`` ((K,) factors on the randomised
+        ``thrust_scale``, each and their products in ``THRUST_SCALE``'s range,
+        default 1)."""
         o = {k: v for k, v in (options or {}).items() if v is not None}
         K = self.K
         given = {}
@@ -175,12 +177,19 @@ class CrossingTask(MultiTask):
             ("thrust", (K,)),
         ):
             if key in o:
-                v = np.asarray(o[key], dtype=np.float64)
-                if v.shape != shape or not np.all(np.isfinite(v)):
+                try:
+                    v = np.asarray(o[key], dtype=np.float64)
+                except (TypeError, ValueError):
+                    v = None
+                if v is None or v.shape != shape or not np.all(np.isfinite(v)):
                     raise ValueError(
-                        f"reset option {key} must be finite with shape {shape}, got {v.shape}"
+                        f"reset option {key} must be finite numbers of shape {shape}, "
+                        f"got {o[key]!r}"
                     )
                 given[key] = v
+        for i, factor in enumerate(given.get("thrust", ())):
+            # a factor on the boat's thrust_scale: thrust_scale's declared range
+            THRUST_SCALE.check(float(factor), f"reset option thrust[{i}]")
         if given:
             if "starts" not in given or "goals" not in given:
                 raise ValueError("reset options starts and goals must be given together")

@@ -9,12 +9,18 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from boat_gym.envs.base import validate_actions
-from boat_gym.multi.core import RESET_KEYS, MultiCore, make_spec
+from boat_gym.envs.env import numeric_actions
+from boat_gym.multi.core import MultiCore, check_reset_options, make_spec
+from boat_gym.world import check_count
 
 __all__ = ["MultiBoatParallelEnv"]
 
 #: default truncation length per task (control steps)
 MAX_CYCLES = {"crossing": 400, "race": 700}
+#: the reset option PettingZoo's API tests (``parallel_api_test``,
+#: ``api_test``) pass to see that reset takes ``options``: ignored with a
+#: warning; any other unknown key raises
+API_TEST_OPTION = "options"
 
 
 class MultiBoatParallelEnv(ParallelEnv):
@@ -133,9 +139,9 @@ class MultiBoatParallelEnv(ParallelEnv):
             config=config, **kwargs,
         )  # fmt: skip
         spec = make_spec(task, config, **kwargs)
-        self.max_cycles = int(max_cycles if max_cycles is not None else MAX_CYCLES[task])
-        if self.max_cycles < 1:
-            raise ValueError(f"max_cycles must be >= 1, got {max_cycles}")
+        self.max_cycles = check_count(
+            "max_cycles", max_cycles if max_cycles is not None else MAX_CYCLES[task]
+        )
         self.core = MultiCore(task, 1, int(num_boats), spec)
         self.spec_cfg = spec
         self.task_name = task
@@ -180,16 +186,15 @@ class MultiBoatParallelEnv(ParallelEnv):
         return self.core.task
 
     def reset(self, seed: int | None = None, options: dict | None = None):
+        self.core.world  # noqa: B018  (raises if closed)
+        if isinstance(options, dict) and API_TEST_OPTION in options:
+            warnings.warn(
+                f"reset option {API_TEST_OPTION!r} (PettingZoo's API test) ignored", stacklevel=2
+            )
+            options = {k: v for k, v in options.items() if k != API_TEST_OPTION}
+        options = check_reset_options(options)  # ValueError on a typo, before the seed is used
         if seed is not None:
             self.core.seed([seed])
-        options = dict(options or {})
-        unknown = sorted(set(options) - set(RESET_KEYS))
-        if unknown:  # PettingZoo's API test hands over arbitrary options
-            warnings.warn(
-                f"unknown reset option(s) {unknown} ignored; known: {list(RESET_KEYS)}",
-                stacklevel=2,
-            )
-            options = {k: v for k, v in options.items() if k in RESET_KEYS}
         self.core.reset_worlds([0], options)
         self.agents = list(self.possible_agents)
         self._cycles = 0
@@ -198,6 +203,7 @@ class MultiBoatParallelEnv(ParallelEnv):
         return {a: obs[k] for a, k in self._index.items()}, infos
 
     def step(self, actions: dict):
+        self.core.world  # noqa: B018  (raises if closed)
         if not isinstance(actions, dict):
             raise TypeError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
         unknown = sorted(set(actions) - set(self.agents))
@@ -208,6 +214,7 @@ class MultiBoatParallelEnv(ParallelEnv):
         a = np.zeros((self.core.B, 2))
         t = self.spec_cfg.options.action_type
         for agent, act in actions.items():
+            act = numeric_actions(act, t, self._act_spaces[agent])
             a[self._index[agent]] = validate_actions(act, t, 1)[0]
         live = list(self.agents)
         obs, reward, terms, success, done, reason = self.core.step(a)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from boat_gym.config import _Validated, param
+from boat_gym.config import THRUST_SCALE, _Validated, param
 from boat_gym.envs.base import Task, euler_from_quat
 from boat_gym.multi.colregs import cpa
 
@@ -264,4 +264,11 @@ def scale_thrust(world, idx, factor) -> None:
     if np.all(factor == 1.0) or world.boat.thrust_max <= 0:
         return
     scale = world.boat_params(idx)["thrust_scale"]
-    world.update_boat_params(idx, thrust_scale=scale * factor)
+    scaled = scale * factor
+    if np.any(scaled > THRUST_SCALE.hi + 1e-9):
+        raise ValueError(
+            f"reset option thrust times the randomised thrust_scale must be in "
+            f"[{THRUST_SCALE.lo:g}, {THRUST_SCALE.hi:g}], got {factor.tolist()} x "
+            f"{scale.tolist()}"
+        )
+    world.update_boat_params(idx, thrust_scale=scaled)

@@ -14,8 +14,10 @@ from __future__ import annotations
 import numpy as np
 
 from boat_gym.envs.base import validate_actions
-from boat_gym.multi.core import MultiCore, make_spec
+from boat_gym.envs.env import numeric_actions
+from boat_gym.multi.core import MultiCore, check_reset_options, make_spec
 from boat_gym.multi.env import MAX_CYCLES
+from boat_gym.world import check_count
 
 __all__ = ["MultiBoatVectorEnv"]
 
@@ -43,10 +45,16 @@ class MultiBoatVectorEnv:
         self.spec_cfg = spec
         self.core = MultiCore(task, num_worlds, num_boats, spec)
         self.M, self.K, self.num_agents = self.core.M, self.core.K, self.core.B
-        self.max_cycles = int(max_cycles if max_cycles is not None else MAX_CYCLES[task])
-        if self.max_cycles < 1:
-            raise ValueError(f"max_cycles must be >= 1, got {max_cycles}")
+        self.max_cycles = check_count(
+            "max_cycles", max_cycles if max_cycles is not None else MAX_CYCLES[task]
+        )
         self.cycles = np.zeros(self.M, dtype=np.int64)
+        n = self.num_agents
+        self._action_text = (
+            f"Discrete(15) per agent, shape ({n},)"
+            if spec.options.action_type == "discrete"
+            else f"Box(-1.0, 1.0, (2,), float32) per agent, shape ({n}, 2)"
+        )
         self.render_mode = None
 
     @property
@@ -60,6 +68,7 @@ class MultiBoatVectorEnv:
 
     def reset(self, seed=None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         """Reset every world (world ``m`` seeded with ``seed + m``)."""
+        options = check_reset_options(options)  # ValueError before the seeds are used
         if seed is not None:
             seeds = [seed + m for m in range(self.M)] if np.isscalar(seed) else list(seed)
             if len(seeds) != self.M:
@@ -81,7 +90,8 @@ class MultiBoatVectorEnv:
         rows of ``obs`` start the next episode); ``info`` is batched and has
         ``alive`` (before the step) and ``padding`` (agents that were
         already out)."""
-        a = validate_actions(actions, self.spec_cfg.options.action_type, self.num_agents)
+        t = self.spec_cfg.options.action_type
+        a = validate_actions(numeric_actions(actions, t, self._action_text), t, self.num_agents)
         was_alive = self.core.alive.copy()
         obs, reward, terms, success, done, reason = self.core.step(a)
         self.cycles += 1
