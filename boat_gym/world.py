@@ -229,6 +229,8 @@ class World:
         self._calm = Water(B)  # flat water for hydrostatic queries
         self._controls_np = np.zeros((B, 2))
         self._write_cfg()
+        self.hull.check_floats(self.physics.rho)
+        self._floating_mass = self.physics.rho * self.hull.physics_volume  # kg
         self.bp_np = np.zeros((B, F.BP.size))
         self.set_boat_params()
         q0 = np.array([1.0, 0, 0, 0])
@@ -305,6 +307,8 @@ class World:
         n = len(idx)
         h, bc = self.hull, self.boat
         ms = _boat_values(MASS_SCALE, mass_scale, (n,))
+        if np.any(h.mass * ms > self._floating_mass):
+            h.check_floats(self.physics.rho, float(ms.max()), "mass_scale")
         dc = _boat_values(COM_SHIFT, com_shift, (n, 3))
         ts = _boat_values(THRUST_SCALE, thrust_scale, (n,))
         cu = _boat_values(CURRENT, current, (n, 2))

@@ -376,3 +376,27 @@ def test_multi_env_non_numeric_action_raises(crossing):
     crossing.reset(seed=0)
     with pytest.raises(ValueError, match=BOX_ACTION):
         crossing.step({"boat_0": ["1", "0"]})
+
+
+# ------------------------------------------------------ a boat too heavy to float
+def test_a_boat_heavier_than_its_full_displacement_is_refused_at_make_and_reset():
+    """A boat heavier than rho x its physics mesh's volume sinks without end
+    (the model has no reserve buoyancy above the mesh): refused by name at
+    make (its mass, its randomised mass_scale range) and at reset (a
+    mass_scale option); the lightest boat that sinks is the limit."""
+    import gymnasium as gym
+
+    env = gym.make("boat_gym/Waypoint-v0", hull="box", sea_state=0, wake=False)
+    hull = env.unwrapped.core._hull
+    limit = 1000.0 * hull.physics_volume  # kg, at the default rho
+    assert limit == pytest.approx(8000.0, rel=1e-9)  # the 4 x 2 x 1 m box
+    with pytest.raises(
+        ValueError, match="mass: a boat of 20000 kg sinks.*largest mass is 8000 kg"
+    ):
+        gym.make("boat_gym/Waypoint-v0", mass=2e4, hull="box")
+    with pytest.raises(ValueError, match="randomization mass_scale: .* x mass_scale 2.5 .* sinks"):
+        gym.make("boat_gym/Waypoint-v0", hull="box", randomization={"mass_scale": (0.5, 2.5)})
+    env.reset(seed=0, options={"mass_scale": 1.9})  # 7600 kg floats
+    with pytest.raises(ValueError, match="mass_scale: .* x mass_scale 2.1 = 8400 kg sinks"):
+        env.reset(seed=0, options={"mass_scale": 2.1})
+    env.close()

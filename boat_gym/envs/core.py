@@ -54,6 +54,11 @@ class BoatCore:
         # the hull is built now (a bad mesh path raises here) and handed to the
         # world, which (and with it the Taichi runtime) is built at the first reset
         self._hull = boat_hull(spec.boat)
+        # a boat heavier than its hull's full displacement sinks: refused at make
+        heaviest = spec.randomization.mass_scale[1]
+        self._hull.check_floats(
+            spec.physics.rho, heaviest, "mass" if heaviest == 1.0 else "randomization mass_scale"
+        )
         self._world: World | None = None
         self.closed = False
         self.task = task_cls(spec.task, self.num_boats, spec.physics)

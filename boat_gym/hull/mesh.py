@@ -312,6 +312,30 @@ class Hull:
         return self.physics_vertices, self.physics_faces
 
     @property
+    def physics_volume(self) -> float:
+        """Enclosed volume of the physics mesh (m^3): what the forces see
+        displaced when the hull is fully submerged."""
+        v, f = self.physics_mesh
+        a, b, c = (np.asarray(v, dtype=np.float64)[f[:, k]] for k in range(3))
+        return float(abs(np.einsum("ij,ij->", a, np.cross(b, c))) / 6.0)
+
+    def check_floats(self, rho: float, mass_scale: float = 1.0, name: str = "mass") -> None:
+        """Raise ValueError (naming ``name``) when ``mass_scale`` times the
+        hull's mass is more than the water (density ``rho``, kg/m^3) it
+        displaces fully submerged: such a boat sinks (the model has no
+        reserve of buoyancy above the mesh)."""
+        limit = rho * self.physics_volume
+        if self.mass * mass_scale > limit:
+            what, most = f"{self.mass:.6g} kg", f"the largest mass is {limit:.6g} kg"
+            if mass_scale != 1.0:
+                what += f" x mass_scale {mass_scale:g} = {self.mass * mass_scale:.6g} kg"
+                most = f"the largest mass_scale is {limit / self.mass:.3g}"
+            raise ValueError(
+                f"{name}: a boat of {what} sinks: its hull displaces at most {limit:.6g} kg "
+                f"fully submerged ({rho:g} kg/m^3 x {self.physics_volume:.4g} m^3); {most}"
+            )
+
+    @property
     def num_triangles(self) -> int:
         return int(len(self.faces))
 
