@@ -42,30 +42,43 @@ def drive(env, steps: int, seed: int | None = 0, rudder=None, frames=None, every
 
 
 def crossing(width: int, height: int, steps: int = 125):
-    """Two boats on one sea, their courses crossing at right angles."""
+    """Two boats on one sea (one ocean and one wake world: each meets the
+    other's wake), their courses crossing at right angles, under Waypoint-v0's
+    boat and physics on a sea of state 1."""
     import gymnasium as gym
 
-    from boat_gym.render import Camera
+    from boat_gym.render import Camera, FoamStore, Renderer
+    from boat_gym.world import World
 
-    venv = gym.make_vec(
-        "boat_gym/Waypoint-v0",
-        num_envs=2,
-        vectorization_mode="vector_entry_point",
-        shared_water=True,
-        sea_state=1,
-    )
-    venv.reset(seed=5)
-    core = venv.unwrapped.core
+    env = gym.make("boat_gym/Waypoint-v0", sea_state=1)
+    sim = env.unwrapped.spec_cfg.sim_config()
+    env.close()
+    world = World.build(2, sim, shared_water=True)
     q = [[1.0, 0.0, 0.0, 0.0], [math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4)]]
-    core.world.set_state([0, 1], [[-45.0, 0.0, 0.0], [0.0, -35.0, 0.0]], orientation=q)
-    acts = np.array([[1.0, 0.0], [1.0, 0.0]], np.float32)
+    world.set_state([0, 1], [[-45.0, 0.0, 0.0], [0.0, -35.0, 0.0]], orientation=q)
+    foam = FoamStore()
+    h = world.hull
+    track, final = (
+        Renderer(w, hh, h.vertices, h.faces, foam_store=foam) for w, hh in (TRACK, (width, height))
+    )
+    chase = Camera()
+
+    def frame(renderer, camera):
+        world.ambient_for_render()
+        return renderer.render(
+            world.water,
+            world.state_np,
+            camera,
+            boat_index=0,
+            throttle=world.controls_applied()[:, 0],
+            time=float(world.time[0]),
+        )
+
     for _ in range(steps):
-        core.step(acts)
-        core.render_frame(0, *TRACK)
-    cam = Camera(mode="top", distance=60.0, relative=False, frame_all=True)
-    frame = core.render_frame(0, width, height, camera=cam)
-    venv.close()
-    return frame
+        world.set_controls(np.ones(2), np.zeros(2))
+        world.step()
+        frame(track, chase)
+    return frame(final, Camera(mode="top", distance=60.0, relative=False, frame_all=True))
 
 
 def main() -> None:

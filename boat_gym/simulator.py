@@ -128,6 +128,7 @@ def build_world(
     sim: SimConfig | None = None,
     *,
     shared_water: bool = False,
+    shared_ocean: bool = False,
     world_of_boat=None,
     seeds=None,
     hull: Hull | None = None,
@@ -137,8 +138,12 @@ def build_world(
     Args:
         num_boats: B.
         sim: the description (default ``SimConfig()``: sea state 4 with a wake).
-        shared_water: one ocean (and one wake world) for every boat instead
+        shared_water: one sea for every boat: one ocean and one wake world
+            (the boats meet each other's wakes and share a clock), instead
             of one per boat.
+        shared_ocean: one ocean for every boat, each world keeping its own
+            clock and wake (the ocean runs on a clock of its own): independent
+            boats on one wave field. Not with ``shared_water``.
         world_of_boat: boats -> worlds (default: one world per boat, or all
             on world 0 when ``shared_water``).
         seeds: per-ambient-world ocean seeds (ints; default 0, 1, ...).
@@ -152,6 +157,11 @@ def build_world(
     sea = sim.sea
     g = sim.physics.gravity
     B = check_count("num_boats", num_boats)
+    for name, v in (("shared_water", shared_water), ("shared_ocean", shared_ocean)):
+        if not isinstance(v, (bool, np.bool_)):
+            raise ValueError(f"{name} must be a bool, got {v!r}")
+    if shared_water and shared_ocean:
+        raise ValueError("shared_water and shared_ocean exclude each other: pick one")
     if world_of_boat is None:
         world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
     world_of_boat = np.asarray(world_of_boat, dtype=np.int64)
@@ -164,8 +174,9 @@ def build_world(
     if u > 0.0 or (sim.max_wind_speed or 0.0) > 0.0 or spectrum is not None:
         from boat_gym.water.ocean import Ocean
 
+        oceans = 1 if shared_ocean else num_worlds
         ambient = Ocean(
-            num_worlds=num_worlds,
+            num_worlds=oceans,
             resolution=sea.ocean_resolution,
             patch_size=ocean_patch_size(
                 sea, u, sim.max_wind_speed, sim.max_peak_period, spectrum, g
@@ -173,11 +184,11 @@ def build_world(
             wind_speed=u,
             wind_direction=sea.wind_direction,
             choppiness=sea.choppiness,
-            seed=list(seeds) if seeds is not None else list(range(num_worlds)),
+            seed=list(seeds) if seeds is not None else list(range(oceans)),
             gravity=g,
             spectrum=spectrum,
         )
-        ambient_index = world_of_boat
+        ambient_index = np.zeros(B, dtype=np.int64) if shared_ocean else world_of_boat
     wake = None
     if sea.wake.active:
         from boat_gym.water.wake import Wake

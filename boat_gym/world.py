@@ -247,7 +247,7 @@ class World:
     def build(cls, num_boats: int = 1, sim=None, **layout) -> World:
         """A world of ``num_boats`` boats with its hull, sea and wake, as the
         :class:`boat_gym.simulator.SimConfig` ``sim`` describes them (default:
-        sea state 4 with a wake); ``layout``: ``shared_water``,
+        sea state 4 with a wake); ``layout``: ``shared_water``, ``shared_ocean``,
         ``world_of_boat``, ``seeds``, ``hull`` of
         :func:`boat_gym.simulator.build_world`."""
         from boat_gym.simulator import build_world

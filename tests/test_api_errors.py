@@ -390,9 +390,7 @@ def test_a_boat_heavier_than_its_full_displacement_is_refused_at_make_and_reset(
     hull = env.unwrapped.core._hull
     limit = 1000.0 * hull.physics_volume  # kg, at the default rho
     assert limit == pytest.approx(8000.0, rel=1e-9)  # the 4 x 2 x 1 m box
-    with pytest.raises(
-        ValueError, match="mass: a boat of 20000 kg sinks.*largest mass is 8000 kg"
-    ):
+    with pytest.raises(ValueError, match="mass: a boat of 20000 kg sinks.*largest mass is 8000 kg"):
         gym.make("boat_gym/Waypoint-v0", mass=2e4, hull="box")
     with pytest.raises(ValueError, match="randomization mass_scale: .* x mass_scale 2.5 .* sinks"):
         gym.make("boat_gym/Waypoint-v0", hull="box", randomization={"mass_scale": (0.5, 2.5)})

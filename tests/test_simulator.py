@@ -49,6 +49,25 @@ def test_shared_water_puts_every_boat_on_one_ocean_and_one_wake_world():
     np.testing.assert_array_equal(w.world_of_boat, np.zeros(4))
 
 
+def test_shared_ocean_is_one_ocean_on_its_own_clock_under_worlds_of_their_own():
+    w = World.build(3, SimConfig(), shared_ocean=True)
+    assert w.water.ambient.num_worlds == 1
+    np.testing.assert_array_equal(w.water.ambient_index_np, np.zeros(3))
+    assert w.water.wake.num_worlds == 3
+    assert w.water.wake.config.capacity == SeaConfig().wake.capacity
+    np.testing.assert_array_equal(w.world_of_boat, np.arange(3))
+    for _ in range(3):
+        w.step()
+    w.reset_worlds([1])
+    np.testing.assert_allclose(w.time, [0.3, 0.0, 0.3], atol=1e-12)
+    # the ocean keeps its own clock through a world's restart
+    np.testing.assert_allclose(w._ambient_times(0.0), [0.3], atol=1e-12)
+    with pytest.raises(ValueError, match="shared_water and shared_ocean exclude each other"):
+        World.build(2, SimConfig(), shared_water=True, shared_ocean=True)
+    with pytest.raises(ValueError, match="shared_ocean must be a bool"):
+        World.build(2, SimConfig(), shared_ocean="yes")
+
+
 def test_calm_sea_without_wake_builds_the_do_nothing_models():
     w = World.build(2, SimConfig(sea=CALM))
     assert isinstance(w.water.ambient, CalmSea) and w.water.calm

@@ -182,6 +182,51 @@ def test_vector_env_equals_single_envs(env_id):
     venv.close()
 
 
+def test_shared_water_shares_the_ocean_never_a_wake_or_a_clock():
+    """``shared_water=True``: one ocean under every sub-env, but each sub-env
+    its own wake world and clock. Both boats start at the same place; what
+    sub-env 0 does (full astern and hard over, or full ahead and straight,
+    then a reset of it alone) leaves sub-env 1's episode exactly as it was."""
+    runs = []
+    for a0 in ([-1.0, -1.0], [1.0, 0.0]):
+        venv = gym.make_vec(
+            "boat_gym/Waypoint-v0",
+            num_envs=2,
+            vectorization_mode="vector_entry_point",
+            shared_water=True,
+        )
+        w = venv.unwrapped.world
+        assert w.water.ambient.num_worlds == 1 and w.water.wake.num_worlds == 2
+        np.testing.assert_array_equal(w.water.ambient_index_np, [0, 0])
+        venv.reset(seed=[3, 3])
+        obs1 = []
+        for k in range(60):
+            obs, *_ = venv.step(np.array([a0, [0.6, 0.3]], np.float32))
+            obs1.append(obs[1])
+            if k == 30:
+                venv.reset(seed=[9, None], options={"reset_mask": np.array([True, False])})
+                assert w.time[1] == pytest.approx(31 * w.physics.control_dt)
+        runs.append(np.array(obs1))
+        assert np.all(w.water.wake.num_particles > 0)  # both boats make a wake
+        venv.close()
+    np.testing.assert_allclose(runs[0], runs[1], rtol=0, atol=1e-6)
+
+
+def test_shared_water_refuses_a_sea_drawn_per_sub_env():
+    with pytest.raises(ValueError, match="randomization sea_state re-draws"):
+        gym.make_vec(
+            "boat_gym/Waypoint-v0",
+            num_envs=2,
+            vectorization_mode="vector_entry_point",
+            shared_water=True,
+            randomization={"sea_state": (2, 4)},
+        )
+    venv = make_vec("boat_gym/Waypoint-v0", 2, shared_water=True)
+    with pytest.raises(ValueError, match="reset option 'wind_speed' re-draws"):
+        venv.reset(seed=0, options={"wind_speed": 5.0})
+    venv.close()
+
+
 def test_serial_physics_is_the_same_physics():
     """The single env steps its one boat's physics on the calling thread, the
     vector env in parallel: the same physics, compiled as two loops, so the

@@ -89,7 +89,8 @@ class BoatCore:
             self._world = World.build(
                 self.num_boats,
                 self.spec.sim_config(),
-                shared_water=self.shared_water,
+                # sub-envs share the wave field, never a wake or a clock
+                shared_ocean=self.shared_water,
                 hull=self._hull,
             )
             self._world.serial_physics = self.serial_physics
@@ -110,9 +111,7 @@ class BoatCore:
 
         idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
         apply_randomization(self.world, idx, rngs, self.spec, options, redraw=not self.shared_water)
-        worlds = np.unique(self.world.world_of_boat[idx])
-        if not self.shared_water:
-            self.world.reset_worlds(worlds)
+        self.world.reset_worlds(np.unique(self.world.world_of_boat[idx]))
         self.task.reset(idx, rngs, self.world)
 
     def step(self, actions: np.ndarray):

@@ -30,6 +30,15 @@ __all__ = [
     "document_reset_options",
 ]
 
+#: the reset options that re-draw a boat's sea
+SEA_OPTIONS = ("sea_state", "wind_speed", "wind_direction", "sea")
+
+
+def sea_randomized(r) -> list:
+    """The randomisation keys of ``r`` that re-draw the sea at every reset."""
+    keys = ("sea_state", "wind_speed", "wind_direction", "sea_hs", "sea_tp", "sea_direction")
+    return [k for k in keys if getattr(r, k) is not None]
+
 
 @dataclass(frozen=True)
 class ResetOptions(_Validated):
@@ -139,6 +148,13 @@ def apply_randomization(
     sea (a sea shared by several boats is not redrawn when one of them resets).
     """
     options = _check_options(options or {})
+    if not redraw:
+        given = [k for k in SEA_OPTIONS if k in options]
+        if given:
+            raise ValueError(
+                f"reset option {given[0]!r} re-draws a sub-env's sea, but with "
+                "shared_water=True every sub-env floats on one ocean that is never re-drawn"
+            )
     r = spec.randomization
     idx = np.atleast_1d(idx)
     params: dict[str, list] = {"mass_scale": [], "com_shift": [], "thrust_scale": [], "current": []}
@@ -161,11 +177,7 @@ def apply_randomization(
             ("current", cur),
         ):
             params[key].append(value)
-        sea_opts = {
-            k: options[k]
-            for k in ("sea_state", "wind_speed", "wind_direction", "sea")
-            if k in options
-        }
+        sea_opts = {k: options[k] for k in SEA_OPTIONS if k in options}
         if spec.sea.sea is not None and "sea" not in sea_opts:
             for k in ("hs", "tp", "direction"):
                 bounds = getattr(r, f"sea_{k}")

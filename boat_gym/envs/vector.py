@@ -5,7 +5,8 @@ vectorization_mode="vector_entry_point")`` builds a :class:`BoatVectorEnv`:
 one :class:`boat_gym.world.World` of N boats (no Python loop over sub-envs in
 the physics), Gymnasium 1.x next-step autoreset, per-sub-env seeds, and
 independent water per sub-env (one ocean world and one wake world per boat),
-or one sea shared by every boat with ``shared_water=True``.
+or one ocean shared by every sub-env with ``shared_water=True`` (each sub-env
+still has its own wake and clock: its boat never meets another's wake).
 
 Sub-env ``i`` seeded with ``seed + i`` reproduces a single env seeded with
 ``seed + i`` (same initial state, same sea, same rollout under the same
@@ -29,6 +30,7 @@ from gymnasium.vector.utils import batch_space
 from boat_gym.envs.actions import validate_actions
 from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
 from boat_gym.envs.env import _warn_no_render_mode, numeric_actions
+from boat_gym.envs.randomize import sea_randomized
 from boat_gym.envs.spec import resolve_config
 from boat_gym.world import check_count
 
@@ -43,7 +45,9 @@ class BoatVectorEnv(VectorEnv):
         render_mode: ``"rgb_array"`` (``render()`` returns a tuple of N frames).
         max_episode_steps: truncation length (given by ``make_vec`` from the
             registered id).
-        shared_water: one sea (and one wake world) for every boat.
+        shared_water: one ocean for every sub-env (its waves drawn once and
+            never re-drawn at a reset; each sub-env keeps its own wake and
+            clock, so sub-envs stay independent).
         config, **kwargs: as for the single env.
     """
 
@@ -77,6 +81,13 @@ class BoatVectorEnv(VectorEnv):
         self.max_episode_steps = max_episode_steps
         spec = resolve_config(self.task_cls.config_cls, config, **kwargs)
         self.spec_cfg = spec
+        drawn = sea_randomized(spec.randomization) if shared_water else []
+        if drawn:
+            raise ValueError(
+                f"randomization {drawn[0]} re-draws each sub-env's sea at every reset, but "
+                "with shared_water=True every sub-env floats on one ocean that is never "
+                "re-drawn: drop the range or shared_water"
+            )
         self.core = BoatCore(self.task_cls, self.num_envs, spec, shared_water=shared_water)
         self.task = self.core.task
         self.metadata = dict(self.metadata, render_fps=round(1.0 / spec.physics.control_dt))
