@@ -152,8 +152,10 @@ def run_vector(cfg: dict, steps: int, num_envs: int, seed: int, tally: Tally) ->
                 tally.ended(reason, cfg, f"vector seed {seed}", t, info, int(b))
             if rng.random() < 0.02:  # a random partial reset with random options
                 mask = rng.random(num_envs) < 0.3
-                obs, info = venv.reset(options={"reset_mask": mask, **random_options(rng)})
-                tally.check(obs, 0.0, info)
+                opts = random_options(rng)
+                if mask.any():  # an all-False mask is refused
+                    obs, info = venv.reset(options={"reset_mask": mask, **opts})
+                    tally.check(obs, 0.0, info)
     finally:
         venv.close()
 

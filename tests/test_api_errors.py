@@ -146,6 +146,11 @@ def test_reset_mask_must_be_n_bools(venv3, mask):
         venv3.reset(options={"reset_mask": mask})
 
 
+def test_reset_mask_must_reset_a_sub_env(venv3):
+    with pytest.raises(ValueError, match="reset_mask must have at least one True entry"):
+        venv3.reset(options={"reset_mask": np.zeros(3, bool)})
+
+
 @pytest.mark.parametrize("options", ["abc", [("reset_mask", [True] * 3)], 3])
 def test_reset_options_must_be_a_mapping(venv3, options):
     with pytest.raises(ValueError, match="options must be a mapping"):

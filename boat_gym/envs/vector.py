@@ -168,6 +168,11 @@ class BoatVectorEnv(VectorEnv):
                 f"reset_mask must be a ({self.num_envs},) bool array (one per sub-env), got "
                 f"{mask!r} (shape {m.shape}, dtype {m.dtype})"
             )
+        if not m.any():
+            raise ValueError(
+                "reset_mask must have at least one True entry (a sub-env to reset), "
+                "as Gymnasium's vector envs require"
+            )
         return m
 
     def _reset_idx(self, idx: np.ndarray, options: dict | None = None) -> None:
