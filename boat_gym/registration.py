@@ -54,8 +54,8 @@ STATION_KEEPING_V2 = {
 #: StationKeeping-v3: StationKeeping-v2 on a slight sea (WMO 3, Hs 0.875 m)
 #: instead of a moderate one (WMO 4, Hs 1.875 m). The motorboat is 5 m
 #: long: in -v2's sea each wave surges it by metres, and the best policy
-#: found holds the 3 m circle for 20 s in 0.77 of the episodes (the DP PID
-#: 0.40); the same policy holds it in 0.90 at WMO 3 (DP 0.53) and 0.36 at
+#: found holds the 3 m circle for 20 s in 0.78 of the episodes (the DP PID
+#: 0.40); the same policy holds it in 0.90 at WMO 3 (DP 0.53) and 0.35 at
 #: WMO 5. -v3 is the task a policy can master; -v2 stays the harder one
 STATION_KEEPING_V3 = {**STATION_KEEPING_V2, "sea_state": 3}
 

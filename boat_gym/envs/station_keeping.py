@@ -334,8 +334,8 @@ class StationKeepingEnv(BoatEnv):
     * v3: -v2 on a slight sea (``sea_state`` 3, Hs 0.875 m) instead of a
       moderate one (4, Hs 1.875 m). In -v2's sea every wave surges the 5 m
       boat by metres and the best policy found holds the 3 m circle for the
-      last 20 s in 0.77 of the episodes (the DP baseline 0.40); the same
-      policy holds it in 0.90 at sea state 3 and 0.36 at 5. -v2 stays the
+      last 20 s in 0.78 of the episodes (the DP baseline 0.40); the same
+      policy holds it in 0.90 at sea state 3 and 0.35 at 5. -v2 stays the
       harder task.
     """
 
