@@ -9,8 +9,8 @@ reset when an episode ends), median over ``--repeats`` runs of ``--steps``
 steps after a warm-up. Vector env: ``gymnasium.make_vec(id, num_envs=N,
 vectorization_mode="vector_entry_point")`` boat-steps/s (N x steps/s) for
 N = 1, 16, 64, 256 (``--sizes``), same medians, for ``--vector-tasks``
-(default: Waypoint and Seakeeping). Every sub-env has its own sea and wake
-unless ``--shared-water``. The project's target is 30,000 boat-steps/s at
+(default: Waypoint and Seakeeping). Every sub-env has its own sea and wake;
+``--shared-water`` puts one ocean under all of them. The target is 30,000 boat-steps/s at
 N = 256 on 2 CPU cores.
 """
 
@@ -109,7 +109,11 @@ def run() -> dict:
     ap.add_argument("--repeats", type=int, default=None)
     ap.add_argument("--steps", type=int, default=None, help="single-env steps per repeat")
     ap.add_argument("--vector-tasks", nargs="+", choices=TASKS, default=["Waypoint", "Seakeeping"])
-    ap.add_argument("--shared-water", action="store_true", help="one sea and wake for all sub-envs")
+    ap.add_argument(
+        "--shared-water",
+        action="store_true",
+        help="one ocean for all sub-envs (each keeps its own wake)",
+    )
     ap.add_argument("--arch", default="cpu")
     args = ap.parse_args()
     repeats = args.repeats or (3 if args.quick else 5)
