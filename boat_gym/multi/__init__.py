@@ -29,7 +29,11 @@ raw_env = parallel_env
 
 
 def env(task: str = "crossing", num_boats: int = 4, **kwargs):
-    """The AEC form (``pettingzoo.utils.conversions.parallel_to_aec``)."""
-    from pettingzoo.utils.conversions import parallel_to_aec
+    """The AEC form (as ``pettingzoo.utils.conversions.parallel_to_aec``
+    makes it: :class:`boat_gym.multi.env.MultiBoatAECEnv` under PettingZoo's
+    ``OrderEnforcingWrapper``); each agent's action is checked at its own step."""
+    from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
-    return parallel_to_aec(parallel_env(task, num_boats, **kwargs))
+    from boat_gym.multi.env import MultiBoatAECEnv
+
+    return OrderEnforcingWrapper(MultiBoatAECEnv(parallel_env(task, num_boats, **kwargs)))

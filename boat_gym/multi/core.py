@@ -35,11 +35,15 @@ __all__ = [
     "MultiCore",
     "make_spec",
     "check_reset_options",
+    "check_seed",
+    "ID_PREFIX",
     "PARK_DISTANCE",
     "RESET_KEYS",
     "SCENARIO_KEYS",
 ]
 
+#: config ids of the multi-boat tasks: ``ID_PREFIX + task``
+ID_PREFIX = "boat_gym/multi/"
 #: m, distance of the parking berths from the world origin
 PARK_DISTANCE = 5000.0
 #: m, distance between two berths
@@ -58,21 +62,45 @@ def _reset_keys():
 RESET_KEYS = _reset_keys()
 
 
-def check_reset_options(options) -> Mapping:
+def check_reset_options(options, task: str | None = None) -> Mapping:
     """``options`` (None: none) checked to be a mapping of :data:`RESET_KEYS`
-    (ValueError naming an unknown key and the closest known one); the values
-    are checked where they are used."""
+    (ValueError naming an unknown key and the closest known one) and, with
+    ``task``, to hold no scenario key of another task (ValueError naming the
+    task whose option it is); the values are checked where they are used."""
     if options is None:
         return {}
+    keys = RESET_KEYS
+    if task is not None:
+        own = TASKS[task].scenario_keys
+        keys = tuple(k for k in RESET_KEYS if k not in SCENARIO_KEYS or k in own)
     if not isinstance(options, Mapping):
-        raise ValueError(f"reset options must be a mapping of {list(RESET_KEYS)}, got {options!r}")
+        raise ValueError(f"reset options must be a mapping of {list(keys)}, got {options!r}")
     unknown = sorted(set(options) - set(RESET_KEYS), key=str)
     if unknown:
         raise ValueError(
-            f"unknown reset option(s) {unknown}{suggest(unknown, RESET_KEYS)}; "
-            f"allowed: {list(RESET_KEYS)}"
+            f"unknown reset option(s) {unknown}{suggest(unknown, keys)}; allowed: {list(keys)}"
+        )
+    other = [k for k in SCENARIO_KEYS if k in options and k not in keys]
+    if other:
+        whose = {k: [t for t, cls in TASKS.items() if k in cls.scenario_keys] for k in other}
+        text = ", ".join(f"{k!r} is the {' and '.join(whose[k])} task's" for k in other)
+        raise ValueError(
+            f"reset option(s) {other} not read by the {task} task ({text}); the {task} "
+            f"task's scenario options: {list(TASKS[task].scenario_keys)}"
         )
     return options
+
+
+def check_seed(seed, name: str = "seed") -> int | None:
+    """``seed`` as an int >= 0 or None: a Python or NumPy int (a 0-d int
+    array too), not a bool, a float or a string (ValueError naming ``name``)."""
+    if seed is None:
+        return None
+    if isinstance(seed, np.ndarray) and seed.ndim == 0:
+        seed = seed.item()
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"{name} must be None or an int >= 0, got {seed!r}")
+    return int(seed)
 
 
 def make_spec(task: str, config=None, **kwargs) -> EnvSpec:
@@ -140,10 +168,19 @@ class MultiCore:
         return self.task.obs_dim
 
     def seed(self, seeds) -> None:
-        """One seed per world (None keeps that world's generator)."""
-        for m, s in enumerate(seeds):
+        """One seed per world, each an int >= 0 or None (None keeps that
+        world's generator); ValueError naming ``seed`` otherwise."""
+        seeds = list(seeds)
+        if len(seeds) != self.M:
+            raise ValueError(
+                f"seed must be {self.M} ints >= 0 or None (one per world), got {seeds!r}"
+            )
+        checked = [
+            check_seed(s, "seed" if self.M == 1 else f"seed[{m}]") for m, s in enumerate(seeds)
+        ]
+        for m, s in enumerate(checked):
             if s is not None:
-                self.rngs[m] = seeding.np_random(int(s))[0]
+                self.rngs[m] = seeding.np_random(s)[0]
 
     def reset_worlds(self, worlds, options: dict | None = None) -> None:
         """Randomise, redraw the sea of, restart and place the boats of ``worlds``.
@@ -155,7 +192,7 @@ class MultiCore:
         """
         from boat_gym.envs.randomize import RESET_OPTIONS, apply_randomization
 
-        options = dict(check_reset_options(options))
+        options = dict(check_reset_options(options, self.task_name))
         rand = {k: v for k, v in options.items() if k in RESET_OPTIONS}
         scenario = {k: v for k, v in options.items() if k not in RESET_OPTIONS}
         for m in np.atleast_1d(worlds):

@@ -4,15 +4,16 @@ COLREGs (:mod:`boat_gym.multi.colregs`)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from boat_gym.config import THRUST_SCALE, param
+from boat_gym.config import THRUST_SCALE, check_number, param
 from boat_gym.envs.base import body_frame
 from boat_gym.multi.colregs import ColregsConfig, EncounterTracker
-from boat_gym.multi.tasks import SUCCESS, MultiTask, _Common, scale_thrust
+from boat_gym.multi.tasks import SUCCESS, MultiTask, _Common, check_positions, scale_thrust
 
 __all__ = ["CrossingConfig", "CrossingTask"]
 
@@ -70,16 +71,29 @@ class CrossingConfig(_Common):
     )
 
 
+#: m/s, the declared range of ``initial_speed``: that of the ``speeds`` reset option
+_SPEED_RANGE = next(
+    (f.metadata["lo"], f.metadata["hi"])
+    for f in dataclasses.fields(CrossingConfig)
+    if f.name == "initial_speed"
+)
+
+
 class CrossingTask(MultiTask):
     """Boats meeting head-on, crossing and overtaking on their way to goals."""
 
     config_cls = CrossingConfig
     target_names = ("goal x body (m)", "goal y body (m)", "goal distance (m)")
     reward_terms = MultiTask.reward_terms + ("colregs",)
+    scenario_keys = ("starts", "headings", "goals", "speeds", "thrust")
+    num_boats_range = (2, 6)
 
     def __init__(self, config, num_worlds, num_boats, physics) -> None:
-        if not 2 <= int(num_boats) <= 6:
-            raise ValueError(f"num_boats must be in [2, 6] for the crossing task, got {num_boats}")
+        lo, hi = self.num_boats_range
+        if not lo <= int(num_boats) <= hi:
+            raise ValueError(
+                f"num_boats must be in [{lo}, {hi}] for the crossing task, got {num_boats}"
+            )
         super().__init__(config, num_worlds, num_boats, physics)
         c = config
         self.colregs = EncounterTracker(
@@ -163,9 +177,10 @@ class CrossingTask(MultiTask):
         """Draw one world's scenario and place its boats, or take it from
         ``options``: ``starts`` and ``goals`` ((K, 2) m, world), optional
         ``headings`` ((K,) rad, default: towards the goals), ``speeds`` ((K,)
-        m/s, default 0) and ``thrust`` ((K,) factors on the randomised
-        ``thrust_scale``, each and their products in ``THRUST_SCALE``'s range,
-        default 1)."""
+        m/s in ``initial_speed``'s declared range, default 0) and ``thrust``
+        ((K,) factors on the randomised ``thrust_scale``, each and their
+        products in ``THRUST_SCALE``'s range, default 1). Starts and goals lie within ``area_radius`` of the
+        origin, no two starts closer than ``min_separation``."""
         o = {k: v for k, v in (options or {}).items() if v is not None}
         K = self.K
         given = {}
@@ -190,10 +205,15 @@ class CrossingTask(MultiTask):
         for i, factor in enumerate(given.get("thrust", ())):
             # a factor on the boat's thrust_scale: thrust_scale's declared range
             THRUST_SCALE.check(float(factor), f"reset option thrust[{i}]")
+        lo, hi = _SPEED_RANGE
+        for i, speed in enumerate(given.get("speeds", ())):
+            # a start speed: initial_speed's declared range
+            check_number(f"reset option speeds[{i}]", float(speed), lo, hi, "m/s")
         if given:
             if "starts" not in given or "goals" not in given:
                 raise ValueError("reset options starts and goals must be given together")
             starts, goals = given["starts"], given["goals"]
+            self.check_starts(starts, goals)
             d = goals - starts
             headings = given.get("headings", np.arctan2(d[:, 1], d[:, 0]))
             speeds = given.get("speeds", np.zeros(K))
@@ -208,6 +228,23 @@ class CrossingTask(MultiTask):
         self.kind[m] = kind
         self.colregs.reset([m])
         self.prev_dist[idx] = self.distance(world)[idx]
+
+    def check_starts(self, starts: np.ndarray, goals: np.ndarray) -> None:
+        """The ``starts`` and ``goals`` reset options checked: every one within
+        ``area_radius`` of the world origin, no two starts closer than
+        ``min_separation`` (as the drawn scenarios); ValueError naming the option."""
+        c = self.config
+        check_positions("starts", starts, c.area_radius)
+        check_positions("goals", goals, c.area_radius)
+        sep = np.linalg.norm(starts[:, None] - starts[None], axis=-1)
+        sep[np.eye(self.K, dtype=bool)] = np.inf
+        i, j = np.unravel_index(int(np.argmin(sep)), sep.shape)
+        if sep[i, j] < c.min_separation:
+            raise ValueError(
+                f"reset option starts: boats {min(i, j)} and {max(i, j)} start {sep[i, j]:g} m "
+                f"apart, closer than min_separation ({c.min_separation:g} m); lower "
+                "min_separation to start them closer"
+            )
 
     def target_obs(self, world, R) -> np.ndarray:
         rel = np.zeros((self.num_boats, 3))

@@ -7,13 +7,14 @@ import warnings
 import gymnasium as gym
 import numpy as np
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 
 from boat_gym.envs.base import validate_actions
 from boat_gym.envs.env import numeric_actions
-from boat_gym.multi.core import MultiCore, check_reset_options, make_spec
+from boat_gym.multi.core import MultiCore, check_reset_options, check_seed, make_spec
 from boat_gym.world import check_count
 
-__all__ = ["MultiBoatParallelEnv"]
+__all__ = ["MultiBoatParallelEnv", "MultiBoatAECEnv"]
 
 #: default truncation length per task (control steps)
 MAX_CYCLES = {"crossing": 400, "race": 700}
@@ -48,7 +49,9 @@ class MultiBoatParallelEnv(ParallelEnv):
 
     Per agent, the single-agent space: ``Box(-1, 1, (2,), float32)``
     ``[throttle, rudder]`` (rudder +1 turns the bow to port), or
-    ``Discrete(15)`` with ``action_type="discrete"``.
+    ``Discrete(15)`` with ``action_type="discrete"``. ``step`` takes an
+    action for every agent in ``env.agents`` (ValueError naming the missing
+    ones, or the agent whose action is invalid).
 
     ## Observation Space
 
@@ -87,7 +90,10 @@ class MultiBoatParallelEnv(ParallelEnv):
     line, heading for the first buoy, at rest. ``reset(options=...)`` takes
     the single-agent randomisation options and explicit scenarios
     (crossing: ``starts``, ``headings``, ``goals``, ``speeds``, ``thrust``;
-    race: ``buoys``).
+    race: ``buoys``; another task's key raises ValueError). Starts, goals and
+    buoys lie within ``area_radius``, speeds in ``initial_speed``'s declared
+    range, crossing starts at least ``min_separation`` apart; ``seed`` is
+    None or an int >= 0.
 
     ## Episode End
 
@@ -100,6 +106,10 @@ class MultiBoatParallelEnv(ParallelEnv):
     (``"capsized"``, ``"out_of_area"``, ``"physics_error"``). A finished
     agent's boat is parked far away, engine off. All agents are truncated
     after ``max_cycles`` steps (crossing 400, race 700: 40 / 70 s).
+    ``step`` before ``reset`` raises ``gymnasium.error.ResetNeeded``, and so
+    does ``step`` with actions once every agent is done; ``step({})`` then
+    returns empty dicts and simulates nothing (SuperSuit's ``black_death_v3``
+    makes that call).
 
     ## Arguments
 
@@ -153,6 +163,7 @@ class MultiBoatParallelEnv(ParallelEnv):
         )
         self.possible_agents = [f"boat_{k}" for k in range(self.core.K)]
         self.agents: list[str] = []
+        self._was_reset = False
         self._index = {a: k for k, a in enumerate(self.possible_agents)}
         self._cycles = 0
         discrete = spec.options.action_type == "discrete"
@@ -192,30 +203,60 @@ class MultiBoatParallelEnv(ParallelEnv):
                 f"reset option {API_TEST_OPTION!r} (PettingZoo's API test) ignored", stacklevel=2
             )
             options = {k: v for k, v in options.items() if k != API_TEST_OPTION}
-        options = check_reset_options(options)  # ValueError on a typo, before the seed is used
+        # ValueError on a typo or another task's option, before the seed is used
+        options = check_reset_options(options, self.task_name)
+        seed = check_seed(seed)
+        # a reset that fails part way (a bad scenario value) leaves no episode to step
+        self._was_reset, self.agents = False, []
         if seed is not None:
             self.core.seed([seed])
         self.core.reset_worlds([0], options)
         self.agents = list(self.possible_agents)
+        self._was_reset = True
         self._cycles = 0
         obs = self.core.observations()
         infos = self._infos(self.core.zero_terms(), np.zeros(self.core.B, dtype=np.int64))
         return {a: obs[k] for a, k in self._index.items()}, infos
 
+    def check_action(self, agent: str, action) -> np.ndarray:
+        """``agent``'s action as ``[throttle, rudder]`` (float64), or
+        ValueError naming the agent and its action space."""
+        t = self.spec_cfg.options.action_type
+        try:
+            act = numeric_actions(action, t, self._act_spaces[agent])
+            return validate_actions(act, t, 1)[0]
+        except ValueError as exc:
+            raise ValueError(f"agent {agent!r}: {exc}") from None
+
     def step(self, actions: dict):
         self.core.world  # noqa: B018  (raises if closed)
+        if not self._was_reset:
+            raise gym.error.ResetNeeded("Cannot call step() before reset(): call reset() first")
         if not isinstance(actions, dict):
             raise TypeError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
-        unknown = sorted(set(actions) - set(self.agents))
+        if not self.agents:
+            if actions:
+                raise gym.error.ResetNeeded(
+                    f"the episode is over (every agent terminated or truncated), got actions "
+                    f"for {sorted(actions, key=str)}: call reset() first"
+                )
+            # SuperSuit's black_death_v3 steps an env whose agents all ended
+            # in one step once more, with no actions: nothing is simulated
+            return {}, {}, {}, {}, {}
+        unknown = sorted(set(actions) - set(self.agents), key=str)
         if unknown:
             raise ValueError(
                 f"actions for agents not in the episode: {unknown}; live: {self.agents}"
             )
         a = np.zeros((self.core.B, 2))
-        t = self.spec_cfg.options.action_type
         for agent, act in actions.items():
-            act = numeric_actions(act, t, self._act_spaces[agent])
-            a[self._index[agent]] = validate_actions(act, t, 1)[0]
+            a[self._index[agent]] = self.check_action(agent, act)
+        missing = [ag for ag in self.agents if ag not in actions]
+        if missing:
+            raise ValueError(
+                f"actions missing for live agent(s) {missing}: step() takes an action for "
+                f"every agent in env.agents ({self.agents})"
+            )
         live = list(self.agents)
         obs, reward, terms, success, done, reason = self.core.step(a)
         self._cycles += 1
@@ -259,3 +300,16 @@ class MultiBoatParallelEnv(ParallelEnv):
 
 def _rebuild(args: dict) -> MultiBoatParallelEnv:
     return MultiBoatParallelEnv(**args)
+
+
+class MultiBoatAECEnv(parallel_to_aec_wrapper):
+    """The AEC form of a :class:`MultiBoatParallelEnv` (PettingZoo's
+    ``parallel_to_aec`` wrapper), which checks each agent's action at that
+    agent's own ``step()`` (ValueError naming it), not when the last agent's
+    step runs the parallel step."""
+
+    def step(self, action) -> None:
+        agent = self.agent_selection
+        if not (self.terminations[agent] or self.truncations[agent]):
+            self.env.check_action(agent, action)
+        super().step(action)

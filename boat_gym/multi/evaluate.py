@@ -35,6 +35,7 @@ __all__ = [
     "evaluate",
     "load_sb3_policy",
     "model_env_kwargs",
+    "model_task",
     "scripted_env_kwargs",
     "bootstrap_ci",
     "paired_difference",
@@ -192,20 +193,52 @@ def load_sb3_policy(path: str):
     return policy
 
 
+def _model_config(path: str) -> tuple[str, dict] | None:
+    """The env id and hyperparameters of a run folder's ``config.yaml``
+    (None without the file)."""
+    from boat_gym.configlang import load_yaml
+
+    cfg = os.path.join(path, "config.yaml")
+    if not os.path.exists(cfg):
+        return None
+    doc = load_yaml(cfg)
+    if not isinstance(doc, dict) or len(doc) != 1:
+        raise ValueError(f"{cfg} must hold one env id, got {list(doc or ())}")
+    env_id, hp = next(iter(doc.items()))
+    return str(env_id), hp or {}
+
+
+def model_task(path: str) -> str | None:
+    """The multi-boat task a run folder's policy was trained on: the env id
+    of its ``config.yaml`` (``boat_gym/multi/<task>``; None without the
+    file). ValueError for the id of another env."""
+    from boat_gym.multi.core import ID_PREFIX, TASKS
+
+    found = _model_config(path)
+    if found is None:
+        return None
+    env_id = found[0]
+    task = env_id[len(ID_PREFIX) :] if env_id.startswith(ID_PREFIX) else None
+    if task not in TASKS:
+        raise ValueError(
+            f"{os.path.join(path, 'config.yaml')} is for {env_id!r}, not a multi-boat task "
+            f"(one of {[ID_PREFIX + t for t in TASKS]})"
+        )
+    return task
+
+
 def model_env_kwargs(path: str) -> dict:
     """The env keywords a run folder's policy was trained with: the
     ``env_kwargs`` of its ``config.yaml`` (``num_boats`` among them; {}
     without the file), so that it is evaluated on the observations it knows
     (``neighbor_cpa``, ``num_neighbors``)."""
-    from boat_gym.configlang import load_yaml
-
-    cfg = os.path.join(path, "config.yaml")
-    if not os.path.exists(cfg):
+    found = _model_config(path)
+    if found is None:
         return {}
-    doc = load_yaml(cfg)
-    if len(doc) != 1:
-        raise ValueError(f"{cfg} must hold one env id, got {list(doc)}")
-    hp = next(iter(doc.values())) or {}
+    cfg = os.path.join(path, "config.yaml")
+    env_id, hp = found
+    if not isinstance(hp, dict):
+        raise ValueError(f"the settings of {env_id} in {cfg} must be a mapping, got {hp!r}")
     kw = hp.get("env_kwargs") or {}
     if not isinstance(kw, dict):
         raise ValueError(f"env_kwargs in {cfg} must be a mapping, got {kw!r}")
@@ -290,10 +323,14 @@ def evaluate(
     floats); every episode ``0 .. episodes-1`` is waited for, so short
     episodes (early collisions) are not over-represented, as they would be
     by counting the first episodes to end."""
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    episodes = int(episodes)
-    M = max(1, min(int(num_worlds), episodes))
+    from boat_gym.world import check_count
+
+    episodes = check_count("episodes", episodes)
+    num_worlds = check_count("num_worlds", num_worlds)
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+    seed = int(seed)
+    M = min(num_worlds, episodes)
     env = MultiBoatVectorEnv(task, num_worlds=M, num_boats=num_boats, **env_kwargs)
     K = env.K
     obs, _ = env.reset(seed=[seed + m for m in range(M)])
@@ -404,12 +441,65 @@ def command_of(argv: list[str]) -> str:
     return shlex.join(["python", "-m", "boat_gym.multi.evaluate", *argv])
 
 
+def _check_args(p: argparse.ArgumentParser, a) -> tuple[str, dict, int]:
+    """The task, the env keywords and the number of boats of the command line
+    ``a``, every flag checked before anything is simulated (``p.error``, exit
+    status 2, on a bad value)."""
+    from boat_gym.multi.core import TASKS
+
+    if a.episodes < 1:
+        p.error(f"--episodes must be an int >= 1, got {a.episodes}")
+    if a.num_worlds < 1:
+        p.error(f"--num-worlds must be an int >= 1, got {a.num_worlds}")
+    if a.seed < 0:
+        p.error(f"--seed must be an int >= 0, got {a.seed}")
+    if a.baseline and not a.model:
+        p.error("--baseline needs --model")
+    kw, trained_task = {}, None
+    if a.model:
+        if not os.path.isfile(os.path.join(a.model, "model.zip")):
+            p.error(f"--model must be an SB3 run folder holding model.zip, got {a.model!r}")
+        try:
+            trained_task = model_task(a.model)
+            # the model's observations: the env keywords it was trained with
+            kw = model_env_kwargs(a.model)
+        except ValueError as exc:
+            p.error(f"--model {a.model}: {exc}")
+        if trained_task is not None and a.task is not None and a.task != trained_task:
+            p.error(
+                f"--task {a.task} contradicts the --model run, which was trained on the "
+                f"{trained_task} task (its config.yaml is for boat_gym/multi/{trained_task}): "
+                f"leave --task out or give --task {trained_task}"
+            )
+    task = a.task or trained_task or "crossing"
+    if a.scripted == "avoid" and task != "crossing":
+        p.error("--scripted avoid is for --task crossing")
+    trained_k = kw.pop("num_boats", None)
+    k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
+    lo, hi = TASKS[task].num_boats_range
+    if not lo <= k <= hi:
+        src = "--num-boats" if a.num_boats is not None else "the --model run's num_boats"
+        p.error(f"{src} must be in [{lo}, {hi}] for the {task} task, got {k}")
+    if a.output:
+        folder = os.path.dirname(os.path.abspath(a.output))
+        if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+            p.error(f"--output {a.output}: the folder {folder} does not exist or is not writable")
+        if os.path.isdir(a.output):
+            p.error(f"--output {a.output} is a folder, not a file name")
+    return task, kw, k
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("--task", default="crossing", choices=("crossing", "race"), help="the task")
+    p.add_argument(
+        "--task",
+        default=None,
+        choices=("crossing", "race"),
+        help="the task (default: the --model run's, else crossing)",
+    )
     p.add_argument(
         "--num-boats",
         type=int,
@@ -443,24 +533,17 @@ def main(argv=None) -> int:
     )
     p.add_argument("--output", default=None, help="also write the JSON here")
     a = p.parse_args(argv)
-    if a.baseline and not a.model:
-        p.error("--baseline needs --model")
-    if a.scripted == "avoid" and a.task != "crossing":
-        p.error("--scripted avoid is for --task crossing")
-    # the model's observations: the env keywords it was trained with
-    kw = model_env_kwargs(a.model) if a.model else {}
-    trained_k = kw.pop("num_boats", None)
-    k = a.num_boats if a.num_boats is not None else int(trained_k or 4)
+    task, kw, k = _check_args(p, a)
     scripted = SCRIPTED[a.scripted](kw)  # on the run's observation layout
     policy = load_sb3_policy(a.model) if a.model else scripted
-    res = evaluate(policy, a.task, k, a.episodes, a.num_worlds, a.seed, **kw)
+    res = evaluate(policy, task, k, a.episodes, a.num_worlds, a.seed, **kw)
     name = "scripted" if a.scripted == "goal" else "scripted avoid"
     res["policy"] = a.model or name
     if kw:
         res["env_kwargs"] = kw
     if a.baseline:  # the scripted policy acts alone, on the same worlds
         base_kw = scripted_env_kwargs(kw)
-        base = evaluate(scripted, a.task, k, a.episodes, a.num_worlds, a.seed, **base_kw)
+        base = evaluate(scripted, task, k, a.episodes, a.num_worlds, a.seed, **base_kw)
         base["policy"] = name
         res["baseline"] = base
         res["difference_to_baseline"] = paired_difference(res, base)

@@ -9,7 +9,7 @@ import numpy as np
 
 from boat_gym.config import param
 from boat_gym.envs.base import body_frame
-from boat_gym.multi.tasks import SUCCESS, MultiTask, _Common, scale_thrust
+from boat_gym.multi.tasks import SUCCESS, MultiTask, _Common, check_positions, scale_thrust
 
 __all__ = ["RaceConfig", "RaceTask"]
 
@@ -49,10 +49,15 @@ class RaceTask(MultiTask):
         "next buoy x body (m)", "next buoy y body (m)", "course done fraction",
     )  # fmt: skip
     reward_terms = MultiTask.reward_terms + ("finish",)
+    scenario_keys = ("buoys",)
+    num_boats_range = (1, 8)
 
     def __init__(self, config, num_worlds, num_boats, physics) -> None:
-        if not 1 <= int(num_boats) <= 8:
-            raise ValueError(f"num_boats must be in [1, 8] for the race task, got {num_boats}")
+        lo, hi = self.num_boats_range
+        if not lo <= int(num_boats) <= hi:
+            raise ValueError(
+                f"num_boats must be in [{lo}, {hi}] for the race task, got {num_boats}"
+            )
         if config.leg_min > config.leg_max:
             raise ValueError(
                 f"leg_min ({config.leg_min} m) must not exceed leg_max ({config.leg_max} m)"
@@ -67,7 +72,8 @@ class RaceTask(MultiTask):
     def reset_world(self, m: int, rng, world, options: dict | None = None) -> None:
         """A course of ``num_buoys`` buoys turning to port, finishing at the
         start line (or ``options["buoys"]``, ``(num_buoys + 1, 2)``, the last
-        being the finish); the boats start abreast behind the line."""
+        being the finish, each within ``area_radius`` of the origin); the boats
+        start abreast behind the line."""
         c = self.config
         o = dict(options or {})
         yaw0 = float(rng.uniform(-np.pi, np.pi))
@@ -81,11 +87,17 @@ class RaceTask(MultiTask):
         pts.append(np.zeros(2))
         course = np.array(pts)
         if o.get("buoys") is not None:
-            course = np.asarray(o["buoys"], dtype=np.float64)
-            if course.shape != self.course.shape[1:] or not np.all(np.isfinite(course)):
+            shape = self.course.shape[1:]
+            try:
+                course = np.asarray(o["buoys"], dtype=np.float64)
+            except (TypeError, ValueError):
+                course = None
+            if course is None or course.shape != shape or not np.all(np.isfinite(course)):
                 raise ValueError(
-                    f"reset option buoys must be finite with shape {self.course.shape[1:]}"
+                    f"reset option buoys must be finite numbers of shape {shape} (num_buoys + 1 "
+                    f"marks, the last the finish), got {o['buoys']!r}"
                 )
+            check_positions("buoys", course, c.area_radius)
             d0 = course[0]
             yaw0 = float(np.arctan2(d0[1], d0[0]))
         u = np.array([np.cos(yaw0), np.sin(yaw0)])

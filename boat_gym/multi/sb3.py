@@ -17,12 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from boat_gym.envs.sb3 import BatchedVecEnv
+from boat_gym.multi.core import ID_PREFIX
 from boat_gym.multi.vector import MultiBoatVectorEnv
 
 __all__ = ["MultiSB3VecEnv", "make_multi_sb3_vec_env", "ID_PREFIX"]
-
-#: config ids of the multi-boat tasks: ``ID_PREFIX + task``
-ID_PREFIX = "boat_gym/multi/"
 
 
 class MultiSB3VecEnv(BatchedVecEnv):

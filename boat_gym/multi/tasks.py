@@ -25,6 +25,7 @@ __all__ = [
     "NEIGHBOR_CPA_FIELDS",
     "neighbor_fields",
     "scale_thrust",
+    "check_positions",
 ]
 
 #: termination reasons (index -> ``infos[agent]["termination_reason"]``)
@@ -100,6 +101,10 @@ class MultiTask(Task):
     """Shared logic of the multi-boat tasks (see the module docstring)."""
 
     target_names: tuple[str, ...] = ()
+    #: the scenario keys of ``reset(options=...)`` the task reads
+    scenario_keys: tuple[str, ...] = ()
+    #: the numbers of boats per world the task takes (inclusive)
+    num_boats_range: tuple[int, int] = (1, 1)
     reward_terms = ("progress", "arrival", "collision", "cpa", "action", "time", "failure")
 
     def __init__(self, config, num_worlds: int, num_boats: int, physics) -> None:
@@ -272,3 +277,17 @@ def scale_thrust(world, idx, factor) -> None:
             f"{scale.tolist()}"
         )
     world.update_boat_params(idx, thrust_scale=scaled)
+
+
+def check_positions(key: str, points: np.ndarray, area_radius: float) -> None:
+    """Reset option ``key``'s ``(n, 2)`` world positions (m) checked to lie
+    within ``area_radius`` of the world origin (ValueError naming the option,
+    the point and the radius): a boat, goal or buoy beyond it is out of the area."""
+    r = np.linalg.norm(np.asarray(points, dtype=np.float64).reshape(-1, 2), axis=1)
+    far = np.flatnonzero(r > area_radius)
+    if len(far):
+        i = int(far[0])
+        raise ValueError(
+            f"reset option {key}[{i}] must lie within area_radius ({area_radius:g} m) of the "
+            f"world origin, got {np.asarray(points)[i].tolist()} ({r[i]:g} m from it)"
+        )

@@ -11,6 +11,7 @@ reward, its actions ignored, ``alive`` False.
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 
 from boat_gym.envs.base import validate_actions
@@ -49,6 +50,7 @@ class MultiBoatVectorEnv:
             "max_cycles", max_cycles if max_cycles is not None else MAX_CYCLES[task]
         )
         self.cycles = np.zeros(self.M, dtype=np.int64)
+        self._was_reset = False
         n = self.num_agents
         self._action_text = (
             f"Discrete(15) per agent, shape ({n},)"
@@ -67,18 +69,42 @@ class MultiBoatVectorEnv:
         return self.core.alive.copy()
 
     def reset(self, seed=None, options: dict | None = None) -> tuple[np.ndarray, dict]:
-        """Reset every world (world ``m`` seeded with ``seed + m``)."""
-        options = check_reset_options(options)  # ValueError before the seeds are used
+        """Reset every world (world ``m`` seeded with ``seed + m``, or with
+        ``seed[m]`` for a list of per-world seeds, None keeping its generator)."""
+        options = check_reset_options(options, self.core.task_name)  # before the seeds are used
         if seed is not None:
-            seeds = [seed + m for m in range(self.M)] if np.isscalar(seed) else list(seed)
-            if len(seeds) != self.M:
-                raise ValueError(f"seed must be an int or {self.M} ints, got {seed!r}")
-            self.core.seed(seeds)
+            self.core.seed(self._seeds(seed))
+        self._was_reset = False  # a reset that fails part way leaves nothing to step
         self.core.reset_worlds(np.arange(self.M), options)
+        self._was_reset = True
         self.cycles[:] = 0
         return self.core.observations(), self.core.infos(
             self.core.zero_terms(), np.zeros(self.num_agents, np.int64)
         )
+
+    def _seeds(self, seed) -> list:
+        """The per-world seeds of ``reset(seed=...)``: an int >= 0 (world ``m``
+        gets ``seed + m``) or a list of ``M`` ints >= 0 or None (checked by
+        :meth:`MultiCore.seed`); ValueError naming ``seed`` otherwise."""
+        if isinstance(seed, np.ndarray) and seed.ndim == 0:
+            seed = seed.item()
+        if isinstance(seed, (list, tuple)) or (isinstance(seed, np.ndarray) and seed.ndim == 1):
+            if len(seed) != self.M:
+                raise ValueError(
+                    f"seed must be an int >= 0 or a list of {self.M} ints >= 0 or None "
+                    f"(one per world), got {len(seed)} entries: {seed!r}"
+                )
+            return list(seed)
+        if (
+            isinstance(seed, (bool, np.bool_))
+            or not isinstance(seed, (int, np.integer))
+            or seed < 0
+        ):
+            raise ValueError(
+                f"seed must be None, an int >= 0 or a list of {self.M} ints >= 0 or None "
+                f"(one per world), got {seed!r}"
+            )
+        return [int(seed) + m for m in range(self.M)]
 
     def step(self, actions):
         """One step of every world with ``(N, 2)`` actions (or ``(N,)`` discrete).
@@ -90,6 +116,8 @@ class MultiBoatVectorEnv:
         rows of ``obs`` start the next episode); ``info`` is batched and has
         ``alive`` (before the step) and ``padding`` (agents that were
         already out)."""
+        if not self._was_reset:
+            raise gym.error.ResetNeeded("Cannot call step() before reset(): call reset() first")
         t = self.spec_cfg.options.action_type
         a = validate_actions(numeric_actions(actions, t, self._action_text), t, self.num_agents)
         was_alive = self.core.alive.copy()

@@ -108,7 +108,8 @@ def test_env_terminates_both_boats_of_a_contact():
     pytest.importorskip("pettingzoo")  # the `multi` extra
     from boat_gym import multi
 
-    env = multi.parallel_env("crossing", num_boats=3, sea_state=0, wake=False)
+    # starts 5 cm clear of a contact: closer than the default min_separation
+    env = multi.parallel_env("crossing", num_boats=3, sea_state=0, wake=False, min_separation=0.0)
     beam = 2 * env.task.box.half[1]
     starts = np.array([[0.0, 0.0], [0.0, beam + 0.05], [0.0, 30.0]])
     goals = starts + [100.0, 0.0]
