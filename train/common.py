@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import ast
 import math
+import numbers
 import os
 import pickle
 import re
@@ -32,7 +33,7 @@ import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 import yaml
@@ -58,12 +59,18 @@ __all__ = [
     "run_kwargs",
     "ModelFiles",
     "model_files",
+    "model_arg",
     "TrainedPolicy",
     "load_policy",
     "set_torch_threads",
     "wilson_interval",
     "MULTI_PREFIX",
     "is_multi",
+    "UsageError",
+    "usage_error",
+    "user_errors",
+    "at_least",
+    "check_env_arg",
 ]
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -504,6 +511,17 @@ def model_files(path: str | os.PathLike) -> ModelFiles:
     return ModelFiles(zip_path, vecnorm, config)
 
 
+def model_arg(path: str | os.PathLike, what: str = "--model") -> ModelFiles:
+    """:func:`model_files` of a command-line argument: FileNotFoundError
+    naming ``what`` when there is no model there."""
+    try:
+        return model_files(path)
+    except FileNotFoundError as exc:
+        raise FileNotFoundError(
+            f"{what} {path}: {exc} (expected a model or run folder holding model.zip, or a .zip)"
+        ) from exc
+
+
 class TrainedPolicy:
     """A trained PPO policy with its observation normalisation, acting on raw
     observations (as the env returns them).
@@ -594,6 +612,61 @@ def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float,
     centre = (p + z * z / (2 * n)) / denom
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
     return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+class UsageError(SystemExit, ValueError):
+    """A script's refusal of its command line: the exit of argparse's usage
+    error (status 2, no traceback) that is also the :class:`ValueError` it
+    reports, so that callers of a script's ``main()`` may catch either."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.code = 2
+
+
+def usage_error(ap: argparse.ArgumentParser, error: BaseException | str) -> NoReturn:
+    """What ``ap.error(str(error))`` does (the usage line and ``<prog>: error:
+    <message>`` on stderr, exit status 2), raised as a :class:`UsageError`."""
+    ap.print_usage(sys.stderr)
+    sys.stderr.write(f"{ap.prog}: error: {error}\n")
+    raise UsageError(str(error))
+
+
+def user_errors() -> tuple[type[Exception], ...]:
+    """The errors by which the scripts' set-up refuses what they were given
+    (a value out of range, a missing file, an unknown env id or keyword):
+    their ``main()`` turns those raised before a run starts into usage errors."""
+    import gymnasium
+
+    return (ValueError, FileNotFoundError, gymnasium.error.Error)
+
+
+def check_env_arg(env_id: str, what: str = "--env") -> None:
+    """ValueError naming ``what`` when ``env_id`` is no registered Gymnasium
+    id (boat_gym's listed)."""
+    import gymnasium
+
+    import boat_gym  # noqa: F401  (registers the ids)
+    from boat_gym.registration import ENV_IDS
+
+    try:
+        gymnasium.spec(env_id)
+    except gymnasium.error.Error as exc:
+        raise ValueError(
+            f"{what}: {env_id!r} is not a registered env ({exc}); boat_gym's ids: "
+            f"{', '.join(ENV_IDS)}"
+        ) from exc
+
+
+def at_least(name: str, low: float, value, integer: bool = True) -> None:
+    """ValueError naming ``name`` unless ``value`` is a number >= ``low`` (an
+    integer with ``integer``)."""
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and value >= low
+    if ok and integer:
+        ok = float(value).is_integer()
+    if not ok:
+        what = "an integer" if integer else "a number"
+        raise ValueError(f"{name} must be {what} >= {low:g}, got {value!r}")
 
 
 def is_multi(env_id: str | None) -> bool:

@@ -50,11 +50,16 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
+    at_least,
+    check_env_arg,
     check_env_id,
     is_multi,
     load_policy,
+    model_arg,
     parse_overrides,
     set_torch_threads,
+    usage_error,
+    user_errors,
     wilson_interval,
 )
 from train.report import TRAJECTORY_FILE
@@ -127,6 +132,19 @@ def evaluate(
             every step) and the task's marks (waypoints, path, station) of
             episodes ``0 .. trace-1``, returned under ``"trajectories"``.
     """
+    return _run_evaluation(
+        _setup_evaluation(model, episodes, seed, n_envs, env_id, env_kwargs, deterministic,
+                          policy, env_overrides),
+        trace,
+    )  # fmt: skip
+
+
+def _setup_evaluation(
+    model, episodes, seed, n_envs, env_id, env_kwargs, deterministic, policy, env_overrides
+) -> dict:
+    """The set-up of :func:`evaluate`: the arguments checked, the policy
+    loaded, the vector env made. Raises what refuses the arguments
+    (ValueError, FileNotFoundError, gymnasium's errors)."""
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
@@ -134,6 +152,15 @@ def evaluate(
 
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {list(POLICIES)}, got {policy!r}")
+    at_least("episodes", 1, episodes)
+    at_least("seed", 0, seed)
+    at_least("n_envs", 1, n_envs)
+    if not deterministic and (policy != "model" or isinstance(model, baselines.Baseline)):
+        name = policy if policy != "model" else model.name
+        raise ValueError(
+            f"--stochastic (deterministic=False) samples a trained model's actions; the "
+            f"baseline controller {name!r} is deterministic: leave --stochastic out"
+        )
     if policy != "model":
         actor = None
         if env_id is None:
@@ -157,15 +184,31 @@ def evaluate(
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
     env_kwargs = {**env_kwargs, **(env_overrides or {})}
     episodes = int(episodes)
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    n = max(1, min(int(n_envs), episodes))
+    n = min(int(n_envs), episodes)
     t0 = time.perf_counter()
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **env_kwargs)
     venv = venv.unwrapped if hasattr(venv, "unwrapped") else venv
-    dt = float(venv.spec_cfg.physics.control_dt)
-    if actor is None:
-        actor = baselines.make_baseline(policy, env_id, dt=dt)
+    try:
+        dt = float(venv.spec_cfg.physics.control_dt)
+        if actor is None:
+            actor = baselines.make_baseline(policy, env_id, dt=dt)
+    except BaseException:
+        venv.close()
+        raise
+    return {"model": model, "actor": actor, "policy": policy, "env_id": env_id,
+            "env_kwargs": env_kwargs, "episodes": episodes, "seed": int(seed),
+            "deterministic": deterministic, "n": n, "venv": venv, "dt": dt, "t0": t0}  # fmt: skip
+
+
+def _run_evaluation(setup: dict, trace: int) -> dict:
+    """The episodes of an evaluation :func:`_setup_evaluation` set up, and
+    their summary (the vector env closed at the end)."""
+    from boat_gym import baselines
+
+    model, actor, policy, env_id, env_kwargs, episodes, seed, deterministic, n, venv, dt, t0 = (
+        setup[k] for k in ("model", "actor", "policy", "env_id", "env_kwargs", "episodes", "seed",
+                           "deterministic", "n", "venv", "dt", "t0")
+    )  # fmt: skip
     reset_memory = getattr(actor, "reset", None)
     try:
         obs, _ = venv.reset(seed=[seed + k for k in range(n)])
@@ -546,21 +589,36 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> dict:
     ap = build_parser()
     args = ap.parse_args(argv)
-    try:
+    try:  # the arguments, the policy and the env are checked before the first episode
+        at_least("--episodes", 1, args.episodes)
+        at_least("--seed", 0, args.seed)
+        at_least("--n-envs", 1, args.n_envs)
+        at_least("--threads", 1, args.threads)
+        if args.stochastic and args.policy != "model":
+            raise ValueError(
+                f"--stochastic samples a trained model's actions; --policy {args.policy} is a "
+                "deterministic baseline controller: leave --stochastic out"
+            )
+        if args.env is not None:
+            check_env_arg(args.env)
+        if args.policy == "model":
+            model_arg(args.model)
         overrides = parse_overrides(args.env_kwargs, "--env-kwargs")
-    except ValueError as e:
-        ap.error(str(e))
-    set_torch_threads(args.threads)
-    res = evaluate(
-        args.model,
-        episodes=args.episodes,
-        seed=args.seed,
-        n_envs=args.n_envs,
-        env_id=args.env,
-        env_overrides=overrides,
-        deterministic=not args.stochastic,
-        policy=args.policy,
-    )
+        set_torch_threads(args.threads)
+        setup = _setup_evaluation(
+            args.model,
+            episodes=args.episodes,
+            seed=args.seed,
+            n_envs=args.n_envs,
+            env_id=args.env,
+            env_kwargs=None,
+            env_overrides=overrides,
+            deterministic=not args.stochastic,
+            policy=args.policy,
+        )
+    except user_errors() as exc:
+        usage_error(ap, exc)
+    res = _run_evaluation(setup, trace=0)
     print(summary_line(res))
     if args.output:
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)

@@ -28,7 +28,8 @@ The output folder receives ``model.zip``, ``vecnormalize.pkl``, the resolved
 ``config.yaml`` (the config as run: overrides applied, seed and
 ``n_timesteps`` filled in; it trains the same run again), ``train_stats.json``
 (wall time, steps/s, versions), ``learning_curve.csv`` (one row per training
-episode), ``eval.json`` (the evaluation, with the baseline's figures under
+episode; a run resumed into its checkpoint's own folder keeps the rows up to
+the checkpoint's steps), ``eval.json`` (the evaluation, with the baseline's figures under
 ``"baseline"``; ``eval_baseline.json`` holds the baseline's in full),
 ``trajectories.json``, the PNGs ``learning_curve.png`` and
 ``trajectories.png`` (:mod:`train.report`; skipped with a notice without
@@ -46,12 +47,14 @@ continue each sub-env's generator.
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import os
 import platform
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 if __package__ in (None, ""):  # run as a script: make `train` importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -61,15 +64,19 @@ import numpy as np
 from train.common import (
     BATCH_HELP,
     add_run_arguments,
+    at_least,
+    check_env_arg,
     is_multi,
     load_config,
-    model_files,
+    model_arg,
     normalize_kwargs,
     parse_overrides,
     ppo_kwargs,
     run_kwargs,
     save_config,
     set_torch_threads,
+    usage_error,
+    user_errors,
     validate_hyperparams,
     versions,
 )
@@ -147,17 +154,85 @@ def _default_output(env_id: str, quick: bool = False) -> Path:
     return Path("runs") / (f"{name}_quick" if quick else name)
 
 
+#: the line a --quick run's config.yaml header carries (train_stats.json's
+#: ``"quick": true`` marks it once it has trained)
+QUICK_MARK = "quick: true (a --quick smoke run)"
+
+
+def _config_header(path: Path) -> list[str]:
+    """The comment lines on top of a run's ``config.yaml``, without the ``# ``."""
+    lines = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line[1:].strip())
+    return lines
+
+
+def _written_by_quick(config: Path) -> bool:
+    """Whether a run's ``config.yaml`` is a --quick run's: its header has
+    :data:`QUICK_MARK` or (written before that mark) a command with ``--quick``."""
+    header = _config_header(config)
+    return QUICK_MARK in header or any(
+        line.startswith("command:") and "--quick" in line.split() for line in header
+    )
+
+
 def _refuse_full_run(out: Path) -> None:
-    """ValueError when ``out`` holds a model that no --quick run wrote."""
-    if not (out / "model.zip").exists():
-        return
-    stats = out / "train_stats.json"
-    prev = json.loads(stats.read_text(encoding="utf-8")) if stats.is_file() else {}
-    if not prev.get("quick"):
+    """ValueError when ``out`` holds files of a run that no --quick run wrote:
+    a ``train_stats.json`` with ``"quick": false``, a ``config.yaml`` without
+    the quick mark, or a ``model.zip`` or checkpoints that neither marks as a
+    quick run's (a model of unknown origin counts as a full run's)."""
+    stats, config = out / "train_stats.json", out / "config.yaml"
+    marks = {}  # file -> whether it says a quick run wrote it
+    if stats.is_file():
+        try:
+            marks[stats.name] = json.loads(stats.read_text(encoding="utf-8")).get("quick") is True
+        except (ValueError, AttributeError):
+            marks[stats.name] = False
+    if config.is_file():
+        marks[config.name] = _written_by_quick(config)
+    checkpoints = out / "checkpoints"
+    models = [p.name for p in (out / "model.zip",) if p.exists()]
+    if checkpoints.is_dir() and any(checkpoints.iterdir()):
+        models.append("checkpoints/")
+    full = [name for name, quick in marks.items() if not quick]
+    if not full and models and not marks:
+        full = models
+    if full:
         raise ValueError(
-            f"--output {out} holds a full run (its model.zip was not written by --quick); "
+            f"--output {out} holds a full run (not written by --quick: {', '.join(full)}); "
             "a --quick run never overwrites one: pass another --output"
         )
+
+
+#: seeds a run takes (sub-env i's first reset is seeded with seed + i, on
+#: resume seed + num_timesteps + i: room is left above)
+MAX_SEED = 2**31 - 1
+
+
+def _check_seed(name: str, seed) -> None:
+    """ValueError naming ``name`` unless ``seed`` is an integer in [0, MAX_SEED]."""
+    ok = isinstance(seed, (int, float, np.integer)) and not isinstance(seed, bool)
+    if not (ok and seed == int(seed) and 0 <= seed <= MAX_SEED):
+        raise ValueError(f"{name} must be an integer in [0, {MAX_SEED}], got {seed!r}")
+
+
+def _run_folder(files) -> Path:
+    """The run folder of a model or checkpoint: where its config.yaml is
+    (beside it, or the folder above ``checkpoints/``), else its own folder."""
+    return (files.config or files.model).parent
+
+
+def _earlier_curve(out: Path, files, steps: int) -> list[dict]:
+    """The learning-curve rows a run resumed into its checkpoint's own run
+    folder keeps: those of ``out``'s ``learning_curve.csv`` up to the
+    checkpoint's ``steps``; none when resumed into another folder."""
+    curve = out / CURVE_FILE
+    if not curve.is_file() or _run_folder(files).resolve() != out.resolve():
+        return []
+    with open(curve, newline="", encoding="utf-8") as f:
+        return [row for row in csv.DictReader(f) if int(row["timesteps"]) <= steps]
 
 
 #: PPO settings of the config that a resumed model takes (the rest of PPO_KEYS:
@@ -269,12 +344,15 @@ def train(
             its VecNormalize statistics; trains up to the total timesteps,
             with the config's :data:`RESUMED_KEYS` (learning rate, epochs,
             ...) in place of the saved ones; the network stays the saved one.
+            Refused when its ``config.yaml`` names another env id than
+            ``config``'s. Resumed into its own run folder, the learning curve
+            keeps that folder's rows up to the checkpoint's steps.
         hyperparams: overrides of config keys (validated as the file).
         env_kwargs: overrides merged into the config's ``env_kwargs``.
-        save_freq: checkpoint period in environment steps (all boats).
+        save_freq: checkpoint period in environment steps (all boats), >= 1.
         threads: torch threads.
         verbose: 0 silent, 1 one line per log dump, 2 SB3's tables.
-        log_interval: rollouts between log dumps (default: about
+        log_interval: rollouts between log dumps, >= 1 (default: about
             :data:`LOG_LINES` dumps per run).
         record: write ``video.mp4`` of one episode of the final policy
             (single-boat tasks).
@@ -290,40 +368,73 @@ def train(
         baseline: evaluate the task's baseline over the same seeds too.
         plots: draw ``learning_curve.png`` and ``trajectories.png``.
     """
+    return _execute(_prepare(**locals()))
+
+
+def _prepare(
+    config, env_id, output, seed, n_timesteps, quick, resume, hyperparams, env_kwargs,
+    save_freq, threads, progress_bar, verbose, log_interval, record, command, eval_episodes,
+    eval_seed, eval_n_envs, baseline, plots,
+) -> SimpleNamespace:  # fmt: skip
+    """The set-up of :func:`train`: the arguments checked, the config resolved,
+    the env and the model built, the run folder and its ``config.yaml``
+    written. Raises what refuses the arguments (ValueError, FileNotFoundError,
+    gymnasium's errors) before anything is written; returns what
+    :func:`_execute` needs."""
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
-    from stable_baselines3.common.utils import configure_logger
 
     t_start = time.perf_counter()
+    at_least("--save-freq", 1, save_freq)
+    if log_interval is not None:
+        at_least("--log-interval", 1, log_interval)
+    at_least("--threads", 1, threads)
+    at_least("--eval-n-envs", 1, eval_n_envs)
+    if n_timesteps is not None:
+        at_least("--n-timesteps", 1, n_timesteps, integer=False)
+    if eval_seed is not None:
+        _check_seed("--eval-seed", eval_seed)
+    files = None
+    if resume is not None:
+        files = model_arg(resume, "--resume")
     if config is None:
         if resume is None:
             raise ValueError(
                 "a --config is needed (or --resume with a config.yaml beside the checkpoint)"
             )
-        config = model_files(resume).config
+        config = files.config
         if config is None:
             raise ValueError(f"no config.yaml found next to {resume}; pass --config")
     env_id, hp = load_config(config, env_id)
+    if not is_multi(env_id):
+        check_env_arg(env_id, f"--config {config}")
+    if files is not None and files.config is not None:
+        trained_on = load_config(files.config)[0]
+        if trained_on != env_id:
+            raise ValueError(
+                f"--resume {resume} was trained on {trained_on!r} (its config.yaml, "
+                f"{files.config}), not on {env_id!r}, the env of --config {config}: resume "
+                "it with its own config (leave --config out) or pass another checkpoint"
+            )
     hp = dict(hp)
     hp.update(hyperparams or {})
     if env_kwargs:
         hp["env_kwargs"] = {**(hp.get("env_kwargs") or {}), **env_kwargs}
     if seed is not None:
-        hp["seed"] = int(seed)
+        hp["seed"] = seed
     hp.setdefault("seed", 0)
     if quick:
         n_timesteps = QUICK_TIMESTEPS
     if n_timesteps is not None:
         hp["n_timesteps"] = float(n_timesteps)
     hp = validate_hyperparams(hp, f"{config} [{env_id}] with overrides")
+    _check_seed("--seed" if seed is not None else "seed", hp["seed"])
     total = int(hp["n_timesteps"])
     seed = int(hp["seed"])
     if eval_episodes is None:
         eval_episodes = EVAL_EPISODES
         if quick:
             eval_episodes = QUICK_EVAL_WORLDS if is_multi(env_id) else QUICK_EVAL_EPISODES
-    if int(eval_episodes) < 0:
-        raise ValueError(f"eval_episodes must be >= 0, got {eval_episodes}")
+    at_least("--eval-episodes", 0, eval_episodes)
     if record and is_multi(env_id):
         raise ValueError(
             f"--record films single-boat tasks; for {env_id} use "
@@ -333,49 +444,76 @@ def train(
     out = Path(output) if output is not None else _default_output(env_id, quick)
     if quick:
         _refuse_full_run(out)
-    out.mkdir(parents=True, exist_ok=True)
     set_torch_threads(threads)
 
     kwargs = ppo_kwargs(hp)
     tb = str(out / "tb")
     sb3_verbose = 1 if verbose >= 2 else 0
-    if resume is not None:
-        files = model_files(resume)
-        # the config's training settings replace the saved ones (the network,
-        # policy and policy_kwargs, stays the saved one; schedules go on from
-        # the resumed fraction of n_timesteps, as in a run from scratch)
-        resumed = {k: v for k, v in kwargs.items() if k in RESUMED_KEYS}
-        model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=sb3_verbose,
-                         custom_objects=resumed)  # fmt: skip
-        env = make_training_env(env_id, hp, seed + int(model.num_timesteps), files.vecnormalize)
-        model.set_env(env)
-        remaining = max(total - int(model.num_timesteps), 0)
-        reset = False
-    else:
-        env = make_training_env(env_id, hp, seed)
-        model = PPO(env=env, tensorboard_log=tb, verbose=sb3_verbose, device="cpu", **kwargs)
-        remaining = total
-        reset = True
+    earlier: list[dict] = []
+    env = None
+    try:
+        if files is not None:
+            # the config's training settings replace the saved ones (the network,
+            # policy and policy_kwargs, stays the saved one; schedules go on from
+            # the resumed fraction of n_timesteps, as in a run from scratch)
+            resumed = {k: v for k, v in kwargs.items() if k in RESUMED_KEYS}
+            model = PPO.load(files.model, device="cpu", tensorboard_log=tb, verbose=sb3_verbose,
+                             custom_objects=resumed)  # fmt: skip
+            env = make_training_env(env_id, hp, seed + int(model.num_timesteps), files.vecnormalize)
+            model.set_env(env)
+            remaining = max(total - int(model.num_timesteps), 0)
+            reset = False
+            earlier = _earlier_curve(out, files, int(model.num_timesteps))
+        else:
+            env = make_training_env(env_id, hp, seed)
+            model = PPO(env=env, tensorboard_log=tb, verbose=sb3_verbose, device="cpu", **kwargs)
+            remaining = total
+            reset = True
+    except BaseException:
+        if env is not None:
+            env.close()
+        raise
 
+    out.mkdir(parents=True, exist_ok=True)
     header = (
         f"boat_gym PPO run, resolved config (loadable by train/ppo.py --config)\n"
         f"command: {command or 'train.ppo.train()'}"
     )
+    if quick:
+        header += f"\n{QUICK_MARK}"
     save_config(out / "config.yaml", env_id, hp, header)
+    return SimpleNamespace(
+        t_start=t_start, env_id=env_id, hp=hp, seed=seed, quick=quick, resume=resume, out=out,
+        tb=tb, sb3_verbose=sb3_verbose, model=model, env=env, remaining=remaining, reset=reset,
+        earlier=earlier, save_freq=int(save_freq), threads=int(threads), progress_bar=progress_bar,
+        verbose=verbose, log_interval=log_interval, record=record, command=command,
+        eval_episodes=int(eval_episodes), eval_seed=eval_seed, eval_n_envs=int(eval_n_envs),
+        baseline=baseline, plots=plots,
+    )  # fmt: skip
+
+
+def _execute(run: SimpleNamespace) -> Path:
+    """Train, save, evaluate and report the run :func:`_prepare` set up;
+    returns its folder."""
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+    from stable_baselines3.common.utils import configure_logger
+
+    env_id, hp, seed, out, model, env = run.env_id, run.hp, run.seed, run.out, run.model, run.env
+    verbose, log_interval = run.verbose, run.log_interval
     n_envs = int(model.n_envs)
-    planned = planned_timesteps(remaining, n_envs, model.n_steps)
+    planned = planned_timesteps(run.remaining, n_envs, model.n_steps)
     updates = planned // (n_envs * model.n_steps)
     if log_interval is None:
         log_interval = max(1, -(-updates // LOG_LINES))
     steps_before = int(model.num_timesteps)
     episodes = episode_stats_callback()
-    logger = configure_logger(sb3_verbose, tb, "PPO", reset)
+    logger = configure_logger(run.sb3_verbose, run.tb, "PPO", run.reset)
     if verbose == 1:
         logger.output_formats.append(one_line_output(steps_before + planned, episodes))
     model.set_logger(logger)
     callbacks = [
         CheckpointCallback(
-            save_freq=max(int(save_freq) // n_envs, 1),
+            save_freq=max(run.save_freq // n_envs, 1),
             save_path=str(out / "checkpoints"),
             name_prefix="ppo",
             save_vecnormalize=True,
@@ -385,7 +523,7 @@ def train(
     warmup = int(hp.get("critic_warmup") or 0)
     if warmup > steps_before:
         callbacks.append(critic_warmup_callback(warmup, hp.get("critic_warmup_lr")))
-    if progress_bar:
+    if run.progress_bar:
         callbacks.append(progress_bar_callback(planned))
     if verbose:
         what = "agents" if is_multi(env_id) else "boats"
@@ -397,11 +535,11 @@ def train(
         )
     t_learn = time.perf_counter()
     model.learn(
-        total_timesteps=remaining,
+        total_timesteps=run.remaining,
         callback=CallbackList(callbacks),
         log_interval=log_interval,
         tb_log_name="PPO",
-        reset_num_timesteps=reset,
+        reset_num_timesteps=run.reset,
         progress_bar=False,
     )
     learn_s = time.perf_counter() - t_learn
@@ -411,13 +549,13 @@ def train(
     if isinstance(env, VecNormalize):
         env.save(str(out / "vecnormalize.pkl"))
     env.close()
-    write_curve(out / CURVE_FILE, episodes.rows)
+    write_curve(out / CURVE_FILE, run.earlier + episodes.rows)
     stepped = int(model.num_timesteps) - steps_before
     recent = episodes.rows[-100:]
     stats = {
         "env_id": env_id,
         "seed": seed,
-        "quick": bool(quick),
+        "quick": bool(run.quick),
         "num_timesteps": int(model.num_timesteps),
         "timesteps_this_run": stepped,
         "learn_wall_time_s": round(learn_s, 2),
@@ -429,9 +567,9 @@ def train(
         "final_train_return_mean": (
             float(np.mean([r["return"] for r in recent])) if recent else None
         ),
-        "torch_threads": int(threads),
-        "resumed_from": None if resume is None else str(resume),
-        "command": command,
+        "torch_threads": run.threads,
+        "resumed_from": None if run.resume is None else str(run.resume),
+        "command": run.command,
         "versions": versions("stable_baselines3", "torch", "gymnasium"),
         "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},
     }
@@ -443,20 +581,20 @@ def train(
             f"saved {out / 'model.zip'}",
             flush=True,
         )
-    if eval_episodes:
+    if run.eval_episodes:
         t_eval = time.perf_counter()
-        res, base = evaluate_run(out, env_id, hp, int(eval_episodes), eval_seed, eval_n_envs,
-                                 baseline)  # fmt: skip
+        res, base = evaluate_run(out, env_id, hp, run.eval_episodes, run.eval_seed,
+                                 run.eval_n_envs, run.baseline)  # fmt: skip
         stats["eval_wall_time_s"] = round(time.perf_counter() - t_eval, 2)
         if verbose:
             print(comparison_line(res, base), flush=True)
-    if plots:
+    if run.plots:
         pngs = write_report(out, title=f"{env_id} ({out.name})")
         if verbose and pngs:
             print("plots: " + ", ".join(str(p) for p in pngs), flush=True)
-    stats["total_wall_time_s"] = round(time.perf_counter() - t_start, 2)
+    stats["total_wall_time_s"] = round(time.perf_counter() - run.t_start, 2)
     stats_path.write_text(json.dumps(stats, indent=2) + "\n", encoding="utf-8")
-    if record:
+    if run.record:
         from train.record import record as record_video
 
         path, frames = record_video(out, out / "video.mp4")
@@ -476,7 +614,7 @@ def main(argv: list[str] | None = None) -> Path:
         output="runs/<task>",
         quick=f"smoke run: {QUICK_TIMESTEPS} steps, a short evaluation, output "
         "runs/<task>_quick (never a folder holding a full run)",
-        resume="checkpoint or model .zip to continue from",
+        resume="checkpoint or model .zip to continue from (of the same env id)",
         threads="torch threads",
         eval_episodes=f"seeded evaluation episodes at the end (default {EVAL_EPISODES}, "
         f"{QUICK_EVAL_EPISODES} with --quick, multi-boat {QUICK_EVAL_WORLDS}; multi-boat tasks "
@@ -504,12 +642,16 @@ def main(argv: list[str] | None = None) -> Path:
         help="0 quiet, 1 one line per log dump, 2 (--verbose alone) SB3's tables",
     )
     args = ap.parse_args(argv)
-    return train(
-        **run_kwargs(args, "train/ppo.py", argv, "configs/ppo"),
-        progress_bar=not args.no_progress_bar,
-        log_interval=args.log_interval,
-        plots=not args.no_plots,
-    )
+    try:  # what the arguments ask for is checked, and the env built, before training
+        run = _prepare(
+            **run_kwargs(args, "train/ppo.py", argv, "configs/ppo"),
+            progress_bar=not args.no_progress_bar,
+            log_interval=args.log_interval,
+            plots=not args.no_plots,
+        )
+    except user_errors() as exc:
+        usage_error(ap, exc)
+    return _execute(run)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 by the chase camera with the HUD (speed, heading, throttle / rudder).
 
     python train/record.py                                    # models/waypoint -> videos/waypoint.mp4
-    python train/record.py --model runs/wp --output runs/wp/video.mp4 --seed 3
+    python train/record.py --model runs/wp --seed 3                # -> runs/wp/video.mp4
+    python train/record.py --model models/seakeeping_v1      # -> videos/seakeeping.mp4
     python train/record.py --policy scripted --env-kwargs sea_state:0 --steps 200
     python train/record.py --policy random --width 320 --height 240
     python train/record.py --policy dp                        # StationKeeping-v0's baseline
@@ -13,6 +14,10 @@ Videos are H.264 mp4 files (browsers play them) when imageio-ffmpeg is
 installed (``pip install 'boat_gym[video]'``), else OpenCV's mp4v
 (``--codec``); an output path ending in ``.gif``, or ``--gif``, writes an
 animated GIF.
+
+Without ``--output`` a run folder's video goes into it (``video.mp4``); a
+shipped policy's (a folder under ``models/``, never written to), a
+``.zip``'s or a controller's goes to ``videos/<task>.mp4``.
 
 Without ``--steps`` one episode is recorded (up to the env's time limit);
 with ``--steps N`` exactly N control steps are (a new episode starts when
@@ -42,15 +47,32 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     REPO_ROOT,
+    at_least,
+    check_env_arg,
     load_policy,
+    model_arg,
     parse_overrides,
+    usage_error,
+    user_errors,
 )
 
-__all__ = ["POLICIES", "scripted_action", "make_actor", "rollout_frames", "record", "main"]
+__all__ = [
+    "POLICIES",
+    "scripted_action",
+    "make_actor",
+    "rollout_frames",
+    "default_output",
+    "record",
+    "main",
+]
 
 #: ``--policy`` choices
 POLICIES = ("model", "random", "scripted", "los", "ilos", "dp", "autopilot", "baseline")
 _BASELINE_NAMES = POLICIES[3:]
+#: the shipped policies' folder: a video is never written into it by default
+SHIPPED_MODELS = REPO_ROOT / "models"
+#: the highest frame rate a video takes (:func:`boat_gym.render.write_video`)
+MAX_FPS = 1000.0
 
 
 def scripted_action(obs: np.ndarray) -> np.ndarray:
@@ -145,25 +167,60 @@ def record(
         policy: model folder / ``.zip``, ``"random"``, ``"scripted"`` or a
             baseline (``"los"``, ``"ilos"``, ``"dp"``, ``"autopilot"``,
             ``"baseline"``: the env's own).
-        output: the mp4 or ``.gif`` (default ``videos/<task>.mp4``, or
-            ``video.mp4`` in the model folder when that is not the shipped
-            default; ``.gif`` instead with ``gif``).
+        output: the mp4 or ``.gif`` (default :func:`default_output`:
+            ``video.mp4`` in a run folder, ``videos/<task>.mp4`` for a shipped
+            ``models/`` policy, a ``.zip`` or a controller; ``.gif`` instead
+            with ``gif``).
         env_id, env_kwargs: default to the model's config (for a baseline its
             first task; Waypoint-v0 and the env defaults for random /
             scripted / baseline); ``env_kwargs`` given here are merged over
             the config's.
-        steps: control steps to record (None: one episode).
-        fps: default the env's ``render_fps``.
+        steps: control steps to record, >= 1 (None: one episode).
+        fps: frames/s, in (0, 1000] (default the env's ``render_fps``).
         camera: ``"chase"`` or ``"top"`` (default: the env's, chase).
         codec: mp4 codec (:data:`boat_gym.render.video.CODECS`).
         gif: write an animated GIF (``output``'s suffix becomes ``.gif``).
     """
+    return _write_recording(
+        _setup_record(policy, output, env_id, env_kwargs, steps, width, height, fps, seed, camera,
+                      gif),
+        stats, codec,
+    )  # fmt: skip
+
+
+def default_output(policy, env_id: str) -> Path:
+    """Where a video goes without ``output``: ``video.mp4`` in a model folder
+    (a run folder), but ``videos/<task>.mp4`` for a shipped policy (a folder
+    under the repository's ``models/``, which is never written to), a
+    ``.zip`` or a controller."""
+    task = env_id.split("/")[-1].split("-v")[0].lower()
+    p = Path(str(policy))
+    if p.is_dir() and not p.resolve().is_relative_to(SHIPPED_MODELS.resolve()):
+        return p / "video.mp4"
+    return REPO_ROOT / "videos" / f"{task}.mp4"
+
+
+def _setup_record(
+    policy, output, env_id, env_kwargs, steps, width, height, fps, seed, camera, gif
+) -> dict:
+    """The set-up of :func:`record`: the arguments checked, the policy loaded,
+    the env made. Raises what refuses the arguments (ValueError,
+    FileNotFoundError, gymnasium's errors)."""
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
     from boat_gym.baselines import BASELINES
-    from boat_gym.render import Camera, write_video
+    from boat_gym.render import Camera
 
+    if steps is not None:
+        at_least("steps", 1, steps)
+    if fps is not None and not (
+        isinstance(fps, (int, float)) and not isinstance(fps, bool) and 0.0 < fps <= MAX_FPS
+    ):
+        raise ValueError(f"fps must be a number in (0, {MAX_FPS:g}] frames/s, got {fps!r}")
+    at_least("width", 1, width)
+    at_least("height", 1, height)
+    at_least("seed", 0, seed)
     named = str(policy) in ("random", "scripted", *_BASELINE_NAMES)
     trained = None if named else load_policy(policy, env_id=env_id)
     if env_id is None and str(policy) in BASELINES:
@@ -171,28 +228,38 @@ def record(
     env_id = env_id or (trained.env_id if trained else None) or DEFAULT_ENV_ID
     kwargs = {**(trained.env_kwargs if trained else {}), **(env_kwargs or {})}
     env = gym.make(env_id, **kwargs)
-    act = make_actor(policy, env, seed, trained)
-    if output is None:
-        task = env_id.split("/")[-1].split("-v")[0].lower()
-        p = Path(str(policy))
-        if p.is_dir() and p.resolve() != DEFAULT_MODEL_DIR.resolve():
-            output = p / "video.mp4"
-        else:
-            output = REPO_ROOT / "videos" / f"{task}.mp4"
-    if gif:
-        output = Path(output).with_suffix(".gif")
-    cam = None
-    if camera is not None:
-        o = env.unwrapped.spec_cfg.options
-        cam = Camera(
-            mode=camera, pitch=o.camera_pitch, distance=o.camera_distance, yaw=o.camera_yaw
-        )
-    fps = float(fps) if fps else float(env.metadata["render_fps"])
+    try:
+        act = make_actor(policy, env, seed, trained)
+        if output is None:
+            output = default_output(policy, env_id)
+        if gif:
+            output = Path(output).with_suffix(".gif")
+        cam = None
+        if camera is not None:
+            o = env.unwrapped.spec_cfg.options
+            cam = Camera(
+                mode=camera, pitch=o.camera_pitch, distance=o.camera_distance, yaw=o.camera_yaw
+            )
+        fps = float(fps) if fps is not None else float(env.metadata["render_fps"])
+    except BaseException:
+        env.close()
+        raise
+    return {"env": env, "act": act, "output": output, "cam": cam, "fps": fps, "steps": steps,
+            "width": int(width), "height": int(height), "seed": int(seed)}  # fmt: skip
+
+
+def _write_recording(setup: dict, stats: dict | None, codec: str) -> tuple[str, int]:
+    """The rollout :func:`_setup_record` set up, written as the video (the env
+    closed at the end); returns ``(path, number of frames)``."""
+    from boat_gym.render import write_video
+
+    env = setup["env"]
     stats = stats if stats is not None else {}
     try:
-        frames = rollout_frames(env, act, steps, width, height, seed, cam, stats)
+        frames = rollout_frames(env, setup["act"], setup["steps"], setup["width"],
+                                setup["height"], setup["seed"], setup["cam"], stats)  # fmt: skip
         counter = _Counter(frames)
-        path = write_video(counter, output, fps=fps, codec=codec)
+        path = write_video(counter, setup["output"], fps=setup["fps"], codec=codec)
     finally:
         env.close()
     stats["frames"] = counter.n
@@ -228,7 +295,10 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
     ap.add_argument("--env", default=None, help="env id (default: the model's config)")
     ap.add_argument("--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE")
     ap.add_argument(
-        "--output", default=None, help="mp4 or .gif path (default videos/<task>.mp4 or .gif)"
+        "--output",
+        default=None,
+        help="mp4 or .gif path (default: video.mp4 in a --model run folder; videos/<task>.mp4 "
+        "for a shipped models/ policy, a .zip or a controller; .gif with --gif)",
     )
     ap.add_argument("--gif", action="store_true", help="write an animated GIF (for READMEs)")
     ap.add_argument(
@@ -237,30 +307,50 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
         default="auto",
         help="mp4 codec: auto is H.264 with imageio-ffmpeg installed, else mp4v",
     )
-    ap.add_argument("--steps", type=int, default=None, help="control steps (default: one episode)")
+    ap.add_argument(
+        "--steps", type=int, default=None, help="control steps, >= 1 (default: one episode)"
+    )
     ap.add_argument("--width", type=int, default=640)
     ap.add_argument("--height", type=int, default=480)
-    ap.add_argument("--fps", type=float, default=None, help="default: the env's render_fps")
+    ap.add_argument(
+        "--fps",
+        type=float,
+        default=None,
+        help=f"frames/s, in (0, {MAX_FPS:g}] (default: the env's render_fps)",
+    )
     ap.add_argument("--seed", type=int, default=0, help="reset seed of the (first) episode")
     ap.add_argument("--camera", choices=("chase", "top"), default=None)
     args = ap.parse_args(argv)
     policy = args.model if args.policy == "model" else args.policy
+    try:  # the arguments, the policy and the env are checked before the first frame
+        if args.steps is not None:
+            at_least("--steps", 1, args.steps)
+        if args.fps is not None and not 0.0 < args.fps <= MAX_FPS:
+            raise ValueError(f"--fps must be in (0, {MAX_FPS:g}] frames/s, got {args.fps:g}")
+        at_least("--width", 1, args.width)
+        at_least("--height", 1, args.height)
+        at_least("--seed", 0, args.seed)
+        if args.env is not None:
+            check_env_arg(args.env)
+        if args.policy == "model":
+            model_arg(args.model)
+        setup = _setup_record(
+            policy,
+            args.output,
+            env_id=args.env,
+            env_kwargs=parse_overrides(args.env_kwargs, "--env-kwargs"),
+            steps=args.steps,
+            width=args.width,
+            height=args.height,
+            fps=args.fps,
+            seed=args.seed,
+            camera=args.camera,
+            gif=args.gif,
+        )
+    except user_errors() as exc:
+        usage_error(ap, exc)
     stats: dict = {}
-    path, n = record(
-        policy,
-        args.output,
-        env_id=args.env,
-        env_kwargs=parse_overrides(args.env_kwargs, "--env-kwargs"),
-        steps=args.steps,
-        width=args.width,
-        height=args.height,
-        fps=args.fps,
-        seed=args.seed,
-        camera=args.camera,
-        stats=stats,
-        codec=args.codec,
-        gif=args.gif,
-    )
+    path, n = _write_recording(setup, stats, args.codec)
     for e in stats.get("episodes", []):
         print(f"episode: return {e['return']:.1f}, {e['length']} steps, {e['reason'] or 'running'}")
     print(f"wrote {path} ({n} frames)")

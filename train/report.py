@@ -378,10 +378,19 @@ def main(argv: list[str] | None = None) -> list[Path]:
         "e.g. models/waypoint)",
     )
     args = ap.parse_args(argv)
+    run = Path(args.run)
+    if not run.is_dir():
+        ap.error(f"run folder {run} does not exist")
     try:
-        paths = write_report(args.run, trace=args.trace)
+        paths = write_report(run, trace=args.trace)
     except ValueError as e:
         ap.error(str(e))
+    if not paths and have_matplotlib():
+        ap.error(
+            f"{run} holds nothing to draw: no {CURVE_FILE} and no {TRAJECTORY_FILE} with "
+            "evaluation episodes (a train/ppo.py run folder has them; --trace writes "
+            f"{TRAJECTORY_FILE} for a folder with an eval.json)"
+        )
     for p in paths:
         print(f"wrote {p}")
     return paths

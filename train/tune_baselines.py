@@ -78,9 +78,20 @@ def tune(
     out=sys.stdout,
 ) -> dict:
     """Grid-search ``policy``'s gains; returns the best result (with ``gains``)."""
-    from boat_gym.baselines import BASELINES, TASK_BASELINES, make_baseline
-    from train.evaluate import evaluate
+    env_id, combos = _setup_tune(policy, env_id, grid, fixed, episodes, seed, n_envs)
+    return _run_tune(env_id, combos, episodes, seed, n_envs, out)
 
+
+def _setup_tune(policy, env_id, grid, fixed, episodes, seed, n_envs) -> tuple[str, list]:
+    """The set-up of :func:`tune`: the arguments checked and every
+    combination's controller built (an unknown field is refused before the
+    first evaluation); returns ``(env_id, [(gains, controller), ...])``."""
+    from boat_gym.baselines import BASELINES, TASK_BASELINES, make_baseline
+    from train.common import at_least
+
+    at_least("episodes", 1, episodes)
+    at_least("seed", 0, seed)
+    at_least("n_envs", 1, n_envs)
     if policy == "baseline":
         env_id = env_id or "boat_gym/Waypoint-v0"
         if env_id not in TASK_BASELINES:
@@ -91,10 +102,20 @@ def tune(
     env_id = env_id or BASELINES[name].env_ids[0]
     grid = grid if grid is not None else DEFAULT_GRIDS[name]
     keys = sorted(grid)
-    best = None
+    combos = []
     for values in itertools.product(*(grid[k] for k in keys)):
         gains = {**(fixed or {}), **dict(zip(keys, values, strict=True))}
-        ctrl = make_baseline(name, env_id, **gains)
+        combos.append((gains, make_baseline(name, env_id, **gains)))
+    return env_id, combos
+
+
+def _run_tune(env_id: str, combos: list, episodes: int, seed: int, n_envs: int, out) -> dict:
+    """Evaluate every ``(gains, controller)`` of ``combos``; one JSON line
+    each, then the best; returns the best."""
+    from train.evaluate import evaluate
+
+    best = None
+    for gains, ctrl in combos:
         res = evaluate(ctrl, episodes=episodes, seed=seed, n_envs=n_envs, env_id=env_id)
         row = {
             "gains": gains,
@@ -114,26 +135,40 @@ def tune(
     return best
 
 
-def _parse_grid(items: list[str] | None, single: bool = False) -> dict:
+def _parse_grid(items: list[str] | None, single: bool = False, what: str = "--grid") -> dict:
+    """``["key=v1,v2", ...]`` -> ``{key: [v1, v2]}`` (``single``: ``{key: v}``);
+    ValueError naming ``what`` on a malformed item."""
+    form = "KEY=V" if single else "KEY=V1,V2,..."
     out: dict = {}
     for item in items or []:
-        if "=" not in item:
-            raise ValueError(f"expected KEY=V1,V2,..., got {item!r}")
-        k, v = item.split("=", 1)
-        vals = [float(x) for x in v.split(",") if x]
+        k, sep, v = item.partition("=")
+        if not sep or not k:
+            raise ValueError(f"{what}: expected {form}, got {item!r}")
+        try:
+            vals = [float(x) for x in v.split(",") if x]
+        except ValueError:
+            vals = []
         if not vals or (single and len(vals) != 1):
-            raise ValueError(f"{k}: expected {'one value' if single else 'values'}, got {v!r}")
+            raise ValueError(
+                f"{what} {k}: expected {'one number' if single else 'numbers'} ({form}), got {v!r}"
+            )
         out[k] = vals[0] if single else vals
     return out
 
 
 def main(argv: list[str] | None = None) -> dict:
+    from boat_gym.baselines import BASELINES
+    from train.common import at_least, check_env_arg, usage_error, user_errors
+
     ap = argparse.ArgumentParser(
         description="Grid-search a boat_gym baseline controller's gains.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     ap.add_argument(
-        "--policy", required=True, help="los, ilos, dp, autopilot or baseline (the --env task's)"
+        "--policy",
+        required=True,
+        choices=[*BASELINES, "baseline"],
+        help="los, ilos, dp, autopilot or baseline (the --env task's)",
     )
     ap.add_argument("--env", default=None, help="env id (default: the baseline's first task)")
     ap.add_argument(
@@ -147,9 +182,19 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--seed", type=int, default=20_000, help="episode k is reset with seed + k")
     ap.add_argument("--n-envs", type=int, default=16, help="boats stepped together")
     args = ap.parse_args(argv)
-    grid = _parse_grid(args.grid) if args.grid else None
-    return tune(args.policy, args.env, grid, _parse_grid(args.set, single=True), args.episodes,
-                args.seed, args.n_envs)  # fmt: skip
+    try:  # every combination's controller is built before the first evaluation
+        at_least("--episodes", 1, args.episodes)
+        at_least("--seed", 0, args.seed)
+        at_least("--n-envs", 1, args.n_envs)
+        if args.env is not None:
+            check_env_arg(args.env)
+        grid = _parse_grid(args.grid) if args.grid else None
+        fixed = _parse_grid(args.set, single=True, what="--set")
+        env_id, combos = _setup_tune(args.policy, args.env, grid, fixed, args.episodes,
+                                     args.seed, args.n_envs)  # fmt: skip
+    except user_errors() as exc:
+        usage_error(ap, exc)
+    return _run_tune(env_id, combos, args.episodes, args.seed, args.n_envs, sys.stdout)
 
 
 if __name__ == "__main__":
