@@ -319,17 +319,33 @@ def check_run(kwargs: dict) -> str:
     return "ran"
 
 
+def full_displacement(hull: str, rho: float = 1000.0) -> float:
+    """kg of water the built-in ``hull`` displaces fully submerged: the
+    heaviest boat it floats (a heavier one is refused at make)."""
+    from boat_gym.config import BoatConfig
+    from boat_gym.simulator import boat_hull
+
+    return rho * boat_hull(BoatConfig(hull=hull)).physics_volume
+
+
 def run_kwargs() -> st.SearchStrategy:
-    """In-range env configs cheap enough to run (sea, wind, hull, mass, wake)."""
-    return st.fixed_dictionaries({
+    """In-range env configs cheap enough to run (sea, wind, hull, wake, and
+    a mass of 30-90% of the hull's full displacement)."""
+    hulls = ("box", "wigley", "motorboat")
+    floats_at = {h: full_displacement(h) for h in hulls}
+    base = st.fixed_dictionaries({
         "sea_state": st.integers(0, 6),
         "wind_direction": st.floats(-3.0, 3.0),
-        "hull": st.sampled_from(["box", "wigley", "motorboat"]),
+        "hull": st.sampled_from(hulls),
         "wake": st.booleans(),
     }, optional={
-        "mass": st.floats(200.0, 3000.0),
         "physics": st.fixed_dictionaries({}, optional={"substeps": st.integers(1, 8)}),
     })  # fmt: skip
+
+    def with_mass(kw: dict, share: float | None) -> dict:
+        return kw if share is None else {**kw, "mass": share * floats_at[kw["hull"]]}
+
+    return st.builds(with_mass, base, st.none() | st.floats(0.3, 0.9))
 
 
 # ---------------------------------------------------------------- runner
