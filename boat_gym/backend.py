@@ -259,21 +259,39 @@ IDLE_BUFFER_BYTES = 256 * 2**20
 _POOL_ARCHES = CPU_ARCHES + ("cuda",)
 
 _idle: dict[tuple, list] = {}  # (dtype name, shape) -> idle C++ Ndarray handles
+_key_nbytes: dict[tuple, int] = {}  # (dtype name, shape) -> bytes of one buffer
 _stats = {"allocated": 0, "reused": 0, "freed": 0, "idle_bytes": 0}
 _pooled_cls = None
 
 
 def _give_back(arr, key: tuple, nbytes: int, prog) -> None:
-    """Keep a dropped array's buffer for reuse (called by its ``__del__``)."""
+    """Keep a dropped array's buffer for reuse (called by its ``__del__``).
+    Over :data:`IDLE_BUFFER_BYTES`, the idle buffers of the shapes used
+    longest ago are freed to make room (``_idle`` keeps its keys in the
+    order of their last use), so a process that built envs of many sizes
+    keeps pooling the ones it builds now."""
     from taichi.lang import impl
 
     if impl.get_runtime().prog is not prog:  # the runtime was reset: the buffer is gone
         return
+    while nbytes <= IDLE_BUFFER_BYTES < _stats["idle_bytes"] + nbytes:
+        stale = next((k for k in _idle if k != key and _idle[k]), None)
+        if stale is None:
+            break
+        lst = _idle[stale]
+        old = lst.pop(0)
+        if not lst:
+            del _idle[stale]
+        prog.delete_ndarray(old)
+        _stats["freed"] += 1
+        _stats["idle_bytes"] -= _key_nbytes[stale]
     if _stats["idle_bytes"] + nbytes > IDLE_BUFFER_BYTES:
         prog.delete_ndarray(arr)
         _stats["freed"] += 1
         return
-    _idle.setdefault(key, []).append(arr)  # list.append: atomic under the GIL
+    lst = _idle.pop(key, [])  # re-inserted last: the most recently used shape
+    lst.append(arr)
+    _idle[key] = lst
     _stats["idle_bytes"] += nbytes
 
 
@@ -327,6 +345,7 @@ def ndarray(dtype, shape):
     prog = impl.get_runtime().prog
     key = (str(dt), shape)
     nbytes = int(np.prod(shape)) * np.dtype(to_numpy_type(dt)).itemsize
+    _key_nbytes[key] = nbytes
     try:
         arr = _idle.get(key, []).pop()
     except IndexError:

@@ -68,7 +68,8 @@ def test_cycles_do_not_leak():
     for k in range(30):
         _cycle("boat_gym/Waypoint-v0", "dict", True, seed=k)
         gc.collect()
-    assert backend.buffer_stats()["allocated"] == allocated
+    stats = backend.buffer_stats()
+    assert stats["allocated"] == allocated, stats  # "freed" growing: the pool at its cap
     assert backend.compiled_kernel_count() == compiled
     assert _rss_mb() - rss0 < 20.0
 
@@ -95,7 +96,10 @@ def test_reused_buffer_is_zeroed(dtype):
     before = backend.buffer_stats()
     b = backend.ndarray(dt, shape)
     after = backend.buffer_stats()
-    assert after["reused"] == before["reused"] + 1 and after["allocated"] == before["allocated"]
+    assert after["reused"] == before["reused"] + 1 and after["allocated"] == before["allocated"], (
+        before,
+        after,
+    )
     out = b.to_numpy()
     assert out.shape == shape and np.all(out == 0)
     c = backend.ndarray(dt, (3, 5, 8))
@@ -117,6 +121,26 @@ def test_idle_buffers_beyond_the_cap_are_freed(monkeypatch):
     assert backend.buffer_stats()["idle"] >= 1
     n = backend.buffer_stats()["idle"]
     assert backend.free_idle_buffers() == n and backend.buffer_stats()["idle"] == 0
+
+
+def test_a_full_pool_frees_the_shape_used_longest_ago(monkeypatch):
+    """Over the cap, a dropped buffer makes room by freeing the idle buffers
+    of the shapes used longest ago, and is pooled itself (a process that
+    built envs of many sizes keeps reusing the buffers of the ones it builds
+    now)."""
+    backend.free_idle_buffers()
+    r = backend.real()
+    old = backend.ndarray(r, (1000,))
+    old = None  # noqa: F841 - idle, 4 or 8 kB
+    held = backend.buffer_stats()["idle_bytes"]
+    monkeypatch.setattr(backend, "IDLE_BUFFER_BYTES", held + 16)  # no room for a second
+    new = backend.ndarray(r, (1001,))
+    freed = backend.buffer_stats()["freed"]
+    new = None  # noqa: F841 - dropped: the (1000,) buffer is freed to make room
+    s = backend.buffer_stats()
+    assert s["freed"] == freed + 1 and s["idle"] == 1
+    again = backend.ndarray(r, (1001,))  # noqa: F841
+    assert backend.buffer_stats()["allocated"] == s["allocated"]  # reused
 
 
 def test_env_on_reused_buffers_is_bit_identical():
