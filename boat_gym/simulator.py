@@ -23,7 +23,7 @@ import numpy as np
 
 from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
 from boat_gym.hull.mesh import Hull, make_hull
-from boat_gym.world import World, check_count
+from boat_gym.world import World, check_count, check_flag
 
 __all__ = [
     "SimConfig",
@@ -157,9 +157,8 @@ def build_world(
     sea = sim.sea
     g = sim.physics.gravity
     B = check_count("num_boats", num_boats)
-    for name, v in (("shared_water", shared_water), ("shared_ocean", shared_ocean)):
-        if not isinstance(v, (bool, np.bool_)):
-            raise ValueError(f"{name} must be a bool, got {v!r}")
+    shared_water = check_flag("shared_water", shared_water)
+    shared_ocean = check_flag("shared_ocean", shared_ocean)
     if shared_water and shared_ocean:
         raise ValueError("shared_water and shared_ocean exclude each other: pick one")
     if world_of_boat is None:

@@ -45,15 +45,37 @@ from boat_gym.hull.launch import Launcher
 from boat_gym.hull.mesh import Hull, make_hull
 from boat_gym.water.water import Water
 
-__all__ = ["World", "FORCE_NAMES", "STATE_SIZE", "friction_coefficient", "check_count"]
+__all__ = [
+    "World",
+    "FORCE_NAMES",
+    "STATE_SIZE",
+    "friction_coefficient",
+    "check_count",
+    "check_flag",
+    "is_int",
+]
+
+
+def is_int(value) -> bool:
+    """Whether ``value`` is a Python or NumPy int (not a bool, a float or a
+    string): the integers boat_gym's counts and seeds take."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
 
 
 def check_count(name: str, value) -> int:
-    """``value`` as an int >= 1 (a count: boats, envs, steps); a Python or
-    NumPy int, not a bool, a float or a string (ValueError naming ``name``)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
+    """``value`` as an int >= 1 (a count: boats, envs, steps; see
+    :func:`is_int`), ValueError naming ``name`` otherwise."""
+    if not is_int(value) or value < 1:
         raise ValueError(f"{name} must be an int >= 1, got {value!r}")
     return int(value)
+
+
+def check_flag(name: str, value) -> bool:
+    """``value`` as a bool (a Python or NumPy bool, not an int or a string),
+    ValueError naming ``name`` otherwise."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be a bool, got {value!r}")
+    return bool(value)
 
 
 def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:

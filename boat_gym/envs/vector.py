@@ -32,7 +32,7 @@ from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
 from boat_gym.envs.env import _warn_no_render_mode, numeric_actions
 from boat_gym.envs.randomize import sea_randomized
 from boat_gym.envs.spec import resolve_config
-from boat_gym.world import check_count
+from boat_gym.world import check_count, check_flag
 
 __all__ = ["BoatVectorEnv", "make_vector"]
 
@@ -74,8 +74,7 @@ class BoatVectorEnv(VectorEnv):
             )
         if max_episode_steps is not None:
             max_episode_steps = check_count("max_episode_steps", max_episode_steps)
-        if not isinstance(shared_water, (bool, np.bool_)):
-            raise ValueError(f"shared_water must be a bool, got {shared_water!r}")
+        shared_water = check_flag("shared_water", shared_water)
         self.num_envs = num_envs
         self.render_mode = render_mode
         self.max_episode_steps = max_episode_steps

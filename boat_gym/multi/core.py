@@ -25,7 +25,7 @@ from boat_gym.multi.collision import HullBox
 from boat_gym.multi.crossing import CrossingTask
 from boat_gym.multi.race import RaceTask
 from boat_gym.multi.tasks import REASONS
-from boat_gym.world import World, check_count
+from boat_gym.world import World, check_count, is_int
 
 #: task name -> task class
 TASKS = {"crossing": CrossingTask, "race": RaceTask}
@@ -98,7 +98,7 @@ def check_seed(seed, name: str = "seed") -> int | None:
         return None
     if isinstance(seed, np.ndarray) and seed.ndim == 0:
         seed = seed.item()
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0:
+    if not is_int(seed) or seed < 0:
         raise ValueError(f"{name} must be None or an int >= 0, got {seed!r}")
     return int(seed)
 

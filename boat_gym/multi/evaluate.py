@@ -323,11 +323,11 @@ def evaluate(
     floats); every episode ``0 .. episodes-1`` is waited for, so short
     episodes (early collisions) are not over-represented, as they would be
     by counting the first episodes to end."""
-    from boat_gym.world import check_count
+    from boat_gym.world import check_count, is_int
 
     episodes = check_count("episodes", episodes)
     num_worlds = check_count("num_worlds", num_worlds)
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0:
+    if not is_int(seed) or seed < 0:
         raise ValueError(f"seed must be an int >= 0, got {seed!r}")
     seed = int(seed)
     M = min(num_worlds, episodes)

@@ -18,7 +18,7 @@ from boat_gym.envs.base import validate_actions
 from boat_gym.envs.env import numeric_actions
 from boat_gym.multi.core import MultiCore, check_reset_options, make_spec
 from boat_gym.multi.env import MAX_CYCLES
-from boat_gym.world import check_count
+from boat_gym.world import check_count, is_int
 
 __all__ = ["MultiBoatVectorEnv"]
 
@@ -95,11 +95,7 @@ class MultiBoatVectorEnv:
                     f"(one per world), got {len(seed)} entries: {seed!r}"
                 )
             return list(seed)
-        if (
-            isinstance(seed, (bool, np.bool_))
-            or not isinstance(seed, (int, np.integer))
-            or seed < 0
-        ):
+        if not is_int(seed) or seed < 0:
             raise ValueError(
                 f"seed must be None, an int >= 0 or a list of {self.M} ints >= 0 or None "
                 f"(one per world), got {seed!r}"
