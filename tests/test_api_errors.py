@@ -188,7 +188,20 @@ def test_vector_reset_takes_a_1d_int_array_of_seeds(venv3):
     np.testing.assert_array_equal(obs, ref)
 
 
-@pytest.mark.parametrize("seed", [np.array([[1, 2, 3]]), np.array([1, 2]), 2.5, [1, 2]])
+@pytest.mark.parametrize(
+    "seed",
+    [
+        np.array([[1, 2, 3]]),
+        np.array([1, 2]),
+        2.5,
+        [1, 2],
+        True,  # a bool is not a seed (it had seeded as 1)
+        np.True_,
+        [True, 1, 2],
+        [1.5, 2, 3],
+        ["1", 2, 3],
+    ],
+)
 def test_vector_reset_bad_seed_names_seed(venv3, seed):
     with pytest.raises(ValueError, match=r"seed must be an int or a list of 3 ints"):
         venv3.reset(seed=seed)
@@ -211,6 +224,14 @@ def test_closed_single_env_never_reset_says_closed():
     env.close()
     with pytest.raises(RuntimeError, match="closed"):
         env.step(np.zeros(2, np.float32))
+
+
+@pytest.mark.parametrize("seed", [True, False, np.True_])
+def test_single_env_reset_refuses_a_bool_seed(seed):
+    env = gym.make("boat_gym/Waypoint-v0")
+    with pytest.raises(ValueError, match=r"seed must be an int or None"):
+        env.reset(seed=seed)
+    env.close()
 
 
 def test_single_env_reset_takes_a_numpy_int_seed():

@@ -82,6 +82,8 @@ class BoatEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         self.core.world  # noqa: B018  (raises if closed or in a forked child)
+        if isinstance(seed, (bool, np.bool_)):  # a bool is an int to Python, not a seed
+            raise ValueError(f"seed must be an int or None, got {seed!r}")
         if isinstance(seed, np.integer):  # Gymnasium's seeding takes Python ints only
             seed = int(seed)
         super().reset(seed=seed)

@@ -32,7 +32,7 @@ from boat_gym.envs.core import NO_COPY_MESSAGE, BoatCore
 from boat_gym.envs.env import _warn_no_render_mode, numeric_actions
 from boat_gym.envs.randomize import sea_randomized
 from boat_gym.envs.spec import resolve_config
-from boat_gym.world import check_count, check_flag
+from boat_gym.world import check_count, check_flag, is_int
 
 __all__ = ["BoatVectorEnv", "make_vector"]
 
@@ -116,7 +116,9 @@ class BoatVectorEnv(VectorEnv):
             return
         if isinstance(seed, np.ndarray) and seed.ndim == 0:
             seed = seed.item()
-        if isinstance(seed, (int, np.integer)):
+        if isinstance(seed, (bool, np.bool_)):
+            raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
+        if is_int(seed):
             seeds = [int(seed) + i for i in range(self.num_envs)]
         else:
             try:
@@ -127,7 +129,11 @@ class BoatVectorEnv(VectorEnv):
                 raise ValueError(
                     f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}"
                 )
-            seeds = [int(s) if isinstance(s, np.integer) else s for s in seeds]
+            if any(s is not None and not is_int(s) for s in seeds):
+                raise ValueError(
+                    f"seed must be an int or a list of {self.num_envs} ints (or None), got {seed!r}"
+                )
+            seeds = [None if s is None else int(s) for s in seeds]
         if len(seeds) != self.num_envs:
             raise ValueError(f"seed must be an int or a list of {self.num_envs} ints, got {seed!r}")
         self._rngs = [
