@@ -10,8 +10,9 @@ steps after a warm-up. Vector env: ``gymnasium.make_vec(id, num_envs=N,
 vectorization_mode="vector_entry_point")`` boat-steps/s (N x steps/s) for
 N = 1, 16, 64, 256 (``--sizes``), same medians, for ``--vector-tasks``
 (default: Waypoint and Seakeeping). Every sub-env has its own sea and wake;
-``--shared-water`` puts one ocean under all of them. The target is 30,000 boat-steps/s at
-N = 256 on 2 CPU cores.
+``--shared-water`` puts one ocean under all of them. The speed targets are
+ratios to MuJoCo's HalfCheetah-v5 timed in the same run: ``bench_speed.py``
+checks them (this script reports every task's throughput, without a target).
 """
 
 from __future__ import annotations
@@ -136,7 +137,7 @@ def run() -> dict:
         "repeats": repeats,
         "single_env": {},
         "vector_env": {},
-        "target_boat_steps_per_s_at_256": 30000,
+        "targets": "see benchmarks/bench_speed.py (ratios to HalfCheetah-v5)",
     }
     for name in TASKS:
         out["single_env"][name] = bench_single(f"boat_gym/{name}-v0", kw, steps, repeats)

@@ -145,6 +145,23 @@ def test_policy_mapping_and_config_validation():
     assert rllib_ppo._lr("lin_3e-4", 1000) == [[0, 3e-4], [1000, 0.0]]
 
 
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"save_freq": 0}, "--save-freq must be an integer >= 1, got 0"),
+        ({"threads": 0}, "--threads must be an integer >= 1, got 0"),
+        ({"eval_n_envs": 0}, "--eval-n-envs must be an integer >= 1, got 0"),
+        ({"n_timesteps": 0}, "--n-timesteps must be a number >= 1, got 0"),
+        ({"eval_episodes": -1}, "--eval-episodes must be an integer >= 0, got -1"),
+    ],
+)
+def test_train_refuses_bad_arguments_before_writing_anything(kwargs, match, tmp_path):
+    out = tmp_path / "run"
+    with pytest.raises(ValueError, match=match):
+        rllib_ppo.train(config="configs/rllib/waypoint.yaml", output=out, **kwargs)
+    assert not out.exists()
+
+
 def test_configs_load():
     from pathlib import Path
 

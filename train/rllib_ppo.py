@@ -56,6 +56,7 @@ import numpy as np
 from train.common import (
     REPO_ROOT,
     add_run_arguments,
+    at_least,
     is_multi,
     read_env_entry,
     run_kwargs,
@@ -348,6 +349,14 @@ def train(
     from ray.rllib.algorithms.algorithm import Algorithm
 
     t_start = time.perf_counter()
+    # the checks of train/ppo.py: refused before anything is written or Ray starts
+    at_least("--save-freq", 1, save_freq)
+    at_least("--threads", 1, threads)
+    at_least("--eval-n-envs", 1, eval_n_envs)
+    if n_timesteps is not None:
+        at_least("--n-timesteps", 1, n_timesteps, integer=False)
+    if eval_episodes is not None:
+        at_least("--eval-episodes", 0, eval_episodes)
     if config is None:
         if resume is None:
             raise ValueError("a --config is needed (or --resume of a run with a config.yaml)")
@@ -372,8 +381,6 @@ def train(
         eval_episodes = (
             (QUICK_EVAL_WORLDS if multi else QUICK_EVAL_EPISODES) if quick else EVAL_EPISODES
         )
-    if int(eval_episodes) < 0:
-        raise ValueError(f"eval_episodes must be >= 0, got {eval_episodes}")
     total = int(hp["n_timesteps"])
     out = Path(output) if output is not None else _default_output(env_id, quick)
     if quick and (out / "checkpoint").exists():
@@ -412,7 +419,7 @@ def train(
             f"{total:,d} steps, seed {hp['seed']} -> {out}",
             flush=True,
         )
-    next_save = (steps // save_freq + 1) * save_freq if save_freq > 0 else None
+    next_save = (steps // save_freq + 1) * save_freq
     t_learn = time.perf_counter()
     r = {}
     while steps < total:
@@ -444,7 +451,7 @@ def train(
                 f"{(steps - steps_before) / max(row['time_s'], 1e-9):.0f} steps/s",
                 flush=True,
             )
-        if next_save is not None and steps >= next_save and steps < total:
+        if steps >= next_save and steps < total:
             algo.save_to_path(str((out / "checkpoints" / f"step_{steps:09d}").resolve()))
             next_save = (steps // save_freq + 1) * save_freq
     learn_s = time.perf_counter() - t_learn
