@@ -31,8 +31,10 @@ def test_rgb_array_frames_and_fps():
 
 
 def test_identical_seeded_scenes_give_identical_frames():
+    """Same process, same seed, same actions: the same frame bit for bit; a
+    scene of another seed (another heading and waypoints) another frame."""
     frames = []
-    for _ in range(2):
+    for seed in (4, 4, 5):
         env = gym.make(
             "boat_gym/Waypoint-v0",
             render_mode="rgb_array",
@@ -40,11 +42,18 @@ def test_identical_seeded_scenes_give_identical_frames():
             render_height=96,
             **CALM,
         )
-        env.reset(seed=4)
+        env.reset(seed=seed)
         for _ in range(5):
             env.step(np.array([0.8, 0.2], np.float32))
         frames.append(env.render())
+        env.close()
     np.testing.assert_array_equal(frames[0], frames[1])
+    # a real scene (sky, sea, hull), not a blank frame that any two renders share
+    assert frames[0].shape == (96, 128, 3) and frames[0].astype(float).std() > 10.0
+    # the chase camera keeps the hull in place: the buoys of the other
+    # waypoints tell the scenes apart (measured: 159 pixels)
+    changed = np.abs(frames[0].astype(int) - frames[2].astype(int)).sum(axis=2) > 30
+    assert changed.sum() > 50
 
 
 def test_pixel_observations_come_from_the_renderer_at_their_size():

@@ -94,6 +94,10 @@ def test_scripted_policy_reaches_waypoints():
         if term or trunc:
             break
     assert info["is_success"] and info["termination_reason"] == "success"
+    assert term and not trunc  # ended at the last waypoint, not at the time limit
+    num = env.unwrapped.task.config.num_waypoints
+    assert num >= 2 and reached == num - 1  # every waypoint in turn
+    assert info["distance"] <= env.unwrapped.task.config.arrival_radius
 
 
 @pytest.mark.parametrize("sea", [CALM, {}], ids=["calm", "default_sea"])
@@ -145,11 +149,29 @@ def test_same_seed_same_rollout():
 
 
 def test_pinned_seeded_reset():
-    obs, _ = make().reset(seed=42)
-    # heading and first waypoint are drawn from the seeded generator
+    env = make()
+    obs, info = env.reset(seed=42)
+    task = env.unwrapped.task
+    c = task.config
+    # heading and waypoints are drawn from the seeded generator, in this
+    # order: the heading, the first leg's turn, then each leg's length and
+    # the next turn
     rng = np.random.default_rng(42)
     yaw = rng.uniform(-np.pi, np.pi)
     assert math.atan2(obs[10], obs[11]) == pytest.approx(yaw, abs=1e-5)
+    bearing = yaw + rng.uniform(-c.max_turn, c.max_turn)
+    pos, expected = np.zeros(2), []
+    for _ in range(c.num_waypoints):
+        pos = pos + rng.uniform(c.leg_min, c.leg_max) * np.array([np.cos(bearing), np.sin(bearing)])
+        expected.append(pos)
+        bearing += rng.uniform(-c.max_turn, c.max_turn)
+    np.testing.assert_allclose(task.waypoints[0], expected, rtol=0, atol=1e-9)
+    # the observation's targets are these waypoints (the boat starts at the origin)
+    np.testing.assert_allclose(info["position"][:2], 0.0, atol=1e-9)
+    rot = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
+    np.testing.assert_allclose(obs[12:14], rot @ expected[0], atol=1e-3)
+    assert obs[14] == pytest.approx(np.linalg.norm(expected[0]), rel=1e-5)
+    np.testing.assert_allclose(obs[15:17], rot @ expected[1], atol=1e-3)
 
 
 def test_terminates_when_capsized():

@@ -65,10 +65,20 @@ def test_vertex_on_the_waterline_counts_as_submerged():
 
 
 def test_vertical_only_buoyancy_switch():
+    # heeled and trimmed: the vertical-only load is still Archimedes' rho g V
+    # (the horizontal pressure it drops sums to zero on a closed hull in still
+    # water), the same as the full pressure vector's vertical component
+    q = _quat_from_euler(0.2, 0.05, 0.0)
     w = box_world(physics=PhysicsConfig(buoyancy_full_vector=False))
-    w.set_state([0], (0.0, 0.0, 0.1), _quat_from_euler(0.2, 0.05, 0.0))
+    w.set_state([0], (0.0, 0.0, 0.1), q)
     fb = w.forces()["buoyancy"][0]
-    assert fb[0] == 0.0 and fb[1] == 0.0 and fb[2] > 0
+    assert fb[0] == 0.0 and fb[1] == 0.0
+    v = w.submerged_volume()[0]
+    assert v > 0.5  # m^3: well afloat, not a sliver
+    assert fb[2] == pytest.approx(RHO * G * v, rel=1e-4)
+    full = box_world()
+    full.set_state([0], (0.0, 0.0, 0.1), q)
+    assert fb[2] == pytest.approx(full.forces()["buoyancy"][0, 2], rel=1e-5)
 
 
 # ---------------------------------------------------------------- hydrostatics
@@ -199,20 +209,44 @@ def _motorboat(**phys):
 
 def test_positive_rudder_turns_to_port():
     w = _motorboat()
+    yaws = []
     for i in range(60):
         w.set_controls(0.6, 0.0 if i < 20 else 1.0)
         w.step()
+        yaws.append(euler_from_quat(w.orientation()[0])[2])
     assert w.angular_velocity()[0, 2] > 0.1  # positive yaw = counter-clockwise
-    yaw = euler_from_quat(w.orientation()[0])[2]
-    assert yaw > 0.3
+    # the heading turned counter-clockwise (unwrapped: about 3.1 rad, near the
+    # +-pi wrap of the Euler yaw)
+    turned = np.unwrap(np.array(yaws))
+    assert turned[-1] - turned[19] > 0.3
+    assert np.all(np.diff(turned[20:]) > -1e-3)  # never back to starboard
+
+
+def _rudder_run(rudder):
+    w = _motorboat()
+    for i in range(60):
+        w.set_controls(0.6, 0.0 if i < 20 else rudder)
+        w.step()
+    return w
 
 
 def test_negative_rudder_turns_to_starboard():
-    w = _motorboat()
-    for i in range(60):
-        w.set_controls(0.6, 0.0 if i < 20 else -1.0)
-        w.step()
-    assert w.angular_velocity()[0, 2] < -0.1
+    port, stbd = _rudder_run(1.0), _rudder_run(-1.0)
+    assert stbd.angular_velocity()[0, 2] < -0.1
+    # the hull, engine and rudder are symmetric about the centre line: the
+    # starboard turn is the port turn's mirror image in the x-z plane (y, v,
+    # roll rate and yaw rate change sign; x, z, u, w and pitch rate do not)
+    mirror = np.array([1.0, -1.0, 1.0])
+    np.testing.assert_allclose(stbd.position()[0], mirror * port.position()[0], atol=1e-4)
+    np.testing.assert_allclose(stbd.velocity()[0], mirror * port.velocity()[0], atol=1e-4)
+    np.testing.assert_allclose(
+        stbd.angular_velocity()[0], -mirror * port.angular_velocity()[0], atol=1e-4
+    )
+    assert abs(port.position()[0, 1]) > 0.5  # the turn moved the boat off its line
+    yaw_p = euler_from_quat(port.orientation()[0])[2]
+    yaw_s = euler_from_quat(stbd.orientation()[0])[2]
+    assert math.sin(yaw_s) == pytest.approx(-math.sin(yaw_p), abs=1e-4)
+    assert math.cos(yaw_s) == pytest.approx(math.cos(yaw_p), abs=1e-4)
 
 
 def test_reverse_throttle_backs():

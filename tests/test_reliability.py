@@ -190,9 +190,17 @@ def test_closed_env_raises(vector):
 
 
 def test_close_before_reset_is_safe():
+    """An env closed before its first reset (twice) allocates nothing and is
+    closed for good: reset and step raise the clear error, not a Taichi one."""
+    allocated = backend.buffer_stats()["allocated"]
     env = gym.make("boat_gym/StationKeeping-v0")
     env.close()
     env.close()
+    assert backend.buffer_stats()["allocated"] == allocated
+    with pytest.raises(RuntimeError, match="env is closed; make a new one"):
+        env.reset(seed=0)
+    with pytest.raises(RuntimeError, match="env is closed; make a new one"):
+        env.step(np.zeros(2, np.float32))
 
 
 @pytest.mark.parametrize("vector", [False, True])

@@ -716,8 +716,16 @@ def test_default_sea(env_id):
     assert not term, info["termination_reason"]
     assert np.ptp(zs) > 0.01 or abs(zs[-1] - z0) > 0.01  # the waves move the boat
     assert info["num_wave_particles"] > 0  # the wake is on
-    if env_id == "boat_gym/Seakeeping-v0":
-        assert np.isfinite(info["mean_slamming"]) and np.max(slam) >= 0.0
+    assert np.count_nonzero(slam) > 0  # a default sea slams the hull under way
+    w = env.unwrapped.world
+    mg = w.boat_mass()[0] * w.physics.gravity
+    # Waypoint and Seakeeping report the episode's mean |F_slam| / (m g)
+    reports_slamming = env_id.startswith(("boat_gym/Waypoint", "boat_gym/Seakeeping"))
+    assert ("mean_slamming" in info) == reports_slamming
+    if reports_slamming:
+        assert info["mean_slamming"] == pytest.approx(np.mean(slam) / mg, rel=1e-6)
+    if env_id.startswith("boat_gym/Seakeeping"):  # observed: entry 18 is this step's
+        assert obs[18] == pytest.approx(slam[-1] / mg, rel=1e-5, abs=1e-7)
     env.close()
     # vector env = single envs on the default sea too (one sea per sub-env)
     venv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point")

@@ -49,7 +49,7 @@ def test_linear_schedule():
     assert parse_schedule(0.2) == 0.2
     assert parse_schedule("1e-3") == 1e-3  # a YAML string without !!float
     for bad in ("lin_", "lin_x", "exp_1e-3", True, None, [1]):
-        with pytest.raises(ValueError):
+        with pytest.raises(ValueError, match=r"schedule: expected a number or 'lin_<number>'"):
             parse_schedule(bad)
 
 
@@ -60,14 +60,14 @@ def test_policy_kwargs_parsed_without_eval():
     assert pk == {"net_arch": {"pi": [32], "vf": [32, 32]}, "log_std_init": -0.5}
     assert parse_policy_kwargs({"net_arch": [8]}) == {"net_arch": [8]}
     assert parse_policy_kwargs(None) == {}
-    for bad in (
-        "__import__('os').system('true')",
-        "dict(a=os.system)",
-        "dict(a=open('x'))",
-        "[1, 2]",
-        "dict(net_arch=[64,",
+    for bad, match in (
+        ("__import__('os').system('true')", r"only dict\(key=value, \.\.\.\) calls are allowed"),
+        ("dict(a=os.system)", r"unknown name 'os\.system'.*allowed: \['nn\.ELU'"),
+        ("dict(a=open('x'))", r"only dict\(key=value, \.\.\.\) calls are allowed"),
+        ("[1, 2]", r"expected dict\(\.\.\.\) or \{\.\.\.\}, got '\[1, 2\]'"),
+        ("dict(net_arch=[64,", r"cannot parse 'dict\(net_arch=\[64,'"),
     ):
-        with pytest.raises(ValueError):
+        with pytest.raises(ValueError, match=match):
             parse_policy_kwargs(bad)
 
 

@@ -36,7 +36,7 @@ def test_vector_env_step_before_reset_raises():
     u = venv.unwrapped
     with pytest.raises(gym.error.ResetNeeded, match="before reset"):
         venv.step(np.zeros((2, 2)))
-    with pytest.raises(gym.error.ResetNeeded):
+    with pytest.raises(gym.error.ResetNeeded, match=r"sub-env\(s\) \[0, 1\] were never reset"):
         u.step_same_step(np.zeros((2, 2)))
     venv.reset(seed=0, options={"reset_mask": np.array([True, False])})
     with pytest.raises(gym.error.ResetNeeded, match=r"\[1\]"):

@@ -98,6 +98,25 @@ def test_v1_energy_counts_the_speed_through_the_water():
         obs, r, term, trunc, info = env.step(np.array([0.0, 0.0], np.float32))
     assert info["energy"] == pytest.approx(0.0, abs=1e-6)
     assert info["reward_energy"] == 0.0
+    assert np.hypot(*info["velocity"][:2]) > 0.2  # the current carries it along (0.39 m/s)
+    # under full throttle in the same current, each step's charge is the
+    # thrust times the velocity through the water (over ground less the
+    # current), which differs from the thrust times the speed over ground
+    current = np.array([1.0, 0.0])
+    env.reset(seed=0, options={"current": tuple(current)})
+    dt = env.unwrapped.spec_cfg.physics.control_dt
+    energy, gap = 0.0, 0.0
+    for _ in range(30):
+        obs, r, term, trunc, info = env.step(np.array([1.0, 0.0], np.float32))
+        assert not (term or trunc)
+        thrust, v = info["forces"]["thrust"][:2], info["velocity"][:2]
+        work = abs(float(np.dot(thrust, v - current))) * dt * 1e-3  # kJ
+        over_ground = abs(float(np.dot(thrust, v))) * dt * 1e-3
+        assert info["reward_energy"] == pytest.approx(-0.1 * work, rel=1e-9, abs=1e-12)
+        energy += work
+        gap = max(gap, abs(work - over_ground))
+    assert info["energy"] == pytest.approx(energy, rel=1e-9)
+    assert gap > 0.05  # kJ per step: the current's share is not negligible
     env.close()
 
 

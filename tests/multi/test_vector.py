@@ -55,12 +55,20 @@ def test_sb3_adapter_pads_agents_that_are_out_until_their_world_resets():
 
 
 def test_ppo_learns_a_few_steps_on_the_adapter():
+    import torch
     from stable_baselines3 import PPO
 
     env = make_multi_sb3_vec_env("crossing", 4, num_boats=2, seed=0, sea_state=0)
-    model = PPO("MlpPolicy", env, n_steps=16, batch_size=32, n_epochs=1, seed=0)
+    model = PPO("MlpPolicy", env, n_steps=16, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    before = [p.detach().clone() for p in model.policy.parameters()]
     model.learn(64)
-    assert model.num_timesteps == 64
+    assert model.num_timesteps == 64  # one rollout: 16 steps of the 4 agents
+    after = list(model.policy.parameters())
+    # the update ran on the adapter's batch: every parameter tensor moved
+    # (two minibatches of 32), and none became NaN
+    assert all(not torch.equal(x, y) for x, y in zip(before, after, strict=True))
+    assert all(bool(torch.isfinite(y).all()) for y in after)
+    assert model.logger.name_to_value["train/n_updates"] == 1
 
 
 def test_supersuit_black_death_and_vector_constructors():

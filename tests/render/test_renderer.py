@@ -144,7 +144,7 @@ def test_camera_frames_orthonormal():
     # relative chase at yaw 0: the eye is behind the boat
     f = camera_frame(Camera(), state[0])
     assert np.dot(f.eye[:2] - state[0, :2], [math.cos(0.7), math.sin(0.7)]) < 0
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"Camera.mode must be one of .*got 'sideways'"):
         camera_frame(Camera(mode="sideways"), state[0])
 
 
@@ -238,11 +238,11 @@ def test_hud_and_errors(small):
     img = small.render(Water(1), boat_state(), Camera(), hud={"speed": 3.14159, "mode": "x"})
     plain = small.render(Water(1), boat_state(), Camera())
     assert not np.array_equal(img[:40, :80], plain[:40, :80])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"state_np must have shape \(B, 13\), got \(1, 12\)"):
         small.render(Water(1), np.zeros((1, 12)), Camera())
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"boat_index 1 out of range \[0, 1\)"):
         small.render(Water(1), boat_state(), Camera(), boat_index=1)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"unknown marker keys \['buoys'\]"):
         small.render(Water(1), boat_state(), Camera(), markers={"buoys": []})
 
 
@@ -325,5 +325,5 @@ def test_video_writer(tmp_path, small):
     frames = [small.render(Water(1), boat_state(yaw=0.1 * k), Camera()) for k in range(12)]
     path = write_video(iter(frames), tmp_path / "clip.mp4", fps=10)
     assert Path(path).exists() and video_frame_count(path) == 12
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="no frames to write"):
         write_video([], tmp_path / "empty.mp4")
