@@ -31,6 +31,7 @@ import pickle
 import re
 import shlex
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn
@@ -60,7 +61,10 @@ __all__ = [
     "ModelFiles",
     "model_files",
     "model_arg",
+    "output_arg",
     "TrainedPolicy",
+    "check_actor_spaces",
+    "check_env_id",
     "load_policy",
     "set_torch_threads",
     "wilson_interval",
@@ -511,6 +515,23 @@ def model_files(path: str | os.PathLike) -> ModelFiles:
     return ModelFiles(zip_path, vecnorm, config)
 
 
+def output_arg(path: str | os.PathLike, what: str = "--output") -> Path:
+    """A file path a run will write to, checked before the run: not a folder,
+    and its nearest existing folder writable (the missing ones are made when
+    the file is written). ValueError naming ``what`` otherwise."""
+    p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"{what} {path} is a folder; give a file path (e.g. {p / 'eval.json'})")
+    parent = p.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ValueError(f"{what} {path}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {path}: the folder {parent} is not writable")
+    return p
+
+
 def model_arg(path: str | os.PathLike, what: str = "--model") -> ModelFiles:
     """:func:`model_files` of a command-line argument: FileNotFoundError
     naming ``what`` when there is no model there."""
@@ -557,6 +578,60 @@ class TrainedPolicy:
         return action
 
 
+def _space_signature(space):
+    """What a policy relies on in a Gymnasium space: its kind and shape (or
+    size), recursively for a Dict."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Dict):
+        return ("Dict", tuple((k, _space_signature(v)) for k, v in space.spaces.items()))
+    if isinstance(space, spaces.Discrete):
+        return ("Discrete", int(space.n))
+    if isinstance(space, spaces.MultiDiscrete):
+        return ("MultiDiscrete", tuple(int(n) for n in np.ravel(space.nvec)))
+    return (type(space).__name__, tuple(space.shape or ()))
+
+
+def check_actor_spaces(actor, env_id: str, obs_space, action_space) -> None:
+    """ValueError when ``actor`` (a :class:`boat_gym.baselines.Baseline` or a
+    :class:`TrainedPolicy`) cannot read the observations or give the actions
+    of ``env_id`` as it was made (its ``obs_type`` / ``action_type`` env
+    keywords): refused before the first step instead of failing in it."""
+    from boat_gym.baselines import Baseline
+
+    if isinstance(actor, Baseline):
+        if actor.env_id != env_id:
+            raise ValueError(
+                f"the {actor.name} controller was made for {actor.env_id!r}, not {env_id!r}: "
+                f"make it for this task (boat_gym.baselines.make_baseline({actor.name!r}, "
+                f"{env_id!r}))"
+            )
+        want_obs = ("Box", (actor.obs_dim,))
+        want_act = ("Box", (2,))
+        if _space_signature(obs_space) != want_obs or _space_signature(action_space) != want_act:
+            raise ValueError(
+                f"the {actor.name} controller reads {env_id}'s state observations ({actor.obs_dim} "
+                f"entries) and gives continuous [throttle, rudder] actions; this env observes "
+                f"{obs_space} and acts in {action_space}: leave obs_type and action_type out of "
+                "--env-kwargs (or set them to state and continuous)"
+            )
+        return
+    model = getattr(actor, "model", None)
+    m_obs = getattr(model, "observation_space", None)
+    m_act = getattr(model, "action_space", None)
+    if m_obs is None or m_act is None:
+        return
+    if _space_signature(m_obs) != _space_signature(obs_space) or _space_signature(
+        m_act
+    ) != _space_signature(action_space):
+        raise ValueError(
+            f"the model observes {m_obs} and acts in {m_act}, but {env_id} with these env "
+            f"keywords observes {obs_space} and acts in {action_space}: evaluate it on the env "
+            "it was trained on (its config.yaml's env id and env_kwargs; obs_type and "
+            "action_type among them)"
+        )
+
+
 def check_env_id(model_env_id: str | None, env_id: str | None, where) -> None:
     """ValueError when a model was trained on another env id than ``env_id``."""
     if env_id is not None and model_env_id is not None and env_id != model_env_id:
@@ -593,6 +668,22 @@ def load_policy(
     env_id, hp = None, {}
     if files.config is not None:
         env_id, hp = load_config(files.config)
+    if vn is None:
+        # SB3 saves no trace of VecNormalize in model.zip: without the statistics a
+        # policy trained on normalised observations acts on the wrong inputs
+        norm = normalize_kwargs(hp.get("normalize")) if files.config is not None else None
+        if norm is not None and norm.get("norm_obs", True):
+            raise FileNotFoundError(
+                f"the model at {path} was trained on normalised observations (normalize: true in "
+                f"{files.config}) but no vecnormalize.pkl is beside {files.model}: copy it there"
+            )
+        if files.config is None:
+            warnings.warn(
+                f"{files.model} has no config.yaml and no vecnormalize.pkl beside it: its "
+                "observations are not normalised (right only for a model trained with "
+                "normalize: false)",
+                stacklevel=2,
+            )
     return TrainedPolicy(model, vn, env_id, hp)
 
 

@@ -10,16 +10,21 @@
 default), a baseline controller of :mod:`boat_gym.baselines` (``los``,
 ``ilos``, ``dp``, ``autopilot``) or ``baseline`` (the ``--env`` task's own
 baseline). A baseline's default env is its first task (Waypoint-v0 for los
-and ilos).
+and ilos). A named controller runs with its default gains; ``baseline`` runs
+the task's controller with the gains tuned for that task
+(``boat_gym.baselines.TASK_GAINS``: Waypoint-v1, PathFollow-v1,
+StationKeeping-v2 and -v3), the figures the README's tables give. The JSON
+records the controller (``controller``) and its gains (``policy_config``).
 
 Reports the success rate with its 95% Wilson interval, mean and std of the
 return, mean episode length, the mean per-episode sum of every reward term
 (``info["reward_<term>"]``), the count of each termination reason
-(``success``, ``capsized``, ``out_of_area``, ``physics_error`` or
-``time_limit``), the mean episode time in s (and that of the successful
-episodes), the task's own scores (the means over episodes of the task's
-``info`` entries at each episode's end, :data:`TASK_SCORES`, e.g.
-``mean_cross_track_error`` on PathFollow-v0) and every episode's seed,
+(``success``, ``capsized``, ``out_of_area``, ``physics_error``,
+``path_end`` or ``time_limit``), the mean episode time in s (and that of the
+successful episodes), the task's own scores (the means over episodes of the
+task's ``info`` entries at each episode's end, :data:`TASK_SCORES`, e.g.
+``mean_cross_track_error`` on PathFollow-v0; units in :data:`SCORE_UNITS`, also
+written to the JSON as ``task_score_units``) and every episode's seed,
 return, length and outcome.
 
 Reproducibility: episode ``k`` (0-based) starts from a reset seeded with
@@ -51,11 +56,13 @@ from train.common import (
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
     at_least,
+    check_actor_spaces,
     check_env_arg,
     check_env_id,
     is_multi,
     load_policy,
     model_arg,
+    output_arg,
     parse_overrides,
     set_torch_threads,
     usage_error,
@@ -67,6 +74,7 @@ from train.report import TRAJECTORY_FILE
 __all__ = [
     "EVAL_SEED",
     "TASK_SCORES",
+    "SCORE_UNITS",
     "POLICIES",
     "evaluate",
     "evaluate_run",
@@ -92,6 +100,19 @@ TASK_SCORES = (
     "mean_speed_error",
     "mean_slamming",
 )
+#: the unit of each of :data:`TASK_SCORES` (the tasks' info entries)
+SCORE_UNITS = {
+    "waypoint_index": "index of the waypoint steered to (0-based)",
+    "mean_cross_track_error": "m",
+    "path_progress": "m of arc along the path",
+    "distance": "m",
+    "energy": "kJ",
+    "heading_error": "rad",
+    "hold_time": "s",
+    "mean_course_error": "rad",
+    "mean_speed_error": "m/s",
+    "mean_slamming": "|F_slam| / (m g), per step",
+}
 #: ``--policy`` choices: a trained model, a named baseline, the task's baseline
 POLICIES = ("model", "los", "ilos", "dp", "autopilot", "baseline")
 #: episodes (multi-boat: worlds) of a run's evaluation whose tracks are kept
@@ -192,6 +213,17 @@ def _setup_evaluation(
         dt = float(venv.spec_cfg.physics.control_dt)
         if actor is None:
             actor = baselines.make_baseline(policy, env_id, dt=dt)
+        elif isinstance(actor, baselines.Baseline) and abs(actor.dt - dt) > 1e-9:
+            raise ValueError(
+                f"the {actor.name} controller was made for a {actor.dt:g} s control step; "
+                f"{env_id} steps {dt:g} s: make it with dt={dt:g} (or env=...)"
+            )
+        elif isinstance(actor, TrainedPolicy) and actor.env_id not in (None, env_id):
+            raise ValueError(
+                f"the policy was trained on {actor.env_id!r} (its config.yaml), not on "
+                f"{env_id!r}: evaluate it on env_id={actor.env_id!r}"
+            )
+        check_actor_spaces(actor, env_id, venv.single_observation_space, venv.single_action_space)
     except BaseException:
         venv.close()
         raise
@@ -300,6 +332,7 @@ def _run_evaluation(setup: dict, trace: int) -> dict:
         "policy_config": (
             dict(actor.config.to_dict()) if isinstance(actor, baselines.Baseline) else None
         ),
+        "controller": actor.name if isinstance(actor, baselines.Baseline) else None,
         "model": str(model) if not isinstance(model, (TrainedPolicy, baselines.Baseline)) else None,
         "episodes": episodes,
         "deterministic": bool(deterministic),
@@ -321,6 +354,7 @@ def _run_evaluation(setup: dict, trace: int) -> dict:
         "task_scores_mean": {
             k: float(np.mean([e["scores"][k] for e in eps])) for k in sorted(eps[0]["scores"])
         },
+        "task_score_units": {k: SCORE_UNITS.get(k) for k in sorted(eps[0]["scores"])},
         "reward_terms_mean": {
             k.removeprefix("reward_"): float(np.mean([e["terms"][k] for e in eps]))
             for k in term_names
@@ -603,6 +637,8 @@ def main(argv: list[str] | None = None) -> dict:
             check_env_arg(args.env)
         if args.policy == "model":
             model_arg(args.model)
+        if args.output:
+            output_arg(args.output)
         overrides = parse_overrides(args.env_kwargs, "--env-kwargs")
         set_torch_threads(args.threads)
         setup = _setup_evaluation(

@@ -4,10 +4,10 @@ by the chase camera with the HUD (speed, heading, throttle / rudder).
 
     python train/record.py                                    # models/waypoint -> videos/waypoint.mp4
     python train/record.py --model runs/wp --seed 3                # -> runs/wp/video.mp4
-    python train/record.py --model models/seakeeping_v1      # -> videos/seakeeping.mp4
+    python train/record.py --model models/seakeeping_v1      # -> videos/seakeeping_v1.mp4
     python train/record.py --policy scripted --env-kwargs sea_state:0 --steps 200
     python train/record.py --policy random --width 320 --height 240
-    python train/record.py --policy dp                        # StationKeeping-v0's baseline
+    python train/record.py --policy dp                        # -> videos/stationkeeping_dp.mp4
     python train/record.py --gif --width 320 --height 240     # videos/waypoint.gif, for a README
 
 Videos are H.264 mp4 files (browsers play them) when imageio-ffmpeg is
@@ -16,8 +16,12 @@ installed (``pip install 'boat_gym[video]'``), else OpenCV's mp4v
 animated GIF.
 
 Without ``--output`` a run folder's video goes into it (``video.mp4``); a
-shipped policy's (a folder under ``models/``, never written to), a
-``.zip``'s or a controller's goes to ``videos/<task>.mp4``.
+shipped policy's (a folder under ``models/``, never written to) or a
+``.zip``'s goes to ``videos/<task>.mp4`` and a controller's to
+``videos/<task>_<policy>.mp4`` (``<task>``: the id's name in lower case,
+``_v<N>`` from version 1 on). A video is written beside its path and renamed
+to it when complete: a failed or interrupted recording leaves an earlier
+video in place.
 
 Without ``--steps`` one episode is recorded (up to the env's time limit);
 with ``--steps N`` exactly N control steps are (a new episode starts when
@@ -48,6 +52,7 @@ from train.common import (
     DEFAULT_MODEL_DIR,
     REPO_ROOT,
     at_least,
+    check_actor_spaces,
     check_env_arg,
     load_policy,
     model_arg,
@@ -73,6 +78,8 @@ _BASELINE_NAMES = POLICIES[3:]
 SHIPPED_MODELS = REPO_ROOT / "models"
 #: the highest frame rate a video takes (:func:`boat_gym.render.write_video`)
 MAX_FPS = 1000.0
+#: the largest frame side, px (``boat_gym.render.renderer.MAX_IMAGE_SIDE``)
+MAX_SIDE = 8192
 
 
 def scripted_action(obs: np.ndarray) -> np.ndarray:
@@ -183,7 +190,7 @@ def record(
     """
     return _write_recording(
         _setup_record(policy, output, env_id, env_kwargs, steps, width, height, fps, seed, camera,
-                      gif),
+                      gif, codec),
         stats, codec,
     )  # fmt: skip
 
@@ -191,26 +198,59 @@ def record(
 def default_output(policy, env_id: str) -> Path:
     """Where a video goes without ``output``: ``video.mp4`` in a model folder
     (a run folder), but ``videos/<task>.mp4`` for a shipped policy (a folder
-    under the repository's ``models/``, which is never written to), a
-    ``.zip`` or a controller."""
-    task = env_id.split("/")[-1].split("-v")[0].lower()
+    under the repository's ``models/``, which is never written to) or a
+    ``.zip``, and ``videos/<task>_<controller>.mp4`` for a controller
+    (``random``, ``scripted``, a baseline). ``<task>`` is the id's name in
+    lower case, with ``_v<N>`` from version 1 on (``Seakeeping-v1`` ->
+    ``seakeeping_v1``, as the shipped models' folders)."""
+    name, _, version = env_id.split("/")[-1].rpartition("-v")
+    stem = (name or env_id.split("/")[-1]).lower()
+    if version not in ("", "0"):
+        stem += f"_v{version}"
+    if str(policy) in ("random", "scripted", *_BASELINE_NAMES):
+        return REPO_ROOT / "videos" / f"{stem}_{policy}.mp4"
     p = Path(str(policy))
     if p.is_dir() and not p.resolve().is_relative_to(SHIPPED_MODELS.resolve()):
         return p / "video.mp4"
-    return REPO_ROOT / "videos" / f"{task}.mp4"
+    return REPO_ROOT / "videos" / f"{stem}.mp4"
+
+
+def _check_scripted(env_id: str, env) -> None:
+    """ValueError unless the scripted P-controller can drive ``env``: a
+    Waypoint task's state observations (the target at entries 12, 13) and
+    continuous actions."""
+    from gymnasium import spaces
+
+    from boat_gym.baselines.core import task_class
+
+    names = task_class(env_id).obs_names
+    target = tuple(names[12:14]) == ("target x body (m)", "target y body (m)")
+    box = isinstance(env.observation_space, spaces.Box) and env.observation_space.shape == (
+        len(names),
+    )
+    cont = isinstance(env.action_space, spaces.Box) and env.action_space.shape == (2,)
+    if not (target and box and cont):
+        raise ValueError(
+            f"--policy scripted steers to a Waypoint task's target (state observations, its "
+            f"entries 12 and 13, and continuous actions); {env_id} as made here does not have "
+            "them: use --policy baseline (the task's own controller) or random"
+        )
 
 
 def _setup_record(
-    policy, output, env_id, env_kwargs, steps, width, height, fps, seed, camera, gif
-) -> dict:
+    policy, output, env_id, env_kwargs, steps, width, height, fps, seed, camera, gif,
+    codec="auto", names=("output", "fps"),
+) -> dict:  # fmt: skip
     """The set-up of :func:`record`: the arguments checked, the policy loaded,
     the env made. Raises what refuses the arguments (ValueError,
     FileNotFoundError, gymnasium's errors)."""
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
-    from boat_gym.baselines import BASELINES
+    from boat_gym.baselines import BASELINES, Baseline
     from boat_gym.render import Camera
+    from boat_gym.render.renderer import MAX_IMAGE_SIDE
+    from boat_gym.render.video import CODECS, check_output, h264_available
 
     if steps is not None:
         at_least("steps", 1, steps)
@@ -218,9 +258,13 @@ def _setup_record(
         isinstance(fps, (int, float)) and not isinstance(fps, bool) and 0.0 < fps <= MAX_FPS
     ):
         raise ValueError(f"fps must be a number in (0, {MAX_FPS:g}] frames/s, got {fps!r}")
-    at_least("width", 1, width)
-    at_least("height", 1, height)
+    for name, v in (("width", width), ("height", height)):
+        at_least(name, 1, v)
+        if v > MAX_IMAGE_SIDE:
+            raise ValueError(f"{name} must be an integer in [1, {MAX_IMAGE_SIDE}] px, got {v!r}")
     at_least("seed", 0, seed)
+    if codec not in CODECS:
+        raise ValueError(f"codec must be one of {list(CODECS)}, got {codec!r}")
     named = str(policy) in ("random", "scripted", *_BASELINE_NAMES)
     trained = None if named else load_policy(policy, env_id=env_id)
     if env_id is None and str(policy) in BASELINES:
@@ -230,17 +274,28 @@ def _setup_record(
     env = gym.make(env_id, **kwargs)
     try:
         act = make_actor(policy, env, seed, trained)
+        if isinstance(act, Baseline):
+            check_actor_spaces(act, env_id, env.observation_space, env.action_space)
+        elif trained is not None:
+            check_actor_spaces(trained, env_id, env.observation_space, env.action_space)
+        elif str(policy) == "scripted":
+            _check_scripted(env_id, env)
+        fps = float(fps) if fps is not None else float(env.metadata["render_fps"])
         if output is None:
             output = default_output(policy, env_id)
         if gif:
             output = Path(output).with_suffix(".gif")
+        output = check_output(output, fps, names)
+        if codec == "h264" and not output.lower().endswith(".gif") and not h264_available():
+            raise ValueError(
+                "--codec h264 needs imageio-ffmpeg: pip install 'boat_gym[video]' (or --codec mp4v)"
+            )
         cam = None
         if camera is not None:
             o = env.unwrapped.spec_cfg.options
             cam = Camera(
                 mode=camera, pitch=o.camera_pitch, distance=o.camera_distance, yaw=o.camera_yaw
             )
-        fps = float(fps) if fps is not None else float(env.metadata["render_fps"])
     except BaseException:
         env.close()
         raise
@@ -279,10 +334,20 @@ class _Counter:
             yield f
 
 
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows an argument's default unless it is None or False (those say
+    their default in their help)."""
+
+    def _get_help_string(self, action):
+        if action.default is None or action.default is False:
+            return action.help
+        return super()._get_help_string(action)
+
+
 def main(argv: list[str] | None = None) -> tuple[str, int]:
     ap = argparse.ArgumentParser(
         description="Record a video (H.264 mp4, or a GIF) of a boat_gym rollout (chase camera, HUD).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=_HelpFormatter,
     )
     ap.add_argument("--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip")
     ap.add_argument(
@@ -292,13 +357,25 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
         help="what acts: --model's PPO policy, random actions, the scripted P-controller, a "
         "boat_gym.baselines controller or 'baseline' (the --env task's own)",
     )
-    ap.add_argument("--env", default=None, help="env id (default: the model's config)")
-    ap.add_argument("--env-kwargs", nargs="*", default=None, metavar="KEY:VALUE")
+    ap.add_argument(
+        "--env",
+        default=None,
+        help="env id (default: the model's config; a baseline's first task; Waypoint-v0)",
+    )
+    ap.add_argument(
+        "--env-kwargs",
+        nargs="*",
+        default=None,
+        metavar="KEY:VALUE",
+        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs, "
+        "e.g. sea_state:5",
+    )
     ap.add_argument(
         "--output",
         default=None,
-        help="mp4 or .gif path (default: video.mp4 in a --model run folder; videos/<task>.mp4 "
-        "for a shipped models/ policy, a .zip or a controller; .gif with --gif)",
+        help="a .mp4 (.m4v, .mov, .mkv) or .gif path (default: video.mp4 in a --model run "
+        "folder; videos/<task>.mp4 for a shipped models/ policy or a .zip, "
+        "videos/<task>_<policy>.mp4 for a controller; .gif with --gif)",
     )
     ap.add_argument("--gif", action="store_true", help="write an animated GIF (for READMEs)")
     ap.add_argument(
@@ -310,16 +387,23 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
     ap.add_argument(
         "--steps", type=int, default=None, help="control steps, >= 1 (default: one episode)"
     )
-    ap.add_argument("--width", type=int, default=640)
-    ap.add_argument("--height", type=int, default=480)
+    ap.add_argument("--width", type=int, default=640, help=f"frame width, px, in [1, {MAX_SIDE}]")
+    ap.add_argument("--height", type=int, default=480, help=f"frame height, px, in [1, {MAX_SIDE}]")
     ap.add_argument(
         "--fps",
         type=float,
         default=None,
-        help=f"frames/s, in (0, {MAX_FPS:g}] (default: the env's render_fps)",
+        help=f"frames/s, in (0, {MAX_FPS:g}]; a GIF's in [0.0016, 50] (default: the env's "
+        "render_fps, one frame per control step)",
     )
     ap.add_argument("--seed", type=int, default=0, help="reset seed of the (first) episode")
-    ap.add_argument("--camera", choices=("chase", "top"), default=None)
+    ap.add_argument(
+        "--camera",
+        choices=("chase", "top"),
+        default=None,
+        help="camera: chase (behind the boat) or top (from above) (default: the env's "
+        "render options, the chase camera)",
+    )
     args = ap.parse_args(argv)
     policy = args.model if args.policy == "model" else args.policy
     try:  # the arguments, the policy and the env are checked before the first frame
@@ -327,8 +411,10 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
             at_least("--steps", 1, args.steps)
         if args.fps is not None and not 0.0 < args.fps <= MAX_FPS:
             raise ValueError(f"--fps must be in (0, {MAX_FPS:g}] frames/s, got {args.fps:g}")
-        at_least("--width", 1, args.width)
-        at_least("--height", 1, args.height)
+        for name, v in (("--width", args.width), ("--height", args.height)):
+            at_least(name, 1, v)
+            if v > MAX_SIDE:
+                raise ValueError(f"{name} must be an integer in [1, {MAX_SIDE}] px, got {v}")
         at_least("--seed", 0, args.seed)
         if args.env is not None:
             check_env_arg(args.env)
@@ -346,6 +432,8 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
             seed=args.seed,
             camera=args.camera,
             gif=args.gif,
+            codec=args.codec,
+            names=("--output", "--fps"),
         )
     except user_errors() as exc:
         usage_error(ap, exc)

@@ -4,7 +4,7 @@
 |------|-------|-------|-------------|
 | ``los`` | :class:`LOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | line-of-sight guidance, heading PID, speed PI |
 | ``ilos`` | :class:`IntegralLOSGuidance` | Waypoint-v0, -v1, PathFollow-v0, -v1 | integral LOS (cancels current and drift) |
-| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1, -v2 | surge PID, ferry-glide sway PID, heading PID |
+| ``dp`` | :class:`DynamicPositioning` | StationKeeping-v0, -v1, -v2, -v3 | surge PID, ferry-glide sway PID, heading PID |
 | ``autopilot`` | :class:`Autopilot` | Seakeeping-v0, -v1 | heading PID, speed PI with feedforward |
 
 Each reads the state observation only and acts on batches::
@@ -28,7 +28,9 @@ Each reads the state observation only and acts on batches::
 same-step autoreset the ended envs' observations are first ones at once.)
 ``python train/evaluate.py --policy baseline --env boat_gym/PathFollow-v0``
 evaluates one like a trained policy; ``train/tune_baselines.py`` re-tunes
-the gains.
+the gains. ``make_baseline("baseline", env_id)`` is the task's controller
+with the gains tuned for that task (:data:`TASK_GAINS`); a controller made
+by its name (``make_baseline("los", env_id)``) has its default gains.
 """
 
 from __future__ import annotations
@@ -98,8 +100,9 @@ def make_baseline(
     """A baseline controller by name for one task.
 
     Args:
-        name: ``"los"``, ``"ilos"``, ``"dp"``, ``"autopilot"`` or
-            ``"baseline"`` (the task's own, :data:`TASK_BASELINES`).
+        name: ``"los"``, ``"ilos"``, ``"dp"``, ``"autopilot"`` (default
+            gains) or ``"baseline"`` (the task's own, :data:`TASK_BASELINES`,
+            with the task's tuned gains, :data:`TASK_GAINS`).
         env_id: the task (default: the env's, else the baseline's first task).
         env: an env or vector env to take the id and the control step from.
         dt: the control step, s (default: the env's, else 0.1).

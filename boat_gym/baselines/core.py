@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import numbers
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -128,14 +130,23 @@ class Baseline:
             raise ValueError(
                 f"env_id for {self.name} must be one of {list(self.env_ids)}, got {env_id!r}"
             )
-        if not (isinstance(dt, (int, float)) and 0.0 < dt <= 10.0):
+        if not (
+            isinstance(dt, numbers.Real)
+            and not isinstance(dt, (bool, np.bool_))
+            and 0.0 < dt <= 10.0
+        ):
             raise ValueError(f"dt must be a control step in (0, 10] s, got {dt!r}")
         self.env_id = env_id
         self.dt = float(dt)
         if isinstance(config, self.config_cls):
             base = dataclasses.asdict(config)
-        else:
+        elif config is None or isinstance(config, Mapping):
             base = dict(config or {})
+        else:
+            raise TypeError(
+                f"config for {self.name} must be a {self.config_cls.__name__} or a mapping of "
+                f"its fields, got {type(config).__name__}"
+            )
         self.config = from_dict(self.config_cls, base, **gains)
         names = self.obs_names.get(env_id, self.obs_names.get("*"))
         self.idx = obs_layout(env_id, names)
@@ -163,7 +174,17 @@ class Baseline:
                     raise ValueError(f"mask must have shape ({self.num_envs},), got {a.shape}")
                 m = a.copy()
             else:
-                m[a.astype(np.int64)] = True
+                idx = a.reshape(-1)
+                if idx.size and (
+                    not np.issubdtype(idx.dtype, np.integer)
+                    or idx.min() < 0
+                    or idx.max() >= self.num_envs
+                ):
+                    raise ValueError(
+                        f"mask must be ({self.num_envs},) bools or sub-env indices in "
+                        f"[0, {self.num_envs - 1}], got {mask!r}"
+                    )
+                m[idx] = True
         self._reset(m)
 
     def act(self, obs, deterministic: bool = True, episode_start=None) -> np.ndarray:
@@ -183,12 +204,26 @@ class Baseline:
                 f"obs must be {self.env_id} state observations of shape (N, {self.obs_dim}) "
                 f"or ({self.obs_dim},), got {np.asarray(obs).shape}"
             )
+        bad = ~np.isfinite(o)
+        if bad.any():
+            rows, cols = np.nonzero(bad)
+            raise ValueError(
+                f"obs must be finite: entries {sorted(set(cols.tolist()))} of observation(s) "
+                f"{sorted(set(rows.tolist()))} are not"
+            )
+        if episode_start is not None:
+            start = np.asarray(episode_start)
+            if start.size != o.shape[0]:
+                raise ValueError(
+                    f"episode_start must hold one flag per observation ({o.shape[0]}), "
+                    f"got shape {start.shape}"
+                )
         if o.shape[0] != self.num_envs:
             self.num_envs = o.shape[0]
             self._resize(self.num_envs)
             self._reset(np.ones(self.num_envs, dtype=bool))
         if episode_start is not None:
-            self.reset(np.asarray(episode_start, dtype=bool).reshape(self.num_envs))
+            self.reset(start.astype(bool).reshape(self.num_envs))
         a = np.clip(self._act(o), -1.0, 1.0).astype(np.float32)
         return a[0] if single else a
 

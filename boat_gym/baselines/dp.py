@@ -1,5 +1,5 @@
-"""A dynamic-positioning PID for StationKeeping-v0 with the boat's one stern
-engine (no side thrust): surge by the throttle, sway by ferry-gliding (a
+"""A dynamic-positioning PID for StationKeeping (-v0 to -v3) with the boat's one
+stern engine (no side thrust): surge by the throttle, sway by ferry-gliding (a
 small heading offset against the current), heading by the rudder."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""Line-of-sight (LOS) guidance and integral LOS (ILOS) for Waypoint-v0 and
-PathFollow-v0 (Fossen, *Handbook of Marine Craft Hydrodynamics and Motion
+"""Line-of-sight (LOS) guidance and integral LOS (ILOS) for Waypoint and
+PathFollow, every version (Fossen, *Handbook of Marine Craft Hydrodynamics and Motion
 Control*, 2011, sec. 10.3; Borhaug, Pavlov and Pettersen, "Integral LOS
 control for path following of underactuated marine surface vessels in the
 presence of constant ocean currents", CDC 2008)."""

@@ -12,18 +12,99 @@ what was written.
 
 from __future__ import annotations
 
+import math
+import numbers
 import os
 import re
 import subprocess
 import warnings
 from collections.abc import Iterable, Iterator
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CODECS", "write_video", "write_gif", "video_codec", "video_frame_count"]
+__all__ = [
+    "CODECS",
+    "GIF_FPS_RANGE",
+    "VIDEO_SUFFIXES",
+    "check_output",
+    "h264_available",
+    "write_video",
+    "write_gif",
+    "video_codec",
+    "video_frame_count",
+]
 
 #: ``codec`` choices of :func:`write_video` for mp4 files
 CODECS = ("auto", "h264", "mp4v")
+#: file suffixes :func:`write_video` writes a video into (and ``.gif``)
+VIDEO_SUFFIXES = (".mp4", ".m4v", ".mov", ".mkv")
+#: the frame rates a GIF holds: its delays are whole centiseconds, 2 to 65535
+GIF_FPS_RANGE = (100.0 / 65535, 50.0)
+
+
+def _check_fps(
+    fps, low: float = 0.0, high: float = 1000.0, closed_low: bool = False, name: str = "fps"
+) -> float:
+    ok = isinstance(fps, numbers.Real) and not isinstance(fps, (bool, np.bool_))
+    ok = ok and math.isfinite(fps) and (fps >= low if closed_low else fps > low) and fps <= high
+    if not ok:
+        lo = "[" if closed_low else "("
+        raise ValueError(f"{name} must be in {lo}{low:g}, {high:g}] frames/s, got {fps!r}")
+    return float(fps)
+
+
+def _check_path(path, suffixes: tuple[str, ...], name: str = "path") -> str:
+    """``path`` as a string: a file path (not a folder) ending in one of ``suffixes``."""
+    p = Path(os.fspath(path))
+    if p.is_dir():
+        raise ValueError(f"{name} {str(p)!r} is a folder; give a file name ending in {suffixes[0]}")
+    if p.suffix.lower() not in suffixes:
+        raise ValueError(f"{name} must end in one of {list(suffixes)}, got {str(p)!r}")
+    return str(p)
+
+
+def check_output(path, fps, names: tuple[str, str] = ("path", "fps")) -> str:
+    """The checks :func:`write_video` makes of ``path`` and ``fps`` before it
+    writes a frame (a ``.gif`` path: :func:`write_gif`'s), for a caller that
+    renders the frames first: ``path`` as a string, or ValueError (naming
+    the arguments by ``names``)."""
+    if os.fspath(path).lower().endswith(".gif"):
+        _check_fps(fps, *GIF_FPS_RANGE, closed_low=True, name=names[1])
+        return _check_path(path, (".gif",), names[0])
+    _check_fps(fps, name=names[1])
+    return _check_path(path, VIDEO_SUFFIXES, names[0])
+
+
+def h264_available() -> bool:
+    """Whether :func:`write_video` can write H.264 (imageio-ffmpeg installed)."""
+    return _ffmpeg_exe() is not None
+
+
+class _Partial:
+    """A temporary file beside ``path`` that becomes ``path`` only when the
+    writing succeeds: a failed or interrupted write leaves an existing
+    ``path`` as it was (and no partial file)."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        head, tail = os.path.split(os.path.abspath(path))
+        stem, suffix = os.path.splitext(tail)
+        os.makedirs(head, exist_ok=True)
+        # the suffix kept: the encoders choose the container by it
+        self.tmp = os.path.join(head, f".{stem}.partial-{os.getpid()}{suffix}")
+
+    def __enter__(self) -> str:
+        return self.tmp
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            os.replace(self.tmp, self.path)
+        else:
+            try:
+                os.remove(self.tmp)
+            except FileNotFoundError:
+                pass
 
 
 def _frames(frames: Iterable[np.ndarray]) -> Iterator[np.ndarray]:
@@ -63,31 +144,38 @@ def write_video(
     same size) to ``path`` at ``fps`` frames/s: an animated GIF if ``path``
     ends in ``.gif`` (:func:`write_gif`), else an mp4.
 
+    The file is written beside ``path`` and renamed to it when complete: a
+    failed or interrupted write leaves an existing file at ``path`` as it was.
+
     Args:
-        codec: for mp4 files: ``"h264"`` (imageio-ffmpeg; frame sizes are
-            padded to even numbers), ``"mp4v"`` (OpenCV) or ``"auto"``
-            (H.264 where imageio-ffmpeg is installed, else mp4v with a warning).
+        path: a file ending in ``.gif`` or one of :data:`VIDEO_SUFFIXES`.
+        fps: frames/s, in (0, 1000] (a GIF: :data:`GIF_FPS_RANGE`).
+        codec: for mp4 files: ``"h264"`` (imageio-ffmpeg; odd frame sizes
+            are padded to even numbers by repeating the last row or column),
+            ``"mp4v"`` (OpenCV) or ``"auto"`` (H.264 where imageio-ffmpeg is
+            installed, else mp4v with a warning).
 
     Returns:
         the path written, as a string.
 
     Raises:
         ValueError: no frames, a frame of the wrong shape or dtype, a frame
-            whose size differs from the first, a bad ``fps`` or ``codec``.
+            whose size differs from the first, a bad ``fps``, ``codec`` or
+            ``path`` (a folder, or another suffix).
         RuntimeError: the encoder could not be opened (or, for ``"h264"``,
             imageio-ffmpeg is missing).
     """
-    path = os.fspath(path)
-    if not (isinstance(fps, (int, float)) and 0.0 < fps <= 1000.0):
-        raise ValueError(f"fps must be in (0, 1000] frames/s, got {fps!r}")
     if codec not in CODECS:
         raise ValueError(f"codec must be one of {list(CODECS)}, got {codec!r}")
-    if path.lower().endswith(".gif"):
+    if os.fspath(path).lower().endswith(".gif"):
         return write_gif(frames, path, fps)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fps = _check_fps(fps)
+    path = _check_path(path, VIDEO_SUFFIXES)
     if codec != "mp4v":
         if _ffmpeg_exe() is not None:
-            return _write_h264(frames, path, fps)
+            with _Partial(path) as tmp:
+                _write_h264(frames, tmp, fps)
+            return path
         if codec == "h264":
             raise RuntimeError(
                 "H.264 needs imageio-ffmpeg: pip install 'boat_gym[video]' (or codec='mp4v')"
@@ -97,7 +185,9 @@ def write_video(
             "browsers do not play; pip install 'boat_gym[video]' for H.264",
             stacklevel=2,
         )
-    return _write_mp4v(frames, path, fps)
+    with _Partial(path) as tmp:
+        _write_mp4v(frames, tmp, fps)
+    return path
 
 
 def _write_h264(frames, path: str, fps: float) -> str:
@@ -106,6 +196,9 @@ def _write_h264(frames, path: str, fps: float) -> str:
     writer = None
     try:
         for f in _frames(frames):
+            h, w = f.shape[:2]
+            if h % 2 or w % 2:  # yuv420p needs even sizes: repeat the last row / column
+                f = np.pad(f, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
             if writer is None:
                 writer = imageio_ffmpeg.write_frames(
                     path,
@@ -152,21 +245,24 @@ def write_gif(frames: Iterable[np.ndarray], path: str | os.PathLike, fps: float 
 
     Each frame is reduced to a 256-colour adaptive palette as it arrives
     (one byte per pixel is kept until the file is written). The delay per
-    frame is ``1 / fps`` rounded to whole centiseconds (at least 2).
+    frame is ``1 / fps`` rounded to whole centiseconds: ``fps`` in
+    :data:`GIF_FPS_RANGE` (0.0015-50 frames/s). Written beside ``path`` and
+    renamed to it when complete, as :func:`write_video`.
     """
     from PIL import Image
 
-    path = os.fspath(path)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fps = _check_fps(fps, *GIF_FPS_RANGE, closed_low=True)
+    path = _check_path(path, (".gif",))
     images = [
         Image.fromarray(f).quantize(256, method=Image.Quantize.MEDIANCUT) for f in _frames(frames)
     ]
     if not images:
         raise ValueError("no frames to write")
-    delay_ms = 10 * max(2, round(100.0 / float(fps)))
-    images[0].save(
-        path, save_all=True, append_images=images[1:], duration=delay_ms, loop=0, optimize=False
-    )
+    delay_ms = 10 * min(65535, max(2, round(100.0 / fps)))
+    with _Partial(path) as tmp:
+        images[0].save(
+            tmp, save_all=True, append_images=images[1:], duration=delay_ms, loop=0, optimize=False
+        )
     return path
 
 
