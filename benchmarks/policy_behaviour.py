@@ -1,8 +1,10 @@
 """How a Waypoint policy drives: stern-first running, throttle astern, yaw and drift.
 
-Runs the seeded evaluation episodes (episode k reset with seed + k, as
-``train/evaluate.py``) of a trained model or a baseline in the single env,
-deterministic actions, and prints one JSON object:
+Runs the seeded evaluation episodes of ``train/evaluate.py`` (episode k
+reset with seed + k, the model's ``config.yaml`` ``env_kwargs`` with
+``--env-kwargs`` merged over them, a baseline built with the env's control
+step) of a trained model or a baseline, one boat at a time in the single
+env, deterministic actions, and prints one JSON object:
 
 - ``episodes_stern_first`` / ``episodes_stern_first_over_20pct``: episodes
   with any step (more than a fifth of their steps) running stern-first:
@@ -10,11 +12,16 @@ deterministic actions, and prints one JSON object:
 - ``stern_first_share``: such steps over all steps;
 - ``astern_share``: steps whose commanded throttle is negative;
 - ``yaw_rate_mean`` (rad/s, |r|) and ``drift_mean_deg`` (the angle between
-  bow and track over the steps faster than 1 m/s);
-- ``success_rate`` and ``episode_time_mean_s``.
+  bow and track over the steps faster than 1 m/s; null when no step is);
+- ``success_rate`` and ``episode_time_mean_s``;
+- ``env_id``, ``env_kwargs`` and ``control_dt`` of the episodes.
 
     python benchmarks/policy_behaviour.py --model models/waypoint_v1
     python benchmarks/policy_behaviour.py --policy baseline --env boat_gym/Waypoint-v1
+    python benchmarks/policy_behaviour.py --model models/waypoint --env-kwargs sea_state:0
+
+Single-boat tasks only; the arguments are refused as ``train/evaluate.py``
+refuses them (a usage error, exit status 2).
 """
 
 from __future__ import annotations
@@ -31,95 +38,225 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 
-def behaviour(act, env_id: str, episodes: int, seed: int, reset=None) -> dict:
+def _finite(x):
+    """``x`` as a float, None where it is not finite (JSON has no NaN)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def behaviour(
+    act, env_id: str, episodes: int, seed: int, reset=None, env_kwargs=None, env=None
+) -> dict:
+    """The figures of the module doc over ``episodes`` episodes of ``env_id``
+    (episode k reset with ``seed + k``).
+
+    Args:
+        act: ``act(obs) -> [throttle, rudder]`` for one observation.
+        reset: called after each reset (a baseline's memory), or None.
+        env_kwargs: the env's keywords (``gymnasium.make``'s).
+        env: an env made already (``env_id`` and ``env_kwargs`` describe it;
+            the caller closes it), else one is made and closed here.
+
+    Raises:
+        ValueError: ``episodes`` below 1 or ``seed`` below 0 (named).
+    """
     import gymnasium as gym
 
     import boat_gym  # noqa: F401
     from boat_gym.envs.base import euler_from_quat
     from boat_gym.envs.path_follow import wrap_angle
+    from train.common import at_least
 
-    env = gym.make(env_id)
-    dt = env.unwrapped.spec_cfg.physics.control_dt
-    stern, astern, yaw, drift, succ, steps = [], [], [], [], [], []
-    for k in range(episodes):
-        obs, info = env.reset(seed=seed + k)
-        if reset is not None:
-            reset()
-        n = back = ast = 0
-        while True:
-            a = np.asarray(act(obs)).ravel()
-            obs, _, term, trunc, info = env.step(a)
-            n += 1
-            ast += a[0] < 0
-            v = info["velocity"][:2]
-            u = float(np.linalg.norm(v))
-            psi = float(euler_from_quat(info["orientation"])[2])
-            off = abs(float(wrap_angle(math.atan2(v[1], v[0]) - psi)))
-            back += u > 2.0 and off > math.radians(120)
-            yaw.append(abs(float(info["angular_velocity"][2])))
-            if u > 1.0:
-                drift.append(off)
-            if term or trunc:
-                break
-        stern.append(back / n)
-        astern.append(ast / n)
-        succ.append(bool(info["is_success"]))
-        steps.append(n)
-    env.close()
+    at_least("episodes", 1, episodes)
+    at_least("seed", 0, seed)
+    env_kwargs = dict(env_kwargs or {})
+    own = env is None
+    if own:
+        env = gym.make(env_id, **env_kwargs)
+    try:
+        dt = float(env.unwrapped.spec_cfg.physics.control_dt)
+        stern, astern, yaw, drift, succ, steps = [], [], [], [], [], []
+        for k in range(int(episodes)):
+            obs, info = env.reset(seed=int(seed) + k)
+            if reset is not None:
+                reset()
+            n = back = ast = 0
+            while True:
+                a = np.asarray(act(obs)).ravel()
+                obs, _, term, trunc, info = env.step(a)
+                n += 1
+                ast += a[0] < 0
+                v = info["velocity"][:2]
+                u = float(np.linalg.norm(v))
+                psi = float(euler_from_quat(info["orientation"])[2])
+                off = abs(float(wrap_angle(math.atan2(v[1], v[0]) - psi)))
+                back += u > 2.0 and off > math.radians(120)
+                yaw.append(abs(float(info["angular_velocity"][2])))
+                if u > 1.0:
+                    drift.append(off)
+                if term or trunc:
+                    break
+            stern.append(back / n)
+            astern.append(ast / n)
+            succ.append(bool(info["is_success"]))
+            steps.append(n)
+    finally:
+        if own:
+            env.close()
     stern_a = np.array(stern)
     w = np.array(steps, dtype=float)
     return {
         "env_id": env_id,
-        "episodes": episodes,
-        "seed": seed,
+        "env_kwargs": env_kwargs,
+        "control_dt": dt,
+        "episodes": int(episodes),
+        "seed": int(seed),
         "episodes_stern_first": int((stern_a > 0).sum()),
         "episodes_stern_first_over_20pct": int((stern_a > 0.2).sum()),
-        "stern_first_share": float(np.sum(stern_a * w) / w.sum()),
-        "astern_share": float(np.sum(np.array(astern) * w) / w.sum()),
-        "yaw_rate_mean": float(np.mean(yaw)),
-        "drift_mean_deg": math.degrees(float(np.mean(drift))) if drift else float("nan"),
-        "success_rate": float(np.mean(succ)),
-        "episode_time_mean_s": float(np.mean(steps) * dt),
+        "stern_first_share": _finite(np.sum(stern_a * w) / w.sum()),
+        "astern_share": _finite(np.sum(np.array(astern) * w) / w.sum()),
+        "yaw_rate_mean": _finite(np.mean(yaw)),
+        "drift_mean_deg": _finite(math.degrees(float(np.mean(drift)))) if drift else None,
+        "success_rate": _finite(np.mean(succ)),
+        "episode_time_mean_s": _finite(np.mean(steps) * dt),
     }
 
 
-def main(argv=None) -> dict:
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of :func:`main`."""
+    from train.evaluate import EVAL_SEED, POLICIES
+
     ap = argparse.ArgumentParser(
+        prog="policy_behaviour.py",
         description=__doc__.splitlines()[0],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    ap.add_argument("--model", default=None, help="a trained model folder (train/ppo.py's)")
     ap.add_argument(
-        "--policy", default="model", help="'model' (--model) or a boat_gym.baselines name"
+        "--model",
+        default=None,
+        help="a trained model folder (train/ppo.py's) or .zip (required with --policy model)",
     )
-    ap.add_argument("--env", default=None, help="env id (default: the model's)")
+    ap.add_argument(
+        "--policy",
+        choices=POLICIES,
+        default="model",
+        help="what acts: the PPO model of --model, a boat_gym.baselines controller, or "
+        "'baseline' (the --env task's own: los, ilos, dp or autopilot)",
+    )
+    ap.add_argument(
+        "--env",
+        default=None,
+        help="single-boat env id (default: the model's config.yaml, Waypoint-v0 without one; "
+        "a baseline's first task; Waypoint-v0 for 'baseline')",
+    )
+    ap.add_argument(
+        "--env-kwargs",
+        nargs="*",
+        default=None,
+        metavar="KEY:VALUE",
+        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs "
+        "(as train/evaluate.py's --env-kwargs)",
+    )
     ap.add_argument("--episodes", type=int, default=100, help="number of episodes")
-    ap.add_argument("--seed", type=int, default=10_000, help="episode k is reset with seed + k")
-    args = ap.parse_args(argv)
-    reset = None
+    ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
+    return ap
+
+
+def _setup(args) -> tuple:
+    """``(act, reset, env_id, env_kwargs, env, name)`` of the arguments, the
+    policy loaded and the env made; raises what refuses them (ValueError,
+    FileNotFoundError, gymnasium's errors), the env closed then."""
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+    from boat_gym import baselines
+    from train.common import (
+        DEFAULT_ENV_ID,
+        at_least,
+        check_env_arg,
+        check_env_id,
+        load_policy,
+        model_arg,
+        parse_overrides,
+        set_torch_threads,
+    )
+
+    at_least("--episodes", 1, args.episodes)
+    at_least("--seed", 0, args.seed)
+    if args.env is not None:
+        _refuse_multi(args.env, "--env")
+        check_env_arg(args.env)
+    overrides = parse_overrides(args.env_kwargs, "--env-kwargs")
+    pol = None
     if args.policy == "model":
         if args.model is None:
-            ap.error("--model is required with --policy model")
-        from train.common import load_policy
-
+            raise ValueError("--model is required with --policy model (a model folder or .zip)")
+        model_arg(args.model)
+        set_torch_threads(1)
         pol = load_policy(args.model, env_id=args.env)
-        env_id = args.env or pol.env_id
-
-        def act(o):
-            return pol.act(o[None])[0]
-
+        check_env_id(pol.env_id, args.env, args.model)
+        env_id = args.env or pol.env_id or DEFAULT_ENV_ID
+        _refuse_multi(env_id, f"--model {args.model}")
+        env_kwargs = {**pol.env_kwargs, **overrides}
+        name = str(args.model)
     else:
-        from boat_gym.baselines import make_baseline
+        env_id = args.env or (
+            DEFAULT_ENV_ID
+            if args.policy == "baseline"
+            else baselines.BASELINES[args.policy].env_ids[0]
+        )
+        env_kwargs = dict(overrides)
+        name = args.policy
+    env = gym.make(env_id, **env_kwargs)
+    try:
+        if pol is not None:
+            want = tuple(getattr(pol.model.observation_space, "shape", None) or ())
+            got = tuple(getattr(env.observation_space, "shape", None) or ())
+            if want != got:
+                raise ValueError(
+                    f"--model {args.model} takes observations of shape {want}, {env_id} gives "
+                    f"{got}: pass --env with the id it was trained on"
+                )
 
-        if args.env is None:
-            ap.error("--env is required with a baseline")
-        env_id = args.env
-        ctrl = make_baseline(args.policy, env_id)
-        act = ctrl if callable(ctrl) else ctrl.act
-        reset = getattr(ctrl, "reset", None)
-    res = behaviour(act, env_id, args.episodes, args.seed, reset)
-    res["policy"] = args.model if args.policy == "model" else args.policy
-    print(json.dumps(res, indent=1))
+            def act(o):
+                return pol.act(o[None])[0]
+
+            reset = None
+        else:
+            dt = float(env.unwrapped.spec_cfg.physics.control_dt)
+            ctrl = baselines.make_baseline(args.policy, env_id, dt=dt)
+            act, reset = ctrl.act, getattr(ctrl, "reset", None)
+    except BaseException:
+        env.close()
+        raise
+    return act, reset, env_id, env_kwargs, env, name
+
+
+def _refuse_multi(env_id: str, what: str) -> None:
+    from train.common import is_multi
+
+    if is_multi(env_id):
+        raise ValueError(
+            f"{what}: {env_id!r} is a multi-boat task; this script measures single-boat "
+            "policies: evaluate it with python -m boat_gym.multi.evaluate --model <run>"
+        )
+
+
+def main(argv=None) -> dict:
+    from train.common import usage_error, user_errors
+
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:  # the arguments, the policy and the env are checked before the first episode
+        act, reset, env_id, env_kwargs, env, name = _setup(args)
+    except user_errors() as exc:
+        usage_error(ap, exc)
+    try:
+        res = behaviour(act, env_id, args.episodes, args.seed, reset, env_kwargs, env=env)
+    finally:
+        env.close()
+    res["policy"] = name
+    print(json.dumps(res, indent=1, allow_nan=False))
     return res
 
 

@@ -437,6 +437,56 @@ def test_binned_curve_means():
     assert len(binned_curve({**curve, "timesteps": np.zeros(0, int)})["steps"]) == 0
 
 
+def test_read_curve_names_the_file_and_what_is_wrong(tmp_path):
+    """A learning curve without a column, or with a value that is not a
+    number, is a ValueError naming the file (no KeyError)."""
+    import train.report as report
+
+    path = tmp_path / report.CURVE_FILE
+    path.write_text("timesteps,return,success,reason\n5,1.0,1,success\n")
+    with pytest.raises(ValueError, match=r"learning_curve.csv: missing column\(s\) \['length'\]"):
+        report.read_curve(path)
+    path.write_text("timesteps,return,length,success,reason\n5,1.0,x,1,success\n")
+    with pytest.raises(ValueError, match="line 2: length must be an integer, got 'x'"):
+        report.read_curve(path)
+    path.write_text("")
+    with pytest.raises(ValueError, match="missing column"):
+        report.read_curve(path)
+    report.write_curve(path, [
+        {"timesteps": 5, "return": 1.5, "length": 5, "success": 1, "reason": "success"}])  # fmt: skip
+    assert report.read_curve(path)["length"].tolist() == [5]
+
+
+def test_report_checks_a_folder_before_writing_into_it(tmp_path):
+    """write_report reads every file first: a bad one is named and nothing is
+    drawn; check_traceable tells a baseline's, a multi-boat model's and a
+    model-less eval.json apart; in_models_dir spots the shipped models/."""
+    import train.report as report
+
+    report.write_curve(tmp_path / report.CURVE_FILE, [
+        {"timesteps": 5, "return": 1.5, "length": 5, "success": 1, "reason": "success"}])  # fmt: skip
+    (tmp_path / report.TRAJECTORY_FILE).write_text(json.dumps({"policy": [{"tracks": []}]}))
+    with pytest.raises(ValueError, match=r"trajectories.json: policy\[0\] has no 'seed'"):
+        report.write_report(tmp_path)
+    assert not list(tmp_path.glob("*.png"))
+    (tmp_path / report.TRAJECTORY_FILE).unlink()
+    (tmp_path / "eval.json").write_text("{not json")
+    with pytest.raises(ValueError, match=f"{tmp_path / 'eval.json'}: not valid JSON"):
+        report.write_report(tmp_path)
+    ev = {"env_id": "boat_gym/Waypoint-v0", "policy": "dp", "episodes": 2, "success_rate": 1.0}
+    (tmp_path / "eval.json").write_text(json.dumps(ev))
+    with pytest.raises(ValueError, match="evaluation of the baseline controller 'dp'"):
+        report.check_traceable(tmp_path)
+    (tmp_path / "eval.json").write_text(json.dumps({**ev, "policy": "model"}))
+    with pytest.raises(ValueError, match="model.zip does not exist"):
+        report.check_traceable(tmp_path)
+    (tmp_path / "eval.json").write_text(json.dumps({"task": "crossing", "episodes": 2}))
+    with pytest.raises(ValueError, match="multi-boat model .the crossing task."):
+        report.check_traceable(tmp_path)
+    assert report.in_models_dir(report.MODELS_DIR / "waypoint")
+    assert not report.in_models_dir(tmp_path)
+
+
 def test_report_without_matplotlib_skips_the_pngs(tmp_path, monkeypatch, capsys):
     import train.report as report
 

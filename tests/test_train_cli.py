@@ -9,6 +9,7 @@ import sys
 import textwrap
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # `train` without -m
@@ -268,9 +269,9 @@ def test_record_never_writes_into_a_shipped_model_folder_by_default(tmp_path):
 
     videos = REPO_ROOT / "videos"
     shipped = REPO_ROOT / "models" / "seakeeping_v1"
-    assert default_output(shipped, "boat_gym/Seakeeping-v1") == videos / "seakeeping.mp4"
+    assert default_output(shipped, "boat_gym/Seakeeping-v1") == videos / "seakeeping_v1.mp4"
     assert default_output(DEFAULT_MODEL_DIR, "boat_gym/Waypoint-v0") == videos / "waypoint.mp4"
-    assert default_output("scripted", "boat_gym/Waypoint-v0") == videos / "waypoint.mp4"
+    assert default_output("scripted", "boat_gym/Waypoint-v0") == videos / "waypoint_scripted.mp4"
     (tmp_path / "run").mkdir()
     assert (
         default_output(tmp_path / "run", "boat_gym/Waypoint-v0") == tmp_path / "run" / "video.mp4"
@@ -316,3 +317,254 @@ def test_usage_errors_are_also_value_errors():
     err = UsageError("--x must be >= 1")
     assert isinstance(err, ValueError) and isinstance(err, SystemExit)
     assert err.code == 2 and str(err) == "--x must be >= 1"
+
+
+# ------------------------------------------------------------------ policy_behaviour.py
+CALM = ["sea_state:0", "wake:false"]
+
+
+def _behaviour_main():
+    sys.path.insert(0, str(REPO_ROOT / "benchmarks"))
+    from policy_behaviour import main
+
+    return main
+
+
+def _strict_json(text: str):
+    """``json.loads`` refusing NaN and infinities (not JSON)."""
+
+    def refuse(name):
+        raise ValueError(f"{name} in the JSON output")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def _copy_model(src: Path, dst: Path, env_kwargs: dict | None = None) -> Path:
+    """The files of the model folder ``src`` in ``dst``, its config.yaml's
+    env_kwargs replaced by ``env_kwargs`` when given."""
+    dst.mkdir(parents=True)
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml"):
+        shutil.copy(src / name, dst / name)
+    if env_kwargs is not None:
+        import yaml
+
+        cfg = yaml.safe_load((dst / "config.yaml").read_text())
+        (entry,) = cfg.values()
+        entry["env_kwargs"] = env_kwargs
+        (dst / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return dst
+
+
+# what policy_behaviour.py and evaluate.py both refuse, with the same message
+SAME_REFUSALS = [
+    (["--episodes", "0"], "--episodes must be an integer >= 1, got 0"),
+    (["--episodes", "-2"], "--episodes must be an integer >= 1, got -2"),
+    (["--seed", "-3"], "--seed must be an integer >= 0, got -3"),
+    (["--policy", "pid"], "argument --policy: invalid choice: 'pid'"),
+    (["--policy", "los", "--env", "boat_gym/StationKeeping-v0"], "env_id for los must be one of"),
+    (["--policy", "baseline", "--env", "boat_gym/Nope-v0"], "--env: 'boat_gym/Nope-v0' is not a"),
+    (["--model", "/nonexistent/x"], "--model /nonexistent/x: no model at"),
+    (["--model", str(DEFAULT_MODEL_DIR), "--env", "boat_gym/PathFollow-v0"],
+     "was trained on 'boat_gym/Waypoint-v0' (its config.yaml), not on the env asked for"),
+    (["--policy", "los", "--env-kwargs", "nosuchkey:1"], "unknown env key(s) ['nosuchkey']"),
+    (["--policy", "los", "--env-kwargs", "sea_state"], "--env-kwargs: expected key:value"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("argv, match", SAME_REFUSALS)
+def test_policy_behaviour_refuses_what_evaluate_refuses(argv, match, capsys):
+    from train.evaluate import main as evaluate_main
+
+    if "--model" in argv and str(DEFAULT_MODEL_DIR) in argv:
+        _shipped()
+    err = usage_error(_behaviour_main(), argv, capsys)
+    assert match in err
+    ours = err.strip().splitlines()[-1].split("error: ", 1)[1]
+    theirs = usage_error(evaluate_main, [*argv, "--n-envs", "1"], capsys)
+    assert theirs.strip().splitlines()[-1].split("error: ", 1)[1] == ours
+
+
+def test_policy_behaviour_refuses_multi_boat_models_and_a_missing_model(capsys):
+    main = _behaviour_main()
+    err = usage_error(main, ["--policy", "los", "--env", "boat_gym/multi/crossing"], capsys)
+    assert "--env: 'boat_gym/multi/crossing' is a multi-boat task" in err
+    assert "python -m boat_gym.multi.evaluate --model" in err
+    multi = REPO_ROOT / "models" / "multi_crossing"
+    if (multi / "model.zip").is_file():
+        err = usage_error(main, ["--model", str(multi)], capsys)
+        assert f"--model {multi}: 'boat_gym/multi/crossing' is a multi-boat task" in err
+    err = usage_error(main, ["--policy", "model"], capsys)
+    assert "--model is required with --policy model" in err
+
+
+def test_policy_behaviour_runs_a_bare_model_zip_on_the_default_env(tmp_path, capsys):
+    """A model.zip without config.yaml runs on Waypoint-v0, as evaluate.py runs it."""
+    _shipped()
+    folder = _copy_model(DEFAULT_MODEL_DIR, tmp_path / "bare")
+    (folder / "config.yaml").unlink()
+    argv = ["--model", str(folder / "model.zip"), "--episodes", "1", "--env-kwargs",
+            *CALM, "max_episode_steps:5"]  # fmt: skip
+    res = _behaviour_main()(argv)
+    assert res["env_id"] == "boat_gym/Waypoint-v0"
+    assert res["episode_time_mean_s"] == pytest.approx(0.5)
+
+
+def test_policy_behaviour_runs_evaluate_episodes_on_the_model_env_kwargs(tmp_path, capsys):
+    """The model's config.yaml env_kwargs, --env-kwargs merged over them: the
+    same episodes as train/evaluate.py (the id's defaults give ~30 s episodes,
+    one waypoint ~7 s)."""
+    from train.evaluate import evaluate
+
+    _shipped()
+    folder = _copy_model(DEFAULT_MODEL_DIR, tmp_path / "wp0",
+                         {"num_waypoints": 1, "sea_state": 0})  # fmt: skip
+    res = _behaviour_main()(
+        ["--model", str(folder), "--episodes", "2", "--env-kwargs", "wake:false"]
+    )
+    printed = _strict_json(capsys.readouterr().out)
+    assert printed == res
+    want = {"num_waypoints": 1, "sea_state": 0, "wake": False}
+    assert res["env_kwargs"] == want and res["control_dt"] == 0.1
+    ev = evaluate(folder, episodes=2, n_envs=2, env_overrides={"wake": False})
+    assert ev["env_kwargs"] == want
+    assert res["episode_time_mean_s"] == pytest.approx(ev["episode_time_mean_s"], abs=0.15)
+    assert res["episode_time_mean_s"] < 15.0
+    assert res["success_rate"] == ev["success_rate"]
+
+
+def test_policy_behaviour_gives_a_baseline_the_env_control_step(monkeypatch, capsys):
+    import boat_gym.baselines as baselines
+
+    made = []
+    real = baselines.make_baseline
+
+    def spy(*args, **kwargs):
+        made.append(kwargs.get("dt"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(baselines, "make_baseline", spy)
+    argv = ["--policy", "los", "--episodes", "1", "--env-kwargs", *CALM,
+            "max_episode_steps:4", "physics:{substeps: 5}"]  # fmt: skip
+    res = _behaviour_main()(argv)
+    assert made == [pytest.approx(0.125)]  # dt 0.025 s x 5 substeps
+    assert res["control_dt"] == pytest.approx(0.125)
+    assert res["episode_time_mean_s"] == pytest.approx(4 * 0.125)
+    assert res["env_id"] == "boat_gym/Waypoint-v0" and res["policy"] == "los"
+
+
+def test_policy_behaviour_drift_is_null_when_no_step_is_fast(capsys):
+    """A boat that never exceeds 1 m/s has no drift angle: null, not NaN."""
+    _behaviour_main()  # benchmarks/ importable
+    from policy_behaviour import behaviour
+
+    kw = {"sea_state": 0, "wake": False, "initial_speed": [0.0, 0.0], "max_episode_steps": 5}
+    res = behaviour(lambda o: np.zeros(2), "boat_gym/Waypoint-v0", 1, 10_000, env_kwargs=kw)
+    assert res["drift_mean_deg"] is None and res["astern_share"] == 0.0
+    json.dumps(res, allow_nan=False)
+    with pytest.raises(ValueError, match="episodes must be an integer >= 1, got 0"):
+        behaviour(lambda o: np.zeros(2), "boat_gym/Waypoint-v0", 0, 10_000, env_kwargs=kw)
+
+
+# ------------------------------------------------------------------ report.py's refusals
+CURVE_ROW = "timesteps,return,length,success,reason\n5,1.5,5,1,success\n"
+
+
+def test_report_refuses_to_trace_a_baseline_evaluation(tmp_path, capsys):
+    """A baseline's eval.json has no model to run again: refused, named."""
+    from train.evaluate import main as evaluate_main
+    from train.report import main
+
+    out = tmp_path / "b" / "eval.json"
+    evaluate_main(["--policy", "los", "--episodes", "1", "--n-envs", "1", "--output", str(out),
+                   "--env-kwargs", *CALM, "max_episode_steps:3"])  # fmt: skip
+    capsys.readouterr()
+    err = usage_error(main, [str(out.parent), "--trace"], capsys)
+    assert f"{out} is the evaluation of the baseline controller 'los'" in err
+    assert "cannot trace a baseline's evaluation without a model" in err
+    assert not (out.parent / "trajectories.json").exists()
+
+
+def test_report_refuses_to_trace_without_the_model_or_an_eval(tmp_path, capsys):
+    from train.report import main
+
+    err = usage_error(main, [str(tmp_path), "--trace"], capsys)
+    assert f"{tmp_path} has no eval.json to trace" in err
+    (tmp_path / "eval.json").write_text(json.dumps({"env_id": "boat_gym/Waypoint-v0",
+                                                    "policy": "model", "episodes": 2}))  # fmt: skip
+    err = usage_error(main, [str(tmp_path), "--trace"], capsys)
+    assert f"{tmp_path / 'model.zip'} does not exist" in err
+
+
+def test_report_trace_names_a_multi_boat_model_and_its_tools(tmp_path, capsys):
+    from train.report import main
+
+    src = REPO_ROOT / "models" / "multi_crossing"
+    if not (src / "eval.json").is_file():
+        pytest.skip("no shipped models/multi_crossing")
+    for name in ("eval.json", "config.yaml", "learning_curve.csv"):
+        shutil.copy(src / name, tmp_path / name)
+    err = usage_error(main, [str(tmp_path), "--trace"], capsys)
+    assert "is the evaluation of a multi-boat model (boat_gym/multi/crossing)" in err
+    assert f"python -m boat_gym.multi.evaluate --model {tmp_path}" in err
+    assert "benchmarks/make_multi_frames.py" in err and "env_id None" not in err
+    # the training run's eval.json names its env id; without a config.yaml too
+    (tmp_path / "config.yaml").unlink()
+    (tmp_path / "eval.json").write_text(json.dumps({"env_id": "boat_gym/multi/crossing"}))
+    assert "multi-boat model" in usage_error(main, [str(tmp_path), "--trace"], capsys)
+
+
+@pytest.mark.parametrize(
+    "name, text, match",
+    [
+        ("learning_curve.csv", "timesteps,return,success,reason\n5,1.0,1,success\n",
+         "learning_curve.csv: missing column(s) ['length']"),
+        ("learning_curve.csv", CURVE_ROW.replace("1.5", "abc"),
+         "learning_curve.csv line 2: return must be a number, got 'abc'"),
+        ("trajectories.json", json.dumps({"policy": [{"seed": 1, "success": True}]}),
+         "trajectories.json: policy[0] has no 'tracks'"),
+        ("trajectories.json", json.dumps({"policy": [{"seed": 1, "tracks": [[1, 2, 3]]}]}),
+         "trajectories.json: policy[0]: tracks[0] must be a list of [x, y] points"),
+        ("trajectories.json", "[1, 2]", "trajectories.json: expected a JSON object, got list"),
+        ("eval.json", '{"env_id": ', "eval.json: not valid JSON (Expecting value"),
+        ("eval.json", json.dumps({"env_id": "boat_gym/Waypoint-v0"}),
+         "eval.json: 'success_rate' must be a number, got None"),
+    ],
+)  # fmt: skip
+def test_report_names_the_file_it_cannot_read(tmp_path, capsys, name, text, match):
+    from train.report import main
+
+    if name != "learning_curve.csv":
+        (tmp_path / "learning_curve.csv").write_text(CURVE_ROW)
+    (tmp_path / name).write_text(text)
+    err = usage_error(main, [str(tmp_path)], capsys)
+    assert f"{tmp_path / name.split(':')[0]}" in err and match in err
+    assert not list(tmp_path.glob("*.png"))
+
+
+def test_report_refuses_the_shipped_models_folder_without_force(tmp_path, monkeypatch, capsys):
+    import train.report as report
+
+    err = usage_error(report.main, [str(DEFAULT_MODEL_DIR), "--trace"], capsys)
+    assert "is under the repository's models/" in err and "--force" in err
+    assert "cp -r" in err
+    assert not (DEFAULT_MODEL_DIR / "trajectories.json").exists()
+    # --force writes there (a stand-in models/ folder here)
+    monkeypatch.setattr(report, "MODELS_DIR", tmp_path / "models")
+    run = tmp_path / "models" / "wp"
+    run.mkdir(parents=True)
+    (run / "learning_curve.csv").write_text(CURVE_ROW)
+    assert "is under the repository's models/" in usage_error(report.main, [str(run)], capsys)
+    assert not list(run.glob("*.png"))
+    assert report.main([str(run), "--force"]) == [run / "learning_curve.png"]
+
+
+def test_report_docs_copy_a_shipped_folder_first():
+    import train.report as report
+
+    assert "python train/report.py models/" not in report.__doc__
+    assert "cp -r models/waypoint /tmp/wp && python train/report.py /tmp/wp --trace" in (
+        report.__doc__
+    )
+    readme = (REPO_ROOT / "README.md").read_text(encoding="utf-8")
+    assert "cp -r models/waypoint /tmp/wp && python train/report.py /tmp/wp --trace" in readme
+    assert "python train/report.py models/" not in readme

@@ -1,7 +1,7 @@
 """Plots of a training run: the learning curve and top-down trajectories.
 
     python train/report.py runs/waypoint        # (re)draw the PNGs of a run folder
-    python train/report.py models/waypoint --trace   # a model folder: trace its evaluation's first episodes again
+    cp -r models/waypoint /tmp/wp && python train/report.py /tmp/wp --trace   # a shipped folder: its evaluation's first 4 episodes traced again
 
 ``train/ppo.py`` calls :func:`write_report` at the end of a run; it reads
 nothing but the files the run wrote beside its model:
@@ -15,10 +15,22 @@ nothing but the files the run wrote beside its model:
   east, y north, m) with the task's marks (waypoints, path, station or
   goals), the baseline's tracks over the same seeds beside them, drawn as
   ``trajectories.png``. ``--trace`` writes it first for a folder that has
-  an ``eval.json`` (``train/evaluate.py --output``) but no tracks, a shipped
+  a trained model's ``model.zip`` and a single-boat ``eval.json``
+  (``train/evaluate.py --output``) but no tracks, a copy of a shipped
   ``models/<name>`` folder: the first evaluation episodes of that
   ``eval.json`` (its env id, env keywords and seeds) are run again, the
-  policy's and the task's baseline's (:func:`train.evaluate.trace_run`).
+  policy's and the task's baseline's (:func:`train.evaluate.trace_run`). A
+  baseline controller's own ``eval.json`` (``train/evaluate.py --policy
+  los ...``) has no model to run and is refused, as is a multi-boat model's
+  (its tracks come from its training run, ``train/ppo.py``).
+
+The command line writes the PNGs (and with ``--trace`` ``trajectories.json``)
+into the folder it is given, so it refuses a folder under the repository's
+``models/`` (the shipped, git-tracked policies) unless given ``--force``:
+copy the folder first (``cp -r models/waypoint /tmp/wp``). A file it cannot
+read (a ``learning_curve.csv`` without a column, a ``trajectories.json``
+episode without tracks, a corrupt ``eval.json``) is refused naming the file
+and what is wrong (a usage error, exit status 2).
 
 Plotting needs matplotlib (the ``train`` extra); without it the PNGs are
 skipped with a one-line notice and the CSV and JSON files are still written.
@@ -84,15 +96,44 @@ def write_curve(path: str | os.PathLike, rows: list[dict]) -> None:
 
 
 def read_curve(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    """``learning_curve.csv`` as columns (numbers as arrays, reasons as strings)."""
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = list(csv.DictReader(f))
+    """``learning_curve.csv`` as columns (numbers as arrays, reasons as strings).
+
+    Raises:
+        ValueError: a missing column or a value that is not a number (the
+            file, the column and the line in the message).
+    """
+    path = Path(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            rows = list(reader)
+            header = list(reader.fieldnames or [])
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ValueError(f"{path}: not a readable CSV file ({exc})") from exc
+    missing = [c for c in CURVE_COLUMNS if c not in header]
+    if missing:
+        raise ValueError(
+            f"{path}: missing column(s) {missing}; a learning curve has the columns "
+            f"{list(CURVE_COLUMNS)} (found {header})"
+        )
+    out: dict[str, list] = {c: [] for c in CURVE_COLUMNS}
+    kinds = {"timesteps": int, "return": float, "length": int, "success": int, "reason": str}
+    for line, r in enumerate(rows, start=2):
+        for c, kind in kinds.items():
+            v = r.get(c)
+            try:
+                if v is None:
+                    raise ValueError("missing")
+                out[c].append(kind(v) if kind is not int else int(float(v)))
+            except ValueError:
+                what = "an integer" if kind is int else "a number" if kind is float else "text"
+                raise ValueError(f"{path} line {line}: {c} must be {what}, got {v!r}") from None
     return {
-        "timesteps": np.array([int(r["timesteps"]) for r in rows], dtype=np.int64),
-        "return": np.array([float(r["return"]) for r in rows]),
-        "length": np.array([int(r["length"]) for r in rows], dtype=np.int64),
-        "success": np.array([int(r["success"]) for r in rows], dtype=np.int64),
-        "reason": np.array([r["reason"] for r in rows], dtype=object),
+        "timesteps": np.array(out["timesteps"], dtype=np.int64),
+        "return": np.array(out["return"], dtype=np.float64),
+        "length": np.array(out["length"], dtype=np.int64),
+        "success": np.array(out["success"], dtype=np.int64),
+        "reason": np.array(out["reason"], dtype=object),
     }
 
 
@@ -255,7 +296,156 @@ def plot_trajectories(
 
 # ------------------------------------------------------------------ a run folder
 def _read_json(path: Path) -> dict | None:
-    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+    """The JSON object in ``path``, None when there is no such file.
+
+    Raises:
+        ValueError: the file is not JSON or not a JSON object (named).
+    """
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a JSON object, got {type(data).__name__}")
+    return data
+
+
+def _check_evaluation(res: dict | None, where: str) -> None:
+    """ValueError naming ``where`` unless ``res`` (drawn beside the learning
+    curve) has a number ``success_rate`` and ``episodes``."""
+    if not res:
+        return
+    if not isinstance(res, dict):
+        raise ValueError(f"{where}: expected an evaluation (a JSON object), got {res!r}")
+    for key in ("success_rate", "episodes"):
+        v = res.get(key)
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(
+                f"{where}: {key!r} must be a number, got {v!r} (an evaluation as "
+                "train/evaluate.py --output writes it)"
+            )
+    ci = res.get("success_ci95")
+    if ci is not None and not (
+        isinstance(ci, (list, tuple))
+        and len(ci) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ci)
+    ):
+        raise ValueError(f"{where}: 'success_ci95' must be [low, high], got {ci!r}")
+
+
+def _check_trajectories(traj: dict, path: Path) -> None:
+    """ValueError naming ``path`` unless ``traj`` has the ``trajectories.json``
+    layout :func:`plot_trajectories` draws: ``"policy"`` (and ``"baseline"``)
+    lists of episodes, each a mapping with a ``"seed"`` and ``"tracks"``, a
+    list of tracks of ``[x, y]`` points."""
+    for which in ("policy", "baseline"):
+        eps = traj.get(which)
+        if eps is None:
+            continue
+        if not isinstance(eps, list):
+            raise ValueError(f"{path}: {which!r} must be a list of episodes, got {eps!r:.60}")
+        for i, ep in enumerate(eps):
+            where = f"{path}: {which}[{i}]"
+            if not isinstance(ep, dict):
+                raise ValueError(f"{where} must be an episode (a JSON object), got {ep!r:.60}")
+            missing = [k for k in ("seed", "tracks") if k not in ep]
+            if missing:
+                raise ValueError(
+                    f"{where} has no {' and no '.join(repr(k) for k in missing)} (an episode "
+                    "holds its seed and its tracks, lists of [x, y] points)"
+                )
+            if not isinstance(ep["tracks"], list):
+                raise ValueError(f"{where}: 'tracks' must be a list of tracks")
+            for k, tr in enumerate(ep["tracks"]):
+                try:
+                    a = np.asarray(tr, dtype=np.float64)
+                except (ValueError, TypeError):
+                    a = None
+                if a is None or not (a.size == 0 or (a.ndim == 2 and a.shape[1] == 2)):
+                    raise ValueError(f"{where}: tracks[{k}] must be a list of [x, y] points")
+            if ep.get("markers") is not None and not isinstance(ep["markers"], dict):
+                raise ValueError(f"{where}: 'markers' must be a mapping")
+
+
+#: the repository's shipped, git-tracked model folders
+MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
+
+
+def in_models_dir(folder: str | os.PathLike, models_dir: Path | None = None) -> bool:
+    """Whether ``folder`` is (inside) ``models_dir`` (default :data:`MODELS_DIR`,
+    the repository's ``models/``)."""
+    try:
+        return Path(folder).resolve().is_relative_to(Path(models_dir or MODELS_DIR).resolve())
+    except OSError:
+        return False
+
+
+def check_traceable(run: str | os.PathLike) -> None:
+    """ValueError naming the file unless :func:`train.evaluate.trace_run`
+    can trace the folder ``run``: an ``eval.json`` of a trained model on a
+    single-boat task, and the model's ``model.zip`` beside it. A baseline
+    controller's evaluation (``train/evaluate.py --policy los ...``) has no
+    model to run again; a multi-boat model's tracks come from its training run."""
+    from train.common import is_multi
+
+    run = Path(run)
+    path = run / "eval.json"
+    ev = _read_json(path)
+    if ev is None:
+        raise ValueError(
+            f"{run} has no eval.json to trace (write one with train/evaluate.py --model {run} "
+            f"--output {path})"
+        )
+    env_id = ev.get("env_id")
+    config_id = _config_env_id(run)
+    multi = (
+        is_multi(env_id)
+        or is_multi(config_id)
+        or (not env_id and any(k in ev for k in ("task", "num_boats", "boat_episodes")))
+    )
+    if multi:
+        task = env_id or config_id or f"the {ev.get('task', 'multi-boat')} task"
+        raise ValueError(
+            f"{path} is the evaluation of a multi-boat model ({task}); --trace re-runs "
+            "single-boat evaluations only (a multi-boat run's trajectories.json is written by "
+            "its training run, train/ppo.py): evaluate it with python -m boat_gym.multi.evaluate "
+            f"--model {run}, or picture its boats with benchmarks/make_multi_frames.py --model "
+            f"{run}; without --trace this script draws its learning curve"
+        )
+    if not env_id:
+        raise ValueError(
+            f"{path} names no env_id: not an evaluation of train/evaluate.py --output, "
+            "which --trace runs again"
+        )
+    policy = ev.get("policy", "model")
+    if policy != "model":
+        raise ValueError(
+            f"{path} is the evaluation of the baseline controller {policy!r}, not of a trained "
+            "model: --trace runs a trained model's evaluation episodes again (with the task's "
+            "baseline beside them) and cannot trace a baseline's evaluation without a model; "
+            "put the eval.json of a model (train/evaluate.py --model <folder> --output "
+            "<folder>/eval.json) beside its model.zip"
+        )
+    if not (run / "model.zip").is_file():
+        raise ValueError(
+            f"{path} is the evaluation of a trained model, but {run / 'model.zip'} does not "
+            "exist: --trace runs the model again (copy the whole model folder)"
+        )
+
+
+def _config_env_id(run: Path) -> str | None:
+    """The env id of ``run/config.yaml``, None without one (or a malformed one)."""
+    path = run / "config.yaml"
+    if not path.is_file():
+        return None
+    try:
+        from train.common import read_env_entry
+
+        return read_env_entry(path)[0]
+    except ValueError:
+        return None
 
 
 #: the recorded baseline evaluations (``train/evaluate.py --policy baseline ...
@@ -333,22 +523,35 @@ def write_report(
     the run folder ``run`` (those present); returns the PNGs written. Without
     matplotlib, prints a one-line notice and returns ``[]``. ``trace``:
     write ``trajectories.json`` first by running the first episodes of the
-    folder's ``eval.json`` again (:func:`train.evaluate.trace_run`)."""
+    folder's ``eval.json`` again (:func:`train.evaluate.trace_run`; see
+    :func:`check_traceable` for what it refuses).
+
+    Raises:
+        ValueError: a file of ``run`` that cannot be read or drawn (named).
+    """
     run = Path(run)
     if not have_matplotlib():
         print("plots skipped: matplotlib is not installed (pip install 'boat_gym[train]')")
         return []
+    # every file is read and checked before anything is written
+    if trace:
+        check_traceable(run)
+    evaluation = _read_json(run / "eval.json")
+    baseline = recorded_baseline(evaluation, run)
+    _check_evaluation(evaluation, str(run / "eval.json"))
+    _check_evaluation(baseline, f"the baseline evaluation beside {run / 'eval.json'}")
+    stats = _read_json(run / "train_stats.json") or {}
+    curve = read_curve(run / CURVE_FILE) if (run / CURVE_FILE).is_file() else None
     if trace:
         from train.evaluate import trace_run
 
         trace_run(run)
-    evaluation = _read_json(run / "eval.json")
-    baseline = recorded_baseline(evaluation, run)
+    traj = _read_json(run / TRAJECTORY_FILE)
+    if traj:
+        _check_trajectories(traj, run / TRAJECTORY_FILE)
     title = title or (evaluation or {}).get("env_id") or run.name
-    stats = _read_json(run / "train_stats.json") or {}
     written = []
-    if (run / CURVE_FILE).is_file():
-        curve = read_curve(run / CURVE_FILE)
+    if curve is not None:
         written.append(
             plot_learning_curve(
                 curve,
@@ -359,15 +562,18 @@ def write_report(
                 stats.get("num_timesteps"),
             )  # fmt: skip
         )
-    traj = _read_json(run / TRAJECTORY_FILE)
     if traj and traj.get("policy"):
         written.append(plot_trajectories(traj, run / "trajectories.png", title))
     return written
 
 
 def main(argv: list[str] | None = None) -> list[Path]:
+    from train.common import usage_error, user_errors
+
     ap = argparse.ArgumentParser(
-        description="Draw the PNGs of a train/ppo.py run folder (or of a model folder with --trace)."
+        prog="report.py",
+        description="Draw the PNGs of a train/ppo.py run folder (or of a model folder with "
+        "--trace) into that folder.",
     )
     ap.add_argument("run", help="run folder (holds learning_curve.csv, trajectories.json)")
     ap.add_argument(
@@ -375,21 +581,36 @@ def main(argv: list[str] | None = None) -> list[Path]:
         action="store_true",
         help="first write trajectories.json by running the first episodes of the folder's "
         "eval.json again, the policy's and the baseline's (for a model folder without tracks, "
-        "e.g. models/waypoint)",
+        "e.g. a copy of models/waypoint: cp -r models/waypoint /tmp/wp; needs the folder's "
+        "model.zip, so a baseline's own eval.json is refused; single-boat tasks only)",
+    )
+    ap.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder under the repository's models/ (the shipped, git-tracked "
+        "policies), which is refused otherwise: copy the folder first instead",
     )
     args = ap.parse_args(argv)
     run = Path(args.run)
     if not run.is_dir():
-        ap.error(f"run folder {run} does not exist")
+        usage_error(ap, f"run folder {run} does not exist")
+    if in_models_dir(run) and not args.force:
+        usage_error(
+            ap,
+            f"{run} is under the repository's models/ (shipped, git-tracked files): this "
+            "script writes its PNGs (and with --trace trajectories.json) into the folder; "
+            f"copy it first (cp -r {run} /tmp/{run.resolve().name}) or pass --force",
+        )
     try:
         paths = write_report(run, trace=args.trace)
-    except ValueError as e:
-        ap.error(str(e))
+    except user_errors() as e:
+        usage_error(ap, e)
     if not paths and have_matplotlib():
-        ap.error(
+        usage_error(
+            ap,
             f"{run} holds nothing to draw: no {CURVE_FILE} and no {TRAJECTORY_FILE} with "
             "evaluation episodes (a train/ppo.py run folder has them; --trace writes "
-            f"{TRAJECTORY_FILE} for a folder with an eval.json)"
+            f"{TRAJECTORY_FILE} for a folder with a model and its eval.json)",
         )
     for p in paths:
         print(f"wrote {p}")
