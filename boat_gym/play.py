@@ -31,6 +31,18 @@ import numpy as np
 
 __all__ = ["PlayApp", "main", "display_problem"]
 
+#: the keys and mouse actions (``--help``'s epilog)
+CONTROLS = """controls:
+  W / S          more forward / reverse throttle (held)
+  A / D          rudder to port (left) / starboard (right) while held
+  mouse motion   orbit the camera around the boat
+  mouse wheel    zoom in / out
+  right click    lock / unlock the camera
+  C              next camera: chase, side, top, orbit
+  F              frame all boats on / off
+  Space          pause / resume
+  Escape         quit"""
+
 #: SDL video drivers that open no window
 HEADLESS_DRIVERS = ("offscreen", "dummy")
 
@@ -62,13 +74,29 @@ class PlayApp:
 
         import boat_gym  # noqa: F401
         from boat_gym.render import Camera
+        from boat_gym.render.renderer import MAX_IMAGE_SIDE
+        from boat_gym.world import is_int
 
-        self.pg = pygame
-        pygame.init()
-        self.screen = pygame.display.set_mode((int(width), int(height)))
-        pygame.display.set_caption(f"boat_gym - {env_id}")
+        for name, v in (("width", width), ("height", height)):
+            if not (is_int(v) and 1 <= v <= MAX_IMAGE_SIDE):
+                raise ValueError(f"{name} must be an int in [1, {MAX_IMAGE_SIDE}] px, got {v!r}")
+        if not (
+            isinstance(env_id, str) and env_id.startswith("boat_gym/") and "/multi/" not in env_id
+        ):
+            raise ValueError(
+                f"env_id must be a single-boat boat_gym id (e.g. boat_gym/Waypoint-v0), got {env_id!r}"
+            )
+        # the env first: a bad id, keyword or seed is refused before a window opens
         self.env = gym.make(env_id, **env_kwargs)
-        self.obs, self.info = self.env.reset(seed=seed)
+        try:
+            self.obs, self.info = self.env.reset(seed=seed)
+            self.pg = pygame
+            pygame.init()
+            self.screen = pygame.display.set_mode((int(width), int(height)))
+            pygame.display.set_caption(f"boat_gym - {env_id}")
+        except BaseException:
+            self.env.close()
+            raise
         self.width, self.height = int(width), int(height)
         self.camera = Camera(mode="chase", yaw=0.0, pitch=0.35, distance=14.0)
         self.camera_modes = ("chase", "side", "top", "orbit")
@@ -197,15 +225,41 @@ def display_problem() -> str | None:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
-        description="Drive a boat_gym boat with the keyboard and mouse."
+        description="Drive a boat_gym boat with the keyboard and mouse.",
+        epilog=CONTROLS,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--env", default="boat_gym/Waypoint-v0", help="environment id")
-    parser.add_argument("--width", type=int, default=960)
-    parser.add_argument("--height", type=int, default=540)
-    parser.add_argument("--sea-state", type=int, default=None, help="WMO sea-state code 0-6")
+    parser.add_argument(
+        "--env", default="boat_gym/Waypoint-v0", help="single-boat env id (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--width", type=int, default=960, help="window width, px, 1-8192 (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--height", type=int, default=540, help="window height, px, 1-8192 (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--sea-state", type=int, default=None, help="WMO sea-state code 0-6 (default: the env's)"
+    )
     parser.add_argument("--no-wake", action="store_true", help="switch the wake off")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--seed", type=int, default=0, help="reset seed, an int >= 0 (default: %(default)s)"
+    )
     args = parser.parse_args(argv)
+    for name, v in (("--width", args.width), ("--height", args.height)):
+        if not 1 <= v <= 8192:
+            parser.error(f"{name} must be in [1, 8192] px, got {v}")
+    if args.seed < 0:
+        parser.error(f"--seed must be an int >= 0, got {args.seed}")
+    if args.sea_state is not None and not 0 <= args.sea_state <= 6:
+        parser.error(f"--sea-state must be a WMO sea-state code in [0, 6], got {args.sea_state}")
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401  (registers the ids)
+
+    ids = sorted(k for k in gym.registry if k.startswith("boat_gym/") and "/multi/" not in k)
+    if args.env not in ids:
+        parser.error(f"--env must be a single-boat boat_gym id, one of {ids}; got {args.env!r}")
     problem = display_problem()
     if problem is not None:
         print(f"boat_gym.play: {problem}", file=sys.stderr)
@@ -215,7 +269,11 @@ def main(argv=None) -> None:
         kwargs["sea_state"] = args.sea_state
     if args.no_wake:
         kwargs["wake"] = False
-    PlayApp(args.env, args.width, args.height, seed=args.seed, **kwargs).run()
+    try:
+        app = PlayApp(args.env, args.width, args.height, seed=args.seed, **kwargs)
+    except (ValueError, TypeError, gym.error.Error) as exc:
+        parser.error(str(exc))
+    app.run()
 
 
 if __name__ == "__main__":

@@ -74,3 +74,51 @@ def test_c_cycles_the_cameras_and_f_frames_all(app):
     assert seen == ["chase", "side", "top", "orbit"] and app.camera.mode == "chase"
     app.tick([key(pygame.KEYDOWN, pygame.K_f)])
     assert app.camera.frame_all
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--sea-state", "9"], "--sea-state must be a WMO sea-state code in [0, 6], got 9"),
+        (["--width", "0"], "--width must be in [1, 8192] px, got 0"),
+        (["--height", "-5"], "--height must be in [1, 8192] px, got -5"),
+        (["--seed", "-1"], "--seed must be an int >= 0, got -1"),
+        (["--env", "boat_gym/Nope-v0"], "--env must be a single-boat boat_gym id, one of"),
+        (["--env", "CartPole-v1"], "--env must be a single-boat boat_gym id"),
+    ],
+)
+def test_play_refuses_bad_arguments_before_a_window(argv, match, capsys, monkeypatch):
+    """A usage error (exit 2) before the display check or a window: the
+    arguments are checked even where a display is present."""
+    import boat_gym.play as play
+
+    monkeypatch.setattr(play, "display_problem", lambda: None)
+
+    def no_window(*args, **kwargs):
+        raise AssertionError("a window was opened")
+
+    monkeypatch.setattr(play, "PlayApp", no_window)
+    with pytest.raises(SystemExit) as exc:
+        play.main(argv)
+    assert exc.value.code == 2
+    assert match in capsys.readouterr().err
+
+
+def test_play_app_refuses_a_bad_size_or_id_before_a_window():
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from boat_gym.play import PlayApp
+
+    with pytest.raises(ValueError, match=r"width must be an int in \[1, 8192\] px, got 0"):
+        PlayApp(width=0)
+    with pytest.raises(ValueError, match="env_id must be a single-boat boat_gym id"):
+        PlayApp("CartPole-v1")
+
+
+def test_play_help_lists_the_controls(capsys):
+    import boat_gym.play as play
+
+    with pytest.raises(SystemExit):
+        play.main(["--help"])
+    out = capsys.readouterr().out
+    for key in ("W / S", "A / D", "Space", "Escape", "window width, px"):
+        assert key in out
