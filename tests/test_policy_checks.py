@@ -279,3 +279,24 @@ def test_baseline_checks_its_arguments():
     b.reset([1, 2])
     with pytest.raises(ValueError, match=r"episode_start must hold one flag per observation \(4\)"):
         b.act(np.zeros((4, 19)), episode_start=np.zeros(3, bool))
+
+
+@pytest.mark.parametrize("script", ["evaluate", "record"])
+def test_a_multi_boat_id_names_the_multi_boat_tools(script, capsys):
+    import importlib
+
+    main = importlib.import_module(f"train.{script}").main
+    argv = ["--env", "boat_gym/multi/crossing", "--policy", "los"]
+    err = usage_error(main, argv, capsys)
+    assert "a multi-boat task (not a Gymnasium id)" in err
+    assert "python -m boat_gym.multi.evaluate --model <run>" in err
+
+
+def test_record_names_the_multi_boat_film_tool_for_a_multi_boat_model(capsys):
+    model = REPO_ROOT / "models" / "multi_crossing"
+    if not (model / "model.zip").is_file():
+        pytest.skip("no shipped multi-boat model")
+    from train.record import main
+
+    err = usage_error(main, ["--model", str(model), "--steps", "2"], capsys)
+    assert "benchmarks/make_multi_frames.py --model" in err

@@ -740,6 +740,13 @@ def check_env_arg(env_id: str, what: str = "--env") -> None:
     import boat_gym  # noqa: F401  (registers the ids)
     from boat_gym.registration import ENV_IDS
 
+    if is_multi(env_id):
+        raise ValueError(
+            f"{what} {env_id}: a multi-boat task (not a Gymnasium id); evaluate its models with "
+            "python -m boat_gym.multi.evaluate --model <run>, film it with "
+            "python benchmarks/make_multi_frames.py, train it with train/ppo.py --config "
+            "configs/ppo/multi_crossing.yaml"
+        )
     try:
         gymnasium.spec(env_id)
     except gymnasium.error.Error as exc:

@@ -54,6 +54,7 @@ from train.common import (
     at_least,
     check_actor_spaces,
     check_env_arg,
+    is_multi,
     load_policy,
     model_arg,
     parse_overrides,
@@ -270,6 +271,11 @@ def _setup_record(
     if env_id is None and str(policy) in BASELINES:
         env_id = BASELINES[str(policy)].env_ids[0]
     env_id = env_id or (trained.env_id if trained else None) or DEFAULT_ENV_ID
+    if is_multi(env_id):
+        raise ValueError(
+            f"{env_id} is a multi-boat task: film it with python benchmarks/make_multi_frames.py "
+            f"--model {policy if trained else '<run>'} --video <file.mp4>"
+        )
     kwargs = {**(trained.env_kwargs if trained else {}), **(env_kwargs or {})}
     env = gym.make(env_id, **kwargs)
     try:
