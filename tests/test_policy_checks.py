@@ -300,3 +300,21 @@ def test_record_names_the_multi_boat_film_tool_for_a_multi_boat_model(capsys):
 
     err = usage_error(main, ["--model", str(model), "--steps", "2"], capsys)
     assert "benchmarks/make_multi_frames.py --model" in err
+
+
+def test_pid_checks_its_gains_and_sizes_itself_on_first_use():
+    from boat_gym.baselines import PID
+
+    # before resize() the first error sizes the integral (it had returned an empty array)
+    np.testing.assert_allclose(PID(2.0, 0.0, 0.0, 0.0)(np.array([0.25, -0.1]), 0.1), [0.5, -0.2])
+    for args, match in (
+        ((-1.0, 0.0, 0.0, 0.0), "kp must be a finite number >= 0, got -1.0"),
+        ((1.0, np.nan, 0.0, 0.0), "ki must be a finite number >= 0"),
+        ((1.0, 0.0, 0.0, 0.0, 1.0, -1.0), "lo and hi must be finite with lo < hi"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            PID(*args)
+    p = PID(1.0, 1.0, 0.0, 1.0)
+    p.resize(3)
+    with pytest.raises(ValueError, match=r"sized for, \(3,\), got \(2,\)"):
+        p(np.ones(2), 0.1)

@@ -65,6 +65,10 @@ def obs_layout(env_id: str, names: dict[str, str]) -> dict[str, int]:
     return out
 
 
+def _is_real(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+
+
 class PID:
     """A batched PID loop ``y = kp e + ki I - kd m`` with a clamped integral.
 
@@ -77,6 +81,11 @@ class PID:
     """
 
     def __init__(self, kp: float, ki: float, kd: float, i_limit: float, lo=-1.0, hi=1.0):
+        for name, v in (("kp", kp), ("ki", ki), ("kd", kd), ("i_limit", i_limit)):
+            if not (_is_real(v) and np.isfinite(v) and v >= 0.0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+        if not (_is_real(lo) and _is_real(hi) and np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+            raise ValueError(f"lo and hi must be finite with lo < hi, got lo={lo!r}, hi={hi!r}")
         self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
         self.i_limit = float(i_limit)
         self.lo, self.hi = float(lo), float(hi)
@@ -90,6 +99,13 @@ class PID:
 
     def __call__(self, e, dt: float, rate=0.0, feedforward=0.0, integrate=True) -> np.ndarray:
         e = np.asarray(e, dtype=np.float64)
+        if self.integral.shape != e.shape:
+            if self.integral.size:
+                raise ValueError(
+                    f"e must have the shape the PID was sized for, {self.integral.shape}, got "
+                    f"{e.shape} (resize() to change it)"
+                )
+            self.integral = np.zeros(e.shape)  # first call: sized by its error
         raw = feedforward + self.kp * e + self.ki * self.integral - self.kd * np.asarray(rate)
         y = np.clip(raw, self.lo, self.hi)
         if self.ki > 0.0:
@@ -130,11 +146,7 @@ class Baseline:
             raise ValueError(
                 f"env_id for {self.name} must be one of {list(self.env_ids)}, got {env_id!r}"
             )
-        if not (
-            isinstance(dt, numbers.Real)
-            and not isinstance(dt, (bool, np.bool_))
-            and 0.0 < dt <= 10.0
-        ):
+        if not (_is_real(dt) and 0.0 < dt <= 10.0):
             raise ValueError(f"dt must be a control step in (0, 10] s, got {dt!r}")
         self.env_id = env_id
         self.dt = float(dt)
