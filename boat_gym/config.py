@@ -440,6 +440,13 @@ class SeaConfig(_Validated):
         super().__post_init__()
         if self.sea is not None:
             self.spectrum  # noqa: B018 - validates the mapping (ValueError naming the key)
+            if self.wind_speed is not None:
+                # wind_speed poses the Phillips sea of that wind, which would replace the spectrum
+                raise ValueError(
+                    f"sea (a spectrum) and wind_speed ({self.wind_speed} m/s) both pose the waves: "
+                    "give one (a Phillips spectrum takes its own: sea={'spectrum': 'phillips', "
+                    "'wind_speed': ...})"
+                )
 
     @property
     def spectrum(self):

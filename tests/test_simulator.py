@@ -166,15 +166,27 @@ def test_env_spec_sizes_the_world_for_its_randomisation():
 
     spec = resolve_config(
         WaypointConfig,
-        sea_state=2,
         sea={"spectrum": "jonswap", "hs": 2.0, "tp": 7.5},
-        randomization={"com_shift_x": (-3.0, 3.0), "sea_state": (1, 5), "sea_tp": (4.0, 8.0)},
+        randomization={"com_shift_x": (-3.0, 3.0), "sea_tp": (4.0, 8.0)},
     )
     sim = spec.sim_config()
     assert (sim.sea, sim.boat, sim.physics) == (spec.sea, spec.boat, spec.physics)
     assert sim.max_com_shift == pytest.approx(3.0)
-    assert sim.max_wind_speed == pytest.approx(sea_state_wind_speed(5))
     assert sim.max_peak_period == 8.0
+    # a sea-state range sizes the ocean for its roughest code's wind
+    spec = resolve_config(WaypointConfig, sea_state=2, randomization={"sea_state": (1, 5)})
+    assert spec.sim_config().max_wind_speed == pytest.approx(sea_state_wind_speed(5))
+    # with a spectrum a sea-state or wind range would replace it at every reset
+    for key, rng in (("sea_state", (1, 5)), ("wind_speed", (5.0, 10.0))):
+        with pytest.raises(ValueError, match=f"randomization: {key} draws a new sea of its own"):
+            resolve_config(
+                WaypointConfig, sea={"spectrum": "jonswap", "hs": 2.0, "tp": 7.5},
+                randomization={key: rng},
+            )  # fmt: skip
+    with pytest.raises(ValueError, match=r"sea \(a spectrum\) and wind_speed \(12.0 m/s\)"):
+        resolve_config(
+            WaypointConfig, wind_speed=12.0, sea={"spectrum": "jonswap", "hs": 1.0, "tp": 6.0}
+        )
 
 
 # ---------------------------------------------------------------- the Protocols

@@ -113,6 +113,8 @@ class BoatEnv(gym.Env):
         if self.render_mode is None:
             _warn_no_render_mode(self)
             return None
+        if self._needs_reset:  # as gymnasium.make's OrderEnforcing says, unwrapped too
+            raise gym.error.ResetNeeded("Cannot call render() before reset(): call reset() first")
         o = self.spec_cfg.options
         return self.core.render_frame(0, o.render_width, o.render_height)
 

@@ -235,6 +235,14 @@ def resolve_config(task_config_cls, config=None, env_defaults=None, **kwargs) ->
         )
     sea = from_dict(SeaConfig, sections["sea"])
     randomization = _build("randomization", RandomizationConfig, rand)
+    if sea.sea is not None:
+        for key in ("sea_state", "wind_speed"):
+            if getattr(randomization, key) is not None:
+                raise ValueError(
+                    f"randomization: {key} draws a new sea of its own at every reset, replacing "
+                    "the sea= spectrum; randomise the spectrum's sea_hs / sea_tp / sea_direction "
+                    f"instead (or drop sea= to randomise {key})"
+                )
     if sea.sea is None:
         for key in _SPECTRUM_RANGES:
             if getattr(randomization, key) is not None:

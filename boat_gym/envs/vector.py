@@ -256,6 +256,11 @@ class BoatVectorEnv(VectorEnv):
         if self.render_mode is None:
             _warn_no_render_mode(self)
             return None
+        if not self._was_reset.all():
+            never = np.flatnonzero(~self._was_reset).tolist()
+            raise gym.error.ResetNeeded(
+                f"Cannot call render() before reset(): sub-env(s) {never} were never reset"
+            )
         o = self.spec_cfg.options
         return tuple(
             self.core.render_frame(b, o.render_width, o.render_height) for b in range(self.num_envs)

@@ -279,8 +279,9 @@ class MultiCore:
 
     # ------------------------------------------------------------------ render
     def render_frame(self, m: int, width: int, height: int, camera=None) -> np.ndarray:
-        """A frame of world ``m`` showing all its boats (one colour each, see
-        ``RenderConfig.hull_colors`` by boat index), their wakes and the task's marks."""
+        """A frame of world ``m`` showing all its boats (one colour each,
+        ``RenderConfig.hull_colors`` by the boat's index in the world), their
+        wakes and the task's marks."""
         from boat_gym.render import Camera, Renderer
 
         key = (width, height)

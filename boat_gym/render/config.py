@@ -240,7 +240,8 @@ class RenderConfig(_Validated):
             (0.55, 0.18, 0.60),
         ),
         "",
-        f"topside colours, boat b gets hull_colors[b % len] (1 to {K.MAX_COLOURS} RGB triples)",
+        "topside colours, the k-th boat of a world (0-based) gets hull_colors[k % len] "
+        f"(1 to {K.MAX_COLOURS} RGB triples)",
         0.0,
         1.0,
         item_length=3,

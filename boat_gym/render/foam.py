@@ -200,10 +200,17 @@ class FoamStore:
         return ramp[inv]
 
     def _sd(self, ambient, world: int, u: float) -> float:
-        """The standard deviation of ambient ``world``'s map Jacobian (cached
-        per sea: the ambient model, the world and its wind speed)."""
-        key = (id(ambient), world, u)
-        sd = self._jacobian_sd.get(key)
+        """The standard deviation of ambient ``world``'s map Jacobian, cached
+        per sea: the ambient model and world, the wind speed and the draw of
+        its sea (``Ocean.draws``: a reset that re-draws the sea, randomised
+        Hs or Tp included, recomputes it, so a seed renders the same whitecaps
+        whatever ran before). One entry per (model, world)."""
+        draws = getattr(ambient, "draws", None)
+        draw = int(draws[world]) if draws is not None else 0
+        key = (id(ambient), world)
+        hit = self._jacobian_sd.get(key)
+        # the weak reference: an id reused by a later model is not a hit
+        sd = hit[3] if hit is not None and hit[0]() is ambient and hit[1:3] == (u, draw) else None
         if sd is None:
             m = ambient.maps
             m = np.asarray(m[world] if isinstance(m, np.ndarray) else m.to_numpy()[world])
@@ -213,7 +220,11 @@ class FoamStore:
                 return (np.roll(m[..., c], -1, axis) - np.roll(m[..., c], 1, axis)) / (2 * cell)
 
             jac = (1 + d(2, 0)) * (1 + d(3, 1)) - d(2, 1) * d(3, 0)
-            sd = self._jacobian_sd[key] = float(np.std(jac))
+            sd = float(np.std(jac))
+            try:
+                self._jacobian_sd[key] = (weakref.ref(ambient), u, draw, sd)
+            except TypeError:  # a model without weak references is not cached
+                pass
         return sd
 
     def whitecap_ramp(self, ambient, world: int, coverage: float = 1.0) -> tuple[float, float]:

@@ -651,9 +651,11 @@ def render_kernel(
                 nrm = -nrm
             cls = ti.cast(tris[t, 12], ti.i32)
             alb = vec3(tris[t, 9], tris[t, 10], tris[t, 11])
-            b = ti.cast(scene[sb, o + 7], ti.i32)
+            rank = ti.cast(scene[sb, o + 9], ti.i32)  # the boat's rank in its world
             own = _v3(
-                scene, sb, SCENE.PALETTE + 3 * ti.raw_mod(b, ti.cast(scene[sb, SCENE.NCOL], ti.i32))
+                scene,
+                sb,
+                SCENE.PALETTE + 3 * ti.raw_mod(rank, ti.cast(scene[sb, SCENE.NCOL], ti.i32)),
             )
             if cls == TRI_TOPSIDES:
                 alb = own

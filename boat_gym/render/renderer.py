@@ -13,6 +13,7 @@ afterwards with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
@@ -394,7 +395,8 @@ class Renderer:
             water: a :class:`boat_gym.water.water.Water` (its ambient map of
                 the boat's world and the wake maps of the boats drawn).
             state_np: ``(B, 13)`` boat states (``docs/CONTRACTS.md``).
-            camera: a :class:`Camera` (default: the default chase camera).
+            camera: a :class:`Camera` or a mode name (``"chase"``, ``"top"``,
+                ...: that camera's defaults; default: the default chase camera).
             boat_index: the boat the camera follows. Every boat on the same
                 ambient world (and the same wake world, where the wake model
                 says) is drawn; boats of other worlds are not.
@@ -479,9 +481,13 @@ class Renderer:
             raise ValueError("state_np positions and quaternions must be finite")
         return state
 
-    def _visible(self, water, nboats: int) -> list:
+    def _visible(self, water, nboats: int) -> tuple[list, np.ndarray]:
         """For each boat, the boats drawn in its frames: those on its ambient
-        world (and its wake world, where the wake model says), itself first."""
+        world (and its wake world, where the wake model says), itself first;
+        and each boat's rank among the boats of its world (its colour,
+        ``RenderConfig.hull_colors[rank % len]``: the first boat of every
+        world is drawn alike, so sub-env ``i`` of a vector env looks as a
+        single env does)."""
         amb_idx = np.asarray(water.ambient_index_np).reshape(-1)
         key = amb_idx.astype(np.int64)
         wake_world = getattr(water.wake, "boat_world", None)
@@ -493,10 +499,12 @@ class Renderer:
         for b, k in enumerate(key.tolist()):
             groups.setdefault(k, []).append(b)
         out = []
+        rank = np.zeros(nboats, dtype=np.int64)
         for b, k in enumerate(key.tolist()):
             g = groups[k]
             out.append(np.array([b] + [o for o in g if o != b], dtype=np.int64))
-        return out
+            rank[b] = g.index(b)
+        return out, rank
 
     @staticmethod
     def _wake_foam_boxes(meta: np.ndarray, wake_meta, wake_maps, m: int, src0: float) -> np.ndarray:
@@ -577,7 +585,21 @@ class Renderer:
         return out
 
     def _render_frames(self, water, state, camera, boats, markers, throttle, times):
-        camera = camera if camera is not None else Camera()
+        if camera is None:
+            camera = Camera()
+        elif isinstance(camera, str):  # a mode name: that camera's defaults
+            camera = Camera(mode=camera)
+        elif not isinstance(camera, Camera):
+            raise TypeError(
+                f"camera must be a boat_gym.render.Camera or a mode name, got {type(camera).__name__}"
+            )
+        for t in times:  # before any state (the foam's clock) changes
+            if t is not None and not (
+                isinstance(t, numbers.Real)
+                and not isinstance(t, (bool, np.bool_))
+                and math.isfinite(t)
+            ):
+                raise ValueError(f"time must be a finite number of seconds or None, got {t!r}")
         cfg = self.config
         nboats = state.shape[0]
         thr = None
@@ -588,7 +610,7 @@ class Renderer:
         n = len(boats)
         bidx = np.asarray(boats, dtype=np.int64)
         self.foam.reserve(cfg, n)
-        vis_all = self._visible(water, nboats)
+        vis_all, rank = self._visible(water, nboats)
         vis = [vis_all[b] for b in boats]
         nvis = np.array([len(v) for v in vis])
         nbmax = int(nvis.max())
@@ -611,6 +633,7 @@ class Renderer:
         poses[fr, col, 7] = vflat
         if thr is not None:
             poses[fr, col, 8] = np.clip(thr[vflat], -1.0, 1.0)
+        poses[fr, col, 9] = rank[vflat]
         # the frames' world times (default: the ambient model's clock)
         clock = getattr(water.ambient, "time", None)
         clock = None if clock is None else np.asarray(clock, dtype=np.float64).reshape(-1)

@@ -88,7 +88,7 @@ SCENE = Layout(
     ),
 )
 HEADER = SCENE.size
-POSE_STRIDE = 9  # px, py, pz, qw, qx, qy, qz, boat index, throttle
+POSE_STRIDE = 10  # px, py, pz, qw, qx, qy, qz, boat index, throttle, colour rank
 WP_STRIDE = 8
 #: triangle classes of the hull soup (column 12 of the triangle array)
 TRI_TOPSIDES, TRI_DECK, TRI_BOTTOM, TRI_FIXED = 0, 1, 2, 3

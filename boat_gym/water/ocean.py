@@ -202,6 +202,9 @@ class Ocean:
         self.time = np.zeros(self.num_worlds)
         self._h0_c = np.zeros((self.num_worlds, self.resolution, self.resolution), np.complex128)
         self._design_hs = np.zeros(self.num_worlds)
+        #: (W,) how many times each world's sea has been drawn (a cache of a
+        #: sea's statistics, e.g. the renderer's whitecap threshold, keys on it)
+        self.draws = np.zeros(self.num_worlds, dtype=np.int64)
         self._draw(np.arange(self.num_worlds), seed)
         self.advance(0.0)
 
@@ -289,6 +292,8 @@ class Ocean:
         h0 = np.array(h0, dtype=np.complex128)
         h0 *= _spec._resolved_mask(self.resolution)
         self._h0_c[worlds] = h0
+        if hasattr(self, "draws"):  # (from_spectrum sets amplitudes of a drawn ocean)
+            self.draws[np.unique(worlds)] += 1
         m = _spec.mirror(h0)
         packed = np.stack([h0.real, h0.imag, m.real, m.imag], axis=-1)
         self._h0_host[worlds] = packed.astype(self._real)
