@@ -20,6 +20,8 @@ from boat_gym.world import FORCE_NAMES, World
 
 #: ``info["forces"]`` entries: the world's forces (World.forces) less gravity
 INFO_FORCES = tuple(k for k in FORCE_NAMES if k != "gravity")
+#: renderers (one per frame size, each with its frame buffers) an env keeps
+MAX_RENDERERS = 4
 
 __all__ = ["NO_COPY_MESSAGE", "BoatCore", "unbatch"]
 
@@ -199,12 +201,14 @@ class BoatCore:
         if self._foam is None:
             self._foam = FoamStore()
         key = (width, height)
-        if key not in self._renderers:
+        r = self._renderers.pop(key, None)  # re-inserted last: the dict is an LRU
+        if r is None:
             h = self.world.hull
-            self._renderers[key] = Renderer(
-                width, height, h.vertices, h.faces, foam_store=self._foam
-            )
-        return self._renderers[key]
+            r = Renderer(width, height, h.vertices, h.faces, foam_store=self._foam)
+            while len(self._renderers) >= MAX_RENDERERS:  # frame buffers of sizes used longest ago
+                self._renderers.pop(next(iter(self._renderers)))
+        self._renderers[key] = r
+        return r
 
     def _camera(self, camera=None):
         from boat_gym.render import Camera

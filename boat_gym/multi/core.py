@@ -21,6 +21,7 @@ from gymnasium.utils import seeding
 
 from boat_gym.config import suggest
 from boat_gym.envs.base import EnvSpec, euler_from_quat, resolve_config
+from boat_gym.envs.core import MAX_RENDERERS
 from boat_gym.multi.collision import HullBox
 from boat_gym.multi.crossing import CrossingTask
 from boat_gym.multi.race import RaceTask
@@ -285,9 +286,13 @@ class MultiCore:
         from boat_gym.render import Camera, Renderer
 
         key = (width, height)
-        if key not in self._renderers:
+        r = self._renderers.pop(key, None)  # re-inserted last: the dict is an LRU
+        if r is None:
             h = self.world.hull
-            self._renderers[key] = Renderer(width, height, h.vertices, h.faces)
+            r = Renderer(width, height, h.vertices, h.faces)
+            while len(self._renderers) >= MAX_RENDERERS:  # the sizes used longest ago
+                self._renderers.pop(next(iter(self._renderers)))
+        self._renderers[key] = r
         idx = self.task.boats_of(m)
         live = idx[self.alive[idx]]
         pos = self.world.position()[live if len(live) else idx, :2]

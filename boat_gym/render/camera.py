@@ -11,6 +11,7 @@ grows *down*, i.e. along ``-up``).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,6 +77,19 @@ class Camera:
         """Raise ValueError on an unknown mode or out-of-range values."""
         if self.mode not in _MODES:
             raise ValueError(f"Camera.mode must be one of {_MODES}, got {self.mode!r}")
+        for name in ("fov", "distance", "near", "yaw", "pitch", "target_height"):
+            v = getattr(self, name)
+            if not isinstance(v, numbers.Real) or isinstance(v, (bool, np.bool_)):
+                raise ValueError(f"Camera.{name} must be a number, got {v!r}")
+        for name in ("relative", "frame_all"):
+            v = getattr(self, name)
+            if not isinstance(v, (bool, np.bool_)):
+                raise ValueError(f"Camera.{name} must be True or False, got {v!r}")
+        if not (-math.pi / 2 <= float(self.pitch) <= math.pi / 2):
+            raise ValueError(
+                f"Camera.pitch must be in [-pi/2, pi/2] rad (eye below / above the target), "
+                f"got {self.pitch}"
+            )
         if not (0.0 < float(self.fov) < 179.0):
             raise ValueError(f"Camera.fov must be in (0, 179) deg, got {self.fov}")
         if not (float(self.distance) > 0.0):

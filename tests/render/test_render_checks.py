@@ -117,3 +117,28 @@ def test_render_before_reset_raises_reset_needed():
     env.reset(seed=0)
     assert env.unwrapped.render().shape == (24, 32, 3)
     env.close()
+
+
+def test_an_env_keeps_a_few_renderers_and_camera_values_are_checked():
+    from boat_gym.envs.core import MAX_RENDERERS
+    from boat_gym.render import Camera
+    from boat_gym.render.camera import camera_frame
+
+    env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=False)
+    env.reset(seed=0)
+    u = env.unwrapped
+    for k in range(MAX_RENDERERS + 3):
+        u.render_frame(16 + k, 12)
+    assert len(u.core._renderers) == MAX_RENDERERS
+    assert (16 + MAX_RENDERERS + 2, 12) in u.core._renderers  # the latest kept
+    env.close()
+    state = np.zeros(13)
+    state[3] = 1.0
+    for kw, match in (
+        (dict(pitch=3.0), r"Camera.pitch must be in \[-pi/2, pi/2\]"),
+        (dict(frame_all="no"), "Camera.frame_all must be True or False"),
+        (dict(relative="no"), "Camera.relative must be True or False"),
+        (dict(fov="wide"), "Camera.fov must be a number"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            camera_frame(Camera(**kw), state)
