@@ -124,6 +124,7 @@ def behaviour(
 
 def build_parser() -> argparse.ArgumentParser:
     """The command line of :func:`main`."""
+    from train.common import add_env_kwargs_argument, add_policy_argument
     from train.evaluate import EVAL_SEED, POLICIES
 
     ap = argparse.ArgumentParser(
@@ -136,27 +137,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="a trained model folder (train/ppo.py's) or .zip (required with --policy model)",
     )
-    ap.add_argument(
-        "--policy",
-        choices=POLICIES,
-        default="model",
-        help="what acts: the PPO model of --model, a boat_gym.baselines controller, or "
-        "'baseline' (the --env task's own: los, ilos, dp or autopilot)",
-    )
+    add_policy_argument(ap, POLICIES)
     ap.add_argument(
         "--env",
         default=None,
         help="single-boat env id (default: the model's config.yaml, Waypoint-v0 without one; "
         "a baseline's first task; Waypoint-v0 for 'baseline')",
     )
-    ap.add_argument(
-        "--env-kwargs",
-        nargs="*",
-        default=None,
-        metavar="KEY:VALUE",
-        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs "
-        "(as train/evaluate.py's --env-kwargs)",
-    )
+    add_env_kwargs_argument(ap, "as train/evaluate.py's --env-kwargs")
     ap.add_argument("--episodes", type=int, default=100, help="number of episodes")
     ap.add_argument("--seed", type=int, default=EVAL_SEED, help="episode k is reset with seed + k")
     return ap

@@ -13,6 +13,8 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # `train` without -m
 
+from cli_helpers import require_shipped_model, usage_error  # noqa: E402
+
 from boat_gym.baselines import DPConfig, LOSGuidance, make_baseline  # noqa: E402
 from train.common import DEFAULT_MODEL_DIR, REPO_ROOT, load_policy  # noqa: E402
 
@@ -20,19 +22,8 @@ CALM = ["sea_state:0", "wake:false"]
 FAST = {"sea_state": 0, "wake": False}
 
 
-def usage_error(main, argv, capsys) -> str:
-    """``main(argv)``'s usage error: exit status 2, no traceback; its stderr."""
-    with pytest.raises(SystemExit) as exc:
-        main(argv)
-    err = capsys.readouterr().err
-    assert exc.value.code == 2, err
-    assert "usage:" in err and "error:" in err and "Traceback" not in err
-    return err
-
-
 def _shipped():
-    if not (DEFAULT_MODEL_DIR / "model.zip").is_file():
-        pytest.skip("no shipped model under models/waypoint")
+    require_shipped_model()
 
 
 # ------------------------------------------------------------------ evaluate.py

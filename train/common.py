@@ -74,6 +74,9 @@ __all__ = [
     "usage_error",
     "user_errors",
     "at_least",
+    "add_env_kwargs_argument",
+    "add_policy_argument",
+    "check_run_arguments",
     "check_env_arg",
 ]
 
@@ -754,6 +757,40 @@ def check_env_arg(env_id: str, what: str = "--env") -> None:
             f"{what}: {env_id!r} is not a registered env ({exc}); boat_gym's ids: "
             f"{', '.join(ENV_IDS)}"
         ) from exc
+
+
+def add_env_kwargs_argument(ap: argparse.ArgumentParser, example: str) -> None:
+    """The ``--env-kwargs KEY:VALUE ...`` option of the evaluation and video
+    scripts (parsed by :func:`parse_overrides`); ``example`` ends its help."""
+    ap.add_argument(
+        "--env-kwargs",
+        nargs="*",
+        default=None,
+        metavar="KEY:VALUE",
+        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs, "
+        + example,
+    )
+
+
+def add_policy_argument(ap: argparse.ArgumentParser, choices) -> None:
+    """The ``--policy`` option of the scripts that run a model or a baseline."""
+    ap.add_argument(
+        "--policy",
+        choices=choices,
+        default="model",
+        help="what acts: the PPO model of --model, a boat_gym.baselines controller, or "
+        "'baseline' (the --env task's own: los, ilos, dp or autopilot)",
+    )
+
+
+def check_run_arguments(save_freq, threads, eval_n_envs, n_timesteps) -> None:
+    """The checks a training run (train/ppo.py, train/rllib_ppo.py) makes of
+    its counts before anything is written."""
+    at_least("--save-freq", 1, save_freq)
+    at_least("--threads", 1, threads)
+    at_least("--eval-n-envs", 1, eval_n_envs)
+    if n_timesteps is not None:
+        at_least("--n-timesteps", 1, n_timesteps, integer=False)
 
 
 def at_least(name: str, low: float, value, integer: bool = True) -> None:

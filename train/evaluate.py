@@ -55,6 +55,8 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     TrainedPolicy,
+    add_env_kwargs_argument,
+    add_policy_argument,
     at_least,
     check_actor_spaces,
     check_env_arg,
@@ -580,13 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
         "baseline controller over seeded episodes; prints a summary and writes the JSON.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    ap.add_argument(
-        "--policy",
-        choices=POLICIES,
-        default="model",
-        help="what acts: the PPO model of --model, a boat_gym.baselines controller, or "
-        "'baseline' (the --env task's own: los, ilos, dp or autopilot)",
-    )
+    add_policy_argument(ap, POLICIES)
     ap.add_argument(
         "--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip (--policy model)"
     )
@@ -604,13 +600,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="env id (default: the model's config; a baseline's first task; Waypoint-v0 for "
         "'baseline')",
     )
-    ap.add_argument(
-        "--env-kwargs",
-        nargs="*",
-        default=None,
-        metavar="KEY:VALUE",
-        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs, "
-        "e.g. inside_bonus:0 to score a shaped policy on the id's own reward",
+    add_env_kwargs_argument(
+        ap, "e.g. inside_bonus:0 to score a shaped policy on the id's own reward"
     )
     ap.add_argument(
         "--stochastic", action="store_true", help="sample the model's actions instead of its mean"

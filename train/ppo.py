@@ -66,6 +66,7 @@ from train.common import (
     add_run_arguments,
     at_least,
     check_env_arg,
+    check_run_arguments,
     is_multi,
     load_config,
     model_arg,
@@ -384,13 +385,9 @@ def _prepare(
     from stable_baselines3 import PPO
 
     t_start = time.perf_counter()
-    at_least("--save-freq", 1, save_freq)
+    check_run_arguments(save_freq, threads, eval_n_envs, n_timesteps)
     if log_interval is not None:
         at_least("--log-interval", 1, log_interval)
-    at_least("--threads", 1, threads)
-    at_least("--eval-n-envs", 1, eval_n_envs)
-    if n_timesteps is not None:
-        at_least("--n-timesteps", 1, n_timesteps, integer=False)
     if eval_seed is not None:
         _check_seed("--eval-seed", eval_seed)
     files = None

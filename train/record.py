@@ -51,6 +51,7 @@ from train.common import (
     DEFAULT_ENV_ID,
     DEFAULT_MODEL_DIR,
     REPO_ROOT,
+    add_env_kwargs_argument,
     at_least,
     check_actor_spaces,
     check_env_arg,
@@ -368,14 +369,7 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
         default=None,
         help="env id (default: the model's config; a baseline's first task; Waypoint-v0)",
     )
-    ap.add_argument(
-        "--env-kwargs",
-        nargs="*",
-        default=None,
-        metavar="KEY:VALUE",
-        help="env keywords (values as YAML) merged over the model's config.yaml env_kwargs, "
-        "e.g. sea_state:5",
-    )
+    add_env_kwargs_argument(ap, "e.g. sea_state:5")
     ap.add_argument(
         "--output",
         default=None,

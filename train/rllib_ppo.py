@@ -57,6 +57,7 @@ from train.common import (
     REPO_ROOT,
     add_run_arguments,
     at_least,
+    check_run_arguments,
     is_multi,
     read_env_entry,
     run_kwargs,
@@ -350,11 +351,7 @@ def train(
 
     t_start = time.perf_counter()
     # the checks of train/ppo.py: refused before anything is written or Ray starts
-    at_least("--save-freq", 1, save_freq)
-    at_least("--threads", 1, threads)
-    at_least("--eval-n-envs", 1, eval_n_envs)
-    if n_timesteps is not None:
-        at_least("--n-timesteps", 1, n_timesteps, integer=False)
+    check_run_arguments(save_freq, threads, eval_n_envs, n_timesteps)
     if eval_episodes is not None:
         at_least("--eval-episodes", 0, eval_episodes)
     if config is None:
