@@ -53,20 +53,27 @@ CASES = (
 
 
 def fingerprint() -> dict:
-    """What makes float results machine-specific: CPU, Python, numpy, taichi."""
+    """What makes float results machine-specific: CPU (its model name and a
+    hash of its instruction-set flags, which the JIT compiles for: a
+    virtual machine may name only the family), Python, numpy, taichi."""
     import taichi as ti
 
     cpu = platform.processor() or platform.machine()
+    flags = ""
     try:
         with open("/proc/cpuinfo", encoding="utf-8") as fh:
             for line in fh:
-                if line.startswith("model name"):
+                if line.startswith("model name") and cpu == (
+                    platform.processor() or platform.machine()
+                ):
                     cpu = line.split(":", 1)[1].strip()
-                    break
+                elif line.startswith(("flags", "Features")) and not flags:
+                    flags = " ".join(sorted(line.split(":", 1)[1].split()))
     except OSError:
         pass
     return {
         "cpu": cpu,
+        "cpu_flags_sha256": hashlib.sha256(flags.encode()).hexdigest()[:16] if flags else None,
         "python": platform.python_version(),
         "numpy": np.__version__,
         "taichi": ".".join(str(v) for v in ti.__version__),
