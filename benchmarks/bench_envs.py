@@ -28,6 +28,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT  # noqa: E402  (benchmarks/ is the script's folder)
+
 sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
@@ -106,9 +109,9 @@ def run() -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calm", action="store_true", help="calm water, no wake")
     ap.add_argument("--quick", action="store_true", help="fewer steps and repeats, N up to 64")
-    ap.add_argument("--sizes", type=int, nargs="+", default=None)
-    ap.add_argument("--repeats", type=int, default=None)
-    ap.add_argument("--steps", type=int, default=None, help="single-env steps per repeat")
+    ap.add_argument("--sizes", type=COUNT, nargs="+", default=None)
+    ap.add_argument("--repeats", type=COUNT, default=None)
+    ap.add_argument("--steps", type=COUNT, default=None, help="single-env steps per repeat")
     ap.add_argument("--vector-tasks", nargs="+", choices=TASKS, default=["Waypoint", "Seakeeping"])
     ap.add_argument(
         "--shared-water",

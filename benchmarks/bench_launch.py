@@ -97,7 +97,7 @@ def main(argv=None) -> int:
         world.state, world.bp, world._controls, world.cfg, world.verts, world.faces,
         w.ambient.maps, float(w.ambient.patch_size), w.ambient_index, w.wake.maps, w.wake.meta,
         world.win, world.winmeta, world.scratch, world.tribuf, world.sub, world.out, world.nsub,
-        world._host, world._all, 1, 0, 0.0, 0,
+        world._host, world._all, 1, 0, 0.0, 0, world.serial_physics,
     )  # fmt: skip
     launcher = Launcher(F.physics_step)
     styles["physics_step_kernel_call"] = lambda: F.physics_step(*step_args)

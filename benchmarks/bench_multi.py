@@ -37,7 +37,7 @@ def _rate(run, steps: int, repeats: int) -> float:
 
 
 def main(argv=None) -> int:
-    from _common import count_kernel_launches
+    from _common import COUNT, count_kernel_launches, count_list  # noqa: E402
 
     from boat_gym import multi
     from boat_gym.multi.evaluate import scripted_policy
@@ -45,16 +45,16 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--task", default="crossing", choices=("crossing", "race"))
-    p.add_argument("--sizes", default="2,4,6")
-    p.add_argument("--steps", type=int, default=200)
-    p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--worlds", type=int, default=16)
+    p.add_argument("--sizes", type=count_list, default="2,4,6")
+    p.add_argument("--steps", type=COUNT, default=200)
+    p.add_argument("--repeats", type=COUNT, default=3)
+    p.add_argument("--worlds", type=COUNT, default=16)
     p.add_argument("--quick", action="store_true")
     a = p.parse_args(argv)
     if a.quick:
         a.steps, a.repeats, a.worlds = 50, 1, 4
     out = {"task": a.task, "machine": platform.machine(), "cpus": os.cpu_count(), "results": []}
-    for K in (int(s) for s in a.sizes.split(",")):
+    for K in a.sizes:
         env = multi.parallel_env(a.task, num_boats=K)
         obs, _ = env.reset(seed=0)
         state = {"obs": obs}

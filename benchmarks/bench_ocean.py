@@ -28,10 +28,15 @@ numbers without that cost.
 import argparse
 import ctypes
 import json
+import os
 import platform
+import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT, power_of_two  # noqa: E402  (benchmarks/ is the script's folder)
 
 
 def _median_ms(fn, reps: int, warmup: int = 3) -> float:
@@ -64,9 +69,9 @@ def _paired_ms(fa, fb, reps: int, warmup: int = 3) -> tuple[float, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sizes", type=int, nargs="+", default=[64, 128, 256, 512])
-    ap.add_argument("--worlds", type=int, default=1)
-    ap.add_argument("--reps", type=int, default=30)
+    ap.add_argument("--sizes", type=power_of_two(16, 1024), nargs="+", default=[64, 128, 256, 512])
+    ap.add_argument("--worlds", type=COUNT, default=1)
+    ap.add_argument("--reps", type=COUNT, default=30)
     ap.add_argument("--arch", default=None)
     ap.add_argument("--mallopt", action="store_true")
     args = ap.parse_args()

@@ -34,9 +34,13 @@ import json
 import math
 import os
 import platform
+import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT, count_list, image_side, int_at_least  # noqa: E402  (benchmarks/ is the script's folder)
 
 PRESETS = {"default": (256, 100.0, 256, 50.0), "thesis": (512, 100.0, 512, 100.0)}
 
@@ -45,12 +49,18 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--arch", default="cpu")
     ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
-    ap.add_argument("--width", type=int, default=None, help="one size instead of 640x480 + 96x96")
-    ap.add_argument("--height", type=int, default=None)
-    ap.add_argument("--reps", type=int, default=30)
-    ap.add_argument("--num-envs", default="1,16,64,256", help="pixel-obs batch sizes")
-    ap.add_argument("--obs-reps", type=int, default=5)
-    ap.add_argument("--obs-warmup", type=int, default=150, help="steps before the pixel-obs timing")
+    ap.add_argument(
+        "--width", type=image_side, default=None, help="one size instead of 640x480 + 96x96"
+    )
+    ap.add_argument("--height", type=image_side, default=None)
+    ap.add_argument("--reps", type=COUNT, default=30)
+    ap.add_argument(
+        "--num-envs", type=count_list, default="1,16,64,256", help="pixel-obs batch sizes"
+    )
+    ap.add_argument("--obs-reps", type=COUNT, default=5)
+    ap.add_argument(
+        "--obs-warmup", type=int_at_least(0), default=150, help="steps before the pixel-obs timing"
+    )
     ap.add_argument("--no-pixel-obs", action="store_true")
     ap.add_argument("--shading", choices=("full", "fast"), default=None)
     args = ap.parse_args()
@@ -106,7 +116,7 @@ def main() -> None:
         )
     pixel_obs = []
     if not args.no_pixel_obs and not args.width:
-        for num in (int(v) for v in args.num_envs.split(",")):
+        for num in args.num_envs:
             pixel_obs.append(_pixel_obs(num, args.obs_reps, args.obs_warmup))
     print(
         json.dumps(

@@ -22,9 +22,13 @@ import json
 import os
 import platform
 import statistics
+import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT  # noqa: E402  (benchmarks/ is the script's folder)
 
 
 def _block(env, steps: int, action) -> float:
@@ -40,9 +44,9 @@ def _block(env, steps: int, action) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--steps", type=int, default=10)
-    ap.add_argument("--num-envs", type=int, default=16, help="boats of the pixel-obs vector env")
+    ap.add_argument("--rounds", type=COUNT, default=7)
+    ap.add_argument("--steps", type=COUNT, default=10)
+    ap.add_argument("--num-envs", type=COUNT, default=16, help="boats of the pixel-obs vector env")
     args = ap.parse_args()
 
     import gymnasium as gym

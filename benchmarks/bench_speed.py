@@ -44,6 +44,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT  # noqa: E402  (benchmarks/ is the script's folder)
+
 ENV_ID = "boat_gym/Waypoint-v0"
 
 
@@ -163,8 +166,8 @@ def _phases(env, run, steps: int) -> dict:
 def run() -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="N up to 256, 3 rounds")
-    ap.add_argument("--sizes", type=int, nargs="+", default=None)
-    ap.add_argument("--rounds", type=int, default=None)
+    ap.add_argument("--sizes", type=COUNT, nargs="+", default=None)
+    ap.add_argument("--rounds", type=COUNT, default=None)
     ap.add_argument("--arch", default="cpu")
     ap.add_argument(
         "--warmup",

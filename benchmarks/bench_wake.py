@@ -42,6 +42,9 @@ from boat_gym.water.synthetic import (  # noqa: E402
     nd,
 )
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT  # noqa: E402  (benchmarks/ is the script's folder)
+
 
 def median_ms(fn, runs):
     fn()
@@ -164,7 +167,7 @@ def bench_split_due(runs, n=100_000, new_per_step=1000):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--runs", type=int, default=15)
+    ap.add_argument("--runs", type=COUNT, default=15)
     ap.add_argument("--quick", action="store_true", help="fewer runs, no 100k exact map")
     args = ap.parse_args()
     runs = 5 if args.quick else args.runs

@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _common import count_kernel_launches, median_time  # noqa: E402
+from _common import COUNT, count_kernel_launches, median_time  # noqa: E402
 
 
 def physics_kernel_ms(num_envs: int, steps: int, repeats: int, **env_kwargs) -> tuple:
@@ -69,8 +69,8 @@ def physics_kernel_ms(num_envs: int, steps: int, repeats: int, **env_kwargs) -> 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[1, 16, 64, 256])
+    parser.add_argument("--repeats", type=COUNT, default=5)
+    parser.add_argument("--sizes", type=COUNT, nargs="+", default=[1, 16, 64, 256])
     parser.add_argument("--no-world", action="store_true", help="only the physics kernel rows")
     args = parser.parse_args()
 

@@ -37,6 +37,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT  # noqa: E402  (benchmarks/ is the script's folder)
+
 ENV_ID = "boat_gym/Waypoint-v0"
 ACCEPTED = (ValueError, TypeError)
 
@@ -389,8 +392,8 @@ PROPERTIES = ("config", "yaml", "reset_options", "actions", "run")
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--examples", type=int, default=10_000, help="examples per property")
-    ap.add_argument("--run-examples", type=int, default=200, help="examples of 'run' (slow)")
+    ap.add_argument("--examples", type=COUNT, default=10_000, help="examples per property")
+    ap.add_argument("--run-examples", type=COUNT, default=200, help="examples of 'run' (slow)")
     ap.add_argument("--only", nargs="*", default=list(PROPERTIES), choices=PROPERTIES)
     args = ap.parse_args(argv)
     env = make_env(sea_state=3, wake=True)

@@ -80,6 +80,22 @@ def _run_scenario(arch: str, tmp: str) -> dict:
         return {k: z[k] for k in z.files}
 
 
+def _probe_arch(arch: str) -> tuple[str | None, str]:
+    """(the arch Taichi starts on when ``arch`` is asked for, why not), in a
+    child process (Taichi falls back to the CPU without a device)."""
+    code = (
+        "import sys; from boat_gym import backend; "
+        f"print(backend.init(arch={arch!r}).resolved, file=sys.__stdout__)"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=os.path.dirname(HERE)
+    )
+    lines = proc.stdout.strip().splitlines()
+    if proc.returncode != 0 or not lines:
+        return None, (proc.stderr.strip().splitlines() or ["it failed to start"])[-1][:300]
+    return lines[-1].strip(), ""
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--arch", default="cuda")
@@ -96,6 +112,15 @@ def main() -> None:
         return
 
     out: dict = {"benchmark": "gpu_check", "arch": args.arch}
+    resolved, why = _probe_arch(args.arch)
+    cpu = ("x64", "arm64")
+    if resolved is None or (resolved in cpu and args.arch not in (*cpu, "cpu")):
+        # checked before the CPU reference run: no device, no minutes spent
+        out["skipped"] = (
+            f"arch {args.arch!r} is not available here ({why or 'resolved to ' + str(resolved)})"
+        )
+        print(json.dumps(out, indent=2))
+        raise SystemExit(2)
     with tempfile.TemporaryDirectory() as tmp:
         ref = _run_scenario("cpu", tmp)
         got = _run_scenario(args.arch, tmp)

@@ -44,11 +44,15 @@ import argparse
 import copy
 import gc
 import json
+import os
 import pickle
 import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import int_at_least  # noqa: E402  (benchmarks/ is the script's folder)
 
 OBS_TYPES = ("state", "pixels", "dict")
 #: small frames and pixel observations: the render path is exercised, not timed
@@ -214,7 +218,7 @@ def main(argv=None) -> int:
     ap.add_argument("--ids", nargs="+", default=None, help="env ids (default: every id)")
     ap.add_argument("--obs-types", nargs="+", default=list(OBS_TYPES), choices=OBS_TYPES)
     ap.add_argument("--render", choices=("both", "on", "off"), default="both")
-    ap.add_argument("--taichi-baseline", type=int, default=0, metavar="N",
+    ap.add_argument("--taichi-baseline", type=int_at_least(0), default=0, metavar="N",
                     help="measure RSS per plain ti.ndarray allocation over N of them instead")  # fmt: skip
     args = ap.parse_args(argv)
     if args.taichi_baseline:

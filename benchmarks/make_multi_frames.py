@@ -16,8 +16,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import SEED, image_side  # noqa: E402  (benchmarks/ is the script's folder)
 
 
 def _act(env, obs, policy=None):
@@ -31,9 +35,9 @@ def _act(env, obs, policy=None):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs", "img"))
-    ap.add_argument("--width", type=int, default=960)
-    ap.add_argument("--height", type=int, default=540)
-    ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--width", type=image_side, default=960)
+    ap.add_argument("--height", type=image_side, default=540)
+    ap.add_argument("--seed", type=SEED, default=3)
     ap.add_argument("--video", default=None, help="also write the crossing rollout to this mp4")
     ap.add_argument(
         "--model", default=None, help="PPO run folder driving the crossing (default: scripted)"

@@ -16,8 +16,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import image_side  # noqa: E402  (benchmarks/ is the script's folder)
 
 TRACK = (64, 48)  # px, the frames that carry the foam history between pictures
 
@@ -84,8 +88,8 @@ def crossing(width: int, height: int, steps: int = 125):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs", "img"))
-    ap.add_argument("--width", type=int, default=960)
-    ap.add_argument("--height", type=int, default=540)
+    ap.add_argument("--width", type=image_side, default=960)
+    ap.add_argument("--height", type=image_side, default=540)
     ap.add_argument("--no-gif", action="store_true")
     args = ap.parse_args()
 

@@ -56,7 +56,7 @@ def fingerprint() -> dict:
     """What makes float results machine-specific: CPU (its model name and a
     hash of its instruction-set flags, which the JIT compiles for: a
     virtual machine may name only the family), Python, numpy, taichi."""
-    import taichi as ti
+    from boat_gym._taichi import ti
 
     cpu = platform.processor() or platform.machine()
     flags = ""

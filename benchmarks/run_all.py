@@ -486,7 +486,12 @@ def main(argv=None) -> dict:
         default=None,
         help="vector-env N (default 1 16 64 256; --quick 1 16 64)",
     )
-    ap.add_argument("--out", default=str(HERE.parent / "docs" / "img" / "results"))
+    ap.add_argument(
+        "--out",
+        default=None,
+        help="folder of run_all.json and its PNGs (default: docs/img/results; with --quick "
+        "runs/results_quick, never over the full run's shipped results)",
+    )
     ap.add_argument(
         "--merge",
         action="store_true",
@@ -495,6 +500,8 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     import boat_gym._taichi  # noqa: F401  (banner to stderr)
 
+    if args.out is None:
+        args.out = str(HERE.parent / ("runs/results_quick" if args.quick else "docs/img/results"))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with contextlib.redirect_stdout(sys.stderr):
@@ -513,6 +520,8 @@ def main(argv=None) -> dict:
     with open(out / "run_all.json", "w", encoding="utf-8") as f:
         json.dump(res, f, indent=1)
     print(table(res))
+    written = [out / "run_all.json", *(out / n for n in res.get("figures", []))]
+    print("wrote " + ", ".join(str(p) for p in written), file=sys.stderr)
     return res
 
 

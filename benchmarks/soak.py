@@ -32,10 +32,14 @@ from __future__ import annotations
 import argparse
 import gc
 import json
+import os
 import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT, SEED, float_in  # noqa: E402  (benchmarks/ is the script's folder)
 
 TASKS = (
     "boat_gym/Waypoint-v0",
@@ -247,12 +251,12 @@ def soak(
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=1_000_000, help="boat-steps in all")
-    ap.add_argument("--rounds", type=int, default=10, help="passes over every configuration")
-    ap.add_argument("--num-envs", type=int, default=16, help="boats in the vector env")
-    ap.add_argument("--single-fraction", type=float, default=0.1,
+    ap.add_argument("--steps", type=COUNT, default=1_000_000, help="boat-steps in all")
+    ap.add_argument("--rounds", type=COUNT, default=10, help="passes over every configuration")
+    ap.add_argument("--num-envs", type=COUNT, default=16, help="boats in the vector env")
+    ap.add_argument("--single-fraction", type=float_in(0.0, 1.0, closed_low=True), default=0.1,
                     help="share of the boat-steps run in single envs")  # fmt: skip
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=SEED, default=0)
     args = ap.parse_args(argv)
     rep = soak(args.steps, args.rounds, args.num_envs, args.single_fraction, args.seed)
     print(json.dumps(rep, indent=1))

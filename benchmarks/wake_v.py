@@ -19,17 +19,20 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from boat_gym.water.wake_shape import wake_half_angle  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import COUNT, float_in  # noqa: E402  (benchmarks/ is the script's folder)
+
 
 def main(argv=None) -> None:
     import boat_gym._taichi  # noqa: F401  (banner to stderr)
     from boat_gym.config import SeaConfig
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--speeds", type=float, nargs="+", default=[6.5, 9.16])
-    ap.add_argument("--silhouette", type=int, default=None)
-    ap.add_argument("--min-amplitude", type=float, default=None)
-    ap.add_argument("--resolution", type=int, default=None)
-    ap.add_argument("--capacity", type=int, default=None)
+    ap.add_argument("--speeds", type=float_in(0.0, 50.0), nargs="+", default=[6.5, 9.16])
+    ap.add_argument("--silhouette", type=COUNT, default=None)
+    ap.add_argument("--min-amplitude", type=float_in(0.0, 1.0), default=None)
+    ap.add_argument("--resolution", type=COUNT, default=None)
+    ap.add_argument("--capacity", type=COUNT, default=None)
     args = ap.parse_args(argv)
     kw = {}
     if args.silhouette is not None:

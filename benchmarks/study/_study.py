@@ -13,6 +13,7 @@ import argparse
 import json
 import math
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -22,12 +23,19 @@ from boat_gym.convergence import regular_wave  # noqa: F401  (the studies call C
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = ROOT / "docs" / "img" / "results"
+#: where a --quick run goes without --out (never over the full run's shipped results)
+QUICK_OUT = ROOT / "runs" / "results_quick"
 
 
 def parser(doc: str) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a tiny version (seconds)")
-    ap.add_argument("--out", default=str(DEFAULT_OUT), help="folder of the PNG and JSON files")
+    ap.add_argument(
+        "--out",
+        default=None,
+        help=f"folder of the PNG and JSON files (default: {DEFAULT_OUT.relative_to(ROOT)}; "
+        f"with --quick {QUICK_OUT.relative_to(ROOT)})",
+    )
     ap.add_argument("--arch", default="cpu", help="Taichi arch (cpu, cuda, ...)")
     return ap
 
@@ -65,7 +73,7 @@ def main(name: str, doc: str, run, plot, argv=None) -> dict:
     from boat_gym import backend
 
     info = backend.init(arch=args.arch)
-    out = Path(args.out)
+    out = Path(args.out or (QUICK_OUT if args.quick else DEFAULT_OUT))
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     data = run(args.quick)
@@ -82,6 +90,8 @@ def main(name: str, doc: str, run, plot, argv=None) -> dict:
     with open(out / f"{name}.json", "w", encoding="utf-8") as f:
         json.dump(_clean(data), f, indent=1)
     print(json.dumps({k: v for k, v in _clean(data).items() if not isinstance(v, (list, dict))}))
+    written = [out / f"{name}.json", *(out / n for n in data["figures"])]
+    print("wrote " + ", ".join(str(p) for p in written), file=sys.stderr)
     return data
 
 
