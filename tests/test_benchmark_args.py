@@ -1,0 +1,74 @@
+"""The benchmark scripts refuse bad counts and sizes as usage errors (exit 2,
+the option and its range named) before they time or write anything; their
+JSON-printing modes print JSON only."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import _common as C  # noqa: E402
+
+
+def test_argument_types():
+    import argparse
+
+    assert C.COUNT("3") == 3 and C.SEED("0") == 0
+    assert C.power_of_two(16, 1024)("64") == 64
+    assert C.count_list("2, 4,6") == [2, 4, 6]
+    assert C.float_in(0.0, 1.0, closed_low=True)("0") == 0.0
+    assert C.image_side("8192") == 8192
+    for parse, text, match in (
+        (C.COUNT, "0", "must be an integer >= 1, got 0"),
+        (C.COUNT, "x", "expected an integer >= 1, got 'x'"),
+        (C.SEED, "-1", "must be an integer >= 0, got -1"),
+        (C.power_of_two(16, 1024), "100", r"must be a power of two in \[16, 1024\], got 100"),
+        (C.power_of_two(16, 1024), "2048", "must be a power of two"),
+        (C.count_list, "2,0", "must be an integer >= 1, got 0"),
+        (C.float_in(0.0, 50.0), "-5", r"must be in \(0, 50\], got -5"),
+        (C.float_in(0.0, 50.0), "nan", "must be in"),
+        (C.image_side, "9000", r"must be an integer in \[1, 8192\] px"),
+    ):
+        with pytest.raises(argparse.ArgumentTypeError, match=match):
+            parse(text)
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["bench_ocean.py", "--sizes", "100"], "argument --sizes: must be a power of two"),
+        (["bench_ocean.py", "--reps", "0"], "argument --reps: must be an integer >= 1, got 0"),
+        (["bench_speed.py", "--rounds", "0"], "argument --rounds: must be an integer >= 1"),
+        (["bench_envs.py", "--steps", "-5"], "argument --steps: must be an integer >= 1"),
+        (["bench_multi.py", "--sizes", "abc"], "argument --sizes: expected an integer >= 1"),
+        (["soak.py", "--single-fraction", "2"], r"argument --single-fraction: must be in \[0, 1\]"),
+        (["wake_v.py", "--speeds", "-5"], r"argument --speeds: must be in \(0, 50\]"),
+    ],
+)
+def test_scripts_refuse_bad_counts(argv, match):
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / argv[0]), *argv[1:]],
+        capture_output=True, text=True, cwd=ROOT, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2, proc.stderr
+    assert "usage:" in proc.stderr and "Traceback" not in proc.stderr
+    assert __import__("re").search(match, proc.stderr), proc.stderr
+
+
+def test_rollout_digest_prints_json_only():
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "rollout_digest.py")],
+        capture_output=True, text=True, cwd=ROOT, timeout=300, env={**__import__("os").environ, "PYTHONPATH": str(ROOT)},
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)  # no banner before it
+    assert set(data) >= {"digests", "fingerprint"}
+    assert (
+        data["fingerprint"]["cpu_flags_sha256"] is None
+        or len(data["fingerprint"]["cpu_flags_sha256"]) == 16
+    )
