@@ -86,6 +86,8 @@ def main() -> None:
         "path": np.array([[0.0, 0.0], [15.0, 8.0], [30.0, -5.0], [45.0, 10.0]]),
         "station": (8.0, -8.0, 4.0),
     }
+    if (args.width is None) != (args.height is None):
+        ap.error("--width and --height go together (one frame size instead of 640x480 + 96x96)")
     sizes = [(args.width, args.height)] if args.width else [(640, 480), (96, 96)]
     results = []
     for w, h in sizes:

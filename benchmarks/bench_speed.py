@@ -22,10 +22,12 @@ rounds; each ratio is the median of the
 per-round ratios (boat_gym in round r over HalfCheetah in round r). The
 targets: single env >= 0.05x HalfCheetah-v5, vector env at N = 256 >= 1x.
 
-The ``phases`` rows split one control step into its parts (medians of wall
-time per step, ms): the hull-water physics kernel, the wake (emission and
-maps), the ambient ocean update, and the rest (the task's observations,
-rewards and Python), measured by timing wrappers around the World's calls.
+The ``phases`` rows split one control step into its parts (ms: ``step_ms``
+the median wall time of a step; the phases the mean time per step of each
+part, and ``rest_ms`` the mean step less them): the hull-water physics
+kernel, the wake (emission and maps), the ambient ocean update, and the rest
+(the task's observations, rewards and Python), measured by timing wrappers
+around the World's calls.
 
 Without MuJoCo (``pip install mujoco``; not a boat_gym dependency) the ratios
 are null and the boat_gym figures are still given.
@@ -212,7 +214,8 @@ def run() -> dict:
         "cpu_count": os.cpu_count(),
         "python": platform.python_version(),
         "rounds": rounds,
-        "warmup_steps": args.warmup,
+        # the steps run before the rounds (at least 30 single-env, 5 vector-env ones)
+        "warmup_steps": {"single_env": max(args.warmup, 30), "vector_env": max(args.warmup, 5)},
         "halfcheetah_steps_per_s": round(statistics.median(rates["halfcheetah"]), 1)
         if rates["halfcheetah"]
         else None,

@@ -213,7 +213,7 @@ def taichi_baseline(n: int = 40_000) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     ap.add_argument("--cycles", type=int, default=200, help="cycles over every combination")
     ap.add_argument("--ids", nargs="+", default=None, help="env ids (default: every id)")
     ap.add_argument("--obs-types", nargs="+", default=list(OBS_TYPES), choices=OBS_TYPES)

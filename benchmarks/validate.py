@@ -39,7 +39,7 @@ def write_docs(table: str, quick: bool) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--quick", action="store_true", help="the short versions the tests run")
     parser.add_argument("--only", nargs="+", metavar="NAME", help="run only these checks")
     parser.add_argument(
@@ -52,6 +52,9 @@ def main(argv=None) -> int:
     from boat_gym import validation
 
     t0 = time.perf_counter()
+    unknown = sorted(set(args.only or ()) - set(validation.CHECKS))
+    if unknown:
+        parser.error(f"--only: unknown check(s) {unknown}; allowed: {sorted(validation.CHECKS)}")
     rows = validation.run(args.only, quick=args.quick, log=lambda s: print(s, file=sys.stderr))
     failed = [r.name for r in rows if not r.passed and r.kind == "check"]
     out = {

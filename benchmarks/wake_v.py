@@ -27,7 +27,7 @@ def main(argv=None) -> None:
     import boat_gym._taichi  # noqa: F401  (banner to stderr)
     from boat_gym.config import SeaConfig
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     ap.add_argument("--speeds", type=float_in(0.0, 50.0), nargs="+", default=[6.5, 9.16])
     ap.add_argument("--silhouette", type=COUNT, default=None)
     ap.add_argument("--min-amplitude", type=float_in(0.0, 1.0), default=None)

@@ -48,6 +48,8 @@ def test_argument_types():
         (["bench_multi.py", "--sizes", "abc"], "argument --sizes: expected an integer >= 1"),
         (["soak.py", "--single-fraction", "2"], r"argument --single-fraction: must be in \[0, 1\]"),
         (["wake_v.py", "--speeds", "-5"], r"argument --speeds: must be in \(0, 50\]"),
+        (["validate.py", "--only", "nope"], r"--only: unknown check\(s\) \['nope'\]; allowed"),
+        (["bench_render.py", "--width", "96"], "--width and --height go together"),
     ],
 )
 def test_scripts_refuse_bad_counts(argv, match):
