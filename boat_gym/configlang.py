@@ -37,6 +37,7 @@ __all__ = [
     "param",
     "Quantity",
     "check_number",
+    "is_real",
     "validate",
     "from_dict",
     "suggest",
@@ -114,6 +115,15 @@ def _range_text(meta: dict) -> str:
     right = "]" if hi is not None and not meta.get("hi_open") else ")"
     text = f"in {left}{lo_s}, {hi_s}{right}{unit}"
     return f"a power of two {text}" if meta.get("power_of_two") else text
+
+
+def is_real(value) -> bool:
+    """Whether ``value`` is a real number, Python or NumPy (not a bool, a
+    complex or a string): what :func:`check_number` takes, for a caller
+    with its own range and message."""
+    return isinstance(value, (Real, np.number)) and not isinstance(
+        value, (bool, np.bool_, complex, np.complexfloating)
+    )
 
 
 def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:

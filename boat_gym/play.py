@@ -73,6 +73,7 @@ class PlayApp:
         import gymnasium as gym
 
         import boat_gym  # noqa: F401
+        from boat_gym.registration import ENV_IDS
         from boat_gym.render import Camera
         from boat_gym.render.renderer import MAX_IMAGE_SIDE
         from boat_gym.world import is_int
@@ -80,9 +81,7 @@ class PlayApp:
         for name, v in (("width", width), ("height", height)):
             if not (is_int(v) and 1 <= v <= MAX_IMAGE_SIDE):
                 raise ValueError(f"{name} must be an int in [1, {MAX_IMAGE_SIDE}] px, got {v!r}")
-        if not (
-            isinstance(env_id, str) and env_id.startswith("boat_gym/") and "/multi/" not in env_id
-        ):
+        if env_id not in ENV_IDS:
             raise ValueError(
                 f"env_id must be a single-boat boat_gym id (e.g. boat_gym/Waypoint-v0), got {env_id!r}"
             )
@@ -246,20 +245,22 @@ def main(argv=None) -> None:
         "--seed", type=int, default=0, help="reset seed, an int >= 0 (default: %(default)s)"
     )
     args = parser.parse_args(argv)
+    import gymnasium as gym
+
+    from boat_gym.registration import ENV_IDS
+    from boat_gym.render.renderer import MAX_IMAGE_SIDE
+
     for name, v in (("--width", args.width), ("--height", args.height)):
-        if not 1 <= v <= 8192:
-            parser.error(f"{name} must be in [1, 8192] px, got {v}")
+        if not 1 <= v <= MAX_IMAGE_SIDE:
+            parser.error(f"{name} must be in [1, {MAX_IMAGE_SIDE}] px, got {v}")
     if args.seed < 0:
         parser.error(f"--seed must be an int >= 0, got {args.seed}")
     if args.sea_state is not None and not 0 <= args.sea_state <= 6:
         parser.error(f"--sea-state must be a WMO sea-state code in [0, 6], got {args.sea_state}")
-    import gymnasium as gym
-
-    import boat_gym  # noqa: F401  (registers the ids)
-
-    ids = sorted(k for k in gym.registry if k.startswith("boat_gym/") and "/multi/" not in k)
-    if args.env not in ids:
-        parser.error(f"--env must be a single-boat boat_gym id, one of {ids}; got {args.env!r}")
+    if args.env not in ENV_IDS:
+        parser.error(
+            f"--env must be a single-boat boat_gym id, one of {sorted(ENV_IDS)}; got {args.env!r}"
+        )
     problem = display_problem()
     if problem is not None:
         print(f"boat_gym.play: {problem}", file=sys.stderr)

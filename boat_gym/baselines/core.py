@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import numbers
 from collections.abc import Mapping
 
 import numpy as np
 
+from boat_gym.configlang import is_real
 from boat_gym.envs.path_follow import wrap_angle
 
 __all__ = ["Baseline", "PID", "wrap_angle", "task_class", "obs_layout"]
@@ -65,10 +65,6 @@ def obs_layout(env_id: str, names: dict[str, str]) -> dict[str, int]:
     return out
 
 
-def _is_real(v) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-
-
 class PID:
     """A batched PID loop ``y = kp e + ki I - kd m`` with a clamped integral.
 
@@ -82,9 +78,9 @@ class PID:
 
     def __init__(self, kp: float, ki: float, kd: float, i_limit: float, lo=-1.0, hi=1.0):
         for name, v in (("kp", kp), ("ki", ki), ("kd", kd), ("i_limit", i_limit)):
-            if not (_is_real(v) and np.isfinite(v) and v >= 0.0):
+            if not (is_real(v) and np.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        if not (_is_real(lo) and _is_real(hi) and np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        if not (is_real(lo) and is_real(hi) and np.isfinite(lo) and np.isfinite(hi) and lo < hi):
             raise ValueError(f"lo and hi must be finite with lo < hi, got lo={lo!r}, hi={hi!r}")
         self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
         self.i_limit = float(i_limit)
@@ -146,7 +142,7 @@ class Baseline:
             raise ValueError(
                 f"env_id for {self.name} must be one of {list(self.env_ids)}, got {env_id!r}"
             )
-        if not (_is_real(dt) and 0.0 < dt <= 10.0):
+        if not (is_real(dt) and 0.0 < dt <= 10.0):
             raise ValueError(f"dt must be a control step in (0, 10] s, got {dt!r}")
         self.env_id = env_id
         self.dt = float(dt)

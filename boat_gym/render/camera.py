@@ -11,10 +11,11 @@ grows *down*, i.e. along ``-up``).
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
+
+from boat_gym.configlang import is_real
 
 __all__ = [
     "Camera",
@@ -79,7 +80,7 @@ class Camera:
             raise ValueError(f"Camera.mode must be one of {_MODES}, got {self.mode!r}")
         for name in ("fov", "distance", "near", "yaw", "pitch", "target_height"):
             v = getattr(self, name)
-            if not isinstance(v, numbers.Real) or isinstance(v, (bool, np.bool_)):
+            if not is_real(v):
                 raise ValueError(f"Camera.{name} must be a number, got {v!r}")
         for name in ("relative", "frame_all"):
             v = getattr(self, name)

@@ -13,11 +13,11 @@ afterwards with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 
 from boat_gym import backend
+from boat_gym.configlang import is_real
 from boat_gym.render import shading as K
 from boat_gym.render.camera import Camera, camera_frames
 from boat_gym.render.config import (
@@ -594,11 +594,7 @@ class Renderer:
                 f"camera must be a boat_gym.render.Camera or a mode name, got {type(camera).__name__}"
             )
         for t in times:  # before any state (the foam's clock) changes
-            if t is not None and not (
-                isinstance(t, numbers.Real)
-                and not isinstance(t, (bool, np.bool_))
-                and math.isfinite(t)
-            ):
+            if t is not None and not (is_real(t) and math.isfinite(t)):
                 raise ValueError(f"time must be a finite number of seconds or None, got {t!r}")
         cfg = self.config
         nboats = state.shape[0]

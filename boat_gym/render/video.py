@@ -13,7 +13,6 @@ what was written.
 from __future__ import annotations
 
 import math
-import numbers
 import os
 import re
 import subprocess
@@ -22,6 +21,8 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+
+from boat_gym.configlang import is_real
 
 __all__ = [
     "CODECS",
@@ -46,8 +47,12 @@ GIF_FPS_RANGE = (100.0 / 65535, 50.0)
 def _check_fps(
     fps, low: float = 0.0, high: float = 1000.0, closed_low: bool = False, name: str = "fps"
 ) -> float:
-    ok = isinstance(fps, numbers.Real) and not isinstance(fps, (bool, np.bool_))
-    ok = ok and math.isfinite(fps) and (fps >= low if closed_low else fps > low) and fps <= high
+    ok = (
+        is_real(fps)
+        and math.isfinite(fps)
+        and (fps >= low if closed_low else fps > low)
+        and fps <= high
+    )
     if not ok:
         lo = "[" if closed_low else "("
         raise ValueError(f"{name} must be in {lo}{low:g}, {high:g}] frames/s, got {fps!r}")

@@ -292,8 +292,7 @@ class Ocean:
         h0 = np.array(h0, dtype=np.complex128)
         h0 *= _spec._resolved_mask(self.resolution)
         self._h0_c[worlds] = h0
-        if hasattr(self, "draws"):  # (from_spectrum sets amplitudes of a drawn ocean)
-            self.draws[np.unique(worlds)] += 1
+        self.draws[np.unique(worlds)] += 1
         m = _spec.mirror(h0)
         packed = np.stack([h0.real, h0.imag, m.real, m.imag], axis=-1)
         self._h0_host[worlds] = packed.astype(self._real)
