@@ -104,6 +104,9 @@ def power_of_two(low: int, high: int):
     return parse
 
 
+#: the largest image side, px (``boat_gym.render.renderer.MAX_IMAGE_SIDE``,
+#: not imported: these types parse before Taichi is loaded)
+MAX_IMAGE_SIDE = 8192
 #: a count of steps, rounds, repeats, boats: an integer >= 1
 COUNT = int_at_least(1)
 #: a seed: an integer >= 0
@@ -113,11 +116,16 @@ SEED = int_at_least(0)
 def image_side(text: str) -> int:
     """An argparse type: an image side in [1, 8192] px."""
     value = COUNT(text)
-    if value > 8192:
-        raise argparse.ArgumentTypeError(f"must be an integer in [1, 8192] px, got {value}")
+    if value > MAX_IMAGE_SIDE:
+        raise argparse.ArgumentTypeError(
+            f"must be an integer in [1, {MAX_IMAGE_SIDE}] px, got {value}"
+        )
     return value
 
 
 def count_list(text: str) -> list[int]:
     """An argparse type: comma-separated counts (integers >= 1), e.g. ``2,4,6``."""
-    return [COUNT(part.strip()) for part in text.split(",") if part.strip()] or [COUNT("")]
+    parts = [part.strip() for part in text.split(",") if part.strip()]
+    if not parts:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers >= 1, got {text!r}")
+    return [COUNT(part) for part in parts]

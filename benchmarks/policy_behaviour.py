@@ -161,6 +161,7 @@ def _setup(args) -> tuple:
     from train.common import (
         DEFAULT_ENV_ID,
         at_least,
+        check_actor_spaces,
         check_env_arg,
         check_env_id,
         load_policy,
@@ -198,13 +199,7 @@ def _setup(args) -> tuple:
     env = gym.make(env_id, **env_kwargs)
     try:
         if pol is not None:
-            want = tuple(getattr(pol.model.observation_space, "shape", None) or ())
-            got = tuple(getattr(env.observation_space, "shape", None) or ())
-            if want != got:
-                raise ValueError(
-                    f"--model {args.model} takes observations of shape {want}, {env_id} gives "
-                    f"{got}: pass --env with the id it was trained on"
-                )
+            check_actor_spaces(pol, env_id, env.observation_space, env.action_space)
 
             def act(o):
                 return pol.act(o[None])[0]
@@ -213,6 +208,7 @@ def _setup(args) -> tuple:
         else:
             dt = float(env.unwrapped.spec_cfg.physics.control_dt)
             ctrl = baselines.make_baseline(args.policy, env_id, dt=dt)
+            check_actor_spaces(ctrl, env_id, env.observation_space, env.action_space)
             act, reset = ctrl.act, getattr(ctrl, "reset", None)
     except BaseException:
         env.close()

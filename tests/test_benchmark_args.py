@@ -23,6 +23,12 @@ def test_argument_types():
     assert C.count_list("2, 4,6") == [2, 4, 6]
     assert C.float_in(0.0, 1.0, closed_low=True)("0") == 0.0
     assert C.image_side("8192") == 8192
+    # the copy of the renderer's limit that parses before Taichi is loaded
+    from boat_gym.render.renderer import MAX_IMAGE_SIDE
+
+    assert C.MAX_IMAGE_SIDE == MAX_IMAGE_SIDE
+    with pytest.raises(argparse.ArgumentTypeError, match="expected comma-separated integers"):
+        C.count_list(" , ")
     for parse, text, match in (
         (C.COUNT, "0", "must be an integer >= 1, got 0"),
         (C.COUNT, "x", "expected an integer >= 1, got 'x'"),

@@ -185,6 +185,13 @@ def test_a_failed_recording_leaves_the_earlier_video(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["clip.mp4"]
 
 
+def test_record_checks_frame_sides_against_the_renderer_limit():
+    from boat_gym.render.renderer import MAX_IMAGE_SIDE
+    from train.record import MAX_SIDE
+
+    assert MAX_SIDE == MAX_IMAGE_SIDE
+
+
 def test_default_video_names_keep_the_version_and_the_controller():
     from train.record import default_output
 

@@ -635,11 +635,13 @@ def check_actor_spaces(actor, env_id: str, obs_space, action_space) -> None:
         )
 
 
-def check_env_id(model_env_id: str | None, env_id: str | None, where) -> None:
-    """ValueError when a model was trained on another env id than ``env_id``."""
+def check_env_id(model_env_id: str | None, env_id: str | None, where=None) -> None:
+    """ValueError when a model (loaded from ``where``, a path; None: a
+    :class:`TrainedPolicy` passed in) was trained on another env id than ``env_id``."""
     if env_id is not None and model_env_id is not None and env_id != model_env_id:
+        model = "the model" if where is None else f"the model at {where}"
         raise ValueError(
-            f"the model at {where} was trained on {model_env_id!r} (its config.yaml), not on "
+            f"{model} was trained on {model_env_id!r} (its config.yaml), not on "
             f"the env asked for, {env_id!r}; pass --env {model_env_id} or another model"
         )
 

@@ -193,6 +193,8 @@ def _setup_evaluation(
         model = policy
     elif isinstance(model, (TrainedPolicy, baselines.Baseline)):
         actor = model
+        if isinstance(actor, TrainedPolicy):
+            check_env_id(actor.env_id, env_id)
     else:
         actor = load_policy(model, env_id=env_id)
         check_env_id(actor.env_id, env_id, model)
@@ -219,11 +221,6 @@ def _setup_evaluation(
             raise ValueError(
                 f"the {actor.name} controller was made for a {actor.dt:g} s control step; "
                 f"{env_id} steps {dt:g} s: make it with dt={dt:g} (or env=...)"
-            )
-        elif isinstance(actor, TrainedPolicy) and actor.env_id not in (None, env_id):
-            raise ValueError(
-                f"the policy was trained on {actor.env_id!r} (its config.yaml), not on "
-                f"{env_id!r}: evaluate it on env_id={actor.env_id!r}"
             )
         check_actor_spaces(actor, env_id, venv.single_observation_space, venv.single_action_space)
     except BaseException:

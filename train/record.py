@@ -62,6 +62,7 @@ from train.common import (
     usage_error,
     user_errors,
 )
+from train.report import in_models_dir  # the shipped models/: never written to
 
 __all__ = [
     "POLICIES",
@@ -76,11 +77,10 @@ __all__ = [
 #: ``--policy`` choices
 POLICIES = ("model", "random", "scripted", "los", "ilos", "dp", "autopilot", "baseline")
 _BASELINE_NAMES = POLICIES[3:]
-#: the shipped policies' folder: a video is never written into it by default
-SHIPPED_MODELS = REPO_ROOT / "models"
 #: the highest frame rate a video takes (:func:`boat_gym.render.write_video`)
 MAX_FPS = 1000.0
-#: the largest frame side, px (``boat_gym.render.renderer.MAX_IMAGE_SIDE``)
+#: the largest frame side, px (``boat_gym.render.renderer.MAX_IMAGE_SIDE``, not
+#: imported: the command line is checked before Taichi is loaded)
 MAX_SIDE = 8192
 
 
@@ -212,7 +212,7 @@ def default_output(policy, env_id: str) -> Path:
     if str(policy) in ("random", "scripted", *_BASELINE_NAMES):
         return REPO_ROOT / "videos" / f"{stem}_{policy}.mp4"
     p = Path(str(policy))
-    if p.is_dir() and not p.resolve().is_relative_to(SHIPPED_MODELS.resolve()):
+    if p.is_dir() and not in_models_dir(p):
         return p / "video.mp4"
     return REPO_ROOT / "videos" / f"{stem}.mp4"
 
