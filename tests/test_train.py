@@ -307,7 +307,7 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
     with pytest.raises(ValueError, match="no eval.json"):
         trace_run(tmp_path)
     (tmp_path / "eval.json").write_text(json.dumps({"task": "crossing", "episodes": 2}))
-    with pytest.raises(ValueError, match="not a single-boat evaluation"):
+    with pytest.raises(ValueError, match="multi-boat model .*boat_gym.multi.evaluate"):
         trace_run(tmp_path)
 
     policy = load_policy(out)
@@ -359,6 +359,9 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
     # episode returns are the sums of the reward terms
     total = sum(res["reward_terms_mean"].values())
     assert total == pytest.approx(res["return_mean"], rel=1e-6, abs=1e-6)
+    for e in res["per_episode"]:  # and so is each episode's
+        assert set(e["reward_terms"]) == set(terms)
+        assert sum(e["reward_terms"].values()) == pytest.approx(e["return"], rel=1e-6, abs=1e-6)
 
     path, n = record(out, tmp_path / "v.mp4", steps=4, width=64, height=48)
     assert n == 5 and video_frame_count(path) == 5

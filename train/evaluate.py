@@ -25,7 +25,8 @@ successful episodes), the task's own scores (the means over episodes of the
 task's ``info`` entries at each episode's end, :data:`TASK_SCORES`, e.g.
 ``mean_cross_track_error`` on PathFollow-v0; units in :data:`SCORE_UNITS`, also
 written to the JSON as ``task_score_units``) and every episode's seed,
-return, length and outcome.
+return, length, outcome, scores and the sum of each reward term over it
+(``per_episode[k]["reward_terms"]``, which add up to its return).
 
 Reproducibility: episode ``k`` (0-based) starts from a reset seeded with
 ``seed + k`` (default seed 10000, away from the training seeds 0..n_envs-1),
@@ -362,8 +363,11 @@ def _run_evaluation(setup: dict, trace: int) -> dict:
         "wall_time_s": round(wall, 2),
         "per_episode": [
             {
-                k: e[k]
-                for k in ("episode", "seed", "success", "return", "length", "reason", "scores")
+                **{
+                    k: e[k]
+                    for k in ("episode", "seed", "success", "return", "length", "reason", "scores")
+                },
+                "reward_terms": {k.removeprefix("reward_"): v for k, v in e["terms"].items()},
             }
             for e in eps
         ],
@@ -506,19 +510,17 @@ def trace_run(out: str | os.PathLike) -> Path:
     rounding on another CPU can tip a borderline episode) is printed.
 
     Raises:
-        ValueError: ``out`` has no single-boat ``eval.json``.
+        ValueError: ``out`` cannot be traced (:func:`train.report.check_traceable`:
+            no ``eval.json``, a baseline's or a multi-boat model's evaluation,
+            or no ``model.zip``), the message naming the file and what to run.
     """
+    from train.report import check_traceable
+
     out = Path(out)
+    check_traceable(out)
     path = out / "eval.json"
-    if not path.is_file():
-        raise ValueError(f"{out} has no eval.json to trace (train/evaluate.py --output {path})")
     ev = json.loads(path.read_text(encoding="utf-8"))
-    env_id = ev.get("env_id")
-    if not env_id or is_multi(env_id):
-        raise ValueError(
-            f"{path} is not a single-boat evaluation (env_id {env_id!r}): a multi-boat "
-            "run's tracks are written by its training run only"
-        )
+    env_id = ev["env_id"]
     episodes = int(ev.get("episodes", TRACE_EPISODES))
     n_envs = int(ev.get("n_envs", 16))
     trace = min(TRACE_EPISODES, episodes)
