@@ -38,6 +38,9 @@ __all__ = [
     "Quantity",
     "check_number",
     "is_real",
+    "is_int",
+    "check_count",
+    "check_flag",
     "validate",
     "from_dict",
     "suggest",
@@ -115,6 +118,28 @@ def _range_text(meta: dict) -> str:
     right = "]" if hi is not None and not meta.get("hi_open") else ")"
     text = f"in {left}{lo_s}, {hi_s}{right}{unit}"
     return f"a power of two {text}" if meta.get("power_of_two") else text
+
+
+def is_int(value) -> bool:
+    """Whether ``value`` is a Python or NumPy int (not a bool, a float or a
+    string): the integers boat_gym's counts and seeds take."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def check_count(name: str, value) -> int:
+    """``value`` as an int >= 1 (a count: boats, envs, steps; see
+    :func:`is_int`), ValueError naming ``name`` otherwise."""
+    if not is_int(value) or value < 1:
+        raise ValueError(f"{name} must be an int >= 1, got {value!r}")
+    return int(value)
+
+
+def check_flag(name: str, value) -> bool:
+    """``value`` as a bool (a Python or NumPy bool, not an int or a string),
+    ValueError naming ``name`` otherwise."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be a bool, got {value!r}")
+    return bool(value)
 
 
 def is_real(value) -> bool:

@@ -39,6 +39,7 @@ from boat_gym.config import (
     PhysicsConfig,
     Quantity,
 )
+from boat_gym.configlang import check_count, check_flag, is_int
 from boat_gym.hull import forces as F
 from boat_gym.hull import window as SW
 from boat_gym.hull.launch import Launcher
@@ -54,28 +55,6 @@ __all__ = [
     "check_flag",
     "is_int",
 ]
-
-
-def is_int(value) -> bool:
-    """Whether ``value`` is a Python or NumPy int (not a bool, a float or a
-    string): the integers boat_gym's counts and seeds take."""
-    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
-
-
-def check_count(name: str, value) -> int:
-    """``value`` as an int >= 1 (a count: boats, envs, steps; see
-    :func:`is_int`), ValueError naming ``name`` otherwise."""
-    if not is_int(value) or value < 1:
-        raise ValueError(f"{name} must be an int >= 1, got {value!r}")
-    return int(value)
-
-
-def check_flag(name: str, value) -> bool:
-    """``value`` as a bool (a Python or NumPy bool, not an int or a string),
-    ValueError naming ``name`` otherwise."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be a bool, got {value!r}")
-    return bool(value)
 
 
 def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:
@@ -294,9 +273,7 @@ class World:
 
     @serial_physics.setter
     def serial_physics(self, value: bool) -> None:
-        if not isinstance(value, (bool, np.bool_)):
-            raise TypeError(f"serial_physics must be a bool, got {type(value).__name__}")
-        self._serial_physics = bool(value)
+        self._serial_physics = check_flag("serial_physics", value)
 
     def set_physics(self, physics: PhysicsConfig) -> None:
         """Replace the physics constants (dt, coefficients, switches)."""

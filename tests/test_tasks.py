@@ -237,7 +237,7 @@ def test_serial_physics_is_the_same_physics():
     envs = [make(env_id) for _ in range(3)]
     assert not make_vec(env_id, 1).unwrapped.world.serial_physics
     envs[2].unwrapped.world.serial_physics = False
-    with pytest.raises(TypeError, match="serial_physics"):
+    with pytest.raises(ValueError, match="serial_physics must be a bool, got 1"):
         envs[2].unwrapped.world.serial_physics = 1
     for e in envs:
         e.reset(seed=5)

@@ -41,6 +41,7 @@ import numpy as np
 
 from boat_gym import backend
 from boat_gym.config import WIND_DIRECTION, WIND_SPEED
+from boat_gym.configlang import check_flag
 from boat_gym.water import fft as _fft
 from boat_gym.water import ocean_kernels as K
 from boat_gym.water import spectrum as _spec
@@ -178,9 +179,7 @@ class Ocean:
         self.choppiness = check_real("choppiness", choppiness, 0.0)
         self.against_wind = check_real("against_wind", against_wind, 0.0, 1.0)
         self.small_wave_length = check_real("small_wave_length", small_wave_length, 0.0)
-        if not isinstance(interpolation_gain, (bool, np.bool_)):
-            raise ValueError(f"interpolation_gain must be a bool, got {interpolation_gain!r}")
-        self.interpolation_gain = bool(interpolation_gain)
+        self.interpolation_gain = check_flag("interpolation_gain", interpolation_gain)
         self._gain = _spec.bilinear_gain(self.resolution)
         self.wind_speed = per_world(WIND_SPEED, wind_speed, self.num_worlds)
         self.wind_direction = per_world(WIND_DIRECTION, wind_direction, self.num_worlds)
