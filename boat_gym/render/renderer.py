@@ -397,7 +397,8 @@ class Renderer:
             state_np: ``(B, 13)`` boat states (``docs/CONTRACTS.md``).
             camera: a :class:`Camera` or a mode name (``"chase"``, ``"top"``,
                 ...: that camera's defaults; default: the default chase camera).
-            boat_index: the boat the camera follows. Every boat on the same
+            boat_index: the boat the camera follows, an int in ``[0, B)``
+                (not a bool or a float: ValueError). Every boat on the same
                 ambient world (and the same wake world, where the wake model
                 says) is drawn; boats of other worlds are not.
             markers: optional task markers: ``"waypoints"`` (K, 3) world m
@@ -420,8 +421,16 @@ class Renderer:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
         """
         state = self._check_state(water, state_np)
-        if not 0 <= int(boat_index) < state.shape[0]:
-            raise ValueError(f"boat_index {boat_index} out of range [0, {state.shape[0]})")
+        n = state.shape[0]
+        if (
+            isinstance(boat_index, (bool, np.bool_))
+            or not isinstance(boat_index, (int, np.integer))
+            or not 0 <= boat_index < n
+        ):
+            raise ValueError(
+                f"boat_index must be an int in [0, {n}) (the index of one of the {n} boats "
+                f"of state_np), got {boat_index!r}"
+            )
         img = self._render_frames(
             water, state, camera, [int(boat_index)], [markers], throttle, [time]
         )[0]

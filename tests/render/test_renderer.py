@@ -240,7 +240,7 @@ def test_hud_and_errors(small):
     assert not np.array_equal(img[:40, :80], plain[:40, :80])
     with pytest.raises(ValueError, match=r"state_np must have shape \(B, 13\), got \(1, 12\)"):
         small.render(Water(1), np.zeros((1, 12)), Camera())
-    with pytest.raises(ValueError, match=r"boat_index 1 out of range \[0, 1\)"):
+    with pytest.raises(ValueError, match=r"boat_index must be an int in \[0, 1\) .*got 1"):
         small.render(Water(1), boat_state(), Camera(), boat_index=1)
     with pytest.raises(ValueError, match=r"unknown marker keys \['buoys'\]"):
         small.render(Water(1), boat_state(), Camera(), markers={"buoys": []})

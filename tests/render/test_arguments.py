@@ -1,0 +1,32 @@
+"""Bad arguments to the renderer are refused by name, with the allowed range,
+before anything is drawn (they had been accepted and drawn as garbage, or
+failed with an error that named nothing)."""
+
+import numpy as np
+import pytest
+
+from boat_gym.render import Renderer
+from boat_gym.water.water import Water
+
+
+def boat_states(num=1):
+    s = np.zeros((num, 13))
+    s[:, 0] = 4.0 * np.arange(num)
+    s[:, 2] = 0.1
+    s[:, 3] = 1.0
+    return s
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    return Renderer(16, 12)
+
+
+@pytest.mark.parametrize("bad", [0.7, 1.0, True, False, np.bool_(True), "0", 2, -1, None])
+def test_boat_index_must_be_an_int_boat_index(tiny, bad):
+    """boat_index=0.7 had been drawn as boat 0 (int() truncates it), and
+    True as boat 1."""
+    with pytest.raises(ValueError, match=r"boat_index must be an int in \[0, 2\)"):
+        tiny.render(Water(2), boat_states(2), boat_index=bad)
+    # numpy ints are ints
+    assert tiny.render(Water(2), boat_states(2), boat_index=np.int64(1)).shape == (12, 16, 3)
