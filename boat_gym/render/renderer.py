@@ -34,7 +34,18 @@ from boat_gym.render.mesh import default_boat_mesh, triangle_soup
 #: largest image side (px) a Renderer draws (8192 x 8192 is 2**26 pixels)
 MAX_IMAGE_SIDE = 8192
 
-__all__ = ["AMBIENT_EXTRAPOLATION", "MAX_IMAGE_SIDE", "FoamStore", "RenderConfig", "Renderer"]
+#: the smallest norm of a boat's quaternion the renderer takes (it draws the
+#: normalised quaternion; a unit one is expected)
+MIN_QUATERNION_NORM = 1e-6
+
+__all__ = [
+    "AMBIENT_EXTRAPOLATION",
+    "MAX_IMAGE_SIDE",
+    "MIN_QUATERNION_NORM",
+    "FoamStore",
+    "RenderConfig",
+    "Renderer",
+]
 
 #: the largest gap (s) between a frame's time and its ambient maps' time over
 #: which the renderer extrapolates the height by dh/dt (half an env control
@@ -394,7 +405,9 @@ class Renderer:
         Args:
             water: a :class:`boat_gym.water.water.Water` (its ambient map of
                 the boat's world and the wake maps of the boats drawn).
-            state_np: ``(B, 13)`` boat states (``docs/CONTRACTS.md``).
+            state_np: ``(B, 13)`` boat states (``docs/CONTRACTS.md``); the
+                poses (columns 0:7) must be finite and each quaternion
+                nonzero (it is normalised), or ValueError.
             camera: a :class:`Camera` or a mode name (``"chase"``, ``"top"``,
                 ...: that camera's defaults; default: the default chase camera).
             boat_index: the boat the camera follows, an int in ``[0, B)``
@@ -486,8 +499,20 @@ class Renderer:
             raise ValueError(f"state_np must have shape (B, 13), got {state.shape}")
         if state.shape[0] != water.num_boats:
             raise ValueError(f"state has {state.shape[0]} boats, the water {water.num_boats}")
-        if not np.all(np.isfinite(state[:, :7])):
-            raise ValueError("state_np positions and quaternions must be finite")
+        bad = np.flatnonzero(~np.isfinite(state[:, :7]).all(axis=1))
+        if len(bad):
+            raise ValueError(
+                "state_np positions and quaternions must be finite (columns 0:7, the poses the "
+                f"renderer draws); boat(s) {bad.tolist()} are not"
+            )
+        qn = np.linalg.norm(state[:, 3:7], axis=1)
+        bad = np.flatnonzero(qn < MIN_QUATERNION_NORM)
+        if len(bad):
+            raise ValueError(
+                "state_np quaternions (columns 3:7, [qw, qx, qy, qz]) must be nonzero: the "
+                f"renderer normalises them, so a norm under {MIN_QUATERNION_NORM:g} has no "
+                f"orientation; boat(s) {bad.tolist()} have norm {qn[bad].tolist()}"
+            )
         return state
 
     def _visible(self, water, nboats: int) -> tuple[list, np.ndarray]:

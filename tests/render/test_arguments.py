@@ -30,3 +30,21 @@ def test_boat_index_must_be_an_int_boat_index(tiny, bad):
         tiny.render(Water(2), boat_states(2), boat_index=bad)
     # numpy ints are ints
     assert tiny.render(Water(2), boat_states(2), boat_index=np.int64(1)).shape == (12, 16, 3)
+
+
+@pytest.mark.parametrize("column, value", [(3, None), (0, np.nan), (2, np.inf), (5, -np.inf)])
+def test_a_pose_with_no_orientation_or_not_finite_is_refused(tiny, column, value):
+    """A zero quaternion had been drawn, with no error, as the unrotated
+    hull (its normalised quaternion stays zero, and the rotation matrix of a
+    zero quaternion is the identity)."""
+    s = boat_states(2)
+    if value is None:
+        s[1, 3:7] = 0.0
+        match = r"state_np quaternions \(columns 3:7.*must be nonzero.*boat\(s\) \[1\]"
+    else:
+        s[1, column] = value
+        match = r"state_np positions and quaternions must be finite.*boat\(s\) \[1\]"
+    with pytest.raises(ValueError, match=match):
+        tiny.render(Water(2), s)
+    with pytest.raises(ValueError, match=match):
+        tiny.render_batch(Water(2), s)
