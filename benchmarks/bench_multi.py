@@ -5,10 +5,16 @@
 
 For each K: the PettingZoo env's steps/s (every agent steps once per env
 step; scripted actions; reset when the episode ends), boat-steps/s (K x
-steps/s) and Taichi kernel launches per env step (the same for every K:
-one World step for all boats); then the vector env's agent-steps/s with
-``--worlds`` worlds of each K. Medians over ``--repeats`` runs after a
-warm-up.
+steps/s), then the vector env's agent-steps/s with ``--worlds`` worlds of
+each K. Medians over ``--repeats`` runs after a warm-up.
+
+Kernel launches are counted after the timing, over ``--steps`` more control
+steps of the PettingZoo env (the same loop, resets and all), and divided by
+that count: ``kernel_launches_per_step`` is their total over
+``launch_count_steps``, a mean that includes the launches of the steps in
+which boats end (parking them) and of the resets;
+``kernel_launches_per_world_step`` counts only the launches inside
+``World.step`` (the same for every K: one World step for all boats).
 """
 
 from __future__ import annotations
@@ -26,6 +32,50 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 
 
+#: what --quick changes: the defaults of these options (explicit values are kept)
+QUICK = {"steps": 50, "repeats": 1, "worlds": 4}
+DEFAULTS = {"steps": 200, "repeats": 3, "worlds": 16}
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The command line, with ``--quick``'s defaults filled in where no value was given."""
+    from _common import COUNT, count_list  # noqa: E402
+
+    p = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument("--task", default="crossing", choices=("crossing", "race"))
+    p.add_argument("--sizes", type=count_list, default="2,4,6", help="boats per world (K)")
+    p.add_argument(
+        "--steps",
+        type=COUNT,
+        default=None,
+        help=f"env steps per timed run, and the steps the kernel launches are "
+        f"counted over (default {DEFAULTS['steps']}; --quick {QUICK['steps']})",
+    )
+    p.add_argument(
+        "--repeats",
+        type=COUNT,
+        default=None,
+        help=f"timed runs, median taken (default {DEFAULTS['repeats']}; "
+        f"--quick {QUICK['repeats']})",
+    )
+    p.add_argument(
+        "--worlds",
+        type=COUNT,
+        default=None,
+        help=f"worlds of the vector env (default {DEFAULTS['worlds']}; --quick {QUICK['worlds']})",
+    )
+    p.add_argument("--quick", action="store_true",
+                   help="smaller defaults for --steps, --repeats and --worlds; "
+                        "a value given explicitly is kept")  # fmt: skip
+    a = p.parse_args(argv)
+    for key, default in DEFAULTS.items():
+        if getattr(a, key) is None:
+            setattr(a, key, QUICK[key] if a.quick else default)
+    return a
+
+
 def _rate(run, steps: int, repeats: int) -> float:
     run(max(2, steps // 5))
     rates = []
@@ -36,23 +86,42 @@ def _rate(run, steps: int, repeats: int) -> float:
     return statistics.median(rates)
 
 
+def count_launches(run, world, steps: int) -> dict:
+    """Kernel launches of ``run(steps)`` (``steps`` control steps), in all and
+    inside ``world.step``, each divided by ``steps``."""
+    from _common import count_kernel_launches  # noqa: E402
+
+    inside = {"n": 0, "calls": 0}
+    world_step = world.step
+
+    def counted_step():
+        with count_kernel_launches() as c:  # nested: the outer count sees these too
+            world_step()
+        inside["n"] += c["n"]
+        inside["calls"] += 1
+
+    world.step = counted_step  # an instance attribute, removed afterwards
+    try:
+        with count_kernel_launches() as total:
+            run(steps)
+    finally:
+        del world.step
+    if inside["calls"] != steps:
+        raise RuntimeError(f"{inside['calls']} World steps in {steps} control steps")
+    return {
+        "kernel_launches_per_step": round(total["n"] / steps, 3),
+        "kernel_launches_per_world_step": round(inside["n"] / steps, 3),
+        "launch_count_steps": steps,
+    }
+
+
 def main(argv=None) -> int:
-    from _common import COUNT, count_kernel_launches, count_list  # noqa: E402
+    a = parse_args(argv)
 
     from boat_gym import multi
     from boat_gym.multi.evaluate import scripted_policy
     from boat_gym.multi.vector import MultiBoatVectorEnv
 
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--task", default="crossing", choices=("crossing", "race"))
-    p.add_argument("--sizes", type=count_list, default="2,4,6")
-    p.add_argument("--steps", type=COUNT, default=200)
-    p.add_argument("--repeats", type=COUNT, default=3)
-    p.add_argument("--worlds", type=COUNT, default=16)
-    p.add_argument("--quick", action="store_true")
-    a = p.parse_args(argv)
-    if a.quick:
-        a.steps, a.repeats, a.worlds = 50, 1, 4
     out = {"task": a.task, "machine": platform.machine(), "cpus": os.cpu_count(), "results": []}
     for K in a.sizes:
         env = multi.parallel_env(a.task, num_boats=K)
@@ -69,10 +138,7 @@ def main(argv=None) -> int:
                 state["obs"], *_ = env.step(dict(zip(ag, act, strict=True)))
 
         rate = _rate(run, a.steps, a.repeats)
-        if not env.agents:
-            state["obs"], _ = env.reset()
-        with count_kernel_launches() as c:
-            run(1)
+        launches = count_launches(run, env.world, a.steps)
         venv = MultiBoatVectorEnv(a.task, num_worlds=a.worlds, num_boats=K)
         vstate = {"obs": venv.reset(seed=0)[0]}
 
@@ -86,7 +152,7 @@ def main(argv=None) -> int:
                 "num_boats": K,
                 "env_steps_per_s": round(rate, 1),
                 "boat_steps_per_s": round(rate * K, 1),
-                "kernel_launches_per_step": c["n"],
+                **launches,
                 "vector_worlds": a.worlds,
                 "vector_agent_steps_per_s": round(vrate * a.worlds * K, 1),
             }

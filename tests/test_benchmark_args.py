@@ -80,3 +80,48 @@ def test_rollout_digest_prints_json_only():
         data["fingerprint"]["cpu_flags_sha256"] is None
         or len(data["fingerprint"]["cpu_flags_sha256"]) == 16
     )
+
+
+def test_bench_multi_quick_keeps_explicit_counts():
+    import bench_multi
+
+    plain = bench_multi.parse_args([])
+    assert (plain.steps, plain.repeats, plain.worlds) == (200, 3, 16)
+    quick = bench_multi.parse_args(["--quick"])
+    assert (quick.steps, quick.repeats, quick.worlds) == (50, 1, 4)
+    mixed = bench_multi.parse_args(["--quick", "--steps", "7", "--worlds", "9"])
+    assert (mixed.steps, mixed.repeats, mixed.worlds) == (7, 1, 9)
+
+
+def test_bench_multi_counts_launches_over_many_steps(capsys):
+    """kernel_launches_per_step is a mean over --steps control steps (it had
+    counted one step: 3, or 11 when boats were parked in it, or 17 with a
+    reset); kernel_launches_per_world_step is what World.step launches."""
+    import bench_multi
+    import numpy as np
+
+    from boat_gym import multi
+    from boat_gym.multi.evaluate import scripted_policy
+
+    assert (
+        bench_multi.main(["--sizes", "2", "--steps", "12", "--repeats", "1", "--worlds", "1"]) == 0
+    )
+    (row,) = json.loads(capsys.readouterr().out)["results"]
+    assert row["launch_count_steps"] == 12
+    # checked against a count of the env's own steps: World.step alone, and a
+    # whole env step in which no boat ends
+    env = multi.parallel_env("crossing", num_boats=2)
+    obs, _ = env.reset(seed=0)
+    with C.count_kernel_launches() as c:
+        for _ in range(4):
+            env.world.step()
+    world_step = c["n"] / 4
+    assert world_step >= 1 and world_step == int(world_step)
+    assert row["kernel_launches_per_world_step"] == world_step
+    ag = list(env.agents)
+    act = scripted_policy(np.stack([obs[x] for x in ag])).astype(np.float32)
+    with C.count_kernel_launches() as c:
+        env.step(dict(zip(ag, act, strict=True)))
+    assert len(env.agents) == 2 and c["n"] == world_step
+    assert row["kernel_launches_per_step"] >= world_step
+    env.close()
