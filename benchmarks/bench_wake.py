@@ -165,12 +165,32 @@ def bench_split_due(runs, n=100_000, new_per_step=1000):
     }
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--runs", type=COUNT, default=15)
-    ap.add_argument("--quick", action="store_true", help="fewer runs, no 100k exact map")
-    args = ap.parse_args()
-    runs = 5 if args.quick else args.runs
+#: runs per median: the default, and --quick's default
+RUNS, QUICK_RUNS = 15, 5
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The command line; ``--runs`` filled in (``--quick``'s default where not given)."""
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--runs", type=COUNT, default=None,
+                    help=f"runs per median (default {RUNS}; --quick {QUICK_RUNS})")  # fmt: skip
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"fewer runs by default ({QUICK_RUNS}; an explicit --runs is kept), no 100k exact "
+        "map, 40 warm-up steps instead of 100 in rl, no 256-world phase",
+    )
+    args = ap.parse_args(argv)
+    if args.runs is None:
+        args.runs = QUICK_RUNS if args.quick else RUNS
+    return args
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    runs = args.runs
     info = backend.init()
     from boat_gym.water.wake import Wake, WakeConfig
 

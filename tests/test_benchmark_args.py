@@ -125,3 +125,15 @@ def test_bench_multi_counts_launches_over_many_steps(capsys):
     assert len(env.agents) == 2 and c["n"] == world_step
     assert row["kernel_launches_per_step"] >= world_step
     env.close()
+
+
+def test_bench_wake_quick_keeps_explicit_runs(capsys):
+    import bench_wake
+
+    assert bench_wake.parse_args([]).runs == 15
+    assert bench_wake.parse_args(["--quick"]).runs == 5
+    assert bench_wake.parse_args(["--quick", "--runs", "3"]).runs == 3
+    assert bench_wake.parse_args(["--runs", "3", "--quick"]).runs == 3
+    with pytest.raises(SystemExit):
+        bench_wake.parse_args(["--help"])
+    assert "an explicit --runs is kept" in " ".join(capsys.readouterr().out.split())
