@@ -104,6 +104,10 @@ def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     for name, a in (("waypoints", wps), ("path", path), ("station", station)):
         if a is not None and not np.all(np.isfinite(a)):
             raise ValueError(f"markers['{name}'] must be finite")
+    if station is not None and station[2] < 0.0:
+        raise ValueError(
+            f"markers['station'] radius must be a finite number >= 0 m, got {float(station[2])}"
+        )
     return wps, path, station
 
 
@@ -180,7 +184,7 @@ def _parse_uniform(markers: list):
             npath[:] = p.shape[1]
         if "station" in keys:
             st = np.asarray([mk["station"] for mk in markers], dtype=np.float64)
-            if st.shape != (n, 3) or not np.all(np.isfinite(st)):
+            if st.shape != (n, 3) or not np.all(np.isfinite(st)) or np.any(st[:, 2] < 0.0):
                 return None
             stations = st
             has[:] = True
@@ -418,7 +422,8 @@ class Renderer:
                 (buoys with poles; (K, 2) puts them at z = 0),
                 ``"active_waypoint"`` (int: earlier ones are drawn as
                 reached), ``"path"`` (K, 2) polyline on the water,
-                ``"station"`` (x, y, radius) ring on the water.
+                ``"station"`` (x, y, radius) ring on the water (world m;
+                the radius a finite number >= 0, or ValueError).
             hud: optional ``{label: value}`` text lines drawn top-left
                 (floats are shown with 2 decimals).
             throttle: optional ``(B,)`` throttle in [-1, 1]: a boat with

@@ -48,3 +48,22 @@ def test_a_pose_with_no_orientation_or_not_finite_is_refused(tiny, column, value
         tiny.render(Water(2), s)
     with pytest.raises(ValueError, match=match):
         tiny.render_batch(Water(2), s)
+
+
+@pytest.mark.parametrize("radius", [-3.0, -1e-9, np.nan])
+def test_a_station_radius_must_be_a_number_at_least_zero(tiny, radius):
+    """A negative radius had been accepted, by render and by render_batch's
+    numpy parse alike (and drawn as nothing, or as a dot at the centre where
+    it was within the ring's half width of 0)."""
+    from boat_gym.render.renderer import _parse_marker_batch
+
+    bad = {"station": (1.0, 2.0, radius)}
+    match = r"markers\['station'\] (radius must be a finite number >= 0 m|must be finite)"
+    with pytest.raises(ValueError, match=match):
+        tiny.render(Water(1), boat_states(), markers=bad)
+    with pytest.raises(ValueError, match=match):
+        tiny.render_batch(Water(2), boat_states(2), markers=[bad, bad])
+    with pytest.raises(ValueError, match=match):
+        _parse_marker_batch([bad, {"station": (0.0, 0.0, 1.0)}])
+    # 0 m is a radius (a dot of the ring's width)
+    assert _parse_marker_batch([{"station": (1.0, 2.0, 0.0)}])[4].tolist() == [[1.0, 2.0, 0.0]]
