@@ -129,3 +129,17 @@ def count_list(text: str) -> list[int]:
     if not parts:
         raise argparse.ArgumentTypeError(f"expected comma-separated integers >= 1, got {text!r}")
     return [COUNT(part) for part in parts]
+
+
+def float_list(low: float, high: float = math.inf):
+    """An argparse type: comma-separated numbers, each in (``low``, ``high``], e.g. ``0.04,0.01``."""
+    each = float_in(low, high)
+
+    def parse(text: str) -> list[float]:
+        parts = [part.strip() for part in text.split(",") if part.strip()]
+        if not parts:
+            raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+        return [each(part) for part in parts]
+
+    parse.__name__ = f"comma-separated numbers in ({low:g}, {high:g}]"
+    return parse

@@ -14,13 +14,24 @@ steps) the default motorboat in calm water, no wake:
 - slamming spike of a 1 m drop of the motorboat and of the 4 x 2 x 1 m box
   (substeps = 1): the peak force in units of m g.
 
-Prints one JSON object. Usage: ``PYTHONPATH=. python benchmarks/bench_convergence.py``.
+Prints one JSON object: ``control_step_s``, ``reference_dt`` (the finest
+dt) and ``by_dt`` (per dt the figures above and each one's ``_rel_err``, its
+relative difference from the finest dt's).
+
+    PYTHONPATH=. python benchmarks/bench_convergence.py [--dts 0.04,0.01,...] [key=value ...]
+
+``key=value`` overrides a PhysicsConfig field (value a Python literal, e.g.
+``slam_time=None``) in every run; ``"dts=(0.05, 0.01)"`` is another way of
+giving ``--dts``.
 """
 
 from __future__ import annotations
 
+import argparse
 import ast
+import dataclasses
 import json
+import os
 import sys
 
 import numpy as np
@@ -29,12 +40,15 @@ from boat_gym.config import BoatConfig, PhysicsConfig, SeaConfig
 from boat_gym.simulator import SimConfig
 from boat_gym.world import World
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import float_in, float_list  # noqa: E402  (benchmarks/ is the script's folder)
+
 DTS = (0.04, 0.02, 0.01, 0.005, 0.0025)
 BOX = BoatConfig(hull="box", hull_params=dict(length=4, beam=2, depth=1), mass=2000.0)
 
 
 def _world(dt, boat=None, substeps=None, **physics):
-    sub = substeps or max(1, round(0.1 / dt))
+    sub = substeps or substeps_for(dt)
     sim = SimConfig(
         sea=SeaConfig(sea_state=0, wake=False),
         boat=boat or BoatConfig(),
@@ -107,7 +121,13 @@ def drop_peak(dt, boat=None, **physics):
     return peak / (w.hull.mass * w.physics.gravity)
 
 
-def main(dts=DTS, **physics) -> dict:
+def substeps_for(dt: float) -> int:
+    """Physics steps per control step of about 0.1 s at ``dt``."""
+    return max(1, round(0.1 / dt))
+
+
+def run(dts=DTS, **physics) -> dict:
+    """The figures of every dt in ``dts`` with the PhysicsConfig overrides ``physics``."""
     rows = {}
     ref_t = ref_z = None
     for dt in sorted(dts):
@@ -135,7 +155,71 @@ def main(dts=DTS, **physics) -> dict:
     return {"control_step_s": 0.1, "reference_dt": min(rows), "by_dt": rows}
 
 
+#: PhysicsConfig fields key=value may set (dt and substeps come from --dts)
+OVERRIDABLE = tuple(
+    f.name for f in dataclasses.fields(PhysicsConfig) if f.name not in ("dt", "substeps")
+)
+DT = float_in(0.0, 0.05)
+
+
+def _override(text: str) -> tuple[str, object]:
+    """An argparse type: ``key=value``, the value a Python literal."""
+    key, eq, value = text.partition("=")
+    key = key.strip()
+    if not eq or key not in ("dts", *OVERRIDABLE):
+        raise argparse.ArgumentTypeError(
+            f"expected key=value with key dts or a PhysicsConfig field "
+            f"({', '.join(OVERRIDABLE)}), got {text!r}"
+        )
+    try:
+        parsed = ast.literal_eval(value.strip())
+    except (ValueError, SyntaxError):
+        raise argparse.ArgumentTypeError(
+            f"{key}: the value must be a Python literal (a number, True, None, ...), got {value!r}"
+        ) from None
+    if key == "dts":
+        items = parsed if isinstance(parsed, (tuple, list)) else None
+        if not items or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in items):
+            raise argparse.ArgumentTypeError(
+                f"dts: expected a non-empty tuple of numbers, got {value!r}"
+            )
+        parsed = tuple(DT(repr(float(v))) for v in items)
+    return key, parsed
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The command line: ``dts`` (a tuple, finest last) and ``physics`` (the overrides)."""
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--dts", type=float_list(0.0, 0.05), default=None, metavar="DT,DT,...",
+                    help=f"physics steps to compare, s, comma-separated, each in (0, 0.05] and "
+                         f"at least 0.002 (at most 50 substeps) "
+                         f"(default: {','.join(map(str, DTS))})")  # fmt: skip
+    ap.add_argument("overrides", type=_override, nargs="*", metavar="key=value",
+                    help="a PhysicsConfig field for every run, the value a Python literal "
+                         "(e.g. slam_time=None), or dts=(...)")  # fmt: skip
+    args = ap.parse_args(argv)
+    physics = {}
+    for key, value in args.overrides:
+        if key in physics or (key == "dts" and args.dts is not None):
+            ap.error(f"{key} is given twice" + (" (--dts and dts=)" if key == "dts" else ""))
+        physics[key] = value
+    dts = physics.pop("dts", None) or args.dts or DTS
+    for dt in dts:
+        try:
+            PhysicsConfig(dt=dt, substeps=substeps_for(dt), **physics)
+        except (TypeError, ValueError) as exc:
+            ap.error(f"dt = {dt:g} s ({substeps_for(dt)} substeps) with {physics}: {exc}")
+    args.dts, args.physics = tuple(dts), physics
+    return args
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    print(json.dumps(run(args.dts, **args.physics), indent=1))
+    return 0
+
+
 if __name__ == "__main__":
-    # optional PhysicsConfig overrides as key=value (value a Python literal), e.g. slam_time=None
-    extra = {k: ast.literal_eval(v) for k, v in (a.split("=", 1) for a in sys.argv[1:])}
-    print(json.dumps(main(**extra), indent=1))
+    sys.exit(main())

@@ -21,6 +21,7 @@ def test_argument_types():
     assert C.COUNT("3") == 3 and C.SEED("0") == 0
     assert C.power_of_two(16, 1024)("64") == 64
     assert C.count_list("2, 4,6") == [2, 4, 6]
+    assert C.float_list(0.0, 0.05)("0.04, 0.01") == [0.04, 0.01]
     assert C.float_in(0.0, 1.0, closed_low=True)("0") == 0.0
     assert C.image_side("8192") == 8192
     # the copy of the renderer's limit that parses before Taichi is loaded
@@ -36,6 +37,8 @@ def test_argument_types():
         (C.power_of_two(16, 1024), "100", r"must be a power of two in \[16, 1024\], got 100"),
         (C.power_of_two(16, 1024), "2048", "must be a power of two"),
         (C.count_list, "2,0", "must be an integer >= 1, got 0"),
+        (C.float_list(0.0, 0.05), "0.01,0.1", r"must be in \(0, 0.05\], got 0.1"),
+        (C.float_list(0.0, 0.05), ",", "expected comma-separated numbers"),
         (C.float_in(0.0, 50.0), "-5", r"must be in \(0, 50\], got -5"),
         (C.float_in(0.0, 50.0), "nan", "must be in"),
         (C.image_side, "9000", r"must be an integer in \[1, 8192\] px"),
@@ -56,6 +59,15 @@ def test_argument_types():
         (["wake_v.py", "--speeds", "-5"], r"argument --speeds: must be in \(0, 50\]"),
         (["validate.py", "--only", "nope"], r"--only: unknown check\(s\) \['nope'\]; allowed"),
         (["bench_render.py", "--width", "96"], "--width and --height go together"),
+        (["bench_convergence.py", "--dts", "0.01,0"], r"argument --dts: must be in \(0, 0.05\]"),
+        (["bench_convergence.py", "--dts", "0.0001"], r"substeps must be an integer in \[1, 50\]"),
+        (
+            ["bench_convergence.py", "nope=1"],
+            "key=value: expected key=value with key dts or a Physi",
+        ),
+        (["bench_convergence.py", "slam_time=x"], "slam_time: the value must be a Python literal"),
+        (["bench_convergence.py", "dts=()"], "dts: expected a non-empty tuple of numbers"),
+        (["bench_convergence.py", "rho=5"], r"rho must be in \[500, 1100\]"),
     ],
 )
 def test_scripts_refuse_bad_counts(argv, match):
@@ -137,3 +149,24 @@ def test_bench_wake_quick_keeps_explicit_runs(capsys):
     with pytest.raises(SystemExit):
         bench_wake.parse_args(["--help"])
     assert "an explicit --runs is kept" in " ".join(capsys.readouterr().out.split())
+
+
+def test_bench_convergence_command_line(capsys):
+    """--help says what it prints; the docs' dts=(...) form still parses; one
+    dt runs and prints the JSON (it had no argparse: a bad key=value was a
+    traceback)."""
+    import bench_convergence as bc
+
+    with pytest.raises(SystemExit) as exc:
+        bc.parse_args(["--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert exc.value.code == 0
+    assert "Prints one JSON object" in out and "--dts" in out and "slam_time=None" in out
+    a = bc.parse_args(["dts=(0.05, 0.03333333333333333, 0.02, 0.01, 0.005)", "slam_time=None"])
+    assert a.dts == (0.05, 0.03333333333333333, 0.02, 0.01, 0.005)
+    assert a.physics == {"slam_time": None}
+    assert bc.parse_args([]).dts == bc.DTS
+    assert bc.main(["--dts", "0.05"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["reference_dt"] == 0.05 and list(data["by_dt"]) == ["0.05"]
+    assert data["by_dt"]["0.05"]["top_speed"] > 5
