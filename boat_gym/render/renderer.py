@@ -86,6 +86,16 @@ def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         if w.shape[1] == 2:
             w = np.concatenate([w, np.zeros((len(w), 1))], axis=1)
         active = markers.get("active_waypoint")
+        if active is not None and (
+            isinstance(active, (bool, np.bool_))
+            or not isinstance(active, (int, np.integer))
+            or not -1 <= active <= len(w)
+        ):
+            raise ValueError(
+                f"markers['active_waypoint'] must be None, -1 (no waypoint active or reached) "
+                f"or an int in [0, {len(w)}] (the number of waypoints: every one reached), "
+                f"got {active!r}"
+            )
         status = np.zeros(len(w))
         if active is not None and active >= 0:
             status[: min(int(active), len(w))] = 2.0
@@ -169,6 +179,8 @@ def _parse_uniform(markers: list):
                 # ints only (None, bools or floats: one frame at a time)
                 a = np.asarray([mk["active_waypoint"] for mk in markers])
                 if a.ndim != 1 or not np.issubdtype(a.dtype, np.integer):
+                    return None
+                if a.min() < -1 or a.max() > kw:  # out of range: raised frame by frame
                     return None
                 idx = np.arange(kw)[None, :]
                 on = (a >= 0)[:, None]
@@ -420,8 +432,12 @@ class Renderer:
                 says) is drawn; boats of other worlds are not.
             markers: optional task markers: ``"waypoints"`` (K, 3) world m
                 (buoys with poles; (K, 2) puts them at z = 0),
-                ``"active_waypoint"`` (int: earlier ones are drawn as
-                reached), ``"path"`` (K, 2) polyline on the water,
+                ``"active_waypoint"`` (an int in ``[0, K]``: that waypoint
+                is drawn as active and the earlier ones as reached, ``K``
+                every one reached; None or -1, as leaving it out: none
+                active or reached; ignored without waypoints; any other
+                value, a bool or a float: ValueError), ``"path"`` (K, 2)
+                polyline on the water,
                 ``"station"`` (x, y, radius) ring on the water (world m;
                 the radius a finite number >= 0, or ValueError).
             hud: optional ``{label: value}`` text lines drawn top-left

@@ -67,3 +67,32 @@ def test_a_station_radius_must_be_a_number_at_least_zero(tiny, radius):
         _parse_marker_batch([bad, {"station": (0.0, 0.0, 1.0)}])
     # 0 m is a radius (a dot of the ring's width)
     assert _parse_marker_batch([{"station": (1.0, 2.0, 0.0)}])[4].tolist() == [[1.0, 2.0, 0.0]]
+
+
+@pytest.mark.parametrize("active", [0.5, 1.0, True, np.bool_(False), "1", -2, 3])
+def test_active_waypoint_must_be_an_int_up_to_the_number_of_waypoints(tiny, active):
+    """0.5 had been drawn as waypoint 0 active, -2 as -1, and 3 of 2 waypoints
+    as 2 (every one reached)."""
+    from boat_gym.render.renderer import _parse_marker_batch
+
+    wps = np.zeros((2, 3))
+    match = r"markers\['active_waypoint'\] must be None, -1 .* or an int in \[0, 2\]"
+    with pytest.raises(ValueError, match=match):
+        tiny.render(Water(1), boat_states(), markers={"waypoints": wps, "active_waypoint": active})
+    with pytest.raises(ValueError, match=match):
+        _parse_marker_batch([{"waypoints": wps, "active_waypoint": active}] * 2)
+
+
+def test_active_waypoint_none_minus_one_and_the_count():
+    """-1 and None draw every waypoint pending, as leaving the key out; K
+    (the number of waypoints) draws every one reached; numpy ints are ints."""
+    from boat_gym.render.renderer import _parse_markers
+
+    wps = np.zeros((2, 3))
+
+    def status(**mk):
+        return _parse_markers({"waypoints": wps, **mk})[0][:, 3].tolist()
+
+    assert status() == status(active_waypoint=None) == status(active_waypoint=-1) == [0, 0]
+    assert status(active_waypoint=np.int64(1)) == [2, 1]
+    assert status(active_waypoint=2) == [2, 2]

@@ -223,7 +223,10 @@ def _per_frame(markers):
     "markers",
     [
         # uniform: the batch is parsed in numpy
-        [{"waypoints": np.arange(9.0).reshape(3, 3) + k, "active_waypoint": k} for k in range(5)],
+        [
+            {"waypoints": np.arange(9.0).reshape(3, 3) + k, "active_waypoint": k % 4}
+            for k in range(5)
+        ],
         [{"waypoints": np.arange(6.0).reshape(3, 2), "active_waypoint": -1} for _ in range(3)],
         [{"path": np.arange(8.0).reshape(4, 2) * k} for k in range(3)],
         [{"station": (k, 2.0 * k, 5.0)} for k in range(4)],
