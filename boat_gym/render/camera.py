@@ -123,9 +123,11 @@ class CameraFrame:
 
 
 def heading(state_row) -> float:
-    """Heading of a boat (rad, counter-clockwise from world x / east) from its
-    state row ``[px, py, pz, qw, qx, qy, qz, ...]``: the azimuth of the body
-    x axis."""
+    """Heading of a boat (rad in (-pi, pi], counter-clockwise from world x /
+    east seen from above: north pi/2; not a compass bearing) from its state
+    row ``[px, py, pz, qw, qx, qy, qz, ...]``: the azimuth of the body x axis
+    (the bow). The envs' HUD shows this angle in degrees, in [0, 360)
+    (:func:`boat_gym.render.draw_hud`)."""
     _, _, _, w, x, y, z = (float(v) for v in np.asarray(state_row)[:7])
     return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
 

@@ -7,12 +7,16 @@ the frames of one step), and so is one :meth:`Renderer.render_batch` call,
 which draws one frame per followed boat (pixel observations of a vector
 env); the scene rows (camera, poses, markers) are read by the kernel in
 place and the images written in place; the optional HUD text is drawn
-afterwards with OpenCV. Foam has a history (:mod:`boat_gym.render.foam`).
+afterwards with OpenCV (:func:`draw_hud`: any ``{label: value}`` lines; the
+envs' ``heading`` line is in degrees counter-clockwise from world +x / east,
+the convention of :func:`boat_gym.render.heading`, not a compass bearing).
+Foam has a history (:mod:`boat_gym.render.foam`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -412,7 +416,7 @@ class Renderer:
         camera: Camera | None = None,
         boat_index: int = 0,
         markers: dict | None = None,
-        hud: dict | None = None,
+        hud: Mapping | None = None,
         throttle=None,
         time: float | None = None,
     ) -> np.ndarray:
@@ -441,7 +445,10 @@ class Renderer:
                 ``"station"`` (x, y, radius) ring on the water (world m;
                 the radius a finite number >= 0, or ValueError).
             hud: optional ``{label: value}`` text lines drawn top-left
-                (floats are shown with 2 decimals).
+                (floats are shown with 2 decimals; see :func:`draw_hud`, which
+                also gives the envs' HUD lines and the convention of their
+                heading: deg counter-clockwise from world +x / east); None
+                or ``{}``: none; not a mapping: TypeError.
             throttle: optional ``(B,)`` throttle in [-1, 1]: a boat with
                 forward throttle leaves prop-wash foam at its transom.
             time: s, the world time of this frame (default: the ambient
@@ -455,6 +462,8 @@ class Renderer:
             ``uint8 (height, width, 3)`` RGB image (a fresh array).
         """
         state = self._check_state(water, state_np)
+        if hud is not None:
+            _check_hud(hud)
         n = state.shape[0]
         if (
             isinstance(boat_index, (bool, np.bool_))
@@ -774,11 +783,40 @@ class Renderer:
         return img
 
 
-def draw_hud(img: np.ndarray, hud: dict, scale: float = 0.55) -> np.ndarray:
+def _check_hud(hud) -> None:
+    """TypeError unless ``hud`` is a ``{label: value}`` mapping."""
+    if not isinstance(hud, Mapping):
+        raise TypeError(
+            f"hud must be a mapping of {{label: value}} lines (any labels; {{}} draws nothing), "
+            f"got {type(hud).__name__} {hud!r}"
+        )
+
+
+def draw_hud(img: np.ndarray, hud: Mapping, scale: float = 0.55) -> np.ndarray:
     """Draw ``{label: value}`` lines top-left on ``img`` in place (OpenCV):
-    white text on a darkened box."""
+    white text on a darkened box, one ``"label: value"`` line per entry in
+    the mapping's order (floats with 2 decimals, anything else as ``str``).
+
+    The labels are free: no key is required or expected, and an empty
+    mapping draws nothing (``img`` is returned unchanged); a ``hud`` that is
+    not a mapping is a TypeError naming it.
+
+    The envs' HUD (``render_frame(..., hud=True)``, the play mode, the
+    recorded videos) draws four lines: ``speed`` (m/s, the horizontal speed
+    over ground, ``|(vx, vy)|``), ``heading`` (deg in [0, 360): the yaw of
+    the body x axis (the bow) measured counter-clockwise from world +x
+    (east), seen from above; the mathematical convention of
+    :func:`boat_gym.render.heading` (which gives it in rad, in (-pi, pi]),
+    not a compass bearing: east 0, north 90, west 180, south 270; the
+    compass bearing, clockwise from north, is ``(90 - heading) % 360``),
+    ``throttle`` and ``rudder`` (the applied controls in [-1, 1], after the
+    slew-rate limits; rudder +1 turns the bow to port).
+    """
     import cv2
 
+    _check_hud(hud)
+    if not hud:
+        return img
     s = scale * img.shape[0] / 480.0
     font = cv2.FONT_HERSHEY_SIMPLEX
     lines = [f"{k}: {v:.2f}" if isinstance(v, float) else f"{k}: {v}" for k, v in hud.items()]

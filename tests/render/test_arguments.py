@@ -96,3 +96,44 @@ def test_active_waypoint_none_minus_one_and_the_count():
     assert status() == status(active_waypoint=None) == status(active_waypoint=-1) == [0, 0]
     assert status(active_waypoint=np.int64(1)) == [2, 1]
     assert status(active_waypoint=2) == [2, 2]
+
+
+def test_draw_hud_draws_any_lines_and_refuses_what_is_not_a_mapping(tiny):
+    """draw_hud({}) had failed with 'max() arg is an empty sequence'; a list
+    of pairs with "'list' object has no attribute 'items'" (render's only
+    after drawing the frame)."""
+    from boat_gym.render import draw_hud
+
+    img = np.full((48, 64, 3), 100, dtype=np.uint8)
+    assert draw_hud(img, {}) is img and (img == 100).all()  # nothing to draw
+    assert (draw_hud(img.copy(), {"any label": 1.5}) != 100).any()
+    for bad in ([("speed", 1.0)], "speed", None):
+        with pytest.raises(TypeError, match=r"hud must be a mapping of \{label: value\} lines"):
+            draw_hud(img, bad)
+    with pytest.raises(TypeError, match=r"hud must be a mapping"):
+        tiny.render(Water(1), boat_states(), hud=[("speed", 1.0)])
+    plain = tiny.render(Water(1), boat_states(), time=0.0)
+    np.testing.assert_array_equal(tiny.render(Water(1), boat_states(), hud={}, time=0.0), plain)
+
+
+def test_the_hud_heading_is_documented_as_it_is_shown():
+    """The env's HUD heading is degrees(render.heading) mod 360:
+    counter-clockwise from world +x (east), as draw_hud's docstring says."""
+    import math
+
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+    from boat_gym.render import draw_hud, heading
+
+    doc = " ".join(draw_hud.__doc__.split())
+    assert "``heading`` (deg in [0, 360)" in doc
+    assert "counter-clockwise from world +x (east)" in doc and "not a compass bearing" in doc
+    assert "counter-clockwise from world x / east" in " ".join(heading.__doc__.split())
+    env = gym.make("boat_gym/Waypoint-v1", sea_state=0, wake=False)
+    env.reset(seed=1)
+    core = env.unwrapped.core
+    psi = heading(core.world.state_np[0])
+    assert psi < 0.0  # shown wrapped into [0, 360)
+    assert core.hud(0)["heading"] == f"{math.degrees(psi) % 360:5.1f} deg"
+    env.close()
