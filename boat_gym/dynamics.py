@@ -4,9 +4,13 @@ State per boat: position of the centre of mass p (world, m), unit quaternion q
 (body -> world, ``(w, x, y, z)``), linear velocity v (world, m/s), angular
 velocity omega (world, rad/s). Integration is semi-implicit (symplectic)
 Euler: forces at the start of the step update the momenta first, the new
-velocities then move the pose. The angular update goes through the world-frame
-angular momentum ``L = R I_body R^T omega`` so that gyroscopic coupling is
-kept; the quaternion is renormalised every step.
+velocities then move the pose. The angular update solves Euler's equations
+``I dw/dt + w x I w = tau`` in the body frame with the gyroscopic term
+``w x I w`` implicit (one Newton step of backward Euler, as Bullet's implicit
+gyroscopic force): torque-free, the body precesses at Euler's rate (within
+3e-4 at the default step), its rotational energy never grows and its angular
+momentum is kept within O(dt) (``boat_gym.validation.check_rigid_body``). The
+quaternion is renormalised every step.
 """
 
 import taichi as ti
@@ -37,6 +41,12 @@ def quat_mul(a: ti.math.vec4, b: ti.math.vec4) -> ti.math.vec4:
 
 
 @ti.func
+def _skew(a: ti.math.vec3) -> ti.math.mat3:
+    """The cross-product matrix: ``_skew(a) @ b == a.cross(b)``."""
+    return ti.math.mat3([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+@ti.func
 def integrate(
     p: ti.math.vec3,
     q: ti.math.vec4,
@@ -49,11 +59,22 @@ def integrate(
     inertia_inv: ti.math.mat3,
     dt: float,
 ):
-    """One semi-implicit Euler step; returns the new (p, q, v, w)."""
+    """One semi-implicit Euler step (force, torque: world frame, N and N m;
+    ``inertia`` and ``inertia_inv`` body frame, kg m^2); returns the new
+    (p, q, v, w)."""
     R = quat_to_mat(q)
     v_new = v + force / mass * dt
-    L = R @ (inertia @ (R.transpose() @ w)) + torque * dt
-    w_new = R @ (inertia_inv @ (R.transpose() @ L))
+    # Euler's equations in the body frame, I dw/dt + w x I w = tau, the
+    # gyroscopic term w x I w implicit (one Newton step of the backward-Euler
+    # residual I (w' - w) + dt w' x I w' = 0, as Bullet's implicit gyroscopic
+    # force): stable at any step and never adding rotational energy; then the
+    # torque's impulse
+    wb = R.transpose() @ w
+    iw = inertia @ wb
+    jac = inertia + dt * (_skew(wb) @ inertia - _skew(iw))
+    wb = wb - jac.inverse() @ (dt * wb.cross(iw))
+    wb = wb + inertia_inv @ (R.transpose() @ torque) * dt
+    w_new = R @ wb
     p_new = p + v_new * dt
     dq = quat_mul(ti.math.vec4(0.0, w_new[0], w_new[1], w_new[2]), q)
     q_new = q + 0.5 * dt * dq

@@ -388,6 +388,72 @@ def check_energy_from_rest(quick: bool) -> list[Check]:
     return rows
 
 
+# ------------------------------------------------------------------ rigid body
+def check_rigid_body(quick: bool) -> list[Check]:
+    """Torque-free rotation (Euler's equations) at the default physics step:
+    a 4 x 2 x 2 m box (symmetric about its x axis, I_xx = m (B^2 + D^2) / 12,
+    I_yy = I_zz = m (L^2 + D^2) / 12) spun about x at 2 rad/s with 0.2 rad/s
+    about y, in the air (gravity 1e-9 m/s^2). Its body-frame angular velocity
+    precesses about x at lambda = (I_xx - I_yy) / I_yy * omega_x (-1.2 rad/s);
+    the world-frame angular momentum is conserved and the rotational energy
+    never grows (the implicit gyroscopic step loses a little of both, O(dt))."""
+    from boat_gym.config import BoatConfig, PhysicsConfig
+    from boat_gym.world import World, quat_to_matrix
+
+    length, beam, depth = 4.0, 2.0, 2.0
+    w = World(1, BoatConfig(hull="box", hull_params=dict(length=length, beam=beam, depth=depth),
+                            mass=BOX_MASS))  # fmt: skip
+    w.set_physics(PhysicsConfig(gravity=1e-9))
+    ixx = BOX_MASS * (beam**2 + depth**2) / 12
+    iyy = BOX_MASS * (length**2 + depth**2) / 12
+    inertia = np.diag([ixx, iyy, iyy])
+    omega_x = 2.0
+    w.set_state([0], (0.0, 0.0, 1000.0), angular_velocity=(omega_x, 0.2, 0.0))
+
+    def body():
+        R = quat_to_matrix(w.orientation()[0])
+        return R.T @ w.angular_velocity()[0], R
+
+    wb, R = body()
+    l0 = R @ inertia @ wb
+    k0 = 0.5 * wb @ inertia @ wb
+    kmax, angles, times = k0, [], []
+    seconds = 5.0 if quick else 10.0
+    for k in range(int(round(seconds / w.physics.control_dt))):
+        w.step()
+        wb, R = body()
+        angles.append(math.atan2(wb[2], wb[1]))
+        times.append((k + 1) * w.physics.control_dt)
+        kmax = max(kmax, 0.5 * wb @ inertia @ wb)
+    rate = float(np.polyfit(times, np.unwrap(angles), 1)[0])
+    drift = float(np.linalg.norm(R @ inertia @ wb - l0) / np.linalg.norm(l0))
+    return [
+        Check(
+            "precession",
+            "torque-free symmetric box: precession rate of the body-frame angular velocity, rad/s",
+            (ixx - iyy) / iyy * omega_x,
+            rate,
+            0.01,
+        ),
+        Check(
+            "angular_momentum",
+            f"torque-free box: world-frame angular momentum change over {seconds:.0f} s, relative",
+            0.02,
+            drift,
+            0,
+            "max",
+        ),
+        Check(
+            "rotational_energy",
+            f"torque-free box: rotational energy gained over {seconds:.0f} s, relative",
+            1e-6,
+            float((kmax - k0) / k0),
+            0,
+            "max",
+        ),
+    ]
+
+
 # ------------------------------------------------------------------ running
 def _run_straight(physics, seconds: float, throttle: float = 1.0):
     """The default motorboat in calm water at full throttle: (speed history
@@ -821,6 +887,7 @@ CHECKS: dict[str, Callable[[bool], list[Check]]] = {
     "ittc1957": check_ittc,
     "static_yaw": check_static_yaw_torque,
     "energy_from_rest": check_energy_from_rest,
+    "rigid_body": check_rigid_body,
     "top_speed_dt": check_top_speed_dt,
     "slamming_spike": check_slamming_spike,
     "dispersion": check_dispersion,
