@@ -56,9 +56,29 @@ class EnvOptions(_Validated):
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
     pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
     camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
-    camera_distance: float = param(14.0, "m", "chase camera distance", 1.0, 500.0)
-    camera_pitch: float = param(0.35, "rad", "chase camera elevation", 0.0, 1.55)
-    camera_yaw: float = param(0.0, "rad", "chase camera azimuth relative to the heading", -7.0, 7.0)
+    camera_distance: float = param(
+        14.0,
+        "m",
+        "camera distance from its look-at point 0.5 m above the boat (chase, side, orbit; top: "
+        "height above it)",
+        1.0,
+        500.0,
+    )
+    camera_pitch: float = param(
+        0.35,
+        "rad",
+        "camera elevation above the horizontal (chase, side, orbit; top looks straight down)",
+        0.0,
+        1.55,
+    )
+    camera_yaw: float = param(
+        0.0,
+        "rad",
+        "camera azimuth, counter-clockwise seen from above: from astern (chase), from abeam to "
+        "port (side), from west, world-fixed (orbit); top: image rotation, 0 = heading up",
+        -7.0,
+        7.0,
+    )
 
 
 @dataclass(frozen=True)

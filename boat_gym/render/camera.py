@@ -44,12 +44,17 @@ class Camera:
         yaw: rad. Chase: azimuth of the eye around the boat; 0 puts the eye
             behind the boat (``relative=True``) or west of it, looking east
             (``relative=False``); positive turns the eye counter-clockwise
-            seen from above. Top: rotation of the image about the vertical
+            seen from above. Side: the same, from the boat's port beam (or
+            north of it when ``relative=False``). Orbit: the same, always
+            world-fixed (``relative`` is ignored): 0 = west of the target,
+            looking east. Top: rotation of the image about the vertical
             (0 = boat heading, or world north when ``relative=False``, points
             up in the image).
         pitch: rad, elevation of the eye above the horizontal plane through
-            the target (chase only); positive = looking down on the boat.
-        distance: m, eye to target (chase) or height above the target (top).
+            the target (chase, side, orbit; top ignores it and looks
+            straight down); positive = looking down on the boat.
+        distance: m, eye to target (chase, side, orbit) or height above the
+            target (top); ``frame_all`` may move the eye farther.
         fov: deg, vertical field of view (the horizontal one follows from the
             image aspect ratio).
         relative: True: ``yaw`` is measured from the boat's heading (the

@@ -137,3 +137,18 @@ def test_the_hud_heading_is_documented_as_it_is_shown():
     assert psi < 0.0  # shown wrapped into [0, 360)
     assert core.hud(0)["heading"] == f"{math.degrees(psi) % 360:5.1f} deg"
     env.close()
+
+
+def test_the_camera_option_docs_name_every_mode_they_affect():
+    """The camera options had been documented as the chase camera's only;
+    distance, pitch and yaw also place the side, orbit (and, distance and
+    yaw, the top) cameras."""
+    import dataclasses
+
+    from boat_gym.envs.spec import EnvOptions
+
+    doc = {f.name: f.metadata["doc"] for f in dataclasses.fields(EnvOptions)}
+    for name in ("camera_distance", "camera_pitch", "camera_yaw"):
+        assert not doc[name].startswith("chase camera"), name
+        for mode in ("chase", "side", "orbit", "top"):
+            assert mode in doc[name], (name, mode)
