@@ -56,12 +56,16 @@ class EnvOptions(_Validated):
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
     pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
     camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
+    #: the 4 m minimum: the default hull's bounding radius about its centre of
+    #: mass (2.88 m, of its 5 m long mesh) + the look-at point's 0.5 m above
+    #: the centre of mass + the camera's 0.05 m near plane is 3.43 m, so the
+    #: eye is outside that hull at every pitch and yaw, in every mode
     camera_distance: float = param(
         14.0,
         "m",
         "camera distance from its look-at point 0.5 m above the boat (chase, side, orbit; top: "
-        "height above it)",
-        1.0,
+        "height above it); at least 4 m, which keeps the eye outside the default hull",
+        4.0,
         500.0,
     )
     camera_pitch: float = param(

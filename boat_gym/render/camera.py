@@ -54,7 +54,10 @@ class Camera:
             the target (chase, side, orbit; top ignores it and looks
             straight down); positive = looking down on the boat.
         distance: m, eye to target (chase, side, orbit) or height above the
-            target (top); ``frame_all`` may move the eye farther.
+            target (top); ``frame_all`` may move the eye farther. The
+            renderer does not keep the eye out of the hull: the envs'
+            ``camera_distance`` is at least 4 m for that (the default hull's
+            bounding radius is 2.88 m).
         fov: deg, vertical field of view (the horizontal one follows from the
             image aspect ratio).
         relative: True: ``yaw`` is measured from the boat's heading (the

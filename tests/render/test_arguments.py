@@ -139,6 +139,44 @@ def test_the_hud_heading_is_documented_as_it_is_shown():
     env.close()
 
 
+def test_the_camera_distance_minimum_keeps_the_eye_outside_the_default_hull():
+    """camera_distance=1 (the old minimum) put the eye inside the 5 m hull;
+    the minimum is now above the hull's bounding radius about its centre of
+    mass (from its mesh) plus the look-at height and the near plane, so at
+    the minimum the eye is outside that sphere at every pitch, yaw and mode."""
+    import dataclasses
+
+    import gymnasium as gym
+
+    import boat_gym  # noqa: F401
+    from boat_gym.envs.spec import EnvOptions
+    from boat_gym.render import Camera
+    from boat_gym.render.camera import camera_frames
+
+    env = gym.make("boat_gym/Waypoint-v1", sea_state=0, wake=False)
+    verts = env.unwrapped.core.world.hull.vertices
+    env.close()
+    radius = float(np.linalg.norm(verts, axis=1).max())
+    assert 2.5 < radius < 3.5 and np.ptp(verts[:, 0]) == pytest.approx(5.0, abs=0.1)
+    meta = {f.name: f.metadata for f in dataclasses.fields(EnvOptions)}
+    lo, hi = meta["camera_distance"]["lo"], meta["camera_distance"]["hi"]
+    cam = Camera()
+    assert lo >= radius + cam.target_height + cam.near
+    state = np.zeros((1, 13))
+    state[0, 3] = 1.0
+    pitch, yaw = meta["camera_pitch"], meta["camera_yaw"]
+    for mode in ("chase", "side", "top", "orbit"):
+        for p in np.linspace(pitch["lo"], pitch["hi"], 5):
+            for y in np.linspace(yaw["lo"], yaw["hi"], 9):
+                eye = camera_frames(Camera(mode=mode, pitch=p, yaw=y, distance=lo), state)["eye"]
+                assert np.linalg.norm(eye[0]) > radius + cam.near
+    for bad in (1.0, 3.9):
+        with pytest.raises(ValueError, match=r"camera_distance must be in \[4, 500\] m"):
+            gym.make("boat_gym/Waypoint-v1", camera_distance=bad)
+    assert EnvOptions(camera_distance=lo).camera_distance == 4.0 and hi == 500.0
+    assert EnvOptions().camera_distance == 14.0
+
+
 def test_the_camera_option_docs_name_every_mode_they_affect():
     """The camera options had been documented as the chase camera's only;
     distance, pitch and yaw also place the side, orbit (and, distance and
