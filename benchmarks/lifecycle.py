@@ -52,7 +52,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import int_at_least  # noqa: E402  (benchmarks/ is the script's folder)
+from _common import COUNT, int_at_least  # noqa: E402  (benchmarks/ is the script's folder)
 
 OBS_TYPES = ("state", "pixels", "dict")
 #: small frames and pixel observations: the render path is exercised, not timed
@@ -214,8 +214,11 @@ def taichi_baseline(n: int = 40_000) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
-    ap.add_argument("--cycles", type=int, default=200, help="cycles over every combination")
-    ap.add_argument("--ids", nargs="+", default=None, help="env ids (default: every id)")
+    from boat_gym.registration import ENV_IDS
+
+    ap.add_argument("--cycles", type=COUNT, default=200, help="cycles over every combination")
+    ap.add_argument("--ids", nargs="+", default=None, choices=ENV_IDS, metavar="ID",
+                    help=f"env ids (default: every id: {', '.join(ENV_IDS)})")  # fmt: skip
     ap.add_argument("--obs-types", nargs="+", default=list(OBS_TYPES), choices=OBS_TYPES)
     ap.add_argument("--render", choices=("both", "on", "off"), default="both")
     ap.add_argument("--taichi-baseline", type=int_at_least(0), default=0, metavar="N",
@@ -224,8 +227,6 @@ def main(argv=None) -> int:
     if args.taichi_baseline:
         print(json.dumps(taichi_baseline(args.taichi_baseline), indent=1))
         return 0
-    if args.cycles < 1:
-        ap.error("--cycles must be >= 1")
     renders = {"both": (False, True), "on": (True,), "off": (False,)}[args.render]
     rep = lifecycle(args.cycles, args.ids, tuple(args.obs_types), renders)
     print(json.dumps(rep, indent=1))

@@ -477,11 +477,16 @@ def run(args) -> dict:
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="about a minute")
-    ap.add_argument("--arch", default="cpu", help="Taichi arch of the boat_gym side (cpu, cuda)")
+    from _common import COUNT
+
+    from boat_gym.backend import _ARCHES  # what backend.init accepts
+
+    ap.add_argument("--arch", default="cpu", type=str.lower, choices=_ARCHES,
+                    help="Taichi arch of the boat_gym side")  # fmt: skip
     ap.add_argument("--only", nargs="+", choices=SECTIONS, default=None)
     ap.add_argument(
         "--sizes",
-        type=int,
+        type=COUNT,
         nargs="+",
         default=None,
         help="vector-env N (default 1 16 64 256; --quick 1 16 64)",

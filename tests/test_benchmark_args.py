@@ -59,6 +59,15 @@ def test_argument_types():
         (["wake_v.py", "--speeds", "-5"], r"argument --speeds: must be in \(0, 50\]"),
         (["validate.py", "--only", "nope"], r"--only: unknown check\(s\) \['nope'\]; allowed"),
         (["bench_render.py", "--width", "96"], "--width and --height go together"),
+        (["run_all.py", "--arch", "nope"], r"--arch: invalid choice: 'nope' \(choose from 'cpu'"),
+        (["run_all.py", "--sizes", "0"], "argument --sizes: must be an integer >= 1, got 0"),
+        (
+            ["lifecycle.py", "--ids", "nope"],
+            r"argument --ids: invalid choice: 'nope' \(choose from 'boat_gym/Waypoint-v0'",
+        ),
+        (["lifecycle.py", "--ids", ""], r"argument --ids: invalid choice: '' \(choose from"),
+        (["lifecycle.py", "--ids"], "argument --ids: expected at least one argument"),
+        (["lifecycle.py", "--cycles", "0"], "argument --cycles: must be an integer >= 1, got 0"),
         (["bench_convergence.py", "--dts", "0.01,0"], r"argument --dts: must be in \(0, 0.05\]"),
         (["bench_convergence.py", "--dts", "0.0001"], r"substeps must be an integer in \[1, 50\]"),
         (

@@ -147,3 +147,48 @@ def test_train_seeds_quick_keeps_each_seeds_files_and_training_draws_their_band(
     assert band["seeds"] == [0, 1] and len(band["timesteps"]) == 10
     assert band["low"] == [0.0] * 10 and band["high"] == [1.0] * 10
     assert band["median"] == [0.5] * 10
+
+
+@pytest.mark.parametrize(
+    "name, argv, match",
+    [
+        ("buoyancy", ["--arch", "nope"], r"argument --arch: invalid choice: 'nope' \(choose from 'cpu'"),
+        ("wake", ["--out", str(ROOT / "README.md")], "--out: .*README.md exists and is not a folder"),
+        ("training", ["--models", str(ROOT / "no_such_folder")], "--models: .*no_such_folder is not a folder"),
+        ("train_seeds", ["--tasks", "nope"], r"argument --tasks: invalid choice: 'nope' \(choose from .*'waypoint'"),
+        ("train_seeds", ["--tasks", ""], "argument --tasks: invalid choice: ''"),
+        ("train_seeds", ["--tasks"], "argument --tasks: expected at least one argument"),
+        ("train_seeds", ["--tasks", "waypoint", "waypoint"], r"--tasks: \['waypoint'\] given more than once"),
+        ("train_seeds", ["--timesteps", "0"], r"argument --timesteps: must be in \[1, inf\], got 0"),
+        ("train_seeds", ["--seeds", "-1"], "argument --seeds: must be an integer >= 0, got -1"),
+        ("train_seeds", ["--seeds", "2", "2"], r"--seeds: \[2\] given more than once"),
+        ("train_seeds", ["--jobs", "0"], "argument --jobs: must be an integer >= 1, got 0"),
+        ("train_seeds", ["--eval-episodes", "0"], "argument --eval-episodes: must be an integer >= 1"),
+    ],
+)  # fmt: skip
+def test_bad_arguments_are_usage_errors(name, argv, match, capsys, monkeypatch):
+    """Bad arguments are usage errors naming the argument and what it allows
+    (they had been tracebacks from backend.init, os.listdir or a ValueError),
+    before anything runs or is written."""
+    import re
+
+    from cli_helpers import usage_error
+
+    mod = _load(name)
+
+    def ran(*args, **kwargs):
+        pytest.fail(f"{name} {argv} ran instead of refusing its arguments")
+
+    for attr in ("run", "run_all", "run_quick", "read"):  # no training, no study run
+        if hasattr(mod, attr):
+            monkeypatch.setattr(mod, attr, ran)
+    err = usage_error(mod.main, argv, capsys)
+    assert re.search(match, " ".join(err.split())), err
+
+
+def test_training_help_lists_models(capsys):
+    with pytest.raises(SystemExit) as exc:
+        _load("training").main(["--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "--models" in out and "--quick" in out and "--arch" in out

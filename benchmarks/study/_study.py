@@ -27,6 +27,12 @@ DEFAULT_OUT = ROOT / "docs" / "img" / "results"
 QUICK_OUT = ROOT / "runs" / "results_quick"
 
 
+def _arches() -> tuple[str, ...]:
+    from boat_gym import backend
+
+    return backend._ARCHES  # what backend.init accepts
+
+
 def parser(doc: str) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a tiny version (seconds)")
@@ -36,8 +42,17 @@ def parser(doc: str) -> argparse.ArgumentParser:
         help=f"folder of the PNG and JSON files (default: {DEFAULT_OUT.relative_to(ROOT)}; "
         f"with --quick {QUICK_OUT.relative_to(ROOT)})",
     )
-    ap.add_argument("--arch", default="cpu", help="Taichi arch (cpu, cuda, ...)")
+    ap.add_argument("--arch", default="cpu", type=str.lower, choices=_arches(),
+                    help="Taichi arch")  # fmt: skip
     return ap
+
+
+def check_out(ap: argparse.ArgumentParser, out) -> None:
+    """A usage error unless ``out`` is a folder or can be made one."""
+    path = Path(out)
+    blocked = next((p for p in (path, *path.parents) if p.exists() and not p.is_dir()), None)
+    if blocked is not None:
+        ap.error(f"--out: {blocked} exists and is not a folder")
 
 
 def _clean(obj):
@@ -67,13 +82,17 @@ def pyplot():
     return plt
 
 
-def main(name: str, doc: str, run, plot, argv=None) -> dict:
-    """Parse the command line, run the study, write ``<out>/<name>.json`` and its PNGs."""
-    args = parser(doc).parse_args(argv)
+def main(name: str, doc: str, run, plot, argv=None, ap=None) -> dict:
+    """Parse the command line (with ``ap``, the study's own parser made by
+    :func:`parser`, where it has more options), run the study, write
+    ``<out>/<name>.json`` and its PNGs."""
+    ap = ap or parser(doc)
+    args = ap.parse_args(argv)
+    out = Path(args.out or (QUICK_OUT if args.quick else DEFAULT_OUT))
+    check_out(ap, out)
     from boat_gym import backend
 
     info = backend.init(arch=args.arch)
-    out = Path(args.out or (QUICK_OUT if args.quick else DEFAULT_OUT))
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     data = run(args.quick)

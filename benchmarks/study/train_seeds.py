@@ -34,7 +34,9 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import _study as C  # noqa: E402
+from _common import COUNT, SEED, float_in  # noqa: E402  (benchmarks/)
 
 CONFIGS = C.ROOT / "configs" / "ppo"
 CURVES = C.ROOT / "models" / "curves"
@@ -134,35 +136,43 @@ def run_quick(out: Path) -> dict:
     return {"runs": rows, "budget": 2048, "seeds": [0, 1]}
 
 
+def _distinct(ap, name: str, values) -> None:
+    repeated = sorted({v for v in values if list(values).count(v) > 1})
+    if repeated:
+        ap.error(f"argument {name}: {repeated} given more than once (each run has one folder)")
+
+
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="a tiny version (seconds)")
+    ap.add_argument("--quick", action="store_true",
+                    help="a tiny version (seconds): Waypoint-v0, seeds 0 and 1, 2,048 steps, in "
+                         "this process; --timesteps, --seeds, --tasks, --jobs, --eval-episodes, "
+                         "--runs and --dest do not apply")  # fmt: skip
     ap.add_argument(
         "--out", default=str(C.DEFAULT_OUT), help="folder of the JSON (quick: runs too)"
     )
-    ap.add_argument("--timesteps", type=float, default=2e5,
-                    help="steps per run (at most the config's n_timesteps)")  # fmt: skip
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    ap.add_argument("--tasks", nargs="+", default=None, help=f"default: all ({', '.join(tasks())})")
-    ap.add_argument("--jobs", type=int, default=2, help="runs at once")
-    ap.add_argument("--eval-episodes", type=int, default=100)
+    ap.add_argument("--timesteps", type=float_in(1.0, closed_low=True), default=2e5,
+                    help="steps per run, >= 1 (at most the config's n_timesteps)")  # fmt: skip
+    ap.add_argument("--seeds", type=SEED, nargs="+", default=[0, 1, 2], help="seeds (>= 0)")
+    ap.add_argument("--tasks", nargs="+", default=None, choices=tasks(), metavar="TASK",
+                    help=f"tasks with a config in configs/ppo (default: all: "
+                         f"{', '.join(tasks())})")  # fmt: skip
+    ap.add_argument("--jobs", type=COUNT, default=2, help="runs at once")
+    ap.add_argument("--eval-episodes", type=COUNT, default=100)
     ap.add_argument("--runs", default=str(C.ROOT / "runs" / "curves"), help="the runs' folders")
     ap.add_argument("--dest", default=str(CURVES), help="where the kept files go")
     args = ap.parse_args(argv)
+    _distinct(ap, "--seeds", args.seeds)
+    _distinct(ap, "--tasks", args.tasks or [])
     out = Path(args.out)
+    C.check_out(ap, out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if args.quick:
         data = run_quick(out)
     else:
-        task_list = args.tasks or tasks()
-        unknown = sorted(set(task_list) - set(tasks()))
-        if unknown:
-            raise ValueError(f"--tasks: unknown {unknown}; allowed: {tasks()}")
-        if args.timesteps < 1:
-            raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
-        data = run_all(task_list, args.seeds, args.timesteps, args.jobs, Path(args.runs),
-                       Path(args.dest), args.eval_episodes)  # fmt: skip
+        data = run_all(args.tasks or tasks(), args.seeds, args.timesteps, args.jobs,
+                       Path(args.runs), Path(args.dest), args.eval_episodes)  # fmt: skip
     data = {
         "study": "train_seeds",
         "quick": bool(args.quick),

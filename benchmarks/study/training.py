@@ -25,7 +25,6 @@ baseline but no trained policy are listed. ``--quick`` changes nothing
 
 from __future__ import annotations
 
-import argparse
 import ast
 import csv
 import json
@@ -249,10 +248,14 @@ def plot(data: dict, out) -> list:
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(add_help=False)
-    ap.add_argument("--models", default=str(MODELS))
-    known, rest = ap.parse_known_args(argv)
-    return C.main("training", __doc__, lambda quick: read(Path(known.models)), plot, rest)
+    ap = C.parser(__doc__)
+    ap.add_argument("--models", default=str(MODELS),
+                    help="the models folder read (its curves/ and each task's run; "
+                         f"default {MODELS.relative_to(C.ROOT)})")  # fmt: skip
+    models = Path(ap.parse_args(argv).models)
+    if not models.is_dir():
+        ap.error(f"--models: {models} is not a folder")
+    return C.main("training", __doc__, lambda quick: read(models), plot, argv, ap)
 
 
 if __name__ == "__main__":
