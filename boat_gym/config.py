@@ -58,6 +58,8 @@ __all__ = [
 #: default of ``PhysicsConfig.gravity``, and the simulator passes
 #: ``physics.gravity`` down to the ocean, the sea spectra and the wake.
 GRAVITY = 9.81
+#: the render camera's modes (``EnvOptions.camera``, ``boat_gym.render.Camera``)
+CAMERA_MODES = ("chase", "top", "side", "orbit")
 
 #: WMO sea-state code (the table: :mod:`boat_gym.water.spectra`)
 SEA_STATE = Quantity(
@@ -208,10 +210,20 @@ class BoatConfig(_Validated):
     reverse_fraction: float = param(0.5, "", "reverse thrust as a fraction of thrust_max", 0.0, 1.0)
     rudder_max: float = param(0.35, "rad", "largest deflection of the thrust direction", 0.0, 1.3)
     throttle_rate: float = param(
-        2.0, "1/s", "throttle slew-rate limit (fraction of full range per s; 0 = none)", 0.0, 1e3
+        2.0,
+        "1/s",
+        "throttle slew-rate limit, command units per s (the full range -1..1 is 2 units: "
+        "2 crosses it in 1 s; 0 = none)",
+        0.0,
+        1e3,
     )
     rudder_rate: float = param(
-        4.0, "1/s", "rudder slew-rate limit (fraction of full range per s; 0 = none)", 0.0, 1e3
+        4.0,
+        "1/s",
+        "rudder slew-rate limit, command units per s (the full range -1..1 is 2 units: "
+        "4 crosses it in 0.5 s; 0 = none)",
+        0.0,
+        1e3,
     )
 
 

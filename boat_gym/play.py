@@ -47,6 +47,17 @@ CONTROLS = """controls:
 HEADLESS_DRIVERS = ("offscreen", "dummy")
 
 
+def _min_zoom() -> float:
+    """The mouse wheel's closest camera distance, m: ``EnvOptions.camera_distance``'s
+    minimum (which keeps the eye outside the default hull)."""
+    import dataclasses
+
+    from boat_gym.envs.spec import EnvOptions
+
+    field = next(f for f in dataclasses.fields(EnvOptions) if f.name == "camera_distance")
+    return float(field.metadata["lo"])
+
+
 class PlayApp:
     """A pygame window around one boat_gym env.
 
@@ -130,7 +141,9 @@ class PlayApp:
         elif event.type == pg.MOUSEBUTTONDOWN and event.button == 3:
             self.camera_locked = not self.camera_locked
         elif event.type == pg.MOUSEWHEEL:
-            self.camera.distance = float(np.clip(self.camera.distance * (0.9**event.y), 3.0, 200.0))
+            self.camera.distance = float(
+                np.clip(self.camera.distance * (0.9**event.y), _min_zoom(), 200.0)
+            )
         elif event.type == pg.MOUSEMOTION and not self.camera_locked:
             dx, dy = event.rel
             self.camera.yaw -= 0.005 * dx

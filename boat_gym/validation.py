@@ -104,8 +104,10 @@ def _still(**kw):
 
 
 def _box_keel_to_com(w) -> float:
-    """KG of a world's hull, m: centre of mass above the lowest hull point."""
-    return -float(w.hull.vertices[:, 2].min())
+    """KG of the uniform-solid box, m: its centre of mass above the keel,
+    ``depth / 2`` (closed form, not the code's mass properties: an error in
+    those shows in the checks that use it)."""
+    return BOX["depth"] / 2
 
 
 def _box_gm(w, mass=BOX_MASS) -> tuple[float, float]:
@@ -195,7 +197,8 @@ def check_heave_period(quick: bool) -> list[Check]:
 
 
 def check_roll_period(quick: bool) -> list[Check]:
-    """Undamped small roll of the box: 2 pi sqrt(I_xx / (m g GM)) (no added inertia)."""
+    """Undamped small roll of the box: 2 pi sqrt(I_xx / (m g GM)) (no added
+    inertia; I_xx = m (B^2 + D^2) / 12 and GM of the uniform solid, closed forms)."""
     from boat_gym.world import _quat_from_euler
 
     w = _world(physics=_still())
@@ -207,7 +210,7 @@ def check_roll_period(quick: bool) -> list[Check]:
         w.step()
         roll.append(_euler(w)[0])
     gm, _ = _box_gm(w)
-    ixx = float(w.hull.inertia[0, 0])
+    ixx = BOX_MASS * (BOX["beam"] ** 2 + BOX["depth"] ** 2) / 12  # uniform solid, closed form
     expected = 2 * math.pi * math.sqrt(ixx / (BOX_MASS * G * gm))
     return [
         Check(

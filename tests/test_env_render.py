@@ -210,3 +210,20 @@ def test_frames_draw_the_step_s_ambient_maps_at_the_frame_s_time(monkeypatch):
     off = offsets([1.05, 3.0, None], np.array([1.0, 2.0]), [0, 1, 0])
     np.testing.assert_allclose(off, [0.05, 0.0, 0.0])
     assert R.AMBIENT_EXTRAPOLATION >= half
+
+
+def test_the_hud_heading_is_rounded_before_it_wraps():
+    """A heading a hair below 360 deg is shown as 0.0, never as 360.0."""
+    import math
+
+    import gymnasium as gym
+
+    from boat_gym.world import _quat_from_euler
+
+    env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=False)
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    for deg, shown in ((-0.03, "  0.0 deg"), (359.94, "359.9 deg"), (90.0, " 90.0 deg")):
+        core.world.set_state([0], (0.0, 0.0, 0.0), _quat_from_euler(0.0, 0.0, math.radians(deg)))
+        assert core.hud(0)["heading"] == shown, deg
+    env.close()

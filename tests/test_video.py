@@ -82,3 +82,26 @@ def test_record_gif_and_h264(tmp_path):
     assert path.endswith("r.gif") and n == 4 and video_frame_count(path) == 4
     path, n = main([*common, "--output", str(tmp_path / "r.mp4"), "--env-kwargs", *kw])
     assert video_codec(path) == "h264" and video_frame_count(path) == n == 4
+
+
+def test_record_takes_every_camera_mode(tmp_path):
+    """--camera takes each of the renderer's modes (side and orbit too), and
+    each gives its own view of the same first frame."""
+    import imageio.v3 as iio
+
+    from boat_gym.config import CAMERA_MODES
+    from train.record import main
+
+    kw = ["sea_state:0", "wake:false"]
+    common = ["--policy", "los", "--steps", "1", "--width", "64", "--height", "48", "--gif"]
+    first = {}
+    for mode in CAMERA_MODES:
+        path, n = main([*common, "--camera", mode, "--output", str(tmp_path / f"{mode}.gif"),
+                        "--env-kwargs", *kw])  # fmt: skip
+        assert n == 2
+        first[mode] = iio.imread(path, index=0)
+    assert set(CAMERA_MODES) == {"chase", "top", "side", "orbit"}
+    for a in CAMERA_MODES:
+        for b in CAMERA_MODES:
+            if a < b and b != "orbit":  # orbit starts where the chase camera is
+                assert not np.array_equal(first[a], first[b]), (a, b)

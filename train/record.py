@@ -1,6 +1,7 @@
 """Record a video of a rollout: a trained policy, a baseline controller
 (:mod:`boat_gym.baselines`), random actions or a scripted P-controller, seen
-by the chase camera with the HUD (speed, heading, throttle / rudder).
+by the env's camera (the chase camera unless its render options or
+``--camera`` say otherwise) with the HUD (speed, heading, throttle / rudder).
 
     python train/record.py                                    # models/waypoint -> videos/waypoint.mp4
     python train/record.py --model runs/wp --seed 3                # -> runs/wp/video.mp4
@@ -186,7 +187,8 @@ def record(
             the config's.
         steps: control steps to record, >= 1 (None: one episode).
         fps: frames/s, in (0, 1000] (default the env's ``render_fps``).
-        camera: ``"chase"`` or ``"top"`` (default: the env's, chase).
+        camera: one of :data:`boat_gym.render.CAMERA_MODES` (default: the
+            env's render options' camera, chase unless set).
         codec: mp4 codec (:data:`boat_gym.render.video.CODECS`).
         gif: write an animated GIF (``output``'s suffix becomes ``.gif``).
     """
@@ -352,8 +354,10 @@ class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 
 
 def main(argv: list[str] | None = None) -> tuple[str, int]:
+    from boat_gym.config import CAMERA_MODES
+
     ap = argparse.ArgumentParser(
-        description="Record a video (H.264 mp4, or a GIF) of a boat_gym rollout (chase camera, HUD).",
+        description="Record a video (H.264 mp4, or a GIF) of a boat_gym rollout (with the HUD).",
         formatter_class=_HelpFormatter,
     )
     ap.add_argument("--model", default=str(DEFAULT_MODEL_DIR), help="model folder or .zip")
@@ -399,10 +403,11 @@ def main(argv: list[str] | None = None) -> tuple[str, int]:
     ap.add_argument("--seed", type=int, default=0, help="reset seed of the (first) episode")
     ap.add_argument(
         "--camera",
-        choices=("chase", "top"),
+        choices=CAMERA_MODES,
         default=None,
-        help="camera: chase (behind the boat) or top (from above) (default: the env's "
-        "render options, the chase camera)",
+        help="camera: chase (behind the boat), top (from above), side (beside it) or orbit "
+        "(world-fixed, around it), at the env's camera distance, pitch and yaw (default: the "
+        "env's render options' camera, chase unless set)",
     )
     args = ap.parse_args(argv)
     policy = args.model if args.policy == "model" else args.policy

@@ -260,7 +260,8 @@ class BoatCore:
         thr, rud = self.world.controls_applied()[b]
         return {
             "speed": f"{np.linalg.norm(s[7:9]):5.2f} m/s",
-            "heading": f"{math.degrees(e[2]) % 360:5.1f} deg",
+            # rounded before the wrap: 359.96 deg shows as 0.0, not 360.0
+            "heading": f"{round(math.degrees(e[2]), 1) % 360:5.1f} deg",
             "throttle": f"{thr:+.2f}",
             "rudder": f"{rud:+.2f}",
         }

@@ -16,6 +16,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from boat_gym.config import (
+    CAMERA_MODES,
     COM_SHIFT,
     MASS_SCALE,
     PEAK_PERIOD,
@@ -55,7 +56,7 @@ class EnvOptions(_Validated):
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
     pixel_height: int = param(96, "px", "pixel observation height", 16, 1024)
-    camera: str = param("chase", "", "render camera", choices=("chase", "top", "side", "orbit"))
+    camera: str = param("chase", "", "render camera", choices=CAMERA_MODES)
     #: the 4 m minimum: the default hull's bounding radius about its centre of
     #: mass (2.88 m, of its 5 m long mesh) + the look-at point's 0.5 m above
     #: the centre of mass + the camera's 0.05 m near plane is 3.43 m, so the

@@ -1,6 +1,6 @@
 """boat_gym/StationKeeping-v0 (and -v1, the same task on the marine physics; -v2,
 -v1 with the heading free; -v3, -v2 on a slighter sea): hold a position and heading
-against current, wind and waves."""
+against a current and the waves of the wind (there is no wind force on the boat)."""
 
 from __future__ import annotations
 

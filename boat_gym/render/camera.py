@@ -15,9 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from boat_gym.config import CAMERA_MODES
 from boat_gym.configlang import is_real
 
 __all__ = [
+    "CAMERA_MODES",
     "Camera",
     "CameraFrame",
     "camera_frame",
@@ -26,7 +28,7 @@ __all__ = [
     "project_points",
 ]
 
-_MODES = ("chase", "top", "side", "orbit")
+_MODES = CAMERA_MODES
 
 
 @dataclass

@@ -61,8 +61,8 @@ physics_mesh: coarse  # -; mesh the hull-water forces are computed on: coarse (a
 thrust_max: 1500.0  # N; engine thrust at full throttle; in [0, 1e+07] N
 reverse_fraction: 0.5  # -; reverse thrust as a fraction of thrust_max; in [0, 1]
 rudder_max: 0.35  # rad; largest deflection of the thrust direction; in [0, 1.3] rad
-throttle_rate: 2.0  # 1/s; throttle slew-rate limit (fraction of full range per s; 0 = none); in [0, 1000] 1/s
-rudder_rate: 4.0  # 1/s; rudder slew-rate limit (fraction of full range per s; 0 = none); in [0, 1000] 1/s
+throttle_rate: 2.0  # 1/s; throttle slew-rate limit, command units per s (the full range -1..1 is 2 units: 2 crosses it in 1 s; 0 = none); in [0, 1000] 1/s
+rudder_rate: 4.0  # 1/s; rudder slew-rate limit, command units per s (the full range -1..1 is 2 units: 4 crosses it in 0.5 s; 0 = none); in [0, 1000] 1/s
 
 # --- observation / action modes, rendering (EnvOptions)
 obs_type: state  # -; observation: state vector, pixels, or both; one of ['state', 'pixels', 'dict']
@@ -72,9 +72,9 @@ render_height: 480  # px; rgb_array frame height; in [16, 4096] px
 pixel_width: 96  # px; pixel observation width; in [16, 1024] px
 pixel_height: 96  # px; pixel observation height; in [16, 1024] px
 camera: chase  # -; render camera; one of ['chase', 'top', 'side', 'orbit']
-camera_distance: 14.0  # m; chase camera distance; in [1, 500] m
-camera_pitch: 0.35  # rad; chase camera elevation; in [0, 1.55] rad
-camera_yaw: 0.0  # rad; chase camera azimuth relative to the heading; in [-7, 7] rad
+camera_distance: 14.0  # m; camera distance from its look-at point 0.5 m above the boat (chase, side, orbit; top: height above it); at least 4 m, which keeps the eye outside the default hull; in [4, 500] m
+camera_pitch: 0.35  # rad; camera elevation above the horizontal (chase, side, orbit; top looks straight down); in [0, 1.55] rad
+camera_yaw: 0.0  # rad; camera azimuth, counter-clockwise seen from above: from astern (chase), from abeam to port (side), from west, world-fixed (orbit); top: image rotation, 0 = heading up; in [-7, 7] rad
 
 # --- hull-water force model and integrator (PhysicsConfig)
 physics:
