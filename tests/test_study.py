@@ -192,3 +192,16 @@ def test_training_help_lists_models(capsys):
     assert exc.value.code == 0
     out = capsys.readouterr().out
     assert "--models" in out and "--quick" in out and "--arch" in out
+
+
+def test_train_seeds_quick_defaults_to_the_quick_folder(tmp_path, monkeypatch):
+    """train_seeds --quick without --out writes under runs/results_quick, as
+    the other studies do (it had written into the shipped docs/img/results)."""
+    mod = _load("train_seeds")
+    quick, full = tmp_path / "quick", tmp_path / "full"
+    monkeypatch.setattr(mod.C, "QUICK_OUT", quick)
+    monkeypatch.setattr(mod.C, "DEFAULT_OUT", full)
+    monkeypatch.setattr(mod, "run_quick", lambda out: {"runs": [], "budget": 0, "seeds": []})
+    mod.main(["--quick"])
+    assert json.loads((quick / "train_seeds.json").read_text())["quick"] is True
+    assert not full.exists()

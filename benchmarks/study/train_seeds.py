@@ -17,8 +17,8 @@ The learning-rate schedule of a run spans its own budget, so a curve shows a
 run of that length, not the first steps of the shipped policy's longer run.
 
 ``--quick``: one task (Waypoint-v0), two seeds, 2,048 steps each, in this
-process, into a temporary folder (``--out``); nothing under ``models/`` is
-touched.
+process, into ``--out`` (default ``runs/results_quick``, never the full
+run's ``docs/img/results``); nothing under ``models/`` is touched.
 """
 
 from __future__ import annotations
@@ -149,7 +149,10 @@ def main(argv=None) -> dict:
                          "this process; --timesteps, --seeds, --tasks, --jobs, --eval-episodes, "
                          "--runs and --dest do not apply")  # fmt: skip
     ap.add_argument(
-        "--out", default=str(C.DEFAULT_OUT), help="folder of the JSON (quick: runs too)"
+        "--out",
+        default=None,
+        help="folder of the JSON (quick: runs too; default: docs/img/results; with --quick "
+        "runs/results_quick)",
     )
     ap.add_argument("--timesteps", type=float_in(1.0, closed_low=True), default=2e5,
                     help="steps per run, >= 1 (at most the config's n_timesteps)")  # fmt: skip
@@ -164,7 +167,7 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     _distinct(ap, "--seeds", args.seeds)
     _distinct(ap, "--tasks", args.tasks or [])
-    out = Path(args.out)
+    out = Path(args.out or (C.QUICK_OUT if args.quick else C.DEFAULT_OUT))
     C.check_out(ap, out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
