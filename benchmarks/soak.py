@@ -194,7 +194,17 @@ def soak(
     single_fraction: float = 0.1,
     seed: int = 0,
 ) -> dict:
-    """Run the soak (see the module doc) and return the report."""
+    """Run the soak (see the module doc) and return the report.
+
+    Raises:
+        ValueError: ``steps``, ``rounds`` or ``num_envs`` below 1, or
+            ``single_fraction`` outside [0, 1] (before anything runs).
+    """
+    for name, value in (("steps", steps), ("rounds", rounds), ("num_envs", num_envs)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    if not 0.0 <= single_fraction <= 1.0:
+        raise ValueError(f"single_fraction must be in [0, 1], got {single_fraction!r}")
     import boat_gym  # noqa: F401
     from boat_gym import backend
 

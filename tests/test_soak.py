@@ -27,3 +27,32 @@ def test_nonfinite_counter_finds_nan_in_nested_info():
     assert _nonfinite(info) == 2
     assert _nonfinite((np.zeros(3), float("nan"))) == 1
     assert _nonfinite(np.zeros(4, np.float32)) == 0
+
+
+def test_soak_refuses_no_steps_before_running():
+    """steps, rounds and boats must be >= 1: soak(steps=0) had still run a
+    round (one vector step of every configuration)."""
+    import pytest
+
+    for kwargs, match in (
+        ({"steps": 0}, "steps must be an integer >= 1, got 0"),
+        ({"steps": -5}, "steps must be an integer >= 1"),
+        ({"rounds": 0}, "rounds must be an integer >= 1"),
+        ({"num_envs": 0}, "num_envs must be an integer >= 1"),
+        ({"single_fraction": 1.5}, r"single_fraction must be in \[0, 1\]"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            soak(**kwargs)
+
+
+def test_soak_command_line_refuses_zero_steps():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parent.parent / "benchmarks" / "soak.py"
+    proc = subprocess.run([sys.executable, str(script), "--steps", "0"],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert proc.returncode == 2 and proc.stdout == "", proc.stderr
+    assert "argument --steps: must be an integer >= 1, got 0" in proc.stderr
+    assert "round 1/" not in proc.stderr and "Traceback" not in proc.stderr
