@@ -12,12 +12,18 @@ observations of the native vector env (``obs_type="pixels"``, 96 x 96, one
 frame per boat per step, step included). MuJoCo needs an OpenGL backend:
 ``MUJOCO_GL=egl`` with a GPU driver, or ``osmesa`` (``apt-get install
 libosmesa6``; a software rasteriser on the CPU). Needs ``pip install mujoco``
-(not a boat_gym dependency). Without MuJoCo only the boat_gym figures are given.
+(not a boat_gym dependency). Without MuJoCo, or where its offscreen rendering
+fails (no OpenGL / OSMesa / EGL library, no display for the default glfw),
+only the boat_gym figures are given: the HalfCheetah figures are null,
+``halfcheetah_error`` says why and ``halfcheetah_hint`` (also on stderr)
+what to install or set.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import gc
 import json
 import os
 import platform
@@ -42,12 +48,73 @@ def _block(env, steps: int, action) -> float:
     return (time.perf_counter() - t) / steps
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+OSMESA = "MUJOCO_GL=osmesa with the OSMesa library (apt install libosmesa6)"
+EGL = "MUJOCO_GL=egl with an EGL driver (a GPU driver, or Mesa's libegl1)"
+
+
+def mujoco_hint(error: str, mujoco_gl: str) -> str:
+    """What to install or set, for MuJoCo's failure ``error`` under ``MUJOCO_GL``."""
+    text = error.lower()
+    gl = mujoco_gl.strip().lower()
+    if "mujoco_gl" in text and ("invalid" in text or "must be one of" in text):
+        return f"MUJOCO_GL must be egl, osmesa or glfw: use {EGL}, or {OSMESA}"
+    if "not installed" in text or "no module named 'mujoco'" in text:
+        return "pip install mujoco (not a boat_gym dependency)"
+    if "osmesa" in text or gl == "osmesa":
+        return f"MUJOCO_GL=osmesa found no OSMesa library: apt install libosmesa6; or use {EGL}"
+    if "egl" in text or gl == "egl":
+        return (
+            f"MUJOCO_GL=egl found no EGL driver (a GPU driver, or Mesa's libegl1); or use {OSMESA}"
+        )
+    return (
+        f"MuJoCo's offscreen rendering found no OpenGL context (MUJOCO_GL={gl or 'unset'}, "
+        f"glfw needs a display): use {EGL}, or {OSMESA}"
+    )
+
+
+@contextlib.contextmanager
+def _quiet_unraisable():
+    """Drop the 'Exception ignored in __del__' reports of MuJoCo's and
+    gymnasium's half-made GL contexts, collected on the way out."""
+    hook = sys.unraisablehook
+    sys.unraisablehook = lambda unraisable: None
+    try:
+        yield
+    finally:
+        gc.collect()
+        sys.unraisablehook = hook
+
+
+def open_halfcheetah(warmup: int = 3):
+    """``(env, None, None)`` with HalfCheetah-v5 made, reset and rendered
+    ``warmup`` times, or ``(None, error, hint)`` where that fails."""
+    import gymnasium as gym
+
+    cheetah = None
+    with _quiet_unraisable():
+        try:
+            cheetah = gym.make("HalfCheetah-v5", render_mode="rgb_array", width=640, height=480)
+            cheetah.reset(seed=0)
+            cheetah.action_space.seed(0)
+            _block(cheetah, warmup, cheetah.action_space.sample)
+            return cheetah, None, None
+        except Exception as exc:  # no mujoco, or no OpenGL backend
+            error = f"{type(exc).__name__}: {exc}"
+        if cheetah is not None:
+            with contextlib.suppress(Exception):
+                cheetah.close()
+            cheetah = None
+    return None, error, mujoco_hint(error, os.environ.get("MUJOCO_GL", ""))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--rounds", type=COUNT, default=7)
     ap.add_argument("--steps", type=COUNT, default=10)
     ap.add_argument("--num-envs", type=COUNT, default=16, help="boats of the pixel-obs vector env")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
 
     import gymnasium as gym
 
@@ -57,14 +124,9 @@ def main() -> None:
     boat.reset(seed=0)
     boat_action = np.array([0.8, 0.1], np.float32)
     _block(boat, 3, boat_action)  # compile
-    cheetah, cheetah_err = None, None
-    try:
-        cheetah = gym.make("HalfCheetah-v5", render_mode="rgb_array", width=640, height=480)
-        cheetah.reset(seed=0)
-        cheetah.action_space.seed(0)
-        _block(cheetah, 3, cheetah.action_space.sample)
-    except Exception as exc:  # no mujoco, or no OpenGL backend
-        cheetah, cheetah_err = None, f"{type(exc).__name__}: {exc}"
+    cheetah, cheetah_err, cheetah_hint = open_halfcheetah()
+    if cheetah is None:
+        print(f"HalfCheetah-v5 not timed: {cheetah_err}\nhint: {cheetah_hint}", file=sys.stderr)
     tb, tc = [], []
     for _ in range(args.rounds):
         tb.append(_block(boat, args.steps, boat_action))
@@ -81,15 +143,16 @@ def main() -> None:
         "boat_ms_median": round(1e3 * statistics.median(tb), 2),
         "boat_fps_median": round(1.0 / statistics.median(tb), 2),
     }
+    out["mujoco_gl"] = os.environ.get("MUJOCO_GL", "")
+    out.update(halfcheetah_ms_median=None, halfcheetah_fps_median=None, ratio=None,
+               ratio_per_round=None, halfcheetah_error=cheetah_err,
+               halfcheetah_hint=cheetah_hint)  # fmt: skip
     if cheetah is not None:
-        out["mujoco_gl"] = os.environ.get("MUJOCO_GL", "")
         out["halfcheetah_ms_median"] = round(1e3 * statistics.median(tc), 2)
         out["halfcheetah_fps_median"] = round(1.0 / statistics.median(tc), 2)
         out["ratio"] = round(statistics.median(tc) / statistics.median(tb), 2)
         out["ratio_per_round"] = [round(c / b, 2) for b, c in zip(tb, tc, strict=True)]
         cheetah.close()
-    else:
-        out["halfcheetah"] = f"not timed ({cheetah_err})"
     boat.close()
 
     venv = gym.make_vec(
@@ -117,7 +180,8 @@ def main() -> None:
     venv.close()
     out["load_1min_end"] = round(os.getloadavg()[0], 1)
     print(json.dumps(out, indent=1))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -179,3 +179,66 @@ def test_bench_convergence_command_line(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["reference_dt"] == 0.05 and list(data["by_dt"]) == ["0.05"]
     assert data["by_dt"]["0.05"]["top_speed"] > 5
+
+
+def test_mujoco_hint_names_what_to_install_or_set():
+    import bench_render_vs_mujoco as rm
+
+    osmesa = rm.mujoco_hint(
+        "NullFunctionError: Attempt to call an undefined function OSMesaCreateContextExt", "osmesa"
+    )
+    assert "apt install libosmesa6" in osmesa and "MUJOCO_GL=egl" in osmesa
+    glfw = rm.mujoco_hint("FatalError: an OpenGL platform library has not been loaded", "")
+    assert "MUJOCO_GL=egl" in glfw and "MUJOCO_GL=osmesa" in glfw and "libosmesa6" in glfw
+    egl = rm.mujoco_hint("ImportError: Cannot initialize a EGL device display", "egl")
+    assert "EGL driver" in egl and "libosmesa6" in egl
+    bad = rm.mujoco_hint("RuntimeError: invalid value for environment variable MUJOCO_GL: x", "x")
+    assert "MUJOCO_GL must be egl, osmesa or glfw" in bad
+    missing = rm.mujoco_hint("DependencyNotInstalled: MuJoCo is not installed, run pip", "")
+    assert "pip install mujoco" in missing
+
+
+def _without_osmesa():
+    import ctypes.util
+    import importlib.util
+
+    if importlib.util.find_spec("mujoco") is None:
+        pytest.skip("no mujoco")
+    if ctypes.util.find_library("OSMesa") is not None:
+        pytest.skip("OSMesa is installed: MuJoCo's osmesa rendering works here")
+
+
+def test_halfcheetah_without_osmesa_is_a_reason_and_a_hint():
+    """MUJOCO_GL=osmesa without libOSMesa: open_halfcheetah gives the error and
+    an install hint, and no 'Exception ignored' tracebacks reach stderr."""
+    _without_osmesa()
+    code = ("import json, bench_render_vs_mujoco as b; env, err, hint = b.open_halfcheetah(1); "
+            "print(json.dumps([env is None, err, hint]))")  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT / "benchmarks",
+        timeout=120, env={**__import__("os").environ, "MUJOCO_GL": "osmesa"},
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    none, err, hint = json.loads(proc.stdout)
+    assert none is True and "OSMesa" in err
+    assert "apt install libosmesa6" in hint and "MUJOCO_GL=egl" in hint
+    assert "Traceback" not in proc.stderr and "Exception ignored" not in proc.stderr
+
+
+@pytest.mark.slow
+def test_render_vs_mujoco_without_osmesa_prints_json_with_null_mujoco_side():
+    _without_osmesa()
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "bench_render_vs_mujoco.py"),
+         "--rounds", "1", "--steps", "1", "--num-envs", "1"],
+        capture_output=True, text=True, cwd=ROOT, timeout=300,
+        env={**__import__("os").environ, "MUJOCO_GL": "osmesa", "PYTHONPATH": str(ROOT)},
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["boat_fps_median"] > 0 and data["pixel_obs"]["frames_per_s"] > 0
+    for key in ("halfcheetah_ms_median", "halfcheetah_fps_median", "ratio", "ratio_per_round"):
+        assert data[key] is None, key
+    assert data["mujoco_gl"] == "osmesa" and "OSMesa" in data["halfcheetah_error"]
+    assert "libosmesa6" in data["halfcheetah_hint"]
+    assert "hint: MUJOCO_GL=osmesa" in proc.stderr and "Traceback" not in proc.stderr
