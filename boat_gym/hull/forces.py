@@ -138,6 +138,13 @@ OUT = Layout(
 )
 
 
+#: the diagnostics of ``out`` zeroed (with the force vectors) when a boat
+#: blows up; STATUS and NSUB (the wake reads it) stay
+_ZEROED_AT_BLOW_UP = tuple(
+    getattr(OUT, k) for k in ("VOLUME", "WETTED", "LWL", "HPOT", "PROP", "CF")
+)
+
+
 def constants_row(p, hull_area: float, reach: float) -> np.ndarray:
     """The ``cfg`` row (:data:`CFG`) of a :class:`boat_gym.config.PhysicsConfig`
     ``p`` for a hull of surface area ``hull_area`` (m^2) and ``reach`` (m)."""
@@ -620,7 +627,9 @@ def physics_step(
     Boats run in parallel; each boat's substeps run in order inside one
     thread, so one launch does the whole control step. A boat whose status
     is non-zero (blown up) is left untouched until it is reset, and so is a
-    boat whose ``mask`` entry is 0. ``controls``
+    boat whose ``mask`` entry is 0; the step in which a boat blows up sets
+    its status and zeroes its force vectors and diagnostics
+    (``_ZEROED_AT_BLOW_UP``), so that they never read NaN. ``controls``
     and ``host`` may be numpy arrays: ``host (B, 13 + OUT.size)`` receives the
     state and the output rows (the one host copy per step).
 
@@ -674,6 +683,14 @@ def physics_step(
                         integrate_on,
                         ti.cast(s == substeps - 1, ti.i32),
                     )
+            if out[b, OUT.STATUS] != 0.0:
+                # blown up in this step: its forces (maybe non-finite, summed
+                # before the guard tripped) and diagnostics read zero until
+                # the boat is reset; the submerged-triangle count stays
+                for e in range(3 * NVEC):
+                    out[b, e] = 0.0
+                for e in ti.static(_ZEROED_AT_BLOW_UP):
+                    out[b, e] = 0.0
         nsub[b] = ti.cast(out[b, OUT.NSUB], ti.i32)
         for e in range(13):
             host[b, e] = state[b, e]
