@@ -6,9 +6,10 @@ tests/test_rollout_digest.py)."""
 
 import numpy as np
 import pytest
+import trimesh
 
 from boat_gym.config import BoatConfig, PhysicsConfig
-from boat_gym.hull.mesh import make_hull
+from boat_gym.hull.mesh import Hull, box, make_hull
 from boat_gym.world import World
 
 BOX = BoatConfig(hull="box", hull_params=dict(length=4.0, beam=2.0, depth=1.0), mass=2000.0)
@@ -47,3 +48,63 @@ def test_a_blown_up_boat_reports_zero_forces_and_the_other_boat_is_untouched():
         assert getattr(w, get)()[0] == 0.0
     assert np.all(np.isfinite(w.mechanical_energy()))
     np.testing.assert_array_equal(w.state_np[1], alone.state_np[1])
+
+
+# ---------------------------------------------------------------- 8, 9: hulls
+
+
+def _open_box():
+    m = box(4.0, 2.0, 1.0, divisions=1)
+    m.update_faces(np.arange(len(m.faces)) != 0)
+    return m
+
+
+def test_from_mesh_refuses_an_open_mesh():
+    with pytest.raises(ValueError, match="not watertight"):
+        Hull.from_mesh(_open_box(), 2000.0)
+
+
+def test_from_mesh_uses_an_inverted_mesh_turned_outward(box_hull):
+    m = box(4.0, 2.0, 1.0)
+    inverted = m.copy()
+    inverted.invert()
+    assert inverted.volume < 0
+    hull = Hull.from_mesh(inverted, 2000.0)
+    assert inverted.volume < 0  # the caller's mesh is left as it was
+    assert hull.volume == pytest.approx(8.0, rel=1e-9)
+    np.testing.assert_allclose(hull.inertia, box_hull.inertia, rtol=1e-9)
+
+
+def test_from_mesh_refuses_an_inconsistent_winding():
+    m = box(4.0, 2.0, 1.0, divisions=1)
+    faces = m.faces.copy()
+    faces[0] = faces[0][::-1]
+    with pytest.raises(ValueError, match="watertight|oriented"):
+        Hull.from_mesh(trimesh.Trimesh(m.vertices, faces, process=False), 2000.0)
+
+
+def test_from_mesh_names_a_zero_volume():
+    v = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0.3, 0.3, 0]])
+    f = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])  # a closed, flat tetrahedron
+    flat = trimesh.Trimesh(v, f, process=False)
+    assert flat.is_watertight
+    with pytest.raises(ValueError, match="encloses no volume"):
+        Hull.from_mesh(flat, 2000.0)
+
+
+def test_from_mesh_keeps_the_centre_of_mass_within_the_extents():
+    m = box(4.0, 2.0, 1.0)
+    with pytest.raises(ValueError, match="com_offset must keep the centre of mass within"):
+        Hull.from_mesh(m, 2000.0, com_offset=(3.9, 0.0, 0.0))  # 1.9 m outside the 4 m box
+    Hull.from_mesh(m, 2000.0, com_offset=(1.9, 0.0, 0.0))  # inside: fine
+
+
+@pytest.mark.parametrize("mass", [True, "1000", None, np.nan, 0.5])
+def test_from_mesh_mass_must_be_a_number(mass):
+    with pytest.raises(ValueError, match="mass must be"):
+        Hull.from_mesh(box(4.0, 2.0, 1.0), mass)
+
+
+def test_from_mesh_takes_a_trimesh():
+    with pytest.raises(TypeError, match="mesh must be a trimesh.Trimesh"):
+        Hull.from_mesh("box", 2000.0)

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from boat_gym.configlang import ConfigTypeError, check_number
+from boat_gym.configlang import ConfigTypeError, check_number, is_real
 
 __all__ = [
     "Hull",
@@ -259,15 +259,76 @@ def load_mesh(path: str, scale: float = 1.0) -> trimesh.Trimesh:
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise ValueError(f"hull mesh file {path!r} holds no triangle mesh")
     mesh.merge_vertices()
-    if not mesh.is_watertight:
-        raise ValueError(f"hull mesh {path!r} is not watertight (closed); a hull must be closed")
-    if not mesh.is_winding_consistent:
-        raise ValueError(f"hull mesh {path!r} is not consistently oriented")
-    if mesh.volume < 0:
-        mesh.invert()
+    mesh = check_closed(mesh, repr(path), copy=False)
     if scale != 1.0:
         mesh.apply_scale(float(scale))
     return mesh
+
+
+def check_closed(mesh: trimesh.Trimesh, what: str, copy: bool = True) -> trimesh.Trimesh:
+    """``mesh`` if it is a hull: watertight (closed), consistently oriented
+    and enclosing a volume; a mesh that is all inside out (negative volume)
+    comes back inverted (a copy unless ``copy`` is False), as
+    :func:`load_mesh` does. ``what`` names the mesh in the messages.
+
+    Raises:
+        ValueError: an open or inconsistently oriented mesh, or one that
+            encloses no volume.
+    """
+    if len(mesh.faces) == 0:
+        raise ValueError(f"hull mesh {what} has no triangles")
+    if not mesh.is_watertight:
+        raise ValueError(
+            f"hull mesh {what} is not watertight (closed); a hull must be closed "
+            "(coincident vertices must be merged: mesh.merge_vertices())"
+        )
+    if not mesh.is_winding_consistent:
+        raise ValueError(f"hull mesh {what} is not consistently oriented")
+    volume = float(mesh.volume)
+    size = float(np.max(mesh.extents)) if len(mesh.vertices) else 0.0
+    if not math.isfinite(volume) or abs(volume) <= 1e-12 * size**3:
+        raise ValueError(
+            f"hull mesh {what} encloses no volume (volume {volume:.3g} m^3): a hull "
+            "must enclose a volume > 0 (a flat or degenerate mesh has none)"
+        )
+    if volume < 0:
+        mesh = mesh.copy() if copy else mesh
+        mesh.invert()
+    return mesh
+
+
+def _check_array(name: str, value, shape: tuple, kinds: str = "f") -> np.ndarray:
+    """``value`` a numpy array of ``shape`` (None: any length) and of a dtype
+    kind in ``kinds``, every entry finite: ValueError naming ``name``."""
+    arr = value if isinstance(value, np.ndarray) else None
+    want = "x".join("n" if d is None else str(d) for d in shape)
+    kind = "floats" if kinds == "f" else "ints"
+    if (
+        arr is None
+        or arr.ndim != len(shape)
+        or any(d is not None and d != n for d, n in zip(shape, arr.shape, strict=True))
+        or arr.dtype.kind not in kinds
+    ):
+        got = f"{type(value).__name__}" if arr is None else f"{arr.dtype} {arr.shape}"
+        raise ValueError(f"Hull.{name} must be a ({want}) numpy array of {kind}, got {got}")
+    if kinds == "f" and not np.all(np.isfinite(arr)):
+        raise ValueError(f"Hull.{name} must be finite")
+    return arr
+
+
+def _check_mesh_arrays(vname: str, fname: str, vertices, faces) -> None:
+    v = _check_array(vname, vertices, (None, 3))
+    f = _check_array(fname, faces, (None, 3), "iu")
+    if len(v) < 4 or len(f) < 4:
+        raise ValueError(
+            f"Hull.{vname} and Hull.{fname} must hold a closed mesh (at least 4 vertices "
+            f"and 4 triangles), got {len(v)} and {len(f)}"
+        )
+    if f.min() < 0 or f.max() >= len(v):
+        raise ValueError(
+            f"Hull.{fname} must index Hull.{vname}: ints in [0, {len(v) - 1}], "
+            f"got [{int(f.min())}, {int(f.max())}]"
+        )
 
 
 @dataclass(frozen=True)
@@ -335,6 +396,40 @@ class Hull:
                 f"fully submerged ({rho:g} kg/m^3 x {self.physics_volume:.4g} m^3); {most}"
             )
 
+    def check(self) -> None:
+        """Check a hull that was not made by :meth:`from_mesh` (built field
+        by field): ``vertices`` ``(V, 3)`` floats and ``faces`` ``(T, 3)``
+        ints indexing them (the physics mesh's too, both or neither), every
+        number finite, ``mass`` in [1, 1e7] kg, ``volume`` and ``area`` > 0,
+        ``inertia`` ``(3, 3)`` symmetric positive definite.
+
+        Raises:
+            ValueError: naming the attribute.
+        """
+        if not isinstance(self.name, str):
+            raise ValueError(f"Hull.name must be a string, got {self.name!r}")
+        _check_mesh_arrays("vertices", "faces", self.vertices, self.faces)
+        if (self.physics_vertices is None) != (self.physics_faces is None):
+            raise ValueError("Hull.physics_vertices and Hull.physics_faces: give both or neither")
+        if self.physics_vertices is not None:
+            _check_mesh_arrays(
+                "physics_vertices", "physics_faces", self.physics_vertices, self.physics_faces
+            )
+        check_number("Hull.mass", self.mass, 1.0, 1e7, "kg")
+        check_number("Hull.volume", self.volume, 0.0, None, "m^3", lo_open=True)
+        check_number("Hull.area", self.area, 0.0, None, "m^2", lo_open=True)
+        for name in ("centroid", "com", "thrust_point", "extents"):
+            _check_array(name, getattr(self, name), (3,))
+        inertia = _check_array("inertia", self.inertia, (3, 3))
+        scale = float(np.abs(inertia).max())
+        if not np.allclose(inertia, inertia.T, rtol=0.0, atol=1e-9 * scale):
+            raise ValueError(f"Hull.inertia must be symmetric, got {inertia.tolist()}")
+        if not np.all(np.linalg.eigvalsh(inertia) > 0.0):
+            raise ValueError(
+                "Hull.inertia must be positive definite (principal moments > 0 kg m^2), "
+                f"got principal moments {np.linalg.eigvalsh(inertia).tolist()}"
+            )
+
     @property
     def num_triangles(self) -> int:
         return int(len(self.faces))
@@ -371,11 +466,17 @@ class Hull:
         name: str = "mesh",
         kg: float | None = None,
     ) -> Hull:
-        """Mass properties of ``mesh`` scaled to ``mass`` (kg).
+        """Mass properties of ``mesh`` scaled to ``mass`` (kg, a number in
+        [1, 1e7]).
+
+        ``mesh`` must be a hull as :func:`load_mesh` requires one: watertight,
+        consistently oriented and enclosing a volume; one that is all inside
+        out is used inverted (``mesh`` itself is left as it is).
 
         Args:
             com_offset: shift of the centre of mass from the loading's centre
-                of mass, mesh frame, m.
+                of mass, mesh frame, m; the centre of mass must stay within
+                the hull's extents (its bounding box).
             thrust_point: mesh-frame engine thrust point, m (default: the
                 stern, on the centre line, 10% of the depth above the lowest
                 point of the hull).
@@ -384,19 +485,15 @@ class Hull:
                 between the lowest and the highest point, reached with the
                 shell-plus-ballast loading (module docstring).
         """
-        mass = float(mass)
-        if not math.isfinite(mass) or not 1.0 <= mass <= 1e7:
-            raise ValueError(f"mass must be in [1, 1e7] kg, got {mass!r}")
-        off = np.asarray(com_offset, dtype=np.float64)
-        if off.shape != (3,) or not np.all(np.isfinite(off)):
-            raise ValueError(f"com_offset must be 3 finite numbers (m), got {com_offset!r}")
+        if not isinstance(mesh, trimesh.Trimesh):
+            raise TypeError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+        if not isinstance(name, str):
+            raise ValueError(f"name must be a string, got {name!r}")
+        mass = check_number("mass", mass, 1.0, 1e7, "kg")
+        off = _vector("com_offset", com_offset)
+        mesh = check_closed(mesh, repr(name))
         v = np.asarray(mesh.vertices, dtype=np.float64)
         lo, hi = v.min(axis=0), v.max(axis=0)
-        if np.any(np.abs(off) > (hi - lo)):
-            raise ValueError(
-                f"com_offset must lie within the hull's extents {np.round(hi - lo, 3).tolist()} m, "
-                f"got {off.tolist()}"
-            )
         volume = float(mesh.volume)
         if kg is None:
             centroid = np.asarray(mesh.center_mass, dtype=np.float64)
@@ -405,14 +502,20 @@ class Hull:
         else:
             centroid, inertia_c = _shell_ballast(mesh, mass, kg)
         com = centroid + off
+        slack = 1e-9 * float(np.max(hi - lo))
+        if np.any(com < lo - slack) or np.any(com > hi + slack):
+            raise ValueError(
+                "com_offset must keep the centre of mass within the hull's extents "
+                f"{np.round(lo, 3).tolist()} .. {np.round(hi, 3).tolist()} m (mesh frame): "
+                f"the loading's centre of mass {np.round(centroid, 3).tolist()} plus "
+                f"com_offset {off.tolist()} is {np.round(com, 3).tolist()}"
+            )
         # moved to the centre of mass (parallel-axis theorem)
         d = off
         inertia = inertia_c + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
         if thrust_point is None:
             thrust_point = (lo[0], 0.0, lo[2] + 0.1 * (hi[2] - lo[2]))
-        tp = np.asarray(thrust_point, dtype=np.float64)
-        if tp.shape != (3,) or not np.all(np.isfinite(tp)):
-            raise ValueError(f"thrust_point must be 3 finite numbers (m), got {thrust_point!r}")
+        tp = _vector("thrust_point", thrust_point)
         return cls(
             name=name,
             vertices=v - com,
@@ -426,6 +529,21 @@ class Hull:
             area=float(mesh.area),
             extents=hi - lo,
         )
+
+
+def _vector(name: str, value) -> np.ndarray:
+    """``value`` as 3 finite numbers (m), float64; ValueError naming ``name``."""
+    try:
+        given = np.asarray(value)
+        ok = given.dtype.kind in "iuf" and given.shape == (3,)
+    except (TypeError, ValueError):
+        ok = False
+    if ok:
+        out = given.astype(np.float64, copy=False)
+        ok = bool(np.all(np.isfinite(out)))
+    if not ok:
+        raise ValueError(f"{name} must be 3 finite numbers (m), got {value!r}")
+    return out
 
 
 def shell_properties(mesh: trimesh.Trimesh) -> tuple[float, np.ndarray, np.ndarray]:
@@ -451,11 +569,12 @@ def _shell_ballast(mesh: trimesh.Trimesh, mass: float, kg: float) -> tuple[np.nd
     loading with its centre of gravity ``kg`` m above the hull's lowest point."""
     v = np.asarray(mesh.vertices, dtype=np.float64)
     lo, hi = v[:, 2].min(), v[:, 2].max()
-    kg = float(kg)
+    given = kg
+    kg = float(kg) if is_real(kg) else math.nan  # not a bool, nor a string
     if not math.isfinite(kg) or not 0.0 < kg < hi - lo:
         raise ValueError(
-            f"kg must be in (0, {hi - lo:.6g}) m (above the hull's lowest point, "
-            f"below its highest), got {kg!r}"
+            f"kg must be in (0, {hi - lo:.6g}) m, a number (above the hull's lowest point, "
+            f"below its highest), got {given!r}"
         )
     area, c_shell, i_shell = shell_properties(mesh)
     z_g = lo + kg
