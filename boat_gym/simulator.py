@@ -21,9 +21,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from boat_gym.config import GRAVITY, BoatConfig, PhysicsConfig, SeaConfig, _Validated, param
+from boat_gym.config import (
+    GRAVITY,
+    PEAK_PERIOD,
+    WIND_SPEED,
+    BoatConfig,
+    PhysicsConfig,
+    SeaConfig,
+    _Validated,
+    param,
+)
 from boat_gym.hull.mesh import Hull, make_hull
-from boat_gym.world import World, check_count, check_flag
+from boat_gym.world import World, check_count, check_flag, check_worlds
 
 __all__ = [
     "SimConfig",
@@ -51,17 +60,17 @@ class SimConfig(_Validated):
         None,
         "m/s",
         "strongest wind the sea will be reset to: the default patch is sized for it "
-        "(None: the sea's own)",
+        "(None: the sea's own; at most the wind_speed option's bound)",
         0.0,
-        None,
+        WIND_SPEED.hi,
     )
     max_peak_period: float | None = param(
         None,
         "s",
         "longest peak period a spectrum sea will be reset to: the patch holds 4 of its "
-        "wavelengths (None: the sea's own)",
+        "wavelengths (None: the sea's own; at most the tp option's bound)",
         0.0,
-        None,
+        PEAK_PERIOD.hi,
     )
     max_com_shift: float = param(
         0.0,
@@ -144,8 +153,8 @@ def build_world(
         shared_ocean: one ocean for every boat, each world keeping its own
             clock and wake (the ocean runs on a clock of its own): independent
             boats on one wave field. Not with ``shared_water``.
-        world_of_boat: boats -> worlds (default: one world per boat, or all
-            on world 0 when ``shared_water``).
+        world_of_boat: boats -> worlds, ``(num_boats,)`` ints >= 0 (default:
+            one world per boat, or all on world 0 when ``shared_water``).
         seeds: per-ambient-world ocean seeds (ints; default 0, 1, ...).
         hull: the hull of ``sim.boat`` when the caller has built it already.
     """
@@ -163,8 +172,10 @@ def build_world(
         raise ValueError("shared_water and shared_ocean exclude each other: pick one")
     if world_of_boat is None:
         world_of_boat = np.zeros(B, dtype=np.int64) if shared_water else np.arange(B)
-    world_of_boat = np.asarray(world_of_boat, dtype=np.int64)
+    world_of_boat = check_worlds(world_of_boat, B)
     num_worlds = int(world_of_boat.max()) + 1
+    if hull is not None and not isinstance(hull, Hull):
+        raise TypeError(f"hull must be a Hull, got {type(hull).__name__} {hull!r}")
     hull = boat_hull(sim.boat) if hull is None else hull
     ambient = None
     ambient_index = None

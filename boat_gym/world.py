@@ -26,6 +26,8 @@ The number of kernel launches per step does not depend on B.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from boat_gym import backend, hydrostatics
@@ -39,11 +41,12 @@ from boat_gym.config import (
     PhysicsConfig,
     Quantity,
 )
-from boat_gym.configlang import check_count, check_flag, is_int
+from boat_gym.configlang import check_count, check_flag, check_number, is_int, is_real
 from boat_gym.hull import forces as F
 from boat_gym.hull import window as SW
 from boat_gym.hull.launch import Launcher
 from boat_gym.hull.mesh import Hull, make_hull
+from boat_gym.water.ocean import check_indices
 from boat_gym.water.water import Water
 
 __all__ = [
@@ -54,6 +57,7 @@ __all__ = [
     "check_count",
     "check_flag",
     "is_int",
+    "check_indices",
 ]
 
 
@@ -62,10 +66,13 @@ def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:
     and in ``q``'s declared range (that of the randomisation and the reset
     options; a 1e-9 slack for values read back from the boat rows):
     ValueError naming ``q`` and the range."""
+    one = "a number" if len(shape) == 1 else f"{shape[1]} numbers"
     try:
-        values = np.broadcast_to(np.asarray(value, dtype=np.float64), shape)
+        given = np.asarray(value)
+        if given.dtype.kind not in "iuf" or _has_bool(value):  # a bool, a string, None, ...
+            raise TypeError
+        values = np.broadcast_to(given.astype(np.float64, copy=False), shape)
     except (TypeError, ValueError):
-        one = "a number" if len(shape) == 1 else f"{shape[1]} numbers"
         raise ValueError(
             f"{q.name} must be {one} or an array of shape {shape} (one row per boat), got {value!r}"
         ) from None
@@ -77,13 +84,43 @@ def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:
 
 def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
     """ITTC-1957 C_f = 0.075 / (log10 Rn - 2)^2 at max(Rn, reynolds_min), from
-    the kernel function the physics uses."""
+    the kernel function the physics uses.
+
+    Args:
+        reynolds: Reynolds numbers, a number or an array (finite, >= 0).
+        reynolds_min: the floor, in the range of
+            :attr:`boat_gym.config.PhysicsConfig.reynolds_min` ([200, 1e7]:
+            the line has a pole at Rn = 100).
+
+    Raises:
+        ValueError: naming ``reynolds`` or ``reynolds_min`` and the range.
+    """
+    lo, hi = _REYNOLDS_MIN_RANGE
+    reynolds_min = check_number("reynolds_min", reynolds_min, lo, hi)
+    try:
+        given = np.atleast_1d(np.asarray(reynolds))
+        if given.dtype.kind not in "iuf":
+            raise TypeError
+        values = given.astype(np.float64, copy=False)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"reynolds must be a number or an array of numbers, got {reynolds!r}"
+        ) from None
+    bad = ~np.isfinite(values) | (values < 0.0)
+    if bad.any():
+        raise ValueError(f"reynolds must be finite and >= 0, got {float(values[bad].flat[0])!r}")
     backend.init()
-    rn = np.ascontiguousarray(np.atleast_1d(reynolds), dtype=backend.real_np())
+    rn = np.ascontiguousarray(given, dtype=backend.real_np())
     out = np.zeros_like(rn)
     F.friction_coefficient_kernel(rn, float(reynolds_min), out)
     return out.astype(np.float64)
 
+
+#: the range of PhysicsConfig.reynolds_min
+_REYNOLDS_MIN_RANGE = tuple(
+    next(f for f in dataclasses.fields(PhysicsConfig) if f.name == "reynolds_min").metadata[k]
+    for k in ("lo", "hi")
+)
 
 STATE_SIZE = 13
 FORCE_NAMES = F.FORCE_NAMES
@@ -130,6 +167,78 @@ def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     return r.reshape(lead + (3, 3))
 
 
+def _state_rows(name: str, value, n: int, width: int) -> np.ndarray:
+    """``value`` (numbers: one row or ``(n, width)``) broadcast to ``(n, width)``
+    float64, ValueError naming ``name`` otherwise."""
+    try:
+        given = np.asarray(value)
+        if given.dtype.kind not in "iuf" or _has_bool(value):  # a bool, a string, None, ...
+            raise TypeError
+        return np.broadcast_to(given.astype(np.float64, copy=False), (n, width))
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name} must be {width} numbers or an array of shape ({n}, {width}) "
+            f"(one row per boat), got {value!r}"
+        ) from None
+
+
+def _has_bool(value) -> bool:
+    """Whether ``value`` is a bool or a list / tuple holding one (numpy reads
+    ``[True, 0.5]`` as numbers)."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)):
+        return any(_has_bool(v) for v in value)
+    return False
+
+
+def _read_only(arr: np.ndarray) -> np.ndarray:
+    """A read-only view of ``arr``."""
+    view = arr.view()
+    view.flags.writeable = False
+    return view
+
+
+def _check_class(name: str, value, cls) -> None:
+    """TypeError naming ``name`` and ``cls`` unless ``value`` is a ``cls``."""
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a {cls.__name__}, got {type(value).__name__} {value!r}")
+
+
+def check_worlds(world_of_boat, num_boats: int) -> np.ndarray:
+    """``world_of_boat`` checked: ``(num_boats,)`` ints >= 0 (ValueError naming it)."""
+    wob = check_indices("world_of_boat", world_of_boat, None)
+    if np.ndim(world_of_boat) != 1 or wob.shape != (num_boats,):
+        raise ValueError(
+            f"world_of_boat must have shape ({num_boats},) (one world per boat), "
+            f"got {world_of_boat!r}"
+        )
+    return wob
+
+
+def _check_water_worlds(water: Water, wob: np.ndarray) -> None:
+    """The parts of ``water`` agree with the worlds ``wob`` of the boats: a
+    wake's ``boat_world`` is ``wob``; boats on one ambient world (of several)
+    are in one world, whose clock it follows."""
+    wake_worlds = getattr(water.wake, "boat_world", None)
+    if wake_worlds is not None and not np.array_equal(np.asarray(wake_worlds), wob):
+        raise ValueError(
+            f"world_of_boat {wob.tolist()} and the wake's boat_world "
+            f"{np.asarray(wake_worlds).tolist()} disagree: the wake's worlds are the "
+            "world's (build the Wake with boat_world=world_of_boat)"
+        )
+    amb = np.asarray(water.ambient_index_np)
+    if water.ambient.num_worlds > 1:
+        for a in np.unique(amb):
+            on = np.unique(wob[amb == a])
+            if on.size > 1:
+                raise ValueError(
+                    f"boats {np.flatnonzero(amb == a).tolist()} float on ambient world {a} "
+                    f"but are in worlds {on.tolist()} (world_of_boat): an ambient world "
+                    "follows one world's clock; give them one world, or one shared ambient sea"
+                )
+
+
 class World:
     """B boats (one hull shape) on one water surface.
 
@@ -139,9 +248,21 @@ class World:
         physics: :class:`PhysicsConfig`.
         water: a :class:`Water` for B boats (default: calm water).
         world_of_boat: ``(B,)`` int, the world (clock, wake particles) each
-            boat belongs to; default: one world per boat.
+            boat belongs to; default: one world per boat. A :class:`Wake`
+            of ``water`` must have the same worlds (its ``boat_world``), and
+            boats on one ambient world of several must share a world (a clock).
         hull: the :class:`Hull` of ``boat`` (a :class:`BoatConfig`) when it
-            is built already; default: built from ``boat``.
+            is built already; default: built from ``boat``. It must be that
+            boat's hull: its name and (where the config gives one) its mass
+            are the config's, else ValueError. Without ``boat`` the hull
+            alone describes the boat (as ``boat=hull``).
+
+    Raises:
+        TypeError: ``boat``, ``physics``, ``water`` or ``hull`` of the wrong
+            class (named, with the class expected).
+        ValueError: a bad ``world_of_boat``, a hull that is not a closed
+            mesh with positive-definite inertia (:meth:`Hull.check`), or a
+            boat that sinks (its mass more than the water its hull displaces).
 
     :meth:`build` assembles a world, its sea and its wake from one
     :class:`boat_gym.simulator.SimConfig`.
@@ -158,12 +279,36 @@ class World:
     ) -> None:
         backend.init()
         self.num_boats = B = check_count("num_boats", num_boats)
-        self.physics = physics or PhysicsConfig()
+        physics = PhysicsConfig() if physics is None else physics
+        _check_class("physics", physics, PhysicsConfig)
+        self.physics = physics
+        if boat is not None and not isinstance(boat, (BoatConfig, Hull)):
+            raise TypeError(
+                f"boat must be a BoatConfig or a Hull, got {type(boat).__name__} {boat!r}"
+            )
+        if hull is not None:
+            _check_class("hull", hull, Hull)
+            if isinstance(boat, Hull):
+                raise TypeError("give the Hull once: as boat or as hull, not both")
+            if boat is None:
+                boat = hull
+        if water is not None:
+            _check_class("water", water, Water)
         if isinstance(boat, Hull):
+            boat.check()
             self.boat = BoatConfig(hull=boat.name, mass=boat.mass)
             self.hull = boat
         elif hull is not None:
-            self.boat = boat or BoatConfig()
+            hull.check()
+            if hull.name != boat.hull or (
+                boat.mass is not None and not np.isclose(hull.mass, boat.mass, rtol=1e-12)
+            ):
+                raise ValueError(
+                    f"hull ({hull.name!r}, {hull.mass:g} kg) is not the hull of boat "
+                    f"(hull {boat.hull!r}, mass {boat.mass!r} kg): give the boat's own hull "
+                    "(boat_gym.simulator.boat_hull(boat)), or the Hull alone as boat"
+                )
+            self.boat = boat
             self.hull = hull
         else:
             self.boat = boat or BoatConfig()
@@ -178,11 +323,10 @@ class World:
         self.water = water if water is not None else Water(B)
         if self.water.num_boats != B:
             raise ValueError(f"water is for {self.water.num_boats} boats, the world has {B}")
+        wob = np.arange(B) if world_of_boat is None else check_worlds(world_of_boat, B)
+        _check_water_worlds(self.water, wob)
         # hull-window wake maps bound the centre-of-mass shift (set_boat_params)
         self.max_com_shift = self.water.wake.max_com_shift(self.hull.reach)
-        wob = np.arange(B) if world_of_boat is None else np.asarray(world_of_boat, dtype=np.int64)
-        if wob.shape != (B,) or wob.min() < 0:
-            raise ValueError(f"world_of_boat must have shape ({B},) with values >= 0")
         self.world_of_boat = wob
         self.num_worlds = int(wob.max()) + 1
         self.time = np.zeros(self.num_worlds)  # s, per world
@@ -242,7 +386,13 @@ class World:
         self._out_np = np.zeros((B, F.OUT.size))
         self._rotation_of = None  # the host state :meth:`rotation` was computed from
         self._rotation = None
-        self._draft_cache: dict[float, tuple[float, float]] = {}
+        self._draft_cache: dict[tuple, tuple[float, float]] = {}
+
+    def _boats(self, boats) -> np.ndarray:
+        """Boat indices (default all), checked: ints in [0, B - 1]."""
+        if boats is None:
+            return np.arange(self.num_boats)
+        return check_indices("boats", boats, self.num_boats)
 
     @classmethod
     def build(cls, num_boats: int = 1, sim=None, **layout) -> World:
@@ -276,8 +426,28 @@ class World:
         self._serial_physics = check_flag("serial_physics", value)
 
     def set_physics(self, physics: PhysicsConfig) -> None:
-        """Replace the physics constants (dt, coefficients, switches)."""
+        """Replace the physics constants (dt, coefficients, switches).
+
+        Everything derived from them follows: the largest floating mass
+        (``rho`` times the hull's volume) and the cached
+        :meth:`equilibrium_height` (kept per physics). Checked before
+        anything changes.
+
+        Raises:
+            TypeError: ``physics`` is not a :class:`PhysicsConfig`.
+            ValueError: a boat (its ``mass_scale`` applied) would sink in
+                water of the new ``rho``: the message names rho and the mass.
+        """
+        _check_class("physics", physics, PhysicsConfig)
+        if physics.rho != self.physics.rho:
+            heaviest = float(self.bp_np[:, F.BP.MASS].max()) / self.hull.mass
+            name = "mass" if heaviest == 1.0 else "mass_scale"
+            try:
+                self.hull.check_floats(physics.rho, heaviest, name)
+            except ValueError as exc:
+                raise ValueError(f"physics: rho = {physics.rho:g} kg/m^3: {exc}") from None
         self.physics = physics
+        self._floating_mass = physics.rho * self.hull.physics_volume  # kg
         self._write_cfg()
 
     def set_boat_params(
@@ -297,12 +467,13 @@ class World:
             thrust_scale: factor on the engine's thrust_max.
             current: water current (vx, vy), world, m/s ((2,) or (n, 2)).
 
-        Every value must be finite and in the range the randomisation and
-        the reset options declare (:data:`boat_gym.config.MASS_SCALE`,
-        ``COM_SHIFT`` (each component), ``THRUST_SCALE``, ``CURRENT`` (each
-        component)); ValueError naming the parameter and the range.
+        Every value must be a number (not a bool), finite and in the range
+        the randomisation and the reset options declare
+        (:data:`boat_gym.config.MASS_SCALE`, ``COM_SHIFT`` (each component),
+        ``THRUST_SCALE``, ``CURRENT`` (each component)); ``boats`` ints in
+        [0, B - 1]; ValueError naming the parameter and the range.
         """
-        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        idx = self._boats(boats)
         n = len(idx)
         h, bc = self.hull, self.boat
         ms = _boat_values(MASS_SCALE, mass_scale, (n,))
@@ -315,8 +486,10 @@ class World:
         if limit is not None and np.any(np.linalg.norm(dc, axis=1) > limit + 1e-9):
             raise ValueError(
                 f"com_shift must be at most {limit:.3g} m long in this world: its wake "
-                "maps are hull windows sized for the randomisation's com_shift ranges "
-                "(widen randomization.com_shift_x/y/z to allow more)"
+                "maps are hull windows sized for the largest centre-of-mass shift it was "
+                "built for (SimConfig.max_com_shift for World.build / build_world, the "
+                "envs' randomization.com_shift_x/y/z ranges, or the wake's "
+                "WakeConfig.hull_window: widen it to allow more)"
             )
         inertia = np.empty((n, 3, 3))
         for k in range(n):
@@ -348,8 +521,8 @@ class World:
         """The per-boat parameters of :meth:`set_boat_params`, by name: ``mass``
         (kg), ``mass_scale``, ``com_shift`` (m, body axes, ``(n, 3)``),
         ``thrust_scale`` and ``current`` (m/s, world, ``(n, 2)``), for
-        ``boats`` (default all); copies."""
-        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        ``boats`` (default all; ints in [0, B - 1]); copies."""
+        idx = self._boats(boats)
         bp = self.bp_np[idx]
         tmax = self.boat.thrust_max
         return {
@@ -368,7 +541,7 @@ class World:
         unknown = sorted(set(changes) - set(allowed))
         if unknown:
             raise TypeError(f"update_boat_params got {unknown}; allowed: {list(allowed)}")
-        idx = np.arange(self.num_boats) if boats is None else np.atleast_1d(boats)
+        idx = self._boats(boats)
         now = self.boat_params(idx)
         self.set_boat_params(idx, **{k: changes.get(k, now[k]) for k in allowed})
 
@@ -379,39 +552,80 @@ class World:
         """Place boats (indices ``boats``) and clear their force history.
 
         Args:
+            boats: ints in [0, B - 1].
             position: ``(n, 3)`` centre of mass, world, m.
             orientation: ``(n, 4)`` unit quaternions (w, x, y, z) (default level, heading +x).
             velocity: ``(n, 3)`` world, m/s. angular_velocity: ``(n, 3)`` world, rad/s.
+
+        Each may be one row for all the boats. Every value must be finite in
+        the simulator's precision and inside the blow-up guard's limits (a
+        state the physics would report as blown up at once): each position
+        component within 1e9 m, each velocity component below
+        ``PhysicsConfig.max_speed``, each angular velocity component below
+        1000 rad/s.
+
+        Raises:
+            ValueError: naming the argument and the limit.
         """
-        idx = np.atleast_1d(np.asarray(boats, dtype=np.int64))
+        idx = self._boats(boats)
         n = len(idx)
         s = np.zeros((n, STATE_SIZE))
-        s[:, 0:3] = np.broadcast_to(np.asarray(position, dtype=np.float64), (n, 3))
+        s[:, 0:3] = _state_rows("position", position, n, 3)
         q = np.array([1.0, 0, 0, 0]) if orientation is None else orientation
-        q = np.broadcast_to(np.asarray(q, dtype=np.float64), (n, 4))
-        norm = np.linalg.norm(q, axis=1, keepdims=True)
-        if np.any(norm < 1e-9):
-            raise ValueError("orientation quaternions must be non-zero")
+        q = _state_rows("orientation", q, n, 4)
+        if not np.all(np.isfinite(q)):
+            raise ValueError(f"orientation quaternions must be finite, got {orientation!r}")
+        with np.errstate(over="ignore"):
+            norm = np.linalg.norm(q, axis=1, keepdims=True)
+        if np.any(norm < 1e-9) or not np.all(np.isfinite(norm)):
+            raise ValueError(
+                f"orientation quaternions must be non-zero (and finite), got {orientation!r}"
+            )
         s[:, 3:7] = q / norm
         if velocity is not None:
-            s[:, 7:10] = np.broadcast_to(np.asarray(velocity, dtype=np.float64), (n, 3))
+            s[:, 7:10] = _state_rows("velocity", velocity, n, 3)
         if angular_velocity is not None:
-            s[:, 10:13] = np.broadcast_to(np.asarray(angular_velocity, dtype=np.float64), (n, 3))
-        if not np.all(np.isfinite(s)):
-            raise ValueError("boat state must be finite")
+            s[:, 10:13] = _state_rows("angular_velocity", angular_velocity, n, 3)
+        real = backend.real_np()
+        with np.errstate(over="ignore", invalid="ignore"):
+            cast = s.astype(real)
+        # the blow-up guard's limits (dynamics.is_finite_state), compared in
+        # the simulator's precision (a float32 overflow reads inf: refused)
+        for name, cols, limit, text in (
+            ("position", slice(0, 3), 1e9, "1e9 m (the blow-up guard's limit)"),
+            (
+                "velocity",
+                slice(7, 10),
+                self.physics.max_speed,
+                f"max_speed = {self.physics.max_speed:g} m/s (PhysicsConfig.max_speed, "
+                "the blow-up guard's limit)",
+            ),
+            (
+                "angular_velocity",
+                slice(10, 13),
+                1e3,
+                "1000 rad/s (the blow-up guard's limit)",
+            ),
+        ):
+            part = cast[:, cols]
+            if not np.all(np.abs(part) < real(limit)):
+                bad = float(s[:, cols][~(np.abs(part) < real(limit))].flat[0])
+                raise ValueError(
+                    f"{name} must be finite with each component below {text} in size, got {bad!r}"
+                )
         full = np.zeros((self.num_boats, STATE_SIZE))
         full[idx] = s
         mask = np.zeros(self.num_boats, dtype=np.int32)
         mask[idx] = 1
-        F.reset_rows(mask, full.astype(backend.real_np()), self.state, self.tribuf, self.out)
+        F.reset_rows(mask, full.astype(real), self.state, self.tribuf, self.out)
         self._controls_np[idx] = 0.0
         self._controls[:] = self._controls_np
         if evaluate:
             self._evaluate(mask)
 
     def reset_worlds(self, worlds) -> None:
-        """Restart the clocks (and wakes) of some worlds."""
-        worlds = np.atleast_1d(np.asarray(worlds, dtype=np.int64))
+        """Restart the clocks (and wakes) of some worlds (ints in [0, W - 1])."""
+        worlds = check_indices("worlds", worlds, self.num_worlds)
         self.time[worlds] = 0.0
         self.water.wake.reset(worlds)
 
@@ -479,13 +693,35 @@ class World:
     # ------------------------------------------------------------------ step
     def set_controls(self, throttle, rudder) -> None:
         """Engine commands in [-1, 1] per boat (throttle: forward +, reverse -;
-        rudder: + turns the bow to port). Slew-rate limits of the boat config apply."""
+        rudder: + turns the bow to port), each a number or a ``(B,)`` array.
+        As the envs' actions: a value outside [-1, 1] is clipped to it, a
+        non-finite one refused. Slew-rate limits of the boat config apply.
+
+        Raises:
+            ValueError: ``throttle`` or ``rudder`` not a real number (a bool,
+                None, a string) or an array of another shape, or not finite
+                (named, with the shape expected).
+        """
         B = self.num_boats
         cmd = np.empty((B, 2))
-        cmd[:, 0] = throttle  # broadcasts a scalar or a (B,) array
-        cmd[:, 1] = rudder
+        for k, (name, value) in enumerate((("throttle", throttle), ("rudder", rudder))):
+            if not is_real(value):
+                a = value if isinstance(value, np.ndarray) else np.asarray(value)
+                if (
+                    a.dtype.kind not in "iuf"
+                    or a.ndim > 1
+                    or a.size not in (1, B)
+                    or _has_bool(value)
+                ):
+                    raise ValueError(
+                        f"{name} must be a number in [-1, 1] or an array of shape ({B},) "
+                        f"(one per boat), got {value!r}"
+                    )
+            cmd[:, k] = value  # broadcasts a scalar or a (B,) array
         if not np.isfinite(cmd).all():
-            raise ValueError("throttle and rudder must be finite")
+            raise ValueError(
+                f"throttle and rudder must be finite, got throttle {throttle!r}, rudder {rudder!r}"
+            )
         # np.clip, without its wrapper's overhead on small arrays
         np.minimum(np.maximum(cmd, -1.0, out=cmd), 1.0, out=cmd)
         dt = self.physics.control_dt
@@ -514,8 +750,9 @@ class World:
         """Height of the centre of mass above calm water at which the level boat
         floats, and the waterplane area there: ``(z_eq in m, A_wp in m^2)``.
         Found by bisection on the buoyancy of boat 0 in flat water (restores
-        nothing: call before placing the boats)."""
-        key = round(float(mass_scale), 6)
+        nothing: call before placing the boats); cached per ``mass_scale``
+        and physics (:meth:`set_physics` may change ``rho``)."""
+        key = (round(float(mass_scale), 6), self.physics)
         if key in self._draft_cache:
             return self._draft_cache[key]
         saved_phys = self.physics
@@ -567,26 +804,29 @@ class World:
         return hydrostatics.metacentric_heights(self)
 
     # ------------------------------------------------------------------ accessors
+    # The accessors return read-only views of the host copies (copy to
+    # modify): writing into them would change what the world reports (its
+    # energy, its forces) without changing the simulation.
     @property
     def state_np(self) -> np.ndarray:
-        """``(B, 13)`` host copy of the state after the last step."""
-        return self._state_np
+        """``(B, 13)`` host copy of the state after the last step (read-only)."""
+        return _read_only(self._state_np)
 
     def position(self) -> np.ndarray:
-        """``(B, 3)`` centre of mass, world, m."""
-        return self._state_np[:, 0:3]
+        """``(B, 3)`` centre of mass, world, m (read-only)."""
+        return _read_only(self._state_np[:, 0:3])
 
     def orientation(self) -> np.ndarray:
-        """``(B, 4)`` unit quaternion (w, x, y, z), body -> world."""
-        return self._state_np[:, 3:7]
+        """``(B, 4)`` unit quaternion (w, x, y, z), body -> world (read-only)."""
+        return _read_only(self._state_np[:, 3:7])
 
     def velocity(self) -> np.ndarray:
-        """``(B, 3)`` linear velocity of the centre of mass, world, m/s."""
-        return self._state_np[:, 7:10]
+        """``(B, 3)`` linear velocity of the centre of mass, world, m/s (read-only)."""
+        return _read_only(self._state_np[:, 7:10])
 
     def angular_velocity(self) -> np.ndarray:
-        """``(B, 3)`` angular velocity, world frame, rad/s."""
-        return self._state_np[:, 10:13]
+        """``(B, 3)`` angular velocity, world frame, rad/s (read-only)."""
+        return _read_only(self._state_np[:, 10:13])
 
     def rotation(self) -> np.ndarray:
         """``(B, 3, 3)`` body -> world rotation matrices, computed once per
@@ -603,25 +843,27 @@ class World:
         N, ``(B, 3)`` each: buoyancy, viscous, pressure, slamming, thrust, gravity,
         crossflow (zero unless ``PhysicsConfig.crossflow_drag`` > 0), transom
         (zero unless ``PhysicsConfig.transom_drag`` > 0), plus
-        ``total`` and ``torque`` (N m, about the centre of mass)."""
+        ``total`` and ``torque`` (N m, about the centre of mass); read-only.
+        A blown-up boat (:meth:`blown_up`) reads zero here and in the other
+        diagnostics until it is reset."""
         o = self._out_np
-        return {name: o[:, cols] for name, cols in _FORCE_COLUMNS}
+        return {name: _read_only(o[:, cols]) for name, cols in _FORCE_COLUMNS}
 
     def submerged_volume(self) -> np.ndarray:
-        """``(B,)`` submerged volume at the last substep, m^3."""
-        return self._out_np[:, F.OUT.VOLUME]
+        """``(B,)`` submerged volume at the last substep, m^3 (read-only)."""
+        return _read_only(self._out_np[:, F.OUT.VOLUME])
 
     def wetted_area(self) -> np.ndarray:
-        """``(B,)`` wetted hull area, m^2."""
-        return self._out_np[:, F.OUT.WETTED]
+        """``(B,)`` wetted hull area, m^2 (read-only)."""
+        return _read_only(self._out_np[:, F.OUT.WETTED])
 
     def waterline_length(self) -> np.ndarray:
-        """``(B,)`` length of the submerged part along the hull's x axis, m."""
-        return self._out_np[:, F.OUT.LWL]
+        """``(B,)`` length of the submerged part along the hull's x axis, m (read-only)."""
+        return _read_only(self._out_np[:, F.OUT.LWL])
 
     def friction_coefficient(self) -> np.ndarray:
-        """``(B,)`` ITTC-1957 C_f used in the last substep."""
-        return self._out_np[:, F.OUT.CF]
+        """``(B,)`` ITTC-1957 C_f used in the last substep (read-only)."""
+        return _read_only(self._out_np[:, F.OUT.CF])
 
     def propeller_submerged(self) -> np.ndarray:
         """``(B,)`` bool: the thrust point was under water in the last substep."""
@@ -629,7 +871,8 @@ class World:
 
     def blown_up(self) -> np.ndarray:
         """``(B,)`` bool: the physics produced a non-finite or runaway state;
-        the boat is frozen until it is reset."""
+        the boat is frozen at its last finite state until it is reset, its
+        forces and diagnostics reading zero."""
         return self._out_np[:, F.OUT.STATUS] > 0.5
 
     def controls_applied(self) -> np.ndarray:

@@ -50,7 +50,7 @@ from boat_gym.water.ocean_fft import FFT_BACKENDS, make_fft, resolve_backend
 from boat_gym.water.per_world import own_stream, per_world, per_world_spectra, world_rngs
 from boat_gym.water.spectrum import check_real
 
-__all__ = ["Ocean", "FFT_BACKENDS", "DEFAULT_RESOLUTION"]
+__all__ = ["Ocean", "FFT_BACKENDS", "DEFAULT_RESOLUTION", "check_indices"]
 
 #: default grid size N
 DEFAULT_RESOLUTION = 256
@@ -58,6 +58,40 @@ DEFAULT_RESOLUTION = 256
 #: points in all (W N^2) run on one thread: waking the thread pool costs
 #: ~0.1 ms, more than these loops take at that size
 SERIAL_MAX_POINTS = 1 << 16
+
+
+def check_indices(name: str, value, n: int | None, mask: bool = False) -> np.ndarray:
+    """``value`` as a 1-D int64 array of indices in ``[0, n - 1]`` (``n`` None:
+    any index >= 0): an int or a sequence or array of ints (as
+    :func:`boat_gym.configlang.is_int`: not a float, which would be
+    truncated, nor a bool); with ``mask`` also a boolean mask of shape ``(n,)`` (its True entries). The one index check of
+    the boats and worlds of :class:`Ocean`, :class:`~boat_gym.water.wake.Wake`
+    and :class:`~boat_gym.world.World`.
+
+    Raises:
+        ValueError: ``"{name} must be ints in [0, n - 1], got ..."``.
+    """
+    where = "ints >= 0" if n is None else f"ints in [0, {n - 1}]"
+    try:
+        arr = value if isinstance(value, np.ndarray) else np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {where}, got {value!r}") from None
+    if mask and arr.dtype == bool and arr.ndim == 1:
+        if arr.shape != (n,):
+            raise ValueError(f"a boolean {name} mask must have shape ({n},), got {arr.shape}")
+        return np.flatnonzero(arr)
+    idx = np.atleast_1d(arr)
+    if idx.ndim == 1 and idx.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    ok = idx.ndim == 1 and idx.dtype.kind in "iu"
+    if ok and not isinstance(value, np.ndarray) and np.ndim(value) > 0:
+        # a list of ints and bools reads as ints: refuse its bools too
+        ok = not any(isinstance(v, (bool, np.bool_)) for v in value)
+    if ok:
+        ok = idx.min() >= 0 and (n is None or idx.max() < n)
+    if not ok:
+        raise ValueError(f"{name} must be {where}, got {value!r}")
+    return idx.astype(np.int64, copy=False)
 
 
 def _sea_state_seas(sea_state, wind_direction, num: int, against_wind: float, gravity: float):
@@ -345,20 +379,7 @@ class Ocean:
     def _worlds(self, worlds) -> np.ndarray:
         if worlds is None:
             return np.arange(self.num_worlds)
-        idx = np.atleast_1d(np.asarray(worlds))
-        if idx.dtype == bool:
-            if idx.shape != (self.num_worlds,):
-                raise ValueError(f"a boolean worlds mask must have shape ({self.num_worlds},)")
-            idx = np.flatnonzero(idx)
-        if idx.size and (
-            not np.issubdtype(idx.dtype, np.integer)
-            or idx.min() < 0
-            or idx.max() >= self.num_worlds
-        ):
-            raise ValueError(
-                f"worlds must be indices in [0, {self.num_worlds - 1}], got {worlds!r}"
-            )
-        return idx.astype(np.int64)
+        return check_indices("worlds", worlds, self.num_worlds, mask=True)
 
     def reset(
         self,
