@@ -134,26 +134,68 @@ def rllib(env_id: str, boats: int, runners: int, steps: int, repeats: int, kwarg
         algo.stop()
 
 
-def main(argv=None) -> dict:
+#: --steps and --repeats: the defaults, and --quick's defaults
+DEFAULTS = {"steps": 64, "repeats": 3}
+QUICK = {"steps": 16, "repeats": 1}
+
+
+def _json_object(text: str) -> dict:
+    """An argparse type: a JSON object (the env's keywords)."""
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise argparse.ArgumentTypeError(f"expected a JSON object, got {text!r} ({exc})") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError(f"expected a JSON object, got {text!r}")
+    return value
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The command line, with ``--quick``'s defaults filled in where no value was given."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _common import COUNT, int_at_least
+
+    from boat_gym.registration import ENV_IDS
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--env", default="boat_gym/Waypoint-v0")
-    ap.add_argument("--boats", type=int, default=32, help="N: boats per EnvRunner / in the VecEnv")
-    ap.add_argument("--runners", type=int, nargs="+", default=[0, 1, 2],
+    ap.add_argument("--env", default="boat_gym/Waypoint-v0", choices=ENV_IDS, metavar="ID",
+                    help=f"env id ({', '.join(ENV_IDS)})")  # fmt: skip
+    ap.add_argument(
+        "--boats", type=COUNT, default=32, help="N: boats per EnvRunner / in the VecEnv"
+    )
+    ap.add_argument("--runners", type=int_at_least(0), nargs="+", default=[0, 1, 2],
                     help="EnvRunner counts (0: sampling in the driver)")  # fmt: skip
-    ap.add_argument("--steps", type=int, default=64, help="env steps per timed repetition")
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--num-cpus", type=int, default=None, help="CPUs of the local Ray")
-    ap.add_argument("--quick", action="store_true", help="16 steps, 1 repeat")
-    ap.add_argument("--env-kwargs", default="{}", help="env keywords as JSON")
+    ap.add_argument("--steps", type=COUNT, default=None,
+                    help=f"env steps per timed repetition (default {DEFAULTS['steps']}; "
+                         f"--quick {QUICK['steps']})")  # fmt: skip
+    ap.add_argument(
+        "--repeats",
+        type=COUNT,
+        default=None,
+        help=f"default {DEFAULTS['repeats']}; --quick {QUICK['repeats']}",
+    )
+    ap.add_argument("--num-cpus", type=COUNT, default=None, help="CPUs of the local Ray")
+    ap.add_argument("--quick", action="store_true",
+                    help="smaller defaults for --steps and --repeats; a value given explicitly "
+                         "is kept")  # fmt: skip
+    ap.add_argument("--env-kwargs", type=_json_object, default={},
+                    help="env keywords as a JSON object")  # fmt: skip
     args = ap.parse_args(argv)
-    if args.boats < 1:
-        raise ValueError(f"--boats must be >= 1, got {args.boats}")
-    if any(r < 0 for r in args.runners):
-        raise ValueError(f"--runners must be >= 0, got {args.runners}")
-    if args.quick:
-        args.steps, args.repeats = 16, 1
-    kwargs = json.loads(args.env_kwargs)
-    import ray
+    for key, default in DEFAULTS.items():
+        if getattr(args, key) is None:
+            setattr(args, key, QUICK[key] if args.quick else default)
+    return args
+
+
+def main(argv=None) -> dict:
+    args = parse_args(argv)
+    kwargs = args.env_kwargs
+    try:
+        import ray
+    except ImportError:
+        sys.exit(
+            "bench_rllib.py needs Ray RLlib (not a boat_gym dependency): pip install 'ray[rllib]'"
+        )
     import torch
 
     import boat_gym  # noqa: F401

@@ -59,6 +59,16 @@ def test_argument_types():
         (["wake_v.py", "--speeds", "-5"], r"argument --speeds: must be in \(0, 50\]"),
         (["validate.py", "--only", "nope"], r"--only: unknown check\(s\) \['nope'\]; allowed"),
         (["bench_render.py", "--width", "96"], "--width and --height go together"),
+        (["bench_rllib.py", "--boats", "0"], "argument --boats: must be an integer >= 1, got 0"),
+        (["bench_rllib.py", "--steps", "0"], "argument --steps: must be an integer >= 1, got 0"),
+        (
+            ["bench_rllib.py", "--env", "nope"],
+            r"--env: invalid choice: 'nope' \(choose from 'boat_gym/",
+        ),
+        (
+            ["bench_rllib.py", "--env-kwargs", "[1]"],
+            "argument --env-kwargs: expected a JSON object",
+        ),
         (["run_all.py", "--arch", "nope"], r"--arch: invalid choice: 'nope' \(choose from 'cpu'"),
         (["run_all.py", "--sizes", "0"], "argument --sizes: must be an integer >= 1, got 0"),
         (
@@ -242,3 +252,29 @@ def test_render_vs_mujoco_without_osmesa_prints_json_with_null_mujoco_side():
     assert data["mujoco_gl"] == "osmesa" and "OSMesa" in data["halfcheetah_error"]
     assert "libosmesa6" in data["halfcheetah_hint"]
     assert "hint: MUJOCO_GL=osmesa" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_bench_rllib_quick_keeps_explicit_counts():
+    import bench_rllib
+
+    plain = bench_rllib.parse_args([])
+    assert (plain.steps, plain.repeats, plain.env_kwargs) == (64, 3, {})
+    quick = bench_rllib.parse_args(["--quick"])
+    assert (quick.steps, quick.repeats) == (16, 1)
+    mixed = bench_rllib.parse_args(
+        ["--quick", "--repeats", "5", "--env-kwargs", '{"sea_state": 2}']
+    )
+    assert (mixed.steps, mixed.repeats, mixed.env_kwargs) == (16, 5, {"sea_state": 2})
+
+
+def test_bench_rllib_without_ray_says_what_to_install():
+    import importlib.util
+
+    if importlib.util.find_spec("ray") is not None:
+        pytest.skip("ray is installed")
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "bench_rllib.py"), "--quick"],
+        capture_output=True, text=True, cwd=ROOT, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 1 and proc.stdout == ""
+    assert "pip install 'ray[rllib]'" in proc.stderr and "Traceback" not in proc.stderr
