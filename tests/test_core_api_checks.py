@@ -397,3 +397,79 @@ def test_sim_config_bounds_the_reset_maxima_by_the_options_ranges(key, match):
     with pytest.raises(ValueError, match=match):
         SimConfig(**{key: 1e9})
     SimConfig(**{key: 30.0})
+
+
+# ---------------------------------------------------------------- 7, 17: wake
+
+
+@pytest.fixture(scope="module")
+def wake():
+    from boat_gym.water.wake import Wake
+
+    return Wake(1)
+
+
+ROW = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.05, 1e-3]
+
+
+@pytest.mark.parametrize("world", [5, 1, -1, 0.0, True, "0"])
+def test_wake_world_indices_must_be_in_range(wake, world):
+    with pytest.raises(ValueError, match=r"world must be an int in \[0, 0\]"):
+        wake.add_particles(world, [ROW])
+    with pytest.raises(ValueError, match=r"world must be an int in \[0, 0\]"):
+        wake.particles(world)
+    with pytest.raises(ValueError, match=r"world must be an int in \[0, 0\]"):
+        wake.displacement([[0.0, 0.0]], world)
+
+
+@pytest.mark.parametrize(
+    "rows, match",
+    [
+        ([[np.nan, *ROW[1:]]], "rows must be finite"),
+        ([ROW[:7]], r"rows must have shape \(N, 8\)"),
+        (ROW * 2, r"rows must have shape \(N, 8\)"),  # 16 numbers: had become 2 rows
+        ([["a"] * 8], "rows must be an"),
+    ],
+)
+def test_wake_particle_rows_are_checked(wake, rows, match):
+    before = wake.num_particles.copy()
+    with pytest.raises(ValueError, match=match):
+        wake.add_particles(0, rows)
+    np.testing.assert_array_equal(wake.num_particles, before)
+
+
+def test_wake_clock_and_switch_are_checked(wake):
+    with pytest.raises(ValueError, match="t must be finite"):
+        wake.set_time(np.nan)
+    with pytest.raises(ValueError, match="t must be a number"):
+        wake.set_time("1")
+    with pytest.raises(ValueError, match="active must be a bool"):
+        wake.set_active(2)
+    with pytest.raises(ValueError, match=r"worlds must be ints in \[0, 0\]"):
+        wake.reset([0.5])
+    wake.set_time(1.0)
+    assert wake.time()[0] == 1.0
+
+
+@pytest.mark.parametrize("num", [2.7, True, 0])
+def test_wake_boat_count_is_an_int(num):
+    from boat_gym.water.wake import Wake
+
+    with pytest.raises(ValueError, match="num_boats must be an int >= 1"):
+        Wake(num)
+
+
+# ---------------------------------------------------------------- 17: ocean, spectra
+
+
+def test_ocean_flags_and_times_are_checked():
+    from boat_gym.water.ocean import Ocean
+
+    with pytest.raises(ValueError, match="normals must be a bool"):
+        Ocean(16, 50.0, normals="no")
+    sea = Ocean(16, 50.0, seed=0)
+    with pytest.raises(ValueError, match="t must be a number"):
+        sea.advance(True)
+    assert sea.time[0] == 0.0
+    sea.advance(np.int64(2))
+    assert sea.time[0] == 2.0

@@ -231,7 +231,7 @@ class Ocean:
             backend.active().on_cpu and self.num_worlds * self.resolution**2 <= SERIAL_MAX_POINTS
         )
         self._rng = own_stream(seed)
-        self._allocate(bool(normals))
+        self._allocate(check_flag("normals", normals))
         self.time = np.zeros(self.num_worlds)
         self._h0_c = np.zeros((self.num_worlds, self.resolution, self.resolution), np.complex128)
         self._design_hs = np.zeros(self.num_worlds)
@@ -444,7 +444,11 @@ class Ocean:
 
     def advance(self, t) -> None:
         """Fill ``maps`` with the seas at time ``t`` (s): a float for every
-        world or a ``(W,)`` array (finite)."""
+        world or a ``(W,)`` array (finite; not a bool)."""
+        if isinstance(t, (bool, np.bool_)) or (
+            isinstance(t, np.ndarray) and t.dtype.kind not in "iuf"
+        ):
+            raise ValueError(f"t must be a number or an array of numbers (s), got {t!r}")
         tt = np.array(t, dtype=np.float64)  # a copy: the ocean keeps it
         if tt.ndim == 0:
             tt = np.full(self.num_worlds, float(tt))

@@ -42,11 +42,13 @@ import taichi as ti
 
 from boat_gym import backend
 from boat_gym.config import GRAVITY, WAKE_MAX_HALO, WakeConfig
+from boat_gym.configlang import check_count, check_flag, is_int
 from boat_gym.hull.launch import Launcher
 from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
 from boat_gym.water import wake_map as wm
 from boat_gym.water import wake_particles as wp
+from boat_gym.water.ocean import check_indices
 from boat_gym.water.wake_particles import particle_displacement
 
 __all__ = ["WakeConfig", "Wake", "particle_displacement", "GRAVITY"]
@@ -72,10 +74,14 @@ class Wake:
     """Wave-particle wakes of ``num_boats`` boats in one or more wake worlds.
 
     Args:
-        num_boats: B.
+        num_boats: B, an int >= 1.
         boat_world: ``(B,)`` int, the wake world of each boat (default: boat
             b in world b). Worlds are ``0 .. max(boat_world)``; boats of one
             world share their particles.
+
+    Every method taking a world index (``world``, ``worlds``) wants ints in
+    ``[0, W - 1]`` (ValueError otherwise: an index out of range would read or
+    write past the world's ring).
         config: :class:`WakeConfig` (default ``WakeConfig()``, the thesis
             sizes; see :meth:`WakeConfig.rl` for many worlds).
 
@@ -92,9 +98,7 @@ class Wake:
         self.config = cfg = config if config is not None else WakeConfig()
         if not isinstance(cfg, WakeConfig):
             raise TypeError(f"config must be a WakeConfig, got {type(cfg).__name__}")
-        self.num_boats = nb = int(num_boats)
-        if nb < 1:
-            raise ValueError(f"num_boats must be >= 1, got {num_boats}")
+        self.num_boats = nb = check_count("num_boats", num_boats)
         bw = np.arange(nb) if boat_world is None else np.asarray(boat_world)
         if bw.shape != (nb,) or not np.issubdtype(bw.dtype, np.integer) or np.any(bw < 0):
             raise ValueError(f"boat_world must be ({nb},) non-negative ints, got {boat_world!r}")
@@ -443,10 +447,7 @@ class Wake:
         if worlds is None:
             mask[:] = 1
         else:
-            idx = np.atleast_1d(np.asarray(worlds, dtype=np.int64))
-            if np.any(idx < 0) or np.any(idx >= self.num_worlds):
-                raise ValueError(f"worlds must be in [0, {self.num_worlds - 1}], got {worlds!r}")
-            mask[idx] = 1
+            mask[check_indices("worlds", worlds, self.num_worlds)] = 1
         self._mask.from_numpy(mask)
         self._forget_compaction()
         wp.reset_kernel(
@@ -456,8 +457,10 @@ class Wake:
         self._t_host = np.where(mask != 0, 0.0, self._t_host)
 
     def set_active(self, active: bool) -> None:
-        """Switch the wake on or off (off: zero maps and the maps' ``ACTIVE`` flag)."""
-        self._active = bool(active)
+        """Switch the wake on or off (off: zero maps and the maps' ``ACTIVE``
+        flag); ``active`` a bool."""
+        active = check_flag("active", active)
+        self._active = active
         self._forget_compaction()
         self._par_np[wg.PAR.ACTIVE] = 1.0 if active else 0.0
         self._upload_pars()
@@ -468,6 +471,12 @@ class Wake:
             self.meta.from_numpy(meta)
 
     # -- numpy helpers (tests, renderer, tools) --------------------------------
+
+    def _world(self, world) -> int:
+        """One world index, an int in [0, W - 1] (ValueError naming ``world``)."""
+        if not is_int(world) or not 0 <= world < self.num_worlds:
+            raise ValueError(f"world must be an int in [0, {self.num_worlds - 1}], got {world!r}")
+        return int(world)
 
     def time(self) -> np.ndarray:
         """``(W,)`` world times the particles were last advanced to, s."""
@@ -482,7 +491,7 @@ class Wake:
         ``death_time`` (N,) s, ``position`` (N, 2) m and ``amplitude_now``
         (N,) m at the world's time, ``radius`` m, ``speed`` m/s, ``time`` s.
         """
-        w = int(world)
+        w = self._world(world)
         P = self._P.to_numpy()[w].astype(np.float64)
         t = float(self._wtime.to_numpy()[w])
         slot = np.flatnonzero(P[:, wp.PROW.A] != 0.0)
@@ -516,7 +525,8 @@ class Wake:
     def displacement(self, points, world: int = 0) -> np.ndarray:
         """Analytic wake ``(K, 3)`` ``[dz, dx, dy]`` (m) of one world's particles
         at world ``points`` ``(K, 2)`` (sum of eqs. 3.5 / 3.6; slow, for tests)."""
-        p = self.particles(world)
+        w = self._world(world)
+        p = self.particles(w)
         return wp.displacement_numpy(points, p["position"], p["amplitude_now"], p["radius"])
 
     def map_numpy(self) -> tuple[np.ndarray, np.ndarray]:
@@ -527,11 +537,31 @@ class Wake:
         """Append particles to a world's ring (tests and tools).
 
         Args:
-            rows: ``(N, 8)`` ``[Ox, Oy, dx, dy, l0, t_b, a, phi]`` (m, s, rad):
-                origin, unit direction, birth distance from the origin, birth
-                time, amplitude at birth, dispersion (2 pi: circular).
+            world: an int in [0, W - 1].
+            rows: ``(N, 8)`` (or one row ``(8,)``) finite
+                ``[Ox, Oy, dx, dy, l0, t_b, a, phi]`` (m, s, rad): origin,
+                unit direction, birth distance from the origin, birth time,
+                amplitude at birth, dispersion (2 pi: circular).
+
+        Raises:
+            ValueError: a bad ``world`` or ``rows`` (named).
         """
-        rows = np.asarray(rows, dtype=np.float64).reshape(-1, 8)
+        w = self._world(world)
+        try:
+            given = np.asarray(rows)
+            if given.dtype.kind not in "iuf":
+                raise TypeError
+            rows = given.astype(np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"rows must be an (N, 8) array of numbers, got {rows!r}") from None
+        if rows.ndim == 1 and rows.shape == (8,):
+            rows = rows[None]
+        if rows.ndim != 2 or rows.shape[1] != 8:
+            raise ValueError(
+                f"rows must have shape (N, 8) ([Ox, Oy, dx, dy, l0, t_b, a, phi]), got {rows.shape}"
+            )
+        if not np.all(np.isfinite(rows)):
+            raise ValueError("rows must be finite")
         src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
@@ -541,7 +571,7 @@ class Wake:
             self._tev,
             self._wint,
             src,
-            int(world),
+            w,
             float(par[wg.PAR.R]),
             float(par[wg.PAR.C]),
             float(par[wg.PAR.AMIN]),
@@ -549,8 +579,18 @@ class Wake:
         )
 
     def set_time(self, t) -> None:
-        """Set the world times (s, float or ``(W,)``) without stepping."""
-        t = np.broadcast_to(np.asarray(t, dtype=np.float64), (self.num_worlds,)).copy()
+        """Set the world times (s, a finite number or ``(W,)``) without stepping."""
+        try:
+            given = np.asarray(t)
+            if given.dtype.kind not in "iuf":
+                raise TypeError
+            t = np.broadcast_to(given.astype(np.float64), (self.num_worlds,)).copy()
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"t must be a number or an array of shape ({self.num_worlds},) (s), got {t!r}"
+            ) from None
+        if not np.all(np.isfinite(t)):
+            raise ValueError(f"t must be finite (s), got {t.tolist()}")
         self._forget_compaction()
         self._wtime.from_numpy(t)
         self._t_host = t
