@@ -473,3 +473,19 @@ def test_ocean_flags_and_times_are_checked():
     assert sea.time[0] == 0.0
     sea.advance(np.int64(2))
     assert sea.time[0] == 2.0
+
+
+def test_sea_spectrum_fields_are_checked():
+    from boat_gym.water.spectra import SeaSpectrum
+
+    with pytest.raises(ValueError, match="SeaSpectrum kind must be one of"):
+        SeaSpectrum("foo")
+    with pytest.raises(ValueError, match=r"missing \['gamma'\]"):
+        SeaSpectrum("jonswap", {"hs": 1.0, "tp": 5.0})
+    earth = SeaSpectrum.jonswap(1.0, 6.0)
+    moon = SeaSpectrum.pierson_moskowitz(1.0, 10.0, gravity=1.62)
+    with pytest.raises(ValueError, match="share one gravity"):
+        SeaSpectrum.sum(earth, moon)
+    with pytest.raises(ValueError, match="share one gravity"):
+        earth + moon
+    assert (earth + SeaSpectrum.pierson_moskowitz(1.0, 10.0)).hs == pytest.approx(2**0.5)

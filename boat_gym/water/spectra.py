@@ -54,6 +54,7 @@ from boat_gym.config import (
     WIND_SPEED,
     check_number,
 )
+from boat_gym.configlang import is_real
 from boat_gym.water.spectrum import (
     MIN_PATCH_SIZE,
     PATCH_WAVELENGTHS,
@@ -144,6 +145,15 @@ _SEA_KEYS = (
 )
 
 
+#: the params each kind of SeaSpectrum needs
+_PARAM_KEYS = {
+    "phillips": ("wind_speed", "hs", "against_wind"),
+    "pm": ("hs", "tp"),
+    "jonswap": ("hs", "tp", "gamma"),
+    "sum": (),
+}
+
+
 @dataclass(frozen=True)
 class Spreading:
     """Directional spreading about a mean direction.
@@ -196,8 +206,13 @@ class SeaSpectrum:
     :meth:`jonswap` or :meth:`sum`; ``a + b`` sums two spectra.
 
     kind: ``"phillips"``, ``"pm"``, ``"jonswap"`` or ``"sum"``.
-    params: the constructor's values (SI units).
-    parts: the summed spectra (``kind == "sum"``).
+    params: the constructor's values (SI units): ``wind_speed``, ``hs`` and
+        ``against_wind`` (Phillips), ``hs`` and ``tp`` (PM), and ``gamma``
+        (JONSWAP); none for a sum.
+    parts: the summed spectra (``kind == "sum"``), all of one ``gravity``.
+
+    Built directly, the fields are checked (ValueError naming the field; a
+    part or spreading of the wrong class is a TypeError).
     """
 
     kind: str
@@ -205,6 +220,45 @@ class SeaSpectrum:
     spreading: Spreading = field(default_factory=Spreading)
     parts: tuple = ()
     gravity: float = GRAVITY
+
+    def __post_init__(self):
+        if self.kind not in _PARAM_KEYS:
+            raise ValueError(
+                f"SeaSpectrum kind must be one of {sorted(_PARAM_KEYS)}, got {self.kind!r}"
+            )
+        if not isinstance(self.params, dict):
+            raise ValueError(f"SeaSpectrum params must be a dict, got {self.params!r}")
+        missing = sorted(set(_PARAM_KEYS[self.kind]) - set(self.params))
+        if missing:
+            raise ValueError(
+                f"SeaSpectrum params of a {self.kind!r} spectrum need {list(_PARAM_KEYS[self.kind])}, "
+                f"missing {missing}"
+            )
+        for k in _PARAM_KEYS[self.kind]:
+            v = self.params[k]
+            if not is_real(v) or not math.isfinite(v):
+                raise ValueError(f"SeaSpectrum params[{k!r}] must be a finite number, got {v!r}")
+        if not isinstance(self.spreading, Spreading):
+            raise TypeError(
+                f"SeaSpectrum spreading must be a Spreading, got {type(self.spreading).__name__}"
+            )
+        check_number("gravity", self.gravity, 0.0, 100.0, "m/s^2", lo_open=True)
+        if self.kind == "sum":
+            if not isinstance(self.parts, tuple) or not self.parts:
+                raise ValueError("a SeaSpectrum sum needs a tuple of one or more parts")
+            for p in self.parts:
+                if not isinstance(p, SeaSpectrum) or p.kind == "sum":
+                    raise TypeError(
+                        "the parts of a SeaSpectrum sum must be single SeaSpectrum "
+                        f"spectra, got {p!r}"
+                    )
+            gravities = sorted({p.gravity for p in self.parts} | {self.gravity})
+            if len(gravities) > 1:
+                raise ValueError(
+                    f"the parts of a SeaSpectrum sum must share one gravity, got {gravities} m/s^2"
+                )
+        elif self.parts:
+            raise ValueError(f"a {self.kind!r} SeaSpectrum has no parts, got {self.parts!r}")
 
     # ------------------------------------------------------------ constructors
     @classmethod
@@ -318,7 +372,8 @@ class SeaSpectrum:
     @classmethod
     def sum(cls, *parts: SeaSpectrum) -> SeaSpectrum:
         """The sum of spectra (for example a wind sea and a swell from
-        another direction): their variances add."""
+        another direction): their variances add. The parts must share one
+        ``gravity`` (ValueError)."""
         flat = []
         for p in parts:
             if not isinstance(p, SeaSpectrum):
@@ -326,6 +381,11 @@ class SeaSpectrum:
             flat.extend(p.parts if p.kind == "sum" else (p,))
         if not flat:
             raise ValueError("SeaSpectrum.sum needs at least one part")
+        gravities = sorted({p.gravity for p in flat})
+        if len(gravities) > 1:
+            raise ValueError(
+                f"SeaSpectrum.sum: the parts must share one gravity, got {gravities} m/s^2"
+            )
         return cls("sum", {}, Spreading(), tuple(flat), flat[0].gravity)
 
     @classmethod
