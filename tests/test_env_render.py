@@ -227,3 +227,32 @@ def test_the_hud_heading_is_rounded_before_it_wraps():
         core.world.set_state([0], (0.0, 0.0, 0.0), _quat_from_euler(0.0, 0.0, math.radians(deg)))
         assert core.hud(0)["heading"] == shown, deg
     env.close()
+
+
+def test_a_shifted_centre_of_mass_is_drawn_where_the_physics_has_the_hull():
+    """The physics puts hull vertex v at R (v - com_shift) + p; the envs hand
+    the renderer (which draws R v + p) the mesh origin's position instead of
+    the centre of mass's, so every vertex is drawn where the physics has it,
+    and the frame changes with the shift."""
+    import gymnasium as gym
+
+    from boat_gym.envs.geometry import mesh_states
+    from boat_gym.world import _quat_from_euler, quat_to_matrix
+
+    env = gym.make("boat_gym/Waypoint-v0", sea_state=0, wake=False)
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    w = core.world
+    w.set_state([0], (1.0, 2.0, 0.3), _quat_from_euler(0.1, -0.05, 0.7))
+    np.testing.assert_array_equal(mesh_states(w), w.state_np)  # no shift: the state
+    before = core.render_frame(0, 64, 48)
+    shift = np.array([0.2, -0.1, 0.05])
+    w.set_boat_params(com_shift=shift)
+    s = mesh_states(w)
+    R = quat_to_matrix(w.state_np[0, 3:7])
+    v = w.hull.vertices
+    np.testing.assert_allclose(v @ R.T + s[0, :3], (v - shift) @ R.T + w.state_np[0, :3],
+                               atol=1e-12)  # fmt: skip
+    np.testing.assert_array_equal(s[0, 3:], w.state_np[0, 3:])
+    assert not np.array_equal(core.render_frame(0, 64, 48), before)
+    env.close()

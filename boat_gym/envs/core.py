@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 
 from boat_gym import backend
-from boat_gym.envs.geometry import euler_from_quat
+from boat_gym.envs.geometry import euler_from_quat, mesh_states
 from boat_gym.envs.spec import EnvSpec
 from boat_gym.envs.task import REASONS
 from boat_gym.world import FORCE_NAMES, World
@@ -228,7 +228,7 @@ class BoatCore:
         times = w.time[w.world_of_boat]
         return self._renderer(o.pixel_width, o.pixel_height).render_batch(
             w.water,
-            w.state_np,
+            mesh_states(w),
             self._camera(),
             markers=[self.task.markers(b) for b in range(self.num_boats)],
             throttle=w.controls_applied()[:, 0],
@@ -245,7 +245,7 @@ class BoatCore:
         w.ambient_for_render()
         return self._renderer(width, height).render(
             w.water,
-            w.state_np,
+            mesh_states(w),
             cam,
             boat_index=b,
             markers=self.task.markers(b),

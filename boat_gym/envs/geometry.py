@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["euler_from_quat", "attitude_sin_cos", "body_frame"]
+__all__ = ["euler_from_quat", "attitude_sin_cos", "body_frame", "mesh_states"]
 
 
 def euler_from_quat(q: np.ndarray) -> np.ndarray:
@@ -52,3 +52,21 @@ def body_frame(R: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     v = np.asarray(vectors, dtype=np.float64)
     # v_b[b, ..., i] = sum_j R[b, j, i] v[b, ..., j]: row vectors times R
     return np.matmul(v.reshape(v.shape[0], -1, 3), R).reshape(v.shape)
+
+
+def mesh_states(world) -> np.ndarray:
+    """``world.state_np`` with each boat's position moved from its centre of
+    mass to its mesh's origin, ``p - R com_shift``: the physics puts a hull
+    vertex ``v`` at ``R (v - com_shift) + p``, so a renderer that draws
+    ``R v + p`` draws the hull where the physics has it. The state itself
+    where no boat's centre of mass is shifted (the default)."""
+    state = world.state_np
+    shift = world.boat_params()["com_shift"]
+    if not np.any(shift):
+        return state
+    from boat_gym.world import quat_to_matrix
+
+    out = np.array(state, dtype=np.float64)
+    for b in np.flatnonzero(np.any(shift != 0.0, axis=1)):
+        out[b, :3] -= quat_to_matrix(out[b, 3:7]) @ shift[b]
+    return out

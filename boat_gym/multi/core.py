@@ -22,6 +22,7 @@ from gymnasium.utils import seeding
 from boat_gym.config import suggest
 from boat_gym.envs.base import EnvSpec, euler_from_quat, resolve_config
 from boat_gym.envs.core import MAX_RENDERERS
+from boat_gym.envs.geometry import mesh_states
 from boat_gym.multi.collision import HullBox
 from boat_gym.multi.crossing import CrossingTask
 from boat_gym.multi.race import RaceTask
@@ -310,7 +311,7 @@ class MultiCore:
         self.world.ambient_for_render()
         return self._renderers[key].render(
             self.world.water,
-            self.world.state_np,
+            mesh_states(self.world),
             cam,
             boat_index=follow,
             markers=self.task.goal_markers(m),
