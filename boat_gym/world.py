@@ -260,9 +260,10 @@ class World:
     Raises:
         TypeError: ``boat``, ``physics``, ``water`` or ``hull`` of the wrong
             class (named, with the class expected).
-        ValueError: a bad ``world_of_boat``, a hull that is not a closed
-            mesh with positive-definite inertia (:meth:`Hull.check`), or a
-            boat that sinks (its mass more than the water its hull displaces).
+        ValueError: a bad ``world_of_boat``, water whose parts disagree
+            with it, a hull with malformed arrays or inertia that is not
+            symmetric positive definite (:meth:`Hull.check`), or a boat that
+            sinks (its mass more than the water its hull displaces).
 
     :meth:`build` assembles a world, its sea and its wake from one
     :class:`boat_gym.simulator.SimConfig`.
