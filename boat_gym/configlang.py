@@ -359,6 +359,14 @@ def from_dict(cls, data: dict | None = None, **overrides):
             f"unknown {cls.__name__} key(s) {unknown}{suggest(unknown, names)}; "
             f"allowed keys: {sorted(names)}"
         )
+    hints = get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        # a nested config given as a mapping (a section of a YAML file): its
+        # keys over the field's default, as validate() reads one (so also for
+        # a config, e.g. SimConfig, whose constructor takes only instances)
+        kind = _nested_cls(hints.get(f.name))
+        if kind is not None and isinstance(merged.get(f.name), dict):
+            merged[f.name] = _nested_value(f.name, kind, f.default, merged[f.name])
     return cls(**merged)
 
 

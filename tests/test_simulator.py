@@ -160,6 +160,19 @@ def test_sim_config_rejects_bad_sections_and_bounds():
         World.build(1, CALM)
 
 
+def test_sim_config_round_trips_through_a_mapping():
+    """from_dict builds SimConfig's sections from mappings (a YAML file's), each
+    mapping's keys over the section's default, as SeaConfig's wake; the
+    constructor itself takes only configs (above)."""
+    from boat_gym.configlang import from_dict
+
+    sim = SimConfig(sea=SeaConfig(sea_state=2), max_com_shift=0.5)
+    assert from_dict(SimConfig, sim.to_dict()) == sim
+    assert from_dict(SimConfig, {"sea": {"sea_state": 2}}).sea == SeaConfig(sea_state=2)
+    with pytest.raises(ValueError, match=r"sea: unknown SeaConfig key\(s\) \['sea_stat'\]"):
+        from_dict(SimConfig, {"sea": {"sea_stat": 2}})
+
+
 def test_env_spec_sizes_the_world_for_its_randomisation():
     from boat_gym.envs.spec import resolve_config
     from boat_gym.envs.waypoint import WaypointConfig
