@@ -614,8 +614,8 @@ def main(argv: list[str] | None = None) -> Path:
         resume="checkpoint or model .zip to continue from (of the same env id)",
         threads="torch threads",
         eval_episodes=f"seeded evaluation episodes at the end (default {EVAL_EPISODES}, "
-        f"{QUICK_EVAL_EPISODES} with --quick, multi-boat {QUICK_EVAL_WORLDS}; multi-boat tasks "
-        "count world episodes; 0: none)",
+        f"{QUICK_EVAL_EPISODES} with --quick, {QUICK_EVAL_WORLDS} with --quick on a multi-boat task; "
+        "multi-boat tasks count world episodes; 0: none)",
         eval_n_envs=f"boats evaluated together {BATCH_HELP}",
     )
     ap.add_argument(
