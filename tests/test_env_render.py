@@ -256,3 +256,25 @@ def test_a_shifted_centre_of_mass_is_drawn_where_the_physics_has_the_hull():
     np.testing.assert_array_equal(s[0, 3:], w.state_np[0, 3:])
     assert not np.array_equal(core.render_frame(0, 64, 48), before)
     env.close()
+
+
+def test_camera_distance_must_clear_a_bigger_hull():
+    """camera_distance's 4 m minimum clears the default hull; a bigger hull's
+    render refuses a distance that puts the eye inside its bounding sphere,
+    naming camera_distance and the distance it needs."""
+    import gymnasium as gym
+
+    big = dict(hull="box", hull_params={"length": 12.0, "beam": 4.0, "depth": 2.0}, mass=20000.0)
+    env = gym.make("boat_gym/Waypoint-v0", render_mode="rgb_array", sea_state=0, wake=False,
+                   camera_distance=5.0, **big)  # fmt: skip
+    env.reset(seed=0)
+    reach = env.unwrapped.core.world.hull.reach
+    assert reach > 5.0
+    with pytest.raises(ValueError, match=rf"camera_distance must be at least {reach + 0.55:.2f} m"):
+        env.render()
+    env.close()
+    env = gym.make("boat_gym/Waypoint-v0", render_mode="rgb_array", sea_state=0, wake=False,
+                   camera_distance=4.0)  # fmt: skip
+    env.reset(seed=0)
+    assert env.render().shape == (480, 640, 3)  # the default hull at the minimum
+    env.close()

@@ -211,12 +211,29 @@ class BoatCore:
         return r
 
     def _camera(self, camera=None):
+        """The render camera: ``camera`` as given, or the one the env's options
+        set, which must keep its eye outside the hull's bounding sphere: a
+        ``camera_distance`` of at least the hull's reach from the centre of
+        mass plus the look-at height and the near plane (its 4 m minimum is
+        that of the default hull; a bigger hull needs more)."""
         from boat_gym.render import Camera
 
+        if camera is not None:
+            return camera
         o = self.spec.options
-        return camera or Camera(
+        cam = Camera(
             mode=o.camera, yaw=o.camera_yaw, pitch=o.camera_pitch, distance=o.camera_distance
         )
+        reach = self.world.hull.reach
+        least = reach + float(cam.target_height) + float(cam.near)
+        if float(cam.distance) < least:
+            raise ValueError(
+                f"camera_distance must be at least {least:.2f} m for this hull (its reach from "
+                f"the centre of mass {reach:.2f} m + the look-at height {cam.target_height:g} m "
+                f"+ the near plane {cam.near:g} m: nearer, the eye is inside the hull's bounding "
+                f"sphere), got {float(cam.distance):g} m"
+            )
+        return cam
 
     def render_frames(self) -> np.ndarray:
         """The pixel observations: ``uint8 (B, pixel_height, pixel_width, 3)``,
