@@ -38,6 +38,8 @@ __all__ = [
     "Quantity",
     "check_number",
     "is_real",
+    "as_reals",
+    "field_meta",
     "is_int",
     "check_count",
     "check_flag",
@@ -149,6 +151,37 @@ def is_real(value) -> bool:
     return isinstance(value, (Real, np.number)) and not isinstance(
         value, (bool, np.bool_, complex, np.complexfloating)
     )
+
+
+def _has_bool(value) -> bool:
+    """Whether ``value`` is a bool or a list / tuple holding one (numpy reads
+    ``[True, 0.5]`` as numbers)."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)):
+        return any(_has_bool(v) for v in value)
+    return False
+
+
+def as_reals(value, nested_bools: bool = False) -> np.ndarray:
+    """``value`` (a number, or a sequence or array of numbers) as a float64
+    array (no copy of a float64 array). TypeError, for the caller to word
+    as its own ValueError, where ``value`` is not numbers: a string, None, a
+    bool, a ragged sequence, or (unless ``nested_bools``) a list holding a
+    bool."""
+    try:
+        given = np.asarray(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"not numbers: {value!r}") from None
+    if given.dtype.kind not in "iuf" or (not nested_bools and _has_bool(value)):
+        raise TypeError(f"not numbers: {value!r}")
+    return given.astype(np.float64, copy=False)
+
+
+def field_meta(cls, name: str) -> dict:
+    """The ``param`` metadata (unit, doc, range ``lo`` / ``hi``, ...) of the
+    field ``name`` of the config dataclass ``cls``."""
+    return dict(next(f for f in dataclasses.fields(cls) if f.name == name).metadata)
 
 
 def _check_number(name: str, value: Any, kind: type, meta: dict) -> Any:

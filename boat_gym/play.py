@@ -50,12 +50,10 @@ HEADLESS_DRIVERS = ("offscreen", "dummy")
 def _min_zoom() -> float:
     """The mouse wheel's closest camera distance, m: ``EnvOptions.camera_distance``'s
     minimum (which keeps the eye outside the default hull)."""
-    import dataclasses
-
+    from boat_gym.configlang import field_meta
     from boat_gym.envs.spec import EnvOptions
 
-    field = next(f for f in dataclasses.fields(EnvOptions) if f.name == "camera_distance")
-    return float(field.metadata["lo"])
+    return float(field_meta(EnvOptions, "camera_distance")["lo"])
 
 
 class PlayApp:

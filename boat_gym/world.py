@@ -26,8 +26,6 @@ The number of kernel launches per step does not depend on B.
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from boat_gym import backend, hydrostatics
@@ -41,7 +39,15 @@ from boat_gym.config import (
     PhysicsConfig,
     Quantity,
 )
-from boat_gym.configlang import check_count, check_flag, check_number, is_int, is_real
+from boat_gym.configlang import (
+    as_reals,
+    check_count,
+    check_flag,
+    check_number,
+    field_meta,
+    is_int,
+    is_real,
+)
 from boat_gym.hull import forces as F
 from boat_gym.hull import window as SW
 from boat_gym.hull.launch import Launcher
@@ -68,10 +74,7 @@ def _boat_values(q: Quantity, value, shape: tuple) -> np.ndarray:
     ValueError naming ``q`` and the range."""
     one = "a number" if len(shape) == 1 else f"{shape[1]} numbers"
     try:
-        given = np.asarray(value)
-        if given.dtype.kind not in "iuf" or _has_bool(value):  # a bool, a string, None, ...
-            raise TypeError
-        values = np.broadcast_to(given.astype(np.float64, copy=False), shape)
+        values = np.broadcast_to(as_reals(value), shape)
     except (TypeError, ValueError):
         raise ValueError(
             f"{q.name} must be {one} or an array of shape {shape} (one row per boat), got {value!r}"
@@ -98,11 +101,8 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
     lo, hi = _REYNOLDS_MIN_RANGE
     reynolds_min = check_number("reynolds_min", reynolds_min, lo, hi)
     try:
-        given = np.atleast_1d(np.asarray(reynolds))
-        if given.dtype.kind not in "iuf":
-            raise TypeError
-        values = given.astype(np.float64, copy=False)
-    except (TypeError, ValueError):
+        values = np.atleast_1d(as_reals(reynolds, nested_bools=True))
+    except TypeError:
         raise ValueError(
             f"reynolds must be a number or an array of numbers, got {reynolds!r}"
         ) from None
@@ -110,17 +110,14 @@ def friction_coefficient(reynolds, reynolds_min: float = 1e4) -> np.ndarray:
     if bad.any():
         raise ValueError(f"reynolds must be finite and >= 0, got {float(values[bad].flat[0])!r}")
     backend.init()
-    rn = np.ascontiguousarray(given, dtype=backend.real_np())
+    rn = np.ascontiguousarray(values, dtype=backend.real_np())
     out = np.zeros_like(rn)
     F.friction_coefficient_kernel(rn, float(reynolds_min), out)
     return out.astype(np.float64)
 
 
 #: the range of PhysicsConfig.reynolds_min
-_REYNOLDS_MIN_RANGE = tuple(
-    next(f for f in dataclasses.fields(PhysicsConfig) if f.name == "reynolds_min").metadata[k]
-    for k in ("lo", "hi")
-)
+_REYNOLDS_MIN_RANGE = tuple(field_meta(PhysicsConfig, "reynolds_min")[k] for k in ("lo", "hi"))
 
 STATE_SIZE = 13
 FORCE_NAMES = F.FORCE_NAMES
@@ -171,25 +168,12 @@ def _state_rows(name: str, value, n: int, width: int) -> np.ndarray:
     """``value`` (numbers: one row or ``(n, width)``) broadcast to ``(n, width)``
     float64, ValueError naming ``name`` otherwise."""
     try:
-        given = np.asarray(value)
-        if given.dtype.kind not in "iuf" or _has_bool(value):  # a bool, a string, None, ...
-            raise TypeError
-        return np.broadcast_to(given.astype(np.float64, copy=False), (n, width))
+        return np.broadcast_to(as_reals(value), (n, width))
     except (TypeError, ValueError):
         raise ValueError(
             f"{name} must be {width} numbers or an array of shape ({n}, {width}) "
             f"(one row per boat), got {value!r}"
         ) from None
-
-
-def _has_bool(value) -> bool:
-    """Whether ``value`` is a bool or a list / tuple holding one (numpy reads
-    ``[True, 0.5]`` as numbers)."""
-    if isinstance(value, (bool, np.bool_)):
-        return True
-    if isinstance(value, (list, tuple)):
-        return any(_has_bool(v) for v in value)
-    return False
 
 
 def _read_only(arr: np.ndarray) -> np.ndarray:
@@ -707,13 +691,12 @@ class World:
         cmd = np.empty((B, 2))
         for k, (name, value) in enumerate((("throttle", throttle), ("rudder", rudder))):
             if not is_real(value):
-                a = value if isinstance(value, np.ndarray) else np.asarray(value)
-                if (
-                    a.dtype.kind not in "iuf"
-                    or a.ndim > 1
-                    or a.size not in (1, B)
-                    or _has_bool(value)
-                ):
+                try:
+                    a = as_reals(value)
+                    shape_ok = a.ndim <= 1 and a.size in (1, B)
+                except TypeError:
+                    shape_ok = False
+                if not shape_ok:
                     raise ValueError(
                         f"{name} must be a number in [-1, 1] or an array of shape ({B},) "
                         f"(one per boat), got {value!r}"

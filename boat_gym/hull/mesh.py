@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from boat_gym.configlang import ConfigTypeError, check_number, is_real
+from boat_gym.configlang import ConfigTypeError, as_reals, check_number, is_real
 
 __all__ = [
     "Hull",
@@ -534,13 +534,10 @@ class Hull:
 def _vector(name: str, value) -> np.ndarray:
     """``value`` as 3 finite numbers (m), float64; ValueError naming ``name``."""
     try:
-        given = np.asarray(value)
-        ok = given.dtype.kind in "iuf" and given.shape == (3,)
-    except (TypeError, ValueError):
+        out = as_reals(value, nested_bools=True)
+        ok = out.shape == (3,) and bool(np.all(np.isfinite(out)))
+    except TypeError:
         ok = False
-    if ok:
-        out = given.astype(np.float64, copy=False)
-        ok = bool(np.all(np.isfinite(out)))
     if not ok:
         raise ValueError(f"{name} must be 3 finite numbers (m), got {value!r}")
     return out

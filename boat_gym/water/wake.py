@@ -42,7 +42,7 @@ import taichi as ti
 
 from boat_gym import backend
 from boat_gym.config import GRAVITY, WAKE_MAX_HALO, WakeConfig
-from boat_gym.configlang import check_count, check_flag, is_int
+from boat_gym.configlang import as_reals, check_count, check_flag, is_int
 from boat_gym.hull.launch import Launcher
 from boat_gym.water import surface
 from boat_gym.water import wake_generator as wg
@@ -548,11 +548,8 @@ class Wake:
         """
         w = self._world(world)
         try:
-            given = np.asarray(rows)
-            if given.dtype.kind not in "iuf":
-                raise TypeError
-            rows = given.astype(np.float64)
-        except (TypeError, ValueError):
+            rows = as_reals(rows, nested_bools=True)
+        except TypeError:
             raise ValueError(f"rows must be an (N, 8) array of numbers, got {rows!r}") from None
         if rows.ndim == 1 and rows.shape == (8,):
             rows = rows[None]
@@ -581,10 +578,7 @@ class Wake:
     def set_time(self, t) -> None:
         """Set the world times (s, a finite number or ``(W,)``) without stepping."""
         try:
-            given = np.asarray(t)
-            if given.dtype.kind not in "iuf":
-                raise TypeError
-            t = np.broadcast_to(given.astype(np.float64), (self.num_worlds,)).copy()
+            t = np.broadcast_to(as_reals(t, nested_bools=True), (self.num_worlds,)).copy()
         except (TypeError, ValueError):
             raise ValueError(
                 f"t must be a number or an array of shape ({self.num_worlds},) (s), got {t!r}"
