@@ -28,8 +28,6 @@ __all__ = [
     "project_points",
 ]
 
-_MODES = CAMERA_MODES
-
 
 @dataclass
 class Camera:
@@ -59,7 +57,8 @@ class Camera:
             target (top); ``frame_all`` may move the eye farther. The
             renderer does not keep the eye out of the hull: the envs'
             ``camera_distance`` is at least 4 m for that (the default hull's
-            bounding radius is 2.88 m).
+            bounding radius is 2.88 m), and at least a bigger hull's reach
+            plus the look-at height and the near plane.
         fov: deg, vertical field of view (the horizontal one follows from the
             image aspect ratio).
         relative: True: ``yaw`` is measured from the boat's heading (the
@@ -86,8 +85,8 @@ class Camera:
 
     def validate(self) -> None:
         """Raise ValueError on an unknown mode or out-of-range values."""
-        if self.mode not in _MODES:
-            raise ValueError(f"Camera.mode must be one of {_MODES}, got {self.mode!r}")
+        if self.mode not in CAMERA_MODES:
+            raise ValueError(f"Camera.mode must be one of {CAMERA_MODES}, got {self.mode!r}")
         for name in ("fov", "distance", "near", "yaw", "pitch", "target_height"):
             v = getattr(self, name)
             if not is_real(v):

@@ -21,7 +21,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from boat_gym import backend
-from boat_gym.configlang import is_real
+from boat_gym.configlang import is_int, is_real
 from boat_gym.render import shading as K
 from boat_gym.render.camera import Camera, camera_frames
 from boat_gym.render.config import (
@@ -90,11 +90,7 @@ def _parse_markers(markers) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         if w.shape[1] == 2:
             w = np.concatenate([w, np.zeros((len(w), 1))], axis=1)
         active = markers.get("active_waypoint")
-        if active is not None and (
-            isinstance(active, (bool, np.bool_))
-            or not isinstance(active, (int, np.integer))
-            or not -1 <= active <= len(w)
-        ):
+        if active is not None and not (is_int(active) and -1 <= active <= len(w)):
             raise ValueError(
                 f"markers['active_waypoint'] must be None, -1 (no waypoint active or reached) "
                 f"or an int in [0, {len(w)}] (the number of waypoints: every one reached), "
@@ -465,11 +461,7 @@ class Renderer:
         if hud is not None:
             _check_hud(hud)
         n = state.shape[0]
-        if (
-            isinstance(boat_index, (bool, np.bool_))
-            or not isinstance(boat_index, (int, np.integer))
-            or not 0 <= boat_index < n
-        ):
+        if not (is_int(boat_index) and 0 <= boat_index < n):
             raise ValueError(
                 f"boat_index must be an int in [0, {n}) (the index of one of the {n} boats "
                 f"of state_np), got {boat_index!r}"

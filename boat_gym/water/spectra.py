@@ -381,11 +381,7 @@ class SeaSpectrum:
             flat.extend(p.parts if p.kind == "sum" else (p,))
         if not flat:
             raise ValueError("SeaSpectrum.sum needs at least one part")
-        gravities = sorted({p.gravity for p in flat})
-        if len(gravities) > 1:
-            raise ValueError(
-                f"SeaSpectrum.sum: the parts must share one gravity, got {gravities} m/s^2"
-            )
+        # one gravity for the parts: checked by the constructor
         return cls("sum", {}, Spreading(), tuple(flat), flat[0].gravity)
 
     @classmethod
