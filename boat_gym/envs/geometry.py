@@ -64,9 +64,6 @@ def mesh_states(world) -> np.ndarray:
     shift = world.boat_params()["com_shift"]
     if not np.any(shift):
         return state
-    from boat_gym.world import quat_to_matrix
-
     out = np.array(state, dtype=np.float64)
-    for b in np.flatnonzero(np.any(shift != 0.0, axis=1)):
-        out[b, :3] -= quat_to_matrix(out[b, 3:7]) @ shift[b]
+    out[:, :3] -= np.matmul(world.rotation(), shift[:, :, None])[:, :, 0]
     return out
