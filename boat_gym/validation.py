@@ -26,7 +26,7 @@ import numpy as np
 
 from boat_gym.config import GRAVITY, PhysicsConfig
 
-__all__ = ["Check", "CHECKS", "run", "markdown_table"]
+__all__ = ["Check", "CHECKS", "run", "markdown_table", "torque_free_spin"]
 
 RHO, G = PhysicsConfig().rho, GRAVITY
 BOX = dict(length=4.0, beam=2.0, depth=1.0)
@@ -392,21 +392,23 @@ def check_energy_from_rest(quick: bool) -> list[Check]:
 
 
 # ------------------------------------------------------------------ rigid body
-def check_rigid_body(quick: bool) -> list[Check]:
-    """Torque-free rotation (Euler's equations) at the default physics step:
-    a 4 x 2 x 2 m box (symmetric about its x axis, I_xx = m (B^2 + D^2) / 12,
-    I_yy = I_zz = m (L^2 + D^2) / 12) spun about x at 2 rad/s with 0.2 rad/s
-    about y, in the air (gravity 1e-9 m/s^2). Its body-frame angular velocity
-    precesses about x at lambda = (I_xx - I_yy) / I_yy * omega_x (-1.2 rad/s);
-    the world-frame angular momentum is conserved and the rotational energy
-    never grows (the implicit gyroscopic step loses a little of both, O(dt))."""
+def torque_free_spin(dt: float = 0.025, seconds: float = 10.0) -> dict:
+    """A 4 x 2 x 2 m box (symmetric about its x axis, I_xx = m (B^2 + D^2) /
+    12, I_yy = I_zz = m (L^2 + D^2) / 12) spun at (2, 0.2, 0) rad/s in the
+    air (gravity 1e-9 m/s^2) for ``seconds`` at the physics step ``dt``
+    (0.1 s control steps). Returns ``rate`` (the precession rate of its
+    body-frame angular velocity, fitted, rad/s) beside Euler's
+    ``expected_rate`` = (I_xx - I_yy) / I_yy * omega_x, ``drift`` (the
+    relative change of its world-frame angular momentum), ``energy_gain``
+    (the largest relative gain of its rotational energy), the closed-form
+    ``inertia`` and the hull's own (``hull_inertia``), kg m^2."""
     from boat_gym.config import BoatConfig, PhysicsConfig
-    from boat_gym.world import World, quat_to_matrix
+    from boat_gym.world import World
 
     length, beam, depth = 4.0, 2.0, 2.0
     w = World(1, BoatConfig(hull="box", hull_params=dict(length=length, beam=beam, depth=depth),
                             mass=BOX_MASS))  # fmt: skip
-    w.set_physics(PhysicsConfig(gravity=1e-9))
+    w.set_physics(PhysicsConfig(gravity=1e-9, dt=dt, substeps=int(round(0.1 / dt))))
     ixx = BOX_MASS * (beam**2 + depth**2) / 12
     iyy = BOX_MASS * (length**2 + depth**2) / 12
     inertia = np.diag([ixx, iyy, iyy])
@@ -414,35 +416,51 @@ def check_rigid_body(quick: bool) -> list[Check]:
     w.set_state([0], (0.0, 0.0, 1000.0), angular_velocity=(omega_x, 0.2, 0.0))
 
     def body():
-        R = quat_to_matrix(w.orientation()[0])
+        R = w.rotation()[0]
         return R.T @ w.angular_velocity()[0], R
 
     wb, R = body()
     l0 = R @ inertia @ wb
     k0 = 0.5 * wb @ inertia @ wb
     kmax, angles, times = k0, [], []
-    seconds = 5.0 if quick else 10.0
     for k in range(int(round(seconds / w.physics.control_dt))):
         w.step()
         wb, R = body()
         angles.append(math.atan2(wb[2], wb[1]))
         times.append((k + 1) * w.physics.control_dt)
         kmax = max(kmax, 0.5 * wb @ inertia @ wb)
-    rate = float(np.polyfit(times, np.unwrap(angles), 1)[0])
-    drift = float(np.linalg.norm(R @ inertia @ wb - l0) / np.linalg.norm(l0))
+    return {
+        "rate": float(np.polyfit(times, np.unwrap(angles), 1)[0]),
+        "expected_rate": (ixx - iyy) / iyy * omega_x,
+        "drift": float(np.linalg.norm(R @ inertia @ wb - l0) / np.linalg.norm(l0)),
+        "energy_gain": float((kmax - k0) / k0),
+        "inertia": inertia,
+        "hull_inertia": np.array(w.hull.inertia),
+    }
+
+
+def check_rigid_body(quick: bool) -> list[Check]:
+    """Torque-free rotation (Euler's equations) at the default physics step
+    (:func:`torque_free_spin`): the body-frame angular velocity of the
+    symmetric box precesses about x at lambda = (I_xx - I_yy) / I_yy *
+    omega_x (-1.2 rad/s); the world-frame angular momentum is conserved and
+    the rotational energy never grows (the implicit gyroscopic step loses a
+    little of both, O(dt))."""
+    seconds = 5.0 if quick else 10.0
+    spin = torque_free_spin(seconds=seconds)
     return [
         Check(
             "precession",
             "torque-free symmetric box: precession rate of the body-frame angular velocity, rad/s",
-            (ixx - iyy) / iyy * omega_x,
-            rate,
+            spin["expected_rate"],
+            spin["rate"],
             0.01,
         ),
         Check(
             "angular_momentum",
             f"torque-free box: world-frame angular momentum change over {seconds:.0f} s, relative",
             0.02,
-            drift,
+            spin["drift"],
             0,
             "max",
         ),
@@ -450,7 +468,7 @@ def check_rigid_body(quick: bool) -> list[Check]:
             "rotational_energy",
             f"torque-free box: rotational energy gained over {seconds:.0f} s, relative",
             1e-6,
-            float((kmax - k0) / k0),
+            spin["energy_gain"],
             0,
             "max",
         ),

@@ -329,44 +329,18 @@ def test_attitude_sin_cos_are_those_of_the_euler_angles():
     np.testing.assert_array_equal(attitude_sin_cos(R), [[0.0, 1.0, 1.0, 0.0, 0.0, 1.0]])
 
 
-def _torque_free_spin(dt: float, seconds: float = 5.0):
-    """A 4 x 2 x 2 m box (symmetric about x) spun at (2, 0.2, 0) rad/s in the
-    air: (precession rate of its body-frame angular velocity rad/s, relative
-    change of its world-frame angular momentum, largest relative gain of its
-    rotational energy)."""
-    from boat_gym.world import quat_to_matrix
-
-    w = World(1, BoatConfig(hull="box", hull_params=dict(length=4.0, beam=2.0, depth=2.0),
-                            mass=2000.0))  # fmt: skip
-    w.set_physics(PhysicsConfig(gravity=1e-9, dt=dt, substeps=int(round(0.1 / dt))))
-    inertia = np.diag([2000.0 * 8 / 12, 2000.0 * 20 / 12, 2000.0 * 20 / 12])
-    np.testing.assert_allclose(w.hull.inertia, inertia, rtol=1e-9, atol=1e-6)
-    w.set_state([0], (0.0, 0.0, 1000.0), angular_velocity=(2.0, 0.2, 0.0))
-
-    def body():
-        R = quat_to_matrix(w.orientation()[0])
-        return R.T @ w.angular_velocity()[0], R
-
-    wb, R = body()
-    l0, k0 = R @ inertia @ wb, 0.5 * wb @ inertia @ wb
-    gain, angles = 0.0, []
-    for _ in range(int(round(seconds / 0.1))):
-        w.step()
-        wb, R = body()
-        angles.append(math.atan2(wb[2], wb[1]))
-        gain = max(gain, (0.5 * wb @ inertia @ wb - k0) / k0)
-    rate = np.polyfit(0.1 * np.arange(1, len(angles) + 1), np.unwrap(angles), 1)[0]
-    return rate, np.linalg.norm(R @ inertia @ wb - l0) / np.linalg.norm(l0), gain
-
-
 def test_torque_free_rotation_follows_eulers_equations_and_converges_in_dt():
     """Euler's equations: the body-frame angular velocity of a symmetric body
     precesses about its axis at (I_xx - I_yy) / I_yy * omega_x = -1.2 rad/s;
     the angular momentum is kept within O(dt) (the error halves with the
     step) and the rotational energy never grows."""
-    coarse, fine = _torque_free_spin(0.025), _torque_free_spin(0.0125)
-    for rate, drift, gain in (coarse, fine):
-        assert rate == pytest.approx(-1.2, rel=2e-3)
-        assert drift < 0.02
-        assert gain <= 1e-6
-    assert 1.6 < coarse[1] / fine[1] < 2.4  # first order in dt
+    from boat_gym.validation import torque_free_spin
+
+    coarse, fine = (torque_free_spin(dt, seconds=5.0) for dt in (0.025, 0.0125))
+    for spin in (coarse, fine):
+        np.testing.assert_allclose(spin["hull_inertia"], spin["inertia"], rtol=1e-9, atol=1e-6)
+        assert spin["expected_rate"] == pytest.approx(-1.2)
+        assert spin["rate"] == pytest.approx(-1.2, rel=2e-3)
+        assert spin["drift"] < 0.02
+        assert spin["energy_gain"] <= 1e-6
+    assert 1.6 < coarse["drift"] / fine["drift"] < 2.4  # first order in dt
