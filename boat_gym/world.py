@@ -497,6 +497,23 @@ class World:
         )
         self.bp_np[idx] = rows
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
+        self._wake_current()
+
+    def _wake_current(self) -> None:
+        """Give the wake its worlds' currents: the mean of each wake world's
+        boats' ``current`` (the boats of one sea normally share it); its
+        particles drift with it and each hull emits from its velocity through
+        the water (:meth:`boat_gym.water.wake.Wake.set_current`)."""
+        wake = self.water.wake
+        setter = getattr(wake, "set_current", None)
+        if setter is None:
+            return
+        cur = self.bp_np[:, F.BP.slice("CUR")]
+        bw = np.asarray(wake.boat_world)
+        nw = int(wake.num_worlds)
+        count = np.maximum(np.bincount(bw, minlength=nw), 1)
+        mean = np.stack([np.bincount(bw, cur[:, k], minlength=nw) for k in range(2)], 1)
+        setter(mean / count[:, None])
 
     def boat_mass(self) -> np.ndarray:
         """``(B,)`` mass of each boat, kg (its ``mass_scale`` applied)."""
@@ -768,6 +785,7 @@ class World:
         self.set_physics(saved_phys)
         self.bp_np = saved_bp
         self.bp.from_numpy(saved_bp.astype(backend.real_np()))
+        self._wake_current()
         self._draft_cache[key] = (z_eq, a_wp)
         return z_eq, a_wp
 

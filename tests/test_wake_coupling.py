@@ -155,3 +155,93 @@ def test_com_shift_beyond_the_hull_window_is_refused():
     env2 = gym.make("boat_gym/Waypoint-v0", sea_state=0, randomization={"com_shift_x": (-3.0, 3.0)})
     assert env2.unwrapped.core.world.max_com_shift >= 3.0
     env2.reset(seed=0, options={"com_shift": (2.9, 0.0, 0.0)})
+
+
+def _towed_wake(current, through_water, dt=0.025, duration=4.0):
+    """A motorboat towed at ``through_water`` (x, y) m/s through calm water
+    moving at ``current`` m/s, heading +x, for ``duration`` s at physics step
+    ``dt`` (4 substeps a control step): the wake's heights (m) at 400 points
+    fixed to the boat (a 20 m square around it)."""
+    cfg = WakeConfig(capacity=100_000, min_amplitude=1e-6, damping_time=10.0)
+    wake = Wake(1, config=cfg)
+    w = World(1, BoatConfig(), PhysicsConfig(dt=dt), water=Water(1, wake=wake))
+    w.set_boat_params(current=current)
+    z, _ = w.equilibrium_height()
+    vel = np.array([through_water[0] + current[0], through_water[1] + current[1], 0.0])
+    w.set_state([0], (0.0, 0.0, z), velocity=vel)
+    for _ in range(int(round(duration / (4 * dt)))):
+        w.step()
+        s = w.state_np[0].copy()
+        w.set_state([0], (s[0], s[1], s[2]), orientation=s[3:7], velocity=(vel[0], vel[1], s[9]))
+    g = np.linspace(-10.0, 10.0, 20)
+    pts = np.stack(np.meshgrid(g, g, indexing="ij"), -1).reshape(-1, 2) + w.position()[0, :2]
+    return wake.displacement(pts)[:, 0]
+
+
+def _rel(a, b) -> float:
+    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
+
+
+def test_wake_in_a_current_is_the_still_water_wake_converging_in_dt():
+    """The wake lives in the frame of the moving water (particles carried by
+    the current, emission from the velocity through the water): a boat
+    towed at 4 m/s through water moving at (1.0, -0.6) m/s leaves around
+    itself the wake of a boat towed at 4 m/s through still water, up to
+    the hull's first-order hold of the wake map over a control step, so the
+    difference halves with the step (measured 12.3% and 6.4% relative L2 at
+    dt 0.025 and 0.0125 s). Carried by nothing, the wake would be that of a
+    boat at 5 m/s over the ground (76% off)."""
+    still = _towed_wake((0.0, 0.0), (4.0, 0.0))
+    assert np.abs(still).max() > 0.01  # a wake of centimetres
+    coarse = _rel(_towed_wake((1.0, -0.6), (4.0, 0.0)), still)
+    fine = _rel(
+        _towed_wake((1.0, -0.6), (4.0, 0.0), dt=0.0125), _towed_wake((0.0, 0.0), (4.0, 0.0), 0.0125)
+    )
+    assert coarse <= 0.2
+    assert fine <= 0.65 * coarse
+    assert _rel(_towed_wake((0.0, 0.0), (5.0, -0.6)), still) >= 0.5
+
+
+def test_boat_drifting_with_the_current_makes_no_wake_and_one_held_makes_one():
+    """Drifting with a 1.5 m/s current a boat sweeps no water and leaves
+    only the ripples of its heave (measured 2.7 mm against 4.8 cm); held
+    still over the ground in it, it makes the wake of a boat towed at
+    1.5 m/s through still water (measured 4.9% relative L2)."""
+    towed = _towed_wake((0.0, 0.0), (-1.5, 0.0))
+    assert np.abs(towed).max() > 0.02
+    assert np.abs(_towed_wake((1.5, 0.0), (0.0, 0.0))).max() <= 0.1 * np.abs(towed).max()
+    assert _rel(_towed_wake((1.5, 0.0), (-1.5, 0.0)), towed) <= 0.1
+
+
+def test_changing_the_current_keeps_the_particles_where_they_are():
+    """Wake.set_current moves no particle at the time it is set; from then on
+    the particles drift with the new current."""
+    cfg = WakeConfig(damping_time=math.inf)
+    wake = Wake(2, config=cfg)
+    wake.set_current([[0.5, -0.2], [0.0, 0.0]])
+    wake.add_particles(0, [1.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.1, 2.0 * math.pi])
+    wake.add_particles(1, [1.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.1, 2.0 * math.pi])
+    wake.set_time(4.0)
+    assert wake.particles(0)["position"][0] == pytest.approx([3.0, 1.2], abs=1e-5)
+    assert wake.particles(1)["position"][0] == pytest.approx([1.0, 2.0], abs=1e-6)
+    wake.set_current((0.0, 1.0))
+    assert wake.particles(0)["position"][0] == pytest.approx([3.0, 1.2], abs=1e-5)
+    wake.set_time(6.0)
+    assert wake.particles(0)["position"][0] == pytest.approx([3.0, 3.2], abs=1e-5)
+    assert wake.particles(1)["position"][0] == pytest.approx([1.0, 4.0], abs=1e-5)
+    assert wake.current.tolist() == [[0.0, 1.0], [0.0, 1.0]]
+    with pytest.raises(ValueError, match="current"):
+        wake.set_current((math.nan, 0.0))
+    with pytest.raises(ValueError, match="current"):
+        wake.set_current("east")
+
+
+def test_world_gives_the_wake_its_boats_mean_current():
+    """World.set_boat_params hands each wake world the mean current of its
+    boats."""
+    cfg = WakeConfig()
+    w = _world(3, cfg, world_of_boat=np.array([0, 0, 1]))
+    w.set_boat_params(current=[[1.0, 0.0], [0.0, 1.0], [0.3, -0.2]])
+    assert w.water.wake.current == pytest.approx(np.array([[0.5, 0.5], [0.3, -0.2]]))
+    w.update_boat_params([2], current=(0.0, 0.0))
+    assert w.water.wake.current == pytest.approx(np.array([[0.5, 0.5], [0.0, 0.0]]))

@@ -23,6 +23,11 @@ the map passes up to ``SERIAL_MAP_TEXELS`` map texels in all. Larger
 batches run them in parallel, the passes over boats and worlds padded
 (:mod:`boat_gym.spread`) so that the items share the threads.
 
+The current: each wake world has one uniform surface current
+(:meth:`Wake.set_current`), and the wake lives in the frame of the moving
+water: the particles drift with it and the hulls emit from their velocity
+through the water (``docs/physics.md``, Wake).
+
 Everything is deterministic: the same inputs give bit-identical particles and
 maps however the threads are scheduled.
 
@@ -145,7 +150,8 @@ class Wake:
         else:
             self._wint = backend.ndarray(ti.i32, wint.shape)
             self._wint.from_numpy(wint)
-        self._wtime = backend.ndarray(ti.f64, (nw,))
+        # per world: its time (s) and its surface current (m/s), [t, Ux, Uy]
+        self._wtime = backend.ndarray(ti.f64, (nw, 3))
         self._par = backend.ndarray(real, (wg.NPAR,))
         self._X = backend.ndarray(real, (nw, 3, cap))
         # when / where / within which reach each world's X was compacted
@@ -164,7 +170,8 @@ class Wake:
         bint[:, wp.BINT.WORLD] = self.boat_world
         bint[:, wp.BINT.RANK] = rank
         self._bint.from_numpy(bint)
-        self._wtime.from_numpy(np.zeros(nw))
+        self._current = np.zeros((nw, 2))  # host copy of wtime[:, 1:3]
+        self._wtime.from_numpy(np.zeros((nw, 3)))
         par = wg.PAR.pack(
             {
                 "R": cfg.radius,
@@ -296,7 +303,7 @@ class Wake:
         # the device keeps the times: upload only when t does not continue by dt
         advance = 1 if (np.abs(t - expected) <= 1e-9 * np.maximum(1.0, np.abs(t))).all() else 0
         if not advance:
-            self._wtime.from_numpy(np.ascontiguousarray(t))
+            self._upload_time(t)
         self._t_host = expected if advance else t.copy()
         if not self._active:
             return
@@ -478,9 +485,53 @@ class Wake:
             raise ValueError(f"world must be an int in [0, {self.num_worlds - 1}], got {world!r}")
         return int(world)
 
+    def _upload_time(self, t: np.ndarray) -> None:
+        """Write the world times ``t`` ``(W,)`` (s) with the host's currents."""
+        self._wtime.from_numpy(np.concatenate([np.asarray(t, float)[:, None], self._current], 1))
+
     def time(self) -> np.ndarray:
         """``(W,)`` world times the particles were last advanced to, s."""
-        return self._wtime.to_numpy()
+        return self._wtime.to_numpy()[:, 0]
+
+    @property
+    def current(self) -> np.ndarray:
+        """``(W, 2)`` each world's uniform surface current (x, y), m/s (a copy):
+        the water carries its particles, and the hull sweeps water at its
+        velocity less it (see :meth:`set_current`)."""
+        return self._current.copy()
+
+    def set_current(self, current) -> None:
+        """Set each world's uniform surface current (x, y), m/s: ``(2,)`` for
+        every world or ``(W, 2)``, finite numbers.
+
+        The wake then lives in the frame of the moving water (a Galilean
+        change of frame, exact for a uniform current): the particles drift
+        with the current as they spread (position ``O + U t + (l0 + c (t -
+        t_b)) d``), and each boat emits from the volume its hull sweeps
+        through the water (its triangles' velocities less ``U``), so a boat
+        drifting with the current makes no wake and one held still in it makes
+        the wake of a boat moving through still water. The particles present
+        keep their positions at the present time and drift with the new
+        current from then on. :class:`~boat_gym.world.World` sets it from its
+        boats' ``current`` (the mean over a world's boats).
+        """
+        try:
+            u = np.broadcast_to(as_reals(current, nested_bools=True), (self.num_worlds, 2))
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"current must be (2,) or ({self.num_worlds}, 2) numbers (m/s), got {current!r}"
+            ) from None
+        if not np.all(np.isfinite(u)):
+            raise ValueError(f"current must be finite (m/s), got {np.asarray(u).tolist()}")
+        changed = np.flatnonzero(np.any(u != self._current, axis=1))
+        if changed.size == 0:
+            return
+        rows = np.concatenate([changed[:, None].astype(np.float64), u[changed]], 1)
+        new = backend.ndarray(ti.f64, rows.shape)
+        new.from_numpy(rows)
+        wp.current_kernel(self._P, self._wtime, new)
+        self._current = np.array(u, dtype=np.float64)
+        self._forget_compaction()
 
     def particles(self, world: int = 0) -> dict:
         """The live particles of one world as numpy arrays (slot order).
@@ -489,16 +540,20 @@ class Wake:
         ``birth_time`` (N,) s, ``amplitude`` (N,) m at birth, ``direction``
         (N, 2), ``dispersion`` (N,) rad, ``split_time`` (N,) s,
         ``death_time`` (N,) s, ``position`` (N, 2) m and ``amplitude_now``
-        (N,) m at the world's time, ``radius`` m, ``speed`` m/s, ``time`` s.
+        (N,) m at the world's time, ``radius`` m, ``speed`` m/s, ``time`` s,
+        ``current`` (2,) m/s. Origins and birth points are world points at
+        the world's time: with a current they drift with the water (the
+        birth point is where the water the particle was born in is now).
         """
         w = self._world(world)
         P = self._P.to_numpy()[w].astype(np.float64)
-        t = float(self._wtime.to_numpy()[w])
+        t = float(self._wtime.to_numpy()[w, 0])
+        u = self._current[w]
         slot = np.flatnonzero(P[:, wp.PROW.A] != 0.0)
         P = P[slot]
         cfg = self.config
         c = cfg.particle_speed
-        o = P[:, [wp.PROW.OX, wp.PROW.OY]]
+        o = P[:, [wp.PROW.OX, wp.PROW.OY]] + u * t
         d = P[:, [wp.PROW.DX, wp.PROW.DY]]
         l0 = P[:, wp.PROW.L0]
         tb = P[:, wp.PROW.TB]
@@ -520,6 +575,7 @@ class Wake:
             "radius": cfg.radius,
             "speed": c,
             "time": t,
+            "current": u.copy(),
         }
 
     def displacement(self, points, world: int = 0) -> np.ndarray:
@@ -539,9 +595,10 @@ class Wake:
         Args:
             world: an int in [0, W - 1].
             rows: ``(N, 8)`` (or one row ``(8,)``) finite
-                ``[Ox, Oy, dx, dy, l0, t_b, a, phi]`` (m, s, rad): origin,
-                unit direction, birth distance from the origin, birth time,
-                amplitude at birth, dispersion (2 pi: circular).
+                ``[Ox, Oy, dx, dy, l0, t_b, a, phi]`` (m, s, rad): origin
+                (world, at the world's present time, as :meth:`particles`
+                gives it), unit direction, birth distance from the origin,
+                birth time, amplitude at birth, dispersion (2 pi: circular).
 
         Raises:
             ValueError: a bad ``world`` or ``rows`` (named).
@@ -559,6 +616,9 @@ class Wake:
             )
         if not np.all(np.isfinite(rows)):
             raise ValueError("rows must be finite")
+        # the ring stores origins in the water's frame (wake_particles)
+        rows = rows.copy()
+        rows[:, 0:2] -= self._current[w] * float(self._wtime.to_numpy()[w, 0])
         src = backend.ndarray(backend.real(), rows.shape)
         src.from_numpy(rows.astype(backend.real_np()))
         par = self._par_np
@@ -586,5 +646,5 @@ class Wake:
         if not np.all(np.isfinite(t)):
             raise ValueError(f"t must be finite (s), got {t.tolist()}")
         self._forget_compaction()
-        self._wtime.from_numpy(t)
+        self._upload_time(t)
         self._t_host = t

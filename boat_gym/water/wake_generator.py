@@ -224,11 +224,16 @@ def generate(
                 for j in range(j0, j1 + 1):
                     pyr[b, 0, i, j, CH.DEPTH] = ti.min(pyr[b, 0, i, j, CH.DEPTH], dep)
                     pyr[b, 0, i, j, CH.COV] = 1.0
+        # the volume the hull sweeps through the water: the triangles'
+        # velocities less the world's surface current (U, 0)
+        wb = bint[b, wp.BINT.WORLD]
+        ux = ti.cast(wtime[wb, 1], ti.f32)
+        uy = ti.cast(wtime[wb, 2], ti.f32)
         for k in range(n):
             loc = _local(bfl, b, sub[b, k, 0], sub[b, k, 1])
             ic = ti.min(ti.max(ti.cast(ti.floor(loc[0] / cu + 0.5 * s), ti.i32), 0), s - 1)
             jc = ti.min(ti.max(ti.cast(ti.floor(loc[1] / cv + 0.5 * s), ti.i32), 0), s - 1)
-            vn = sub[b, k, 3] * sub[b, k, 7] + sub[b, k, 4] * sub[b, k, 8]
+            vn = sub[b, k, 3] * (sub[b, k, 7] - ux) + sub[b, k, 4] * (sub[b, k, 8] - uy)
             vn += sub[b, k, 5] * sub[b, k, 9]
             e = sub[b, k, 6] * vn * dt
             top = pyr[b, 0, ic, jc, CH.DEPTH]
@@ -348,7 +353,9 @@ def generate(
         if rep != 0:
             continue  # the padding (boat_gym.spread)
         w = bint[b, wp.BINT.WORLD]
-        t = ti.cast(wtime[w], ti.f32)
+        t = ti.cast(wtime[w, 0], ti.f32)
+        # origins are stored in the water's frame (wave_particles): less U t
+        drift = ti.math.vec2(ti.cast(wtime[w, 1], ti.f32), ti.cast(wtime[w, 2], ti.f32)) * t
         base = emit0 + bint[b, wp.BINT.RANK] * emax
         cnt = 0
         cs = bfl[b, FRAME.COS]
@@ -363,7 +370,7 @@ def generate(
                         stage,
                         w,
                         base + cnt,
-                        x,
+                        x - drift,
                         ti.math.vec2(1.0, 0.0),
                         0.0,
                         t,
@@ -407,7 +414,8 @@ def generate(
                     dw = ti.math.vec2(cs * dl[0] - sn * dl[1], sn * dl[0] + cs * dl[1])
                     x = _to_world(bfl, b, i, j, s)
                     wp.write_particle(
-                        stage, w, base + cnt, x - l0 * dw, dw, l0, t, a, phi, r, c, a_min, inv_tau
+                        stage, w, base + cnt, x - l0 * dw - drift, dw, l0, t, a, phi, r, c, a_min,
+                        inv_tau,
                     )
                     cnt += 1
         bint[b, wp.BINT.NEMIT] = cnt
@@ -438,7 +446,7 @@ def step_passes(
     ti.loop_config(serialize=serial)
     for w in range(wtime.shape[0]):
         if advance != 0:
-            wtime[w] += dt
+            wtime[w, 0] += dt
     wp.split_passes(
         P,
         tev,
@@ -480,7 +488,7 @@ def step_kernel(
     bfl: ti.types.ndarray(ndim=2),
     bint: ti.types.ndarray(ndim=2),
     wint: ti.types.ndarray(ndim=2),
-    wtime: ti.types.ndarray(ndim=1),
+    wtime: ti.types.ndarray(ndim=2),
     par: ti.types.ndarray(ndim=1),
     dt: ti.f64,
     advance: ti.i32,

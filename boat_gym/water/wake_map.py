@@ -286,7 +286,7 @@ def build_maps(
         if ti.static(not force):
             # the list holds every particle within ``need`` of this position
             # (1 mm of margin for the float32 positions)
-            if xinfo[w, 0] == wtime[w]:
+            if xinfo[w, 0] == wtime[w, 0]:
                 keep = wb < 0 or (
                     ti.abs(ti.cast(cx, ti.f64) - xinfo[w, 1]) + need + 1e-3 <= xinfo[w, 3]
                     and ti.abs(ti.cast(cy, ti.f64) - xinfo[w, 2]) + need + 1e-3 <= xinfo[w, 3]
@@ -294,17 +294,18 @@ def build_maps(
         if not keep:
             nlive = 0
             if active > 0.0:
-                t = ti.cast(wtime[w], ti.f32)
+                t = ti.cast(wtime[w, 0], ti.f32)
+                u = ti.math.vec2(ti.cast(wtime[w, 1], ti.f32), ti.cast(wtime[w, 2], ti.f32))
                 for s in range(cap):
                     if P[w, s, wp.PROW.A] != 0.0:
-                        x = wp.position(P, w, s, t, c)
+                        x = wp.position(P, w, s, t, c, u)
                         if wb < 0 or (ti.abs(x[0] - cx) <= reach and ti.abs(x[1] - cy) <= reach):
                             X[w, 0, nlive] = x[0]
                             X[w, 1, nlive] = x[1]
                             X[w, 2, nlive] = wp.amplitude(P, w, s, t, inv_tau)
                             nlive += 1
             wint[w, wp.WINT.XN] = nlive
-            xinfo[w, 0] = wtime[w]
+            xinfo[w, 0] = wtime[w, 0]
             xinfo[w, 1] = cx
             xinfo[w, 2] = cy
             xinfo[w, 3] = ti.cast(reach, ti.f64)
@@ -510,7 +511,7 @@ def map_kernel(
     P: ti.types.ndarray(ndim=3),
     X: ti.types.ndarray(ndim=3),
     wint: ti.types.ndarray(dtype=ti.i32, ndim=2),
-    wtime: ti.types.ndarray(ndim=1),
+    wtime: ti.types.ndarray(ndim=2),
     bint: ti.types.ndarray(ndim=2),
     acc: ti.types.ndarray(dtype=ti.i64, ndim=4),
     tiles: ti.types.ndarray(dtype=ti.i32, ndim=3),
@@ -563,7 +564,7 @@ def step_map_kernel(
     bfl: ti.types.ndarray(ndim=2),
     bint: ti.types.ndarray(ndim=2),
     wint: ti.types.ndarray(dtype=ti.i32, ndim=2),
-    wtime: ti.types.ndarray(ndim=1),
+    wtime: ti.types.ndarray(ndim=2),
     par: ti.types.ndarray(ndim=1),
     X: ti.types.ndarray(ndim=3),
     acc: ti.types.ndarray(dtype=ti.i64, ndim=4),

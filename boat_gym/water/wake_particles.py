@@ -3,7 +3,9 @@
 Each wake world owns a fixed-capacity ring buffer of particles. A particle is
 one row of ``P[w, s, :]`` (``NP`` floats):
 
-    0, 1  O      origin, world (x, y), m
+    0, 1  O      origin, m: in the water's frame, the world (x, y) the
+                 origin had at world time 0 (the wake drifts with its world's
+                 surface current U: the origin is at O + U t at time t)
     2, 3  d      unit direction, world; the reference direction (1, 0) of an
                  isotropic (circular) particle
     4     l0     distance |B - O| of the birth point from the origin, m
@@ -22,8 +24,10 @@ event due. Radius r and speed c are
 the same for every particle of a :class:`~boat_gym.water.wake.Wake` (they are
 config values, passed to the kernels as scalars).
 
-Position (analytic): ``x(t) = O + (l0 + c (t - t_b)) d``; a circular particle
-(phi = 2 pi) stays at O: its ring is smaller than r / (4 pi) until its first
+Position (analytic): ``x(t) = O + U t + (l0 + c (t - t_b)) d``, with U the
+world's uniform surface current (the particles move through the water as in
+still water, and the water carries them: a Galilean change of frame, exact for
+a uniform current); a circular particle (phi = 2 pi) stays at its origin: its ring is smaller than r / (4 pi) until its first
 split, far inside the kernel radius r. Damped amplitude:
 ``a(t) = a exp(-(t - t_b) / tau)`` (tau = damping time; no damping: tau = inf).
 
@@ -182,9 +186,12 @@ def displacement_numpy(points, positions, amplitudes, radius: float) -> np.ndarr
 
 
 @ti.func
-def position(P: ti.template(), w: ti.i32, s: ti.i32, t: float, c: float) -> ti.math.vec2:
-    """World (x, y) of particle (w, s) at time t (s); c: speed, m/s."""
-    o = ti.math.vec2(P[w, s, PROW.OX], P[w, s, PROW.OY])
+def position(
+    P: ti.template(), w: ti.i32, s: ti.i32, t: float, c: float, u: ti.math.vec2
+) -> ti.math.vec2:
+    """World (x, y) of particle (w, s) at time t (s); c: speed, m/s; u: the
+    world's surface current, m/s."""
+    o = ti.math.vec2(P[w, s, PROW.OX], P[w, s, PROW.OY]) + u * t
     d = ti.math.vec2(P[w, s, PROW.DX], P[w, s, PROW.DY])
     x = o
     if P[w, s, PROW.PHI] < ISOTROPIC:
@@ -383,7 +390,7 @@ def split_passes(
     for w, ch, rep in ti.ndrange(nw, nch, spread(nw * nch, serial)):
         if rep != 0:
             continue  # the padding (boat_gym.spread)
-        t = ti.cast(wtime[w], ti.f32)
+        t = ti.cast(wtime[w, 0], ti.f32)
         cnt = 0
         due = 0
         nblk = (cap + BLOCK - 1) // BLOCK
@@ -518,7 +525,7 @@ def reset_kernel(
     P: ti.types.ndarray(ndim=3),
     tev: ti.types.ndarray(ndim=2),
     wint: ti.types.ndarray(ndim=2),
-    wtime: ti.types.ndarray(ndim=1),
+    wtime: ti.types.ndarray(ndim=2),
     mask: ti.types.ndarray(ndim=1),
     bint: ti.types.ndarray(ndim=2),
     maps: ti.types.ndarray(ndim=4),
@@ -538,7 +545,7 @@ def reset_kernel(
         if mask[w] != 0:
             wint[w, WINT.HEAD] = 0
             wint[w, WINT.LIVE] = 0
-            wtime[w] = 0.0
+            wtime[w, 0] = 0.0
     for b, i, j, c in ti.ndrange(maps.shape[0], maps.shape[1], maps.shape[2], maps.shape[3]):
         if mask[bint[b, BINT.WORLD]] != 0:
             maps[b, i, j, c] = 0.0
@@ -577,3 +584,23 @@ def load_kernel(
         _lower_block(tev, w, slot, cap)
         wint[w, WINT.LIVE] += 1
     wint[w, WINT.HEAD] = (wint[w, WINT.HEAD] + n) % cap
+
+
+@ti.kernel
+def current_kernel(
+    P: ti.types.ndarray(ndim=3), wtime: ti.types.ndarray(ndim=2), new: ti.types.ndarray(ndim=2)
+):
+    """Give the worlds ``new[k, 0]`` (an int as a float) the surface currents
+    ``new[k, 1:3]`` (m/s) without moving their particles: their water-frame
+    origins shift by (U_old - U_new) t, so that O + U t is unchanged at the
+    world's time t; ``wtime[w, 1:3]`` then holds the new current."""
+    for k, s in ti.ndrange(new.shape[0], P.shape[1]):
+        w = ti.cast(new[k, 0], ti.i32)
+        if P[w, s, PROW.A] != 0.0:
+            t = wtime[w, 0]
+            P[w, s, PROW.OX] += ti.cast((wtime[w, 1] - new[k, 1]) * t, float)
+            P[w, s, PROW.OY] += ti.cast((wtime[w, 2] - new[k, 2]) * t, float)
+    for k in range(new.shape[0]):
+        w = ti.cast(new[k, 0], ti.i32)
+        wtime[w, 1] = new[k, 1]
+        wtime[w, 2] = new[k, 2]
