@@ -350,10 +350,12 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
         "energy",
         "slamming",
         "throttle_change",
+        "sternway",
         "failure",
     }
     terms = res["reward_terms_mean"]
     assert terms["energy"] == terms["slamming"] == terms["throttle_change"] == 0.0  # -v0
+    assert terms["sternway"] == 0.0
     lo, hi = res["success_ci95"]
     assert 0.0 <= lo <= res["success_rate"] <= hi <= 1.0
     # episode returns are the sums of the reward terms

@@ -201,6 +201,27 @@ def test_v1_throttle_change_cost_charges_swings_not_settings():
     v0.close()
 
 
+def test_sternway_cost_charges_running_stern_first_only():
+    """-sternway_cost x max(-u, 0), u the forward speed through the water:
+    nothing running ahead, the sternway's speed backing; 0 by default."""
+    env = gym.make("boat_gym/Waypoint-v0", sternway_cost=2.0, **CALM)
+    env.reset(seed=3)
+    seen = {"ahead": 0, "astern": 0}
+    for a in [-1.0] * 40 + [1.0] * 40:
+        obs, *_, info = env.step(np.array([a, 0.0], np.float32))
+        u = float(obs[0])  # body-frame forward speed (no current: through the water)
+        assert info["reward_sternway"] == pytest.approx(-2.0 * max(-u, 0.0), abs=1e-5)
+        seen["ahead" if u > 0.1 else "astern" if u < -0.1 else "ahead"] += 1
+    assert seen["astern"] > 10 and seen["ahead"] > 10
+    env.close()
+    v0 = gym.make("boat_gym/Waypoint-v0", **CALM)
+    v0.reset(seed=3)
+    for _ in range(40):
+        info = v0.step(np.array([-1.0, 0.0], np.float32))[4]
+        assert info["reward_sternway"] == 0.0
+    v0.close()
+
+
 def test_policy_behaviour_tells_stern_first_running_from_forward_running():
     import sys
     from pathlib import Path

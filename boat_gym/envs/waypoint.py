@@ -62,6 +62,13 @@ class WaypointConfig(_Validated):
         0.0,
         100.0,
     )
+    sternway_cost: float = param(
+        0.0,
+        "s/m",
+        "cost per step per m/s of sternway (max(-u, 0), u the forward speed through the water)",
+        0.0,
+        100.0,
+    )
     failure_penalty: float = param(10.0, "", "penalty for capsizing or leaving the area", 0.0, 1e4)
     initial_speed: tuple = param(
         (0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2
@@ -83,7 +90,8 @@ class WaypointTask(Task):
         "throttle", "rudder",
     )  # fmt: skip
     reward_terms = (
-        "progress", "arrival", "action", "time", "energy", "slamming", "throttle_change", "failure",
+        "progress", "arrival", "action", "time", "energy", "slamming", "throttle_change",
+        "sternway", "failure",
     )  # fmt: skip
 
     def __init__(self, config: WaypointConfig, num_boats: int, physics) -> None:
@@ -198,6 +206,12 @@ class WaypointTask(Task):
         throttle = world.controls_applied()[:, 0]
         throttle_change = -c.throttle_change_cost * np.abs(throttle - self.prev_throttle)
         self.prev_throttle = throttle.copy()
+        # sternway: the forward speed through the water (along the body x
+        # axis, the observation's u less the current), negative
+        fwd = world.rotation()[:, :, 0]
+        vel = world.velocity()
+        u = fwd[:, 0] * rel[:, 0] + fwd[:, 1] * rel[:, 1] + fwd[:, 2] * vel[:, 2]
+        sternway = -c.sternway_cost * np.maximum(-u, 0.0)
         terms = {
             "progress": progress,
             "arrival": arrival,
@@ -206,11 +220,13 @@ class WaypointTask(Task):
             "energy": energy,
             "slamming": slamming,
             "throttle_change": throttle_change,
+            "sternway": sternway,
             "failure": failure,
         }
-        # at zero weights energy, slamming and throttle_change are -0.0: -v0's
-        # rewards unchanged
-        reward = progress + arrival + action + time + energy + slamming + throttle_change + failure
+        # at zero weights energy, slamming, throttle_change and sternway are
+        # -0.0: -v0's rewards unchanged
+        reward = progress + arrival + action + time + energy + slamming + throttle_change
+        reward = reward + sternway + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
         reason[finished] = 1
         reason[out] = 3
@@ -290,7 +306,8 @@ class WaypointEnv(BoatEnv):
     ``-slamming_weight |F_slam| / (m g)``; ``throttle_change`` =
     ``-throttle_change_cost |delta throttle|`` (the applied throttle's change
     over the step: swinging between ahead and astern costs, holding a setting
-    does not). Each term is in
+    does not); ``sternway`` = ``-sternway_cost max(-u, 0)`` (u the forward
+    speed through the water, m/s: running stern first costs). Each term is in
     ``info["reward_<term>"]``; ``info["energy"]`` (kJ, this episode) and
     ``info["mean_slamming"]`` are measured whatever the weights.
 
