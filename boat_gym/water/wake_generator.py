@@ -413,9 +413,9 @@ def generate(
                     l0 = w0 / phi
                     dw = ti.math.vec2(cs * dl[0] - sn * dl[1], sn * dl[0] + cs * dl[1])
                     x = _to_world(bfl, b, i, j, s)
+                    xo = x - l0 * dw - drift
                     wp.write_particle(
-                        stage, w, base + cnt, x - l0 * dw - drift, dw, l0, t, a, phi, r, c, a_min,
-                        inv_tau,
+                        stage, w, base + cnt, xo, dw, l0, t, a, phi, r, c, a_min, inv_tau
                     )
                     cnt += 1
         bint[b, wp.BINT.NEMIT] = cnt
