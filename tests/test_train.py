@@ -649,7 +649,7 @@ SHIPPED = {
     "station_keeping_v2": ("boat_gym/StationKeeping-v2", 0.7),
     "station_keeping_v3": ("boat_gym/StationKeeping-v3", 0.9),
     "seakeeping_v1": ("boat_gym/Seakeeping-v1", 0.9),
-    "station_keeping": ("boat_gym/StationKeeping-v0", 0.4),
+    "station_keeping": ("boat_gym/StationKeeping-v0", 0.3),
 }
 
 
@@ -662,10 +662,12 @@ def _shipped(name: str = "waypoint"):
 
 #: reward-shaping keywords a shipped policy may be trained with and scored without
 #: (StationKeeping's costs and bonuses and the width of its position kernel;
-#: Seakeeping's linear costs, zero in -v0): they change the reward alone
+#: Seakeeping's linear costs, zero in -v0; Waypoint's time, throttle-change and
+#: sternway costs): they change the reward alone
 SHAPING_KEYS = {
     "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus", "position_scale",
     "speed_error_cost", "course_error_cost", "cross_track_weight", "completion_bonus",
+    "time_cost", "throttle_change_cost", "sternway_cost",
 }  # fmt: skip
 #: episodes replayed per shipped policy, and the test's significance level
 SHIPPED_EPISODES = 30

@@ -1,5 +1,5 @@
 # boat_gym PPO run, resolved config (loadable by train/ppo.py --config)
-# command: python train/ppo.py --config configs/ppo/waypoint.yaml --hyperparams n_timesteps:1e6 --output runs/waypoint_1e6
+# command: python train/ppo.py --config configs/ppo/waypoint.yaml --env-kwargs time_cost:0.1 throttle_change_cost:0.5 sternway_cost:1.0 --output runs/wp_C
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: 1000000.0
@@ -16,5 +16,8 @@ boat_gym/Waypoint-v0:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  env_kwargs: {}
+  env_kwargs:
+    time_cost: 0.1
+    throttle_change_cost: 0.5
+    sternway_cost: 1.0
   seed: 0
