@@ -485,6 +485,17 @@ class Wake:
             raise ValueError(f"world must be an int in [0, {self.num_worlds - 1}], got {world!r}")
         return int(world)
 
+    def _per_world(self, name: str, value, tail: tuple, what: str, unit: str) -> np.ndarray:
+        """``value`` broadcast to ``(W, *tail)`` finite floats (a copy);
+        ValueError naming ``name``, ``what`` it must be and its ``unit``."""
+        try:
+            v = np.broadcast_to(as_reals(value, nested_bools=True), (self.num_worlds, *tail))
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be {what} ({unit}), got {value!r}") from None
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"{name} must be finite ({unit}), got {v.tolist()}")
+        return v.copy()
+
     def _upload_time(self, t: np.ndarray) -> None:
         """Write the world times ``t`` ``(W,)`` (s) with the host's currents."""
         self._wtime.from_numpy(np.concatenate([np.asarray(t, float)[:, None], self._current], 1))
@@ -515,14 +526,8 @@ class Wake:
         current from then on. :class:`~boat_gym.world.World` sets it from its
         boats' ``current`` (the mean over a world's boats).
         """
-        try:
-            u = np.broadcast_to(as_reals(current, nested_bools=True), (self.num_worlds, 2))
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"current must be (2,) or ({self.num_worlds}, 2) numbers (m/s), got {current!r}"
-            ) from None
-        if not np.all(np.isfinite(u)):
-            raise ValueError(f"current must be finite (m/s), got {np.asarray(u).tolist()}")
+        w = self.num_worlds
+        u = self._per_world("current", current, (2,), f"(2,) or ({w}, 2) numbers", "m/s")
         changed = np.flatnonzero(np.any(u != self._current, axis=1))
         if changed.size == 0:
             return
@@ -637,14 +642,8 @@ class Wake:
 
     def set_time(self, t) -> None:
         """Set the world times (s, a finite number or ``(W,)``) without stepping."""
-        try:
-            t = np.broadcast_to(as_reals(t, nested_bools=True), (self.num_worlds,)).copy()
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"t must be a number or an array of shape ({self.num_worlds},) (s), got {t!r}"
-            ) from None
-        if not np.all(np.isfinite(t)):
-            raise ValueError(f"t must be finite (s), got {t.tolist()}")
+        what = f"a number or an array of shape ({self.num_worlds},)"
+        t = self._per_world("t", t, (), what, "s")
         self._forget_compaction()
         self._upload_time(t)
         self._t_host = t
