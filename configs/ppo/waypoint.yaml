@@ -15,7 +15,8 @@
 # too 0.99 in 33.6 s (24% of its steps stern first); with all three 0.97 in
 # 27.7 s (0.4% stern first, 29 deg of drift; shipped in models/waypoint)
 # and, by the README's command after a 0.1% change to the sternway term,
-# 0.92 in 33.8 s; with the time cost 0.2, 0.97 in 30.6 s.
+# 0.92 in 33.8 s, and with --seed 1 0.95 in 33.2 s; with the time cost 0.2,
+# 0.97 in 30.6 s.
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: !!float 1e6
