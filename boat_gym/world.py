@@ -458,6 +458,12 @@ class World:
         ``THRUST_SCALE``, ``CURRENT`` (each component)); ``boats`` ints in
         [0, B - 1]; ValueError naming the parameter and the range.
         """
+        self._write_boat_params(boats, mass_scale, com_shift, thrust_scale, current)
+        self._wake_current()
+
+    def _write_boat_params(self, boats, mass_scale, com_shift, thrust_scale, current) -> None:
+        """:meth:`set_boat_params` without telling the wake (for the calm-water
+        probes of :meth:`equilibrium_height`, which restore the rows)."""
         idx = self._boats(boats)
         n = len(idx)
         h, bc = self.hull, self.boat
@@ -497,22 +503,20 @@ class World:
         )
         self.bp_np[idx] = rows
         self.bp.from_numpy(self.bp_np.astype(backend.real_np()))
-        self._wake_current()
 
     def _wake_current(self) -> None:
-        """Give the wake its worlds' currents: the mean of each wake world's
-        boats' ``current`` (the boats of one sea normally share it); its
-        particles drift with it and each hull emits from its velocity through
-        the water (:meth:`boat_gym.water.wake.Wake.set_current`)."""
-        wake = self.water.wake
-        setter = getattr(wake, "set_current", None)
+        """Give the wake its worlds' currents: the mean of each world's boats'
+        ``current`` (the boats of one sea normally share it); its particles
+        drift with it and each hull emits from its velocity through the water
+        (:meth:`boat_gym.water.wake.Wake.set_current`; the wake's worlds are
+        the world's, checked at construction)."""
+        setter = getattr(self.water.wake, "set_current", None)
         if setter is None:
             return
         cur = self.bp_np[:, F.BP.slice("CUR")]
-        bw = np.asarray(wake.boat_world)
-        nw = int(wake.num_worlds)
-        count = np.maximum(np.bincount(bw, minlength=nw), 1)
-        mean = np.stack([np.bincount(bw, cur[:, k], minlength=nw) for k in range(2)], 1)
+        wob, nw = self.world_of_boat, self.num_worlds
+        count = np.maximum(np.bincount(wob, minlength=nw), 1)  # a world without boats: 0
+        mean = np.stack([np.bincount(wob, cur[:, k], minlength=nw) for k in range(2)], 1)
         setter(mean / count[:, None])
 
     def boat_mass(self) -> np.ndarray:
@@ -759,7 +763,7 @@ class World:
         saved_phys = self.physics
         self.set_physics(saved_phys.replace(viscous=False, pressure_drag=False, slamming=False))
         saved_bp = self.bp_np.copy()
-        self.set_boat_params(mass_scale=mass_scale)
+        self._write_boat_params(None, mass_scale, (0.0, 0.0, 0.0), 1.0, (0.0, 0.0))
         weight = self.hull.mass * mass_scale * self.physics.gravity
         zmin = float(self.hull.vertices[:, 2].min())
         zmax = float(self.hull.vertices[:, 2].max())
@@ -785,7 +789,6 @@ class World:
         self.set_physics(saved_phys)
         self.bp_np = saved_bp
         self.bp.from_numpy(saved_bp.astype(backend.real_np()))
-        self._wake_current()
         self._draft_cache[key] = (z_eq, a_wp)
         return z_eq, a_wp
 

@@ -245,3 +245,20 @@ def test_world_gives_the_wake_its_boats_mean_current():
     assert w.water.wake.current == pytest.approx(np.array([[0.5, 0.5], [0.3, -0.2]]))
     w.update_boat_params([2], current=(0.0, 0.0))
     assert w.water.wake.current == pytest.approx(np.array([[0.5, 0.5], [0.0, 0.0]]))
+
+
+def test_equilibrium_probe_leaves_the_wake_and_its_current_alone():
+    """World.equilibrium_height's calm-water probe (all boats at default
+    parameters for a moment) neither changes the wake's current nor moves a
+    particle."""
+    w = _world(1, WakeConfig(damping_time=math.inf))
+    w.set_boat_params(current=(0.8, -0.3))
+    z, _ = w.equilibrium_height()
+    w.set_state([0], (0.0, 0.0, z), velocity=(3.0, 0.0, 0.0))
+    for _ in range(5):
+        w.step()
+    before = w.water.wake.particles(0)["position"].copy()
+    w.set_physics(w.physics.replace(rho=1010.0))  # a new draft: the probe runs again
+    w.equilibrium_height()
+    assert w.water.wake.current.tolist() == [[0.8, -0.3]]
+    assert np.array_equal(w.water.wake.particles(0)["position"], before)
