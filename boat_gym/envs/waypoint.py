@@ -190,7 +190,8 @@ class WaypointTask(Task):
         # step-averaged thrust times the velocity through the water at the
         # step's end (over ground less the current); braking with the engine
         # costs as much as driving
-        rel = world.velocity()[:, :2] - self.current
+        vel = world.velocity()
+        rel = vel[:, :2] - self.current
         thrust = forces["thrust"]
         work = np.abs(thrust[:, 0] * rel[:, 0] + thrust[:, 1] * rel[:, 1])
         work *= self.physics.control_dt * 1e-3
@@ -209,7 +210,6 @@ class WaypointTask(Task):
         # sternway: the forward speed through the water (along the body x
         # axis, the observation's u less the current), negative
         fwd = world.rotation()[:, :, 0]
-        vel = world.velocity()
         u = fwd[:, 0] * rel[:, 0] + fwd[:, 1] * rel[:, 1] + fwd[:, 2] * vel[:, 2]
         sternway = -c.sternway_cost * np.maximum(-u, 0.0)
         terms = {
