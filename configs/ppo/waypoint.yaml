@@ -18,6 +18,7 @@
 # 0.92 in 33.8 s, and with --seed 1 0.95 in 33.2 s; with the time cost 0.2,
 # 0.97 in 30.6 s. For 2e6 steps (--n-timesteps 2e6): 0.99 in 28.1 s (seed 0)
 # and 0.91 in 33.1 s (seed 1); the failures are time-outs looping round a waypoint.
+# With gamma 0.995 (1e6 steps): 0.99 in 32.8 s (seed 0), 0.97 in 30.7 s (seed 1).
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: !!float 1e6
