@@ -351,11 +351,12 @@ def test_train_save_load_resume_evaluate_record(tmp_path, capsys):
         "slamming",
         "throttle_change",
         "sternway",
+        "braking",
         "failure",
     }
     terms = res["reward_terms_mean"]
     assert terms["energy"] == terms["slamming"] == terms["throttle_change"] == 0.0  # -v0
-    assert terms["sternway"] == 0.0
+    assert terms["sternway"] == terms["braking"] == 0.0
     lo, hi = res["success_ci95"]
     assert 0.0 <= lo <= res["success_rate"] <= hi <= 1.0
     # episode returns are the sums of the reward terms
@@ -662,12 +663,13 @@ def _shipped(name: str = "waypoint"):
 
 #: reward-shaping keywords a shipped policy may be trained with and scored without
 #: (StationKeeping's costs and bonuses and the width of its position kernel;
-#: Seakeeping's linear costs, zero in -v0; Waypoint's time, throttle-change and
-#: sternway costs): they change the reward alone
+#: Seakeeping's linear costs, zero in -v0; Waypoint's time, throttle-change,
+#: sternway and braking costs): they change the reward alone
 SHAPING_KEYS = {
     "distance_cost", "heading_error_cost", "inside_bonus", "hold_bonus", "position_scale",
     "speed_error_cost", "course_error_cost", "cross_track_weight", "completion_bonus",
     "time_cost", "throttle_change_cost", "sternway_cost",
+    "braking_cost",
 }  # fmt: skip
 #: episodes replayed per shipped policy, and the test's significance level
 SHIPPED_EPISODES = 30

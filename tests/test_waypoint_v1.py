@@ -222,6 +222,37 @@ def test_sternway_cost_charges_running_stern_first_only():
     v0.close()
 
 
+def test_braking_cost_charges_astern_throttle_while_making_headway_only():
+    """-braking_cost x max(-throttle, 0) x max(u, 0): nothing at full ahead,
+    the astern throttle times the headway while braking, nothing once the
+    boat backs; 0 by default."""
+    env = gym.make("boat_gym/Waypoint-v0", braking_cost=0.5, **CALM)
+    env.reset(seed=4)
+    seen = {"ahead": 0, "braking": 0, "backing": 0}
+    for a in [1.0] * 40 + [-1.0] * 140:
+        obs, *_, info = env.step(np.array([a, 0.0], np.float32))
+        u, throttle = float(obs[0]), float(obs[17])  # through the water (no current)
+        expected = -0.5 * max(-throttle, 0.0) * max(u, 0.0)
+        assert info["reward_braking"] == pytest.approx(expected, abs=1e-5)
+        if throttle >= 0.0:
+            seen["ahead"] += 1
+            assert info["reward_braking"] == 0.0
+        elif u > 0.1:
+            seen["braking"] += 1
+            assert info["reward_braking"] < 0.0
+        elif u < -0.1:
+            seen["backing"] += 1
+            assert info["reward_braking"] == 0.0
+    assert seen["ahead"] > 10 and seen["braking"] > 5 and seen["backing"] > 5, seen
+    env.close()
+    v0 = gym.make("boat_gym/Waypoint-v0", **CALM)
+    v0.reset(seed=4)
+    for a in [1.0] * 30 + [-1.0] * 30:
+        info = v0.step(np.array([a, 0.0], np.float32))[4]
+        assert info["reward_braking"] == 0.0
+    v0.close()
+
+
 def test_policy_behaviour_tells_stern_first_running_from_forward_running():
     import sys
     from pathlib import Path

@@ -69,6 +69,14 @@ class WaypointConfig(_Validated):
         0.0,
         100.0,
     )
+    braking_cost: float = param(
+        0.0,
+        "s/m",
+        "cost per step per unit of astern throttle per m/s of headway (max(-throttle, 0) "
+        "max(u, 0), the applied throttle, u the forward speed through the water)",
+        0.0,
+        100.0,
+    )
     failure_penalty: float = param(10.0, "", "penalty for capsizing or leaving the area", 0.0, 1e4)
     initial_speed: tuple = param(
         (0.0, 0.0), "m/s", "range of the initial forward speed", 0.0, 30.0, length=2
@@ -91,7 +99,7 @@ class WaypointTask(Task):
     )  # fmt: skip
     reward_terms = (
         "progress", "arrival", "action", "time", "energy", "slamming", "throttle_change",
-        "sternway", "failure",
+        "sternway", "braking", "failure",
     )  # fmt: skip
 
     def __init__(self, config: WaypointConfig, num_boats: int, physics) -> None:
@@ -212,6 +220,10 @@ class WaypointTask(Task):
         fwd = world.rotation()[:, :, 0]
         u = fwd[:, 0] * rel[:, 0] + fwd[:, 1] * rel[:, 1] + fwd[:, 2] * vel[:, 2]
         sternway = -c.sternway_cost * np.maximum(-u, 0.0)
+        # braking: astern throttle while making headway (the reversed thrust
+        # is vectored too, so braking with the rudder over turns the boat the
+        # other way)
+        braking = -c.braking_cost * np.maximum(-throttle, 0.0) * np.maximum(u, 0.0)
         terms = {
             "progress": progress,
             "arrival": arrival,
@@ -221,12 +233,13 @@ class WaypointTask(Task):
             "slamming": slamming,
             "throttle_change": throttle_change,
             "sternway": sternway,
+            "braking": braking,
             "failure": failure,
         }
-        # at zero weights energy, slamming, throttle_change and sternway are
-        # -0.0: -v0's rewards unchanged
+        # at zero weights energy, slamming, throttle_change, sternway and
+        # braking are -0.0: -v0's rewards unchanged
         reward = progress + arrival + action + time + energy + slamming + throttle_change
-        reward = reward + sternway + failure
+        reward = reward + sternway + braking + failure
         reason = np.zeros(self.num_boats, dtype=np.int64)
         reason[finished] = 1
         reason[out] = 3
@@ -307,7 +320,9 @@ class WaypointEnv(BoatEnv):
     ``-throttle_change_cost |delta throttle|`` (the applied throttle's change
     over the step: swinging between ahead and astern costs, holding a setting
     does not); ``sternway`` = ``-sternway_cost max(-u, 0)`` (u the forward
-    speed through the water, m/s: running stern first costs). Each term is in
+    speed through the water, m/s: running stern first costs); ``braking`` =
+    ``-braking_cost max(-throttle, 0) max(u, 0)`` (the applied throttle astern
+    while the boat makes headway: braking with the engine costs). Each term is in
     ``info["reward_<term>"]``; ``info["energy"]`` (kJ, this episode) and
     ``info["mean_slamming"]`` are measured whatever the weights.
 

@@ -19,6 +19,7 @@ energy_cost: 0.0  # 1/kJ; cost per kJ of the engine's work (|thrust . velocity t
 slamming_weight: 0.0  # -; cost per step per unit of |F_slam| / (m g); in [0, 100]
 throttle_change_cost: 0.0  # -; cost per unit of change of the applied throttle over the step (|delta throttle|: a swing from full ahead to full astern costs 2x this); in [0, 100]
 sternway_cost: 0.0  # s/m; cost per step per m/s of sternway (max(-u, 0), u the forward speed through the water); in [0, 100] s/m
+braking_cost: 0.0  # s/m; cost per step per unit of astern throttle per m/s of headway (max(-throttle, 0) max(u, 0), the applied throttle, u the forward speed through the water); in [0, 100] s/m
 failure_penalty: 10.0  # -; penalty for capsizing or leaving the area; in [0, 10000]
 initial_speed: [0.0, 0.0]  # m/s; range of the initial forward speed; in [0, 30] m/s
 
