@@ -149,7 +149,8 @@ def evaluate(
             baseline: its first task, the env defaults); ``env_kwargs``
             given here replace the config's entirely.
         env_overrides: keywords merged over ``env_kwargs`` (the command
-            line's ``--env-kwargs``).
+            line's ``--env-kwargs``). A baseline controller runs without the
+            ``residual`` keyword (it acts alone).
         policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
             with the env's control step.
         trace: record the boat's track (world x, y, m, after the reset and
@@ -209,6 +210,10 @@ def _setup_evaluation(
     if env_kwargs is None:
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
     env_kwargs = {**env_kwargs, **(env_overrides or {})}
+    if policy != "model" or isinstance(actor, baselines.Baseline):
+        # a baseline controller acts alone, not as the residual of itself (a
+        # residual model's config names its baseline under ``residual``)
+        env_kwargs.pop("residual", None)
     episodes = int(episodes)
     n = min(int(n_envs), episodes)
     t0 = time.perf_counter()

@@ -72,6 +72,7 @@ class BoatCore:
             if o.action_type == "continuous"
             else gym.spaces.Discrete(15)
         )
+        self.residual = self._residual_baseline(o)
         state_space = gym.spaces.Box(-np.inf, np.inf, (self.task.obs_dim,), np.float32)
         pix_space = gym.spaces.Box(0, 255, (o.pixel_height, o.pixel_width, 3), np.uint8)
         self.observation_space = {
@@ -79,6 +80,42 @@ class BoatCore:
             "pixels": pix_space,
             "dict": gym.spaces.Dict({"state": state_space, "pixels": pix_space}),
         }[o.obs_type]
+
+    def _residual_baseline(self, o):
+        """The baseline controller of ``options.residual`` (None for ``"none"``),
+        sized for this core's boats; its default gains."""
+        if o.residual == "none":
+            return None
+        from boat_gym.baselines import BASELINES
+        from boat_gym.baselines.core import task_class
+
+        if o.action_type != "continuous":
+            raise ValueError(
+                f"residual={o.residual!r} adds a correction to a continuous action: it needs "
+                f"action_type='continuous', got {o.action_type!r}"
+            )
+        cls = BASELINES[o.residual]
+        ids = [i for i in cls.env_ids if task_class(i) is type(self.task)]
+        if not ids:
+            raise ValueError(
+                f"residual={o.residual!r} is a baseline of {list(cls.env_ids)}, not of this "
+                f"{type(self.task).__name__.removesuffix('Task')} env: choose one that drives "
+                "it (boat_gym.baselines.TASK_BASELINES) or 'none'"
+            )
+        ctrl = cls(ids[0], dt=self.spec.physics.control_dt)
+        ctrl.act(np.zeros((self.num_boats, ctrl.obs_dim)))  # sized for the boats
+        return ctrl
+
+    def applied_actions(self, actions: np.ndarray) -> np.ndarray:
+        """The ``(B, 2)`` controls that ``actions`` command: the actions
+        themselves, or with ``residual`` the baseline's action for the
+        present state observations plus them, clipped to [-1, 1] (the
+        baseline's memory advances by one step)."""
+        if self.residual is None:
+            return actions
+        obs = np.array(self.task.observe(self.world), dtype=np.float64)
+        obs[~np.isfinite(obs)] = 0.0
+        return np.clip(self.residual.act(obs) + actions, -1.0, 1.0)
 
     @property
     def world(self) -> World:
@@ -115,12 +152,18 @@ class BoatCore:
         apply_randomization(self.world, idx, rngs, self.spec, options, redraw=not self.shared_water)
         self.world.reset_worlds(np.unique(self.world.world_of_boat[idx]))
         self.task.reset(idx, rngs, self.world)
+        if self.residual is not None:
+            self.residual.reset(idx)
 
     def step(self, actions: np.ndarray):
-        """One control step of every boat with ``(B, 2)`` [throttle, rudder]."""
-        self.world.set_controls(actions[:, 0], actions[:, 1])
+        """One control step of every boat with ``(B, 2)`` [throttle, rudder]
+        (with ``residual``: the corrections to the baseline's; the reward,
+        its action cost included, is of the controls applied, so it is the
+        task's own whatever the residual)."""
+        applied = self.applied_actions(actions)
+        self.world.set_controls(applied[:, 0], applied[:, 1])
         self.world.step()
-        return self.task.evaluate(self.world, actions)
+        return self.task.evaluate(self.world, applied)
 
     def observations(self, boats=None):
         """Batched observations in the configured mode."""

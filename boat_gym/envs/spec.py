@@ -52,6 +52,14 @@ class EnvOptions(_Validated):
     action_type: str = param(
         "continuous", "", "continuous Box(2) or Discrete(15)", choices=("continuous", "discrete")
     )
+    residual: str = param(
+        "none",
+        "",
+        "residual control: the action is a correction added to this baseline controller's "
+        "action (boat_gym.baselines, default gains), the sum clipped to [-1, 1] and applied; "
+        "the reward is of the applied controls (none: the action is applied as it is)",
+        choices=("none", "los", "ilos", "dp", "autopilot"),
+    )
     render_width: int = param(640, "px", "rgb_array frame width", 16, 4096)
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)
