@@ -19,6 +19,8 @@
 # 0.97 in 30.6 s. For 2e6 steps (--n-timesteps 2e6): 0.99 in 28.1 s (seed 0)
 # and 0.91 in 33.1 s (seed 1); the failures are time-outs looping round a waypoint.
 # With gamma 0.995 (1e6 steps): 0.99 in 32.8 s (seed 0), 0.97 in 30.7 s (seed 1).
+# With a braking cost (--env-kwargs braking_cost:0.2): 0.92 in 33.7 s (seed 0),
+# 0.86 in 40.4 s (seed 1). Residual PPO on LOS: configs/ppo/waypoint_residual.yaml.
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: !!float 1e6

@@ -9,6 +9,13 @@
 # first policy updates follow the value of LOS's behaviour, not noise; the
 # initial action std is 0.37 (log_std_init -1) so that exploration does not
 # swamp the baseline's steering.
+# Not yet a config that beats LOS: in every run the training success starts
+# at 0.98-1.00 and falls as the policy moves away from LOS (the failures are
+# time-outs). As it is, seeds 0 and 1: 0.81-0.84 training success at 4.3e5
+# steps (stopped there; seed 0's 4e5 checkpoint finished 0.84 of 32 episodes
+# in 35.2 s); with log_std_init -1.5 and a constant learning rate of 3e-5:
+# 0.48 [0.38, 0.58] of 100 episodes in 48.1 s; of 1e-4: 0.88 [0.80, 0.93] in
+# 36.1 s (LOS: 1.00 in 28.6 s).
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: !!float 1e6
