@@ -106,3 +106,28 @@ def test_a_baseline_is_evaluated_without_the_residual():
     assert [e["return"] for e in b["per_episode"]] == pytest.approx(
         [e["return"] for e in a["per_episode"]], rel=1e-6
     )
+
+
+def test_residual_cost_charges_the_correction():
+    """The term ``correction`` = -residual_cost |a|^2 (a the correction), added
+    to the task's reward of the applied controls; 0 without a cost; refused
+    without a residual baseline."""
+    kw = dict(residual="los", **CALM)
+    a = gym.make("boat_gym/Waypoint-v0", **kw)
+    b = gym.make("boat_gym/Waypoint-v0", residual_cost=0.5, **kw)
+    _, info_a = a.reset(seed=2)
+    _, info_b = b.reset(seed=2)
+    assert info_a["reward_correction"] == info_b["reward_correction"] == 0.0
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        corr = rng.uniform(-0.6, 0.6, 2).astype(np.float32)
+        _, r_a, _, _, info_a = a.step(corr)
+        _, r_b, _, _, info_b = b.step(corr)
+        cost = -0.5 * float(np.sum(corr.astype(np.float64) ** 2))
+        assert info_b["reward_correction"] == pytest.approx(cost, rel=1e-6)
+        assert info_a["reward_correction"] == 0.0
+        assert r_b == pytest.approx(r_a + cost, rel=1e-6, abs=1e-9)
+    a.close()
+    b.close()
+    with pytest.raises(ValueError, match="residual_cost .* needs a residual baseline"):
+        gym.make("boat_gym/Waypoint-v0", residual_cost=0.5)

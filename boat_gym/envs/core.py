@@ -85,6 +85,11 @@ class BoatCore:
         """The baseline controller of ``options.residual`` (None for ``"none"``),
         sized for this core's boats; its default gains."""
         if o.residual == "none":
+            if o.residual_cost != 0.0:
+                raise ValueError(
+                    f"residual_cost ({o.residual_cost}) costs a correction to a baseline: it "
+                    "needs a residual baseline (residual='los', ...), got residual='none'"
+                )
             return None
         from boat_gym.baselines import BASELINES
         from boat_gym.baselines.core import task_class
@@ -157,13 +162,19 @@ class BoatCore:
 
     def step(self, actions: np.ndarray):
         """One control step of every boat with ``(B, 2)`` [throttle, rudder]
-        (with ``residual``: the corrections to the baseline's; the reward,
-        its action cost included, is of the controls applied, so it is the
-        task's own whatever the residual)."""
+        (with ``residual``: the corrections to the baseline's; the task's
+        reward, its action cost included, is of the controls applied, plus
+        the term ``correction``, ``-residual_cost |actions|^2``)."""
         applied = self.applied_actions(actions)
         self.world.set_controls(applied[:, 0], applied[:, 1])
         self.world.step()
-        return self.task.evaluate(self.world, applied)
+        out = self.task.evaluate(self.world, applied)
+        if self.residual is None:
+            return out
+        reward, terms, success, done, reason = out
+        a = np.asarray(actions, dtype=np.float64)
+        correction = -self.spec.options.residual_cost * (a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1])
+        return reward + correction, {**terms, "correction": correction}, success, done, reason
 
     def observations(self, boats=None):
         """Batched observations in the configured mode."""
@@ -229,7 +240,10 @@ class BoatCore:
         return info
 
     def zero_terms(self) -> dict:
-        return {k: np.zeros(self.num_boats) for k in self.task.reward_terms}
+        terms = {k: np.zeros(self.num_boats) for k in self.task.reward_terms}
+        if self.residual is not None:
+            terms["correction"] = np.zeros(self.num_boats)
+        return terms
 
     def wave_particles(self) -> np.ndarray:
         """Live wave particles of each boat's world, ``(B,)`` int."""

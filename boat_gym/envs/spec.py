@@ -60,6 +60,14 @@ class EnvOptions(_Validated):
         "the reward is of the applied controls (none: the action is applied as it is)",
         choices=("none", "los", "ilos", "dp", "autopilot"),
     )
+    residual_cost: float = param(
+        0.0,
+        "",
+        "with residual: cost per step per unit squared correction (|action|^2), the reward "
+        "term 'correction', which holds a policy near its baseline",
+        0.0,
+        100.0,
+    )
     render_width: int = param(640, "px", "rgb_array frame width", 16, 4096)
     render_height: int = param(480, "px", "rgb_array frame height", 16, 4096)
     pixel_width: int = param(96, "px", "pixel observation width", 16, 1024)

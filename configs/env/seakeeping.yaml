@@ -66,6 +66,7 @@ rudder_rate: 4.0  # 1/s; rudder slew-rate limit, command units per s (the full r
 obs_type: state  # -; observation: state vector, pixels, or both; one of ['state', 'pixels', 'dict']
 action_type: continuous  # -; continuous Box(2) or Discrete(15); one of ['continuous', 'discrete']
 residual: none  # -; residual control: the action is a correction added to this baseline controller's action (boat_gym.baselines, default gains), the sum clipped to [-1, 1] and applied; the reward is of the applied controls (none: the action is applied as it is); one of ['none', 'los', 'ilos', 'dp', 'autopilot']
+residual_cost: 0.0  # -; with residual: cost per step per unit squared correction (|action|^2), the reward term 'correction', which holds a policy near its baseline; in [0, 100]
 render_width: 640  # px; rgb_array frame width; in [16, 4096] px
 render_height: 480  # px; rgb_array frame height; in [16, 4096] px
 pixel_width: 96  # px; pixel observation width; in [16, 1024] px
