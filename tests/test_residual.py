@@ -101,7 +101,7 @@ def test_a_baseline_is_evaluated_without_the_residual():
 
     kw = dict(episodes=2, seed=5, n_envs=2, env_id="boat_gym/Waypoint-v0", policy="baseline")
     a = evaluate(None, env_kwargs=dict(CALM), **kw)
-    b = evaluate(None, env_kwargs=dict(CALM, residual="los"), **kw)
+    b = evaluate(None, env_kwargs=dict(CALM, residual="los", residual_cost=0.5), **kw)
     assert b["env_kwargs"] == a["env_kwargs"] and "residual" not in b["env_kwargs"]
     assert [e["return"] for e in b["per_episode"]] == pytest.approx(
         [e["return"] for e in a["per_episode"]], rel=1e-6

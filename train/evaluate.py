@@ -150,7 +150,7 @@ def evaluate(
             given here replace the config's entirely.
         env_overrides: keywords merged over ``env_kwargs`` (the command
             line's ``--env-kwargs``). A baseline controller runs without the
-            ``residual`` keyword (it acts alone).
+            ``residual`` and ``residual_cost`` keywords (it acts alone).
         policy: one of :data:`POLICIES`; a baseline is built for ``env_id``
             with the env's control step.
         trace: record the boat's track (world x, y, m, after the reset and
@@ -214,6 +214,7 @@ def _setup_evaluation(
         # a baseline controller acts alone, not as the residual of itself (a
         # residual model's config names its baseline under ``residual``)
         env_kwargs.pop("residual", None)
+        env_kwargs.pop("residual_cost", None)
     episodes = int(episodes)
     n = min(int(n_envs), episodes)
     t0 = time.perf_counter()

@@ -15,7 +15,9 @@
 # steps (stopped there; seed 0's 4e5 checkpoint finished 0.84 of 32 episodes
 # in 35.2 s); with log_std_init -1.5 and a constant learning rate of 3e-5:
 # 0.48 [0.38, 0.58] of 100 episodes in 48.1 s; of 1e-4: 0.88 [0.80, 0.93] in
-# 36.1 s (LOS: 1.00 in 28.6 s).
+# 36.1 s; at 1e-4 with a cost on the correction (--env-kwargs
+# residual_cost:0.5): 0.99 [0.95, 1.00] in 31.8 s (residual_cost:0.1: 0.96
+# in 35.1 s). LOS: 1.00 in 28.6 s.
 boat_gym/Waypoint-v0:
   n_envs: 32
   n_timesteps: !!float 1e6
