@@ -174,6 +174,7 @@ def _setup_evaluation(
 
     import boat_gym  # noqa: F401
     from boat_gym import baselines
+    from boat_gym.baselines.core import without_residual
 
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {list(POLICIES)}, got {policy!r}")
@@ -211,10 +212,8 @@ def _setup_evaluation(
         env_kwargs = dict(actor.env_kwargs) if actor is not None else {}
     env_kwargs = {**env_kwargs, **(env_overrides or {})}
     if policy != "model" or isinstance(actor, baselines.Baseline):
-        # a baseline controller acts alone, not as the residual of itself (a
-        # residual model's config names its baseline under ``residual``)
-        env_kwargs.pop("residual", None)
-        env_kwargs.pop("residual_cost", None)
+        # a residual model's config names its baseline under ``residual``
+        env_kwargs = without_residual(env_kwargs)
     episodes = int(episodes)
     n = min(int(n_envs), episodes)
     t0 = time.perf_counter()

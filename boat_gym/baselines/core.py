@@ -24,7 +24,22 @@ import numpy as np
 from boat_gym.configlang import is_real
 from boat_gym.envs.path_follow import wrap_angle
 
-__all__ = ["Baseline", "PID", "wrap_angle", "task_class", "obs_layout"]
+__all__ = [
+    "Baseline", "PID", "wrap_angle", "task_class", "obs_layout", "RESIDUAL_KEYS",
+    "without_residual",
+]  # fmt: skip
+
+#: env keywords that make an env add its actions to a baseline's (residual
+#: control: the single-boat envs' ``residual`` and ``residual_cost``, the
+#: multi-boat crossing's ``residual``)
+RESIDUAL_KEYS = ("residual", "residual_cost")
+
+
+def without_residual(env_kwargs) -> dict:
+    """``env_kwargs`` without :data:`RESIDUAL_KEYS`: the env a baseline or
+    scripted controller is evaluated in (it acts alone, not as the residual
+    of itself)."""
+    return {k: v for k, v in env_kwargs.items() if k not in RESIDUAL_KEYS}
 
 
 def task_class(env_id: str):

@@ -83,7 +83,7 @@ class BoatCore:
 
     def _residual_baseline(self, o):
         """The baseline controller of ``options.residual`` (None for ``"none"``),
-        sized for this core's boats; its default gains."""
+        with its default gains."""
         if o.residual == "none":
             if o.residual_cost != 0.0:
                 raise ValueError(
@@ -107,9 +107,8 @@ class BoatCore:
                 f"{type(self.task).__name__.removesuffix('Task')} env: choose one that drives "
                 "it (boat_gym.baselines.TASK_BASELINES) or 'none'"
             )
-        ctrl = cls(ids[0], dt=self.spec.physics.control_dt)
-        ctrl.act(np.zeros((self.num_boats, ctrl.obs_dim)))  # sized for the boats
-        return ctrl
+        # sized for the boats at its first act, which follows their first resets
+        return cls(ids[0], dt=self.spec.physics.control_dt)
 
     def applied_actions(self, actions: np.ndarray) -> np.ndarray:
         """The ``(B, 2)`` controls that ``actions`` command: the actions

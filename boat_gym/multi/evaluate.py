@@ -248,8 +248,10 @@ def model_env_kwargs(path: str) -> dict:
 def scripted_env_kwargs(env_kwargs: dict) -> dict:
     """The env keywords a scripted policy is evaluated with: ``env_kwargs``
     without ``residual`` (a scripted policy acts alone, not as the residual
-    of itself)."""
-    return {k: v for k, v in env_kwargs.items() if k != "residual"}
+    of itself; :func:`boat_gym.baselines.core.without_residual`)."""
+    from boat_gym.baselines.core import without_residual
+
+    return without_residual(env_kwargs)
 
 
 def bootstrap_ci(
